@@ -1,0 +1,59 @@
+# Helpers shared by every module's CMakeLists.txt.
+#
+# skywatch_library(NAME SOURCES ... DEPS ...)
+#   One static library per engine folder, target `skywatch_<NAME>`, alias
+#   `skywatch::<NAME>`. Only the listed DEPS are linked, so a dependency that
+#   points the wrong way is a link error.
+# skywatch_test(NAME SOURCES ... DEPS ...)
+#   A GoogleTest executable registered with ctest (gtest_discover_tests).
+# skywatch_benchmark(NAME SOURCES ... DEPS ...)
+#   A Google Benchmark executable (not run by ctest).
+
+set(SKYWATCH_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-declarations)
+if(SKYWATCH_WERROR)
+  list(APPEND SKYWATCH_WARNINGS -Werror)
+endif()
+if(SKYWATCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(SKYWATCH_SOURCE_ROOT ${CMAKE_SOURCE_DIR})
+set(SKYWATCH_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared CACHE PATH "shared/ folder with spec, reference and real data")
+
+function(skywatch_library NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(skywatch_${NAME} STATIC ${ARG_SOURCES})
+  add_library(skywatch::${NAME} ALIAS skywatch_${NAME})
+  target_include_directories(skywatch_${NAME} PUBLIC ${SKYWATCH_SOURCE_ROOT})
+  target_compile_options(skywatch_${NAME} PRIVATE ${SKYWATCH_WARNINGS})
+  target_link_libraries(skywatch_${NAME} PUBLIC ${ARG_DEPS})
+endfunction()
+
+function(skywatch_test NAME)
+  if(NOT SKYWATCH_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
+  target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
+  target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${NAME} PRIVATE
+    SKYWATCH_SHARED_DIR="${SKYWATCH_SHARED_DIR}"
+    SKYWATCH_BINARY="$<TARGET_FILE_DIR:skywatch>/skywatch"
+    SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  include(GoogleTest)
+  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+function(skywatch_benchmark NAME)
+  if(NOT SKYWATCH_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
+  target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
+  target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+endfunction()

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is needed, builds, and starts `skywatch serve` on the demo site.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./deploy/install-deps.sh
+BUILD_DIR=${BUILD_DIR:-build/release}
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSKYWATCH_BUILD_TESTS=OFF -DSKYWATCH_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target skywatch
+exec "$BUILD_DIR/server/skywatch" serve --listen 127.0.0.1:8080 "$@"

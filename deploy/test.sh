@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Installs what is needed, builds with warnings as errors, checks formatting,
+# and runs every test. This is the README's test command and what CI runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./deploy/install-deps.sh
+./deploy/check-format.sh
+BUILD_DIR=${BUILD_DIR:-build/ci}
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYWATCH_WERROR=ON >/dev/null
+cmake --build "$BUILD_DIR" -j"$(nproc)"
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)"

@@ -1,0 +1,18 @@
+# Engine modules, in dependency order. Each folder is one library; a module
+# may only link the ones listed before it.
+#   core        - ids, time, errors, CSV reading, atomic file output
+#   camera      - camera models (pixel <-> bearing), camera poses, the rig
+#   io          - the spec's file formats (rig.json, observation/track CSVs)
+#   geometry    - bearings, triangulation, epipolar errors, RANSAC, assignment
+#   localization- cross-camera association and 3D localisation
+#   tracking    - multi-target 3D tracking
+#   sim         - scenario simulator (rendering and observation modes)
+#   detection   - background model and candidate extraction
+#   calibration - intrinsics, lamp spots, extrinsic self-calibration
+#   pipeline    - real-time stages, frame sources, events
+#   guidance    - recovery (landing) guidance and MAVLink
+foreach(module core camera io geometry localization tracking sim detection calibration pipeline guidance)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

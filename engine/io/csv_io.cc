@@ -1,0 +1,150 @@
+#include "engine/io/csv_io.h"
+
+#include <cinttypes>
+#include <cstdio>
+#include <fstream>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/csv_reader.h"
+#include "engine/core/error.h"
+
+namespace skywatch {
+namespace {
+
+constexpr std::int64_t kMaxFrame = std::int64_t{1} << 40;
+
+template <typename Row, typename ParseRow>
+std::vector<Row> ReadCsv(const std::string& path, const std::vector<std::string>& columns,
+                         ParseRow parse) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  CsvReader reader(in, path);
+  reader.ReadHeader(columns);
+  std::vector<Row> rows;
+  while (reader.Next()) rows.push_back(parse(reader));
+  return rows;
+}
+
+// printf into a std::string (the writers' only formatting primitive).
+template <typename... Args>
+void Append(std::string& out, const char* fmt, Args... args) {
+  char buf[512];
+  const int n = std::snprintf(buf, sizeof(buf), fmt, args...);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  WriteFileAtomically(path, [&](std::ostream& o) { o << text; });
+}
+
+}  // namespace
+
+std::vector<Observation2d> ReadObservations(const std::string& path, const Rig* rig) {
+  return ReadCsv<Observation2d>(path, {"frame", "t", "camera", "x", "y"},
+                                [rig](const CsvReader& r) {
+                                  Observation2d o;
+                                  o.frame = r.Integer("frame", 0, kMaxFrame);
+                                  o.t = r.Finite("t");
+                                  o.camera = r.Text("camera");
+                                  if (rig && rig->IndexOf(o.camera) < 0)
+                                    r.Fail("unknown camera id '" + o.camera + "' (not in the rig)");
+                                  o.x = r.Finite("x");
+                                  o.y = r.Finite("y");
+                                  if (std::abs(o.x) > 1e6 || std::abs(o.y) > 1e6)
+                                    r.Fail("pixel coordinates out of range (|x|,|y| > 1e6)");
+                                  if (r.HasColumn("w") && r.HasColumn("h")) {
+                                    o.w = r.Finite("w");
+                                    o.h = r.Finite("h");
+                                    if (o.w < 0 || o.h < 0) r.Fail("negative box size");
+                                  }
+                                  if (r.HasColumn("score")) o.score = r.Finite("score");
+                                  return o;
+                                });
+}
+
+void WriteObservations(const std::string& path, const std::vector<Observation2d>& rows) {
+  bool box = false, score = false;
+  for (const auto& o : rows) {
+    box |= o.HasBox();
+    score |= std::isfinite(o.score);
+  }
+  std::string s = "frame,t,camera,x,y";
+  if (box) s += ",w,h";
+  if (score) s += ",score";
+  s += "\n";
+  for (const auto& o : rows) {
+    Append(s, "%" PRId64 ",%.6f,%s,%.4f,%.4f", o.frame, o.t, o.camera.c_str(), o.x, o.y);
+    if (box) Append(s, ",%.2f,%.2f", o.HasBox() ? o.w : 0.0, o.HasBox() ? o.h : 0.0);
+    if (score) Append(s, ",%.4f", std::isfinite(o.score) ? o.score : 0.0);
+    s += "\n";
+  }
+  WriteText(path, s);
+}
+
+void WriteTracks(const std::string& path, const std::vector<TrackRow>& rows) {
+  std::string s = "frame,t,track_id,x,y,z,vx,vy,vz\n";
+  for (const auto& r : rows) {
+    Append(s, "%" PRId64 ",%.6f,%" PRId64 ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", r.frame, r.t,
+           r.track_id, r.x, r.y, r.z, r.vx, r.vy, r.vz);
+  }
+  WriteText(path, s);
+}
+
+std::vector<TrackRow> ReadTracks(const std::string& path) {
+  return ReadCsv<TrackRow>(path, {"frame", "t", "track_id", "x", "y", "z", "vx", "vy", "vz"},
+                           [](const CsvReader& r) {
+                             return TrackRow{r.Integer("frame", 0, kMaxFrame),
+                                             r.Finite("t"),
+                                             r.Integer("track_id"),
+                                             r.Finite("x"),
+                                             r.Finite("y"),
+                                             r.Finite("z"),
+                                             r.Finite("vx"),
+                                             r.Finite("vy"),
+                                             r.Finite("vz")};
+                           });
+}
+
+void WritePoints(const std::string& path, const std::vector<PointRow>& rows) {
+  std::string s = "frame,t,x,y,z,n_views,reproj_rms_px\n";
+  for (const auto& r : rows) {
+    Append(s, "%" PRId64 ",%.6f,%.6f,%.6f,%.6f,%d,%.4f\n", r.frame, r.t, r.x, r.y, r.z, r.n_views,
+           r.reproj_rms_px);
+  }
+  WriteText(path, s);
+}
+
+std::vector<PointRow> ReadPoints(const std::string& path) {
+  return ReadCsv<PointRow>(path, {"frame", "t", "x", "y", "z", "n_views", "reproj_rms_px"},
+                           [](const CsvReader& r) {
+                             return PointRow{r.Integer("frame", 0, kMaxFrame),
+                                             r.Finite("t"),
+                                             r.Finite("x"),
+                                             r.Finite("y"),
+                                             r.Finite("z"),
+                                             static_cast<int>(r.Integer("n_views", 0, 64)),
+                                             r.Finite("reproj_rms_px")};
+                           });
+}
+
+void WriteGroundTruth(const std::string& path, const std::vector<GtRow>& rows) {
+  std::string s = "frame,t,uav_id,x,y,z\n";
+  for (const auto& r : rows) {
+    Append(s, "%" PRId64 ",%.6f,%s,%.6f,%.6f,%.6f\n", r.frame, r.t, r.uav_id.c_str(), r.x, r.y,
+           r.z);
+  }
+  WriteText(path, s);
+}
+
+std::vector<GtRow> ReadGroundTruth(const std::string& path) {
+  return ReadCsv<GtRow>(path, {"frame", "t", "uav_id", "x", "y", "z"}, [](const CsvReader& r) {
+    return GtRow{r.Integer("frame", 0, kMaxFrame),
+                 r.Finite("t"),
+                 r.Text("uav_id"),
+                 r.Finite("x"),
+                 r.Finite("y"),
+                 r.Finite("z")};
+  });
+}
+
+}  // namespace skywatch

@@ -1,0 +1,101 @@
+#include "engine/io/rig_io.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+
+namespace skywatch {
+namespace {
+
+const char* kRig = R"({
+  "version": 1,
+  "site": {"name": "test field"},
+  "cameras": [
+    {"id": "cam1", "model": "kannala_brandt", "width": 1024, "height": 1024, "fov_deg": 150,
+     "intrinsics": {"fx": 391.2, "fy": 391.0, "cx": 512.3, "cy": 511.8, "k": [0.01, -0.002, 0.0, 0.0],
+                    "vendor_serial": "A1"},
+     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}, "note": "north mast"},
+    {"id": "cam2", "model": "pinhole_radtan", "width": 640, "height": 480,
+     "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "dist": [-0.1, 0.01]}},
+    {"id": "cam3", "model": "pinhole", "width": 640, "height": 480,
+     "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240},
+     "pose": {"R_wc": [0,-1,0, 1,0,0, 0,0,1], "t_wc": [5,0,1]}}
+  ]})";
+
+TEST(RigIo, ParsesAllModels) {
+  const Rig rig = ParseRig(kRig, "rig.json");
+  ASSERT_EQ(rig.cameras.size(), 3u);
+  EXPECT_EQ(rig.cameras[0].camera.model(), CameraModelId::kKannalaBrandt);
+  EXPECT_DOUBLE_EQ(*rig.cameras[0].camera.fov_deg(), 150.0);
+  EXPECT_DOUBLE_EQ(rig.cameras[0].camera.params()[8], 0.0);  // k2nd absent
+  EXPECT_DOUBLE_EQ(rig.cameras[1].camera.params()[5], 0.01);
+  EXPECT_DOUBLE_EQ(rig.cameras[1].camera.params()[8], 0.0);  // padded
+  EXPECT_FALSE(rig.cameras[1].world_from_cam.has_value());
+  EXPECT_DOUBLE_EQ(rig.cameras[2].world_from_cam->rotation(0, 1), -1.0);  // row-major
+  EXPECT_DOUBLE_EQ(rig.cameras[2].world_from_cam->translation.x(), 5.0);
+  EXPECT_EQ(rig.IndexOf("cam3"), 2);
+  EXPECT_FALSE(rig.HasAllPoses());
+}
+
+TEST(RigIo, RewritePreservesUnknownFields) {
+  const Rig rig = ParseRig(kRig, "rig.json");
+  const auto out = nlohmann::json::parse(RigToJson(rig));
+  EXPECT_EQ(out["site"]["name"], "test field");
+  EXPECT_EQ(out["cameras"][0]["note"], "north mast");
+  EXPECT_EQ(out["cameras"][0]["intrinsics"]["vendor_serial"], "A1");
+  const Rig again = ParseRig(out.dump(), "again");
+  for (std::size_t i = 0; i < rig.cameras.size(); ++i) {
+    EXPECT_EQ(again.cameras[i].camera.params(), rig.cameras[i].camera.params());
+  }
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseRig(text, "r.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(RigIo, ErrorsNameTheJsonPath) {
+  nlohmann::json doc = nlohmann::json::parse(kRig);
+  auto with = [&](auto edit) {
+    nlohmann::json d = doc;
+    edit(d);
+    return ErrorOf(d.dump());
+  };
+  EXPECT_EQ(with([](auto& d) { d["cameras"][0]["intrinsics"]["fx"] = "391"; }),
+            "r.json: cameras[0].intrinsics.fx: expected a number, found string");
+  EXPECT_EQ(with([](auto& d) { d["cameras"][1].erase("width"); }),
+            "r.json: cameras[1]: missing required field 'width'");
+  EXPECT_EQ(with([](auto& d) {
+              d["cameras"][0]["intrinsics"]["k"] = {1, 2};
+            }),
+            "r.json: cameras[0].intrinsics.k: expected 4 numbers, found 2");
+  EXPECT_EQ(with([](auto& d) { d["cameras"][2]["id"] = "cam1"; }),
+            "r.json: cameras[2].id: duplicate camera id 'cam1'");
+  EXPECT_EQ(with([](auto& d) {
+              d["cameras"][0]["model"] = "fisheye";
+            }).rfind("r.json: cameras[0].model: unknown camera model", 0),
+            0u);
+  EXPECT_EQ(with([](auto& d) {
+              d["cameras"][0]["pose"]["R_wc"] = {2, 0, 0, 0, 1, 0, 0, 0, 1};
+            }).rfind("r.json: cameras[0].pose.R_wc: not a rotation", 0),
+            0u);
+  EXPECT_EQ(with([](auto& d) { d["cameras"][0]["width"] = 1e12; }),
+            "r.json: cameras[0].width: expected an integer");
+  EXPECT_EQ(with([](auto& d) { d["cameras"][0]["width"] = -5; }),
+            "r.json: cameras[0].width: must be in [1, 65536]");
+  EXPECT_EQ(with([](auto& d) { d["cameras"][0]["intrinsics"]["fx"] = -1; }),
+            "r.json: cameras[0]: fx and fy must be positive");
+  EXPECT_EQ(with([](auto& d) { d["cameras"] = nlohmann::json::array(); }),
+            "r.json: cameras: expected a non-empty array of cameras");
+  EXPECT_EQ(ErrorOf("[1,2]"), "r.json: (top level): expected an object, found array");
+  EXPECT_EQ(ErrorOf("{\"cameras\": [").rfind("r.json: invalid JSON", 0), 0u);
+}
+
+}  // namespace
+}  // namespace skywatch

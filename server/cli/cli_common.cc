@@ -1,0 +1,29 @@
+#include "server/cli/cli_common.h"
+
+#include <iostream>
+
+#include "engine/core/error.h"
+
+namespace skywatch::cli {
+
+int NotImplemented(const std::string& command, const std::string& where) {
+  std::cerr << "skywatch " << command << ": not implemented yet (" << where << ")\n";
+  return kExitBadInput;
+}
+
+std::map<std::string, std::string> ParseIdPairs(const std::vector<std::string>& values,
+                                                const std::string& flag) {
+  std::map<std::string, std::string> out;
+  for (const auto& v : values) {
+    const auto eq = v.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == v.size()) {
+      throw InputError(flag + " " + v + ": expected ID=FILE");
+    }
+    if (!out.emplace(v.substr(0, eq), v.substr(eq + 1)).second) {
+      throw InputError(flag + " " + v + ": camera id '" + v.substr(0, eq) + "' given twice");
+    }
+  }
+  return out;
+}
+
+}  // namespace skywatch::cli

@@ -1,0 +1,28 @@
+#pragma once
+// Shared pieces of the sub-commands. Every sub-command registers itself with
+// Add<Name>Command(app, &run): it declares flags and sets `run` to the action
+// executed after parsing. Actions return the exit status; bad input is thrown
+// as InputError and becomes exit 2 with one line on stderr (main.cc).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace skywatch::cli {
+
+using Action = std::function<int()>;
+
+// Exit statuses (docs/conventions.md).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+
+// Prints "skywatch <command>: not implemented yet (<where>)" and returns 2.
+int NotImplemented(const std::string& command, const std::string& where);
+
+// Parses repeated "ID=FILE" values (e.g. --video cam1=a.mkv); throws
+// InputError naming the flag for a malformed or duplicate entry.
+std::map<std::string, std::string> ParseIdPairs(const std::vector<std::string>& values,
+                                                const std::string& flag);
+
+}  // namespace skywatch::cli

@@ -1,0 +1,10 @@
+# Tests that cross modules or run the `skywatch` executable. Unit tests live
+# beside the code (engine/<module>/*_test.cc).
+add_library(skywatch_testing STATIC testing/run_command.cc)
+target_include_directories(skywatch_testing PUBLIC ${SKYWATCH_SOURCE_ROOT})
+target_compile_definitions(skywatch_testing PUBLIC SKYWATCH_BINARY="$<TARGET_FILE:skywatch>")
+
+skywatch_test(cli_test
+  SOURCES cli/cli_test.cc
+  DEPS skywatch_testing skywatch::io)
+add_dependencies(cli_test skywatch)
