@@ -35,6 +35,7 @@ endif()
 
 # ---- layers: engine <- db, server ----------------------------------------
 add_subdirectory(engine)
+add_subdirectory(db)
 add_subdirectory(server)
 if(SKYWATCH_BUILD_TESTS)
   add_subdirectory(tests)

@@ -5,6 +5,8 @@ target_include_directories(skywatch_testing PUBLIC ${SKYWATCH_SOURCE_ROOT})
 target_compile_definitions(skywatch_testing PUBLIC SKYWATCH_BINARY="$<TARGET_FILE:skywatch>")
 
 skywatch_test(cli_test
-  SOURCES cli/cli_test.cc
+  SOURCES cli/cli_test.cc cli/reader_fuzz_test.cc
   DEPS skywatch_testing skywatch::io)
 add_dependencies(cli_test skywatch)
+add_subdirectory(detection)
+add_subdirectory(server)

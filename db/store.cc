@@ -1,0 +1,709 @@
+#include "db/store.h"
+
+#include <sqlite3.h>
+#include <sys/statvfs.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <thread>
+
+#include "engine/core/error.h"
+
+namespace skywatch::db {
+namespace {
+
+// Numbered, forward-only migrations: entry i brings the schema to version i+1.
+// Never edit a released entry; append a new one.
+const std::vector<const char*> kMigrations = {
+    // 1: the initial schema.
+    R"sql(
+CREATE TABLE rig_versions (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  json TEXT NOT NULL,
+  active INTEGER NOT NULL DEFAULT 0,
+  changed_by TEXT NOT NULL,
+  changed_at REAL NOT NULL);
+CREATE TABLE calibration_reports (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  created_at REAL NOT NULL,
+  kind TEXT NOT NULL,
+  json TEXT NOT NULL);
+CREATE TABLE tracks (
+  id INTEGER PRIMARY KEY,
+  first_t REAL NOT NULL,
+  last_t REAL NOT NULL);
+CREATE TABLE track_points (
+  track_id INTEGER NOT NULL,
+  t REAL NOT NULL,
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  vx REAL NOT NULL, vy REAL NOT NULL, vz REAL NOT NULL,
+  covariance BLOB NOT NULL,
+  state TEXT NOT NULL);
+CREATE INDEX track_points_t ON track_points(t);
+CREATE INDEX track_points_track_t ON track_points(track_id, t);
+CREATE TABLE alerts (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  t REAL NOT NULL,
+  kind TEXT NOT NULL,
+  track_id INTEGER NOT NULL,
+  zone TEXT NOT NULL,
+  message TEXT NOT NULL,
+  acknowledged_by TEXT,
+  acknowledged_at REAL);
+CREATE INDEX alerts_track ON alerts(track_id);
+CREATE TABLE zones (
+  id TEXT PRIMARY KEY,
+  json TEXT NOT NULL,
+  updated_by TEXT NOT NULL,
+  updated_at REAL NOT NULL);
+CREATE TABLE tokens (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  hash TEXT NOT NULL UNIQUE,
+  role TEXT NOT NULL CHECK (role IN ('viewer', 'operator', 'admin')),
+  label TEXT NOT NULL,
+  created_at REAL NOT NULL,
+  revoked_at REAL);
+CREATE TABLE audit_log (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  at REAL NOT NULL,
+  actor TEXT NOT NULL,
+  action TEXT NOT NULL,
+  detail TEXT NOT NULL);
+)sql",
+};
+
+[[noreturn]] void Fail(sqlite3* db, const std::string& what) {
+  throw std::runtime_error("sqlite: " + what + ": " + (db ? sqlite3_errmsg(db) : "no database"));
+}
+
+void Exec(sqlite3* db, const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    std::string text = message ? message : "unknown error";
+    sqlite3_free(message);
+    throw std::runtime_error(std::string("sqlite: ") + text + " in: " + sql);
+  }
+}
+
+// A prepared statement with positional binds (1-based, as SQLite).
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail(db, sql);
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement() { sqlite3_finalize(stmt_); }
+
+  Statement& Bind(int i, double v) { return Check(sqlite3_bind_double(stmt_, i, v)); }
+  Statement& Bind(int i, std::int64_t v) { return Check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& Bind(int i, int v) { return Check(sqlite3_bind_int64(stmt_, i, v)); }
+  Statement& Bind(int i, const std::string& v) {
+    return Check(
+        sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+  Statement& BindBlob(int i, const void* data, int size) {
+    return Check(sqlite3_bind_blob(stmt_, i, data, size, SQLITE_TRANSIENT));
+  }
+  Statement& BindNull(int i) { return Check(sqlite3_bind_null(stmt_, i)); }
+
+  // True while there is a row.
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    Fail(db_, sqlite3_sql(stmt_));
+  }
+  void Run() {
+    while (Step()) {
+    }
+  }
+  void Reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+
+  double Double(int c) const { return sqlite3_column_double(stmt_, c); }
+  std::int64_t Int(int c) const { return sqlite3_column_int64(stmt_, c); }
+  bool IsNull(int c) const { return sqlite3_column_type(stmt_, c) == SQLITE_NULL; }
+  std::string Text(int c) const {
+    const auto* p = sqlite3_column_text(stmt_, c);
+    return p ? std::string(reinterpret_cast<const char*>(p),
+                           static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c)))
+             : std::string();
+  }
+  const void* Blob(int c, int* size) const {
+    *size = sqlite3_column_bytes(stmt_, c);
+    return sqlite3_column_blob(stmt_, c);
+  }
+
+ private:
+  Statement& Check(int rc) {
+    if (rc != SQLITE_OK) Fail(db_, "bind");
+    return *this;
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+// BEGIN IMMEDIATE ... COMMIT, rolled back when an exception leaves the scope.
+class Transaction {
+ public:
+  explicit Transaction(sqlite3* db) : db_(db) { Exec(db_, "BEGIN IMMEDIATE"); }
+  void Commit() {
+    Exec(db_, "COMMIT");
+    done_ = true;
+  }
+  ~Transaction() {
+    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+
+ private:
+  sqlite3* db_;
+  bool done_ = false;
+};
+
+class SqliteStore final : public Store {
+ public:
+  explicit SqliteStore(const SqliteStoreOptions& options) : options_(options) {
+    options_.Check();
+    const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
+    if (sqlite3_open_v2(options_.path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+      std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      throw InputError(options_.path + ": cannot open database: " + message);
+    }
+    try {
+      sqlite3_busy_timeout(db_, 5000);
+      Exec(db_, "PRAGMA journal_mode=WAL");
+      // NORMAL in WAL mode: a committed transaction survives a killed process;
+      // only a power loss may lose the last commits.
+      Exec(db_, "PRAGMA synchronous=NORMAL");
+      Exec(db_, "PRAGMA foreign_keys=ON");
+      Migrate();
+    } catch (const std::runtime_error& e) {
+      sqlite3_close(db_);
+      throw InputError(options_.path + ": " + e.what());
+    }
+    writer_ = std::thread([this] { WriterLoop(); });
+  }
+
+  ~SqliteStore() override {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stop_ = true;
+    }
+    queue_cv_.notify_all();
+    writer_.join();
+    sqlite3_close(db_);
+  }
+
+  // ---- track points ------------------------------------------------------
+  void AppendTrackPoints(std::vector<TrackPointRecord> points) override {
+    if (points.empty()) return;
+    bool wake = false;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      if (queued_points_ + points.size() > options_.max_queued_points) {
+        dropped_points_ += static_cast<std::int64_t>(points.size());
+        return;
+      }
+      queued_points_ += points.size();
+      wake = queued_points_ >= options_.max_batch;
+      pending_points_.push_back(std::move(points));
+    }
+    if (wake) queue_cv_.notify_one();
+  }
+
+  void Flush() override {
+    Write([](sqlite3*) {});
+  }
+
+  std::vector<TrackPointRecord> TrackPoints(double from, double to, std::optional<TrackId> track_id,
+                                            std::size_t limit) override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_,
+                "SELECT track_id, t, x, y, z, vx, vy, vz, covariance, state FROM track_points "
+                "WHERE t >= ?1 AND t <= ?2 AND (?3 IS NULL OR track_id = ?3) "
+                "ORDER BY t, track_id LIMIT ?4");
+    q.Bind(1, from).Bind(2, to).Bind(4, static_cast<std::int64_t>(limit));
+    if (track_id) {
+      q.Bind(3, static_cast<std::int64_t>(*track_id));
+    } else {
+      q.BindNull(3);
+    }
+    std::vector<TrackPointRecord> points;
+    while (q.Step()) {
+      TrackPointRecord p;
+      p.track_id = q.Int(0);
+      p.t = q.Double(1);
+      for (int i = 0; i < 3; ++i) p.position[i] = q.Double(2 + i);
+      for (int i = 0; i < 3; ++i) p.velocity[i] = q.Double(5 + i);
+      int size = 0;
+      const void* blob = q.Blob(8, &size);
+      if (size == static_cast<int>(sizeof(p.covariance))) {
+        std::memcpy(p.covariance.data(), blob, sizeof(p.covariance));
+      }
+      p.state = q.Text(9);
+      points.push_back(std::move(p));
+    }
+    return points;
+  }
+
+  // ---- rig ---------------------------------------------------------------
+  std::int64_t AddRigVersion(const std::string& json, const std::string& changed_by,
+                             double at) override {
+    std::int64_t id = 0;
+    Write([&](sqlite3* db) {
+      Exec(db, "UPDATE rig_versions SET active = 0 WHERE active = 1");
+      Statement(db,
+                "INSERT INTO rig_versions(json, active, changed_by, changed_at) "
+                "VALUES (?1, 1, ?2, ?3)")
+          .Bind(1, json)
+          .Bind(2, changed_by)
+          .Bind(3, at)
+          .Run();
+      id = sqlite3_last_insert_rowid(db);
+    });
+    return id;
+  }
+
+  std::optional<RigVersion> ActiveRig() override {
+    auto all = QueryRigs("WHERE active = 1");
+    if (all.empty()) return std::nullopt;
+    return all.front();
+  }
+  std::vector<RigVersion> RigVersions() override { return QueryRigs(""); }
+
+  // ---- calibration reports -------------------------------------------------
+  std::int64_t AddCalibrationReport(const CalibrationReport& report) override {
+    std::int64_t id = 0;
+    Write([&](sqlite3* db) {
+      Statement(db, "INSERT INTO calibration_reports(created_at, kind, json) VALUES (?1,?2,?3)")
+          .Bind(1, report.created_at)
+          .Bind(2, report.kind)
+          .Bind(3, report.json)
+          .Run();
+      id = sqlite3_last_insert_rowid(db);
+    });
+    return id;
+  }
+
+  std::vector<CalibrationReport> CalibrationReports() override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_, "SELECT id, created_at, kind, json FROM calibration_reports ORDER BY id");
+    std::vector<CalibrationReport> reports;
+    while (q.Step()) reports.push_back({q.Int(0), q.Double(1), q.Text(2), q.Text(3)});
+    return reports;
+  }
+
+  // ---- alerts --------------------------------------------------------------
+  std::int64_t AddAlert(const AlertRecord& alert) override {
+    std::int64_t id = 0;
+    Write([&](sqlite3* db) {
+      Statement(db, "INSERT INTO alerts(t, kind, track_id, zone, message) VALUES (?1,?2,?3,?4,?5)")
+          .Bind(1, alert.t)
+          .Bind(2, alert.kind)
+          .Bind(3, static_cast<std::int64_t>(alert.track_id))
+          .Bind(4, alert.zone)
+          .Bind(5, alert.message)
+          .Run();
+      id = sqlite3_last_insert_rowid(db);
+    });
+    return id;
+  }
+
+  std::optional<AlertRecord> GetAlert(std::int64_t id) override {
+    auto alerts = QueryAlerts("WHERE id = ?1", id, 1);
+    if (alerts.empty()) return std::nullopt;
+    return alerts.front();
+  }
+
+  std::vector<AlertRecord> Alerts(std::size_t limit) override {
+    return QueryAlerts("WHERE ?1 IS NOT NULL", 0, limit);
+  }
+
+  AckResult AcknowledgeAlert(std::int64_t id, const std::string& by, double at) override {
+    AckResult result = AckResult::kNotFound;
+    Write([&](sqlite3* db) {
+      Statement q(db, "SELECT acknowledged_by IS NOT NULL FROM alerts WHERE id = ?1");
+      q.Bind(1, id);
+      if (!q.Step()) return;
+      if (q.Int(0) != 0) {
+        result = AckResult::kAlreadyAcknowledged;
+        return;
+      }
+      Statement(db, "UPDATE alerts SET acknowledged_by = ?2, acknowledged_at = ?3 WHERE id = ?1")
+          .Bind(1, id)
+          .Bind(2, by)
+          .Bind(3, at)
+          .Run();
+      result = AckResult::kAcknowledged;
+    });
+    return result;
+  }
+
+  // ---- zones ---------------------------------------------------------------
+  void PutZone(const ZoneRecord& zone) override {
+    Write([&](sqlite3* db) {
+      Statement(db,
+                "INSERT OR REPLACE INTO zones(id, json, updated_by, updated_at) "
+                "VALUES (?1,?2,?3,?4)")
+          .Bind(1, zone.id)
+          .Bind(2, zone.json)
+          .Bind(3, zone.updated_by)
+          .Bind(4, zone.updated_at)
+          .Run();
+    });
+  }
+
+  std::vector<ZoneRecord> Zones() override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_, "SELECT id, json, updated_by, updated_at FROM zones ORDER BY id");
+    std::vector<ZoneRecord> zones;
+    while (q.Step()) zones.push_back({q.Text(0), q.Text(1), q.Text(2), q.Double(3)});
+    return zones;
+  }
+
+  bool DeleteZone(const std::string& id) override {
+    bool deleted = false;
+    Write([&](sqlite3* db) {
+      Statement(db, "DELETE FROM zones WHERE id = ?1").Bind(1, id).Run();
+      deleted = sqlite3_changes(db) > 0;
+    });
+    return deleted;
+  }
+
+  // ---- tokens --------------------------------------------------------------
+  std::int64_t AddToken(const std::string& hash_hex, const std::string& role,
+                        const std::string& label, double at) override {
+    std::int64_t id = 0;
+    Write([&](sqlite3* db) {
+      Statement(db, "INSERT INTO tokens(hash, role, label, created_at) VALUES (?1,?2,?3,?4)")
+          .Bind(1, hash_hex)
+          .Bind(2, role)
+          .Bind(3, label)
+          .Bind(4, at)
+          .Run();
+      id = sqlite3_last_insert_rowid(db);
+    });
+    return id;
+  }
+
+  std::optional<TokenRecord> FindToken(const std::string& hash_hex) override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_,
+                "SELECT id, role, label, created_at FROM tokens "
+                "WHERE hash = ?1 AND revoked_at IS NULL");
+    q.Bind(1, hash_hex);
+    if (!q.Step()) return std::nullopt;
+    return TokenRecord{q.Int(0), q.Text(1), q.Text(2), q.Double(3), false};
+  }
+
+  std::vector<TokenRecord> Tokens() override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_,
+                "SELECT id, role, label, created_at, revoked_at IS NOT NULL FROM tokens "
+                "ORDER BY id");
+    std::vector<TokenRecord> tokens;
+    while (q.Step()) tokens.push_back({q.Int(0), q.Text(1), q.Text(2), q.Double(3), q.Int(4) != 0});
+    return tokens;
+  }
+
+  bool RevokeToken(std::int64_t id, double at) override {
+    bool revoked = false;
+    Write([&](sqlite3* db) {
+      Statement(db, "UPDATE tokens SET revoked_at = ?2 WHERE id = ?1 AND revoked_at IS NULL")
+          .Bind(1, id)
+          .Bind(2, at)
+          .Run();
+      revoked = sqlite3_changes(db) > 0;
+    });
+    return revoked;
+  }
+
+  // ---- audit ---------------------------------------------------------------
+  void Audit(const std::string& actor, const std::string& action, const std::string& detail,
+             double at) override {
+    Write([&](sqlite3* db) {
+      Statement(db, "INSERT INTO audit_log(at, actor, action, detail) VALUES (?1,?2,?3,?4)")
+          .Bind(1, at)
+          .Bind(2, actor)
+          .Bind(3, action)
+          .Bind(4, detail)
+          .Run();
+    });
+  }
+
+  std::vector<AuditEntry> AuditLog(std::size_t limit) override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_,
+                "SELECT id, at, actor, action, detail FROM audit_log ORDER BY id DESC LIMIT ?1");
+    q.Bind(1, static_cast<std::int64_t>(limit));
+    std::vector<AuditEntry> entries;
+    while (q.Step()) entries.push_back({q.Int(0), q.Double(1), q.Text(2), q.Text(3), q.Text(4)});
+    return entries;
+  }
+
+  // ---- retention -----------------------------------------------------------
+  RetentionResult ApplyRetention(const RetentionPolicy& policy, double now) override {
+    policy.Check();
+    RetentionResult result;
+    Write([&](sqlite3* db) {
+      // Protected tier: every point of a track an alert refers to.
+      Statement thin(db,
+                     "DELETE FROM track_points WHERE t < ?1 "
+                     "AND track_id NOT IN (SELECT track_id FROM alerts) "
+                     "AND rowid NOT IN (SELECT MIN(rowid) FROM track_points WHERE t < ?1 "
+                     "GROUP BY track_id, CAST(t / ?2 AS INTEGER))");
+      thin.Bind(1, now - policy.thin_after_s).Bind(2, policy.thin_interval_s).Run();
+      result.thinned = sqlite3_changes(db);
+      Statement drop(db,
+                     "DELETE FROM track_points WHERE t < ?1 "
+                     "AND track_id NOT IN (SELECT track_id FROM alerts)");
+      drop.Bind(1, now - policy.delete_after_s).Run();
+      result.deleted = sqlite3_changes(db);
+      Exec(db, "DELETE FROM tracks WHERE id NOT IN (SELECT DISTINCT track_id FROM track_points)");
+    });
+    return result;
+  }
+
+  StoreStats Stats() override {
+    StoreStats stats;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stats.queued_points = static_cast<std::int64_t>(queued_points_);
+      stats.written_points = written_points_;
+      stats.dropped_points = dropped_points_;
+      stats.batches = batches_;
+    }
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement pages(db_, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size");
+    if (pages.Step()) stats.db_bytes = pages.Int(0);
+    const char* file = sqlite3_db_filename(db_, "main");
+    if (file != nullptr && file[0] != '\0') {
+      std::string dir = file;
+      const auto slash = dir.rfind('/');
+      dir = slash == std::string::npos ? "." : dir.substr(0, slash + 1);
+      struct statvfs fs {};
+      if (statvfs(dir.c_str(), &fs) == 0) {
+        stats.disk_free_bytes =
+            static_cast<std::int64_t>(fs.f_bavail) * static_cast<std::int64_t>(fs.f_frsize);
+      }
+    }
+    return stats;
+  }
+
+  int SchemaVersion() override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    return ReadSchemaVersion();
+  }
+
+ private:
+  using Task = std::function<void(sqlite3*)>;
+  struct PendingTask {
+    Task task;
+    std::promise<void> done;
+  };
+
+  int ReadSchemaVersion() {
+    Statement q(db_, "SELECT COALESCE(MAX(version), 0) FROM schema_version");
+    return q.Step() ? static_cast<int>(q.Int(0)) : 0;
+  }
+
+  void Migrate() {
+    Exec(db_,
+         "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL, "
+         "applied_at REAL NOT NULL DEFAULT (unixepoch('now')))");
+    const int current = ReadSchemaVersion();
+    const int latest = static_cast<int>(kMigrations.size());
+    if (current > latest) {
+      throw std::runtime_error("schema version " + std::to_string(current) +
+                               " is newer than this build knows (" + std::to_string(latest) +
+                               "); refusing to open");
+    }
+    for (int v = current; v < latest; ++v) {
+      Transaction tx(db_);
+      Exec(db_, kMigrations[static_cast<std::size_t>(v)]);
+      Statement(db_, "INSERT INTO schema_version(version) VALUES (?1)").Bind(1, v + 1).Run();
+      tx.Commit();
+    }
+  }
+
+  std::vector<RigVersion> QueryRigs(const std::string& where) {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    const std::string sql = "SELECT id, json, active, changed_by, changed_at FROM rig_versions " +
+                            where + " ORDER BY id";
+    Statement q(db_, sql.c_str());
+    std::vector<RigVersion> rigs;
+    while (q.Step()) rigs.push_back({q.Int(0), q.Text(1), q.Int(2) != 0, q.Text(3), q.Double(4)});
+    return rigs;
+  }
+
+  std::vector<AlertRecord> QueryAlerts(const std::string& where, std::int64_t arg,
+                                       std::size_t limit) {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    const std::string sql =
+        "SELECT id, t, kind, track_id, zone, message, acknowledged_by, acknowledged_at "
+        "FROM alerts " +
+        where + " ORDER BY id DESC LIMIT ?2";
+    Statement q(db_, sql.c_str());
+    q.Bind(1, arg).Bind(2, static_cast<std::int64_t>(limit));
+    std::vector<AlertRecord> alerts;
+    while (q.Step()) {
+      AlertRecord a;
+      a.id = q.Int(0);
+      a.t = q.Double(1);
+      a.kind = q.Text(2);
+      a.track_id = q.Int(3);
+      a.zone = q.Text(4);
+      a.message = q.Text(5);
+      if (!q.IsNull(6)) {
+        a.acknowledged_by = q.Text(6);
+        a.acknowledged_at = q.Double(7);
+      }
+      alerts.push_back(std::move(a));
+    }
+    return alerts;
+  }
+
+  // Runs `task` on the writer thread in its own transaction and waits.
+  void Write(Task task) {
+    PendingTask pending{std::move(task), {}};
+    auto done = pending.done.get_future();
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      if (stop_) throw std::runtime_error("store is closing");
+      pending_tasks_.push_back(&pending);
+    }
+    queue_cv_.notify_one();
+    done.get();  // rethrows the task's exception
+  }
+
+  void WriterLoop() {
+    using Clock = std::chrono::steady_clock;
+    const auto interval = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(options_.flush_interval_s));
+    for (;;) {
+      std::deque<std::vector<TrackPointRecord>> points;
+      std::deque<PendingTask*> tasks;
+      bool stopping = false;
+      {
+        std::unique_lock<std::mutex> lock(queue_mutex_);
+        queue_cv_.wait_for(lock, interval, [this] {
+          return stop_ || !pending_tasks_.empty() || queued_points_ >= options_.max_batch;
+        });
+        points.swap(pending_points_);
+        tasks.swap(pending_tasks_);
+        stopping = stop_;
+      }
+      WritePoints(points);
+      for (PendingTask* task : tasks) RunTask(task);
+      if (stopping) {
+        // Anything queued during the last batch is written before closing.
+        std::lock_guard<std::mutex> lock(queue_mutex_);
+        if (pending_points_.empty() && pending_tasks_.empty()) return;
+      }
+    }
+  }
+
+  void WritePoints(const std::deque<std::vector<TrackPointRecord>>& batches) {
+    std::size_t count = 0;
+    for (const auto& b : batches) count += b.size();
+    if (count == 0) return;
+    try {
+      std::lock_guard<std::mutex> lock(db_mutex_);
+      Transaction tx(db_);
+      Statement insert(db_,
+                       "INSERT INTO track_points(track_id, t, x, y, z, vx, vy, vz, covariance, "
+                       "state) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10)");
+      Statement track(db_,
+                      "INSERT INTO tracks(id, first_t, last_t) VALUES (?1, ?2, ?2) "
+                      "ON CONFLICT(id) DO UPDATE SET first_t = min(first_t, excluded.first_t), "
+                      "last_t = max(last_t, excluded.last_t)");
+      for (const auto& batch : batches) {
+        for (const auto& p : batch) {
+          insert.Bind(1, static_cast<std::int64_t>(p.track_id)).Bind(2, p.t);
+          for (int i = 0; i < 3; ++i) insert.Bind(3 + i, p.position[i]);
+          for (int i = 0; i < 3; ++i) insert.Bind(6 + i, p.velocity[i]);
+          insert.BindBlob(9, p.covariance.data(), static_cast<int>(sizeof(p.covariance)))
+              .Bind(10, p.state)
+              .Run();
+          insert.Reset();
+          track.Bind(1, static_cast<std::int64_t>(p.track_id)).Bind(2, p.t).Run();
+          track.Reset();
+        }
+      }
+      tx.Commit();
+      std::lock_guard<std::mutex> qlock(queue_mutex_);
+      written_points_ += static_cast<std::int64_t>(count);
+      ++batches_;
+      queued_points_ -= count;
+    } catch (const std::exception&) {
+      // A failed batch (disk full, I/O error) is counted as dropped, never
+      // retried forever; Stats() and the health endpoint show it.
+      std::lock_guard<std::mutex> qlock(queue_mutex_);
+      dropped_points_ += static_cast<std::int64_t>(count);
+      queued_points_ -= count;
+    }
+  }
+
+  void RunTask(PendingTask* pending) {
+    try {
+      std::lock_guard<std::mutex> lock(db_mutex_);
+      Transaction tx(db_);
+      pending->task(db_);
+      tx.Commit();
+      pending->done.set_value();
+    } catch (...) {
+      pending->done.set_exception(std::current_exception());
+    }
+  }
+
+  SqliteStoreOptions options_;
+  sqlite3* db_ = nullptr;
+  std::mutex db_mutex_;  // one connection: one user at a time
+
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<std::vector<TrackPointRecord>> pending_points_;
+  std::deque<PendingTask*> pending_tasks_;
+  std::size_t queued_points_ = 0;
+  std::int64_t written_points_ = 0;
+  std::int64_t dropped_points_ = 0;
+  std::int64_t batches_ = 0;
+  bool stop_ = false;
+  std::thread writer_;
+};
+
+}  // namespace
+
+void RetentionPolicy::Check() const {
+  if (!(thin_interval_s > 0))
+    throw std::invalid_argument("RetentionPolicy.thin_interval_s must be > 0");
+  if (!(thin_after_s >= 0))
+    throw std::invalid_argument("RetentionPolicy.thin_after_s must be >= 0");
+  if (!(delete_after_s >= thin_after_s)) {
+    throw std::invalid_argument("RetentionPolicy.delete_after_s must be >= thin_after_s");
+  }
+}
+
+void SqliteStoreOptions::Check() const {
+  if (path.empty()) throw std::invalid_argument("SqliteStoreOptions.path is empty");
+  if (!(flush_interval_s > 0))
+    throw std::invalid_argument("SqliteStoreOptions.flush_interval_s must be > 0");
+  if (max_batch == 0) throw std::invalid_argument("SqliteStoreOptions.max_batch must be > 0");
+}
+
+std::unique_ptr<Store> OpenSqliteStore(const SqliteStoreOptions& options) {
+  return std::make_unique<SqliteStore>(options);
+}
+
+int LatestSchemaVersion() { return static_cast<int>(kMigrations.size()); }
+
+}  // namespace skywatch::db

@@ -1,0 +1,175 @@
+#pragma once
+// The appliance's history: SQLite behind an interface (docs/server.md).
+//
+// One writer thread owns every write: track points are queued without
+// blocking the caller and committed in batched transactions (at most
+// `flush_interval_s` after they were queued); the other writes are small and
+// run on the same thread while the caller waits. Reads run on the caller's
+// thread. The file is in WAL mode; the schema is created by numbered,
+// forward-only migrations recorded in `schema_version`.
+//
+// Times: track point and alert `t` are on the rig clock (float seconds, the
+// API's unit); `*_at` columns are wall-clock Unix seconds given by the caller,
+// so tests can use synthetic timestamps.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.h"
+
+namespace skywatch::db {
+
+struct TrackPointRecord {
+  TrackId track_id = 0;
+  double t = 0;
+  std::array<double, 3> position{};
+  std::array<double, 3> velocity{};
+  std::array<double, 9> covariance{};
+  std::string state;
+};
+
+struct RigVersion {
+  std::int64_t id = 0;
+  std::string json;  // the rig file's text, as PUT
+  bool active = false;
+  std::string changed_by;
+  double changed_at = 0;
+};
+
+struct CalibrationReport {
+  std::int64_t id = 0;
+  double created_at = 0;
+  std::string kind;  // "intrinsics", "extrinsics", ...
+  std::string json;
+};
+
+struct AlertRecord {
+  std::int64_t id = 0;  // assigned by the store
+  double t = 0;
+  std::string kind;
+  TrackId track_id = 0;
+  std::string zone;
+  std::string message;
+  std::optional<std::string> acknowledged_by;
+  double acknowledged_at = 0;
+};
+
+enum class AckResult { kAcknowledged, kAlreadyAcknowledged, kNotFound };
+
+struct ZoneRecord {
+  std::string id;
+  std::string json;  // the zone's definition (prism or cylinder), as given
+  std::string updated_by;
+  double updated_at = 0;
+};
+
+struct TokenRecord {
+  std::int64_t id = 0;
+  std::string role;  // "viewer", "operator", "admin"
+  std::string label;
+  double created_at = 0;
+  bool revoked = false;
+};
+
+struct AuditEntry {
+  std::int64_t id = 0;
+  double at = 0;
+  std::string actor;
+  std::string action;
+  std::string detail;
+};
+
+// Track points older than `thin_after_s` keep one point per track per
+// `thin_interval_s`; older than `delete_after_s` they are deleted. Points of a
+// track that an alert refers to are the protected tier: never thinned or
+// deleted.
+struct RetentionPolicy {
+  double thin_after_s = 24 * 3600.0;
+  double thin_interval_s = 1.0;
+  double delete_after_s = 30 * 24 * 3600.0;
+  void Check() const;
+};
+
+struct RetentionResult {
+  std::int64_t thinned = 0;
+  std::int64_t deleted = 0;
+};
+
+struct StoreStats {
+  std::int64_t queued_points = 0;     // waiting for the writer
+  std::int64_t written_points = 0;    // committed since open
+  std::int64_t dropped_points = 0;    // refused because the queue was full
+  std::int64_t batches = 0;           // point transactions committed
+  std::int64_t db_bytes = 0;          // size of the main database
+  std::int64_t disk_free_bytes = -1;  // free space where the file lives (-1: in memory)
+};
+
+class Store {
+ public:
+  virtual ~Store() = default;
+
+  // Track points: never blocks on SQLite. A full queue drops (and counts).
+  virtual void AppendTrackPoints(std::vector<TrackPointRecord> points) = 0;
+  // Returns once everything queued before the call is committed.
+  virtual void Flush() = 0;
+  // Points with from <= t <= to (optionally of one track), ordered by t, id.
+  virtual std::vector<TrackPointRecord> TrackPoints(double from, double to,
+                                                    std::optional<TrackId> track_id,
+                                                    std::size_t limit) = 0;
+
+  // A new rig version becomes the active one.
+  virtual std::int64_t AddRigVersion(const std::string& json, const std::string& changed_by,
+                                     double at) = 0;
+  virtual std::optional<RigVersion> ActiveRig() = 0;
+  virtual std::vector<RigVersion> RigVersions() = 0;
+
+  virtual std::int64_t AddCalibrationReport(const CalibrationReport& report) = 0;
+  virtual std::vector<CalibrationReport> CalibrationReports() = 0;
+
+  virtual std::int64_t AddAlert(const AlertRecord& alert) = 0;  // returns the new id
+  virtual std::optional<AlertRecord> GetAlert(std::int64_t id) = 0;
+  // Newest first.
+  virtual std::vector<AlertRecord> Alerts(std::size_t limit) = 0;
+  virtual AckResult AcknowledgeAlert(std::int64_t id, const std::string& by, double at) = 0;
+
+  virtual void PutZone(const ZoneRecord& zone) = 0;  // insert or replace by id
+  virtual std::vector<ZoneRecord> Zones() = 0;
+  virtual bool DeleteZone(const std::string& id) = 0;
+
+  // Tokens are stored only as SHA-256 hex of the secret.
+  virtual std::int64_t AddToken(const std::string& hash_hex, const std::string& role,
+                                const std::string& label, double at) = 0;
+  // A live (not revoked) token by hash.
+  virtual std::optional<TokenRecord> FindToken(const std::string& hash_hex) = 0;
+  virtual std::vector<TokenRecord> Tokens() = 0;
+  virtual bool RevokeToken(std::int64_t id, double at) = 0;
+
+  virtual void Audit(const std::string& actor, const std::string& action, const std::string& detail,
+                     double at) = 0;
+  virtual std::vector<AuditEntry> AuditLog(std::size_t limit) = 0;  // newest first
+
+  virtual RetentionResult ApplyRetention(const RetentionPolicy& policy, double now) = 0;
+  virtual StoreStats Stats() = 0;
+  virtual int SchemaVersion() = 0;
+};
+
+struct SqliteStoreOptions {
+  std::string path = ":memory:";
+  double flush_interval_s = 0.2;  // longest a queued point waits
+  std::size_t max_batch = 20000;  // points per transaction at most
+  std::size_t max_queued_points = 2000000;
+  void Check() const;
+};
+
+// Opens (creating and migrating) the database. Throws InputError when the
+// file cannot be opened or is newer than this build's schema.
+std::unique_ptr<Store> OpenSqliteStore(const SqliteStoreOptions& options);
+
+// The number of migrations this build knows (the schema version it writes).
+int LatestSchemaVersion();
+
+}  // namespace skywatch::db

@@ -1,0 +1,146 @@
+#pragma once
+// Typed events from the engine to its consumers (the server, the store, later
+// MQTT/C2 bridges), and the EventBus that carries them. Plain values, no JSON,
+// no sockets: the engine publishes, consumers subscribe (docs/server.md).
+//
+// Times are float seconds `t` on the rig's shared clock (the API's unit), so a
+// consumer never converts; the engine converts its TimeNs once when publishing.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "engine/core/types.h"
+
+namespace skywatch::events {
+
+// One confirmed track at one frame set (spec: GET /tracks).
+struct TrackState {
+  TrackId id = 0;
+  double t = 0;
+  std::array<double, 3> position{};    // world frame, metres
+  std::array<double, 3> velocity{};    // metres per second
+  std::array<double, 9> covariance{};  // position covariance, row-major, m^2
+  std::string state;                   // e.g. "confirmed", "coasting"
+};
+
+// Every frame set: the complete list of live tracks (not a delta).
+struct TrackUpdate {
+  double t = 0;
+  FrameIndex frame = 0;
+  std::vector<TrackState> tracks;
+};
+
+struct CameraHealth {
+  CameraId id;
+  std::string state;  // "ok", "stale", "offline", ...
+  double fps = 0;
+  std::int64_t drops = 0;
+  double last_frame_age_s = 0;
+};
+
+struct StageTiming {
+  std::string stage;  // "capture", "detect", "associate", "track", ...
+  double mean_ms = 0;
+  double p99_ms = 0;
+};
+
+struct HealthUpdate {
+  double t = 0;
+  std::vector<CameraHealth> cameras;
+  double fps = 0;  // frame sets per second through the whole pipeline
+  std::vector<StageTiming> stages;
+};
+
+// An alert raised by a rule (zone entered, predicted entry, loitering). The
+// engine's `id` is its own; the store assigns the id the API uses.
+struct Alert {
+  std::int64_t id = 0;
+  double t = 0;
+  std::string kind;  // "zone_entry", "predicted_entry", "loiter"
+  TrackId track_id = 0;
+  std::string zone;
+  std::string message;
+};
+
+struct CalibrationProgress {
+  double t = 0;
+  std::string stage;    // e.g. "spots", "pairwise", "bundle_adjustment"
+  double progress = 0;  // 0..1
+  std::string message;
+};
+
+using Event = std::variant<TrackUpdate, HealthUpdate, Alert, CalibrationProgress>;
+
+// Thread-safe publish/subscribe of Events. Publish() calls every handler
+// synchronously on the publisher's thread, outside the bus's lock, so a
+// handler must be quick and must never block (the server's handler only
+// queues). Handlers may subscribe/unsubscribe from any thread, including from
+// inside a handler; a handler removed while a Publish is running may still
+// receive that one event.
+class EventBus {
+ public:
+  using Handler = std::function<void(const Event&)>;
+  using SubscriptionId = std::uint64_t;
+
+  SubscriptionId Subscribe(Handler handler) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto next = std::make_shared<HandlerList>(*handlers_);
+    next->emplace_back(++last_id_, std::make_shared<Handler>(std::move(handler)));
+    handlers_ = std::move(next);
+    return last_id_;
+  }
+
+  void Unsubscribe(SubscriptionId id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto next = std::make_shared<HandlerList>();
+    for (const auto& entry : *handlers_) {
+      if (entry.first != id) next->push_back(entry);
+    }
+    handlers_ = std::move(next);
+  }
+
+  void Publish(const Event& event) const {
+    std::shared_ptr<const HandlerList> handlers;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      handlers = handlers_;  // copy-on-write: publishing never holds the lock
+    }
+    for (const auto& entry : *handlers) (*entry.second)(event);
+  }
+
+  std::size_t SubscriberCount() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return handlers_->size();
+  }
+
+ private:
+  using HandlerList = std::vector<std::pair<SubscriptionId, std::shared_ptr<Handler>>>;
+  mutable std::mutex mutex_;
+  std::shared_ptr<const HandlerList> handlers_ = std::make_shared<HandlerList>();
+  SubscriptionId last_id_ = 0;
+};
+
+// Unsubscribes when it goes out of scope.
+class ScopedSubscription {
+ public:
+  ScopedSubscription() = default;
+  ScopedSubscription(EventBus& bus, EventBus::Handler handler)
+      : bus_(&bus), id_(bus.Subscribe(std::move(handler))) {}
+  ScopedSubscription(const ScopedSubscription&) = delete;
+  ScopedSubscription& operator=(const ScopedSubscription&) = delete;
+  ~ScopedSubscription() {
+    if (bus_ != nullptr) bus_->Unsubscribe(id_);
+  }
+
+ private:
+  EventBus* bus_ = nullptr;
+  EventBus::SubscriptionId id_ = 0;
+};
+
+}  // namespace skywatch::events

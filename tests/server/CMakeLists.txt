@@ -1,0 +1,1 @@
+# Server tests over real sockets (docs/server.md).
