@@ -1,0 +1,21 @@
+# Real-time pipeline: frame sources (files, Aravis cameras, callbacks),
+# synchronisation, bounded queues, stage threads, statistics (docs/pipeline.md).
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc videoio imgcodecs)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
+
+skywatch_library(pipeline
+  SOURCES stats.cc frame_source.cc file_sources.cc aravis_source.cc synchronizer.cc
+          acquisition.cc
+  DEPS skywatch::camera skywatch::core opencv_core opencv_imgproc opencv_videoio
+       opencv_imgcodecs Threads::Threads PkgConfig::ARAVIS)
+
+skywatch_test(pipeline_test
+  SOURCES bounded_queue_test.cc stats_test.cc synchronizer_test.cc file_sources_test.cc
+          aravis_source_test.cc pipeline_test.cc
+  DEPS skywatch::pipeline)
+
+skywatch_benchmark(pipeline_benchmark
+  SOURCES pipeline_benchmark.cc
+  DEPS skywatch::pipeline)

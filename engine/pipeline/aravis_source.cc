@@ -1,0 +1,275 @@
+#include "engine/pipeline/aravis_source.h"
+
+#include <arv.h>
+
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "engine/pipeline/stats.h"
+
+namespace skywatch {
+namespace {
+
+// Throws with Aravis's message if `error` is set (and frees it).
+void ThrowIf(GError* error, const std::string& what) {
+  if (error == nullptr) return;
+  std::string message = what + ": " + error->message;
+  g_error_free(error);
+  throw std::runtime_error(message);
+}
+
+struct PixelLayout {
+  int cv_type = -1;
+  int bytes_per_pixel = 0;
+  int bayer_code = -1;  // cvtColor code to BGR, -1 if none
+  bool rgb = false;     // RGB8 -> swap to BGR
+};
+
+PixelLayout LayoutOf(ArvPixelFormat format) {
+  switch (format) {
+    case ARV_PIXEL_FORMAT_MONO_8:
+      return {CV_8UC1, 1, -1, false};
+    case ARV_PIXEL_FORMAT_MONO_10:
+    case ARV_PIXEL_FORMAT_MONO_12:
+    case ARV_PIXEL_FORMAT_MONO_14:
+    case ARV_PIXEL_FORMAT_MONO_16:
+      return {CV_16UC1, 2, -1, false};
+    case ARV_PIXEL_FORMAT_RGB_8_PACKED:
+      return {CV_8UC3, 3, -1, true};
+    case ARV_PIXEL_FORMAT_BGR_8_PACKED:
+      return {CV_8UC3, 3, -1, false};
+    // OpenCV names Bayer patterns by the second row's first two pixels.
+    case ARV_PIXEL_FORMAT_BAYER_RG_8:
+      return {CV_8UC1, 1, cv::COLOR_BayerBG2BGR, false};
+    case ARV_PIXEL_FORMAT_BAYER_GR_8:
+      return {CV_8UC1, 1, cv::COLOR_BayerGB2BGR, false};
+    case ARV_PIXEL_FORMAT_BAYER_GB_8:
+      return {CV_8UC1, 1, cv::COLOR_BayerGR2BGR, false};
+    case ARV_PIXEL_FORMAT_BAYER_BG_8:
+      return {CV_8UC1, 1, cv::COLOR_BayerRG2BGR, false};
+    default:
+      return {};
+  }
+}
+
+}  // namespace
+
+void AravisOptions::Check() const {
+  if (device_id.empty() == gv_address.empty())
+    throw std::invalid_argument("AravisOptions: set exactly one of device_id and gv_address");
+  if (!gv_address.empty() && gv_interface_address.empty())
+    throw std::invalid_argument("AravisOptions.gv_interface_address is needed with gv_address");
+  if (pixel_format.empty()) throw std::invalid_argument("AravisOptions.pixel_format is empty");
+  if (width < 0 || height < 0 || x_offset < 0 || y_offset < 0)
+    throw std::invalid_argument("AravisOptions: region values must be >= 0");
+  if (exposure_us && !(*exposure_us > 0))
+    throw std::invalid_argument("AravisOptions.exposure_us must be > 0");
+  if (frame_rate_hz && !(*frame_rate_hz > 0))
+    throw std::invalid_argument("AravisOptions.frame_rate_hz must be > 0");
+  if (buffer_count < 2) throw std::invalid_argument("AravisOptions.buffer_count must be >= 2");
+  if (trigger == TriggerMode::kHardware && hardware_trigger_source.empty())
+    throw std::invalid_argument("AravisOptions.hardware_trigger_source is empty");
+}
+
+struct AravisSource::Impl {
+  ArvCamera* camera = nullptr;
+  ArvStream* stream = nullptr;
+  int width = 0, height = 0;
+  ArvPixelFormat pixel_format = 0;
+  PixelLayout layout;
+  std::mutex control_mutex;  // GenICam feature access (trigger vs. open/close)
+
+  void Release() {
+    if (camera != nullptr) {
+      GError* error = nullptr;
+      arv_camera_stop_acquisition(camera, &error);
+      if (error != nullptr) g_error_free(error);
+    }
+    if (stream != nullptr) {
+      arv_stream_set_emit_signals(stream, FALSE);
+      g_object_unref(stream);
+      stream = nullptr;
+    }
+    if (camera != nullptr) {
+      g_object_unref(camera);
+      camera = nullptr;
+    }
+  }
+};
+
+AravisSource::AravisSource(AravisOptions options)
+    : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
+  options_.Check();
+}
+
+AravisSource::~AravisSource() { Close(); }
+
+std::string AravisSource::Describe() const {
+  if (!options_.name.empty()) return options_.name;
+  return "aravis:" + (options_.device_id.empty() ? options_.gv_address : options_.device_id);
+}
+
+int AravisSource::width() const { return impl_->width; }
+int AravisSource::height() const { return impl_->height; }
+
+void AravisSource::Open() {
+  std::lock_guard<std::mutex> lock(impl_->control_mutex);
+  impl_->Release();
+  GError* error = nullptr;
+  if (options_.enable_fake_interface) arv_enable_interface("Fake");
+  if (!options_.gv_address.empty()) {
+    GInetAddress* interface_address =
+        g_inet_address_new_from_string(options_.gv_interface_address.c_str());
+    GInetAddress* device_address = g_inet_address_new_from_string(options_.gv_address.c_str());
+    if (interface_address == nullptr || device_address == nullptr) {
+      if (interface_address) g_object_unref(interface_address);
+      if (device_address) g_object_unref(device_address);
+      throw std::invalid_argument("AravisOptions: gv_address / gv_interface_address is not IPv4");
+    }
+    ArvDevice* device = arv_gv_device_new(interface_address, device_address, &error);
+    g_object_unref(interface_address);
+    g_object_unref(device_address);
+    ThrowIf(error, Describe() + ": cannot open the GigE Vision device");
+    impl_->camera = arv_camera_new_with_device(device, &error);
+    g_object_unref(device);  // the camera holds its own reference
+  } else {
+    impl_->camera = arv_camera_new(options_.device_id.c_str(), &error);
+  }
+  try {
+    ThrowIf(error, Describe() + ": cannot open the camera");
+    if (impl_->camera == nullptr) throw std::runtime_error(Describe() + ": no such camera");
+    ArvCamera* cam = impl_->camera;
+
+    arv_camera_set_pixel_format_from_string(cam, options_.pixel_format.c_str(), &error);
+    ThrowIf(error, Describe() + ": pixel format " + options_.pixel_format);
+    if (options_.width > 0 || options_.height > 0) {
+      gint x, y, w, h;
+      arv_camera_get_region(cam, &x, &y, &w, &h, &error);
+      ThrowIf(error, Describe() + ": region");
+      arv_camera_set_region(cam, options_.x_offset, options_.y_offset,
+                            options_.width > 0 ? options_.width : w,
+                            options_.height > 0 ? options_.height : h, &error);
+      ThrowIf(error, Describe() + ": region");
+    }
+    if (options_.exposure_us) {
+      arv_camera_set_exposure_time(cam, *options_.exposure_us, &error);
+      ThrowIf(error, Describe() + ": exposure");
+    }
+    if (options_.gain) {
+      arv_camera_set_gain(cam, *options_.gain, &error);
+      ThrowIf(error, Describe() + ": gain");
+    }
+    switch (options_.trigger) {
+      case TriggerMode::kFreeRun:
+        arv_camera_clear_triggers(cam, &error);
+        ThrowIf(error, Describe() + ": free-run mode");
+        if (options_.frame_rate_hz) {
+          arv_camera_set_frame_rate(cam, *options_.frame_rate_hz, &error);
+          ThrowIf(error, Describe() + ": frame rate");
+        }
+        break;
+      case TriggerMode::kSoftware:
+        arv_camera_set_trigger(cam, "Software", &error);
+        ThrowIf(error, Describe() + ": software trigger mode");
+        break;
+      case TriggerMode::kHardware:
+        arv_camera_set_trigger(cam, options_.hardware_trigger_source.c_str(), &error);
+        ThrowIf(error, Describe() + ": hardware trigger " + options_.hardware_trigger_source);
+        break;
+    }
+    if (arv_camera_is_gv_device(cam) && options_.gv_packet_size > 0) {
+      arv_camera_gv_set_packet_size(cam, options_.gv_packet_size, &error);
+      ThrowIf(error, Describe() + ": packet size");
+    }
+    gint x, y;
+    arv_camera_get_region(cam, &x, &y, &impl_->width, &impl_->height, &error);
+    ThrowIf(error, Describe() + ": region");
+    impl_->pixel_format = arv_camera_get_pixel_format(cam, &error);
+    ThrowIf(error, Describe() + ": pixel format");
+    impl_->layout = LayoutOf(impl_->pixel_format);
+    if (impl_->layout.cv_type < 0) {
+      throw std::runtime_error(Describe() + ": pixel format " + options_.pixel_format +
+                               " is not supported");
+    }
+    const guint payload = arv_camera_get_payload(cam, &error);
+    ThrowIf(error, Describe() + ": payload size");
+
+    impl_->stream = arv_camera_create_stream(cam, nullptr, nullptr, &error);
+    ThrowIf(error, Describe() + ": cannot create the stream");
+    if (impl_->stream == nullptr) throw std::runtime_error(Describe() + ": no stream");
+    for (int i = 0; i < options_.buffer_count; ++i) {
+      arv_stream_push_buffer(impl_->stream, arv_buffer_new(payload, nullptr));
+    }
+    arv_camera_set_acquisition_mode(cam, ARV_ACQUISITION_MODE_CONTINUOUS, &error);
+    ThrowIf(error, Describe() + ": acquisition mode");
+    arv_camera_start_acquisition(cam, &error);
+    ThrowIf(error, Describe() + ": cannot start the acquisition");
+  } catch (...) {
+    impl_->Release();
+    throw;
+  }
+  SetOpen(true);
+}
+
+void AravisSource::SoftwareTrigger() {
+  std::lock_guard<std::mutex> lock(impl_->control_mutex);
+  if (impl_->camera == nullptr) throw std::runtime_error(Describe() + ": not open");
+  GError* error = nullptr;
+  arv_camera_software_trigger(impl_->camera, &error);
+  ThrowIf(error, Describe() + ": software trigger");
+}
+
+GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
+  ArvStream* stream = impl_->stream;
+  if (stream == nullptr) throw std::runtime_error(Describe() + ": not open");
+  ArvBuffer* buffer = arv_stream_timeout_pop_buffer(
+      stream,
+      static_cast<guint64>(std::chrono::duration_cast<std::chrono::microseconds>(timeout).count()));
+  if (buffer == nullptr) return GrabResult::Timeout();
+  GrabResult result = GrabResult::Timeout();
+  if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS) {
+    CountError("buffer status " + std::to_string(static_cast<int>(arv_buffer_get_status(buffer))));
+  } else {
+    const PixelLayout& layout = impl_->layout;
+    const int w = arv_buffer_get_image_width(buffer);
+    const int h = arv_buffer_get_image_height(buffer);
+    size_t size = 0;
+    const void* data = arv_buffer_get_image_data(buffer, &size);
+    // A custom fill pattern of the fake camera leaves the reported size 0
+    // although the pixels are there: the payload is w * h * bytes per pixel.
+    const size_t expected = static_cast<size_t>(w) * static_cast<size_t>(h) *
+                            static_cast<size_t>(layout.bytes_per_pixel);
+    if (data == nullptr || w <= 0 || h <= 0 || (size != 0 && size < expected)) {
+      CountError("malformed buffer");
+    } else {
+      cv::Mat view(h, w, layout.cv_type, const_cast<void*>(data));
+      Frame frame;
+      if (layout.bayer_code >= 0) {
+        cv::cvtColor(view, frame.image, layout.bayer_code);
+      } else if (layout.rgb) {
+        cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
+      } else {
+        frame.image = view.clone();  // the buffer goes back to the stream
+      }
+      frame.frame_id = static_cast<std::int64_t>(arv_buffer_get_frame_id(buffer));
+      frame.time =
+          static_cast<TimeNs>(options_.host_timestamps ? arv_buffer_get_system_timestamp(buffer)
+                                                       : arv_buffer_get_timestamp(buffer));
+      CountFrame();
+      result = GrabResult::Of(std::move(frame));
+    }
+  }
+  arv_stream_push_buffer(stream, buffer);
+  return result;
+}
+
+void AravisSource::Close() {
+  std::lock_guard<std::mutex> lock(impl_->control_mutex);
+  impl_->Release();
+  SetOpen(false);
+}
+
+}  // namespace skywatch

@@ -1,0 +1,81 @@
+#include "engine/pipeline/frame_source.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <thread>
+
+#include "engine/pipeline/stats.h"
+
+namespace skywatch {
+
+SourceHealth FrameSource::Health() const {
+  std::lock_guard<std::mutex> lock(health_mutex_);
+  return health_;
+}
+
+void FrameSource::SetOpen(bool open) {
+  std::lock_guard<std::mutex> lock(health_mutex_);
+  health_.open = open;
+}
+
+void FrameSource::CountFrame() {
+  std::lock_guard<std::mutex> lock(health_mutex_);
+  ++health_.frames;
+}
+
+void FrameSource::CountError(const std::string& what) {
+  std::lock_guard<std::mutex> lock(health_mutex_);
+  ++health_.errors;
+  health_.last_error = what;
+}
+
+bool Pacer::Wait(std::chrono::milliseconds timeout) {
+  if (rate_hz_ <= 0) return true;
+  const TimeNs period = static_cast<TimeNs>(1e9 / rate_hz_);
+  const TimeNs now = SteadyNowNs();
+  if (next_ == 0) next_ = now;
+  if (next_ - now > std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count()) {
+    std::this_thread::sleep_for(timeout);
+    return false;
+  }
+  if (next_ > now) std::this_thread::sleep_for(std::chrono::nanoseconds(next_ - now));
+  // Never accumulate a backlog after a stall: at most one period behind.
+  next_ = std::max(next_ + period, SteadyNowNs() - period);
+  return true;
+}
+
+void CallbackSourceOptions::Check() const {
+  if (name.empty()) throw std::invalid_argument("CallbackSourceOptions.name is empty");
+  if (!(rate_hz >= 0)) throw std::invalid_argument("CallbackSourceOptions.rate_hz must be >= 0");
+}
+
+CallbackSource::CallbackSource(GrabFn grab, CallbackSourceOptions options, HookFn on_open,
+                               HookFn on_close)
+    : grab_(std::move(grab)),
+      options_(std::move(options)),
+      on_open_(std::move(on_open)),
+      on_close_(std::move(on_close)),
+      pacer_(options_.rate_hz) {
+  options_.Check();
+  if (!grab_) throw std::invalid_argument("CallbackSource: no grab function");
+}
+
+void CallbackSource::Open() {
+  if (on_open_) on_open_();
+  pacer_.Reset();
+  SetOpen(true);
+}
+
+GrabResult CallbackSource::Grab(std::chrono::milliseconds timeout) {
+  if (!pacer_.Wait(timeout)) return GrabResult::Timeout();
+  GrabResult result = grab_(timeout);
+  if (result.status == GrabStatus::kFrame) CountFrame();
+  return result;
+}
+
+void CallbackSource::Close() {
+  SetOpen(false);
+  if (on_close_) on_close_();
+}
+
+}  // namespace skywatch

@@ -1,0 +1,115 @@
+#include "engine/pipeline/stats.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace skywatch {
+
+TimeNs SteadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+TimingRecorder::TimingRecorder(int window)
+    : durations_(static_cast<size_t>(std::max(window, 2))),
+      ends_(static_cast<size_t>(std::max(window, 2))) {}
+
+void TimingRecorder::Record(TimeNs duration, TimeNs end) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  durations_[next_] = duration;
+  ends_[next_] = end;
+  next_ = (next_ + 1) % static_cast<int>(durations_.size());
+  filled_ = std::min(filled_ + 1, static_cast<int>(durations_.size()));
+  ++count_;
+  sum_ms_ += static_cast<double>(duration) * 1e-6;
+}
+
+TimingSummary TimingRecorder::Summary() const {
+  std::vector<TimeNs> window;
+  TimeNs first_end = 0, last_end = 0;
+  TimingSummary summary;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    summary.count = count_;
+    if (count_ == 0) return summary;
+    summary.mean_ms = sum_ms_ / static_cast<double>(count_);
+    const int size = static_cast<int>(durations_.size());
+    const int oldest = filled_ < size ? 0 : next_;
+    const int newest = (next_ - 1 + size) % size;
+    first_end = ends_[oldest];
+    last_end = ends_[newest];
+    window.reserve(filled_);
+    for (int i = 0; i < filled_; ++i) window.push_back(durations_[(oldest + i) % size]);
+  }
+  // p99: the smallest sample with at least 99% of the window at or below it.
+  const size_t rank = static_cast<size_t>(std::max<long>(
+      0, static_cast<long>(std::ceil(0.99 * static_cast<double>(window.size()))) - 1));
+  std::nth_element(window.begin(), window.begin() + static_cast<long>(rank), window.end());
+  summary.p99_ms = static_cast<double>(window[rank]) * 1e-6;
+  summary.max_ms = static_cast<double>(*std::max_element(window.begin(), window.end())) * 1e-6;
+  if (window.size() >= 2 && last_end > first_end) {
+    summary.rate_hz =
+        static_cast<double>(window.size() - 1) / (static_cast<double>(last_end - first_end) * 1e-9);
+  }
+  return summary;
+}
+
+void TimingRecorder::Reset() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  next_ = filled_ = 0;
+  count_ = 0;
+  sum_ms_ = 0;
+}
+
+const char* CameraStateName(CameraState state) {
+  switch (state) {
+    case CameraState::kStarting:
+      return "starting";
+    case CameraState::kUp:
+      return "ok";
+    case CameraState::kDown:
+      return "offline";
+    case CameraState::kEnded:
+      return "ended";
+  }
+  return "?";
+}
+
+std::string FormatStats(const PipelineStats& stats) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(
+      line, sizeof(line),
+      "frame sets %lld (complete %lld, partial %lld, dropped %lld), %.1f sets/s, "
+      "latency mean %.2f ms p99 %.2f ms\n",
+      static_cast<long long>(stats.frame_sets), static_cast<long long>(stats.complete_sets),
+      static_cast<long long>(stats.partial_sets), static_cast<long long>(stats.dropped_sets),
+      stats.frame_sets_per_s, stats.latency.mean_ms, stats.latency.p99_ms);
+  out << line;
+  std::snprintf(line, sizeof(line), "%-22s %9s %9s %9s %9s %8s %7s %s\n", "stage", "items",
+                "mean_ms", "p99_ms", "rate_hz", "drops", "queue", "policy");
+  out << line;
+  for (const StageStats& s : stats.stages) {
+    std::snprintf(line, sizeof(line), "%-22s %9lld %9.3f %9.3f %9.1f %8lld %3d/%-3d %s\n",
+                  s.name.c_str(), static_cast<long long>(s.timing.count), s.timing.mean_ms,
+                  s.timing.p99_ms, s.timing.rate_hz, static_cast<long long>(s.drops), s.queue_depth,
+                  s.queue_capacity, s.queue_policy.c_str());
+    out << line;
+  }
+  for (const CameraHealthStats& c : stats.cameras) {
+    std::snprintf(line, sizeof(line),
+                  "camera %-30s %-8s %6.1f fps frames %lld drops %lld late %lld faults %lld "
+                  "age %.2f s\n",
+                  c.name.c_str(), CameraStateName(c.state), c.fps, static_cast<long long>(c.frames),
+                  static_cast<long long>(c.drops), static_cast<long long>(c.late),
+                  static_cast<long long>(c.faults), c.last_frame_age_s);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace skywatch

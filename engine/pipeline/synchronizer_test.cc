@@ -1,0 +1,197 @@
+#include "engine/pipeline/synchronizer.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace skywatch {
+namespace {
+
+constexpr TimeNs kMs = 1'000'000;
+
+Frame MakeFrame(int camera, std::int64_t id, TimeNs time, TimeNs arrival = 0) {
+  Frame f;
+  f.camera = camera;
+  f.frame_id = id;
+  f.time = time;
+  f.arrival = arrival;
+  f.image = cv::Mat(2, 2, CV_8UC1, cv::Scalar(camera));
+  return f;
+}
+
+SynchronizerOptions FrameIdOptions() {
+  SynchronizerOptions o;
+  o.mode = SyncMode::kFrameId;
+  o.max_wait = 50 * kMs;
+  return o;
+}
+
+TEST(Synchronizer, FrameIdCompleteSetsLeaveAtOnce) {
+  Synchronizer sync(3, FrameIdOptions());
+  EXPECT_TRUE(sync.Add(MakeFrame(0, 10, 100), 0));
+  EXPECT_TRUE(sync.Add(MakeFrame(2, 10, 103), 0));
+  EXPECT_TRUE(sync.Poll(1).empty());  // camera 1 is still expected
+  EXPECT_TRUE(sync.Add(MakeFrame(1, 10, 101), 2));
+  std::vector<FrameSet> sets = sync.Poll(2);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].key, 10);
+  EXPECT_EQ(sets[0].index, 0);
+  EXPECT_EQ(sets[0].time, 100);  // earliest capture time
+  EXPECT_EQ(sets[0].cameras, CameraMask{0b111});
+  for (int c = 0; c < 3; ++c) {
+    ASSERT_TRUE(sets[0].frames[c].has_value());
+    EXPECT_EQ(sets[0].frames[c]->camera, c);
+    EXPECT_EQ(sets[0].frames[c]->frame_id, 10);
+  }
+  EXPECT_EQ(sync.counters().complete, 1);
+}
+
+TEST(Synchronizer, MissingCameraDoesNotStallPastTheDeadline) {
+  Synchronizer sync(3, FrameIdOptions());
+  sync.Add(MakeFrame(0, 5, 0), 0);
+  sync.Add(MakeFrame(1, 5, 0), 0);
+  EXPECT_TRUE(sync.Poll(49 * kMs).empty());
+  ASSERT_EQ(sync.NextDeadline(), 50 * kMs);
+  std::vector<FrameSet> sets = sync.Poll(50 * kMs);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].cameras, CameraMask{0b011});
+  EXPECT_FALSE(sets[0].Has(2));
+  EXPECT_FALSE(sets[0].frames[2].has_value());
+  EXPECT_EQ(sync.counters().partial, 1);
+  EXPECT_EQ(sync.counters().deadline_sets, 1);
+  // Camera 2's frame for that set now comes late: dropped and counted.
+  EXPECT_FALSE(sync.Add(MakeFrame(2, 5, 0), 51 * kMs));
+  EXPECT_EQ(sync.late_frames(2), 1);
+}
+
+TEST(Synchronizer, CameraThatMovedOnReleasesTheSetEarly) {
+  // Camera 1 lost frame 7 but delivered 8: set 7 need not wait for it.
+  Synchronizer sync(2, FrameIdOptions());
+  sync.Add(MakeFrame(0, 7, 0), 0);
+  sync.Add(MakeFrame(1, 8, 0), 0);
+  std::vector<FrameSet> sets = sync.Poll(1);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].key, 7);
+  EXPECT_EQ(sets[0].cameras, CameraMask{0b01});
+  sync.Add(MakeFrame(0, 8, 0), 2);
+  sets = sync.Poll(2);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].key, 8);
+  EXPECT_EQ(sets[0].index, 1);
+  EXPECT_EQ(sets[0].cameras, CameraMask{0b11});
+}
+
+TEST(Synchronizer, InactiveCameraIsNotWaitedFor) {
+  Synchronizer sync(3, FrameIdOptions());
+  sync.SetActive(1, false);
+  sync.Add(MakeFrame(0, 1, 0), 0);
+  sync.Add(MakeFrame(2, 1, 0), 0);
+  std::vector<FrameSet> sets = sync.Poll(0);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].cameras, CameraMask{0b101});
+  EXPECT_EQ(sync.counters().complete, 1);  // complete w.r.t. the active cameras
+}
+
+TEST(Synchronizer, SetsLeaveInKeyOrderAndIndexCountsFromTheFirstKey) {
+  Synchronizer sync(2, FrameIdOptions());
+  // Camera 0 runs ahead; camera 1 delivers 100..104 later.
+  for (int id = 100; id < 105; ++id) sync.Add(MakeFrame(0, id, 0), 0);
+  EXPECT_TRUE(sync.Poll(1).empty());
+  for (int id = 100; id < 105; ++id) sync.Add(MakeFrame(1, id, 0), 2);
+  std::vector<FrameSet> sets = sync.Poll(2);
+  ASSERT_EQ(sets.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(sets[i].key, 100 + i);
+    EXPECT_EQ(sets[i].index, i);
+    EXPECT_EQ(sets[i].Count(), 2);
+  }
+}
+
+TEST(Synchronizer, GigEVisionBlockIdsUnwrapAcrossCameras) {
+  SynchronizerOptions o = FrameIdOptions();
+  o.frame_id_wrap = 65536;
+  o.frame_id_skips_zero = true;
+  Synchronizer sync(2, o);
+  std::vector<FrameSet> all;
+  std::int64_t raw = 65530;
+  for (int n = 0; n < 12; ++n) {
+    sync.Add(MakeFrame(0, raw, n), n);
+    sync.Add(MakeFrame(1, raw, n), n);
+    for (FrameSet& s : sync.Poll(n)) all.push_back(std::move(s));
+    raw = raw == 65535 ? 1 : raw + 1;  // 0 is never used
+  }
+  ASSERT_EQ(all.size(), 12u);
+  for (int n = 0; n < 12; ++n) {
+    EXPECT_EQ(all[n].key, 65529 + n);  // unwrapped, zero removed: continuous
+    EXPECT_EQ(all[n].index, n);
+    EXPECT_EQ(all[n].Count(), 2);
+  }
+  EXPECT_EQ(all[6].frames[0]->frame_id, 1);  // the raw id is kept on the frame
+}
+
+TEST(Synchronizer, TimestampModeGroupsWithinTolerance) {
+  SynchronizerOptions o;
+  o.mode = SyncMode::kTimestamp;
+  o.tolerance = 5 * kMs;  // covers the spread of two jitters (4 ms)
+  o.max_wait = 100 * kMs;
+  Synchronizer sync(3, o);
+  // 25 Hz with per-camera jitter up to 2 ms; camera 2 misses set 3.
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> jitter(-2000, 2000);
+  std::vector<FrameSet> all;
+  for (int n = 0; n < 10; ++n) {
+    for (int c = 0; c < 3; ++c) {
+      if (c == 2 && n == 3) continue;
+      const TimeNs t = n * 40 * kMs + jitter(rng) * 1000;
+      sync.Add(MakeFrame(c, -1, t), n * 40 * kMs);
+    }
+    for (FrameSet& s : sync.Poll(n * 40 * kMs)) all.push_back(std::move(s));
+  }
+  for (FrameSet& s : sync.Flush()) all.push_back(std::move(s));
+  ASSERT_EQ(all.size(), 10u);
+  for (int n = 0; n < 10; ++n) {
+    EXPECT_EQ(all[n].index, n);
+    EXPECT_EQ(all[n].Count(), n == 3 ? 2 : 3) << n;
+    EXPECT_NEAR(static_cast<double>(all[n].time), n * 40.0 * kMs, 2.0 * kMs);
+    for (int c = 0; c < 3; ++c) {
+      if (all[n].Has(c)) {
+        EXPECT_NEAR(static_cast<double>(all[n].frames[c]->time), n * 40.0 * kMs, 2.0 * kMs);
+      }
+    }
+  }
+  EXPECT_EQ(sync.counters().partial, 1);
+}
+
+TEST(Synchronizer, OverflowForcesTheOldestOut) {
+  SynchronizerOptions o = FrameIdOptions();
+  o.max_open_sets = 3;
+  Synchronizer sync(2, o);
+  for (int id = 0; id < 5; ++id) sync.Add(MakeFrame(0, id, 0), 0);
+  EXPECT_FALSE(sync.CanAccept(0));  // 5 frames waiting >= 3
+  EXPECT_TRUE(sync.CanAccept(1));
+  std::vector<FrameSet> sets = sync.Poll(1);
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].key, 0);
+  EXPECT_EQ(sets[1].key, 1);
+  EXPECT_EQ(sync.open_sets(), 3);
+  EXPECT_EQ(sync.counters().overflow_sets, 2);
+}
+
+TEST(Synchronizer, DuplicateFrameIsDropped) {
+  Synchronizer sync(2, FrameIdOptions());
+  EXPECT_TRUE(sync.Add(MakeFrame(0, 3, 0), 0));
+  EXPECT_FALSE(sync.Add(MakeFrame(0, 3, 0), 0));
+  EXPECT_EQ(sync.counters().duplicate_frames, 1);
+}
+
+TEST(Synchronizer, BadOptionsAreRejected) {
+  SynchronizerOptions o;
+  o.max_open_sets = 0;
+  EXPECT_THROW(Synchronizer(2, o), std::invalid_argument);
+  EXPECT_THROW(Synchronizer(0, {}), std::invalid_argument);
+  Synchronizer sync(2, {});
+  EXPECT_THROW(sync.Add(MakeFrame(5, 0, 0), 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skywatch
