@@ -112,6 +112,7 @@ std::string AravisSource::Describe() const {
   return "aravis:" + (options_.device_id.empty() ? options_.gv_address : options_.device_id);
 }
 
+void* AravisSource::native_camera() const { return impl_->camera; }
 int AravisSource::width() const { return impl_->width; }
 int AravisSource::height() const { return impl_->height; }
 

@@ -60,6 +60,10 @@ class AravisSource : public FrameSource {
   // Software trigger mode: asks the camera for one frame. Thread-safe with
   // respect to Grab(); throws if the camera is not open.
   void SoftwareTrigger();
+  // The underlying ArvCamera* while open (nullptr otherwise), for features
+  // the options do not cover and for tests (e.g. the fake camera's fill
+  // pattern). Do not unref it.
+  void* native_camera() const;
   // The region actually configured (after Open()).
   int width() const;
   int height() const;

@@ -1,0 +1,190 @@
+// AravisSource against Aravis's in-process fake camera ("Fake" interface,
+// device "Fake_1"): no sockets, real GenICam feature access and streaming.
+#include "engine/pipeline/aravis_source.h"
+
+#include <arv.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "engine/pipeline/acquisition.h"
+
+namespace skywatch {
+namespace {
+
+AravisOptions FakeOptions() {
+  AravisOptions o;
+  o.device_id = "Fake_1";
+  o.enable_fake_interface = true;
+  o.pixel_format = "Mono8";
+  o.width = 640;
+  o.height = 480;
+  o.exposure_us = 10000;  // the fake's ramp is scaled by 1 + gain + log10(exposure / 10 ms)
+  o.gain = 0;
+  o.frame_rate_hz = 100;
+  return o;
+}
+
+std::vector<Frame> GrabFrames(AravisSource& source, int n) {
+  std::vector<Frame> frames;
+  for (int tries = 0; tries < 10 * n && static_cast<int>(frames.size()) < n; ++tries) {
+    GrabResult r = source.Grab(std::chrono::milliseconds(500));
+    if (r.status == GrabStatus::kFrame) frames.push_back(std::move(r.frame));
+  }
+  return frames;
+}
+
+// The fake's default pattern: pixel(x, y) = ((x + y + frame id) % 255) * scale.
+int Ramp(int x, int y, std::int64_t frame_id, double scale) {
+  const double v = static_cast<double>((x + y + frame_id) % 255) * scale;
+  return static_cast<int>(std::min(255.0, v));
+}
+
+TEST(AravisSource, FakeCameraDeliversConfiguredFramesWithIdsAndTimes) {
+  AravisSource source(FakeOptions());
+  source.Open();
+  EXPECT_EQ(source.width(), 640);
+  EXPECT_EQ(source.height(), 480);
+  std::vector<Frame> frames = GrabFrames(source, 10);
+  source.Close();
+  ASSERT_EQ(frames.size(), 10u);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Frame& f = frames[i];
+    ASSERT_EQ(f.image.cols, 640);
+    ASSERT_EQ(f.image.rows, 480);
+    ASSERT_EQ(f.image.type(), CV_8UC1);
+    // The pixels are those of this very frame id.
+    for (const cv::Point p : {cv::Point(0, 0), cv::Point(13, 7), cv::Point(639, 479)}) {
+      EXPECT_EQ(f.image.at<std::uint8_t>(p), Ramp(p.x, p.y, f.frame_id, 1.0)) << f.frame_id;
+    }
+    if (i > 0) {
+      EXPECT_EQ(f.frame_id, frames[i - 1].frame_id + 1);  // no loss at 100 Hz x 300 kB
+      EXPECT_GT(f.time, frames[i - 1].time);
+    }
+  }
+  // Never faster than the configured 100 Hz (the fake's stream thread may run
+  // late on a loaded machine, hence the loose upper bound).
+  const double mean_period_ms = static_cast<double>(frames.back().time - frames.front().time) * 1e-6 / 9;
+  EXPECT_GE(mean_period_ms, 9.0);
+  EXPECT_LE(mean_period_ms, 60.0);
+  EXPECT_GE(frames[0].frame_id, 65401);  // the fake's first id
+  const SourceHealth h = source.Health();
+  EXPECT_EQ(h.frames, 10);
+  EXPECT_EQ(h.errors, 0);
+  EXPECT_FALSE(h.open);
+}
+
+TEST(AravisSource, GainOptionReachesTheCamera) {
+  AravisOptions o = FakeOptions();
+  o.gain = 1;  // scale 2
+  AravisSource source(o);
+  source.Open();
+  std::vector<Frame> frames = GrabFrames(source, 2);
+  source.Close();
+  ASSERT_EQ(frames.size(), 2u);
+  for (const Frame& f : frames) {
+    for (int x : {0, 50, 100, 200}) {
+      EXPECT_EQ(f.image.at<std::uint8_t>(3, x), Ramp(x, 3, f.frame_id, 2.0));
+    }
+  }
+}
+
+// A custom fill pattern: Aravis may report a data size of 0 although the
+// pixels are there; the source computes w * h * bytes per pixel.
+void FillConstant(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat) {
+  const int value = *static_cast<int*>(data);
+  size_t size = 0;
+  auto* pixels = static_cast<std::uint8_t*>(const_cast<void*>(arv_buffer_get_data(buffer, &size)));
+  const int w = arv_buffer_get_image_width(buffer);
+  const int h = arv_buffer_get_image_height(buffer);
+  for (int i = 0; i < w * h; ++i) pixels[i] = static_cast<std::uint8_t>(value + i % 3);
+}
+
+TEST(AravisSource, CustomFillPatternIsRead) {
+  AravisSource source(FakeOptions());
+  source.Open();
+  ArvCamera* camera = static_cast<ArvCamera*>(source.native_camera());
+  ASSERT_NE(camera, nullptr);
+  ArvFakeCamera* fake = arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera)));
+  int value = 77;
+  arv_fake_camera_set_fill_pattern(fake, FillConstant, &value);
+  // Frames filled before the switch may still be queued: look for the pattern.
+  bool seen = false;
+  for (const Frame& f : GrabFrames(source, 15)) {
+    if (f.image.at<std::uint8_t>(0, 0) != 77) continue;
+    seen = true;
+    EXPECT_EQ(f.image.at<std::uint8_t>(0, 1), 78);
+    EXPECT_EQ(f.image.at<std::uint8_t>(0, 2), 79);
+    EXPECT_EQ(f.image.at<std::uint8_t>(479, 639), 77 + (479 * 640 + 639) % 3);
+  }
+  source.Close();
+  EXPECT_TRUE(seen);
+}
+
+TEST(AravisSource, UnknownDeviceFailsToOpenWithAMessage) {
+  AravisOptions o = FakeOptions();
+  o.device_id = "No-Such-Camera-42";
+  o.enable_fake_interface = false;
+  AravisSource source(o);
+  try {
+    source.Open();
+    FAIL() << "opened a camera that does not exist";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No-Such-Camera-42"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(source.Grab(std::chrono::milliseconds(1)), std::runtime_error);
+}
+
+TEST(AravisSource, OptionsAreChecked) {
+  AravisOptions o;
+  EXPECT_THROW(o.Check(), std::invalid_argument);  // no device
+  o.device_id = "x";
+  o.gv_address = "127.0.0.1";
+  EXPECT_THROW(o.Check(), std::invalid_argument);  // both
+  o.gv_address.clear();
+  o.buffer_count = 1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+}
+
+// The fake's 16-bit GigE Vision style ids start at 65401: at 200 Hz they
+// wrap within a second. Frame sets keep counting across the wrap.
+TEST(AravisSource, FrameSetsCountAcrossTheFrameIdWrap) {
+  AravisOptions o = FakeOptions();
+  o.width = 64;
+  o.height = 48;
+  o.frame_rate_hz = 200;
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  sources.push_back(std::make_unique<AravisSource>(o));
+  AcquisitionOptions a;
+  a.sync.mode = SyncMode::kFrameId;
+  a.sync.frame_id_wrap = 65536;
+  a.sync.frame_id_skips_zero = true;
+  a.capture.policy = QueuePolicy::kBlock;
+  a.set_policy = QueuePolicy::kBlock;
+  a.set_queue_capacity = 16;
+  Acquisition acquisition(std::move(sources), a);
+  acquisition.Start();
+  std::vector<FrameSet> sets;
+  while (sets.size() < 220) {
+    std::optional<FrameSet> s = acquisition.output().PopFor(std::chrono::seconds(3));
+    ASSERT_TRUE(s.has_value()) << "no frame set for 3 s";
+    sets.push_back(std::move(*s));
+  }
+  acquisition.Stop();
+  bool wrapped = false;
+  for (size_t i = 1; i < sets.size(); ++i) {
+    EXPECT_EQ(sets[i].key, sets[i - 1].key + 1) << i;
+    EXPECT_EQ(sets[i].index, sets[i - 1].index + 1);
+    const std::int64_t raw = sets[i].frames[0]->frame_id;
+    if (raw < sets[i - 1].frames[0]->frame_id) {
+      wrapped = true;
+      EXPECT_EQ(sets[i - 1].frames[0]->frame_id, 65535);
+      EXPECT_EQ(raw, 1);
+    }
+  }
+  EXPECT_TRUE(wrapped);
+}
+
+}  // namespace
+}  // namespace skywatch

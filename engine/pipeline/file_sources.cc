@@ -57,23 +57,35 @@ void VideoFileSource::Open() {
 GrabResult VideoFileSource::Grab(std::chrono::milliseconds timeout) {
   if (!capture_.isOpened()) return GrabResult::End();
   if (!pacer_.Wait(timeout)) return GrabResult::Timeout();
+  // FFmpeg's grab() returns false both at the end of the stream and for a
+  // packet it cannot decode. Failures are retried: if a frame follows they
+  // were undecodable frames (counted, their indices skipped); if nothing
+  // follows the file has ended. The decoder's position, when it has one,
+  // (presentation time) also reveals packets it dropped silently.
   int failures = 0;
   while (true) {
-    // FFmpeg's grab() returns false at the end of the stream; it skips
-    // packets it cannot decode by itself, which shows as a jump of the
-    // decoder's position: the skipped indices are counted as errors.
-    if (!capture_.grab()) return GrabResult::End();
-    const double pos = capture_.get(cv::CAP_PROP_POS_FRAMES);
-    std::int64_t index = next_index_;
-    if (pos >= 1) index = std::max<std::int64_t>(next_index_, static_cast<std::int64_t>(pos) - 1);
+    if (!capture_.grab()) {
+      const bool may_be_mid_stream = frame_count_ > 0 && next_index_ + failures < frame_count_;
+      if (!may_be_mid_stream || ++failures >= options_.max_consecutive_failures) {
+        return GrabResult::End();
+      }
+      continue;
+    }
+    // The frame's index from its presentation time (the container's own
+    // identity of the frame), never behind the count of frames seen.
+    std::int64_t index = next_index_ + failures;
+    const double pos_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+    if (pos_ms > 0 && std::isfinite(pos_ms)) {
+      index = std::max<std::int64_t>(index, std::llround(pos_ms * fps_ / 1000.0));
+    }
     for (std::int64_t lost = next_index_; lost < index; ++lost) {
       CountError("frame " + std::to_string(lost) + " could not be decoded");
     }
     next_index_ = index + 1;
+    failures = 0;
     cv::Mat image;
     if (!capture_.retrieve(image) || image.empty()) {
       CountError("frame " + std::to_string(index) + " could not be decoded");
-      if (++failures >= options_.max_consecutive_failures) return GrabResult::End();
       continue;
     }
     Frame frame;
