@@ -1,0 +1,13 @@
+skywatch_library(localization
+  SOURCES localizer.cc
+  DEPS skywatch::geometry skywatch::camera)
+# Synthetic scenes for tests and benchmarks (not linked into the product).
+skywatch_library(localization_testing
+  SOURCES testing/synthetic_scene.cc
+  DEPS skywatch::localization)
+skywatch_test(localization_test
+  SOURCES localizer_test.cc
+  DEPS skywatch::localization_testing)
+skywatch_benchmark(localization_benchmark
+  SOURCES localizer_benchmark.cc
+  DEPS skywatch::localization_testing)

@@ -1,0 +1,339 @@
+#include "engine/localization/localizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "engine/geometry/assignment.h"
+#include "engine/geometry/epipolar.h"
+#include "engine/geometry/triangulation.h"
+
+namespace skywatch {
+
+void LocalizerOptions::Check() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("LocalizerOptions." + what);
+  };
+  if (!(pixel_sigma_px > 0) || !std::isfinite(pixel_sigma_px))
+    fail("pixel_sigma_px must be positive and finite");
+  if (!(pair_gate_probability > 0 && pair_gate_probability < 1))
+    fail("pair_gate_probability must be in (0, 1)");
+  if (!(point_gate_probability > 0 && point_gate_probability < 1))
+    fail("point_gate_probability must be in (0, 1)");
+  if (!(max_reproj_rms_px > 0)) fail("max_reproj_rms_px must be positive");
+  for (int i = 0; i < 3; ++i) {
+    if (std::isnan(airspace_min[i]) || std::isnan(airspace_max[i]) ||
+        !(airspace_min[i] < airspace_max[i]))
+      fail("airspace_min must be below airspace_max on every axis");
+  }
+  if (std::isnan(ground_z) || ground_z == std::numeric_limits<double>::infinity())
+    fail("ground_z must be finite or -inf");
+  if (!std::isfinite(min_height_above_ground_m)) fail("min_height_above_ground_m must be finite");
+  if (!(min_range_m >= 0) || !(max_range_m > min_range_m))
+    fail("min_range_m must be >= 0 and below max_range_m");
+  if (!(miss_probability >= 0 && miss_probability <= 1)) fail("miss_probability must be in [0, 1]");
+  if (!(min_two_view_miss_likelihood >= 0 && min_two_view_miss_likelihood <= 1))
+    fail("min_two_view_miss_likelihood must be in [0, 1]");
+  if (max_candidates_per_camera < 1) fail("max_candidates_per_camera must be >= 1");
+}
+
+namespace {
+
+struct Candidate {
+  int camera = -1;
+  int index = -1;  // in that camera's input list
+  Eigen::Vector2d pixel;
+  Eigen::Vector3d bearing;     // unit, world frame
+  Eigen::Matrix3d covariance;  // of the bearing, world frame
+};
+
+struct Hypothesis {
+  std::vector<int> members;  // candidate ids, one per camera, sorted by camera
+  TriangulatedPoint point;
+};
+
+}  // namespace
+
+// Per-frame working state and the steps of the algorithm.
+struct Localizer::Impl {
+  const Localizer& self;
+  std::vector<Candidate> candidates;
+  std::vector<std::vector<int>> by_camera;  // candidate ids per camera
+  Eigen::MatrixXd edge;                     // pairwise epipolar chi2, +inf if gated out
+  std::vector<char> used;
+
+  explicit Impl(const Localizer& s) : self(s) {}
+
+  const Camera& CameraOf(int id) const { return self.rig_.cameras[candidates[id].camera].camera; }
+  const Rigid3d& PoseOf(int id) const { return self.world_from_cam_[candidates[id].camera]; }
+
+  void Unproject(const FrameCandidates& input) {
+    const LocalizerOptions& o = self.options_;
+    by_camera.assign(input.pixels.size(), {});
+    for (std::size_t c = 0; c < input.pixels.size(); ++c) {
+      const Camera& camera = self.rig_.cameras[c].camera;
+      const Rigid3d& pose = self.world_from_cam_[c];
+      const int count =
+          std::min<int>(static_cast<int>(input.pixels[c].size()), o.max_candidates_per_camera);
+      for (int k = 0; k < count; ++k) {
+        const Eigen::Vector2d& px = input.pixels[c][k];
+        const auto b = camera.CamFromImg(px);
+        if (!b) continue;
+        const auto cov = BearingCovariance(camera, *b, o.pixel_sigma_px);
+        if (!cov) continue;
+        Candidate cand;
+        cand.camera = static_cast<int>(c);
+        cand.index = k;
+        cand.pixel = px;
+        cand.bearing = pose.rotation * *b;
+        cand.covariance = pose.rotation * *cov * pose.rotation.transpose();
+        by_camera[c].push_back(static_cast<int>(candidates.size()));
+        candidates.push_back(cand);
+      }
+    }
+    used.assign(candidates.size(), 0);
+  }
+
+  void BuildEdges() {
+    const int n = static_cast<int>(candidates.size());
+    edge = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+    const int num_cameras = static_cast<int>(by_camera.size());
+    for (int a = 0; a < num_cameras; ++a) {
+      for (int b = a + 1; b < num_cameras; ++b) {
+        const Eigen::Vector3d& ca = self.world_from_cam_[a].translation;
+        const Eigen::Vector3d& cb = self.world_from_cam_[b].translation;
+        for (int i : by_camera[a]) {
+          for (int j : by_camera[b]) {
+            const Candidate& x = candidates[i];
+            const Candidate& y = candidates[j];
+            const EpipolarError e =
+                AngularEpipolarError(ca, x.bearing, x.covariance, cb, y.bearing, y.covariance);
+            if (e.chi2 <= self.pair_gate_chi2_ && e.InFront()) edge(i, j) = edge(j, i) = e.chi2;
+          }
+        }
+      }
+    }
+  }
+
+  // Triangulates and checks a group of candidates; on a failed residual test
+  // the worst view is dropped while >= 3 remain.
+  std::optional<Hypothesis> Evaluate(std::vector<int> members) const {
+    const LocalizerOptions& o = self.options_;
+    std::vector<Eigen::Vector3d> centers, bearings;
+    std::vector<PixelObservation> views;
+    while (members.size() >= 2) {
+      centers.clear();
+      bearings.clear();
+      views.clear();
+      for (int id : members) {
+        centers.push_back(PoseOf(id).translation);
+        bearings.push_back(candidates[id].bearing);
+        PixelObservation v;
+        v.camera = &CameraOf(id);
+        v.world_from_cam = PoseOf(id);
+        v.pixel = candidates[id].pixel;
+        v.sigma_px = o.pixel_sigma_px;
+        views.push_back(v);
+      }
+      const auto linear = TriangulateBearings(centers, bearings);
+      if (!linear) return std::nullopt;
+      const auto point = RefinePoint(views, *linear);
+      if (!point) return std::nullopt;
+      if (point->chi2 <= self.point_gate_chi2_[members.size()]) {
+        if (!Plausible(*point, views)) return std::nullopt;
+        return Hypothesis{members, *point};
+      }
+      if (members.size() == 2) return std::nullopt;
+      std::size_t worst = 0;
+      for (std::size_t v = 1; v < members.size(); ++v)
+        if (point->residuals_px[v].squaredNorm() > point->residuals_px[worst].squaredNorm())
+          worst = v;
+      members.erase(members.begin() + static_cast<long>(worst));
+    }
+    return std::nullopt;
+  }
+
+  // False-target checks: airspace, ground, range, residual, field of view.
+  bool Plausible(const TriangulatedPoint& p, const std::vector<PixelObservation>& views) const {
+    const LocalizerOptions& o = self.options_;
+    const Eigen::Vector3d& x = p.position_in_world;
+    for (int i = 0; i < 3; ++i)
+      if (!(x[i] >= o.airspace_min[i] && x[i] <= o.airspace_max[i])) return false;
+    if (!(x.z() >= o.ground_z + o.min_height_above_ground_m)) return false;
+    if (!(p.reproj_rms_px <= o.max_reproj_rms_px)) return false;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& v : views) {
+      const Eigen::Vector3d ray =
+          v.world_from_cam.rotation.transpose() * (x - v.world_from_cam.translation);
+      if (!v.camera->InFieldOfView(ray)) return false;
+      nearest = std::min(nearest, ray.norm());
+    }
+    return nearest >= o.min_range_m && nearest <= o.max_range_m;
+  }
+
+  // Groups of >= 3 views: grown from every pairwise edge by adding, camera
+  // by camera, the candidate consistent with every member (least total
+  // epipolar cost).
+  std::vector<Hypothesis> MultiViewHypotheses() const {
+    const int n = static_cast<int>(candidates.size());
+    const int num_cameras = static_cast<int>(by_camera.size());
+    std::set<std::vector<int>> seen;
+    std::vector<Hypothesis> out;
+    if (num_cameras < 3) return out;
+    std::vector<int> members;
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if (!std::isfinite(edge(i, j))) continue;
+        members = {i, j};
+        for (int c = 0; c < num_cameras; ++c) {
+          if (c == candidates[i].camera || c == candidates[j].camera) continue;
+          int best = -1;
+          double best_cost = std::numeric_limits<double>::infinity();
+          for (int k : by_camera[c]) {
+            double cost = 0.0;
+            for (int m : members) cost += edge(m, k);
+            if (cost < best_cost) {
+              best_cost = cost;
+              best = k;
+            }
+          }
+          if (best >= 0) members.push_back(best);
+        }
+        if (members.size() < 3) continue;
+        std::sort(members.begin(), members.end(),
+                  [&](int a, int b) { return candidates[a].camera < candidates[b].camera; });
+        if (!seen.insert(members).second) continue;
+        if (auto h = Evaluate(members); h && h->members.size() >= 3) out.push_back(std::move(*h));
+      }
+    }
+    return out;
+  }
+
+  // Greedy selection, most views first, then lowest chi2; a group that lost
+  // candidates to an accepted one is re-evaluated without them.
+  void SelectMultiView(std::vector<Hypothesis> pool, std::vector<Hypothesis>* accepted) {
+    auto better = [](const Hypothesis& a, const Hypothesis& b) {
+      if (a.members.size() != b.members.size()) return a.members.size() > b.members.size();
+      return a.point.chi2 < b.point.chi2;
+    };
+    while (!pool.empty()) {
+      auto best_it = std::min_element(pool.begin(), pool.end(), better);
+      Hypothesis h = std::move(*best_it);
+      pool.erase(best_it);
+      std::vector<int> free;
+      for (int id : h.members)
+        if (!used[id]) free.push_back(id);
+      if (free.size() == h.members.size()) {
+        for (int id : h.members) used[id] = 1;
+        accepted->push_back(std::move(h));
+      } else if (free.size() >= 3) {
+        if (auto r = Evaluate(free); r && r->members.size() >= 3) pool.push_back(std::move(*r));
+      }
+    }
+  }
+
+  // Negative evidence: how likely is it that every other camera which sees
+  // the point missed it?
+  bool SupportedTwoView(const Hypothesis& h) const {
+    const LocalizerOptions& o = self.options_;
+    if (o.min_two_view_miss_likelihood <= 0) return true;
+    double likelihood = 1.0;
+    for (std::size_t c = 0; c < by_camera.size(); ++c) {
+      if (static_cast<int>(c) == candidates[h.members[0]].camera ||
+          static_cast<int>(c) == candidates[h.members[1]].camera)
+        continue;
+      const Rigid3d& pose = self.world_from_cam_[c];
+      const Eigen::Vector3d ray =
+          pose.rotation.transpose() * (h.point.position_in_world - pose.translation);
+      if (self.rig_.cameras[c].camera.Sees(ray)) likelihood *= o.miss_probability;
+    }
+    return likelihood >= o.min_two_view_miss_likelihood;
+  }
+
+  // Two-view points among the remaining candidates: per camera pair, a
+  // global assignment on the two-view reprojection chi2.
+  void SelectTwoView(std::vector<Hypothesis>* accepted) {
+    const int num_cameras = static_cast<int>(by_camera.size());
+    const double gate = self.point_gate_chi2_[2];
+    const double kInf = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < num_cameras; ++a) {
+      for (int b = a + 1; b < num_cameras; ++b) {
+        std::vector<int> rows, cols;
+        for (int i : by_camera[a])
+          if (!used[i]) rows.push_back(i);
+        for (int j : by_camera[b])
+          if (!used[j]) cols.push_back(j);
+        if (rows.empty() || cols.empty()) continue;
+        Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(rows.size(), cols.size(), kInf);
+        std::vector<std::optional<Hypothesis>> hyps(rows.size() * cols.size());
+        bool any = false;
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+          for (std::size_t c = 0; c < cols.size(); ++c) {
+            if (!std::isfinite(edge(rows[r], cols[c]))) continue;
+            auto h = Evaluate({rows[r], cols[c]});
+            if (!h || !SupportedTwoView(*h)) continue;
+            cost(r, c) = h->point.chi2;
+            hyps[r * cols.size() + c] = std::move(h);
+            any = true;
+          }
+        }
+        if (!any) continue;
+        const AssignmentResult assignment = SolveAssignment(cost, gate / 2, gate / 2);
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+          const int c = assignment.row_to_col[r];
+          if (c < 0) continue;
+          auto& h = hyps[r * cols.size() + c];
+          used[rows[r]] = used[cols[c]] = 1;
+          accepted->push_back(std::move(*h));
+        }
+      }
+    }
+  }
+};
+
+Localizer::Localizer(const Rig& rig, const LocalizerOptions& options)
+    : rig_(rig), options_(options) {
+  options_.Check();
+  for (const RigCamera& cam : rig_.cameras) {
+    if (!cam.world_from_cam)
+      throw std::invalid_argument("Localizer: camera '" + cam.id + "' has no pose");
+    world_from_cam_.push_back(*cam.world_from_cam);
+  }
+  pair_gate_chi2_ = ChiSquareQuantile(options_.pair_gate_probability, 1);
+  point_gate_chi2_.assign(rig_.cameras.size() + 1, 0.0);
+  for (std::size_t n = 2; n <= rig_.cameras.size(); ++n)
+    point_gate_chi2_[n] = ChiSquareQuantile(options_.point_gate_probability, 2 * n - 3);
+}
+
+std::vector<LocalizedPoint> Localizer::Localize(const FrameCandidates& input) const {
+  if (input.pixels.size() != rig_.cameras.size())
+    throw std::invalid_argument("Localizer::Localize: " + std::to_string(input.pixels.size()) +
+                                " candidate lists for " + std::to_string(rig_.cameras.size()) +
+                                " cameras");
+  Impl impl(*this);
+  impl.Unproject(input);
+  impl.BuildEdges();
+  std::vector<Hypothesis> accepted;
+  impl.SelectMultiView(impl.MultiViewHypotheses(), &accepted);
+  impl.SelectTwoView(&accepted);
+
+  std::vector<LocalizedPoint> points;
+  points.reserve(accepted.size());
+  for (const Hypothesis& h : accepted) {
+    LocalizedPoint p;
+    p.frame = input.frame;
+    p.time = input.time;
+    p.position_in_world = h.point.position_in_world;
+    p.covariance = h.point.covariance;
+    p.reproj_rms_px = h.point.reproj_rms_px;
+    for (int id : h.members)
+      p.views.push_back({impl.candidates[id].camera, impl.candidates[id].index});
+    points.push_back(std::move(p));
+  }
+  return points;
+}
+
+}  // namespace skywatch

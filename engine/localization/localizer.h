@@ -1,0 +1,87 @@
+#pragma once
+// Cross-camera association and 3D localisation of one synchronised frame set
+// (docs/localization.md).
+//
+// Input: the 2D candidates of every camera (raw pixels; false ones among
+// them). Output: one LocalizedPoint per target seen consistently by >= 2
+// cameras, each candidate used at most once. Candidates without a consistent
+// partner (birds, noise, targets seen by one camera) are dropped, as are
+// points that fail the false-target checks (airspace, ground, range,
+// residuals).
+//
+//   Localizer localizer(rig, options);   // rig must have every pose
+//   for each frame set:
+//     std::vector<LocalizedPoint> points = localizer.Localize(frame, t, candidates);
+#include <Eigen/Core>
+#include <limits>
+#include <vector>
+
+#include "engine/camera/rig.h"
+#include "engine/localization/localized_point.h"
+
+namespace skywatch {
+
+struct LocalizerOptions {
+  // Standard deviation of a candidate's pixel position, per axis.
+  double pixel_sigma_px = 0.5;
+  // Pairwise epipolar gate: chi-square (1 dof) quantile of the Sampson-like
+  // angular epipolar error.
+  double pair_gate_probability = 0.9999;
+  // Multi-view check: chi-square (2n - 3 dof) quantile of the reprojection
+  // error of the refined point.
+  double point_gate_probability = 0.999;
+  // Extra bound on the reprojection RMS (pixels); +inf disables it.
+  double max_reproj_rms_px = std::numeric_limits<double>::infinity();
+  // Airspace volume (world frame, axis-aligned); points outside are rejected.
+  Eigen::Vector3d airspace_min =
+      Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d airspace_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  // Points with z below ground_z + min_height_above_ground_m are rejected
+  // (world z up). -inf disables it (e.g. a self-calibrated reference frame).
+  double ground_z = -std::numeric_limits<double>::infinity();
+  double min_height_above_ground_m = 0.0;
+  // Distance from the nearest camera centre that uses the point.
+  double min_range_m = 0.5;
+  double max_range_m = std::numeric_limits<double>::infinity();
+  // Negative evidence for two-view points (the only ones chance
+  // coincidences of clutter produce at a noticeable rate): a two-view point
+  // that m other cameras should also see is kept only if
+  // miss_probability^m >= min_two_view_miss_likelihood. With the defaults a
+  // two-view point may be missed by at most one other camera that sees it.
+  // Set min_two_view_miss_likelihood = 0 to disable.
+  double miss_probability = 0.1;
+  double min_two_view_miss_likelihood = 0.02;
+  // More candidates than this in one camera: the extra ones (last in the
+  // input) are ignored, which bounds the work per frame.
+  int max_candidates_per_camera = 64;
+
+  void Check() const;  // throws std::invalid_argument naming the field
+};
+
+// Candidates of one frame set: pixels[c] are camera c's (index in the rig).
+struct FrameCandidates {
+  FrameIndex frame = 0;
+  TimeNs time = 0;
+  std::vector<std::vector<Eigen::Vector2d>> pixels;
+};
+
+class Localizer {
+ public:
+  // Throws std::invalid_argument if a camera has no pose or options are bad.
+  Localizer(const Rig& rig, const LocalizerOptions& options = LocalizerOptions());
+
+  // pixels.size() must equal the number of cameras (std::invalid_argument).
+  std::vector<LocalizedPoint> Localize(const FrameCandidates& candidates) const;
+
+  const LocalizerOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  Rig rig_;
+  LocalizerOptions options_;
+  std::vector<Rigid3d> world_from_cam_;
+  double pair_gate_chi2_ = 0.0;
+  std::vector<double> point_gate_chi2_;  // by number of views
+};
+
+}  // namespace skywatch

@@ -1,0 +1,202 @@
+// Acceptance of association + localisation on synthetic scenes (issue 5):
+// the test computes the Cramer-Rao bound itself, from numerical Jacobians of
+// the camera projection, independently of the localiser's covariance.
+#include "engine/localization/localizer.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cstdio>
+#include <random>
+
+#include "engine/geometry/assignment.h"
+#include "engine/localization/testing/synthetic_scene.h"
+
+namespace skywatch {
+namespace {
+
+using testing::MakeFisheyeRig;
+using testing::MakeFrame;
+using testing::SyntheticRigOptions;
+using testing::SyntheticSceneOptions;
+
+// Fisher information of a world point from the given views: sum J^T J /
+// sigma^2, J = d pixel / d point by central differences.
+Eigen::Matrix3d FisherInformation(const Rig& rig, const std::vector<int>& views,
+                                  const Eigen::Vector3d& x, double sigma) {
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  for (int c : views) {
+    const RigCamera& cam = rig.cameras[c];
+    const Rigid3d cam_from_world = cam.world_from_cam->Inverse();
+    Eigen::Matrix<double, 2, 3> j;
+    const double h = 1e-5 * std::max(1.0, (x - cam.world_from_cam->translation).norm());
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d[k] = h;
+      const auto plus = cam.camera.ImgFromCam(cam_from_world * (x + d));
+      const auto minus = cam.camera.ImgFromCam(cam_from_world * (x - d));
+      EXPECT_TRUE(plus && minus);
+      j.col(k) = (*plus - *minus) / (2 * h);
+    }
+    info += j.transpose() * j / (sigma * sigma);
+  }
+  return info;
+}
+
+struct Metrics {
+  double squared_error = 0, crb = 0, nees = 0;
+  int matched = 0, eligible = 0, false_points = 0, frames = 0;
+  double Ratio() const { return std::sqrt(squared_error / crb); }
+  double MeanNees() const { return nees / matched; }
+  double Recall() const { return static_cast<double>(matched) / eligible; }
+  double FalsePerFrame() const { return static_cast<double>(false_points) / frames; }
+};
+
+Metrics Evaluate(const Rig& rig, const SyntheticSceneOptions& scene, int frames,
+                 std::uint64_t seed) {
+  LocalizerOptions options;
+  options.pixel_sigma_px = scene.pixel_sigma_px;
+  const Localizer localizer(rig, options);
+  std::mt19937_64 rng(seed);
+  Metrics m;
+  const double kGate = 25.0;  // Mahalanobis^2 under the CRB, 3 dof: p ~ 1.5e-5
+  for (int f = 0; f < frames; ++f) {
+    const auto frame = MakeFrame(rig, scene, &rng);
+    const auto points = localizer.Localize(frame.candidates);
+    std::vector<int> eligible;
+    std::vector<Eigen::Matrix3d> info;
+    for (std::size_t t = 0; t < frame.targets.size(); ++t) {
+      if (frame.detected_in[t].size() < 2) continue;
+      eligible.push_back(static_cast<int>(t));
+      info.push_back(
+          FisherInformation(rig, frame.detected_in[t], frame.targets[t], scene.pixel_sigma_px));
+    }
+    Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(points.size(), eligible.size(),
+                                                     std::numeric_limits<double>::infinity());
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      for (std::size_t e = 0; e < eligible.size(); ++e) {
+        const Eigen::Vector3d d = points[p].position_in_world - frame.targets[eligible[e]];
+        const double d2 = d.dot(info[e] * d);
+        if (d2 < kGate) cost(p, e) = d2;
+      }
+    }
+    const AssignmentResult a = SolveAssignment(cost, kGate / 2, kGate / 2);
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const int e = a.row_to_col[p];
+      if (e < 0) {
+        if (getenv("LOC_DEBUG")) {
+          std::printf("false point n=%d:", points[p].NumViews());
+          for (const auto& v : points[p].views)
+            std::printf(" c%d:s%d", v.camera_index,
+                        frame.sources[v.camera_index][v.candidate_index]);
+          std::printf("  z=%.1f rms=%.2f\n", points[p].position_in_world.z(),
+                      points[p].reproj_rms_px);
+        }
+        ++m.false_points;
+        continue;
+      }
+      const Eigen::Vector3d d = points[p].position_in_world - frame.targets[eligible[e]];
+      m.squared_error += d.squaredNorm();
+      m.crb += info[e].inverse().trace();
+      m.nees += d.dot(points[p].covariance.inverse() * d);
+      ++m.matched;
+    }
+    m.eligible += static_cast<int>(eligible.size());
+    ++m.frames;
+  }
+  return m;
+}
+
+void Print(const char* name, const Metrics& m) {
+  std::printf(
+      "[%s] RMSE/CRB %.3f  NEES %.3f  recall %.3f  false/frame %.3f  (%d points, %d frames)\n",
+      name, m.Ratio(), m.MeanNees(), m.Recall(), m.FalsePerFrame(), m.matched, m.frames);
+}
+
+class LocalizerAcceptance : public ::testing::TestWithParam<int> {};
+
+TEST_P(LocalizerAcceptance, ReachesTheCramerRaoBoundWithoutGhosts) {
+  const int num_cameras = GetParam();
+  SyntheticRigOptions rig_options;
+  rig_options.num_cameras = num_cameras;
+  const Rig rig = MakeFisheyeRig(rig_options, 100 + num_cameras);
+  SyntheticSceneOptions scene;  // 1-10 targets, 0.5 px, 10 % misses, clutter, bird
+  const Metrics m = Evaluate(rig, scene, 250, 7 + num_cameras);
+  Print(("cameras=" + std::to_string(num_cameras)).c_str(), m);
+  ASSERT_GT(m.matched, 800);
+  EXPECT_LE(m.Ratio(), 1.10);
+  EXPECT_GE(m.MeanNees(), 2.5);
+  EXPECT_LE(m.MeanNees(), 3.5);
+  EXPECT_GE(m.Recall(), 0.90);
+  EXPECT_LE(m.FalsePerFrame(), 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cameras, LocalizerAcceptance, ::testing::Values(2, 3, 4, 8));
+
+TEST(Localizer, LowElevationTargetsStayNearTheBound) {
+  SyntheticRigOptions rig_options;
+  rig_options.num_cameras = 4;
+  rig_options.fov_deg = 185.0;  // sees below 5 degrees above the horizon
+  const Rig rig = MakeFisheyeRig(rig_options, 77);
+  SyntheticSceneOptions scene;
+  scene.min_elevation_deg = 5.0;
+  scene.max_elevation_deg = 7.0;
+  scene.min_distance_m = 30.0;
+  scene.max_distance_m = 100.0;
+  const Metrics m = Evaluate(rig, scene, 250, 99);
+  Print("elevation 5-7 deg", m);
+  ASSERT_GT(m.matched, 800);
+  EXPECT_LE(m.Ratio(), 1.20);
+  EXPECT_GE(m.Recall(), 0.90);
+  EXPECT_LE(m.FalsePerFrame(), 0.1);
+}
+
+TEST(Localizer, FalseTargetChecksRejectPointsOutsideTheAirspace) {
+  SyntheticRigOptions rig_options;
+  rig_options.num_cameras = 3;
+  const Rig rig = MakeFisheyeRig(rig_options, 5);
+  std::mt19937_64 rng(1);
+  SyntheticSceneOptions scene;
+  scene.min_targets = scene.max_targets = 6;
+  scene.clutter_per_camera = 0;
+  scene.bird = false;
+  scene.miss_probability = 0.0;
+  const auto frame = MakeFrame(rig, scene, &rng);
+  LocalizerOptions options;
+  const auto all = Localizer(rig, options).Localize(frame.candidates);
+  int seen = 0;
+  for (const auto& d : frame.detected_in) seen += d.size() >= 2;
+  EXPECT_EQ(static_cast<int>(all.size()), seen);
+  // A ceiling below every target removes them all; a ground above them too.
+  options.airspace_max.z() = 3.0;  // targets are >= 4.5 m up
+  EXPECT_TRUE(Localizer(rig, options).Localize(frame.candidates).empty());
+  options = LocalizerOptions();
+  options.ground_z = 500.0;
+  EXPECT_TRUE(Localizer(rig, options).Localize(frame.candidates).empty());
+  options = LocalizerOptions();
+  options.max_range_m = 5.0;
+  EXPECT_TRUE(Localizer(rig, options).Localize(frame.candidates).empty());
+  // Each candidate is used at most once.
+  for (const auto& p : all) EXPECT_EQ(p.NumViews(), static_cast<int>(p.views.size()));
+  std::set<std::pair<int, int>> views;
+  for (const auto& p : all)
+    for (const auto& v : p.views)
+      EXPECT_TRUE(views.insert({v.camera_index, v.candidate_index}).second);
+}
+
+TEST(Localizer, OptionsAndInputsAreChecked) {
+  LocalizerOptions o;
+  o.pixel_sigma_px = 0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = LocalizerOptions();
+  o.airspace_min.x() = 5;
+  o.airspace_max.x() = 1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  Rig rig = MakeFisheyeRig(SyntheticRigOptions(), 3);
+  EXPECT_THROW(Localizer(rig).Localize(FrameCandidates{}), std::invalid_argument);
+  rig.cameras[1].world_from_cam.reset();
+  EXPECT_THROW(Localizer{rig}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skywatch
