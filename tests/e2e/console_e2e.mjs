@@ -1,0 +1,274 @@
+// End-to-end test of the operator console in Debian's Chromium, driven by
+// playwright-core (no downloaded browser).
+//
+//   node tests/e2e/console_e2e.mjs --skywatch build/x/server/skywatch   # real `skywatch serve`
+//   SKYWATCH_BIN=... node tests/e2e/console_e2e.mjs                     # same, path from the env
+//   node tests/e2e/console_e2e.mjs --fake                               # against tests/e2e/fake_server.mjs (a test double)
+//
+// Options: --web DIR (built console, default web/dist), --artifacts DIR
+// (screenshots; default build/test-artifacts/e2e), --track-timeout S (15),
+// --alert-timeout S (30), --keep (leave the temp folder).
+//
+// Checks: the console asks for the token and accepts it; at least two
+// confirmed tracks are listed within 15 s of logging in; an alert can be
+// acknowledged (the button, then the server's GET /alerts agrees); history
+// playback loads stored points; no console errors and no uncaught page errors.
+// Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
+import { spawn } from "node:child_process";
+import { createRequire } from "node:module";
+import crypto from "node:crypto";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const repo = path.resolve(here, "../..");
+const require = createRequire(path.join(repo, "web/package.json"));
+const { chromium } = require("playwright-core");
+
+const CHROMIUM = "/usr/bin/chromium";
+const CHROMIUM_ARGS = [
+  "--headless",
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+];
+// Routes the console asks for that a server may not have yet: their 404 is
+// logged by Chromium as a console error, but it is not a console bug. Each
+// such message is printed as a note. (GET /api/v1/zones: docs/console.md.)
+const OPTIONAL_ROUTES = [/\/api\/v1\/zones(\?|$)/];
+
+function parseArgs(argv) {
+  const o = {
+    fake: false,
+    skywatch: process.env.SKYWATCH_BIN ?? "",
+    web: path.join(repo, "web/dist"),
+    artifacts: process.env.SKYWATCH_TEST_ARTIFACTS ? path.join(process.env.SKYWATCH_TEST_ARTIFACTS, "e2e") : path.join(repo, "build/test-artifacts/e2e"),
+    trackTimeout: 15,
+    alertTimeout: 30,
+    keep: false,
+  };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    const next = () => {
+      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
+      return argv[++i];
+    };
+    if (a === "--fake") o.fake = true;
+    else if (a === "--skywatch") o.skywatch = next();
+    else if (a === "--web") o.web = path.resolve(next());
+    else if (a === "--artifacts") o.artifacts = path.resolve(next());
+    else if (a === "--track-timeout") o.trackTimeout = Number(next());
+    else if (a === "--alert-timeout") o.alertTimeout = Number(next());
+    else if (a === "--keep") o.keep = true;
+    else if (a === "--help" || a === "-h") {
+      console.log(fs.readFileSync(fileURLToPath(import.meta.url), "utf8").split("\n").filter((l) => l.startsWith("//")).join("\n"));
+      process.exit(0);
+    } else throw new Error(`unknown argument ${a}`);
+  }
+  if (!o.fake && !o.skywatch) throw new Error("give --fake, or --skywatch PATH (or SKYWATCH_BIN)");
+  return o;
+}
+
+// Starts `skywatch serve` on an ephemeral port (--listen 127.0.0.1:0) with a
+// temporary database and an admin token from SKYWATCH_ADMIN_TOKEN; resolves
+// when it prints the port it listens on.
+function startSkywatch(bin, web, tmp) {
+  const token = crypto.randomBytes(24).toString("hex");
+  const db = path.join(tmp, "skywatch.db");
+  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, "--web", web];
+  const child = spawn(path.resolve(bin), args, {
+    env: { ...process.env, SKYWATCH_ADMIN_TOKEN: token },
+    stdio: ["ignore", "pipe", "pipe"],
+  });
+  const log = fs.createWriteStream(path.join(tmp, "serve.log"));
+  let stderr = "";
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => {
+      child.kill("SIGKILL");
+      reject(new Error(`skywatch serve did not report its port within 20 s; stderr:\n${stderr}`));
+    }, 20000);
+    child.stdout.pipe(log);
+    child.stderr.on("data", (chunk) => {
+      log.write(chunk);
+      stderr += chunk.toString();
+      const m = stderr.match(/listening on http:\/\/([\d.]+):(\d+)/);
+      if (m) {
+        clearTimeout(timer);
+        resolve({
+          url: `http://${m[1]}:${m[2]}`,
+          token,
+          stderr: () => stderr,
+          async close() {
+            if (child.exitCode !== null) return child.exitCode;
+            const done = new Promise((r) => child.once("exit", (code, sig) => r(code ?? sig)));
+            child.kill("SIGTERM");
+            const t = setTimeout(() => child.kill("SIGKILL"), 10000);
+            const code = await done;
+            clearTimeout(t);
+            return code;
+          },
+        });
+      }
+    });
+    child.once("exit", (code) => {
+      clearTimeout(timer);
+      reject(new Error(`skywatch serve exited (${code}) before listening; stderr:\n${stderr}`));
+    });
+    child.once("error", (e) => {
+      clearTimeout(timer);
+      reject(e);
+    });
+  });
+}
+
+const results = [];
+function check(name, ok, detail = "") {
+  results.push({ name, ok });
+  console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
+  return ok;
+}
+
+async function main() {
+  const o = parseArgs(process.argv.slice(2));
+  if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first (cd web && npm run build)`);
+  if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
+  fs.mkdirSync(o.artifacts, { recursive: true });
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-e2e-"));
+
+  let server;
+  if (o.fake) {
+    const { startFakeServer } = await import("./fake_server.mjs");
+    server = await startFakeServer({ port: 0, webRoot: o.web, token: crypto.randomBytes(16).toString("hex") });
+    console.log(`server: FAKE test double (tests/e2e/fake_server.mjs) on ${server.url}`);
+  } else {
+    server = await startSkywatch(o.skywatch, o.web, tmp);
+    console.log(`server: ${o.skywatch} serve on ${server.url} (db and log in ${tmp})`);
+  }
+
+  const profile = path.join(tmp, "chromium-profile");
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1600, height: 1000 },
+  });
+  const errors = [];
+  const notes = [];
+  try {
+    const page = context.pages()[0] ?? (await context.newPage());
+    page.on("console", (msg) => {
+      if (msg.type() !== "error") return;
+      const where = msg.location()?.url ?? "";
+      const text = `${msg.text()}${where ? ` (${where})` : ""}`;
+      if (/Failed to load resource/.test(msg.text()) && OPTIONAL_ROUTES.some((r) => r.test(where))) notes.push(text);
+      else errors.push(text);
+    });
+    page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
+
+    await page.goto(server.url + "/", { waitUntil: "load" });
+    await page.locator("#token-input").waitFor({ state: "visible", timeout: 10000 });
+    check("console asks for a token", true);
+    await page.fill("#token-input", server.token);
+    const loginAt = Date.now();
+    await page.click("#token-submit");
+    await page.locator("#login").waitFor({ state: "hidden", timeout: 10000 });
+    check("token accepted", true);
+
+    // At least two confirmed tracks within the track timeout of logging in.
+    const confirmed = page.locator('#track-list tbody tr[data-state="confirmed"]');
+    let nTracks = 0;
+    try {
+      await page.waitForFunction(() => document.querySelectorAll('#track-list tbody tr[data-state="confirmed"]').length >= 2, null, {
+        timeout: o.trackTimeout * 1000,
+        polling: 100,
+      });
+      nTracks = await confirmed.count();
+    } catch {
+      nTracks = await confirmed.count();
+    }
+    const trackS = (Date.now() - loginAt) / 1000;
+    check(`>= 2 confirmed tracks within ${o.trackTimeout} s`, nTracks >= 2, `${nTracks} shown after ${trackS.toFixed(1)} s`);
+    const connState = await page.getAttribute("#conn-state", "data-state");
+    check("WebSocket live", connState === "live", `state ${connState}`);
+
+    // Acknowledge an alert through the UI; the server must agree.
+    const ackButton = page.locator('.alert[data-acknowledged="false"] button.ack').first();
+    let acked = false;
+    let detail = "";
+    try {
+      await ackButton.waitFor({ state: "visible", timeout: o.alertTimeout * 1000 });
+      const item = ackButton.locator("xpath=ancestor::div[contains(@class,'alert')][1]");
+      const id = await item.getAttribute("data-alert-id");
+      await ackButton.click();
+      await page.locator(`.alert[data-alert-id="${id}"][data-acknowledged="true"]`).waitFor({ timeout: 5000 });
+      const r = await fetch(`${server.url}/api/v1/alerts`, { headers: { Authorization: `Bearer ${server.token}` } });
+      const list = await r.json();
+      const a = Array.isArray(list) ? list.find((x) => String(x.id) === id) : null;
+      acked = !!a && a.acknowledged === true;
+      detail = `alert ${id}: server says acknowledged=${a ? a.acknowledged : "missing"}${a?.acknowledged_by ? ` by ${a.acknowledged_by}` : ""}`;
+    } catch (e) {
+      detail = `no acknowledgeable alert within ${o.alertTimeout} s (${e instanceof Error ? e.message.split("\n")[0] : e})`;
+    }
+    check("an alert can be acknowledged", acked, detail);
+
+    // History playback of the last 30 s.
+    await page.fill("#hist-from", "-30");
+    await page.fill("#hist-to", "now");
+    await page.click("#hist-load");
+    let histText = "";
+    try {
+      await page.waitForFunction(() => /points of \d+ tracks|No stored track points/.test(document.getElementById("hist-status")?.textContent ?? ""), null, { timeout: 10000 });
+    } catch {
+      // reported below
+    }
+    histText = (await page.textContent("#hist-status")) ?? "";
+    const m = histText.match(/^(\d+) points of (\d+) tracks/);
+    check("history playback loads stored points", !!m && Number(m[1]) > 0, histText.trim());
+    if (m) {
+      const mode = await page.getAttribute("#mode-state", "data-state");
+      check("playback mode shown", mode === "playback", `mode ${mode}`);
+      await page.waitForTimeout(1500);
+      await page.screenshot({ path: path.join(o.artifacts, "console-playback.png") });
+      await page.click("#hist-live");
+    }
+
+    // Both views, screenshots.
+    await page.waitForTimeout(1000);
+    const has3d = !(await page.isDisabled("#view-3d"));
+    if (has3d) {
+      await page.click("#view-3d");
+      await page.waitForTimeout(1500);
+      await page.screenshot({ path: path.join(o.artifacts, "console-3d.png") });
+    } else {
+      notes.push("WebGL unavailable in this Chromium: 3D view not exercised");
+    }
+    await page.click("#view-plan");
+    await page.waitForTimeout(1000);
+    const shot = path.join(o.artifacts, "console.png");
+    await page.screenshot({ path: shot });
+    console.log(`screenshot: ${shot}`);
+
+    for (const n of notes) console.log(`note: ${n}`);
+    check("no console errors", errors.length === 0, errors.length ? errors.slice(0, 10).join(" | ") : "");
+  } finally {
+    await context.close();
+    const code = await server.close();
+    if (!o.fake && code !== 0) console.log(`note: skywatch serve exited with ${code} on SIGTERM`);
+    if (!o.keep) fs.rmSync(tmp, { recursive: true, force: true });
+  }
+}
+
+try {
+  await main();
+} catch (e) {
+  check("test ran", false, e instanceof Error ? e.message : String(e));
+}
+const failed = results.filter((r) => !r.ok).length;
+console.log(`${results.length - failed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);

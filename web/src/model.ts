@@ -1,0 +1,287 @@
+// Data the console receives (REST and WebSocket), parsed defensively: the
+// server is trusted but the console must never throw on a message it does not
+// understand (an unknown or malformed envelope is reported, not fatal).
+//
+// Shapes follow ../shared/spec/interfaces.md ("HTTP API") and the server's
+// server/event_json.cc / server/hub.cc.
+
+export type Vec3 = [number, number, number];
+
+export interface Track {
+  id: number;
+  t: number;
+  position: Vec3;
+  velocity: Vec3;
+  covariance: number[]; // 9 numbers, row-major, m^2 (position covariance)
+  state: string;
+}
+
+export interface TracksFrame {
+  t: number;
+  frame: number;
+  seq: number;
+  tracks: Track[];
+}
+
+export interface Alert {
+  id: number;
+  t: number;
+  kind: string;
+  track_id: number;
+  zone: string;
+  message: string;
+  acknowledged: boolean;
+  acknowledged_by?: string;
+  acknowledged_at?: number;
+}
+
+export interface CameraHealth {
+  id: string;
+  state: string;
+  fps: number;
+  drops: number;
+  last_frame_age_s: number;
+}
+
+export interface StageTiming {
+  stage: string;
+  mean_ms: number;
+  p99_ms: number;
+}
+
+export interface Health {
+  status: string;
+  engine: string;
+  t?: number;
+  fps: number;
+  cameras: CameraHealth[];
+  stages: StageTiming[];
+  warnings: string[];
+  clients?: number;
+}
+
+export interface Calibration {
+  t: number;
+  stage: string;
+  progress: number;
+  message: string;
+}
+
+// 2D candidates of one camera at one frame set (not yet sent by the server;
+// the shape the console accepts is described in docs/console.md).
+export interface Candidate {
+  x: number;
+  y: number;
+  w?: number;
+  h?: number;
+  score?: number;
+  track_id?: number; // set when association assigned it to a track
+}
+
+export interface CameraCandidates {
+  camera: string;
+  candidates: Candidate[];
+}
+
+export interface CandidatesFrame {
+  t: number;
+  frame: number;
+  cameras: CameraCandidates[];
+}
+
+export type Envelope =
+  | { type: "tracks"; data: TracksFrame }
+  | { type: "alert"; data: Alert }
+  | { type: "health"; data: Health }
+  | { type: "calibration"; data: Calibration }
+  | { type: "candidates"; data: CandidatesFrame }
+  | { type: "unknown"; messageType: string }
+  | { type: "invalid"; error: string };
+
+type Json = unknown;
+type Obj = Record<string, Json>;
+
+function isObj(v: Json): v is Obj {
+  return typeof v === "object" && v !== null && !Array.isArray(v);
+}
+
+function num(v: Json, fallback = NaN): number {
+  return typeof v === "number" && Number.isFinite(v) ? v : fallback;
+}
+
+function str(v: Json, fallback = ""): string {
+  return typeof v === "string" ? v : fallback;
+}
+
+function vec3(v: Json): Vec3 | null {
+  if (!Array.isArray(v) || v.length !== 3) return null;
+  const out = v.map((x) => num(x));
+  return out.some((x) => Number.isNaN(x)) ? null : (out as Vec3);
+}
+
+export class ParseError extends Error {}
+
+export function parseTrack(v: Json): Track {
+  if (!isObj(v)) throw new ParseError("track: expected an object");
+  const id = num(v.id);
+  if (!Number.isInteger(id)) throw new ParseError("track: 'id' must be an integer");
+  const position = vec3(v.position);
+  if (!position) throw new ParseError(`track ${id}: 'position' must be 3 numbers`);
+  const velocity = vec3(v.velocity) ?? [0, 0, 0];
+  let covariance: number[] = [];
+  if (Array.isArray(v.covariance) && v.covariance.length === 9) {
+    covariance = v.covariance.map((x) => num(x, 0));
+  }
+  return { id, t: num(v.t, 0), position, velocity, covariance, state: str(v.state, "confirmed") };
+}
+
+export function parseTracksFrame(v: Obj): TracksFrame {
+  if (!Array.isArray(v.tracks)) throw new ParseError("tracks: 'tracks' must be an array");
+  return {
+    t: num(v.t, 0),
+    frame: num(v.frame, 0),
+    seq: num(v.seq, 0),
+    tracks: v.tracks.map(parseTrack),
+  };
+}
+
+export function parseAlert(v: Json): Alert {
+  if (!isObj(v)) throw new ParseError("alert: expected an object");
+  const id = num(v.id);
+  if (!Number.isInteger(id)) throw new ParseError("alert: 'id' must be an integer");
+  const alert: Alert = {
+    id,
+    t: num(v.t, 0),
+    kind: str(v.kind, "alert"),
+    track_id: num(v.track_id, 0),
+    zone: str(v.zone),
+    message: str(v.message),
+    acknowledged: v.acknowledged === true,
+  };
+  if (typeof v.acknowledged_by === "string") alert.acknowledged_by = v.acknowledged_by;
+  if (typeof v.acknowledged_at === "number") alert.acknowledged_at = v.acknowledged_at;
+  return alert;
+}
+
+export function parseHealth(v: Json): Health {
+  if (!isObj(v)) throw new ParseError("health: expected an object");
+  const cameras: CameraHealth[] = Array.isArray(v.cameras)
+    ? v.cameras.filter(isObj).map((c) => ({
+        id: str(c.id, "?"),
+        state: str(c.state, "?"),
+        fps: num(c.fps, 0),
+        drops: num(c.drops, 0),
+        last_frame_age_s: num(c.last_frame_age_s, NaN),
+      }))
+    : [];
+  const stages: StageTiming[] = Array.isArray(v.stages)
+    ? v.stages.filter(isObj).map((s) => ({
+        stage: str(s.stage, "?"),
+        mean_ms: num(s.mean_ms, 0),
+        p99_ms: num(s.p99_ms, 0),
+      }))
+    : [];
+  const health: Health = {
+    status: str(v.status, "?"),
+    engine: str(v.engine, "?"),
+    fps: num(v.fps, 0),
+    cameras,
+    stages,
+    warnings: Array.isArray(v.warnings) ? v.warnings.filter((w) => typeof w === "string") : [],
+  };
+  if (typeof v.t === "number") health.t = v.t;
+  if (typeof v.clients === "number") health.clients = v.clients;
+  return health;
+}
+
+function parseCalibration(v: Obj): Calibration {
+  return {
+    t: num(v.t, 0),
+    stage: str(v.stage, "?"),
+    progress: Math.min(1, Math.max(0, num(v.progress, 0))),
+    message: str(v.message),
+  };
+}
+
+function parseCandidate(v: Json): Candidate | null {
+  if (!isObj(v)) return null;
+  const x = num(v.x);
+  const y = num(v.y);
+  if (Number.isNaN(x) || Number.isNaN(y)) return null;
+  const c: Candidate = { x, y };
+  if (typeof v.w === "number") c.w = v.w;
+  if (typeof v.h === "number") c.h = v.h;
+  if (typeof v.score === "number") c.score = v.score;
+  if (typeof v.track_id === "number") c.track_id = v.track_id;
+  return c;
+}
+
+function parseCandidates(v: Obj): CandidatesFrame {
+  if (!Array.isArray(v.cameras)) throw new ParseError("candidates: 'cameras' must be an array");
+  const cameras: CameraCandidates[] = v.cameras.filter(isObj).map((c) => ({
+    camera: str(c.camera, str(c.id, "?")),
+    candidates: Array.isArray(c.candidates)
+      ? c.candidates.map(parseCandidate).filter((x): x is Candidate => x !== null)
+      : [],
+  }));
+  return { t: num(v.t, 0), frame: num(v.frame, 0), cameras };
+}
+
+// One WebSocket message (text) -> a typed envelope. Never throws.
+export function parseEnvelope(text: string): Envelope {
+  let v: Json;
+  try {
+    v = JSON.parse(text);
+  } catch {
+    return { type: "invalid", error: "not JSON" };
+  }
+  if (!isObj(v)) return { type: "invalid", error: "not a JSON object" };
+  if (typeof v.type !== "string") return { type: "invalid", error: "no 'type'" };
+  try {
+    switch (v.type) {
+      case "tracks":
+        return { type: "tracks", data: parseTracksFrame(v) };
+      case "alert":
+        return { type: "alert", data: parseAlert(v) };
+      case "health":
+        return { type: "health", data: parseHealth(v) };
+      case "calibration":
+        return { type: "calibration", data: parseCalibration(v) };
+      case "candidates":
+        return { type: "candidates", data: parseCandidates(v) };
+      default:
+        return { type: "unknown", messageType: v.type };
+    }
+  } catch (e) {
+    return { type: "invalid", error: e instanceof Error ? e.message : String(e) };
+  }
+}
+
+// GET /tracks and GET /tracks/history answer arrays of track objects; rows
+// that do not parse are skipped (and counted).
+export function parseTrackList(v: Json): { tracks: Track[]; skipped: number } {
+  if (!Array.isArray(v)) throw new ParseError("expected an array of tracks");
+  const tracks: Track[] = [];
+  let skipped = 0;
+  for (const row of v) {
+    try {
+      tracks.push(parseTrack(row));
+    } catch {
+      ++skipped;
+    }
+  }
+  return { tracks, skipped };
+}
+
+export function parseAlertList(v: Json): Alert[] {
+  if (!Array.isArray(v)) throw new ParseError("expected an array of alerts");
+  const out: Alert[] = [];
+  for (const row of v) {
+    try {
+      out.push(parseAlert(row));
+    } catch {
+      // skipped
+    }
+  }
+  return out;
+}

@@ -1,0 +1,239 @@
+// Plan view (top-down, x east / y north, 2D canvas): cameras with their
+// optical axes, zones, tracks with trails, the 2-sigma horizontal uncertainty
+// ellipse and the velocity vector. Works without WebGL.
+import { opticalAxis, planEllipse } from "../geometry";
+import { trackColor } from "./colors";
+import { sceneBounds, type SceneData, type SceneView } from "./scene_data";
+
+export class PlanView implements SceneView {
+  private canvas: HTMLCanvasElement;
+  private ctx: CanvasRenderingContext2D | null;
+  private data: SceneData | null = null;
+  private center: [number, number] = [0, 0];
+  private scale = 4; // pixels per metre
+  private fitted = false;
+  private drag: { x: number; y: number; cx: number; cy: number } | null = null;
+
+  constructor(private host: HTMLElement) {
+    this.canvas = document.createElement("canvas");
+    this.canvas.className = "view-canvas";
+    host.appendChild(this.canvas);
+    this.ctx = this.canvas.getContext("2d");
+    this.canvas.addEventListener("wheel", (e) => {
+      e.preventDefault();
+      this.scale *= Math.exp(-e.deltaY * 0.001);
+      this.scale = Math.min(500, Math.max(0.01, this.scale));
+      this.draw();
+    });
+    this.canvas.addEventListener("pointerdown", (e) => {
+      this.drag = { x: e.clientX, y: e.clientY, cx: this.center[0], cy: this.center[1] };
+    });
+    window.addEventListener("pointerup", () => (this.drag = null));
+    this.canvas.addEventListener("pointermove", (e) => {
+      if (!this.drag) return;
+      this.center = [
+        this.drag.cx - (e.clientX - this.drag.x) / this.scale,
+        this.drag.cy + (e.clientY - this.drag.y) / this.scale,
+      ];
+      this.draw();
+    });
+    this.canvas.addEventListener("dblclick", () => this.fit());
+    this.resize();
+  }
+
+  update(data: SceneData): void {
+    this.data = data;
+    if (!this.fitted && (data.cameras.length > 0 || data.tracks.length > 0)) this.fit();
+    this.draw();
+  }
+
+  fit(): void {
+    if (!this.data) return;
+    const { min, max } = sceneBounds(this.data);
+    const w = this.canvas.clientWidth || 400;
+    const h = this.canvas.clientHeight || 300;
+    this.center = [(min[0] + max[0]) / 2, (min[1] + max[1]) / 2];
+    this.scale = Math.min(w / Math.max(1, max[0] - min[0]), h / Math.max(1, max[1] - min[1]));
+    this.fitted = true;
+    this.draw();
+  }
+
+  resize(): void {
+    const dpr = window.devicePixelRatio || 1;
+    const w = Math.max(1, this.host.clientWidth);
+    const h = Math.max(1, this.host.clientHeight);
+    this.canvas.width = Math.round(w * dpr);
+    this.canvas.height = Math.round(h * dpr);
+    this.canvas.style.width = `${w}px`;
+    this.canvas.style.height = `${h}px`;
+    this.draw();
+  }
+
+  dispose(): void {
+    this.canvas.remove();
+  }
+
+  private toPx(x: number, y: number): [number, number] {
+    const w = this.canvas.clientWidth;
+    const h = this.canvas.clientHeight;
+    return [w / 2 + (x - this.center[0]) * this.scale, h / 2 - (y - this.center[1]) * this.scale];
+  }
+
+  private draw(): void {
+    const ctx = this.ctx;
+    if (!ctx) return;
+    const dpr = window.devicePixelRatio || 1;
+    const w = this.canvas.clientWidth;
+    const h = this.canvas.clientHeight;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.fillStyle = "#0b1016";
+    ctx.fillRect(0, 0, w, h);
+    this.drawGrid(ctx, w, h);
+    const d = this.data;
+    if (!d) return;
+
+    for (const z of d.zones) {
+      ctx.beginPath();
+      if (z.type === "prism") {
+        z.polygon.forEach(([x, y], i) => {
+          const [px, py] = this.toPx(x, y);
+          if (i === 0) ctx.moveTo(px, py);
+          else ctx.lineTo(px, py);
+        });
+        ctx.closePath();
+      } else {
+        const [px, py] = this.toPx(z.center[0], z.center[1]);
+        ctx.arc(px, py, z.radius * this.scale, 0, Math.PI * 2);
+      }
+      ctx.fillStyle = "rgba(255, 70, 70, 0.12)";
+      ctx.fill();
+      ctx.strokeStyle = "rgba(255, 90, 90, 0.8)";
+      ctx.setLineDash([6, 4]);
+      ctx.lineWidth = 1.5;
+      ctx.stroke();
+      ctx.setLineDash([]);
+      const anchor = z.type === "prism" ? z.polygon[0] : [z.center[0], z.center[1] + z.radius];
+      const [lx, ly] = this.toPx(anchor[0], anchor[1]);
+      ctx.fillStyle = "rgba(255, 120, 120, 0.95)";
+      ctx.font = "11px sans-serif";
+      ctx.fillText(`${z.id} (${z.zMin}-${z.zMax} m)`, lx + 4, ly - 4);
+    }
+
+    for (const c of d.cameras) {
+      if (!c.t_wc || !c.R_wc) continue;
+      const [px, py] = this.toPx(c.t_wc[0], c.t_wc[1]);
+      const axis = opticalAxis(c.R_wc);
+      const horiz = Math.hypot(axis[0], axis[1]);
+      ctx.strokeStyle = "#7fc4ff";
+      ctx.lineWidth = 2;
+      if (horiz > 1e-3) {
+        const len = 30 * horiz;
+        ctx.beginPath();
+        ctx.moveTo(px, py);
+        ctx.lineTo(px + (axis[0] / horiz) * len, py - (axis[1] / horiz) * len);
+        ctx.stroke();
+      }
+      ctx.fillStyle = "#7fc4ff";
+      ctx.beginPath();
+      ctx.rect(px - 5, py - 5, 10, 10);
+      ctx.fill();
+      if (axis[2] > 0.5) {
+        // looking up: a ring marks the zenith-facing lens
+        ctx.beginPath();
+        ctx.arc(px, py, 9, 0, Math.PI * 2);
+        ctx.stroke();
+      }
+      ctx.fillStyle = "#cfe8ff";
+      ctx.font = "11px sans-serif";
+      ctx.fillText(c.id, px + 10, py + 14);
+    }
+
+    for (const [id, trail] of d.trails) {
+      if (trail.length < 2) continue;
+      ctx.strokeStyle = trackColor(id, 55);
+      ctx.globalAlpha = 0.7;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      trail.forEach((p, i) => {
+        const [px, py] = this.toPx(p[0], p[1]);
+        if (i === 0) ctx.moveTo(px, py);
+        else ctx.lineTo(px, py);
+      });
+      ctx.stroke();
+      ctx.globalAlpha = 1;
+    }
+
+    for (const t of d.tracks) {
+      const [px, py] = this.toPx(t.position[0], t.position[1]);
+      const color = trackColor(t.id);
+      const e = planEllipse(t.covariance);
+      if (e && e.a > 0) {
+        ctx.beginPath();
+        ctx.ellipse(px, py, Math.max(1, e.a * this.scale), Math.max(1, e.b * this.scale), -e.angle, 0, Math.PI * 2);
+        ctx.fillStyle = color.replace("hsl", "hsla").replace(")", ", 0.15)");
+        ctx.fill();
+        ctx.strokeStyle = color;
+        ctx.lineWidth = 1;
+        ctx.stroke();
+      }
+      ctx.strokeStyle = color;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      ctx.moveTo(px, py);
+      ctx.lineTo(px + t.velocity[0] * 2 * this.scale, py - t.velocity[1] * 2 * this.scale);
+      ctx.stroke();
+      const alerted = d.alertedTracks.has(t.id);
+      ctx.beginPath();
+      ctx.arc(px, py, d.selected === t.id ? 7 : 5, 0, Math.PI * 2);
+      ctx.fillStyle = color;
+      ctx.fill();
+      if (alerted || d.selected === t.id) {
+        ctx.strokeStyle = alerted ? "#ff4d4d" : "#ffffff";
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.arc(px, py, 10, 0, Math.PI * 2);
+        ctx.stroke();
+      }
+      ctx.fillStyle = "#ffffff";
+      ctx.font = "bold 12px sans-serif";
+      ctx.fillText(`T${t.id}  ${t.position[2].toFixed(0)} m`, px + 9, py - 8);
+    }
+  }
+
+  private drawGrid(ctx: CanvasRenderingContext2D, w: number, h: number): void {
+    // grid step: a round number of metres, 40-150 px apart
+    const raw = 80 / this.scale;
+    const pow = Math.pow(10, Math.floor(Math.log10(raw)));
+    const step = [1, 2, 5, 10].map((m) => m * pow).find((s) => s * this.scale >= 40) ?? pow * 10;
+    const x0 = this.center[0] - w / 2 / this.scale;
+    const x1 = this.center[0] + w / 2 / this.scale;
+    const y0 = this.center[1] - h / 2 / this.scale;
+    const y1 = this.center[1] + h / 2 / this.scale;
+    ctx.strokeStyle = "#1b2633";
+    ctx.lineWidth = 1;
+    ctx.fillStyle = "#4a5b6e";
+    ctx.font = "10px sans-serif";
+    for (let x = Math.ceil(x0 / step) * step; x <= x1; x += step) {
+      const [px] = this.toPx(x, 0);
+      ctx.beginPath();
+      ctx.moveTo(px, 0);
+      ctx.lineTo(px, h);
+      ctx.stroke();
+      ctx.fillText(`${+x.toFixed(6)}`, px + 2, h - 4);
+    }
+    for (let y = Math.ceil(y0 / step) * step; y <= y1; y += step) {
+      const [, py] = this.toPx(0, y);
+      ctx.beginPath();
+      ctx.moveTo(0, py);
+      ctx.lineTo(w, py);
+      ctx.stroke();
+      ctx.fillText(`${+y.toFixed(6)}`, 2, py - 2);
+    }
+    const note = `grid ${step} m · x east, y north · wheel: zoom, drag: pan, double-click: fit`;
+    const tw = ctx.measureText(note).width;
+    ctx.fillStyle = "rgba(11, 16, 22, 0.85)";
+    ctx.fillRect(w - tw - 14, 0, tw + 14, 18);
+    ctx.fillStyle = "#6b7d91";
+    ctx.fillText(note, w - tw - 7, 13);
+  }
+}
