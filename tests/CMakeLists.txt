@@ -10,3 +10,4 @@ skywatch_test(cli_test
 add_dependencies(cli_test skywatch)
 add_subdirectory(detection)
 add_subdirectory(server)
+add_subdirectory(pipeline)

@@ -296,6 +296,7 @@ std::vector<CameraHealthStats> Acquisition::CameraStats() const {
     {
       std::lock_guard<std::mutex> lock(sync_mutex_);
       h.late = synchronizer_.late_frames(c);
+      h.missing = synchronizer_.missing(c);
     }
     out.push_back(std::move(h));
   }

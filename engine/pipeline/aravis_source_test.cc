@@ -65,7 +65,8 @@ TEST(AravisSource, FakeCameraDeliversConfiguredFramesWithIdsAndTimes) {
   }
   // Never faster than the configured 100 Hz (the fake's stream thread may run
   // late on a loaded machine, hence the loose upper bound).
-  const double mean_period_ms = static_cast<double>(frames.back().time - frames.front().time) * 1e-6 / 9;
+  const double mean_period_ms =
+      static_cast<double>(frames.back().time - frames.front().time) * 1e-6 / 9;
   EXPECT_GE(mean_period_ms, 9.0);
   EXPECT_LE(mean_period_ms, 60.0);
   EXPECT_GE(frames[0].frame_id, 65401);  // the fake's first id
@@ -106,7 +107,8 @@ TEST(AravisSource, CustomFillPatternIsRead) {
   source.Open();
   ArvCamera* camera = static_cast<ArvCamera*>(source.native_camera());
   ASSERT_NE(camera, nullptr);
-  ArvFakeCamera* fake = arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera)));
+  ArvFakeCamera* fake =
+      arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera)));
   int value = 77;
   arv_fake_camera_set_fill_pattern(fake, FillConstant, &value);
   // Frames filled before the switch may still be queued: look for the pattern.

@@ -19,7 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  fs::path dir = fs::path(SKYWATCH_TEST_TMP) / ("pipeline_" + name + "_" + std::to_string(::getpid()));
+  fs::path dir =
+      fs::path(SKYWATCH_TEST_TMP) / ("pipeline_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -168,7 +169,8 @@ TEST(CallbackSource, PacesAtTheRequestedRate) {
       o);
   source.Open();
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 11; ++i) ASSERT_EQ(source.Grab(std::chrono::milliseconds(100)).status, GrabStatus::kFrame);
+  for (int i = 0; i < 11; ++i)
+    ASSERT_EQ(source.Grab(std::chrono::milliseconds(100)).status, GrabStatus::kFrame);
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(elapsed_ms, 95.0);  // 10 periods of 10 ms after the first frame

@@ -102,11 +102,12 @@ std::string FormatStats(const PipelineStats& stats) {
   }
   for (const CameraHealthStats& c : stats.cameras) {
     std::snprintf(line, sizeof(line),
-                  "camera %-30s %-8s %6.1f fps frames %lld drops %lld late %lld faults %lld "
-                  "age %.2f s\n",
+                  "camera %-30s %-8s %6.1f fps frames %lld drops %lld late %lld missing %lld "
+                  "faults %lld age %.2f s\n",
                   c.name.c_str(), CameraStateName(c.state), c.fps, static_cast<long long>(c.frames),
                   static_cast<long long>(c.drops), static_cast<long long>(c.late),
-                  static_cast<long long>(c.faults), c.last_frame_age_s);
+                  static_cast<long long>(c.missing), static_cast<long long>(c.faults),
+                  c.last_frame_age_s);
     out << line;
   }
   return out.str();

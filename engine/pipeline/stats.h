@@ -65,6 +65,7 @@ struct CameraHealthStats {
   std::int64_t frames = 0;         // delivered to the synchroniser's queue
   std::int64_t drops = 0;          // evicted from the capture queue (kDropOldest)
   std::int64_t late = 0;           // arrived after their frame set had left
+  std::int64_t missing = 0;        // frame sets emitted without this camera
   std::int64_t source_errors = 0;  // decode failures, incomplete buffers (source's count)
   std::int64_t faults = 0;         // times marked down (stall, exception, open failure)
   std::int64_t reopen_attempts = 0;

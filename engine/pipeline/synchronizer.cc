@@ -148,7 +148,11 @@ bool Synchronizer::Ready(const OpenSet& open, TimeNs now, bool* by_deadline) con
 FrameSet Synchronizer::Emit(OpenSet open) {
   FrameSet set = std::move(open.set);
   for (int c = 0; c < num_cameras(); ++c) {
-    if (set.Has(c)) --cameras_[c].pending;
+    if (set.Has(c)) {
+      --cameras_[c].pending;
+    } else {
+      ++cameras_[c].missing;
+    }
   }
   bool complete = true;
   for (int c = 0; c < num_cameras(); ++c) {

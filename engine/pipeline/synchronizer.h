@@ -75,6 +75,8 @@ class Synchronizer {
 
   const SyncCounters& counters() const { return counters_; }
   std::int64_t late_frames(int camera) const { return cameras_.at(camera).late; }
+  // Emitted sets that do not hold `camera` (its lost frames, as seen downstream).
+  std::int64_t missing(int camera) const { return cameras_.at(camera).missing; }
 
   // kFrameId: the 64-bit key of a raw id (exposed for tests).
   std::int64_t UnwrapFrameId(std::int64_t raw_id);
@@ -85,6 +87,7 @@ class Synchronizer {
     std::optional<std::int64_t> last_key;  // kFrameId: key; kTimestamp: capture time
     int pending = 0;                       // frames waiting in open sets
     std::int64_t late = 0;
+    std::int64_t missing = 0;
   };
   struct OpenSet {
     FrameSet set;
