@@ -55,6 +55,14 @@ PixelLayout LayoutOf(ArvPixelFormat format) {
   }
 }
 
+// Opening and closing cameras is serialised process-wide: concurrent device
+// creation from several capture threads has given crossed-up GigE Vision
+// streams (one camera receiving nothing, another an extra frame).
+std::mutex& DeviceSetupMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 }  // namespace
 
 void AravisOptions::Check() const {
@@ -117,6 +125,7 @@ int AravisSource::width() const { return impl_->width; }
 int AravisSource::height() const { return impl_->height; }
 
 void AravisSource::Open() {
+  std::lock_guard<std::mutex> setup_lock(DeviceSetupMutex());
   std::lock_guard<std::mutex> lock(impl_->control_mutex);
   impl_->Release();
   GError* error = nullptr;
@@ -268,6 +277,7 @@ GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
 }
 
 void AravisSource::Close() {
+  std::lock_guard<std::mutex> setup_lock(DeviceSetupMutex());
   std::lock_guard<std::mutex> lock(impl_->control_mutex);
   impl_->Release();
   SetOpen(false);

@@ -109,6 +109,7 @@ std::string FormatStats(const PipelineStats& stats) {
                   static_cast<long long>(c.missing), static_cast<long long>(c.faults),
                   c.last_frame_age_s);
     out << line;
+    if (!c.last_error.empty()) out << "       last error: " << c.last_error << "\n";
   }
   return out.str();
 }

@@ -32,7 +32,7 @@ constexpr const char* kTestName = "GigEFakeCameras.SoftwareTriggerFormsOneFrameS
 constexpr int kTriggers = 20;
 
 // Runs `command` through the shell; returns (exit status, output).
-std::pair<int, std::string> Run(const std::string& command) {
+std::pair<int, std::string> RunShell(const std::string& command) {
   std::string output;
   FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
   if (pipe == nullptr) return {-1, "popen failed"};
@@ -79,7 +79,7 @@ void RunInsideNamespace() {
   const std::vector<std::string> interfaces = Interfaces();
   ASSERT_EQ(interfaces, std::vector<std::string>{"lo"})
       << "refusing to start GigE Vision fake cameras: the namespace is not loopback-only";
-  auto [status, output] = Run("ip link set lo up && ip addr add 127.0.0.2/8 dev lo");
+  auto [status, output] = RunShell("ip link set lo up && ip addr add 127.0.0.2/8 dev lo");
   ASSERT_EQ(status, 0) << output;
 
   std::atomic<int> trigger{-1};
@@ -114,7 +114,9 @@ void RunInsideNamespace() {
   options.acquisition.sync.mode = SyncMode::kFrameId;
   options.acquisition.sync.frame_id_wrap = 65536;
   options.acquisition.sync.frame_id_skips_zero = true;
-  options.acquisition.sync.max_wait = 150'000'000;
+  // The fake sends its first frame up to ~100 ms late (it polls every 100 ms
+  // until it streams): wait long enough for a slow first frame.
+  options.acquisition.sync.max_wait = 1'000'000'000;
   options.acquisition.capture.stall_timeout = 5'000'000'000;  // frames only on triggers
   struct Seen {
     std::int64_t frame_id;
@@ -184,15 +186,15 @@ TEST(GigEFakeCameras, SoftwareTriggerFormsOneFrameSetPerTrigger) {
     return;
   }
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to create a loopback-only network namespace";
-  if (Run("unshare -n true").first != 0) {
+  if (RunShell("unshare -n true").first != 0) {
     GTEST_SKIP() << "unshare -n is not permitted here (no loopback-only network namespace)";
   }
   char self[4096];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
   ASSERT_GT(n, 0);
   self[n] = '\0';
-  const auto [status, output] = Run(std::string(kInNamespaceEnv) + "=1 unshare -n -- '" + self +
-                                    "' --gtest_filter=" + kTestName);
+  const auto [status, output] = RunShell(std::string(kInNamespaceEnv) + "=1 unshare -n -- '" +
+                                         self + "' --gtest_filter=" + kTestName);
   std::cout << output;
   EXPECT_EQ(status, 0);
   // It really ran (and was not skipped) inside the namespace.
