@@ -160,13 +160,17 @@ async function main() {
   });
   const errors = [];
   const notes = [];
+  let outage = false;
+  let wrongToken = false;
   try {
     const page = context.pages()[0] ?? (await context.newPage());
     page.on("console", (msg) => {
       if (msg.type() !== "error") return;
       const where = msg.location()?.url ?? "";
-      const text = `${msg.text()}${where ? ` (${where})` : ""}`;
+      const text = `${msg.text()}${where ? ` (${where})` : ""}`.replace(/access_token=[^&'"\s]+/g, "access_token=<token>");
       if (/Failed to load resource/.test(msg.text()) && OPTIONAL_ROUTES.some((r) => r.test(where))) notes.push(text);
+      else if (wrongToken && /status of 401/.test(msg.text())) notes.push(`wrong token: ${text}`);
+      else if (outage && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(msg.text())) notes.push(`during the outage: ${text}`);
       else errors.push(text);
     });
     page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
@@ -174,6 +178,21 @@ async function main() {
     await page.goto(server.url + "/", { waitUntil: "load" });
     await page.locator("#token-input").waitFor({ state: "visible", timeout: 10000 });
     check("console asks for a token", true);
+    // A wrong token first: refused with a message, nothing else happens.
+    // (Chromium logs the 401 of the check as a failed resource load: expected
+    // in this phase only.)
+    wrongToken = true;
+    await page.fill("#token-input", "not-a-valid-token");
+    await page.click("#token-submit");
+    let refused = false;
+    try {
+      await page.waitForFunction(() => /rejected/i.test(document.getElementById("login-error")?.textContent ?? ""), null, { timeout: 10000 });
+      refused = await page.isVisible("#token-input");
+    } catch {
+      // reported below
+    }
+    wrongToken = false;
+    check("a wrong token is refused", refused, (await page.textContent("#login-error")) ?? "");
     await page.fill("#token-input", server.token);
     const loginAt = Date.now();
     await page.click("#token-submit");
@@ -236,6 +255,34 @@ async function main() {
       await page.waitForTimeout(1500);
       await page.screenshot({ path: path.join(o.artifacts, "console-playback.png") });
       await page.click("#hist-live");
+    }
+
+    // Fake only: an outage of the server; the console must show it and
+    // reconnect by itself. Chromium logs the refused WebSocket attempts of
+    // the outage as console errors: those (and only those) are expected then.
+    if (o.fake) {
+      outage = true;
+      const down = server.outage(3000);
+      let sawDown = false;
+      try {
+        await page.waitForFunction(() => document.getElementById("conn-state")?.dataset.state !== "live", null, { timeout: 5000, polling: 50 });
+        sawDown = true;
+      } catch {
+        // reported below
+      }
+      await down;
+      let back = false;
+      try {
+        await page.waitForFunction(() => document.getElementById("conn-state")?.dataset.state === "live", null, { timeout: 20000, polling: 100 });
+        back = true;
+      } catch {
+        // reported below
+      }
+      outage = false;
+      const t1 = await page.textContent("#clock");
+      await page.waitForTimeout(1000);
+      const t2 = await page.textContent("#clock");
+      check("reconnects after a server outage", sawDown && back && t1 !== t2, `down seen ${sawDown}, live again ${back}, frames flowing ${t1 !== t2}`);
     }
 
     // Both views, screenshots.

@@ -80,8 +80,11 @@ function drones(t) {
   const out = [];
   const w = 0.12;
   out.push({ id: 1, p: [35 * Math.cos(w * t), 35 * Math.sin(w * t), 60], v: [-35 * w * Math.sin(w * t), 35 * w * Math.cos(w * t), 0] });
-  const s = ((t * 6) % 160) - 80;
-  out.push({ id: 2, p: [s, 0.6 * s + 10, 45], v: [6, 3.6, 0] });
+  // back and forth between x = -80 and +80 (a triangle wave, no teleport)
+  const phase = (t * 6) % 320;
+  const dir = phase < 160 ? 1 : -1;
+  const s = phase < 160 ? phase - 80 : 240 - phase;
+  out.push({ id: 2, p: [s, 0.6 * s + 10, 45], v: [6 * dir, 3.6 * dir, 0] });
   if (t > 1.5) out.push({ id: 3, p: [-15 + 0.5 * t, -20, 20 + ((t * 0.8) % 60)], v: [0.5, 0, 0.8] });
   return out;
 }
@@ -287,6 +290,19 @@ export async function startFakeServer({ port = 0, host = "127.0.0.1", webRoot = 
     token,
     stats,
     alerts,
+    // Simulates a server outage: drops every client, stops listening for
+    // `ms`, then listens again on the same port (same state).
+    async outage(ms) {
+      for (const ws of clients) ws.terminate();
+      clients.clear();
+      server.closeAllConnections?.();
+      await new Promise((resolve) => server.close(resolve));
+      await new Promise((resolve) => setTimeout(resolve, ms));
+      await new Promise((resolve, reject) => {
+        server.once("error", reject);
+        server.listen(actual, host, resolve);
+      });
+    },
     async close() {
       clearInterval(tick);
       clearInterval(healthTimer);

@@ -407,7 +407,7 @@ class Console {
     } catch (e) {
       console.warn("skywatch console: view update failed:", e);
     }
-    this.cameraPanels.setTracks(tracks);
+    this.cameraPanels.setTracks(tracks, this.mode === "live");
     this.renderTrackList(tracks, alerted);
     const stale = this.mode === "live" && this.live && Date.now() - this.liveAt > 3000;
     $("clock").textContent = t === null ? "t = –" : `t = ${t.toFixed(2)} s${stale ? " (no frames)" : ""}`;

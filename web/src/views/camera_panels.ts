@@ -12,6 +12,7 @@ export class CameraPanels {
   private cameras: RigCamera[] = [];
   private candidates = new Map<string, { at: number; list: CameraCandidates }>();
   private tracks: Track[] = [];
+  private showCandidates = true;
 
   constructor(private host: HTMLElement) {}
 
@@ -49,8 +50,11 @@ export class CameraPanels {
     this.draw();
   }
 
-  setTracks(tracks: Track[]): void {
+  // `live` false (history playback): the live candidates do not belong to
+  // the tracks shown, so only the projected tracks are drawn.
+  setTracks(tracks: Track[], live = true): void {
     this.tracks = tracks;
+    this.showCandidates = live;
     this.draw();
   }
 
@@ -110,7 +114,7 @@ export class CameraPanels {
 
       const entry = this.candidates.get(cam.id);
       let nCand = 0;
-      if (entry && now - entry.at < 2000) {
+      if (entry && this.showCandidates && now - entry.at < 2000) {
         for (const c of entry.list.candidates) {
           ++nCand;
           const [x, y] = px(c.x, c.y);
@@ -121,7 +125,9 @@ export class CameraPanels {
           ctx.strokeRect(x - w / 2, y - h / 2, w, h);
         }
       }
-      info.textContent = entry
+      info.textContent = !this.showCandidates
+        ? `playback · ${nTracks} tracks projected`
+        : entry
         ? `${nCand} candidates · ${nTracks} tracks in view`
         : `no image or candidate stream · ${nTracks} tracks projected`;
     }

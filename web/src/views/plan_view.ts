@@ -12,6 +12,7 @@ export class PlanView implements SceneView {
   private center: [number, number] = [0, 0];
   private scale = 4; // pixels per metre
   private fitted = false;
+  private userMoved = false; // after a pan or zoom the view stops following
   private drag: { x: number; y: number; cx: number; cy: number } | null = null;
 
   constructor(private host: HTMLElement) {
@@ -23,6 +24,7 @@ export class PlanView implements SceneView {
       e.preventDefault();
       this.scale *= Math.exp(-e.deltaY * 0.001);
       this.scale = Math.min(500, Math.max(0.01, this.scale));
+      this.userMoved = true;
       this.draw();
     });
     this.canvas.addEventListener("pointerdown", (e) => {
@@ -35,6 +37,7 @@ export class PlanView implements SceneView {
         this.drag.cx - (e.clientX - this.drag.x) / this.scale,
         this.drag.cy + (e.clientY - this.drag.y) / this.scale,
       ];
+      this.userMoved = true;
       this.draw();
     });
     this.canvas.addEventListener("dblclick", () => this.fit());
@@ -44,10 +47,18 @@ export class PlanView implements SceneView {
   update(data: SceneData): void {
     this.data = data;
     if (!this.fitted && (data.cameras.length > 0 || data.tracks.length > 0)) this.fit();
+    else if (!this.userMoved && data.tracks.some((t) => !this.visible(t.position[0], t.position[1]))) this.fit();
     this.draw();
   }
 
+  private visible(x: number, y: number): boolean {
+    const [px, py] = this.toPx(x, y);
+    const m = 20;
+    return px >= m && py >= m && px <= this.canvas.clientWidth - m && py <= this.canvas.clientHeight - m;
+  }
+
   fit(): void {
+    this.userMoved = false;
     if (!this.data) return;
     const { min, max } = sceneBounds(this.data);
     const w = this.canvas.clientWidth || 400;
@@ -176,12 +187,30 @@ export class PlanView implements SceneView {
         ctx.lineWidth = 1;
         ctx.stroke();
       }
-      ctx.strokeStyle = color;
-      ctx.lineWidth = 1.5;
-      ctx.beginPath();
-      ctx.moveTo(px, py);
-      ctx.lineTo(px + t.velocity[0] * 2 * this.scale, py - t.velocity[1] * 2 * this.scale);
-      ctx.stroke();
+      // velocity: where the track will be in 2 s (dashed, with a head)
+      const vx = t.velocity[0] * 2 * this.scale;
+      const vy = -t.velocity[1] * 2 * this.scale;
+      const vlen = Math.hypot(vx, vy);
+      if (vlen > 3) {
+        ctx.strokeStyle = "rgba(235, 242, 250, 0.8)";
+        ctx.lineWidth = 1.2;
+        ctx.setLineDash([4, 3]);
+        ctx.beginPath();
+        ctx.moveTo(px, py);
+        ctx.lineTo(px + vx, py + vy);
+        ctx.stroke();
+        ctx.setLineDash([]);
+        const ux = vx / vlen;
+        const uy = vy / vlen;
+        const head = Math.min(7, vlen / 2);
+        ctx.beginPath();
+        ctx.moveTo(px + vx, py + vy);
+        ctx.lineTo(px + vx - head * (ux - 0.5 * uy), py + vy - head * (uy + 0.5 * ux));
+        ctx.lineTo(px + vx - head * (ux + 0.5 * uy), py + vy - head * (uy - 0.5 * ux));
+        ctx.closePath();
+        ctx.fillStyle = "rgba(235, 242, 250, 0.8)";
+        ctx.fill();
+      }
       const alerted = d.alertedTracks.has(t.id);
       ctx.beginPath();
       ctx.arc(px, py, d.selected === t.id ? 7 : 5, 0, Math.PI * 2);

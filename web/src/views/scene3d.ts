@@ -211,7 +211,7 @@ export class Scene3D implements SceneView {
         const ball = new THREE.Mesh(new THREE.SphereGeometry(1, 16, 12), new THREE.MeshLambertMaterial({ color }));
         const ellipsoid = new THREE.Mesh(
           new THREE.SphereGeometry(1, 24, 16),
-          new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.18, depthWrite: false, wireframe: false }),
+          new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.3, depthWrite: false }),
         );
         const arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 1, color);
         const trail = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.8 }));
@@ -223,7 +223,7 @@ export class Scene3D implements SceneView {
       }
       const p = new THREE.Vector3(...t.position);
       o.group.position.copy(p);
-      const r = Math.max(0.6, this.labelScale * 0.12) * (data.selected === t.id ? 1.6 : 1);
+      const r = Math.max(0.6, this.labelScale * 0.22) * (data.selected === t.id ? 1.6 : 1);
       o.ball.scale.setScalar(r);
       const e = covarianceEllipsoid(t.covariance);
       if (e) {
