@@ -10,4 +10,5 @@ skywatch_test(cli_test
 add_dependencies(cli_test skywatch)
 add_subdirectory(detection)
 add_subdirectory(server)
+add_subdirectory(metrics)
 add_subdirectory(pipeline)

@@ -1,0 +1,83 @@
+#include "engine/tracking/motion_model.h"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace skywatch {
+
+KinematicState InitialState(MotionModel model, const Eigen::Vector3d& position,
+                            const Eigen::Matrix3d& position_covariance, double velocity_sigma,
+                            double acceleration_sigma) {
+  KinematicState s;
+  s.x.head<3>() = position;
+  s.P.topLeftCorner<3, 3>() = position_covariance;
+  s.P.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() * (velocity_sigma * velocity_sigma);
+  if (model == MotionModel::kConstantAcceleration)
+    s.P.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * (acceleration_sigma * acceleration_sigma);
+  return s;
+}
+
+KinematicState PredictState(MotionModel model, const KinematicState& state, double dt,
+                            double noise_psd, bool with_process_noise) {
+  if (dt <= 0.0) return state;
+  const bool ca = model == MotionModel::kConstantAcceleration;
+  // Per-axis transition and noise (same on the three axes), applied to the
+  // 3x3 blocks of the 9x9 state: F = f (x) I3, Q = q (x) I3.
+  Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+  const double dt2 = dt * dt, dt3 = dt2 * dt;
+  f(0, 1) = dt;
+  if (ca) {
+    f(0, 2) = 0.5 * dt2;
+    f(1, 2) = dt;
+    const double dt4 = dt3 * dt, dt5 = dt4 * dt;
+    q << dt5 / 20, dt4 / 8, dt3 / 6,  //
+        dt4 / 8, dt3 / 3, dt2 / 2,    //
+        dt3 / 6, dt2 / 2, dt;
+  } else {
+    q(0, 0) = dt3 / 3;
+    q(0, 1) = q(1, 0) = dt2 / 2;
+    q(1, 1) = dt;
+  }
+  q *= noise_psd;
+  StateCovariance F = StateCovariance::Zero();
+  StateCovariance Q = StateCovariance::Zero();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      F.block<3, 3>(3 * r, 3 * c) = Eigen::Matrix3d::Identity() * f(r, c);
+      Q.block<3, 3>(3 * r, 3 * c) = Eigen::Matrix3d::Identity() * q(r, c);
+    }
+  KinematicState out;
+  out.x = F * state.x;
+  out.P = F * state.P * F.transpose();
+  if (with_process_noise) out.P += Q;
+  out.P = 0.5 * (out.P + out.P.transpose()).eval();
+  return out;
+}
+
+Innovation ComputeInnovation(const KinematicState& predicted, const Eigen::Vector3d& z,
+                             const Eigen::Matrix3d& R) {
+  Innovation in;
+  in.residual = z - predicted.x.head<3>();
+  in.S = predicted.P.topLeftCorner<3, 3>() + R;
+  const double det = in.S.determinant();
+  if (!(det > 0.0) || !std::isfinite(det)) return in;
+  in.S_inv = in.S.inverse();
+  in.mahalanobis2 = in.residual.dot(in.S_inv * in.residual);
+  in.log_det_S = std::log(det);
+  in.valid = std::isfinite(in.mahalanobis2) && in.mahalanobis2 >= 0.0;
+  return in;
+}
+
+KinematicState UpdateState(const KinematicState& predicted, const Innovation& innovation) {
+  // K = P H^T S^-1 with H = [I 0 0]: P H^T is the first three columns of P.
+  const Eigen::Matrix<double, 9, 3> PHt = predicted.P.leftCols<3>();
+  const Eigen::Matrix<double, 9, 3> K = PHt * innovation.S_inv;
+  KinematicState out;
+  out.x = predicted.x + K * innovation.residual;
+  out.P = predicted.P - K * PHt.transpose();
+  out.P = 0.5 * (out.P + out.P.transpose()).eval();
+  return out;
+}
+
+}  // namespace skywatch

@@ -1,0 +1,60 @@
+#pragma once
+// Kinematic Kalman filter for one target in the world frame: constant
+// velocity (state p, v) or constant acceleration (p, v, a). The state is
+// always stored as 9 numbers; with the constant-velocity model the
+// acceleration block stays exactly zero (no variance, no coupling), so one
+// code path serves both models.
+#include <Eigen/Core>
+
+namespace skywatch {
+
+enum class MotionModel {
+  kConstantVelocity,      // white-noise acceleration, PSD in m^2/s^3
+  kConstantAcceleration,  // white-noise jerk, PSD in m^2/s^5
+};
+
+using StateVector = Eigen::Matrix<double, 9, 1>;
+using StateCovariance = Eigen::Matrix<double, 9, 9>;
+
+struct KinematicState {
+  StateVector x = StateVector::Zero();          // [p, v, a], world frame, SI
+  StateCovariance P = StateCovariance::Zero();  // of x
+
+  Eigen::Vector3d Position() const { return x.head<3>(); }
+  Eigen::Vector3d Velocity() const { return x.segment<3>(3); }
+  Eigen::Vector3d Acceleration() const { return x.tail<3>(); }
+  Eigen::Matrix3d PositionCovariance() const { return P.topLeftCorner<3, 3>(); }
+  Eigen::Matrix3d VelocityCovariance() const { return P.block<3, 3>(3, 3); }
+};
+
+// State started at one measured position with a diffuse velocity (and, for
+// the CA model, acceleration) prior: per-axis standard deviations.
+KinematicState InitialState(MotionModel model, const Eigen::Vector3d& position,
+                            const Eigen::Matrix3d& position_covariance, double velocity_sigma,
+                            double acceleration_sigma);
+
+// Propagates `state` by dt >= 0 seconds. noise_psd is the spectral density of
+// the white acceleration (CV) or jerk (CA) per axis. With
+// `with_process_noise` false only the deterministic part F P F^T is applied
+// (what the prior uncertainty alone allows, used by the kinematic bounds).
+KinematicState PredictState(MotionModel model, const KinematicState& state, double dt,
+                            double noise_psd, bool with_process_noise = true);
+
+// Position innovation of a measured point z with covariance R against a
+// (predicted) state.
+struct Innovation {
+  Eigen::Vector3d residual = Eigen::Vector3d::Zero();  // z - H x
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();     // H P H^T + R
+  Eigen::Matrix3d S_inv = Eigen::Matrix3d::Identity();
+  double mahalanobis2 = 0.0;  // residual^T S^-1 residual (chi-square, 3 dof)
+  double log_det_S = 0.0;
+  bool valid = false;  // S positive definite
+};
+Innovation ComputeInnovation(const KinematicState& predicted, const Eigen::Vector3d& z,
+                             const Eigen::Matrix3d& R);
+
+// Kalman update with a position measurement (H = [I 0 0]); returns the
+// posterior. `innovation` must come from ComputeInnovation on `predicted`.
+KinematicState UpdateState(const KinematicState& predicted, const Innovation& innovation);
+
+}  // namespace skywatch

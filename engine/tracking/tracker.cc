@@ -1,0 +1,475 @@
+#include "engine/tracking/tracker.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "engine/geometry/assignment.h"
+
+namespace skywatch {
+namespace {
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+int CountHits(std::uint64_t history, int window) {
+  const std::uint64_t mask = window >= 64 ? ~0ULL : ((1ULL << window) - 1);
+  return static_cast<int>(std::bitset<64>(history & mask).count());
+}
+
+// Disjoint sets over tracks and points, to split the gated pairs into
+// independent clusters (each solved by its own small assignment).
+struct DisjointSets {
+  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int Find(int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void Union(int a, int b) { parent[Find(a)] = Find(b); }
+  std::vector<int> parent;
+};
+
+}  // namespace
+
+void MotionClassOptions::Check() const {
+  const std::string p = "MotionClassOptions(" + name + ").";
+  Require(std::isfinite(max_speed_mps) && max_speed_mps > 0, p + "max_speed_mps must be > 0");
+  Require(std::isfinite(max_accel_mps2) && max_accel_mps2 > 0, p + "max_accel_mps2 must be > 0");
+  Require(std::isfinite(accel_noise_psd) && accel_noise_psd > 0, p + "accel_noise_psd must be > 0");
+  Require(std::isfinite(jerk_noise_psd) && jerk_noise_psd > 0, p + "jerk_noise_psd must be > 0");
+}
+
+void TrackerOptions::Check() const {
+  const std::string p = "TrackerOptions.";
+  Require(!classes.empty(), p + "classes must not be empty");
+  for (const auto& c : classes) c.Check();
+  Require(default_class >= 0 && default_class < static_cast<int>(classes.size()),
+          p + "default_class must index classes");
+  Require(std::isfinite(gate_chi2) && gate_chi2 > 0, p + "gate_chi2 must be > 0");
+  Require(std::isfinite(kinematic_sigmas) && kinematic_sigmas >= 0,
+          p + "kinematic_sigmas must be >= 0");
+  Require(std::isfinite(min_point_sigma_m) && min_point_sigma_m >= 0,
+          p + "min_point_sigma_m must be >= 0");
+  Require(confirm_window >= 1 && confirm_window <= 64, p + "confirm_window must be in [1, 64]");
+  Require(confirm_hits >= 1 && confirm_hits <= confirm_window,
+          p + "confirm_hits must be in [1, confirm_window]");
+  Require(std::isfinite(max_coast_s) && max_coast_s >= 0, p + "max_coast_s must be >= 0");
+  Require(std::isfinite(report_coast_s) && report_coast_s >= 0 && report_coast_s <= max_coast_s,
+          p + "report_coast_s must be in [0, max_coast_s]");
+  Require(std::isfinite(tentative_max_coast_s) && tentative_max_coast_s >= 0,
+          p + "tentative_max_coast_s must be >= 0");
+  Require(std::isfinite(static_radius_m) && static_radius_m >= 0,
+          p + "static_radius_m must be >= 0");
+  Require(std::isfinite(static_chi2) && static_chi2 > 0, p + "static_chi2 must be > 0");
+  Require(std::isfinite(static_window_s) && static_window_s > 0, p + "static_window_s must be > 0");
+  Require(std::isfinite(ambiguity_margin) && ambiguity_margin >= 0,
+          p + "ambiguity_margin must be >= 0");
+  Require(std::isfinite(ambiguity_max_hold_s) && ambiguity_max_hold_s >= 0,
+          p + "ambiguity_max_hold_s must be >= 0");
+  Require(std::isfinite(init_velocity_sigma_factor) && init_velocity_sigma_factor > 0,
+          p + "init_velocity_sigma_factor must be > 0");
+  Require(std::isfinite(init_accel_sigma_factor) && init_accel_sigma_factor > 0,
+          p + "init_accel_sigma_factor must be > 0");
+}
+
+const char* TrackStatusName(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::kTentative:
+      return "tentative";
+    case TrackStatus::kConfirmed:
+      return "confirmed";
+    case TrackStatus::kCoasting:
+      return "coasting";
+    case TrackStatus::kStatic:
+      return "static";
+  }
+  return "unknown";
+}
+
+TrackRow ToTrackRow(const TrackState& s) {
+  TrackRow row;
+  row.frame = s.frame;
+  row.t = NsToSeconds(s.time);
+  row.track_id = s.id;
+  row.x = s.position.x();
+  row.y = s.position.y();
+  row.z = s.position.z();
+  row.vx = s.velocity.x();
+  row.vy = s.velocity.y();
+  row.vz = s.velocity.z();
+  return row;
+}
+
+Tracker::Tracker(TrackerOptions options) : options_(std::move(options)) { options_.Check(); }
+
+double Tracker::NoisePsd(int class_index) const {
+  const auto& c = options_.classes[class_index];
+  return options_.motion_model == MotionModel::kConstantAcceleration ? c.jerk_noise_psd
+                                                                     : c.accel_noise_psd;
+}
+
+bool Tracker::KinematicallyReachable(const Track& track, const Eigen::Vector3d& z,
+                                     const Eigen::Matrix3d& R) const {
+  const auto& cls = options_.classes[track.class_index];
+  const double dt = NsToSeconds(time_ - track.update_time);
+  const double k = options_.kinematic_sigmas;
+  // Maximum speed: the point must be reachable from the last estimate.
+  const double last_sigma = std::sqrt(track.posterior.P.topLeftCorner<3, 3>().trace() + R.trace());
+  const double moved = (z - track.posterior.x.head<3>()).norm();
+  if (moved > cls.max_speed_mps * dt + k * last_sigma) return false;
+  // Maximum acceleration: the deviation from the motion model's prediction
+  // is bounded by what the acceleration limit allows plus the propagated
+  // uncertainty of the previous estimate (no process noise in it).
+  const double accel_term = options_.motion_model == MotionModel::kConstantAcceleration
+                                ? cls.max_accel_mps2 * dt * dt
+                                : 0.5 * cls.max_accel_mps2 * dt * dt;
+  const double deviation = (z - track.current.x.head<3>()).norm();
+  return deviation <= accel_term + k * std::sqrt(track.deterministic_position_var + R.trace());
+}
+
+bool Tracker::Ambiguous(const Eigen::MatrixXd& cost, const AssignmentResult& best, int row) const {
+  if (options_.ambiguity_margin <= 0.0) return false;
+  // The best joint assignment in which this track does not get its point:
+  // if it explains the data almost as well (same number of pairs, negative
+  // log-likelihood within the margin), the choice is a coin toss.
+  Eigen::MatrixXd alternative = cost;
+  alternative(row, best.row_to_col[row]) = std::numeric_limits<double>::infinity();
+  const AssignmentResult other = SolveAssignment(alternative);
+  return other.NumAssigned() == best.NumAssigned() &&
+         other.total_cost - best.total_cost < options_.ambiguity_margin;
+}
+
+void Tracker::Associate(const std::vector<int>& track_indices,
+                        const std::vector<LocalizedPoint>& points,
+                        const std::vector<Eigen::Matrix3d>& point_covariances,
+                        bool resolve_ambiguity, std::vector<char>* point_used) {
+  struct Pair {
+    int track;  // index into track_indices
+    int point;
+    double cost;
+  };
+  std::vector<Pair> pairs;
+  const int num_tracks = static_cast<int>(track_indices.size());
+  const int num_points = static_cast<int>(points.size());
+  for (int a = 0; a < num_tracks; ++a) {
+    Track& track = tracks_[track_indices[a]];
+    const Eigen::Vector3d p = track.current.x.head<3>();
+    const double track_var = track.current.P.topLeftCorner<3, 3>().trace();
+    for (int j = 0; j < num_points; ++j) {
+      if ((*point_used)[j]) continue;
+      const Eigen::Matrix3d& R = point_covariances[j];
+      const Eigen::Vector3d& z = points[j].position_in_world;
+      // Cheap bound first: d^2 >= |y|^2 / trace(S).
+      if ((z - p).squaredNorm() > options_.gate_chi2 * (track_var + R.trace())) continue;
+      const Innovation in = ComputeInnovation(track.current, z, R);
+      if (!in.valid || in.mahalanobis2 > options_.gate_chi2) continue;
+      if (!KinematicallyReachable(track, z, R)) {
+        ++stats_.kinematic_rejections;
+        continue;
+      }
+      // Negative log-likelihood (up to a constant): a diffuse track does not
+      // win a point from a precise one just because its gate is wider.
+      pairs.push_back({a, j, in.mahalanobis2 + in.log_det_S});
+    }
+  }
+  if (pairs.empty()) return;
+  std::vector<int> tracks_gating(num_points, 0);
+  for (const Pair& pr : pairs) ++tracks_gating[pr.point];
+
+  // Clusters of tracks and points linked by gated pairs.
+  DisjointSets sets(num_tracks + num_points);
+  for (const Pair& pr : pairs) sets.Union(pr.track, num_tracks + pr.point);
+  std::vector<std::vector<int>> cluster_pairs(num_tracks + num_points);
+  for (int i = 0; i < static_cast<int>(pairs.size()); ++i)
+    cluster_pairs[sets.Find(pairs[i].track)].push_back(i);
+
+  auto assign = [&](int a, int j) {
+    Track& track = tracks_[track_indices[a]];
+    track.assigned_point = j;
+    (*point_used)[j] = 1;
+  };
+  for (const auto& members : cluster_pairs) {
+    if (members.empty()) continue;
+    if (members.size() == 1) {
+      assign(pairs[members[0]].track, pairs[members[0]].point);
+      continue;
+    }
+    std::vector<int> rows, cols;
+    for (int i : members) {
+      rows.push_back(pairs[i].track);
+      cols.push_back(pairs[i].point);
+    }
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    std::sort(cols.begin(), cols.end());
+    cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+    Eigen::MatrixXd cost =
+        Eigen::MatrixXd::Constant(static_cast<int>(rows.size()), static_cast<int>(cols.size()),
+                                  std::numeric_limits<double>::infinity());
+    for (int i : members) {
+      const int r = static_cast<int>(std::lower_bound(rows.begin(), rows.end(), pairs[i].track) -
+                                     rows.begin());
+      const int c = static_cast<int>(std::lower_bound(cols.begin(), cols.end(), pairs[i].point) -
+                                     cols.begin());
+      cost(r, c) = pairs[i].cost;
+    }
+    // Every gated pair is preferred to leaving a track unassigned
+    // (maximum cardinality first, then minimum total cost).
+    const AssignmentResult result = SolveAssignment(cost);
+    for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+      const int c = result.row_to_col[r];
+      if (c < 0) continue;
+      // A point in the gates of several tracks when the cluster has fewer
+      // points than tracks is most likely two close UAVs seen as one
+      // (merged): updating one track with it would drag it between them.
+      const bool merged = rows.size() > cols.size() && tracks_gating[cols[c]] >= 2;
+      const Track& track = tracks_[track_indices[rows[r]]];
+      if (resolve_ambiguity && (merged || Ambiguous(cost, result, r)) &&
+          NsToSeconds(time_ - track.update_time) < options_.ambiguity_max_hold_s) {
+        // Hold the track on its prediction rather than risk a swap; the
+        // point is spent (it belongs to one of these tracks).
+        (*point_used)[cols[c]] = 1;
+        ++stats_.ambiguous_holds;
+        continue;
+      }
+      assign(rows[r], cols[c]);
+    }
+  }
+}
+
+std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
+                                        const std::vector<LocalizedPoint>& points) {
+  if (started_ && time < time_)
+    throw std::invalid_argument("Tracker::Update: time " + std::to_string(time) +
+                                " ns is before the previous frame's " + std::to_string(time_));
+  started_ = true;
+  frame_ = frame;
+  time_ = time;
+  ++stats_.frames;
+  stats_.points += static_cast<std::int64_t>(points.size());
+
+  // Point covariances: symmetrised, floored, checked positive definite.
+  const int num_points = static_cast<int>(points.size());
+  std::vector<Eigen::Matrix3d> R(num_points);
+  std::vector<char> used(num_points, 0);
+  const double floor_var = options_.min_point_sigma_m * options_.min_point_sigma_m;
+  for (int j = 0; j < num_points; ++j) {
+    const auto& pt = points[j];
+    R[j] =
+        0.5 * (pt.covariance + pt.covariance.transpose()) + floor_var * Eigen::Matrix3d::Identity();
+    const bool ok = Finite(pt.position_in_world) && R[j].allFinite() &&
+                    Eigen::LLT<Eigen::Matrix3d>(R[j]).info() == Eigen::Success;
+    if (!ok) {
+      used[j] = 1;  // never assigned, never seeds a track
+      ++stats_.rejected_points;
+    }
+  }
+
+  // Predict every track to this frame.
+  for (Track& t : tracks_) {
+    const double dt = NsToSeconds(time - t.update_time);
+    const double psd = NoisePsd(t.class_index);
+    t.current = PredictState(options_.motion_model, t.posterior, dt, psd);
+    t.deterministic_position_var = PredictState(options_.motion_model, t.posterior, dt, psd, false)
+                                       .P.topLeftCorner<3, 3>()
+                                       .trace();
+    t.assigned_point = -1;
+    t.hit_history <<= 1;
+  }
+
+  // Cascade: established tracks (confirmed and static) first, then the
+  // tentative ones on the points left; clutter-born candidates never take a
+  // point from an established track.
+  std::vector<int> established, tentative;
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i)
+    (tracks_[i].status == TrackStatus::kTentative ? tentative : established).push_back(i);
+  Associate(established, points, R, /*resolve_ambiguity=*/true, &used);
+  Associate(tentative, points, R, /*resolve_ambiguity=*/false, &used);
+
+  // Kalman updates and motion constraints.
+  std::vector<char> drop(tracks_.size(), 0);
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    Track& t = tracks_[i];
+    if (t.assigned_point < 0) continue;
+    const auto& z = points[t.assigned_point].position_in_world;
+    const Innovation in = ComputeInnovation(t.current, z, R[t.assigned_point]);
+    t.current = UpdateState(t.current, in);
+    t.posterior = t.current;
+    t.update_time = time;
+    t.hit_history |= 1;
+    ++t.num_updates;
+    ++stats_.assigned_points;
+
+    const auto& cls = options_.classes[t.class_index];
+    const Eigen::Vector3d v = t.current.x.segment<3>(3);
+    const double speed = v.norm();
+    if (speed > cls.max_speed_mps) {
+      const Eigen::Vector3d dir = v / speed;
+      const double sigma = std::sqrt(std::max(0.0, dir.dot(t.current.P.block<3, 3>(3, 3) * dir)));
+      if (t.status == TrackStatus::kTentative) {
+        if (speed - options_.kinematic_sigmas * sigma > cls.max_speed_mps) {
+          drop[i] = 1;  // false target: faster than this class can fly
+          ++stats_.false_targets;
+          continue;
+        }
+      } else {
+        // An established track keeps its identity; its velocity is held to
+        // the physical limit.
+        t.current.x.segment<3>(3) = dir * cls.max_speed_mps;
+        t.posterior = t.current;
+      }
+    }
+    // Static-ghost test against the first position.
+    if (!t.has_moved) {
+      const Eigen::Vector3d d = t.current.x.head<3>() - t.anchor;
+      const Eigen::Matrix3d C = t.anchor_covariance + t.current.P.topLeftCorner<3, 3>();
+      if (d.norm() > options_.static_radius_m && d.dot(C.ldlt().solve(d)) > options_.static_chi2)
+        t.has_moved = true;
+    }
+  }
+
+  // New tentative tracks from the points nobody took, unless the point lies
+  // in an established track's gate (a duplicate of a tracked target).
+  for (int j = 0; j < num_points; ++j) {
+    if (used[j]) continue;
+    bool duplicate = false;
+    for (int i : established) {
+      const Innovation in =
+          ComputeInnovation(tracks_[i].current, points[j].position_in_world, R[j]);
+      if (in.valid && in.mahalanobis2 <= options_.gate_chi2) {
+        duplicate = true;
+        break;
+      }
+    }
+    if (duplicate) continue;
+    const auto& cls = options_.classes[options_.default_class];
+    Track t;
+    t.class_index = options_.default_class;
+    t.posterior = InitialState(options_.motion_model, points[j].position_in_world, R[j],
+                               options_.init_velocity_sigma_factor * cls.max_speed_mps,
+                               options_.init_accel_sigma_factor * cls.max_accel_mps2);
+    t.current = t.posterior;
+    t.update_time = time;
+    t.birth_time = time;
+    t.hit_history = 1;
+    t.num_updates = 1;
+    t.anchor = points[j].position_in_world;
+    t.anchor_covariance = R[j];
+    t.has_moved = !options_.suppress_static;
+    t.assigned_point = j;
+    tracks_.push_back(t);
+    drop.push_back(0);
+    ++stats_.tracks_started;
+  }
+
+  // Life cycle.
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    Track& t = tracks_[i];
+    if (drop[i]) continue;
+    const double since_update = NsToSeconds(time - t.update_time);
+    const double age = NsToSeconds(time - t.birth_time);
+    if (t.status == TrackStatus::kTentative) {
+      if (since_update > options_.tentative_max_coast_s) {
+        drop[i] = 1;
+      } else if (!t.has_moved && age >= options_.static_window_s) {
+        t.status = TrackStatus::kStatic;
+        ++stats_.static_ghosts;
+      } else if (t.has_moved &&
+                 CountHits(t.hit_history, options_.confirm_window) >= options_.confirm_hits) {
+        t.status = TrackStatus::kConfirmed;
+        if (t.id < 0) t.id = next_id_++;
+        ++stats_.tracks_confirmed;
+      }
+    } else {
+      if (since_update > options_.max_coast_s) {
+        drop[i] = 1;
+      } else if (t.status == TrackStatus::kStatic && t.has_moved) {
+        t.status = TrackStatus::kTentative;  // it moves after all
+      }
+    }
+  }
+  std::vector<Track> kept;
+  kept.reserve(tracks_.size());
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i)
+    if (!drop[i]) kept.push_back(std::move(tracks_[i]));
+  tracks_.swap(kept);
+
+  std::vector<TrackState> reported;
+  for (const Track& t : tracks_) {
+    if (t.status != TrackStatus::kConfirmed) continue;
+    if (NsToSeconds(time - t.update_time) > options_.report_coast_s) continue;
+    reported.push_back(Report(t));
+  }
+  std::sort(reported.begin(), reported.end(),
+            [](const TrackState& a, const TrackState& b) { return a.id < b.id; });
+  return reported;
+}
+
+TrackState Tracker::Report(const Track& t) const {
+  TrackState s;
+  s.id = t.id;
+  s.status = t.status;
+  if (t.status == TrackStatus::kConfirmed && t.assigned_point < 0)
+    s.status = TrackStatus::kCoasting;
+  s.class_index = t.class_index;
+  s.frame = frame_;
+  s.time = time_;
+  s.last_update_time = t.update_time;
+  s.position = t.current.Position();
+  s.velocity = t.current.Velocity();
+  s.acceleration = t.current.Acceleration();
+  s.position_covariance = t.current.PositionCovariance();
+  s.velocity_covariance = t.current.VelocityCovariance();
+  s.num_updates = t.num_updates;
+  s.assigned_point = t.assigned_point;
+  return s;
+}
+
+std::vector<TrackPrediction> Tracker::Predict(TimeNs time) const {
+  std::vector<TrackPrediction> out;
+  for (const Track& t : tracks_) {
+    if (t.status != TrackStatus::kConfirmed) continue;
+    const double dt = std::max(0.0, NsToSeconds(time - t.update_time));
+    const KinematicState s =
+        PredictState(options_.motion_model, t.posterior, dt, NoisePsd(t.class_index));
+    TrackPrediction p;
+    p.id = t.id;
+    p.status = t.update_time == time_ && t.assigned_point >= 0 ? TrackStatus::kConfirmed
+                                                               : TrackStatus::kCoasting;
+    p.position = s.Position();
+    p.velocity = s.Velocity();
+    p.position_covariance = s.PositionCovariance();
+    out.push_back(p);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const TrackPrediction& a, const TrackPrediction& b) { return a.id < b.id; });
+  return out;
+}
+
+std::vector<TrackState> Tracker::AllTracks() const {
+  std::vector<TrackState> out;
+  for (const Track& t : tracks_) out.push_back(Report(t));
+  return out;
+}
+
+bool Tracker::SetTrackClass(TrackId id, int class_index) {
+  if (class_index < 0 || class_index >= static_cast<int>(options_.classes.size()))
+    throw std::invalid_argument("Tracker::SetTrackClass: class index " +
+                                std::to_string(class_index) + " out of range");
+  for (Track& t : tracks_)
+    if (t.id == id && id >= 0) {
+      t.class_index = class_index;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace skywatch

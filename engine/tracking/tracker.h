@@ -1,0 +1,200 @@
+#pragma once
+// Multi-target 3D tracker: one kinematic Kalman filter per UAV, chi-square
+// gating with the localised points' covariances, global (Hungarian)
+// assignment per frame, an M-of-N life cycle with coasting, and motion
+// constraints (maximum speed / acceleration per class, static ghosts,
+// implausible jumps). See docs/tracking.md.
+//
+// Plug-in: wherever the per-frame LocalizedPoints are produced,
+//   Tracker tracker(options);
+//   for each frame set: auto confirmed = tracker.Update(frame, time, points);
+// and, before associating the next frame, `tracker.Predict(next_time)` gives
+// the predicted confirmed tracks to project into the cameras
+// (track_projection.h).
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/core/observation.h"
+#include "engine/core/types.h"
+#include "engine/geometry/assignment.h"
+#include "engine/localization/localized_point.h"
+#include "engine/tracking/motion_model.h"
+
+namespace skywatch {
+
+// Kinematics of one kind of UAV (multirotor, fixed wing, ...).
+struct MotionClassOptions {
+  std::string name = "multirotor";
+  double max_speed_mps = 30.0;
+  double max_accel_mps2 = 12.0;
+  // Process noise: white acceleration PSD (m^2/s^3) for the CV model, white
+  // jerk PSD (m^2/s^5) for the CA model.
+  double accel_noise_psd = 3.0;
+  double jerk_noise_psd = 40.0;
+  void Check() const;  // throws std::invalid_argument naming the field
+};
+
+struct TrackerOptions {
+  MotionModel motion_model = MotionModel::kConstantVelocity;
+  std::vector<MotionClassOptions> classes = {MotionClassOptions{}};
+  int default_class = 0;  // class given to new tracks
+
+  // Mahalanobis gate on the position innovation (chi-square, 3 dof).
+  // 16.27 = 99.9 %.
+  double gate_chi2 = 16.27;
+  // Kinematic bounds are checked this many standard deviations wide.
+  double kinematic_sigmas = 3.0;
+  // Added to every point covariance (isotropic), m. Guards against
+  // over-confident localisation.
+  double min_point_sigma_m = 0.02;
+
+  // Life cycle: confirmed after confirm_hits updates within the last
+  // confirm_window frames; a confirmed track coasts without points for up to
+  // max_coast_s and is reported while coasting for up to report_coast_s.
+  int confirm_hits = 8;
+  int confirm_window = 10;
+  double max_coast_s = 1.5;
+  double report_coast_s = 0.5;
+  // A tentative track is dropped after this long without a point.
+  double tentative_max_coast_s = 0.2;
+
+  // Ambiguity (crossings, merged points): when the best joint assignment
+  // beats the best one that denies an established track its point by less
+  // than ambiguity_margin (negative log-likelihood units; 0 disables), the
+  // track is held on its prediction instead of updated, for at most
+  // ambiguity_max_hold_s since its last update.
+  double ambiguity_margin = 4.0;
+  double ambiguity_max_hold_s = 0.5;
+
+  // Static ghosts: a track whose filtered position has stayed within
+  // static_radius_m of where it started (or within static_chi2 of it) is not confirmed; once it has
+  // existed for static_window_s it is classified static and never reported, but kept so that its
+  // points do not seed new tracks. It becomes a normal track again if it moves.
+  bool suppress_static = true;
+  double static_radius_m = 1.0;
+  double static_chi2 = 16.27;  // "moved" also needs this chi-square (3 dof)
+  double static_window_s = 3.0;
+
+  // Initial velocity sigma per axis = factor * class max speed.
+  double init_velocity_sigma_factor = 0.5;
+  // Initial acceleration sigma per axis (CA model) = factor * max accel.
+  double init_accel_sigma_factor = 0.5;
+
+  void Check() const;  // throws std::invalid_argument naming the field
+};
+
+enum class TrackStatus {
+  kTentative,  // not yet confirmed (never reported by Update)
+  kConfirmed,  // updated by a point this frame
+  kCoasting,   // confirmed, no point this frame (predicted)
+  kStatic,     // classified as a static ghost (never reported by Update)
+};
+const char* TrackStatusName(TrackStatus status);  // "tentative", ...
+
+struct TrackState {
+  TrackId id = -1;  // stable; assigned at confirmation (-1 while tentative)
+  TrackStatus status = TrackStatus::kTentative;
+  int class_index = 0;
+  FrameIndex frame = 0;  // frame of this report
+  TimeNs time = 0;
+  TimeNs last_update_time = 0;                         // time of the last point assigned
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, world
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // m^2
+  Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Zero();  // (m/s)^2
+  int num_updates = 0;
+  int assigned_point = -1;  // index into this frame's points, or -1
+};
+
+// tracks.csv row of a reported state.
+TrackRow ToTrackRow(const TrackState& state);
+
+// A confirmed track predicted to some time: what the localisation stage
+// projects into the cameras to help associate a crowded frame.
+struct TrackPrediction {
+  TrackId id = -1;
+  TrackStatus status = TrackStatus::kConfirmed;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // incl. process noise
+};
+
+struct TrackerStats {
+  std::int64_t frames = 0;
+  std::int64_t points = 0;
+  std::int64_t rejected_points = 0;  // non-finite position / bad covariance
+  std::int64_t assigned_points = 0;
+  std::int64_t tracks_started = 0;  // tentative tracks created
+  std::int64_t tracks_confirmed = 0;
+  std::int64_t false_targets = 0;         // dropped for violating the speed limit
+  std::int64_t static_ghosts = 0;         // tracks classified static
+  std::int64_t kinematic_rejections = 0;  // gated pairs refused by speed/accel bounds
+  std::int64_t ambiguous_holds = 0;       // updates skipped as ambiguous
+};
+
+class Tracker {
+ public:
+  // Throws std::invalid_argument if options.Check() fails.
+  explicit Tracker(TrackerOptions options = {});
+
+  // Processes one frame set's points (time must not go backwards: throws
+  // std::invalid_argument). Returns the reported tracks: confirmed ones, and
+  // coasting ones for up to report_coast_s, sorted by id.
+  std::vector<TrackState> Update(FrameIndex frame, TimeNs time,
+                                 const std::vector<LocalizedPoint>& points);
+
+  // Confirmed (and coasting) tracks predicted to `time` (>= the last update
+  // time; earlier times return the last estimates). Does not change state.
+  std::vector<TrackPrediction> Predict(TimeNs time) const;
+
+  // Every live track, tentative and static ones included, at the last frame.
+  std::vector<TrackState> AllTracks() const;
+
+  // Changes a track's motion class (e.g. once classified). Returns false if
+  // no live track has this id.
+  bool SetTrackClass(TrackId id, int class_index);
+
+  const TrackerOptions& options() const { return options_; }
+  const TrackerStats& stats() const { return stats_; }
+
+ private:
+  struct Track {
+    TrackId id = -1;                               // -1 until confirmed
+    TrackStatus status = TrackStatus::kTentative;  // never kCoasting here
+    int class_index = 0;
+    KinematicState posterior;  // at update_time
+    TimeNs update_time = 0;
+    TimeNs birth_time = 0;
+    std::uint64_t hit_history = 0;  // bit k: a point k frames ago
+    int num_updates = 0;
+    Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // first position
+    Eigen::Matrix3d anchor_covariance = Eigen::Matrix3d::Identity();
+    bool has_moved = false;
+    // This frame:
+    KinematicState current;  // predicted, then updated if a point came
+    int assigned_point = -1;
+    double deterministic_position_var = 0.0;  // trace of F P F^T, position block
+  };
+  // Global assignment of the unused valid points to the tracks listed.
+  void Associate(const std::vector<int>& track_indices, const std::vector<LocalizedPoint>& points,
+                 const std::vector<Eigen::Matrix3d>& point_covariances, bool resolve_ambiguity,
+                 std::vector<char>* point_used);
+  bool Ambiguous(const Eigen::MatrixXd& cost, const AssignmentResult& best, int row) const;
+  bool KinematicallyReachable(const Track& track, const Eigen::Vector3d& z,
+                              const Eigen::Matrix3d& R) const;
+  TrackState Report(const Track& track) const;
+  double NoisePsd(int class_index) const;
+
+  TrackerOptions options_;
+  TrackerStats stats_;
+  std::vector<Track> tracks_;
+  TrackId next_id_ = 1;
+  FrameIndex frame_ = 0;
+  TimeNs time_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace skywatch

@@ -1,0 +1,287 @@
+#include "engine/tracking/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace skywatch {
+namespace {
+
+constexpr double kFps = 30.0;
+
+TimeNs FrameTime(int f) { return SecondsToNs(f / kFps); }
+
+LocalizedPoint Point(const Eigen::Vector3d& p, double sigma = 0.1) {
+  LocalizedPoint lp;
+  lp.position_in_world = p;
+  lp.covariance = Eigen::Matrix3d::Identity() * sigma * sigma;
+  return lp;
+}
+
+TEST(TrackerOptions, CheckNamesTheWrongField) {
+  auto expect_error = [](TrackerOptions o, const std::string& field) {
+    try {
+      o.Check();
+      FAIL() << "no error for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  EXPECT_NO_THROW(TrackerOptions().Check());
+  TrackerOptions o;
+  o.confirm_hits = 11;
+  expect_error(o, "confirm_hits");
+  o = {};
+  o.confirm_window = 65;
+  expect_error(o, "confirm_window");
+  o = {};
+  o.gate_chi2 = -1;
+  expect_error(o, "gate_chi2");
+  o = {};
+  o.report_coast_s = 2.0;
+  expect_error(o, "report_coast_s");
+  o = {};
+  o.classes[0].max_speed_mps = 0;
+  expect_error(o, "max_speed_mps");
+  o = {};
+  o.classes.clear();
+  expect_error(o, "classes");
+  o = {};
+  o.default_class = 1;
+  expect_error(o, "default_class");
+  o = {};
+  o.static_window_s = std::numeric_limits<double>::quiet_NaN();
+  expect_error(o, "static_window_s");
+  EXPECT_THROW(Tracker{o}, std::invalid_argument);
+}
+
+TEST(Tracker, ConfirmsAfterMOfNAndKeepsTheId) {
+  TrackerOptions o;
+  Tracker tracker(o);
+  const Eigen::Vector3d v(5.0, 0.0, 0.0);
+  TrackId id = -1;
+  for (int f = 0; f < 60; ++f) {
+    const auto out = tracker.Update(f, FrameTime(f), {Point(v * (f / kFps))});
+    if (f < o.confirm_hits - 1) {
+      EXPECT_TRUE(out.empty()) << "tentative track reported at frame " << f;
+      continue;
+    }
+    ASSERT_EQ(out.size(), 1u) << "frame " << f;
+    if (id < 0) id = out[0].id;
+    EXPECT_EQ(out[0].id, id);
+    EXPECT_EQ(out[0].status, TrackStatus::kConfirmed);
+    EXPECT_EQ(out[0].assigned_point, 0);
+  }
+  EXPECT_EQ(id, 1);
+  const auto last = tracker.AllTracks();
+  ASSERT_EQ(last.size(), 1u);
+  EXPECT_LT((last[0].velocity - v).norm(), 0.3);
+  EXPECT_EQ(tracker.stats().tracks_confirmed, 1);
+}
+
+TEST(Tracker, TimeMustNotGoBackwards) {
+  Tracker tracker;
+  tracker.Update(0, SecondsToNs(1.0), {});
+  EXPECT_THROW(tracker.Update(1, SecondsToNs(0.5), {}), std::invalid_argument);
+}
+
+TEST(Tracker, CoastsThenStopsReportingThenDeletes) {
+  TrackerOptions o;
+  o.report_coast_s = 0.3;
+  o.max_coast_s = 1.0;
+  Tracker tracker(o);
+  const Eigen::Vector3d v(0.0, 4.0, 0.0);
+  int f = 0;
+  for (; f < 30; ++f) tracker.Update(f, FrameTime(f), {Point(v * (f / kFps))});
+  const int last_seen = f - 1;
+  for (; f < 30 + 40; ++f) {
+    const auto out = tracker.Update(f, FrameTime(f), {});
+    const double since = (f - last_seen) / kFps;
+    if (since <= o.report_coast_s - 1e-9) {
+      ASSERT_EQ(out.size(), 1u) << "frame " << f;
+      EXPECT_EQ(out[0].status, TrackStatus::kCoasting);
+      // Coasting reports the prediction.
+      EXPECT_LT((out[0].position - v * (f / kFps)).norm(), 0.3);
+    } else if (since > o.report_coast_s + 1e-9) {
+      EXPECT_TRUE(out.empty()) << "frame " << f;
+    }
+    if (since > o.max_coast_s + 1e-9) {
+      EXPECT_TRUE(tracker.AllTracks().empty()) << "frame " << f;
+    }
+    if (since < o.max_coast_s - 1e-9) {
+      EXPECT_EQ(tracker.AllTracks().size(), 1u) << "frame " << f;
+    }
+  }
+}
+
+TEST(Tracker, StaticGhostIsNeverReported) {
+  TrackerOptions o;
+  o.static_window_s = 2.0;
+  Tracker tracker(o);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 0.3);
+  const Eigen::Vector3d lamp(10.0, 50.0, 6.0);
+  for (int f = 0; f < 150; ++f) {
+    const auto out = tracker.Update(f, FrameTime(f),
+                                    {Point(lamp + Eigen::Vector3d(n(rng), n(rng), n(rng)), 0.3)});
+    EXPECT_TRUE(out.empty()) << "frame " << f;
+  }
+  const auto all = tracker.AllTracks();
+  ASSERT_EQ(all.size(), 1u);  // one track absorbs the ghost's points
+  EXPECT_EQ(all[0].status, TrackStatus::kStatic);
+  EXPECT_EQ(tracker.stats().static_ghosts, 1);
+  EXPECT_EQ(tracker.stats().tracks_started, 1);
+}
+
+TEST(Tracker, StaticTrackThatStartsMovingIsConfirmed) {
+  TrackerOptions o;
+  o.static_window_s = 1.0;
+  Tracker tracker(o);
+  const Eigen::Vector3d start(0.0, 40.0, 10.0);
+  bool reported_while_static = false, reported_after = false;
+  for (int f = 0; f < 150; ++f) {
+    const double t = f / kFps;
+    const Eigen::Vector3d p = t < 2.0 ? start : start + Eigen::Vector3d(3.0 * (t - 2.0), 0, 0);
+    const auto out = tracker.Update(f, FrameTime(f), {Point(p)});
+    if (t < 2.0 && !out.empty()) reported_while_static = true;
+    if (t > 3.0 && out.size() == 1) reported_after = true;
+  }
+  EXPECT_FALSE(reported_while_static);
+  EXPECT_TRUE(reported_after);
+}
+
+TEST(Tracker, TooFastTargetIsAFalseTarget) {
+  // 26 m/s for a class limited to 20 m/s: close enough to pass the gate
+  // frame to frame, but the estimated speed exceeds the limit by more than
+  // three sigma before the track can be confirmed.
+  TrackerOptions o;
+  o.classes[0].max_speed_mps = 20.0;
+  Tracker tracker(o);
+  for (int f = 0; f < 60; ++f) {
+    const auto out =
+        tracker.Update(f, FrameTime(f), {Point(Eigen::Vector3d(26.0 * f / kFps, 50, 20))});
+    EXPECT_TRUE(out.empty()) << "frame " << f;
+  }
+  EXPECT_GT(tracker.stats().false_targets, 0);
+  EXPECT_EQ(tracker.stats().tracks_confirmed, 0);
+  // The same at 15 m/s is a drone.
+  Tracker slower(o);
+  for (int f = 0; f < 60; ++f)
+    slower.Update(f, FrameTime(f), {Point(Eigen::Vector3d(15.0 * f / kFps, 50, 20))});
+  EXPECT_EQ(slower.stats().false_targets, 0);
+  EXPECT_EQ(slower.stats().tracks_confirmed, 1);
+}
+
+TEST(Tracker, ImplausibleJumpIsNotAssigned) {
+  // With a (deliberately) enormous chi-square gate, a point 8 m off the
+  // track after 1/30 s is still refused: neither the speed nor the
+  // acceleration limit allows it. The track coasts; the point, inside the
+  // track's (huge) gate, does not seed a duplicate track either.
+  TrackerOptions o;
+  o.gate_chi2 = 1e6;
+  Tracker tracker(o);
+  const Eigen::Vector3d v(5.0, 0.0, 0.0);
+  int f = 0;
+  for (; f < 30; ++f) tracker.Update(f, FrameTime(f), {Point(v * (f / kFps))});
+  const auto out =
+      tracker.Update(f, FrameTime(f), {Point(v * (f / kFps) + Eigen::Vector3d(0, 8.0, 0))});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].status, TrackStatus::kCoasting);
+  EXPECT_GT(tracker.stats().kinematic_rejections, 0);
+  EXPECT_EQ(tracker.AllTracks().size(), 1u);
+  // Without the big gate the same point is simply outside the gate and
+  // starts a tentative track of its own.
+  Tracker normal;
+  for (f = 0; f < 30; ++f) normal.Update(f, FrameTime(f), {Point(v * (f / kFps))});
+  normal.Update(f, FrameTime(f), {Point(v * (f / kFps) + Eigen::Vector3d(0, 8.0, 0))});
+  EXPECT_EQ(normal.AllTracks().size(), 2u);
+}
+
+TEST(Tracker, BadPointsAreIgnored) {
+  Tracker tracker;
+  LocalizedPoint nan = Point(Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0));
+  LocalizedPoint negative = Point(Eigen::Vector3d(1, 2, 3));
+  negative.covariance = -Eigen::Matrix3d::Identity();
+  tracker.Update(0, 0, {nan, negative});
+  EXPECT_EQ(tracker.stats().rejected_points, 2);
+  EXPECT_TRUE(tracker.AllTracks().empty());
+}
+
+TEST(Tracker, CrossingTracksKeepTheirIdsWithGlobalAssignment) {
+  // Two targets crossing at 40 degrees 0.3 m apart, noise-free points: the
+  // tracks' velocities carry them through.
+  Tracker tracker;
+  const double a = 40.0 * 3.14159265358979 / 180.0;
+  const Eigen::Vector3d v1(8, 0, 0), v2(8 * std::cos(a), 8 * std::sin(a), 0);
+  const Eigen::Vector3d c(0, 60, 20);
+  TrackId id1 = -1, id2 = -1;
+  for (int f = 0; f < 120; ++f) {
+    const double t = f / kFps - 2.0;
+    const Eigen::Vector3d p1 = c + v1 * t, p2 = c + v2 * t + Eigen::Vector3d(0, 0, 0.3);
+    const auto out = tracker.Update(f, FrameTime(f), {Point(p2, 0.1), Point(p1, 0.1)});
+    if (out.size() != 2) continue;
+    for (const auto& s : out) {
+      const bool near1 = (s.position - p1).norm() < (s.position - p2).norm();
+      TrackId& id = near1 ? id1 : id2;
+      if (id < 0) id = s.id;
+      EXPECT_EQ(s.id, id) << "frame " << f;
+    }
+  }
+  EXPECT_GE(id1, 1);
+  EXPECT_GE(id2, 1);
+  EXPECT_NE(id1, id2);
+}
+
+TEST(Tracker, PredictExtrapolatesConfirmedTracks) {
+  Tracker tracker;
+  const Eigen::Vector3d v(3.0, -2.0, 0.5);
+  for (int f = 0; f < 60; ++f) tracker.Update(f, FrameTime(f), {Point(v * (f / kFps))});
+  const TimeNs later = FrameTime(59) + SecondsToNs(0.5);
+  const auto predictions = tracker.Predict(later);
+  ASSERT_EQ(predictions.size(), 1u);
+  EXPECT_LT((predictions[0].position - v * NsToSeconds(later)).norm(), 0.2);
+  EXPECT_LT((predictions[0].velocity - v).norm(), 0.2);
+  // The uncertainty grows with the horizon.
+  const auto now = tracker.Predict(FrameTime(59));
+  EXPECT_GT(predictions[0].position_covariance.trace(), now[0].position_covariance.trace());
+  // A class change is accepted for a live id only.
+  EXPECT_TRUE(tracker.SetTrackClass(predictions[0].id, 0));
+  EXPECT_FALSE(tracker.SetTrackClass(999, 0));
+  EXPECT_THROW(tracker.SetTrackClass(predictions[0].id, 3), std::invalid_argument);
+}
+
+TEST(Tracker, ConstantAccelerationModelFollowsAcceleratingTarget) {
+  TrackerOptions o;
+  o.motion_model = MotionModel::kConstantAcceleration;
+  Tracker tracker(o);
+  const Eigen::Vector3d a(0.0, 3.0, 0.0);
+  std::vector<TrackState> out;
+  for (int f = 0; f < 90; ++f) {
+    const double t = f / kFps;
+    out = tracker.Update(f, FrameTime(f), {Point(0.5 * a * t * t, 0.05)});
+  }
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_LT((out[0].acceleration - a).norm(), 0.8);
+  EXPECT_LT((out[0].velocity - a * (89 / kFps)).norm(), 0.3);
+}
+
+TEST(Tracker, TrackRowCarriesTheReportedState) {
+  TrackState s;
+  s.id = 4;
+  s.frame = 12;
+  s.time = SecondsToNs(0.4);
+  s.position = Eigen::Vector3d(1, 2, 3);
+  s.velocity = Eigen::Vector3d(4, 5, 6);
+  const TrackRow row = ToTrackRow(s);
+  EXPECT_EQ(row.track_id, 4);
+  EXPECT_EQ(row.frame, 12);
+  EXPECT_DOUBLE_EQ(row.t, 0.4);
+  EXPECT_EQ(row.z, 3);
+  EXPECT_EQ(row.vx, 4);
+  EXPECT_STREQ(TrackStatusName(TrackStatus::kCoasting), "coasting");
+}
+
+}  // namespace
+}  // namespace skywatch

@@ -1,0 +1,136 @@
+#include "tests/metrics/mot_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace skywatch::metrics {
+namespace {
+
+MotObject At(std::int64_t id, double x) { return {id, Eigen::Vector3d(x, 0.0, 0.0)}; }
+
+TEST(ClearMot, PerfectTrackingScoresOne) {
+  std::vector<MotFrame> frames(3);
+  for (auto& f : frames) {
+    f.truth = {At(1, 0.0), At(2, 5.0)};
+    f.hypotheses = {At(7, 0.1), At(8, 5.2)};
+  }
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.num_truth, 6);
+  EXPECT_EQ(r.matches, 6);
+  EXPECT_EQ(r.false_negatives + r.false_positives + r.id_switches, 0);
+  EXPECT_DOUBLE_EQ(r.mota, 1.0);
+  EXPECT_NEAR(r.motp_m, 0.15, 1e-12);
+  EXPECT_NEAR(r.rmse_m, std::sqrt((0.01 + 0.04) / 2), 1e-12);
+  const IdentityResult id = ComputeIdentityMetrics(frames, 1.0);
+  EXPECT_EQ(id.idtp, 6);
+  EXPECT_DOUBLE_EQ(id.idf1, 1.0);
+}
+
+TEST(ClearMot, FarHypothesisIsOneMissAndOneFalsePositive) {
+  std::vector<MotFrame> frames(1);
+  frames[0].truth = {At(1, 0.0)};
+  frames[0].hypotheses = {At(1, 1.5)};
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.false_negatives, 1);
+  EXPECT_EQ(r.false_positives, 1);
+  EXPECT_DOUBLE_EQ(r.mota, -1.0);
+  EXPECT_DOUBLE_EQ(ComputeIdentityMetrics(frames, 1.0).idf1, 0.0);
+}
+
+TEST(ClearMot, IdSwitchCountedOnceAndIdf1Halved) {
+  // One truth object; hypothesis 1 for two frames, then hypothesis 2.
+  std::vector<MotFrame> frames(4);
+  for (int k = 0; k < 4; ++k) {
+    frames[k].truth = {At(1, k)};
+    frames[k].hypotheses = {At(k < 2 ? 1 : 2, k + 0.1)};
+  }
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.id_switches, 1);
+  EXPECT_EQ(r.false_negatives, 0);
+  EXPECT_EQ(r.false_positives, 0);
+  EXPECT_DOUBLE_EQ(r.mota, 0.75);
+  const IdentityResult id = ComputeIdentityMetrics(frames, 1.0);
+  EXPECT_EQ(id.idtp, 2);
+  EXPECT_EQ(id.idfn, 2);
+  EXPECT_EQ(id.idfp, 2);
+  EXPECT_DOUBLE_EQ(id.idf1, 0.5);
+}
+
+TEST(ClearMot, SwitchAfterGapIsStillASwitch) {
+  // Matched to 1, then missed, then matched to 2: a switch (last match ever).
+  std::vector<MotFrame> frames(3);
+  frames[0].truth = {At(1, 0.0)};
+  frames[0].hypotheses = {At(1, 0.0)};
+  frames[1].truth = {At(1, 0.0)};
+  frames[2].truth = {At(1, 0.0)};
+  frames[2].hypotheses = {At(2, 0.0)};
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.id_switches, 1);
+  EXPECT_EQ(r.false_negatives, 1);
+  EXPECT_NEAR(r.mota, 1.0 - 2.0 / 3.0, 1e-12);
+}
+
+TEST(ClearMot, PreviousCorrespondenceIsKeptWhileValid) {
+  // Frame 1: hypothesis 5 is closer to B, but it was A's match and is still
+  // within the threshold of A, so A keeps it and B is a miss.
+  std::vector<MotFrame> frames(2);
+  frames[0].truth = {At(1, 0.0)};
+  frames[0].hypotheses = {At(5, 0.1)};
+  frames[1].truth = {At(1, 0.0), At(2, 0.5)};
+  frames[1].hypotheses = {At(5, 0.4)};
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.matches, 2);
+  EXPECT_EQ(r.false_negatives, 1);
+  EXPECT_EQ(r.id_switches, 0);
+  EXPECT_NEAR(r.motp_m, 0.25, 1e-12);
+}
+
+TEST(ClearMot, MatchingIsOptimalNotGreedy) {
+  // Greedy from A would take h1 (0.3) and leave B without a match.
+  std::vector<MotFrame> frames(1);
+  frames[0].truth = {At(1, 0.0), At(2, 0.6)};
+  frames[0].hypotheses = {At(11, 0.3), At(12, -0.5)};
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.matches, 2);
+  EXPECT_EQ(r.false_negatives, 0);
+  EXPECT_EQ(r.false_positives, 0);
+  EXPECT_NEAR(r.motp_m, 0.4, 1e-12);
+}
+
+TEST(IdentityMetrics, GlobalMatchingIsOptimal) {
+  // A coincides with h2 for 4 frames and with h1 for 5; B with h1 for 4.
+  // Greedy A-h1 gives IDTP 5; the optimum A-h2 + B-h1 gives 8.
+  std::vector<MotFrame> frames(9);
+  for (int k = 0; k < 4; ++k) {
+    frames[k].truth = {At(1, 0.0), At(2, 10.0)};
+    frames[k].hypotheses = {At(101, 10.0), At(102, 0.0)};
+  }
+  for (int k = 4; k < 9; ++k) {
+    frames[k].truth = {At(1, 0.0)};
+    frames[k].hypotheses = {At(101, 0.0)};
+  }
+  const IdentityResult id = ComputeIdentityMetrics(frames, 1.0);
+  EXPECT_EQ(id.idtp, 8);
+  EXPECT_EQ(id.idfn, 13 - 8);
+  EXPECT_EQ(id.idfp, 13 - 8);
+  EXPECT_NEAR(id.idf1, 16.0 / 26.0, 1e-12);
+  // CLEAR MOT on the same data: h101 switches from B to A at frame 4 but B
+  // has gone; A switches from 102 to 101: one switch.
+  EXPECT_EQ(ComputeClearMot(frames, 1.0).id_switches, 1);
+}
+
+TEST(Metrics, DuplicateIdsInAFrameAreRejected) {
+  std::vector<MotFrame> frames(1);
+  frames[0].truth = {At(1, 0.0), At(1, 3.0)};
+  EXPECT_THROW(ComputeClearMot(frames, 1.0), std::invalid_argument);
+  EXPECT_THROW(ComputeIdentityMetrics(frames, 1.0), std::invalid_argument);
+}
+
+TEST(Metrics, Rmse) {
+  EXPECT_DOUBLE_EQ(Rmse({}), 0.0);
+  EXPECT_DOUBLE_EQ(Rmse({3.0, 4.0}), std::sqrt(12.5));
+}
+
+}  // namespace
+}  // namespace skywatch::metrics
