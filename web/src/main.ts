@@ -399,6 +399,7 @@ class Console {
     if (!this.dirty) return;
     this.dirty = false;
     const { tracks, trails, t } = this.currentTracks();
+    tracks.sort((a, b) => a.id - b.id);
     const alerted = new Set<number>();
     for (const a of this.alerts.values()) if (!a.acknowledged) alerted.add(a.track_id);
     const data: SceneData = { cameras: this.cameras, zones: this.zones, tracks, trails, selected: this.selected, alertedTracks: alerted };
@@ -413,22 +414,49 @@ class Console {
     $("clock").textContent = t === null ? "t = –" : `t = ${t.toFixed(2)} s${stale ? " (no frames)" : ""}`;
   }
 
+  // Rows are kept per track id and updated in place (the list changes 10+
+  // times a second; replacing the rows would swallow clicks).
+  private trackRows = new Map<number, { tr: HTMLTableRowElement; cells: HTMLTableCellElement[] }>();
+
   private renderTrackList(tracks: Track[], alerted: Set<number>): void {
     const body = $("track-list").querySelector("tbody");
     if (!body) return;
-    const rows = tracks.map((t) => {
+    const seen = new Set<number>();
+    let before: ChildNode | null = body.firstChild;
+    for (const t of tracks) {
+      seen.add(t.id);
+      let row = this.trackRows.get(t.id);
+      if (!row) {
+        const tr = document.createElement("tr");
+        tr.dataset.trackId = String(t.id);
+        const cells = Array.from({ length: 7 }, () => tr.appendChild(document.createElement("td")));
+        cells[0].innerHTML = `<span class="swatch" style="background:${trackColor(t.id)}"></span>T${t.id}`;
+        row = { tr, cells };
+        this.trackRows.set(t.id, row);
+      }
       const e = covarianceEllipsoid(t.covariance, 1);
-      const sigma = e ? e.radii[0].toFixed(2) : "–";
-      const speed = Math.hypot(...t.velocity).toFixed(1);
-      const cls = [this.selected === t.id ? "selected" : "", alerted.has(t.id) ? "alerted" : ""].join(" ").trim();
-      return (
-        `<tr data-track-id="${t.id}" data-state="${esc(t.state)}" class="${cls}">` +
-        `<td><span class="swatch" style="background:${trackColor(t.id)}"></span>T${t.id}</td><td>${esc(t.state)}</td>` +
-        `<td>${t.position[0].toFixed(1)}</td><td>${t.position[1].toFixed(1)}</td><td>${t.position[2].toFixed(1)}</td>` +
-        `<td>${speed}</td><td>${sigma}</td></tr>`
-      );
-    });
-    body.innerHTML = rows.join("");
+      const text = [
+        t.state,
+        t.position[0].toFixed(1),
+        t.position[1].toFixed(1),
+        t.position[2].toFixed(1),
+        Math.hypot(...t.velocity).toFixed(1),
+        e ? e.radii[0].toFixed(2) : "–",
+      ];
+      text.forEach((v, i) => {
+        if (row.cells[i + 1].textContent !== v) row.cells[i + 1].textContent = v;
+      });
+      row.tr.dataset.state = t.state;
+      row.tr.classList.toggle("selected", this.selected === t.id);
+      row.tr.classList.toggle("alerted", alerted.has(t.id));
+      if (row.tr !== before) body.insertBefore(row.tr, before);
+      before = row.tr.nextSibling;
+    }
+    for (const [id, row] of this.trackRows) {
+      if (seen.has(id)) continue;
+      row.tr.remove();
+      this.trackRows.delete(id);
+    }
     $("track-empty").hidden = tracks.length > 0;
     $("track-count").textContent = String(tracks.length);
   }
@@ -442,9 +470,10 @@ class Console {
     const host = $("alert-list");
     if (list.length === 0) {
       host.innerHTML = `<div class="muted pad">No alerts.</div>`;
+      this.alertsHtml = "";
       return;
     }
-    host.innerHTML = list
+    const html = list
       .slice(0, 200)
       .map((a) => {
         const err = this.ackErrors.get(a.id);
@@ -461,7 +490,15 @@ class Console {
         );
       })
       .join("");
+    // unchanged alerts (e.g. the same one again from a reconnect snapshot):
+    // keep the elements, so a click in progress is not lost
+    if (html !== this.alertsHtml) {
+      host.innerHTML = html;
+      this.alertsHtml = html;
+    }
   }
+
+  private alertsHtml = "";
 
   private updatePlaybackUi(): void {
     const playback = this.mode === "playback" && this.recording !== null;

@@ -12,6 +12,7 @@ export class PlanView implements SceneView {
   private center: [number, number] = [0, 0];
   private scale = 4; // pixels per metre
   private fitted = false;
+  private resizeObserver: ResizeObserver;
   private userMoved = false; // after a pan or zoom the view stops following
   private drag: { x: number; y: number; cx: number; cy: number } | null = null;
 
@@ -41,6 +42,11 @@ export class PlanView implements SceneView {
       this.draw();
     });
     this.canvas.addEventListener("dblclick", () => this.fit());
+    this.resizeObserver = new ResizeObserver(() => {
+      this.resize();
+      if (!this.userMoved) this.fit();
+    });
+    this.resizeObserver.observe(host);
     this.resize();
   }
 
@@ -81,6 +87,7 @@ export class PlanView implements SceneView {
   }
 
   dispose(): void {
+    this.resizeObserver.disconnect();
     this.canvas.remove();
   }
 

@@ -58,6 +58,8 @@ export class Scene3D implements SceneView {
   private trackObjects = new Map<number, TrackObjects>();
   private staticKey = "";
   private fitted = false;
+  private userMoved = false; // orbiting/zooming by hand: resizes keep the view
+  private resizeObserver: ResizeObserver;
   private data: SceneData | null = null;
   private frame = 0;
   private labelScale = 10;
@@ -74,12 +76,18 @@ export class Scene3D implements SceneView {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
     this.controls.addEventListener("change", () => this.render());
+    this.controls.addEventListener("start", () => (this.userMoved = true));
     this.scene.add(new THREE.AmbientLight(0xffffff, 0.7));
     const sun = new THREE.DirectionalLight(0xffffff, 0.8);
     sun.position.set(100, -50, 300);
     this.scene.add(sun);
     this.scene.add(this.staticGroup);
     this.renderer.domElement.addEventListener("dblclick", () => this.fit());
+    this.resizeObserver = new ResizeObserver(() => {
+      this.resize();
+      if (!this.userMoved) this.fit();
+    });
+    this.resizeObserver.observe(host);
     this.resize();
   }
 
@@ -97,6 +105,7 @@ export class Scene3D implements SceneView {
 
   fit(): void {
     if (!this.data) return;
+    this.userMoved = false;
     const { min, max } = sceneBounds(this.data);
     const c = new THREE.Vector3((min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 3);
     const span = Math.max(max[0] - min[0], max[1] - min[1], max[2] - min[2], 20);
@@ -121,6 +130,7 @@ export class Scene3D implements SceneView {
   }
 
   dispose(): void {
+    this.resizeObserver.disconnect();
     cancelAnimationFrame(this.frame);
     this.controls.dispose();
     this.renderer.dispose();
