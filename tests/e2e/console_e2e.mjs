@@ -213,6 +213,14 @@ async function main() {
     }
     const trackS = (Date.now() - loginAt) / 1000;
     check(`>= 2 confirmed tracks within ${o.trackTimeout} s`, nTracks >= 2, `${nTracks} shown after ${trackS.toFixed(1)} s`);
+    if (nTracks > 0) {
+      // rows are live (10+ updates a second): a click must still select
+      const row = confirmed.first();
+      const id = await row.getAttribute("data-track-id");
+      await row.click({ timeout: 5000 });
+      const selected = await page.locator(`#track-list tbody tr[data-track-id="${id}"].selected`).count();
+      check("clicking a track row selects it", selected === 1, `track ${id}`);
+    }
     const connState = await page.getAttribute("#conn-state", "data-state");
     check("WebSocket live", connState === "live", `state ${connState}`);
 
