@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <thread>
 
 #include "engine/pipeline/pipeline.h"
 
@@ -82,6 +83,62 @@ BENCHMARK(BM_PipelineMachinery)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
+
+// Real-time shape: cameras paced at `fps` with the live policies (capture and
+// frame sets drop the oldest), trivial stages. Reports the latency from the
+// first frame's arrival to the end of the sink, and the sets delivered.
+void BM_PipelineLiveLatency(benchmark::State& state) {
+  const int cameras = static_cast<int>(state.range(0));
+  const int size = static_cast<int>(state.range(1));
+  const double fps = static_cast<double>(state.range(2));
+  const int frames = static_cast<int>(state.range(3));
+  const cv::Mat pattern(size, size, CV_8UC1, cv::Scalar(17));
+  PipelineStats last;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<FrameSource>> sources;
+    const TimeNs t0 = SteadyNowNs() + 50'000'000;
+    const TimeNs period = static_cast<TimeNs>(1e9 / fps);
+    for (int c = 0; c < cameras; ++c) {
+      auto next = std::make_shared<std::int64_t>(0);
+      sources.push_back(std::make_unique<CallbackSource>(
+          [next, &pattern, frames, t0, period](std::chrono::milliseconds) {
+            if (*next >= frames) return GrabResult::End();
+            // A shared trigger: frame k is exposed at t0 + k * period.
+            const TimeNs due = t0 + *next * period;
+            const TimeNs now = SteadyNowNs();
+            if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+            Frame f;
+            f.frame_id = (*next)++;
+            f.time = f.frame_id * period;
+            f.image = pattern.clone();
+            return GrabResult::Of(std::move(f));
+          }));
+    }
+    PipelineOptions o;
+    o.acquisition.sync.mode = SyncMode::kFrameId;
+    PipelineStages<Det, int> stages;
+    stages.detect = [](const Frame& f) { return Det{f.image.at<std::uint8_t>(0, 0)}; };
+    stages.fuse = [](const DetectedSet<Det>& s) { return s.frames.Count(); };
+    stages.sink = [](const DetectedSet<Det>&, int&) {};
+    Pipeline<Det, int> pipeline(std::move(sources), o, stages);
+    pipeline.Start();
+    pipeline.Wait();
+    last = pipeline.Stats();
+  }
+  state.counters["sets"] = static_cast<double>(last.frame_sets);
+  state.counters["complete"] = static_cast<double>(last.complete_sets);
+  state.counters["dropped"] = static_cast<double>(last.dropped_sets);
+  state.counters["sets_per_s"] = last.frame_sets_per_s;
+  state.counters["latency_mean_ms"] = last.latency.mean_ms;
+  state.counters["latency_p99_ms"] = last.latency.p99_ms;
+  state.counters["sync_wait_p99_ms"] = last.stages[static_cast<size_t>(cameras)].timing.p99_ms;
+}
+BENCHMARK(BM_PipelineLiveLatency)
+    ->ArgNames({"cameras", "size", "fps", "frames"})
+    ->Args({4, 1024, 30, 150})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 // The bounded queue alone: push + pop of a small item across two threads.
 void BM_BoundedQueueHandoff(benchmark::State& state) {
