@@ -121,7 +121,7 @@ void Acquisition::SetState(int c, CameraState state, const std::string& reason) 
     std::lock_guard<std::mutex> lock(camera.mutex);
     if (camera.state == state) return;
     if (state == CameraState::kDown) ++camera.faults;
-    if (!reason.empty()) camera.last_error = reason;
+    if (state == CameraState::kDown) camera.last_error = reason;
     camera.state = state;
   }
   {

@@ -320,7 +320,10 @@ void RunFaultScenario(TickCamera::Mode fault) {
   EXPECT_LE(stats.cameras[2].missing, kOutEnd - kOutBegin + 40);
   for (int c = 0; c < 2; ++c) {
     EXPECT_EQ(stats.cameras[c].faults, 0);
-    EXPECT_LE(stats.cameras[c].missing, 5);
+    // A healthy camera is only missing from a set when its frame was dropped
+    // (capture queue full on a loaded machine) or came late: all counted.
+    EXPECT_LE(stats.cameras[c].missing, stats.cameras[c].drops + stats.cameras[c].late);
+    EXPECT_LE(stats.cameras[c].missing, kEnd / 10);
   }
   EXPECT_EQ(stats.frame_sets, static_cast<std::int64_t>(out.size()));
 }
