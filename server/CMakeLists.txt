@@ -1,5 +1,14 @@
 # The application layer: the `skywatch` command line (cli/) and, later, the
 # HTTP/WebSocket server. It talks to the engine through its public headers.
+
+# The appliance's HTTP/WebSocket server (docs/server.md): it talks to the
+# engine only through engine/events (typed events) and persists through db/.
+find_package(Boost 1.74 REQUIRED)
+skywatch_library(server
+  SOURCES api.cc auth.cc demo_engine.cc event_json.cc http_server.cc hub.cc serve.cc
+          static_files.cc
+  DEPS skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+
 add_executable(skywatch
   cli/main.cc
   cli/cli_common.cc
@@ -12,9 +21,13 @@ add_executable(skywatch
   cli/cmd_bench.cc)
 target_compile_options(skywatch PRIVATE ${SKYWATCH_WARNINGS})
 target_include_directories(skywatch PRIVATE ${SKYWATCH_SOURCE_ROOT})
-target_link_libraries(skywatch PRIVATE CLI11::CLI11 skywatch::io)
+target_link_libraries(skywatch PRIVATE CLI11::CLI11 skywatch::io skywatch::server)
 foreach(optional_module sim localization tracking detection calibration pipeline guidance)
   if(TARGET skywatch_${optional_module})
     target_link_libraries(skywatch PRIVATE skywatch::${optional_module})
   endif()
 endforeach()
+
+skywatch_benchmark(server_benchmark
+  SOURCES server_benchmark.cc ../tests/server/test_client.cc
+  DEPS skywatch::server)

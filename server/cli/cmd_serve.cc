@@ -1,20 +1,21 @@
 #include "server/cli/commands.h"
+#include "server/serve.h"
 
 namespace skywatch::cli {
 
 void AddServeCommand(CLI::App& app, Action* run) {
   auto* cmd = app.add_subcommand(
       "serve", "Run the appliance: pipeline + HTTP/WebSocket server + web console");
-  auto config = std::make_shared<std::string>();
-  auto db = std::make_shared<std::string>("skywatch.db");
-  auto listen = std::make_shared<std::string>("127.0.0.1:8080");
-  cmd->add_option("--config", *config,
+  auto options = std::make_shared<server::ServeOptions>();
+  cmd->add_option("--config", options->config,
                   "Site configuration (JSON); without it the built-in demo site runs");
-  cmd->add_option("--db", *db, "SQLite database file")->capture_default_str();
-  cmd->add_option("--listen", *listen, "Address and port to listen on")->capture_default_str();
-  cmd->callback([run] {
-    *run = [] { return NotImplemented("serve", "the server is not built yet: issue 9"); };
-  });
+  cmd->add_option("--db", options->db, "SQLite database file")->capture_default_str();
+  cmd->add_option("--listen", options->listen, "Address and port to listen on")
+      ->capture_default_str();
+  cmd->add_option("--web", options->web, "Folder with the web console's static files");
+  cmd->add_option("--token-file", options->token_file,
+                  "Where the first start writes the admin token (default: <db>.admin-token)");
+  cmd->callback([run, options] { *run = [options] { return server::RunServe(*options); }; });
 }
 
 }  // namespace skywatch::cli

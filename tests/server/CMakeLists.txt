@@ -1,1 +1,10 @@
-# Server tests over real sockets (docs/server.md).
+# Server tests over real sockets on 127.0.0.1 (docs/server.md).
+add_library(skywatch_server_testing STATIC test_client.cc)
+target_include_directories(skywatch_server_testing PUBLIC ${SKYWATCH_SOURCE_ROOT})
+target_link_libraries(skywatch_server_testing PUBLIC skywatch::server)
+
+skywatch_test(server_test
+  SOURCES server_test.cc stream_test.cc event_bus_test.cc openapi_test.cc
+  DEPS skywatch_server_testing skywatch::server)
+target_compile_definitions(server_test PRIVATE
+  SKYWATCH_OPENAPI="${SKYWATCH_SOURCE_ROOT}/docs/openapi.yaml")

@@ -1,0 +1,552 @@
+# Skywatch HTTP API (served by `skywatch serve`). The contract's table is in
+# ../../shared/spec/interfaces.md; this file describes every route the server
+# has. tests/server/openapi_test.cc checks real responses against it, so keep
+# it in the YAML subset that test reads: block mappings and sequences, flow
+# lists of plain words, one-line scalars, no anchors.
+openapi: "3.0.3"
+info:
+  title: Skywatch appliance API
+  version: "1"
+  description: "JSON over HTTP/1.1 under /api/v1. Errors are {\"error\": \"...\"} with a 4xx/5xx status."
+servers:
+  - url: /api/v1
+security:
+  - bearer: []
+paths:
+  /health:
+    get:
+      summary: Server and engine health; no token needed.
+      security: []
+      responses:
+        "200":
+          description: Health
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Health"
+  /tracks:
+    get:
+      summary: The live confirmed tracks of the newest frame set.
+      responses:
+        "200":
+          description: Live tracks
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/Track"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /tracks/history:
+    get:
+      summary: Stored track points with from <= t <= to (rig clock seconds), ordered by t.
+      parameters:
+        - name: from
+          in: query
+          required: true
+          schema:
+            type: number
+        - name: to
+          in: query
+          required: true
+          schema:
+            type: number
+        - name: id
+          in: query
+          required: false
+          schema:
+            type: integer
+        - name: limit
+          in: query
+          required: false
+          description: At most this many points (and never more than the server's cap).
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: Track points
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/Track"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /alerts:
+    get:
+      summary: Alerts, newest first.
+      responses:
+        "200":
+          description: Alerts
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/Alert"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /alerts/{id}/ack:
+    post:
+      summary: Acknowledge an alert (operator or admin).
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The acknowledged alert
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Alert"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
+        "409":
+          description: Already acknowledged
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /rig:
+    get:
+      summary: The active camera layout, in the rig file format, exactly as it was stored. Header X-Rig-Version names the version.
+      responses:
+        "200":
+          description: rig.json
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Rig"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+    put:
+      summary: Store a new rig version and make it active (admin). Validated with the engine's rig parser; a bad rig is 400 with the parser's message.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/Rig"
+      responses:
+        "200":
+          description: Stored
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [version, cameras, active]
+                properties:
+                  version:
+                    type: integer
+                  cameras:
+                    type: integer
+                  active:
+                    type: boolean
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "413":
+          description: Body larger than the server's limit (1 MiB by default)
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /rig/versions:
+    get:
+      summary: Every stored rig version, oldest first.
+      responses:
+        "200":
+          description: Versions
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  type: object
+                  required: [version, active, changed_by, changed_at]
+                  properties:
+                    version:
+                      type: integer
+                    active:
+                      type: boolean
+                    changed_by:
+                      type: string
+                    changed_at:
+                      type: number
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /stream:
+    get:
+      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
+      parameters:
+        - name: access_token
+          in: query
+          required: false
+          schema:
+            type: string
+      responses:
+        "101":
+          description: Switching protocols (WebSocket)
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "426":
+          description: A plain GET without the WebSocket upgrade
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /metrics:
+    get:
+      summary: Prometheus text exposition (per-stage times, fps, drops, clients, tracks, store).
+      responses:
+        "200":
+          description: Metrics
+          content:
+            text/plain:
+              schema:
+                type: string
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /tokens:
+    get:
+      summary: Every token's id, role and label (never the secret); admin.
+      responses:
+        "200":
+          description: Tokens
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/TokenInfo"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+    post:
+      summary: Create a token; the secret is in this response only (admin).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [role]
+              properties:
+                role:
+                  type: string
+                  enum: [viewer, operator, admin]
+                label:
+                  type: string
+      responses:
+        "201":
+          description: Created
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, token, role, label]
+                properties:
+                  id:
+                    type: integer
+                  token:
+                    type: string
+                  role:
+                    type: string
+                    enum: [viewer, operator, admin]
+                  label:
+                    type: string
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+  /tokens/{id}:
+    delete:
+      summary: Revoke a token (admin).
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: Revoked
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, revoked]
+                properties:
+                  id:
+                    type: integer
+                  revoked:
+                    type: boolean
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /audit:
+    get:
+      summary: The audit log of operator actions, newest first (admin).
+      responses:
+        "200":
+          description: Entries
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  type: object
+                  required: [id, at, actor, action, detail]
+                  properties:
+                    id:
+                      type: integer
+                    at:
+                      type: number
+                    actor:
+                      type: string
+                    action:
+                      type: string
+                    detail:
+                      type: string
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  responses:
+    BadRequest:
+      description: Bad input; the message names the parameter or JSON path
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+    Unauthorized:
+      description: No token, or an invalid or revoked one
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+    Forbidden:
+      description: The token's role may not do this
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+    NotFound:
+      description: No such object
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+  schemas:
+    Error:
+      type: object
+      required: [error]
+      properties:
+        error:
+          type: string
+    Vector3:
+      type: array
+      minItems: 3
+      maxItems: 3
+      items:
+        type: number
+    Track:
+      type: object
+      required: [id, t, position, velocity, covariance, state]
+      properties:
+        id:
+          type: integer
+        t:
+          type: number
+          description: Rig clock seconds
+        position:
+          $ref: "#/components/schemas/Vector3"
+        velocity:
+          $ref: "#/components/schemas/Vector3"
+        covariance:
+          type: array
+          description: Position covariance, row-major, square metres
+          minItems: 9
+          maxItems: 9
+          items:
+            type: number
+        state:
+          type: string
+    Tracks:
+      type: object
+      description: WebSocket message of type tracks, one per frame set
+      required: [type, t, frame, seq, tracks]
+      properties:
+        type:
+          type: string
+          enum: [tracks]
+        t:
+          type: number
+        frame:
+          type: integer
+        seq:
+          type: integer
+          description: Increases by one per frame the server sent to anyone; a gap means this client skipped frames
+        tracks:
+          type: array
+          items:
+            $ref: "#/components/schemas/Track"
+    Alert:
+      type: object
+      required: [id, t, kind, track_id, zone, message, acknowledged]
+      properties:
+        id:
+          type: integer
+        t:
+          type: number
+        kind:
+          type: string
+        track_id:
+          type: integer
+        zone:
+          type: string
+        message:
+          type: string
+        acknowledged:
+          type: boolean
+        acknowledged_by:
+          type: string
+        acknowledged_at:
+          type: number
+    CameraHealth:
+      type: object
+      required: [id, state, fps, drops, last_frame_age_s]
+      properties:
+        id:
+          type: string
+        state:
+          type: string
+        fps:
+          type: number
+        drops:
+          type: integer
+        last_frame_age_s:
+          type: number
+    Health:
+      type: object
+      required: [status, cameras, fps, stages, engine, warnings, clients, store]
+      properties:
+        status:
+          type: string
+          enum: [ok, warning]
+          description: warning when the store has a problem (disk nearly full, points not stored)
+        cameras:
+          type: array
+          items:
+            $ref: "#/components/schemas/CameraHealth"
+        fps:
+          type: number
+        stages:
+          type: array
+          items:
+            type: object
+            required: [stage, mean_ms, p99_ms]
+            properties:
+              stage:
+                type: string
+              mean_ms:
+                type: number
+              p99_ms:
+                type: number
+        engine:
+          type: string
+          enum: [none, running, stale]
+        warnings:
+          type: array
+          items:
+            type: string
+        clients:
+          type: integer
+        store:
+          type: object
+          required: [queued_points, written_points, dropped_points, db_bytes, disk_free_bytes]
+          properties:
+            queued_points:
+              type: integer
+            written_points:
+              type: integer
+            dropped_points:
+              type: integer
+            db_bytes:
+              type: integer
+            disk_free_bytes:
+              type: integer
+    Calibration:
+      type: object
+      required: [t, stage, progress, message]
+      properties:
+        t:
+          type: number
+        stage:
+          type: string
+        progress:
+          type: number
+        message:
+          type: string
+    Rig:
+      type: object
+      description: The rig file format of the spec
+      required: [cameras]
+      properties:
+        version:
+          type: integer
+        cameras:
+          type: array
+          items:
+            type: object
+            required: [id, model, width, height, intrinsics]
+            properties:
+              id:
+                type: string
+              model:
+                type: string
+              width:
+                type: integer
+              height:
+                type: integer
+    TokenInfo:
+      type: object
+      required: [id, role, label, created_at, revoked]
+      properties:
+        id:
+          type: integer
+        role:
+          type: string
+        label:
+          type: string
+        created_at:
+          type: number
+        revoked:
+          type: boolean

@@ -1,0 +1,37 @@
+#pragma once
+// Counters the server keeps for GET /api/v1/metrics (Prometheus text). Plain
+// atomics: incremented on any thread, read when the metrics are rendered.
+#include <atomic>
+#include <cstdint>
+
+namespace skywatch::server {
+
+struct Metrics {
+  std::atomic<std::int64_t> http_requests{0};
+  std::atomic<std::int64_t> http_responses_2xx{0};
+  std::atomic<std::int64_t> http_responses_4xx{0};
+  std::atomic<std::int64_t> http_responses_5xx{0};
+  std::atomic<std::int64_t> http_malformed{0};  // parse errors, body too large
+  std::atomic<std::int64_t> ws_clients{0};      // gauge
+  std::atomic<std::int64_t> ws_messages_sent{0};
+  std::atomic<std::int64_t> ws_tracks_replaced{0};  // "latest wins" drops
+  std::atomic<std::int64_t> ws_closed_slow{0};
+  std::atomic<std::int64_t> ws_bad_frames{0};
+  std::atomic<std::int64_t> track_updates{0};
+  std::atomic<std::int64_t> health_updates{0};
+  std::atomic<std::int64_t> alerts{0};
+  std::atomic<std::int64_t> calibration_updates{0};
+  std::atomic<std::int64_t> events_coalesced{0};  // bus events replaced before the hub ran
+
+  void CountStatus(int status) {
+    if (status < 400) {
+      ++http_responses_2xx;
+    } else if (status < 500) {
+      ++http_responses_4xx;
+    } else {
+      ++http_responses_5xx;
+    }
+  }
+};
+
+}  // namespace skywatch::server

@@ -1,0 +1,92 @@
+#include "server/serve.h"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include "db/store.h"
+#include "engine/core/error.h"
+#include "engine/events/events.h"
+#include "server/demo_engine.h"
+#include "server/http_server.h"
+
+namespace skywatch::server {
+
+namespace net = boost::asio;
+
+int RunServe(const ServeOptions& options) {
+  if (!options.config.empty()) {
+    throw InputError("serve --config " + options.config +
+                     ": site configurations are not supported yet (issue 8); run without "
+                     "--config for the demo site");
+  }
+  ServerOptions server_options;
+  ParseListenAddress(options.listen, "--listen", &server_options);
+  server_options.web_root = options.web;
+
+  db::SqliteStoreOptions store_options;
+  store_options.path = options.db;
+  auto store = db::OpenSqliteStore(store_options);
+  events::EventBus bus;
+
+  const char* env_token = std::getenv("SKYWATCH_ADMIN_TOKEN");
+  std::optional<std::string> admin_token;
+  if (env_token != nullptr && env_token[0] != '\0') admin_token = std::string(env_token);
+  Server server(server_options, *store, bus, admin_token);
+
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const std::string token_file =
+      !options.token_file.empty() ? options.token_file
+                                  : (options.db == ":memory:" ? std::string("skywatch.admin-token")
+                                                              : options.db + ".admin-token");
+  if (admin_token) {
+    std::cerr << "skywatch serve: admin token from SKYWATCH_ADMIN_TOKEN\n";
+  } else if (const auto written = server.auth().EnsureAdminToken(token_file, now)) {
+    std::cerr << "skywatch serve: created an admin token, written to " << *written << "\n";
+  }
+
+  server.Start();
+  std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
+            << server.port() << " (database " << options.db << ")\n";
+  auto engine = StartDemoEngine(bus);
+
+  // Retention once a minute, on the rig clock of the newest live data (track
+  // times are rig-clock seconds, not wall-clock).
+  net::io_context main_ioc;
+  net::signal_set signals(main_ioc, SIGINT, SIGTERM);
+  net::steady_timer retention(main_ioc);
+  db::RetentionPolicy policy;
+  std::function<void()> schedule_retention = [&] {
+    retention.expires_after(std::chrono::minutes(1));
+    retention.async_wait([&](boost::system::error_code ec) {
+      if (ec) return;
+      const auto tracks = server.hub().LiveTracks();
+      if (!tracks.empty()) {
+        try {
+          store->ApplyRetention(policy, tracks.front().value("t", 0.0));
+        } catch (const std::exception& e) {
+          std::cerr << "skywatch serve: retention failed: " << e.what() << "\n";
+        }
+      }
+      schedule_retention();
+    });
+  };
+  schedule_retention();
+  signals.async_wait([&](boost::system::error_code, int signal) {
+    std::cerr << "skywatch serve: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ", stopping\n";
+    retention.cancel();
+  });
+  main_ioc.run();
+
+  engine.reset();  // the engine first: nothing is published after this
+  server.Stop();
+  store->Flush();
+  std::cerr << "skywatch serve: stopped\n";
+  return 0;
+}
+
+}  // namespace skywatch::server

@@ -1,0 +1,398 @@
+// docs/openapi.yaml against the real server: every documented operation is a
+// route of the server and the other way round, and real responses (status
+// codes, required fields, types) match what the document says.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "tests/server/server_fixture.h"
+
+namespace skywatch::server::testing {
+namespace {
+
+using nlohmann::json;
+
+// ---- the YAML subset docs/openapi.yaml is written in ---------------------------
+// Block mappings and sequences by indentation, quoted or plain one-line
+// scalars, flow lists of words ([a, b]), '#' comments. Anything else throws.
+class MiniYaml {
+ public:
+  static json Parse(const std::string& text) {
+    MiniYaml y;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      const auto first = line.find_first_not_of(' ');
+      if (first == std::string::npos || line[first] == '#') continue;
+      if (line.find('\t') != std::string::npos) throw std::runtime_error("tab in YAML: " + line);
+      y.lines_.push_back({static_cast<int>(first), line.substr(first)});
+    }
+    std::size_t i = 0;
+    json root = y.Block(i, 0);
+    if (i != y.lines_.size()) throw std::runtime_error("YAML: unparsed line " + y.lines_[i].text);
+    return root;
+  }
+
+ private:
+  struct Line {
+    int indent;
+    std::string text;
+  };
+
+  static json Scalar(std::string s) {
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    if (s.empty()) return nullptr;
+    if (s[0] == '"') {
+      std::string out;
+      std::size_t i = 1;
+      for (; i < s.size() && s[i] != '"'; ++i) {
+        if (s[i] == '\\' && i + 1 < s.size()) ++i;
+        out.push_back(s[i]);
+      }
+      if (i >= s.size()) throw std::runtime_error("YAML: unterminated string " + s);
+      return out;
+    }
+    if (s[0] == '\'') return s.substr(1, s.rfind('\'') - 1);
+    if (s[0] == '[') {
+      json list = json::array();
+      std::stringstream items(s.substr(1, s.rfind(']') - 1));
+      for (std::string item; std::getline(items, item, ',');) {
+        const auto b = item.find_first_not_of(' ');
+        if (b != std::string::npos) list.push_back(Scalar(item.substr(b)));
+      }
+      return list;
+    }
+    const auto comment = s.find(" #");
+    if (comment != std::string::npos) s = s.substr(0, comment);
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    if (s == "true") return true;
+    if (s == "false") return false;
+    char* end = nullptr;
+    const double number = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() + s.size() && s.find_first_of("0123456789") == 0) {
+      return s.find('.') == std::string::npos ? json(static_cast<long>(number)) : json(number);
+    }
+    return s;
+  }
+
+  // "key: value" -> key, rest; throws if not a mapping line.
+  static std::pair<std::string, std::string> KeyValue(const std::string& text) {
+    std::string key;
+    std::size_t colon;
+    if (text[0] == '"') {
+      const auto close = text.find('"', 1);
+      key = text.substr(1, close - 1);
+      colon = close + 1;
+    } else {
+      colon = text.find(": ");
+      if (colon == std::string::npos && text.back() == ':') colon = text.size() - 1;
+      if (colon == std::string::npos) throw std::runtime_error("YAML: expected key: " + text);
+      key = text.substr(0, colon);
+    }
+    if (colon >= text.size() || text[colon] != ':') throw std::runtime_error("YAML: " + text);
+    std::string rest = colon + 1 < text.size() ? text.substr(colon + 1) : "";
+    const auto b = rest.find_first_not_of(' ');
+    return {key, b == std::string::npos ? "" : rest.substr(b)};
+  }
+
+  static bool IsItem(const std::string& text) { return text == "-" || text.rfind("- ", 0) == 0; }
+
+  json Block(std::size_t& i, int indent) {
+    if (i < lines_.size() && IsItem(lines_[i].text)) return Sequence(i, indent);
+    json map = json::object();
+    while (i < lines_.size() && lines_[i].indent == indent && !IsItem(lines_[i].text)) {
+      const auto [key, value] = KeyValue(lines_[i].text);
+      ++i;
+      if (!value.empty()) {
+        map[key] = Scalar(value);
+      } else if (i < lines_.size() && lines_[i].indent > indent) {
+        map[key] = Block(i, lines_[i].indent);
+      } else if (i < lines_.size() && lines_[i].indent == indent && IsItem(lines_[i].text)) {
+        map[key] = Sequence(i, indent);
+      } else {
+        map[key] = nullptr;
+      }
+    }
+    if (i < lines_.size() && lines_[i].indent > indent) {
+      throw std::runtime_error("YAML: bad indentation at " + lines_[i].text);
+    }
+    return map;
+  }
+
+  json Sequence(std::size_t& i, int indent) {
+    json list = json::array();
+    while (i < lines_.size() && lines_[i].indent == indent && IsItem(lines_[i].text)) {
+      const std::string rest = lines_[i].text.size() > 2 ? lines_[i].text.substr(2) : "";
+      if (rest.empty()) {
+        ++i;
+        list.push_back(Block(i, lines_[i].indent));
+      } else if (rest[0] != '"' && rest[0] != '[' &&
+                 (rest.find(": ") != std::string::npos || rest.back() == ':')) {
+        lines_[i] = {indent + 2, rest};  // "- key: v" opens a mapping at indent + 2
+        list.push_back(Block(i, indent + 2));
+      } else {
+        list.push_back(Scalar(rest));
+        ++i;
+      }
+    }
+    return list;
+  }
+
+  std::vector<Line> lines_;
+};
+
+// ---- a JSON-schema subset: type, required, properties, items, enum, $ref -----
+class Validator {
+ public:
+  explicit Validator(const json& spec) : spec_(spec) {}
+
+  const json& Resolve(const json& node) const {
+    if (!node.contains("$ref")) return node;
+    std::string ref = node["$ref"];  // "#/components/schemas/X"
+    const json* target = &spec_;
+    std::stringstream parts(ref.substr(2));
+    for (std::string part; std::getline(parts, part, '/');) target = &target->at(part);
+    return Resolve(*target);
+  }
+
+  void Check(const json& schema_in, const json& value, const std::string& where,
+             std::vector<std::string>* errors) const {
+    const json& schema = Resolve(schema_in);
+    const std::string type = schema.value("type", "");
+    const auto fail = [&](const std::string& what) { errors->push_back(where + ": " + what); };
+    if (type == "object" && !value.is_object()) return fail("expected an object");
+    if (type == "array" && !value.is_array()) return fail("expected an array");
+    if (type == "string" && !value.is_string()) return fail("expected a string");
+    if (type == "number" && !value.is_number()) return fail("expected a number");
+    if (type == "integer" && !value.is_number_integer()) return fail("expected an integer");
+    if (type == "boolean" && !value.is_boolean()) return fail("expected a boolean");
+    if (schema.contains("enum")) {
+      bool found = false;
+      for (const auto& e : schema["enum"]) found = found || e == value;
+      if (!found) fail("not one of " + schema["enum"].dump() + ": " + value.dump());
+    }
+    if (schema.contains("minItems") && value.is_array() &&
+        value.size() < schema["minItems"].get<std::size_t>()) {
+      fail("too few items");
+    }
+    if (schema.contains("maxItems") && value.is_array() &&
+        value.size() > schema["maxItems"].get<std::size_t>()) {
+      fail("too many items");
+    }
+    if (value.is_object() && schema.contains("required")) {
+      for (const auto& key : schema["required"]) {
+        if (!value.contains(key.get<std::string>())) fail("missing required " + key.dump());
+      }
+    }
+    if (value.is_object() && schema.contains("properties")) {
+      const json& properties = schema["properties"];
+      for (auto it = properties.begin(); it != properties.end(); ++it) {
+        if (value.contains(it.key()))
+          Check(it.value(), value[it.key()], where + "." + it.key(), errors);
+      }
+    }
+    if (value.is_array() && schema.contains("items")) {
+      for (std::size_t k = 0; k < value.size(); ++k) {
+        Check(schema["items"], value[k], where + "[" + std::to_string(k) + "]", errors);
+      }
+    }
+  }
+
+ private:
+  const json& spec_;
+};
+
+json LoadSpec() {
+  std::ifstream in(SKYWATCH_OPENAPI);
+  std::stringstream text;
+  text << in.rdbuf();
+  return MiniYaml::Parse(text.str());
+}
+
+TEST(MiniYaml, ParsesTheSubset) {
+  const json j = MiniYaml::Parse(
+      "# c\na: 1\nb:\n  c: \"x: y\"\n  d: [p, q]\nl:\n  - k: v\n    m: 2.5\n  - plain\n"
+      "\"200\":\n  e: true\n");
+  EXPECT_EQ(j["a"], 1);
+  EXPECT_EQ(j["b"]["c"], "x: y");
+  EXPECT_EQ(j["b"]["d"], (json{"p", "q"}));
+  EXPECT_EQ(j["l"][0]["m"], 2.5);
+  EXPECT_EQ(j["l"][1], "plain");
+  EXPECT_EQ(j["200"]["e"], true);
+  EXPECT_THROW(MiniYaml::Parse("a:\n  b: 1\n    c: 2\n"), std::runtime_error);
+}
+
+TEST(OpenApi, EveryRouteIsDocumentedAndEveryDocumentedRouteExists) {
+  const json spec = LoadSpec();
+  TestServer s;
+  std::set<std::string> server_ops, doc_ops;
+  for (const auto& r : s.server->api().Routes()) server_ops.insert(r.method + " " + r.path);
+  for (const auto& [path, ops] : spec["paths"].items()) {
+    for (const auto& [method, op] : ops.items()) {
+      std::string upper = method;
+      for (auto& c : upper) c = static_cast<char>(std::toupper(c));
+      doc_ops.insert(upper + " " + path);
+      const bool open = op.contains("security") && op["security"].empty();
+      const auto route =
+          std::find_if(s.server->api().Routes().begin(), s.server->api().Routes().end(),
+                       [&](const RouteInfo& r) { return r.method == upper && r.path == path; });
+      if (route != s.server->api().Routes().end()) {
+        EXPECT_EQ(open, route->min_role == Role::kNone) << upper << " " << path;
+      }
+    }
+  }
+  EXPECT_EQ(server_ops, doc_ops);
+}
+
+TEST(OpenApi, RealResponsesMatchTheDocument) {
+  const json spec = LoadSpec();
+  const Validator validator(spec);
+  ServerOptions options;
+  options.body_limit = 16 << 10;  // small, so that a 413 needs only a small request
+  TestServer s(options);
+  // Some data, so that arrays are not empty and every schema is exercised.
+  s.bus.Publish(MakeTracks(5, 2));
+  events::HealthUpdate health;
+  health.fps = 20;
+  health.cameras = {{"cam1", "ok", 20, 0, 0.05}};
+  health.stages = {{"track", 1.0, 2.0}};
+  s.bus.Publish(health);
+  events::Alert alert;
+  alert.kind = "zone_entry";
+  alert.track_id = 1;
+  alert.zone = "z";
+  s.bus.Publish(alert);
+  HttpClient client(s.port());
+  ASSERT_TRUE(WaitFor([&] {
+    return client.Get("/api/v1/alerts", s.viewer).Json().size() == 1 &&
+           client.Get("/api/v1/health").Json()["engine"] == "running";
+  }));
+  s.store->Flush();
+  const std::string rig =
+      R"({"version": 1, "cameras": [{"id": "cam1", "model": "pinhole", "width": 640,
+          "height": 480, "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240}}]})";
+
+  struct Call {
+    std::string method, doc_path, target, token, body;
+  };
+  const std::string v = s.viewer, o = s.op, a = s.admin;
+  const std::vector<Call> calls = {
+      {"get", "/health", "/health", "", ""},
+      {"get", "/tracks", "/tracks", v, ""},
+      {"get", "/tracks", "/tracks", "", ""},
+      {"get", "/tracks/history", "/tracks/history?from=0&to=100", v, ""},
+      {"get", "/tracks/history", "/tracks/history?from=0&to=100&id=2&limit=3", v, ""},
+      {"get", "/tracks/history", "/tracks/history?from=x", v, ""},
+      {"get", "/tracks/history", "/tracks/history?from=0&to=1", "", ""},
+      {"get", "/alerts", "/alerts", v, ""},
+      {"get", "/alerts", "/alerts", "", ""},
+      {"post", "/alerts/{id}/ack", "/alerts/1/ack", v, ""},
+      {"post", "/alerts/{id}/ack", "/alerts/1/ack", o, ""},
+      {"post", "/alerts/{id}/ack", "/alerts/1/ack", o, ""},
+      {"post", "/alerts/{id}/ack", "/alerts/77/ack", o, ""},
+      {"post", "/alerts/{id}/ack", "/alerts/1/ack", "", ""},
+      {"get", "/rig", "/rig", v, ""},
+      {"put", "/rig", "/rig", a, rig},
+      {"put", "/rig", "/rig", a, "{}"},
+      {"put", "/rig", "/rig", o, rig},
+      {"put", "/rig", "/rig", "", rig},
+      {"put", "/rig", "/rig", a, std::string(20 << 10, ' ')},
+      {"get", "/rig", "/rig", v, ""},
+      {"get", "/rig", "/rig", "", ""},
+      {"get", "/rig/versions", "/rig/versions", v, ""},
+      {"get", "/rig/versions", "/rig/versions", "", ""},
+      {"get", "/stream", "/stream", v, ""},
+      {"get", "/stream", "/stream", "", ""},
+      {"get", "/metrics", "/metrics", v, ""},
+      {"get", "/metrics", "/metrics", "", ""},
+      {"get", "/tokens", "/tokens", a, ""},
+      {"get", "/tokens", "/tokens", v, ""},
+      {"get", "/tokens", "/tokens", "", ""},
+      {"post", "/tokens", "/tokens", a, R"({"role": "viewer", "label": "x"})"},
+      {"post", "/tokens", "/tokens", a, R"({"role": 5})"},
+      {"post", "/tokens", "/tokens", o, R"({"role": "viewer"})"},
+      {"post", "/tokens", "/tokens", "", R"({"role": "viewer"})"},
+      {"delete", "/tokens/{id}", "/tokens/4", a, ""},
+      {"delete", "/tokens/{id}", "/tokens/4", a, ""},
+      {"delete", "/tokens/{id}", "/tokens/1", o, ""},
+      {"delete", "/tokens/{id}", "/tokens/1", "", ""},
+      {"get", "/audit", "/audit", a, ""},
+      {"get", "/audit", "/audit", o, ""},
+      {"get", "/audit", "/audit", "", ""},
+  };
+  std::set<std::string> exercised;
+  std::set<std::string> statuses_seen;
+  for (const auto& call : calls) {
+    const std::string what = call.method + " " + call.target + " (token " +
+                             (call.token.empty() ? "none" : call.token.substr(0, 6)) + ")";
+    const json& op = spec["paths"].at(call.doc_path).at(call.method);
+    const auto r = client.Request(http::string_to_verb([&] {
+                                    std::string m = call.method;
+                                    for (auto& c : m) c = static_cast<char>(std::toupper(c));
+                                    return m;
+                                  }()),
+                                  "/api/v1" + call.target, call.token, call.body);
+    const std::string status = std::to_string(r.status);
+    ASSERT_TRUE(op["responses"].contains(status))
+        << what << ": status " << status << " is not documented; body " << r.body.substr(0, 200);
+    exercised.insert(call.method + " " + call.doc_path);
+    statuses_seen.insert(call.method + " " + call.doc_path + " " + status);
+    const json& response = validator.Resolve(op["responses"][status]);
+    if (!response.contains("content")) continue;
+    const json& contents = response["content"];
+    const std::string media = contents.begin().key();
+    const json& content = contents.begin().value();
+    EXPECT_EQ(r.content_type.rfind(media, 0), 0u) << what << ": " << r.content_type;
+    if (media != "application/json") continue;
+    json body;
+    ASSERT_NO_THROW(body = json::parse(r.body)) << what << ": " << r.body.substr(0, 200);
+    std::vector<std::string> errors;
+    validator.Check(content["schema"], body, what, &errors);
+    EXPECT_TRUE(errors.empty()) << ::testing::PrintToString(errors);
+  }
+  // Every documented operation was called, and every documented status seen
+  // at least once (101 is checked by the stream tests).
+  for (const auto& [path, ops] : spec["paths"].items()) {
+    for (const auto& [method, op] : ops.items()) {
+      EXPECT_TRUE(exercised.count(method + " " + path)) << method << " " << path;
+      for (const auto& [status, unused] : op["responses"].items()) {
+        if (status == "101") continue;
+        EXPECT_TRUE(statuses_seen.count(method + " " + path + " " + status))
+            << "documented but never produced: " << method << " " << path << " " << status;
+      }
+    }
+  }
+}
+
+TEST(OpenApi, StreamMessagesMatchTheDocument) {
+  const json spec = LoadSpec();
+  const Validator validator(spec);
+  TestServer s;
+  WsClient ws(s.port(), "/api/v1/stream", s.viewer);
+  s.bus.Publish(MakeTracks(3, 2));
+  events::Alert alert;
+  alert.kind = "loiter";
+  s.bus.Publish(alert);
+  events::CalibrationProgress progress;
+  progress.stage = "spots";
+  s.bus.Publish(progress);
+  const std::map<std::string, std::string> schema_of = {{"tracks", "Tracks"},
+                                                        {"alert", "Alert"},
+                                                        {"health", "Health"},
+                                                        {"calibration", "Calibration"}};
+  std::set<std::string> seen;
+  while (seen.size() < 4) {
+    const auto message = ws.ReadJson(std::chrono::seconds(3));
+    ASSERT_TRUE(message) << "saw only " << seen.size() << " types";
+    const std::string type = (*message)["type"];
+    ASSERT_TRUE(schema_of.count(type)) << type;
+    std::vector<std::string> errors;
+    validator.Check(spec["components"]["schemas"][schema_of.at(type)], *message, type, &errors);
+    EXPECT_TRUE(errors.empty()) << ::testing::PrintToString(errors);
+    seen.insert(type);
+  }
+}
+
+}  // namespace
+}  // namespace skywatch::server::testing
