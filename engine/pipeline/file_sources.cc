@@ -49,7 +49,24 @@ void VideoFileSource::Open() {
   fps_ =
       options_.fps > 0 ? options_.fps : (file_fps > 0 && std::isfinite(file_fps) ? file_fps : 25);
   frame_count_ = static_cast<std::int64_t>(std::max(0.0, capture_.get(cv::CAP_PROP_FRAME_COUNT)));
-  next_index_ = 0;
+  // A re-open resumes: decode forward to where the last one stopped (exact,
+  // unlike seeking in a compressed stream).
+  if (next_index_ > 0) {
+    int failures = 0;
+    for (std::int64_t grabbed = 0; failures < options_.max_consecutive_failures;) {
+      if (!capture_.grab()) {
+        ++failures;
+        continue;
+      }
+      failures = 0;
+      std::int64_t index = grabbed++;
+      const double pos_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+      if (pos_ms > 0 && std::isfinite(pos_ms)) {
+        index = std::max<std::int64_t>(index, std::llround(pos_ms * fps_ / 1000.0));
+      }
+      if (index >= next_index_ - 1) break;
+    }
+  }
   pacer_ = Pacer(options_.realtime ? fps_ : 0);
   SetOpen(true);
 }
@@ -130,7 +147,6 @@ void ImageFolderSource::Open() {
   }
   if (files_.empty()) throw InputError(options_.folder + ": no image file in the folder");
   std::sort(files_.begin(), files_.end());
-  next_ = 0;
   pacer_ = Pacer(options_.realtime ? options_.fps : 0);
   SetOpen(true);
 }

@@ -30,7 +30,9 @@ struct VideoFileOptions {
 class VideoFileSource : public FrameSource {
  public:
   explicit VideoFileSource(VideoFileOptions options);
-  void Open() override;  // InputError if the file cannot be opened
+  // InputError if the file cannot be opened. Opened again after a fault, it
+  // resumes after the last frame it delivered (never replays the file).
+  void Open() override;
   GrabResult Grab(std::chrono::milliseconds timeout) override;
   void Close() override;
   std::string Describe() const override { return "video:" + options_.path; }
@@ -64,7 +66,9 @@ struct ImageFolderOptions {
 class ImageFolderSource : public FrameSource {
  public:
   explicit ImageFolderSource(ImageFolderOptions options);
-  void Open() override;  // InputError: missing folder or no image in it
+  // InputError: missing folder or no image in it. Opened again, it resumes
+  // after the last image it delivered.
+  void Open() override;
   GrabResult Grab(std::chrono::milliseconds timeout) override;
   void Close() override;
   std::string Describe() const override { return "images:" + options_.folder; }

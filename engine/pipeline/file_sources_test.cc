@@ -12,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "engine/core/error.h"
+#include "engine/pipeline/pipeline.h"
 
 namespace skywatch {
 namespace {
@@ -105,6 +106,85 @@ TEST(VideoFileSource, UndecodableFrameMidStreamIsCountedAndSkipped) {
   EXPECT_EQ(ids.back(), 19);
 }
 
+// After a fault the pipeline closes and re-opens a source: a file resumes
+// where it stopped instead of replaying from the start.
+TEST(VideoFileSource, ReopenResumesAfterTheLastDeliveredFrame) {
+  const fs::path dir = TempDir("video_resume");
+  VideoFileOptions o;
+  o.path = WriteVideo(dir, 20, 10.0);
+  o.grey = true;
+  VideoFileSource source(o);
+  source.Open();
+  for (int i = 0; i < 7; ++i) {
+    ASSERT_EQ(source.Grab(std::chrono::milliseconds(100)).frame.frame_id, i);
+  }
+  source.Close();
+  std::vector<Frame> rest = ReadAll(source);
+  ASSERT_EQ(rest.size(), 13u);
+  for (int k = 0; k < 13; ++k) {
+    EXPECT_EQ(rest[k].frame_id, 7 + k);
+    EXPECT_NEAR(cv::mean(rest[k].image)[0], 10 * (7 + k) + 5, 2.0);
+  }
+}
+
+// What `skywatch track --video` does: recorded videos through the offline
+// pipeline. Every frame index becomes one frame set; the camera whose frame
+// 10 is undecodable is absent from set 10 only.
+TEST(VideoFileSource, OfflinePipelineOverTwoRecordings) {
+  const fs::path dir_a = TempDir("offline_a");
+  const fs::path dir_b = TempDir("offline_b");
+  const std::string a = WriteVideo(dir_a, 20, 10.0);
+  const std::string b = WriteVideo(dir_b, 20, 10.0);
+  {
+    std::string bytes;
+    {
+      std::ifstream in(b, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    size_t pos = 0;
+    for (int i = 0; i <= 10; ++i) pos = bytes.find("\xff\xd8", pos + (i ? 2 : 0));
+    const size_t next = bytes.find("\xff\xd8", pos + 2);
+    ASSERT_NE(next, std::string::npos);
+    for (size_t k = pos; k + 8 < next; ++k) bytes[k] = 0;
+    std::ofstream out(b, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  for (const std::string& path : {a, b}) {
+    VideoFileOptions o;
+    o.path = path;
+    o.grey = true;
+    sources.push_back(std::make_unique<VideoFileSource>(o));
+  }
+  struct Mean {
+    double value = 0;
+  };
+  std::vector<DetectedSet<Mean>> sets;
+  PipelineStages<Mean, int> stages;
+  stages.detect = [](const Frame& f) { return Mean{cv::mean(f.image)[0]}; };
+  stages.fuse = [](const DetectedSet<Mean>& s) { return s.frames.Count(); };
+  stages.sink = [&](const DetectedSet<Mean>& s, int&) { sets.push_back(s); };
+  Pipeline<Mean, int> pipeline(std::move(sources), PipelineOptions::Offline(), stages);
+  pipeline.Start();
+  pipeline.Wait();
+  ASSERT_EQ(sets.size(), 20u);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_EQ(sets[k].frames.index, k);
+    EXPECT_EQ(sets[k].frames.time, k * 100'000'000LL);
+    EXPECT_EQ(sets[k].frames.cameras, k == 10 ? CameraMask{0b01} : CameraMask{0b11}) << k;
+    for (int c = 0; c < 2; ++c) {
+      if (sets[k].detections[c]) {
+        EXPECT_NEAR(sets[k].detections[c]->value, 10 * k + 5, 2.0);
+      }
+    }
+  }
+  const PipelineStats stats = pipeline.Stats();
+  EXPECT_EQ(stats.cameras[1].source_errors, 1);
+  EXPECT_EQ(stats.cameras[1].missing, 1);
+  EXPECT_EQ(stats.cameras[0].missing, 0);
+  EXPECT_EQ(stats.dropped_sets, 0);
+}
+
 TEST(VideoFileSource, MissingFileIsAnInputError) {
   VideoFileOptions o;
   o.path = "/nonexistent/clip.mp4";
@@ -142,6 +222,25 @@ TEST(ImageFolderSource, SortedImagesUnreadableOnesCountedAndSkipped) {
   }
   EXPECT_EQ(source.Health().errors, 1);
   EXPECT_NE(source.Health().last_error.find("frame_0002.png"), std::string::npos);
+}
+
+TEST(ImageFolderSource, ReopenResumes) {
+  const fs::path dir = TempDir("folder_resume");
+  for (int i = 0; i < 4; ++i) {
+    cv::imwrite((dir / ("img" + std::to_string(i) + ".png")).string(),
+                cv::Mat(4, 4, CV_8UC1, cv::Scalar(i)));
+  }
+  ImageFolderOptions o;
+  o.folder = dir.string();
+  ImageFolderSource source(o);
+  source.Open();
+  EXPECT_EQ(source.Grab(std::chrono::milliseconds(10)).frame.frame_id, 0);
+  EXPECT_EQ(source.Grab(std::chrono::milliseconds(10)).frame.frame_id, 1);
+  source.Close();
+  std::vector<Frame> rest = ReadAll(source);
+  ASSERT_EQ(rest.size(), 2u);
+  EXPECT_EQ(rest[0].frame_id, 2);
+  EXPECT_EQ(rest[1].image.at<std::uint8_t>(0, 0), 3);
 }
 
 TEST(ImageFolderSource, EmptyOrMissingFolderIsAnInputError) {

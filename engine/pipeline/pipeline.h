@@ -30,6 +30,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -66,6 +67,26 @@ struct PipelineOptions {
   int fusion_queue_capacity = 4;  // frame sets waiting for their detections / fusion (kBlock)
   int sink_queue_capacity = 8;    // results waiting for the sink
   QueuePolicy sink_policy = QueuePolicy::kBlock;
+  // Live cameras: capture and frame sets drop the oldest (a slow stage
+  // costs frames, never latency), sets wait at most 100 ms for a camera.
+  static PipelineOptions Live(SyncMode mode = SyncMode::kFrameId) {
+    PipelineOptions o;
+    o.acquisition.sync.mode = mode;
+    return o;
+  }
+  // Recorded footage (`skywatch track --video`): every frame is processed,
+  // nothing is dropped, a set is released only when every camera has moved
+  // past it or ended (no wall-clock deadline: a slow decoder never splits a
+  // set), and a slow file is never taken for a dead camera.
+  static PipelineOptions Offline() {
+    PipelineOptions o;
+    o.acquisition.sync.mode = SyncMode::kFrameId;
+    o.acquisition.sync.max_wait = std::numeric_limits<TimeNs>::max() / 4;
+    o.acquisition.capture.policy = QueuePolicy::kBlock;
+    o.acquisition.capture.stall_timeout = std::numeric_limits<TimeNs>::max() / 4;
+    o.acquisition.set_policy = QueuePolicy::kBlock;
+    return o;
+  }
   void Check() const {
     acquisition.Check();
     if (detect_queue_capacity < 1)

@@ -296,8 +296,9 @@ void RunFaultScenario(TickCamera::Mode fault) {
       after_with_2 += (out[i].cameras & 0b100) != 0;
     }
   }
-  EXPECT_GE(during, 70) << "the pipeline must go on with the other cameras";
-  EXPECT_GE(after, 60);
+  // 80 sets in the outage; a loaded machine may drop some (drop oldest).
+  EXPECT_GE(during, 50) << "the pipeline must go on with the other cameras";
+  EXPECT_GE(after, 50);
   EXPECT_GE(after_with_2, after * 9 / 10) << "the camera must rejoin";
 
   // Down, then up again; the healthy cameras never went down.

@@ -1,5 +1,7 @@
 #include "engine/pipeline/stats.h"
 
+#include "engine/pipeline/health_events.h"
+
 #include <gtest/gtest.h>
 
 namespace skywatch {
@@ -33,6 +35,44 @@ TEST(TimingRecorder, EmptyIsZero) {
   EXPECT_EQ(s.count, 0);
   EXPECT_EQ(s.p99_ms, 0);
   EXPECT_EQ(s.rate_hz, 0);
+}
+
+TEST(HealthEvents, StatsBecomeAHealthUpdate) {
+  PipelineStats stats;
+  stats.frame_sets_per_s = 29.5;
+  stats.latency.mean_ms = 3;
+  stats.latency.p99_ms = 9;
+  CameraHealthStats a;
+  a.name = "video:a.mp4";
+  a.state = CameraState::kUp;
+  a.fps = 30;
+  a.drops = 2;
+  a.late = 1;
+  a.source_errors = 4;
+  a.last_frame_age_s = 0.03;
+  CameraHealthStats b = a;
+  b.name = "video:b.mp4";
+  b.state = CameraState::kDown;
+  stats.cameras = {a, b};
+  StageStats detect;
+  detect.name = "detect[0]";
+  detect.timing.mean_ms = 5;
+  detect.timing.p99_ms = 7;
+  stats.stages = {detect};
+  const events::HealthUpdate u = ToHealthUpdate(stats, 12.5, {"cam1"});
+  EXPECT_EQ(u.t, 12.5);
+  EXPECT_EQ(u.fps, 29.5);
+  ASSERT_EQ(u.cameras.size(), 2u);
+  EXPECT_EQ(u.cameras[0].id, "cam1");
+  EXPECT_EQ(u.cameras[0].state, "ok");
+  EXPECT_EQ(u.cameras[0].drops, 7);  // queue drops + late + undecodable
+  EXPECT_EQ(u.cameras[1].id, "video:b.mp4");
+  EXPECT_EQ(u.cameras[1].state, "offline");
+  ASSERT_EQ(u.stages.size(), 2u);
+  EXPECT_EQ(u.stages[0].stage, "detect[0]");
+  EXPECT_EQ(u.stages[0].p99_ms, 7);
+  EXPECT_EQ(u.stages[1].stage, "latency");
+  EXPECT_EQ(u.stages[1].mean_ms, 3);
 }
 
 }  // namespace
