@@ -17,6 +17,13 @@ KinematicState InitialState(MotionModel model, const Eigen::Vector3d& position,
   return s;
 }
 
+double ProcessNoisePositionVariance(MotionModel model, double dt, double noise_psd) {
+  if (dt <= 0.0) return 0.0;
+  const double dt3 = dt * dt * dt;
+  return noise_psd *
+         (model == MotionModel::kConstantAcceleration ? dt3 * dt * dt / 20.0 : dt3 / 3.0);
+}
+
 KinematicState PredictState(MotionModel model, const KinematicState& state, double dt,
                             double noise_psd, bool with_process_noise) {
   if (dt <= 0.0) return state;
@@ -40,17 +47,24 @@ KinematicState PredictState(MotionModel model, const KinematicState& state, doub
     q(1, 1) = dt;
   }
   q *= noise_psd;
-  StateCovariance F = StateCovariance::Zero();
-  StateCovariance Q = StateCovariance::Zero();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      F.block<3, 3>(3 * r, 3 * c) = Eigen::Matrix3d::Identity() * f(r, c);
-      Q.block<3, 3>(3 * r, 3 * c) = Eigen::Matrix3d::Identity() * q(r, c);
-    }
+  // F = f (x) I3 is sparse and block-structured: apply it block by block
+  // (this runs for every track every frame).
+  const int n = ca ? 3 : 2;  // kinematic orders in use
   KinematicState out;
-  out.x = F * state.x;
-  out.P = F * state.P * F.transpose();
-  if (with_process_noise) out.P += Q;
+  out.x.setZero();
+  for (int r = 0; r < n; ++r)
+    for (int c = r; c < n; ++c) out.x.segment<3>(3 * r) += f(r, c) * state.x.segment<3>(3 * c);
+  StateCovariance A = StateCovariance::Zero();  // F P
+  for (int r = 0; r < n; ++r)
+    for (int c = r; c < n; ++c)
+      A.block(3 * r, 0, 3, 3 * n) += f(r, c) * state.P.block(3 * c, 0, 3, 3 * n);
+  out.P.setZero();  // (F P) F^T
+  for (int r = 0; r < n; ++r)
+    for (int c = r; c < n; ++c)
+      out.P.block(0, 3 * r, 3 * n, 3) += f(r, c) * A.block(0, 3 * c, 3 * n, 3);
+  if (with_process_noise)
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) out.P.block<3, 3>(3 * r, 3 * c).diagonal().array() += q(r, c);
   out.P = 0.5 * (out.P + out.P.transpose()).eval();
   return out;
 }

@@ -40,6 +40,9 @@ KinematicState InitialState(MotionModel model, const Eigen::Vector3d& position,
 KinematicState PredictState(MotionModel model, const KinematicState& state, double dt,
                             double noise_psd, bool with_process_noise = true);
 
+// Per-axis position variance the process noise adds over dt.
+double ProcessNoisePositionVariance(MotionModel model, double dt, double noise_psd);
+
 // Position innovation of a measured point z with covariance R against a
 // (predicted) state.
 struct Innovation {

@@ -39,6 +39,34 @@ TEST(MotionModel, ConstantAccelerationPredictsParabola) {
   EXPECT_GT(p.P(6, 6), s.P(6, 6));  // jerk noise grows the acceleration variance
 }
 
+TEST(MotionModel, BlockPredictionEqualsDenseFPFt) {
+  // The structured prediction against F P F^T + Q with dense 9x9 matrices.
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Matrix<double, 9, 9> L;
+  for (int i = 0; i < 81; ++i) L.data()[i] = n(rng);
+  KinematicState s;
+  s.P = L * L.transpose();
+  for (int i = 0; i < 9; ++i) s.x[i] = n(rng);
+  const double dt = 0.7, q = 2.5;
+  Eigen::Matrix3d f, qb;
+  f << 1, dt, dt * dt / 2, 0, 1, dt, 0, 0, 1;
+  qb << std::pow(dt, 5) / 20, std::pow(dt, 4) / 8, std::pow(dt, 3) / 6,  //
+      std::pow(dt, 4) / 8, std::pow(dt, 3) / 3, dt * dt / 2,             //
+      std::pow(dt, 3) / 6, dt * dt / 2, dt;
+  Eigen::Matrix<double, 9, 9> F, Q;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      F.block<3, 3>(3 * r, 3 * c) = f(r, c) * Eigen::Matrix3d::Identity();
+      Q.block<3, 3>(3 * r, 3 * c) = q * qb(r, c) * Eigen::Matrix3d::Identity();
+    }
+  const KinematicState p = PredictState(MotionModel::kConstantAcceleration, s, dt, q);
+  EXPECT_TRUE(p.x.isApprox(F * s.x, 1e-12));
+  EXPECT_TRUE(p.P.isApprox(F * s.P * F.transpose() + Q, 1e-12));
+  EXPECT_NEAR(ProcessNoisePositionVariance(MotionModel::kConstantAcceleration, dt, q), Q(0, 0),
+              1e-12);
+}
+
 TEST(MotionModel, InnovationIsChiSquareAndUpdateShrinksCovariance) {
   KinematicState s = InitialState(MotionModel::kConstantVelocity, Eigen::Vector3d::Zero(),
                                   Eigen::Matrix3d::Identity(), 1.0, 0.0);

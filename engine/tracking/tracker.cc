@@ -278,9 +278,10 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     const double dt = NsToSeconds(time - t.update_time);
     const double psd = NoisePsd(t.class_index);
     t.current = PredictState(options_.motion_model, t.posterior, dt, psd);
-    t.deterministic_position_var = PredictState(options_.motion_model, t.posterior, dt, psd, false)
-                                       .P.topLeftCorner<3, 3>()
-                                       .trace();
+    // F P F^T alone: the predicted covariance minus what the noise added.
+    t.deterministic_position_var =
+        std::max(0.0, t.current.P.topLeftCorner<3, 3>().trace() -
+                          3.0 * ProcessNoisePositionVariance(options_.motion_model, dt, psd));
     t.assigned_point = -1;
     t.hit_history <<= 1;
   }

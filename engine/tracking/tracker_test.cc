@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <map>
 #include <random>
 #include <stdexcept>
 
@@ -232,6 +233,41 @@ TEST(Tracker, CrossingTracksKeepTheirIdsWithGlobalAssignment) {
   EXPECT_GE(id1, 1);
   EXPECT_GE(id2, 1);
   EXPECT_NE(id1, id2);
+}
+
+TEST(Tracker, MergedPointHoldsBothTracksOnTheirPredictions) {
+  // Two targets crossing 0.2 m apart; while closer than 0.6 m the
+  // localisation gives one point at their midpoint. Neither track is updated
+  // with it (both coast on their predictions), and both keep their ids.
+  Tracker tracker;
+  const double a = 30.0 * 3.14159265358979 / 180.0;
+  const Eigen::Vector3d v1(8, 0, 0), v2(8 * std::cos(a), 8 * std::sin(a), 0);
+  const Eigen::Vector3d c(0, 60, 20);
+  std::map<TrackId, int> nearest_target;  // id -> 1 or 2, fixed once seen
+  int merged_frames = 0;
+  for (int f = 0; f < 150; ++f) {
+    const double t = f / kFps - 2.5;
+    const Eigen::Vector3d p1 = c + v1 * t, p2 = c + v2 * t + Eigen::Vector3d(0, 0, 0.2);
+    const bool merged = (p1 - p2).norm() < 0.6;
+    merged_frames += merged;
+    const std::vector<LocalizedPoint> points =
+        merged ? std::vector<LocalizedPoint>{Point(0.5 * (p1 + p2), 0.1)}
+               : std::vector<LocalizedPoint>{Point(p1, 0.1), Point(p2, 0.1)};
+    const auto out = tracker.Update(f, FrameTime(f), points);
+    for (const auto& s : out) {
+      if (merged) {
+        EXPECT_EQ(s.status, TrackStatus::kCoasting) << "frame " << f;
+      }
+      const int target = (s.position - p1).norm() < (s.position - p2).norm() ? 1 : 2;
+      // Far from the crossing the nearest target must never change.
+      if ((p1 - p2).norm() < 1.0) continue;
+      auto [it, inserted] = nearest_target.emplace(s.id, target);
+      EXPECT_EQ(it->second, target) << "track " << s.id << " swapped at frame " << f;
+    }
+  }
+  EXPECT_GT(merged_frames, 2);
+  EXPECT_GE(tracker.stats().ambiguous_holds, merged_frames);
+  EXPECT_EQ(nearest_target.size(), 2u);
 }
 
 TEST(Tracker, PredictExtrapolatesConfirmedTracks) {
