@@ -1,3 +1,10 @@
+#include <algorithm>
+#include <iostream>
+#include <opencv2/core/utils/logger.hpp>
+
+#include "engine/core/error.h"
+#include "engine/detection/video_detection.h"
+#include "engine/io/csv_io.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
@@ -15,9 +22,31 @@ void AddDetectCommand(CLI::App& app, Action* run) {
   cmd->add_option("--out", o->out, "detections.csv to write")->required();
   cmd->callback([run, o] {
     *run = [o] {
-      ParseIdPairs(o->videos, "--video");
-      ParseIdPairs(o->masks, "--mask");
-      return NotImplemented("detect", "detection is issue 4");
+      const auto videos = ParseIdPairs(o->videos, "--video");
+      const auto masks = ParseIdPairs(o->masks, "--mask");
+      for (const auto& [id, file] : masks) {
+        if (!videos.count(id)) {
+          throw InputError("--mask " + id + "=" + file + ": no --video for camera '" + id + "'");
+        }
+      }
+      // OpenCV/FFmpeg warnings would break the one-line error contract.
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+      std::vector<Observation2d> rows;
+      for (const auto& [id, file] : videos) {
+        const auto mask_it = masks.find(id);
+        const cv::Mat mask = mask_it == masks.end() ? cv::Mat() : ReadMask(mask_it->second);
+        VideoDetectionStats stats;
+        auto camera_rows = DetectVideo(file, id, mask, DetectorOptions{}, &stats);
+        std::cout << id << ": " << stats.frames_decoded << " frames, " << stats.frames_skipped
+                  << " skipped (decode errors), " << camera_rows.size() << " candidates, "
+                  << stats.detector.reinitializations << " model re-initialisations\n";
+        rows.insert(rows.end(), camera_rows.begin(), camera_rows.end());
+      }
+      std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+        return a.frame != b.frame ? a.frame < b.frame : a.camera < b.camera;
+      });
+      WriteObservations(o->out, rows);
+      return kExitOk;
     };
   });
 }

@@ -1,0 +1,251 @@
+#include "engine/detection/detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "engine/core/error.h"
+
+namespace skywatch {
+namespace {
+
+void Require(bool ok, const char* field, const std::string& what) {
+  if (!ok) throw std::invalid_argument(std::string("DetectorOptions.") + field + ": " + what);
+}
+
+std::string SizeText(const cv::Mat& m) {
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows);
+}
+
+// True when a BGR frame carries colour (thermal and grey footage decoded by
+// FFmpeg as BGR has three equal channels).
+bool HasColour(const cv::Mat& bgr) {
+  std::vector<cv::Mat> c;
+  cv::split(bgr, c);
+  cv::Mat d1, d2;
+  cv::absdiff(c[0], c[1], d1);
+  cv::absdiff(c[1], c[2], d2);
+  return cv::mean(d1)[0] + cv::mean(d2)[0] > 2.0;
+}
+
+}  // namespace
+
+void DetectorOptions::Check() const {
+  vibe.Check();
+  regions.Check();
+  temporal.Check();
+  Require(median_size == 1 || median_size == 3 || median_size == 5, "median_size",
+          "must be 1 (off), 3 or 5");
+  Require(reinit_foreground_fraction > 0 && reinit_foreground_fraction <= 1,
+          "reinit_foreground_fraction", "must be in (0, 1]");
+  Require(warmup_frames >= 0, "warmup_frames", "must be >= 0");
+  Require(min_contrast >= 0, "min_contrast", "must be >= 0");
+  Require(ring_px >= 1, "ring_px", "must be >= 1");
+  Require(ring_rel >= 0, "ring_rel", "must be >= 0");
+  Require(noise_floor > 0, "noise_floor", "must be > 0");
+  Require(ghost_ratio >= 0, "ghost_ratio", "must be >= 0");
+}
+
+Detector::Detector(DetectorOptions options)
+    : options_((options.Check(), options)), vibe_(options_.vibe), temporal_(options_.temporal) {}
+
+void Detector::SetMask(const cv::Mat& mask) {
+  if (mask.empty() || mask.type() != CV_8UC1) {
+    throw InputError("mask: expected a non-empty 8-bit single-channel image");
+  }
+  mask_ = mask.clone();
+  mask_area_ = cv::countNonZero(mask_);
+}
+
+cv::Mat Detector::Prepare(const cv::Mat& frame) {
+  if (frame.empty() || frame.cols <= 0 || frame.rows <= 0) {
+    throw InputError("frame is empty (zero size)");
+  }
+  if (frame.depth() != CV_8U ||
+      (frame.channels() != 1 && frame.channels() != 3 && frame.channels() != 4)) {
+    throw InputError("frame: expected 8-bit mono, BGR or BGRA");
+  }
+  if (!mask_.empty() && (mask_.cols != frame.cols || mask_.rows != frame.rows)) {
+    throw InputError("mask is " + SizeText(mask_) + " but the frames are " + SizeText(frame));
+  }
+  if (vibe_.initialized() && (frame.cols != vibe_.width() || frame.rows != vibe_.height())) {
+    throw InputError("frame size changed from " + std::to_string(vibe_.width()) + "x" +
+                     std::to_string(vibe_.height()) + " to " + SizeText(frame));
+  }
+  cv::Mat image;
+  if (frame.channels() == 4) {
+    cv::cvtColor(frame, image, cv::COLOR_BGRA2BGR);
+  } else {
+    image = frame;
+  }
+  if (!vibe_.initialized() && image.channels() == 3) {
+    use_colour_ = options_.colour == ColourMode::kColour ||
+                  (options_.colour == ColourMode::kAuto && HasColour(image));
+  }
+  if (image.channels() == 3 && !use_colour_) {
+    cv::Mat grey;
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    return grey;
+  }
+  return image;
+}
+
+std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
+  const cv::Mat image = Prepare(frame);
+  ++stats_.frames;
+  if (!vibe_.initialized()) {
+    vibe_.Initialize(image);
+    frames_since_init_ = 0;
+    return {};
+  }
+  vibe_.Apply(image, &foreground_);
+  ++frames_since_init_;
+  if (!mask_.empty()) cv::bitwise_and(foreground_, mask_, foreground_);
+  const int usable_area = mask_.empty() ? image.cols * image.rows : std::max(1, mask_area_);
+  const bool global_change =
+      cv::countNonZero(foreground_) > options_.reinit_foreground_fraction * usable_area;
+  if (options_.median_size > 1) {
+    cv::medianBlur(foreground_, filtered_, options_.median_size);
+  } else {
+    filtered_ = foreground_;
+  }
+  Regions regions;
+  if (!global_change) regions = ExtractRegions(filtered_, options_.regions);
+  if (global_change || !regions.usable) {
+    ++stats_.reinitializations;
+    vibe_.Initialize(image);
+    temporal_.Reset();
+    frames_since_init_ = 0;
+    return {};
+  }
+  stats_.raw_regions += static_cast<long>(regions.regions.size());
+  std::vector<Candidate> measured;
+  for (int i = 0; i < static_cast<int>(regions.regions.size()); ++i) {
+    Measurement m;
+    if (!MeasureRegion(regions, i, image, &m)) continue;
+    if (m.frame_step < options_.ghost_ratio * m.model_step) {
+      ++stats_.ghosts;
+      AbsorbRegion(regions, i, image);
+      continue;
+    }
+    if (m.model_contrast < options_.min_contrast) {
+      ++stats_.low_contrast;
+      continue;
+    }
+    measured.push_back(m.candidate);
+  }
+  std::vector<bool> confirmed(measured.size(), true);
+  if (options_.use_temporal_filter) {
+    std::vector<TrackedPoint> points;
+    for (const Candidate& c : measured) points.push_back({c.x, c.y, std::max(c.w, c.h)});
+    confirmed = temporal_.Update(points);
+  }
+  std::vector<Candidate> out;
+  if (frames_since_init_ <= options_.warmup_frames) return out;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    if (confirmed[i]) {
+      out.push_back(measured[i]);
+    } else {
+      ++stats_.unconfirmed;
+    }
+  }
+  stats_.candidates += static_cast<long>(out.size());
+  return out;
+}
+
+void Detector::AbsorbRegion(const Regions& regions, int index, const cv::Mat& image) {
+  const Region& r = regions.regions[index];
+  const cv::Rect roi(r.x0, r.y0, r.width(), r.height());
+  cv::Mat which(roi.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < roi.height; ++y) {
+    const int* labels = regions.labels.ptr<int>(roi.y + y) + roi.x;
+    for (int x = 0; x < roi.width; ++x) {
+      // The raw foreground too: the median filter trims the ghost's rim.
+      if (labels[x] > 0 && regions.region_of_label[labels[x]] == index)
+        which.at<std::uint8_t>(y, x) = 255;
+    }
+  }
+  cv::dilate(which, which, cv::Mat());
+  cv::bitwise_and(which, foreground_(roi), which);
+  vibe_.Absorb(image, roi, which);
+}
+
+bool Detector::MeasureRegion(const Regions& regions, int index, const cv::Mat& image,
+                             Measurement* m) const {
+  Candidate* out = &m->candidate;
+  const Region& r = regions.regions[index];
+  const int channels = image.channels();
+  const int size = std::max(r.width(), r.height());
+  const int ring =
+      static_cast<int>(std::ceil(std::max(options_.ring_px, options_.ring_rel * size)));
+  const int x0 = std::max(0, r.x0 - ring), x1 = std::min(image.cols - 1, r.x1 + ring);
+  const int y0 = std::max(0, r.y0 - ring), y1 = std::min(image.rows - 1, r.y1 + ring);
+  double sw = 0, swx = 0, swy = 0;
+  double ring_sum2 = 0;
+  long ring_n = 0;
+  double member_i = 0, member_b = 0, ring_i = 0;  // frame / model values (mean over channels)
+  int area = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const std::uint8_t* px = image.ptr<std::uint8_t>(y);
+    const int* labels = regions.labels.ptr<int>(y);
+    const std::uint8_t* fg = filtered_.ptr<std::uint8_t>(y);
+    const std::uint8_t* raw_fg = foreground_.ptr<std::uint8_t>(y);
+    const std::uint8_t* mask = mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y);
+    for (int x = x0; x <= x1; ++x) {
+      if (mask && !mask[x]) continue;
+      const bool member = fg[x] && labels[x] > 0 && regions.region_of_label[labels[x]] == index;
+      if (!member && (fg[x] || raw_fg[x])) continue;  // other foreground: neither
+      double diff = 0, value = 0, model = 0;
+      for (int c = 0; c < channels; ++c) {
+        const double v = px[x * channels + c];
+        const double b = vibe_.BackgroundMean(x, y, c);
+        value += v;
+        model += b;
+        diff += std::abs(v - b);
+      }
+      diff /= channels;
+      value /= channels;
+      model /= channels;
+      if (member) {
+        member_i += value;
+        member_b += model;
+        sw += diff;
+        swx += diff * x;
+        swy += diff * y;
+        ++area;
+      } else {
+        ring_sum2 += diff * diff;
+        ring_i += value;
+        ++ring_n;
+      }
+    }
+  }
+  if (area == 0) return false;
+  if (sw > 0) {
+    out->x = swx / sw;
+    out->y = swy / sw;
+  } else {
+    out->x = 0.5 * (r.x0 + r.x1);
+    out->y = 0.5 * (r.y0 + r.y1);
+  }
+  out->w = r.width();
+  out->h = r.height();
+  out->area = area;
+  const double signal = sw / area;
+  const double noise = ring_n > 0 ? std::sqrt(ring_sum2 / ring_n) : 0.0;
+  m->model_contrast = signal / std::max(noise, options_.noise_floor);
+  out->score = m->model_contrast;
+  if (ring_n > 0) {
+    const double ring_mean = ring_i / ring_n;
+    m->frame_step = std::abs(member_i / area - ring_mean);
+    m->model_step = std::abs(member_b / area - ring_mean);
+  } else {
+    m->frame_step = 1;  // no surroundings to compare with: not a ghost
+    m->model_step = 0;
+  }
+  return true;
+}
+
+}  // namespace skywatch

@@ -1,0 +1,200 @@
+#include "engine/detection/detector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "engine/core/error.h"
+
+namespace skywatch {
+namespace {
+
+// A sky: smooth vertical gradient plus Gaussian noise.
+cv::Mat Sky(int w, int h, std::mt19937& rng, double noise = 2.0, double offset = 0.0) {
+  cv::Mat img(h, w, CV_8UC1);
+  std::normal_distribution<double> n(0.0, noise);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(170 + 0.1 * y + offset + n(rng));
+    }
+  }
+  return img;
+}
+
+// A dark quadcopter: body plus four rotor discs separated by gaps, drawn
+// at sub-pixel position (cx, cy) with 4x supersampling.
+void DrawDrone(cv::Mat* img, double cx, double cy, double darkness = 90) {
+  constexpr int kSuper = 4;
+  auto inside = [&](double x, double y) {
+    const double dx = x - cx, dy = y - cy;
+    if (std::abs(dx) <= 2.0 && std::abs(dy) <= 2.0) return true;  // body
+    for (double sx : {-6.0, 6.0}) {
+      for (double sy : {-6.0, 6.0}) {
+        if (std::hypot(dx - sx, dy - sy) <= 2.0) return true;  // rotors
+      }
+    }
+    return false;
+  };
+  for (int y = static_cast<int>(cy) - 10; y <= static_cast<int>(cy) + 10; ++y) {
+    for (int x = static_cast<int>(cx) - 10; x <= static_cast<int>(cx) + 10; ++x) {
+      int hits = 0;
+      for (int j = 0; j < kSuper; ++j) {
+        for (int i = 0; i < kSuper; ++i) {
+          hits += inside(x - 0.5 + (i + 0.5) / kSuper, y - 0.5 + (j + 0.5) / kSuper);
+        }
+      }
+      auto& p = img->at<std::uint8_t>(y, x);
+      p = cv::saturate_cast<std::uint8_t>(p - darkness * hits / (kSuper * kSuper));
+    }
+  }
+}
+
+TEST(DetectorOptions, CheckNamesTheField) {
+  DetectorOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.median_size = 4;
+  try {
+    o.Check();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("median_size"), std::string::npos);
+  }
+  o = DetectorOptions{};
+  o.vibe.num_samples = 0;
+  EXPECT_THROW(Detector{o}, std::invalid_argument);
+}
+
+TEST(Detector, OneCandidatePerDroneWithSubPixelCentre) {
+  std::mt19937 rng(7);
+  Detector detector;
+  EXPECT_TRUE(detector.Process(Sky(200, 160, rng)).empty());  // initialisation
+  int reported = 0;
+  for (int i = 1; i < 40; ++i) {
+    const double cx = 40.3 + 2.7 * i, cy = 60.6 + 0.9 * i;
+    cv::Mat frame = Sky(200, 160, rng);
+    DrawDrone(&frame, cx, cy);
+    const auto c = detector.Process(frame);
+    if (i < 4) continue;                       // warm-up and temporal confirmation
+    ASSERT_EQ(c.size(), 1u) << "frame " << i;  // body and rotors merged
+    ++reported;
+    EXPECT_NEAR(c[0].x, cx, 0.25) << i;
+    EXPECT_NEAR(c[0].y, cy, 0.25) << i;
+    EXPECT_NEAR(c[0].w, 17, 2) << i;
+    EXPECT_NEAR(c[0].h, 17, 2) << i;
+    EXPECT_GT(c[0].area, 40);
+    EXPECT_GT(c[0].score, 5);
+  }
+  EXPECT_EQ(reported, 36);
+  EXPECT_EQ(detector.stats().reinitializations, 0);
+}
+
+TEST(Detector, MaskedPixelsAreIgnoredAndWrongMaskSizeIsInputError) {
+  std::mt19937 rng(8);
+  Detector detector;
+  cv::Mat mask(160, 200, CV_8UC1, cv::Scalar(255));
+  mask(cv::Rect(0, 0, 100, 160)).setTo(0);  // left half ignored
+  detector.SetMask(mask);
+  detector.Process(Sky(200, 160, rng));
+  int left = 0, right = 0;
+  for (int i = 1; i < 30; ++i) {
+    cv::Mat frame = Sky(200, 160, rng);
+    DrawDrone(&frame, 40 + i, 50);   // inside the ignored half
+    DrawDrone(&frame, 150, 60 + i);  // visible
+    for (const auto& c : detector.Process(frame)) (c.x < 100 ? left : right)++;
+  }
+  EXPECT_EQ(left, 0);
+  EXPECT_GE(right, 25);
+
+  Detector other;
+  other.SetMask(cv::Mat(100, 100, CV_8UC1, cv::Scalar(255)));
+  EXPECT_THROW(other.Process(Sky(200, 160, rng)), InputError);
+  EXPECT_THROW(other.SetMask(cv::Mat(10, 10, CV_16UC1)), InputError);
+}
+
+TEST(Detector, GlobalIlluminationChangeReinitialisesInsteadOfFlooding) {
+  std::mt19937 rng(9);
+  Detector detector;
+  detector.Process(Sky(200, 160, rng));
+  for (int i = 1; i < 10; ++i) detector.Process(Sky(200, 160, rng));
+  // Auto exposure jumps by 40 grey levels (> R): without handling, the whole
+  // image would be foreground.
+  int after = 0;
+  for (int i = 10; i < 30; ++i) {
+    cv::Mat frame = Sky(200, 160, rng, 2.0, -40.0);
+    DrawDrone(&frame, 60 + 2 * i, 80);
+    const auto c = detector.Process(frame);
+    EXPECT_LE(c.size(), 1u) << i;
+    after += static_cast<int>(c.size());
+  }
+  EXPECT_EQ(detector.stats().reinitializations, 1);
+  EXPECT_GE(after, 14);  // back within warm-up + confirmation
+}
+
+TEST(Detector, GhostOfAnObjectInTheFirstFrameIsSuppressed) {
+  // The drone is in the first frame and flies away: its first place would be
+  // a ghost in plain ViBe for dozens of frames.
+  std::mt19937 rng(10);
+  Detector detector;
+  cv::Mat first = Sky(200, 160, rng);
+  DrawDrone(&first, 50, 50);
+  detector.Process(first);
+  for (int i = 1; i < 40; ++i) {
+    cv::Mat frame = Sky(200, 160, rng);
+    DrawDrone(&frame, 50 + 3 * i, 50 + 2 * i);
+    for (const auto& c : detector.Process(frame)) {
+      EXPECT_GT(std::hypot(c.x - 50, c.y - 50), 10) << "ghost reported at frame " << i;
+    }
+  }
+  EXPECT_GE(detector.stats().ghosts, 1);
+}
+
+TEST(Detector, RandomNoiseBlobsAreRejected) {
+  // Single-frame speckles at random places (sensor flicker, leaves): no
+  // temporal persistence, nothing reported.
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> ux(10, 190), uy(10, 150);
+  Detector detector;
+  detector.Process(Sky(200, 160, rng));
+  long reported = 0;
+  for (int i = 1; i < 60; ++i) {
+    cv::Mat frame = Sky(200, 160, rng);
+    for (int k = 0; k < 3; ++k) {
+      cv::circle(frame, cv::Point(ux(rng), uy(rng)), 2, cv::Scalar(60), cv::FILLED);
+    }
+    reported += static_cast<long>(detector.Process(frame).size());
+  }
+  // At most a chance alignment or two among 177 random blobs.
+  EXPECT_LE(reported, 2);
+  EXPECT_GT(detector.stats().unconfirmed, 100);
+}
+
+TEST(Detector, ColourFrames) {
+  // A drone that differs only in hue from the sky is found in colour mode.
+  cv::Mat sky(120, 160, CV_8UC3, cv::Scalar(220, 160, 120));  // BGR sky blue
+  Detector detector;
+  detector.Process(sky);
+  int found = 0;
+  for (int i = 1; i < 20; ++i) {
+    cv::Mat frame = sky.clone();
+    cv::circle(frame, cv::Point(40 + 2 * i, 60), 3, cv::Scalar(120, 160, 220), cv::FILLED);
+    const auto c = detector.Process(frame);
+    if (!c.empty()) {
+      ++found;
+      EXPECT_NEAR(c[0].x, 40 + 2 * i, 0.5);
+    }
+  }
+  EXPECT_GE(found, 15);
+}
+
+TEST(Detector, RejectsEmptyFramesAndSizeChanges) {
+  Detector detector;
+  EXPECT_THROW(detector.Process(cv::Mat()), InputError);
+  detector.Process(cv::Mat(50, 60, CV_8UC1, cv::Scalar(100)));
+  EXPECT_THROW(detector.Process(cv::Mat(50, 61, CV_8UC1, cv::Scalar(100))), InputError);
+  EXPECT_THROW(detector.Process(cv::Mat(50, 60, CV_32FC1, cv::Scalar(1))), InputError);
+}
+
+}  // namespace
+}  // namespace skywatch

@@ -1,0 +1,42 @@
+#pragma once
+// From a foreground mask to candidate regions: connected components, then
+// merging of components that lie close together (a drone's spinning
+// propellers and its body often come out as separate blobs), then size and
+// shape limits.
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace skywatch {
+
+struct RegionOptions {
+  // Two components merge when the gap between their boxes is at most
+  // max(merge_gap_px, merge_gap_rel * larger box side).
+  double merge_gap_px = 3.0;
+  double merge_gap_rel = 0.5;
+  int min_area_px = 2;             // foreground pixels of a merged region
+  double max_size_fraction = 0.2;  // max box side / min(image width, height)
+  double max_elongation = 8.0;     // longer / shorter box side (+1 px each)
+  int max_components = 3000;       // more: the mask is not usable (see Regions::usable)
+  void Check() const;
+};
+
+struct Region {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive pixel box
+  int area = 0;                        // foreground pixels
+  std::vector<int> labels;             // member component labels
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+};
+
+struct Regions {
+  cv::Mat labels;                    // CV_32S component labels of the mask (0 = background)
+  std::vector<int> region_of_label;  // label -> index into `regions`, -1 if none
+  std::vector<Region> regions;       // after merging and limits
+  int num_components = 0;
+  bool usable = true;  // false when there were more than max_components
+};
+
+// `foreground`: CV_8UC1, non-zero = foreground.
+Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options);
+
+}  // namespace skywatch

@@ -1,0 +1,52 @@
+#pragma once
+// Temporal persistence and coherent motion of candidates: small 2D tracklets
+// per camera (constant-velocity alpha-beta filter, greedy nearest-neighbour
+// association). A candidate is reported only once its tracklet has been seen
+// in `confirm_hits` of the last `window` frames and its motion is coherent
+// (positions predicted by the tracklet within a fraction of its size).
+// Clutter from a real sky (cloud edges, swaying leaves, sensor flicker)
+// rarely persists at one coherent place; a drone does.
+#include <cstdint>
+#include <vector>
+
+namespace skywatch {
+
+struct TemporalOptions {
+  int window = 5;        // frames of history that count
+  int confirm_hits = 3;  // hits among the last `window` frames to report
+  int max_misses = 4;    // frames a tracklet coasts before it is dropped
+  double gate_px = 6.0;  // association gate: gate_px + gate_rel * size
+  double gate_rel = 1.0;
+  // Coherence: running RMS of (measured - predicted) position, divided by
+  // (size + gate_px), must stay below this to report.
+  double max_incoherence = 0.4;
+  void Check() const;
+};
+
+struct TrackedPoint {
+  double x = 0, y = 0;
+  double size = 1;  // max(w, h) in pixels
+};
+
+class TemporalFilter {
+ public:
+  explicit TemporalFilter(TemporalOptions options = {});
+  // Associates this frame's points; returns for each point whether it is
+  // confirmed (persistent and coherent).
+  std::vector<bool> Update(const std::vector<TrackedPoint>& points);
+  void Reset() { tracklets_.clear(); }
+  int num_tracklets() const { return static_cast<int>(tracklets_.size()); }
+
+ private:
+  struct Tracklet {
+    double x, y, vx = 0, vy = 0, size;
+    std::uint32_t hit_bits = 1;  // bit 0 = this frame
+    int misses = 0;
+    int hits = 1;
+    double residual2 = 0;  // running mean of squared normalised residuals
+  };
+  TemporalOptions options_;
+  std::vector<Tracklet> tracklets_;
+};
+
+}  // namespace skywatch

@@ -1,0 +1,91 @@
+#pragma once
+// ViBe background subtraction (O. Barnich, M. Van Droogenbroeck, "ViBe: A
+// universal background subtraction algorithm for video sequences", IEEE TIP
+// 20(6), 2011), written from the paper.
+//
+// Each pixel keeps N samples of past values. A pixel is background when at
+// least #min samples lie within radius R of its current value. Background
+// pixels update the model conservatively: with probability 1/phi one random
+// sample of the pixel is replaced by the current value, and, independently
+// with probability 1/phi, one random sample of a random 8-neighbour (spatial
+// propagation, which also erodes ghosts from their borders).
+//
+// Layout for speed: the samples are N planes of the image (plane k holds
+// sample k of every pixel), so the classification is N passes of byte
+// arithmetic over a row that the compiler vectorises (no intrinsics). Most
+// sky rows match #min samples after the first few planes, and the row loop
+// stops early once every pixel of the row has enough matches. Random numbers
+// come from precomputed tables as in the authors' reference code.
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace skywatch {
+
+struct VibeOptions {
+  int num_samples = 20;   // N
+  int radius = 20;        // R, in grey levels (colour: L1 over 3 channels <= 3R)
+  int min_matches = 2;    // #min
+  int subsampling = 16;   // phi: time subsampling factor of the updates
+  bool propagate = true;  // spatial propagation of updates to a neighbour
+  // A pixel that stays foreground this many frames in a row is used to update
+  // the model anyway, so that objects that stopped (and ghosts of objects
+  // that left) melt into the background. 0 disables it.
+  int absorb_after_frames = 90;
+  std::uint32_t seed = 1;
+  void Check() const;  // throws std::invalid_argument naming the bad field
+};
+
+class Vibe {
+ public:
+  explicit Vibe(VibeOptions options = {});
+
+  // (Re-)initialises the model from one frame (CV_8UC1 or CV_8UC3): every
+  // sample is the value of a random pixel of the 3x3 neighbourhood.
+  void Initialize(const cv::Mat& frame);
+  bool initialized() const { return width_ > 0; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int channels() const { return channels_; }
+
+  // Classifies `frame` (same size and type as at Initialize) into
+  // `foreground` (CV_8UC1, 255 = foreground) and updates the model.
+  void Apply(const cv::Mat& frame, cv::Mat* foreground);
+
+  // Replaces every sample of the pixels of `roi` where `which` is non-zero
+  // (CV_8UC1, roi-sized) by the current value: used to absorb a ghost at once.
+  void Absorb(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat& which);
+
+  // Mean of the samples of pixel (x, y) in channel c: the background estimate.
+  float BackgroundMean(int x, int y, int c = 0) const;
+
+  const VibeOptions& options() const { return options_; }
+
+ private:
+  void Segment(const cv::Mat& frame, cv::Mat* foreground);
+  void Update(const cv::Mat& frame, const cv::Mat& foreground);
+  std::uint8_t* Plane(int sample, int channel) {
+    return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
+  }
+  const std::uint8_t* Plane(int sample, int channel) const {
+    return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
+  }
+
+  VibeOptions options_;
+  int width_ = 0, height_ = 0, channels_ = 0;
+  std::size_t plane_size_ = 0;
+  std::vector<std::uint8_t> samples_;    // N * channels planes of width*height
+  std::vector<std::uint8_t> fg_run_;     // consecutive foreground frames, saturating
+  std::vector<cv::Mat> split_;           // colour input split into planes
+  std::vector<std::uint8_t> row_count_;  // per-row match counters
+  std::vector<std::uint16_t> row_dist_;  // per-row colour distance
+
+  // Random tables (reference implementation style).
+  static constexpr int kTableSize = 4096;  // > any row width / subsampling
+  std::vector<std::uint16_t> jump_;        // 1 .. 2*phi-1, mean phi
+  std::vector<std::uint8_t> sample_idx_;   // 0 .. N-1
+  std::vector<std::int8_t> neighbour_dx_, neighbour_dy_;
+  int table_pos_ = 0;
+};
+
+}  // namespace skywatch

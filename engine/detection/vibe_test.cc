@@ -1,0 +1,131 @@
+#include "engine/detection/vibe.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <stdexcept>
+
+namespace skywatch {
+namespace {
+
+// A textured static background with Gaussian noise.
+cv::Mat Background(int w, int h, std::mt19937& rng, double noise) {
+  cv::Mat img(h, w, CV_8UC1);
+  std::normal_distribution<double> n(0.0, noise);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double v = 120 + 40 * std::sin(x * 0.05) * std::cos(y * 0.07) + n(rng);
+      img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(v);
+    }
+  }
+  return img;
+}
+
+TEST(VibeOptions, CheckNamesTheField) {
+  VibeOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.min_matches = 30;
+  try {
+    o.Check();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_matches"), std::string::npos);
+  }
+  o = VibeOptions{};
+  o.radius = 0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+}
+
+TEST(Vibe, StaticNoisySceneIsBackgroundAndMovingSquareIsForeground) {
+  std::mt19937 rng(3);
+  Vibe vibe;
+  vibe.Initialize(Background(160, 120, rng, 3.0));
+  cv::Mat fg;
+  for (int i = 0; i < 30; ++i) {
+    cv::Mat frame = Background(160, 120, rng, 3.0);
+    const int x = 20 + 3 * i, y = 50;
+    cv::rectangle(frame, cv::Rect(x, y, 8, 8), cv::Scalar(10), cv::FILLED);
+    vibe.Apply(frame, &fg);
+    // The square is foreground, everything well away from it background.
+    EXPECT_EQ(cv::countNonZero(fg(cv::Rect(x, y, 8, 8))), 64) << i;
+    cv::Mat outside = fg.clone();
+    cv::rectangle(outside, cv::Rect(x - 2, y - 2, 12, 12), cv::Scalar(0), cv::FILLED);
+    EXPECT_LE(cv::countNonZero(outside), 3) << i;  // noise at 3 sigma < R
+  }
+}
+
+TEST(Vibe, ColourInputUsesAllChannels) {
+  // A target that differs from the background only in hue (same grey level).
+  cv::Mat bg(60, 80, CV_8UC3, cv::Scalar(200, 100, 100));
+  Vibe vibe;
+  vibe.Initialize(bg);
+  cv::Mat frame = bg.clone();
+  cv::rectangle(frame, cv::Rect(30, 20, 6, 6), cv::Scalar(100, 100, 200), cv::FILLED);
+  cv::Mat fg;
+  vibe.Apply(frame, &fg);
+  EXPECT_EQ(cv::countNonZero(fg(cv::Rect(30, 20, 6, 6))), 36);
+  EXPECT_EQ(cv::countNonZero(fg), 36);
+  EXPECT_NEAR(vibe.BackgroundMean(10, 10, 0), 200.0, 1e-6);
+  EXPECT_NEAR(vibe.BackgroundMean(10, 10, 2), 100.0, 1e-6);
+}
+
+TEST(Vibe, GhostOfAnObjectPresentAtInitialisationDissolves) {
+  // The first frame contains an object that then leaves: its place is a
+  // ghost (foreground) until the conservative update with spatial
+  // propagation and the absorption of long-lived foreground eat it.
+  cv::Mat bg(80, 80, CV_8UC1, cv::Scalar(150));
+  cv::Mat first = bg.clone();
+  cv::rectangle(first, cv::Rect(30, 30, 10, 10), cv::Scalar(40), cv::FILLED);
+  VibeOptions o;
+  o.absorb_after_frames = 60;
+  Vibe vibe(o);
+  vibe.Initialize(first);
+  cv::Mat fg;
+  vibe.Apply(bg, &fg);
+  // The ghost: its 8x8 interior (the rim's samples, drawn from the 3x3
+  // neighbourhood at initialisation, partly hold the background already).
+  EXPECT_EQ(cv::countNonZero(fg(cv::Rect(31, 31, 8, 8))), 64);
+  EXPECT_EQ(cv::countNonZero(fg(cv::Rect(30, 30, 10, 10))), cv::countNonZero(fg));
+  for (int i = 0; i < 150; ++i) vibe.Apply(bg, &fg);
+  EXPECT_EQ(cv::countNonZero(fg), 0);
+}
+
+TEST(Vibe, WithoutUpdatesTheGhostStays) {
+  cv::Mat bg(80, 80, CV_8UC1, cv::Scalar(150));
+  cv::Mat first = bg.clone();
+  cv::rectangle(first, cv::Rect(30, 30, 10, 10), cv::Scalar(40), cv::FILLED);
+  VibeOptions o;
+  o.absorb_after_frames = 0;
+  o.propagate = false;
+  o.subsampling = 256;
+  Vibe vibe(o);
+  vibe.Initialize(first);
+  cv::Mat fg;
+  for (int i = 0; i < 50; ++i) vibe.Apply(bg, &fg);
+  EXPECT_GE(cv::countNonZero(fg), 64);
+}
+
+TEST(Vibe, BackgroundUpdatesFollowSlowDrift) {
+  // Slow brightness drift, one grey level every 16 frames (R = 20 levels in
+  // 320 frames, about the time in which the conservative updates and their
+  // propagation refresh most samples): the model keeps up.
+  cv::Mat fg;
+  Vibe vibe;
+  vibe.Initialize(cv::Mat(64, 64, CV_8UC1, cv::Scalar(50)));
+  for (int i = 0; i < 480; ++i) {
+    vibe.Apply(cv::Mat(64, 64, CV_8UC1, cv::Scalar(50 + i / 16)), &fg);
+    ASSERT_EQ(cv::countNonZero(fg), 0) << i;
+  }
+}
+
+TEST(Vibe, RejectsAFrameOfAnotherSize) {
+  Vibe vibe;
+  vibe.Initialize(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
+  cv::Mat fg;
+  EXPECT_THROW(vibe.Apply(cv::Mat(10, 11, CV_8UC1, cv::Scalar(0)), &fg), std::invalid_argument);
+  EXPECT_THROW(vibe.Initialize(cv::Mat()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace skywatch

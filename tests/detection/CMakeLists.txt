@@ -1,0 +1,5 @@
+# Detection on real footage and the `skywatch detect` command line.
+skywatch_test(detection_footage_test
+  SOURCES real_footage_test.cc detect_cli_test.cc
+  DEPS skywatch_testing skywatch::detection skywatch::io)
+add_dependencies(detection_footage_test skywatch)
