@@ -18,6 +18,8 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
+constexpr size_t kMaxAmbiguityClusterTracks = 8;
+
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 int CountHits(std::uint64_t history, int window) {
@@ -232,7 +234,10 @@ void Tracker::Associate(const std::vector<int>& track_indices,
       // (merged): updating one track with it would drag it between them.
       const bool merged = rows.size() > cols.size() && tracks_gating[cols[c]] >= 2;
       const Track& track = tracks_[track_indices[rows[r]]];
-      if (resolve_ambiguity && (merged || Ambiguous(cost, result, r)) &&
+      // (The alternative-assignment test costs one solve per track: only
+      // for small clusters, which is what crossings are.)
+      const bool small = rows.size() <= kMaxAmbiguityClusterTracks;
+      if (resolve_ambiguity && (merged || (small && Ambiguous(cost, result, r))) &&
           NsToSeconds(time_ - track.update_time) < options_.ambiguity_max_hold_s) {
         // Hold the track on its prediction rather than risk a swap; the
         // point is spent (it belongs to one of these tracks).

@@ -32,7 +32,7 @@ struct MotionClassOptions {
   // Process noise: white acceleration PSD (m^2/s^3) for the CV model, white
   // jerk PSD (m^2/s^5) for the CA model.
   double accel_noise_psd = 3.0;
-  double jerk_noise_psd = 40.0;
+  double jerk_noise_psd = 10.0;
   void Check() const;  // throws std::invalid_argument naming the field
 };
 

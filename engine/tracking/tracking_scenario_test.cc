@@ -111,6 +111,28 @@ TEST(CrossingTest, NoIdSwitchAt30To150DegreesOverTenSeeds) {
             << worst_mota << " worst IDF1 " << worst_idf1 << "\n";
 }
 
+TEST(CrossingTest, ConstantAccelerationModelAlsoKeepsIds) {
+  TrackerOptions to;
+  to.motion_model = MotionModel::kConstantAcceleration;
+  std::int64_t total_switches = 0;
+  for (double angle : {30.0, 90.0, 150.0}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      SyntheticStreamOptions so = StreamOptions(seed * 7 + static_cast<int>(angle));
+      so.duration_s = 20.0;
+      auto targets = CrossingScenario(angle, so.duration_s, 8.0, 0.3, seed);
+      AddBirdAndGhost(3.0 + 0.3 * seed, 0.2, seed, &targets);
+      const RunResult r = RunScenario(targets, so, to);
+      EXPECT_EQ(r.mot.id_switches, 0)
+          << "angle " << angle << " seed " << seed << ": " << Summary(r);
+      EXPECT_GE(r.mot.mota, 0.95) << Summary(r);
+      EXPECT_GE(r.identity.idf1, 0.95) << Summary(r);
+      EXPECT_LT(r.mot.rmse_m, r.raw_rmse_m) << Summary(r);
+      total_switches += r.mot.id_switches;
+    }
+  }
+  std::cout << "[crossing CA model, 3 angles x 5 seeds] id switches " << total_switches << "\n";
+}
+
 TEST(BlackoutTest, DroneMissedForOneSecondRejoinsItsOwnTrack) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     SyntheticStreamOptions so = StreamOptions(seed + 500);
