@@ -31,3 +31,6 @@ endforeach()
 skywatch_benchmark(server_benchmark
   SOURCES server_benchmark.cc ../tests/server/test_client.cc
   DEPS skywatch::server)
+if(TARGET server_benchmark)
+  target_compile_definitions(server_benchmark PRIVATE SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+endif()

@@ -68,3 +68,4 @@ BENCHMARK(BM_WebSocketFanout)
 
 }  // namespace
 }  // namespace skywatch::server::testing
+BENCHMARK_MAIN();
