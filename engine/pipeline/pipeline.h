@@ -155,7 +155,8 @@ class Pipeline {
 
   PipelineStats Stats() const {
     PipelineStats stats;
-    stats.uptime_s = start_time_ > 0 ? static_cast<double>(SteadyNowNs() - start_time_) * 1e-9 : 0;
+    const TimeNs start = start_time_.load();
+    stats.uptime_s = start > 0 ? static_cast<double>(SteadyNowNs() - start) * 1e-9 : 0;
     const SyncCounters sync = acquisition_.sync_counters();
     stats.complete_sets = sync.complete;
     stats.partial_sets = sync.partial;
@@ -314,7 +315,7 @@ class Pipeline {
   std::atomic<std::int64_t> fusion_errors_{0}, sink_errors_{0};
   std::atomic<bool> finished_{false};
   bool started_ = false;
-  TimeNs start_time_ = 0;
+  std::atomic<TimeNs> start_time_{0};  // read by Stats() from other threads
 };
 
 }  // namespace skywatch
