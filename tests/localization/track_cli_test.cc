@@ -94,10 +94,14 @@ TEST_F(TrackCli, LocalisesASyntheticSceneAndWritesSpecFiles) {
     EXPECT_NEAR(p.t, 0.1 * p.frame, 1e-6);
     EXPECT_GE(p.n_views, 2);
     EXPECT_LT(p.reproj_rms_px, 3.0);
-    double best = 1e9;
-    for (const auto& x : truth[p.frame])
-      best = std::min(best, (Eigen::Vector3d(p.x, p.y, p.z) - x).norm());
-    close += best < 2.0;  // 0.5 px at <= 120 m with 10-40 m baselines
+    // Within 6 % of the range: > 4 sigma of the depth error at 120 m with
+    // 0.5 px and 10-40 m baselines; a wrong association is far off.
+    bool near = false;
+    for (const auto& x : truth[p.frame]) {
+      const Eigen::Vector3d d = Eigen::Vector3d(p.x, p.y, p.z) - x;
+      near = near || d.norm() < std::max(1.0, 0.06 * x.norm());
+    }
+    close += near;
   }
   EXPECT_GE(close, 0.9 * expected);
   EXPECT_LE(static_cast<int>(points.size()) - close, 3);
