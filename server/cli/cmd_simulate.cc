@@ -1,3 +1,9 @@
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/sim/presets.h"
+#include "engine/sim/sim_output.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
@@ -11,17 +17,39 @@ void AddSimulateCommand(CLI::App& app, Action* run) {
     bool observations_only = false, list_presets = false;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--scenario", o->scenario, "Scenario JSON file");
-  cmd->add_option("--preset", o->preset,
-                  "Built-in scenario: demo, crossing, swarm, calibration-flight, weather");
+  auto* scenario = cmd->add_option("--scenario", o->scenario, "Scenario JSON file");
+  auto* preset =
+      cmd->add_option("--preset", o->preset,
+                      "Built-in scenario: demo, crossing, swarm, calibration-flight, weather");
+  scenario->excludes(preset);
   cmd->add_option("--seed", o->seed, "Random seed (same seed, same bytes)")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder");
   cmd->add_flag("--observations-only", o->observations_only,
                 "Write 2D candidates (observations.csv), no video");
   cmd->add_flag("--list-presets", o->list_presets, "List the built-in presets");
   cmd->add_option("--print-preset", o->print_preset, "Print a preset's scenario JSON");
-  cmd->callback(
-      [run] { *run = [] { return NotImplemented("simulate", "the simulator is issue 3"); }; });
+  cmd->callback([run, o] {
+    *run = [o] {
+      if (o->list_presets) {
+        for (const std::string& name : sim::PresetNames())
+          std::cout << name << "\t" << sim::PresetDescription(name) << "\n";
+        return kExitOk;
+      }
+      if (!o->print_preset.empty()) {
+        std::cout << sim::PresetJson(o->print_preset);
+        return kExitOk;
+      }
+      if (o->scenario.empty() == o->preset.empty())
+        throw InputError("simulate: give exactly one of --scenario or --preset");
+      if (o->out.empty()) throw InputError("simulate: --out DIR is required");
+      const sim::Scenario scenario =
+          o->scenario.empty() ? sim::PresetScenario(o->preset) : sim::ReadScenario(o->scenario);
+      const auto summary = sim::RunSimulation(scenario, o->seed, o->out, o->observations_only);
+      std::cout << nlohmann::json({{"frames", summary.frames}, {"files", summary.files}}).dump()
+                << "\n";
+      return kExitOk;
+    };
+  });
 }
 
 }  // namespace skywatch::cli
