@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -103,8 +104,7 @@ class Ransac {
 
     int best_inliers = -1;
     double best_score = std::numeric_limits<double>::infinity();
-    bool have_model = false;
-    Model best_model{};
+    std::optional<Model> best_model;
     int needed = options_.max_num_trials;
     int trial = 0;
     for (; trial < options_.max_num_trials; ++trial) {
@@ -123,16 +123,15 @@ class Ransac {
           best_inliers = inliers;
           best_score = score;
           best_model = model;
-          have_model = true;
           needed = RequiredTrials(static_cast<double>(inliers) / n, k, options_.confidence);
         }
       }
     }
     report.num_trials = trial;
-    if (!have_model) return report;
+    if (!best_model) return report;
 
     if (options_.refit_on_inliers && best_inliers > k) {
-      estimator_.Residuals(data, best_model, &residuals);
+      estimator_.Residuals(data, *best_model, &residuals);
       std::vector<Sample> inlier_samples;
       for (int i = 0; i < n; ++i)
         if (residuals[i] <= options_.max_error) inlier_samples.push_back(data[i]);
@@ -146,14 +145,14 @@ class Ransac {
         }
       }
     }
-    estimator_.Residuals(data, best_model, &residuals);
+    estimator_.Residuals(data, *best_model, &residuals);
     int count = 0;
     for (int i = 0; i < n; ++i) {
       report.inlier_mask[i] = residuals[i] <= options_.max_error ? 1 : 0;
       count += report.inlier_mask[i];
     }
     report.num_inliers = count;
-    report.model = best_model;
+    report.model = *best_model;
     report.success = count >= k && count >= options_.min_inlier_ratio * n;
     return report;
   }
