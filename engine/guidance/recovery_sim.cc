@@ -84,7 +84,7 @@ RecoveryTrialResult RunRecoveryTrial(const Rig& rig, const RecoveryTrialOptions&
              result.compass_error_deg * M_PI / 180, rng());
 
   GuidanceOptions gopt = o.guidance;
-  gopt.land_height_m = BlindZoneHeight(rig, pad) + 0.25;
+  gopt.land_height_m = BlindZoneHeight(rig, pad) + 0.1;
   gopt.Check();
 
   LocalizerOptions lopt;

@@ -16,7 +16,7 @@ struct UavSimOptions {
   double velocity_time_constant_s = 0.35;
   double max_accel_mps2 = 3.0;
   double max_yaw_rate_rps = 1.0;
-  double land_speed_mps = 0.4;
+  double land_speed_mps = 0.5;  // ArduPilot LAND_SPEED default (PX4: 0.7)
   // Share of the wind speed left as steady drift / gust velocity sigma once
   // the vehicle's velocity loop has rejected what it can.
   double wind_drift_fraction = 0.01;

@@ -9,6 +9,7 @@
 #include "engine/io/csv_io.h"
 #include "engine/io/rig_io.h"
 #include "engine/localization/localizer.h"
+#include "engine/tracking/tracker.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
@@ -86,26 +87,20 @@ LocalizerOptions MakeLocalizerOptions(const TrackOptions& o) {
   return options;
 }
 
-// The tracking stage. Until engine/tracking is wired in here, tracks.csv
-// holds the per-frame points with a fresh id for every point of every frame
-// and zero velocity: they are NOT tracks (no identity over time), and are
-// labelled so in docs/localization.md. A tracker replaces this function: it
-// consumes the points of each frame set in time order and returns its
-// confirmed tracks' rows.
+// Tracking: the per-frame points, in time order, through the multi-target
+// tracker; confirmed (and briefly coasting) tracks only.
 std::vector<TrackRow> TrackPoints(
-    const std::vector<std::pair<double, std::vector<LocalizedPoint>>>& points_per_frame) {
+    const std::vector<std::pair<FrameCandidates, std::vector<LocalizedPoint>>>& points_per_frame,
+    const std::string& observations_path) {
   std::vector<TrackRow> rows;
-  TrackId next_id = 1;
-  for (const auto& [t, points] : points_per_frame) {
-    for (const LocalizedPoint& p : points) {
-      TrackRow row;
-      row.frame = p.frame;
-      row.t = t;
-      row.track_id = next_id++;
-      row.x = p.position_in_world.x();
-      row.y = p.position_in_world.y();
-      row.z = p.position_in_world.z();
-      rows.push_back(row);
+  Tracker tracker;
+  for (const auto& [set, points] : points_per_frame) {
+    try {
+      for (const TrackState& s : tracker.Update(set.frame, set.time, points))
+        rows.push_back(ToTrackRow(s));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(observations_path + ": frame " + std::to_string(set.frame) + ": " +
+                       e.what());
     }
   }
   return rows;
@@ -125,7 +120,7 @@ int RunObservations(const TrackOptions& o) {
 
   // Association + localisation: one call per frame set.
   const Localizer localizer(rig, options);
-  std::vector<std::pair<double, std::vector<LocalizedPoint>>> points_per_frame;
+  std::vector<std::pair<FrameCandidates, std::vector<LocalizedPoint>>> points_per_frame;
   std::vector<PointRow> point_rows;
   for (const auto& [frame, set] : frames) {
     std::vector<LocalizedPoint> points = localizer.Localize(set.candidates);
@@ -140,10 +135,10 @@ int RunObservations(const TrackOptions& o) {
       row.reproj_rms_px = p.reproj_rms_px;
       point_rows.push_back(row);
     }
-    points_per_frame.emplace_back(set.t, std::move(points));
+    points_per_frame.emplace_back(set.candidates, std::move(points));
   }
 
-  const std::vector<TrackRow> track_rows = TrackPoints(points_per_frame);
+  const std::vector<TrackRow> track_rows = TrackPoints(points_per_frame, o.observations);
   if (!o.points_out.empty()) WritePoints(o.points_out, point_rows);
   WriteTracks(o.out, track_rows);
   return kExitOk;
