@@ -29,15 +29,16 @@ std::optional<BoardView> DetectChessboard(const cv::Mat& image_in, const Chessbo
   if (image.depth() != CV_8U) image.convertTo(image, CV_8U);
   const cv::Size size(board.cols, board.rows);
   std::vector<cv::Point2f> corners;
-  bool found = cv::findChessboardCornersSB(image, size, corners,
-                                           cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
-  if (!found) {
-    found = cv::findChessboardCorners(image, size, corners,
-                                      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-    if (found) {
-      cv::cornerSubPix(image, corners, cv::Size(5, 5), cv::Size(-1, -1),
-                       cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 1e-3));
-    }
+  // The classic detector is fast; the sector-based one finds more boards on
+  // strongly distorted views and is the fallback.
+  bool found = cv::findChessboardCorners(
+      image, size, corners,
+      cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
+  if (found) {
+    cv::cornerSubPix(image, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 50, 1e-3));
+  } else {
+    found = cv::findChessboardCornersSB(image, size, corners, cv::CALIB_CB_ACCURACY);
   }
   if (!found || static_cast<int>(corners.size()) != board.cols * board.rows) return std::nullopt;
   BoardView v;

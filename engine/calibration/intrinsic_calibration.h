@@ -1,8 +1,8 @@
 #pragma once
 // Chessboard intrinsic calibration of a fisheye (Kannala-Brandt) camera with
 // the seed's double correction:
-//   1. corners: cv::findChessboardCornersSB (sub-pixel), falling back to the
-//      classic detector + cornerSubPix; an image where the board is not
+//   1. corners: the classic detector + cornerSubPix, falling back to
+//      cv::findChessboardCornersSB (better on strongly distorted views); an image where the board is not
 //      found is listed, not fatal;
 //   2. first stage: fx, fy, cx, cy, k1..k4 and one pose per image, fitted in
 //      Ceres on the raw-pixel reprojection error (Huber loss). It starts

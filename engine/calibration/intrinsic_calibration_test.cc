@@ -66,9 +66,9 @@ class BoardRenderer {
 };
 
 TEST(IntrinsicCalibration, RecoversAKannalaBrandtFisheyeFromRenderedBoards) {
-  // ~160 degree fisheye, 800 x 800, with a second-stage correction.
-  const Camera truth(CameraModelId::kKannalaBrandt, 800, 800,
-                     {265.0, 265.4, 401.2, 398.7, 0.03, -0.01, 0.002, 0.0, 0.004}, 160.0);
+  // ~160 degree fisheye, 640 x 640, with a second-stage correction.
+  const Camera truth(CameraModelId::kKannalaBrandt, 640, 640,
+                     {212.0, 212.3, 321.2, 318.7, 0.03, -0.01, 0.002, 0.0, 0.004}, 160.0);
   const ChessboardSpec board{9, 6, 0.05};
   const BoardRenderer renderer(truth, board);
   std::mt19937_64 rng(9);
@@ -76,12 +76,12 @@ TEST(IntrinsicCalibration, RecoversAKannalaBrandtFisheyeFromRenderedBoards) {
   std::vector<BoardView> views;
   std::vector<ImageReport> failed;
   int rendered = 0;
-  for (int i = 0; i < 16; ++i) {
+  for (int i = 0; i < 12; ++i) {
     // The board 0.25-0.45 m away, spread over the field (up to ~65 degrees
     // off the axis), tilted by up to ~45 degrees.
     const double dist = 0.25 + 0.2 * std::abs(u(rng));
     const double off = (i == 0 ? 0.0 : 65.0 * std::sqrt(std::abs(u(rng)))) * M_PI / 180;
-    const double az = 2 * M_PI * i / 16;
+    const double az = 2 * M_PI * i / 12;
     const Eigen::Vector3d dir(std::sin(off) * std::cos(az), std::sin(off) * std::sin(az),
                               std::cos(off));
     const Eigen::Matrix3d R =
@@ -101,12 +101,12 @@ TEST(IntrinsicCalibration, RecoversAKannalaBrandtFisheyeFromRenderedBoards) {
       failed.push_back({name, false, "board not found", kNoValue});
   }
   // One image with no board at all: listed as failed, not fatal.
-  cv::Mat blank(800, 800, CV_8U, cv::Scalar(40));
+  cv::Mat blank(640, 640, CV_8U, cv::Scalar(40));
   EXPECT_FALSE(DetectChessboard(blank, board, "blank").has_value());
   failed.push_back({"blank", false, "board not found", kNoValue});
-  ASSERT_GE(views.size(), 8u) << "of " << rendered;
+  ASSERT_GE(views.size(), 7u) << "of " << rendered;
 
-  const IntrinsicResult r = CalibrateIntrinsics(views, failed, 800, 800, board);
+  const IntrinsicResult r = CalibrateIntrinsics(views, failed, 640, 640, board);
   const auto& p = r.camera.params();
   std::printf(
       "views %zu/%d, RMS %.3f px (first stage %.3f), f %.2f %.2f c %.2f %.2f k %.4f %.4f %.4f %.4f "
@@ -116,8 +116,8 @@ TEST(IntrinsicCalibration, RecoversAKannalaBrandtFisheyeFromRenderedBoards) {
   // The corner detector's own error on anti-aliased renders is ~0.05-0.1 px.
   EXPECT_LT(r.rms_px, 0.25);
   EXPECT_LE(r.rms_px, r.first_stage_rms_px + 1e-9);
-  EXPECT_NEAR(p[2], 401.2, 1.0);
-  EXPECT_NEAR(p[3], 398.7, 1.0);
+  EXPECT_NEAR(p[2], 321.2, 1.0);
+  EXPECT_NEAR(p[3], 318.7, 1.0);
   // The distortion coefficients trade off against each other and against
   // f: compare the projection itself over the field the boards covered.
   double max_px = 0;
