@@ -106,13 +106,18 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   const int usable_area = mask_.empty() ? image.cols * image.rows : std::max(1, mask_area_);
   const bool global_change =
       cv::countNonZero(foreground_) > options_.reinit_foreground_fraction * usable_area;
-  if (options_.median_size > 1) {
+  if (options_.median_size == 3) {
+    BinaryMedian3x3(foreground_, &filtered_);
+  } else if (options_.median_size > 1) {
     cv::medianBlur(foreground_, filtered_, options_.median_size);
   } else {
     filtered_ = foreground_;
   }
   Regions regions;
-  if (!global_change) regions = ExtractRegions(filtered_, options_.regions);
+  if (!global_change) {
+    if (labels_.size() != filtered_.size()) labels_.create(filtered_.size(), CV_32SC1);
+    regions = ExtractRegions(filtered_, options_.regions, labels_);
+  }
   if (global_change || !regions.usable) {
     ++stats_.reinitializations;
     vibe_.Initialize(image);

@@ -100,7 +100,7 @@ class Detector {
   TemporalFilter temporal_;
   cv::Mat mask_;
   int mask_area_ = 0;
-  cv::Mat foreground_, filtered_;
+  cv::Mat foreground_, filtered_, labels_;
   bool use_colour_ = false;
   int frames_since_init_ = 0;
   DetectorStats stats_;

@@ -30,11 +30,69 @@ void RegionOptions::Check() const {
   Require(max_components >= 1, "max_components", "must be >= 1");
 }
 
-Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options) {
+void BinaryMedian3x3(const cv::Mat& in, cv::Mat* out) {
+  CV_Assert(in.type() == CV_8UC1 && in.data != out->data);
+  out->create(in.size(), CV_8UC1);
+  const int w = in.cols, h = in.rows;
+  std::vector<std::uint8_t> column(static_cast<std::size_t>(w) + 2);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* __restrict a = in.ptr<std::uint8_t>(std::max(0, y - 1));
+    const std::uint8_t* __restrict b = in.ptr<std::uint8_t>(y);
+    const std::uint8_t* __restrict c = in.ptr<std::uint8_t>(std::min(h - 1, y + 1));
+    std::uint8_t* __restrict col = column.data() + 1;
+    for (int x = 0; x < w; ++x) {
+      col[x] = static_cast<std::uint8_t>((a[x] != 0) + (b[x] != 0) + (c[x] != 0));
+    }
+    col[-1] = col[0];
+    col[w] = col[w - 1];
+    std::uint8_t* __restrict o = out->ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      o[x] = (col[x - 1] + col[x] + col[x + 1]) >= 5 ? 255 : 0;
+    }
+  }
+}
+
+Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
+                       cv::Mat label_storage) {
   Regions out;
-  cv::Mat stats, centroids;
-  const int n = cv::connectedComponentsWithStats(foreground, out.labels, stats, centroids, 8,
-                                                 CV_32S, cv::CCL_DEFAULT);
+  if (label_storage.size() == foreground.size() && label_storage.type() == CV_32SC1) {
+    out.labels = label_storage;
+  } else {
+    out.labels.create(foreground.size(), CV_32SC1);
+  }
+  // Bands of 16-row stripes that hold foreground; components cannot cross
+  // an empty stripe, so labelling each band alone is exact.
+  constexpr int kStripe = 16;
+  std::vector<cv::Range> bands;
+  for (int y = 0; y < foreground.rows; y += kStripe) {
+    const cv::Range rows(y, std::min(foreground.rows, y + kStripe));
+    if (cv::countNonZero(foreground.rowRange(rows)) == 0) continue;
+    if (!bands.empty() && bands.back().end == rows.start) {
+      bands.back().end = rows.end;
+    } else {
+      bands.push_back(rows);
+    }
+  }
+  cv::Mat stats(1, 5, CV_32S, cv::Scalar(0));  // row 0: background
+  int n = 1;
+  for (const cv::Range& band : bands) {
+    cv::Mat band_labels = out.labels.rowRange(band), band_stats, centroids;
+    const int bn = cv::connectedComponentsWithStats(
+        foreground.rowRange(band), band_labels, band_stats, centroids, 8, CV_32S, cv::CCL_DEFAULT);
+    if (bn <= 1) continue;
+    if (n - 1 + bn - 1 > options.max_components) {
+      n += bn - 1;
+      break;
+    }
+    for (int y = 0; y < band_labels.rows; ++y) {
+      int* l = band_labels.ptr<int>(y);
+      for (int x = 0; x < band_labels.cols; ++x) l[x] += l[x] > 0 ? n - 1 : 0;
+    }
+    band_stats = band_stats.rowRange(1, bn).clone();
+    band_stats.col(cv::CC_STAT_TOP) += band.start;
+    stats.push_back(band_stats);
+    n += bn - 1;
+  }
   out.num_components = n - 1;
   out.region_of_label.assign(n, -1);
   if (n - 1 > options.max_components) {

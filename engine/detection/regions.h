@@ -36,7 +36,16 @@ struct Regions {
   bool usable = true;  // false when there were more than max_components
 };
 
-// `foreground`: CV_8UC1, non-zero = foreground.
-Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options);
+// `foreground`: CV_8UC1, non-zero = foreground. Only the horizontal bands of
+// the image that hold foreground are labelled (a sky is mostly empty); label
+// values outside the foreground are unspecified. `label_storage`, when it has
+// the mask's size and CV_32S, is reused for `labels` (no per-frame allocation).
+Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
+                       cv::Mat label_storage = cv::Mat());
+
+// 3x3 median of a binary (0 / non-zero) mask, i.e. a majority vote of the 9
+// neighbours (borders replicated), written as byte arithmetic that the
+// compiler vectorises; `out` becomes 0 / 255.
+void BinaryMedian3x3(const cv::Mat& in, cv::Mat* out);
 
 }  // namespace skywatch
