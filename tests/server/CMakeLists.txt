@@ -8,3 +8,9 @@ skywatch_test(server_test
   DEPS skywatch_server_testing skywatch::server)
 target_compile_definitions(server_test PRIVATE
   SKYWATCH_OPENAPI="${SKYWATCH_SOURCE_ROOT}/docs/openapi.yaml")
+
+# `skywatch serve` as a process (needs the executable).
+skywatch_test(serve_test
+  SOURCES serve_test.cc
+  DEPS skywatch_server_testing skywatch::server)
+add_dependencies(serve_test skywatch)
