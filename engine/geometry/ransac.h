@@ -84,9 +84,14 @@ class Ransac {
     const double p_good = std::pow(inlier_ratio, sample_size);
     if (p_good <= 0) return std::numeric_limits<int>::max();
     if (p_good >= 1) return 1;
-    const double n = std::log(1 - confidence) / std::log(1 - p_good);
-    return n >= std::numeric_limits<int>::max() ? std::numeric_limits<int>::max()
-                                                : static_cast<int>(std::ceil(n));
+    // log1p: for a tiny p_good, log(1 - p_good) rounds to 0 and the trial
+    // count would come out as -inf (RANSAC then stopped after one trial).
+    const double denom = std::log1p(-p_good);
+    const double n = std::log(1 - confidence) / denom;
+    if (!(denom < 0) || !std::isfinite(n) || n >= std::numeric_limits<int>::max()) {
+      return std::numeric_limits<int>::max();
+    }
+    return static_cast<int>(std::ceil(n));
   }
 
   Report Estimate(const std::vector<Sample>& data) const {

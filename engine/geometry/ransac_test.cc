@@ -100,6 +100,9 @@ TEST(Ransac, MinInlierRatioAndOptionChecks) {
   EXPECT_THROW(Ransac<LineEstimator>{options}, std::invalid_argument);
   EXPECT_EQ(Ransac<LineEstimator>::RequiredTrials(1.0, 2, 0.99), 1);
   EXPECT_EQ(Ransac<LineEstimator>::RequiredTrials(0.5, 2, 0.99), 17);  // log(.01)/log(.75)
+  // A first model with almost no inliers must not end the search (log1p).
+  EXPECT_EQ(Ransac<LineEstimator>::RequiredTrials(1e-6, 8, 0.99), std::numeric_limits<int>::max());
+  EXPECT_GT(Ransac<LineEstimator>::RequiredTrials(1e-2, 5, 0.99), 1000000);
 }
 
 }  // namespace
