@@ -77,7 +77,6 @@ TEST(ServerHttp, EveryProtectedRouteAnswers401WithoutAValidToken) {
     }
   }
   // A malformed Authorization header is no token either.
-  http::request<http::string_body> request{verb::get, "/api/v1/tracks", 11};
   const auto raw =
       RawExchange(s.port(), "GET /api/v1/tracks HTTP/1.1\r\nHost: x\r\nAuthorization: Basic " +
                                 s.admin + "\r\nConnection: close\r\n\r\n");
