@@ -1,10 +1,9 @@
 #pragma once
-// The hook where `skywatch serve` (no --config) starts the built-in demo site:
-// simulator -> localisation -> tracking, publishing to the EventBus. The
-// real-time pipeline is issue 8; until the integrator wires it here this is a
-// placeholder that publishes NOTHING (no fake tracks, no fake health): it logs
-// "demo engine not built yet" once and returns no engine.
+// The built-in demo site of `skywatch serve` (no --config): the simulator's
+// `demo` preset drives the real localisation and tracking stages, which
+// publish to the EventBus (see demo_engine.cc for what is simulated).
 #include <memory>
+#include <string>
 
 #include "engine/events/events.h"
 
@@ -16,7 +15,10 @@ class RunningEngine {
   virtual ~RunningEngine() = default;
 };
 
-// Returns nullptr while the demo engine does not exist.
+// Starts the demo engine on its own thread (real time, the preset's rate).
 std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus);
+// The demo site's rig (rig.json text), stored as the active layout when the
+// store has none.
+std::string DemoRigJson();
 
 }  // namespace skywatch::server

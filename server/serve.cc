@@ -49,15 +49,20 @@ int RunServe(const ServeOptions& options) {
     std::cerr << "skywatch serve: created an admin token, written to " << *written << "\n";
   }
 
+  // Signals are caught from before the port opens: a SIGINT during start-up
+  // still stops cleanly.
+  net::io_context main_ioc;
+  net::signal_set signals(main_ioc, SIGINT, SIGTERM);
   server.Start();
   std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
             << server.port() << " (database " << options.db << ")\n";
+  if (!store->ActiveRig()) store->AddRigVersion(DemoRigJson(), "demo site", now);
   auto engine = StartDemoEngine(bus);
+  std::cerr << "skywatch serve: demo site running (simulated cameras and detections, real "
+               "association, localisation and tracking)\n";
 
   // Retention once a minute, on the rig clock of the newest live data (track
   // times are rig-clock seconds, not wall-clock).
-  net::io_context main_ioc;
-  net::signal_set signals(main_ioc, SIGINT, SIGTERM);
   net::steady_timer retention(main_ioc);
   db::RetentionPolicy policy;
   std::function<void()> schedule_retention = [&] {

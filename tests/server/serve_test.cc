@@ -8,8 +8,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <regex>
+#include <thread>
 
 #include "tests/server/server_fixture.h"
 
@@ -96,16 +98,32 @@ TEST(Serve, FirstStartTokenAuthAndCleanStop) {
     EXPECT_EQ(written[1].str(), db + ".admin-token");
     std::ifstream(written[1].str()) >> token;
     ASSERT_EQ(token.size(), 64u);
-    EXPECT_FALSE(serve.WaitFor(std::regex("demo engine not built yet")).empty()) << serve.err;
+    EXPECT_FALSE(serve.WaitFor(std::regex("demo site running")).empty()) << serve.err;
 
     HttpClient client(port);
     const auto health = client.Get("/api/v1/health");
     ASSERT_EQ(health.status, 200);
-    EXPECT_EQ(health.Json()["engine"], "none");
     EXPECT_EQ(client.Get("/api/v1/tracks").status, 401);
-    const auto tracks = client.Get("/api/v1/tracks", token);
-    EXPECT_EQ(tracks.status, 200);
-    EXPECT_EQ(tracks.Json(), nlohmann::json::array());  // no engine: no tracks, none faked
+    // The demo site: simulated cameras, real association/localisation/tracking.
+    // Its three UAVs become confirmed tracks within seconds.
+    std::size_t confirmed = 0;
+    for (int i = 0; i < 150 && confirmed < 2; ++i) {
+      const auto tracks = client.Get("/api/v1/tracks", token);
+      ASSERT_EQ(tracks.status, 200);
+      confirmed = 0;
+      for (const auto& t : tracks.Json()) confirmed += t["state"] == "confirmed";
+      if (confirmed < 2) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_GE(confirmed, 2u) << serve.err;
+    bool running = false;  // health is published once a second
+    for (int i = 0; i < 50 && !running; ++i) {
+      running = client.Get("/api/v1/health").Json()["engine"] == "running";
+      if (!running) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(running);
+    const auto rig = client.Get("/api/v1/rig", token);
+    EXPECT_EQ(rig.status, 200);
+    EXPECT_GE(rig.Json()["cameras"].size(), 3u);
     EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
     EXPECT_NE(serve.err.find("SIGTERM, stopping"), std::string::npos) << serve.err;
   }
