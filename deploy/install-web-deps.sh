@@ -9,7 +9,10 @@ set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-if [[ ! -x /usr/bin/chromium ]]; then
+# --no-browser: only the npm packages (enough to build and serve the console).
+if [[ "${1:-}" == "--no-browser" ]]; then
+  :
+elif [[ ! -x /usr/bin/chromium ]]; then
   echo "install-web-deps: installing Debian chromium"
   sudo_cmd=()
   if [[ "$(id -u)" != 0 ]]; then sudo_cmd=(sudo); fi
