@@ -78,7 +78,7 @@ std::string BearerToken(const Request& request) {
 json ParseBody(const Request& request) {
   try {
     return json::parse(request.body());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw InputError(std::string("request body: invalid JSON: ") + e.what());
   }
 }

@@ -140,7 +140,7 @@ Rig ParseRig(const std::string& text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw InputError(source + ": invalid JSON: " + e.what());
   }
   JsonReader r(source);

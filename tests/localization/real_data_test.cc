@@ -69,12 +69,17 @@ std::vector<Observation2d> ObservationsFromDerived(const std::string& dataset) {
     if (!(ss >> t >> cam >> x >> y)) continue;
     Observation2d o;
     o.t = t;
-    o.frame = frames.emplace(Key(t), static_cast<FrameIndex>(frames.size())).first->second;
+    frames.emplace(Key(t), 0);
     o.camera = "cam" + std::to_string(cam);
     o.x = x;
     o.y = y;
     rows.push_back(o);
   }
+  // Frame indices in time order (the file is not sorted by time): the spec's
+  // frame sets, and the tracker needs time to go forward.
+  FrameIndex next = 0;
+  for (auto& [key, index] : frames) index = next++;
+  for (auto& o : rows) o.frame = frames.at(Key(o.t));
   return rows;
 }
 

@@ -105,16 +105,9 @@ TEST_F(TrackCli, LocalisesASyntheticSceneAndWritesSpecFiles) {
   }
   EXPECT_GE(close, 0.9 * expected);
   EXPECT_LE(static_cast<int>(points.size()) - close, 3);
-  // Until tracking is wired: one row per point, fresh ids, zero velocity.
-  const auto tracks = ReadTracks(Path("tracks.csv"));
-  ASSERT_EQ(tracks.size(), points.size());
-  std::set<TrackId> ids;
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
-    EXPECT_TRUE(ids.insert(tracks[i].track_id).second);
-    EXPECT_EQ(tracks[i].frame, points[i].frame);
-    EXPECT_DOUBLE_EQ(tracks[i].x, points[i].x);
-    EXPECT_EQ(tracks[i].vx, 0.0);
-  }
+  // The targets of this scene are drawn afresh every frame (no motion
+  // continuity), so the tracker must not confirm any track from them.
+  EXPECT_TRUE(ReadTracks(Path("tracks.csv")).empty());
 }
 
 TEST_F(TrackCli, EmptyObservationFileGivesEmptyOutputs) {
