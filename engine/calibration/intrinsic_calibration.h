@@ -2,8 +2,8 @@
 // Chessboard intrinsic calibration of a fisheye (Kannala-Brandt) camera with
 // the seed's double correction:
 //   1. corners: the classic detector + cornerSubPix, falling back to
-//      cv::findChessboardCornersSB (better on strongly distorted views); an image where the board is not
-//      found is listed, not fatal;
+//      cv::findChessboardCornersSB (better on strongly distorted views); an image where the board
+//      is not found is listed, not fatal;
 //   2. first stage: fx, fy, cx, cy, k1..k4 and one pose per image, fitted in
 //      Ceres on the raw-pixel reprojection error (Huber loss). It starts
 //      from an equidistant guess with each pose from a planar PnP on the
