@@ -56,7 +56,6 @@ class DemoEngine : public RunningEngine {
     stop_ = true;
     thread_.join();
   }
-  const Rig& rig() const { return rig_; }
 
  private:
   void Run() {
@@ -135,7 +134,6 @@ class DemoEngine : public RunningEngine {
   }
 
   events::EventBus& bus_;
-  Rig rig_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -180,11 +180,8 @@ RecoveryTrialResult RunRecoveryTrial(const Rig& rig, const RecoveryTrialOptions&
       result.hover_speed_after_abort_mps = uav.state().ground_velocity.norm();
       break;
     }
+    // After touchdown guidance sees it once more (next step) and ends in kLanded.
     if (uav.state().landed && gstate.phase == Phase::kLanded) break;
-    if (uav.state().landed && NsToSeconds(now) > 0) {
-      // Touchdown: let guidance see it once more.
-      continue;
-    }
   }
   result.duration_s = NsToSeconds(now);
   result.final_phase = gstate.phase;
