@@ -6,12 +6,13 @@
 #   geometry    - bearings, triangulation, epipolar errors, RANSAC, assignment
 #   localization- cross-camera association and 3D localisation
 #   tracking    - multi-target 3D tracking
+#   alerts      - protected zones and alert rules on live tracks
 #   sim         - scenario simulator (rendering and observation modes)
 #   detection   - background model and candidate extraction
 #   calibration - intrinsics, lamp spots, extrinsic self-calibration
 #   pipeline    - real-time stages, frame sources, events
 #   guidance    - recovery (landing) guidance and MAVLink
-foreach(module core camera io geometry localization tracking sim detection calibration pipeline guidance)
+foreach(module core camera io geometry localization tracking alerts sim detection calibration pipeline guidance)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
