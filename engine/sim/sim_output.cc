@@ -90,6 +90,22 @@ void WriteGroundTruth2d(const std::string& path, const Rig& rig,
   });
 }
 
+void WriteDistractorTruth(const std::string& path, const std::vector<FrameTruth>& truth) {
+  WriteFileAtomically(path, [&](std::ostream& o) {
+    o << "frame,t,id,kind,x,y,z\n";
+    char buf[256];
+    for (const FrameTruth& f : truth) {
+      for (const ObjectTruth& b : f.birds) {
+        const Eigen::Vector3d& p = b.state.position;
+        std::snprintf(buf, sizeof buf, "%lld,%.6f,%s,bird,%.6f,%.6f,%.6f\n",
+                      static_cast<long long>(f.frame), f.t, b.state.id.c_str(), p.x(), p.y(),
+                      p.z());
+        o << buf;
+      }
+    }
+  });
+}
+
 SimulationSummary RunSimulation(const Scenario& scenario, std::uint64_t seed,
                                 const std::string& out_dir, bool observations_only) {
   std::error_code ec;
@@ -124,7 +140,9 @@ SimulationSummary RunSimulation(const Scenario& scenario, std::uint64_t seed,
   WriteRig(dir + "rig.json", scenario.rig);
   WriteGroundTruth(dir + "gt.csv", GtRows(truth));
   WriteGroundTruth2d(dir + "gt_2d.csv", scenario.rig, truth);
-  for (const char* f : {"rig.json", "gt.csv", "gt_2d.csv"}) summary.files.push_back(dir + f);
+  WriteDistractorTruth(dir + "gt_distractors.csv", truth);
+  for (const char* f : {"rig.json", "gt.csv", "gt_2d.csv", "gt_distractors.csv"})
+    summary.files.push_back(dir + f);
   return summary;
 }
 

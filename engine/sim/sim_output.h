@@ -3,6 +3,8 @@
 //   DIR/rig.json       the true calibration (rig file format)
 //   DIR/gt.csv         frame,t,uav_id,x,y,z (spec)
 //   DIR/gt_2d.csv      frame,t,uav_id,camera,x,y,visible (per-camera truth)
+//   DIR/gt_distractors.csv  frame,t,id,kind,x,y,z (birds: not targets, "don't
+//                      care" for the evaluation; kind = "bird")
 //   DIR/<camera>.avi   one lossless FFV1 video per camera, or, in
 //                      observation mode, DIR/observations.csv instead.
 // Every file is written under a temporary name and renamed when complete.
@@ -27,6 +29,9 @@ struct SimulationSummary {
 
 void WriteGroundTruth2d(const std::string& path, const Rig& rig,
                         const std::vector<FrameTruth>& truth);
+
+// Truth of the distractors (birds), one row per object per frame.
+void WriteDistractorTruth(const std::string& path, const std::vector<FrameTruth>& truth);
 
 // Throws InputError when the folder cannot be created or a file written.
 SimulationSummary RunSimulation(const Scenario& scenario, std::uint64_t seed,

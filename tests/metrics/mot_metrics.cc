@@ -21,7 +21,52 @@ void CheckUniqueIds(const std::vector<MotObject>& objects, const char* what) {
                                   " in one frame");
 }
 
+// Indices of the hypotheses that the joint matching to truth + don't care
+// gives to a don't-care object.
+std::vector<int> DontCareMatches(const MotFrame& frame, double threshold_m) {
+  std::vector<int> out;
+  if (frame.dont_care.empty() || frame.hypotheses.empty()) return out;
+  const int n = static_cast<int>(frame.truth.size());
+  const int k = static_cast<int>(frame.dont_care.size());
+  const int m = static_cast<int>(frame.hypotheses.size());
+  Eigen::MatrixXd cost(n + k, m);
+  for (int i = 0; i < n + k; ++i) {
+    const Eigen::Vector3d& p = i < n ? frame.truth[i].position : frame.dont_care[i - n].position;
+    for (int j = 0; j < m; ++j) {
+      const double d = (p - frame.hypotheses[j].position).norm();
+      cost(i, j) = d < threshold_m ? d : std::numeric_limits<double>::infinity();
+    }
+  }
+  const AssignmentResult assignment = SolveAssignment(cost);
+  for (int i = n; i < n + k; ++i)
+    if (assignment.row_to_col[i] >= 0) out.push_back(assignment.row_to_col[i]);
+  return out;
+}
+
 }  // namespace
+
+std::vector<MotFrame> WithoutDontCare(const std::vector<MotFrame>& frames, double threshold_m) {
+  std::vector<MotFrame> out;
+  out.reserve(frames.size());
+  for (const MotFrame& frame : frames) {
+    MotFrame f;
+    f.truth = frame.truth;
+    std::vector<int> drop = DontCareMatches(frame, threshold_m);
+    std::sort(drop.begin(), drop.end());
+    for (int j = 0; j < static_cast<int>(frame.hypotheses.size()); ++j)
+      if (!std::binary_search(drop.begin(), drop.end(), j))
+        f.hypotheses.push_back(frame.hypotheses[j]);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::int64_t CountDontCareHypotheses(const std::vector<MotFrame>& frames, double threshold_m) {
+  std::int64_t count = 0;
+  for (const MotFrame& frame : frames)
+    count += static_cast<std::int64_t>(DontCareMatches(frame, threshold_m).size());
+  return count;
+}
 
 double Rmse(const std::vector<double>& errors) {
   if (errors.empty()) return 0.0;
@@ -30,7 +75,8 @@ double Rmse(const std::vector<double>& errors) {
   return std::sqrt(sum / errors.size());
 }
 
-ClearMotResult ComputeClearMot(const std::vector<MotFrame>& frames, double threshold_m) {
+ClearMotResult ComputeClearMot(const std::vector<MotFrame>& input, double threshold_m) {
+  const std::vector<MotFrame> frames = WithoutDontCare(input, threshold_m);
   ClearMotResult r;
   std::map<std::int64_t, std::int64_t> previous;    // truth -> hypothesis, last frame
   std::map<std::int64_t, std::int64_t> last_match;  // truth -> last hypothesis ever
@@ -108,7 +154,8 @@ ClearMotResult ComputeClearMot(const std::vector<MotFrame>& frames, double thres
   return r;
 }
 
-IdentityResult ComputeIdentityMetrics(const std::vector<MotFrame>& frames, double threshold_m) {
+IdentityResult ComputeIdentityMetrics(const std::vector<MotFrame>& input, double threshold_m) {
+  const std::vector<MotFrame> frames = WithoutDontCare(input, threshold_m);
   std::map<std::int64_t, int> truth_index, hyp_index;
   std::vector<std::int64_t> truth_count, hyp_count;
   std::map<std::pair<int, int>, std::int64_t> coincide;  // (truth, hyp) -> frames

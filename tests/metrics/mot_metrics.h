@@ -11,6 +11,11 @@
 //   number of frames they coincide (IDTP); IDF1 = 2 IDTP / (GT + HYP).
 // Distances are Euclidean in metres; a pair counts only if closer than
 // the threshold.
+// "Don't care" objects (distractors such as birds, as in the MOT16/KITTI
+// ignore classes): each frame's hypotheses are first matched jointly to the
+// truth and the don't-care objects (minimum total distance within the
+// threshold); a hypothesis matched to a don't-care object is dropped before
+// scoring, so a track on a bird is neither a false positive nor a match.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -25,7 +30,14 @@ struct MotObject {
 struct MotFrame {
   std::vector<MotObject> truth;
   std::vector<MotObject> hypotheses;
+  std::vector<MotObject> dont_care;  // distractors: positions only (ids unused)
 };
+
+// The frames with every hypothesis matched to a don't-care object removed
+// (dont_care emptied). Both metrics below apply it first.
+std::vector<MotFrame> WithoutDontCare(const std::vector<MotFrame>& frames, double threshold_m);
+// Hypotheses removed by WithoutDontCare, summed over frames.
+std::int64_t CountDontCareHypotheses(const std::vector<MotFrame>& frames, double threshold_m);
 
 struct ClearMotResult {
   std::int64_t num_truth = 0;  // ground-truth objects summed over frames

@@ -127,6 +127,41 @@ TEST(Metrics, DuplicateIdsInAFrameAreRejected) {
   EXPECT_THROW(ComputeIdentityMetrics(frames, 1.0), std::invalid_argument);
 }
 
+TEST(Metrics, TrackOnADontCareObjectIsNeitherFalsePositiveNorMatch) {
+  // Truth at 0, a bird at 10: hypothesis 5 follows the truth, 6 the bird, 7
+  // is far from both.
+  std::vector<MotFrame> frames(2);
+  for (auto& f : frames) {
+    f.truth = {At(1, 0.0)};
+    f.dont_care = {At(0, 10.0)};
+    f.hypotheses = {At(5, 0.2), At(6, 10.3), At(7, 20.0)};
+  }
+  EXPECT_EQ(CountDontCareHypotheses(frames, 1.0), 2);
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.num_hypotheses, 4);
+  EXPECT_EQ(r.matches, 2);
+  EXPECT_EQ(r.false_positives, 2);  // only hypothesis 7
+  EXPECT_DOUBLE_EQ(r.mota, 0.0);
+  const IdentityResult id = ComputeIdentityMetrics(frames, 1.0);
+  EXPECT_EQ(id.idtp, 2);
+  EXPECT_EQ(id.idfp, 2);
+  // Without the bird declared, hypothesis 6 is a false positive too.
+  for (auto& f : frames) f.dont_care.clear();
+  EXPECT_EQ(ComputeClearMot(frames, 1.0).false_positives, 4);
+}
+
+TEST(Metrics, DontCareNeverTakesAHypothesisFromTheTruth) {
+  // The bird passes right next to the truth: the joint matching gives the
+  // one hypothesis to the closer truth, so it stays a match.
+  std::vector<MotFrame> frames(1);
+  frames[0].truth = {At(1, 0.0)};
+  frames[0].dont_care = {At(0, 0.6)};
+  frames[0].hypotheses = {At(5, 0.1)};
+  const ClearMotResult r = ComputeClearMot(frames, 1.0);
+  EXPECT_EQ(r.matches, 1);
+  EXPECT_EQ(r.false_negatives, 0);
+}
+
 TEST(Metrics, Rmse) {
   EXPECT_DOUBLE_EQ(Rmse({}), 0.0);
   EXPECT_DOUBLE_EQ(Rmse({3.0, 4.0}), std::sqrt(12.5));

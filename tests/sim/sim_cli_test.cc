@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "engine/core/csv_reader.h"
 #include "engine/io/csv_io.h"
 #include "engine/io/rig_io.h"
 #include "engine/sim/presets.h"
@@ -125,8 +126,8 @@ TEST(SimulateCli, CrossingPresetWritesWhatTheOtherCommandsRead) {
 
 TEST(SimulateCli, ObservationsOnlyAreReadableWithTheRig) {
   const std::string dir = MakeTempDir("sim_obs");
-  const auto r =
-      RunSkywatch({"simulate", "--preset", "crossing", "--out", dir, "--observations-only"});
+  const auto r = RunSkywatch(
+      {"simulate", "--preset", "crossing", "--seed", "3", "--out", dir, "--observations-only"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Rig rig = ReadRig(dir + "/rig.json");
   const auto obs = ReadObservations(dir + "/observations.csv", &rig);
@@ -134,6 +135,28 @@ TEST(SimulateCli, ObservationsOnlyAreReadableWithTheRig) {
   EXPECT_GT(obs.size(), gt.size());  // both UAVs in most cameras, plus clutter
   EXPECT_FALSE(std::filesystem::exists(dir + "/cam1.avi"));
   for (const Observation2d& o : obs) EXPECT_TRUE(o.HasBox());
+  // gt_distractors.csv: the preset's bird, every frame, where the library
+  // says it is.
+  std::vector<sim::FrameTruth> truth;
+  sim::GenerateObservations(sim::PresetScenario("crossing"), 3, &truth);
+  std::ifstream distractors(dir + "/gt_distractors.csv");
+  std::string line;
+  std::getline(distractors, line);
+  EXPECT_EQ(line, "frame,t,id,kind,x,y,z");
+  std::size_t rows = 0;
+  while (std::getline(distractors, line)) {
+    const auto f = SplitCsvLine(line);
+    ASSERT_EQ(f.size(), 7u) << line;
+    ASSERT_LT(rows, truth.size());
+    const sim::ObjectTruth& bird = truth[rows].birds.at(0);
+    EXPECT_EQ(std::stol(f[0]), truth[rows].frame);
+    EXPECT_EQ(f[2], "bird1");
+    EXPECT_EQ(f[3], "bird");
+    EXPECT_NEAR(std::stod(f[4]), bird.state.position.x(), 1e-5);
+    EXPECT_NEAR(std::stod(f[6]), bird.state.position.z(), 1e-5);
+    ++rows;
+  }
+  EXPECT_EQ(rows, truth.size());
   std::filesystem::remove_all(dir);
 }
 
