@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/geometry/assignment.h"
+#include "engine/geometry/triangulation.h"
 
 namespace skywatch {
 namespace {
@@ -71,6 +72,8 @@ void TrackerOptions::Check() const {
   Require(std::isfinite(static_radius_m) && static_radius_m >= 0,
           p + "static_radius_m must be >= 0");
   Require(std::isfinite(static_chi2) && static_chi2 > 0, p + "static_chi2 must be > 0");
+  Require(static_consistency_probability > 0 && static_consistency_probability < 1,
+          p + "static_consistency_probability must be in (0, 1)");
   Require(std::isfinite(static_window_s) && static_window_s > 0, p + "static_window_s must be > 0");
   Require(std::isfinite(ambiguity_margin) && ambiguity_margin >= 0,
           p + "ambiguity_margin must be >= 0");
@@ -333,13 +336,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
         t.posterior = t.current;
       }
     }
-    // Static-ghost test against the first position.
-    if (!t.has_moved) {
-      const Eigen::Vector3d d = t.current.x.head<3>() - t.anchor;
-      const Eigen::Matrix3d C = t.anchor_covariance + t.current.P.topLeftCorner<3, 3>();
-      if (d.norm() > options_.static_radius_m && d.dot(C.ldlt().solve(d)) > options_.static_chi2)
-        t.has_moved = true;
-    }
+    if (!t.has_moved) t.has_moved = Moved(&t, z, R[t.assigned_point]);
   }
 
   // New tentative tracks from the points nobody took, unless the point lies
@@ -417,6 +414,35 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   std::sort(reported.begin(), reported.end(),
             [](const TrackState& a, const TrackState& b) { return a.id < b.id; });
   return reported;
+}
+
+bool Tracker::Moved(Track* t, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
+  // (a) Displacement of the filtered position from the first point.
+  const Eigen::Vector3d d = t->current.x.head<3>() - t->anchor;
+  const Eigen::Matrix3d C = t->anchor_covariance + t->current.P.topLeftCorner<3, 3>();
+  if (d.norm() > options_.static_radius_m && d.dot(C.ldlt().solve(d)) > options_.static_chi2)
+    return true;
+  // (b) Scatter about the weighted mean: chi-square with 3 (n - 1) dof for
+  // points of one fixed source.
+  if (t->scatter_count > 0 && NsToSeconds(time_ - t->scatter_start) > options_.static_window_s) {
+    t->scatter_information.setZero();   // a new window: slow drifts of the
+    t->scatter_weighted_sum.setZero();  // calibration do not add up
+    t->scatter_quadratic = 0.0;
+    t->scatter_count = 0;
+  }
+  if (t->scatter_count == 0) t->scatter_start = time_;
+  const Eigen::Matrix3d W = R.inverse();
+  const Eigen::Vector3d e = z - t->anchor;
+  t->scatter_information += W;
+  t->scatter_weighted_sum += W * e;
+  t->scatter_quadratic += e.dot(W * e);
+  ++t->scatter_count;
+  if (t->scatter_count < 2) return false;
+  const double chi2 =
+      t->scatter_quadratic -
+      t->scatter_weighted_sum.dot(t->scatter_information.ldlt().solve(t->scatter_weighted_sum));
+  return chi2 >
+         ChiSquareQuantile(options_.static_consistency_probability, 3 * (t->scatter_count - 1));
 }
 
 TrackState Tracker::Report(const Track& t) const {

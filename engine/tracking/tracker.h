@@ -53,8 +53,8 @@ struct TrackerOptions {
   // Life cycle: confirmed after confirm_hits updates within the last
   // confirm_window frames; a confirmed track coasts without points for up to
   // max_coast_s and is reported while coasting for up to report_coast_s.
-  int confirm_hits = 8;
-  int confirm_window = 10;
+  int confirm_hits = 4;
+  int confirm_window = 5;
   double max_coast_s = 1.5;
   double report_coast_s = 0.5;
   // A tentative track is dropped after this long without a point.
@@ -68,13 +68,22 @@ struct TrackerOptions {
   double ambiguity_margin = 4.0;
   double ambiguity_max_hold_s = 0.5;
 
-  // Static ghosts: a track whose filtered position has stayed within
-  // static_radius_m of where it started (or within static_chi2 of it) is not confirmed; once it has
-  // existed for static_window_s it is classified static and never reported, but kept so that its
-  // points do not seed new tracks. It becomes a normal track again if it moves.
+  // Static ghosts (fixed lights, reflections): a track that has never moved
+  // since its birth and whose points are consistent with one fixed point is
+  // not confirmed; once it has existed for static_window_s it is classified
+  // static and never reported, but kept so that its points do not seed new
+  // tracks. A track has moved when (a) its filtered position is more than
+  // static_radius_m from its first point and that displacement is
+  // significant (static_chi2, 3 dof), or (b) the scatter of its points
+  // around their weighted mean, over at most static_window_s, is
+  // inconsistent with their covariances (chi-square with 3 (n-1) dof above
+  // its static_consistency_probability quantile): a hovering drone wanders,
+  // a fixed light does not. Once moved, a track is never a ghost again (a
+  // drone that flies in and hovers stays confirmed).
   bool suppress_static = true;
   double static_radius_m = 1.0;
-  double static_chi2 = 16.27;  // "moved" also needs this chi-square (3 dof)
+  double static_chi2 = 16.27;
+  double static_consistency_probability = 0.999999;
   double static_window_s = 3.0;
 
   // Initial velocity sigma per axis = factor * class max speed.
@@ -173,6 +182,14 @@ class Tracker {
     Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // first position
     Eigen::Matrix3d anchor_covariance = Eigen::Matrix3d::Identity();
     bool has_moved = false;
+    // Scatter of the points about their weighted mean (relative to the
+    // anchor) while the track has not moved: sum of R^-1, of R^-1 d and of
+    // d^T R^-1 d, number of points, start of the accumulation.
+    Eigen::Matrix3d scatter_information = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d scatter_weighted_sum = Eigen::Vector3d::Zero();
+    double scatter_quadratic = 0.0;
+    int scatter_count = 0;
+    TimeNs scatter_start = 0;
     // This frame:
     KinematicState current;  // predicted, then updated if a point came
     int assigned_point = -1;
@@ -186,6 +203,8 @@ class Tracker {
   bool KinematicallyReachable(const Track& track, const Eigen::Vector3d& z,
                               const Eigen::Matrix3d& R) const;
   TrackState Report(const Track& track) const;
+  // Static-ghost test for a track that has not moved yet, with its point z.
+  bool Moved(Track* track, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
   double NoisePsd(int class_index) const;
 
   TrackerOptions options_;

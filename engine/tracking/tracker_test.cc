@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <random>
@@ -63,12 +64,15 @@ TEST(Tracker, ConfirmsAfterMOfNAndKeepsTheId) {
   Tracker tracker(o);
   const Eigen::Vector3d v(5.0, 0.0, 0.0);
   TrackId id = -1;
+  // Confirmed after confirm_hits points, once it has measurably moved (the
+  // static-ghost test): at 5 m/s with 0.1 m points within 0.3 s.
   for (int f = 0; f < 60; ++f) {
     const auto out = tracker.Update(f, FrameTime(f), {Point(v * (f / kFps))});
     if (f < o.confirm_hits - 1) {
       EXPECT_TRUE(out.empty()) << "tentative track reported at frame " << f;
       continue;
     }
+    if (id < 0 && out.empty() && f < 9) continue;
     ASSERT_EQ(out.size(), 1u) << "frame " << f;
     if (id < 0) id = out[0].id;
     EXPECT_EQ(out[0].id, id);
@@ -151,6 +155,83 @@ TEST(Tracker, StaticTrackThatStartsMovingIsConfirmed) {
   }
   EXPECT_FALSE(reported_while_static);
   EXPECT_TRUE(reported_after);
+}
+
+// Points of a target at p, drawn from their covariance (sigma per axis), 10 %
+// of frames missed.
+std::vector<LocalizedPoint> Seen(const Eigen::Vector3d& p, double sigma, std::mt19937_64* rng) {
+  std::normal_distribution<double> n(0.0, sigma);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  if (u(*rng) < 0.1) return {};
+  return {Point(p + Eigen::Vector3d(n(*rng), n(*rng), n(*rng)), sigma)};
+}
+
+TEST(Tracker, DroneThatFliesInHoversTwentySecondsAndLeavesStaysConfirmed) {
+  // 3 s at 5 m/s, then perfectly still (the points' noise only) for 20 s,
+  // then away: once confirmed, one track with one id in every frame.
+  Tracker tracker;
+  std::mt19937_64 rng(11);
+  const Eigen::Vector3d hover(15.0, 0.0, 30.0), v(5.0, 0.0, 0.0);
+  TrackId id = -1;
+  int reported_while_hovering = 0, hovering_frames = 0;
+  for (int f = 0; f < 26 * kFps; ++f) {
+    const double t = f / kFps;
+    const Eigen::Vector3d p = t < 3.0    ? hover + v * (t - 3.0)
+                              : t < 23.0 ? hover
+                                         : hover + v * (t - 23.0);
+    const auto out = tracker.Update(f, FrameTime(f), Seen(p, 0.1, &rng));
+    if (t < 1.0) continue;  // confirmation
+    ASSERT_EQ(out.size(), 1u) << "t = " << t;
+    if (id < 0) id = out[0].id;
+    EXPECT_EQ(out[0].id, id) << "t = " << t;
+    EXPECT_LT((out[0].position - p).norm(), 0.3) << "t = " << t;
+    if (t >= 3.0 && t < 23.0) {
+      ++hovering_frames;
+      reported_while_hovering += out[0].status != TrackStatus::kStatic;
+    }
+  }
+  EXPECT_EQ(reported_while_hovering, hovering_frames);
+  EXPECT_EQ(tracker.stats().static_ghosts, 0);
+  EXPECT_EQ(tracker.stats().tracks_confirmed, 1);
+}
+
+TEST(Tracker, HoveringDroneSeenFromBirthIsConfirmedOnceItWanders) {
+  // Seen first while hovering: it wanders by decimetres (wind, position
+  // hold), which a fixed light does not; its points are 5 cm precise.
+  Tracker tracker;
+  std::mt19937_64 rng(12);
+  const Eigen::Vector3d hover(-8.0, 20.0, 25.0);
+  double confirmed_at = -1;
+  for (int f = 0; f < 10 * kFps; ++f) {
+    const double t = f / kFps;
+    const Eigen::Vector3d wander(0.3 * std::sin(2 * M_PI * t / 5.0),
+                                 0.2 * std::sin(2 * M_PI * t / 7.0 + 1.0),
+                                 0.1 * std::sin(2 * M_PI * t / 3.0));
+    const auto out = tracker.Update(f, FrameTime(f), Seen(hover + wander, 0.05, &rng));
+    if (confirmed_at < 0 && out.size() == 1) confirmed_at = t;
+    if (confirmed_at >= 0) {
+      EXPECT_EQ(out.size(), 1u) << "t = " << t;
+    }
+  }
+  EXPECT_GE(confirmed_at, 0.0);
+  EXPECT_LT(confirmed_at, 3.0);  // before it could be classified static
+  EXPECT_EQ(tracker.stats().static_ghosts, 0);
+}
+
+TEST(Tracker, StaticFalsePointFromBirthIsSuppressedForAMinute) {
+  // A fixed light, 10 % missed, points 0.05-0.3 m precise (as reported):
+  // never confirmed, classified static, its points absorbed.
+  for (double sigma : {0.05, 0.3}) {
+    Tracker tracker;
+    std::mt19937_64 rng(13);
+    const Eigen::Vector3d lamp(30.0, 30.0, 12.0);
+    for (int f = 0; f < 60 * kFps; ++f) {
+      const auto out = tracker.Update(f, FrameTime(f), Seen(lamp, sigma, &rng));
+      ASSERT_TRUE(out.empty()) << "sigma " << sigma << " frame " << f;
+    }
+    EXPECT_EQ(tracker.stats().static_ghosts, 1) << sigma;
+    EXPECT_EQ(tracker.stats().tracks_started, 1) << sigma;
+  }
 }
 
 TEST(Tracker, TooFastTargetIsAFalseTarget) {
