@@ -38,6 +38,8 @@ void LocalizerOptions::Check() const {
   if (!(min_two_view_miss_likelihood >= 0 && min_two_view_miss_likelihood <= 1))
     fail("min_two_view_miss_likelihood must be in [0, 1]");
   if (max_candidates_per_camera < 1) fail("max_candidates_per_camera must be >= 1");
+  if (!(prediction_gate_probability > 0 && prediction_gate_probability < 1))
+    fail("prediction_gate_probability must be in (0, 1)");
 }
 
 namespace {
@@ -53,6 +55,7 @@ struct Candidate {
 struct Hypothesis {
   std::vector<int> members;  // candidate ids, one per camera, sorted by camera
   TriangulatedPoint point;
+  bool predicted = false;  // consistent with a prediction (track-aided)
 };
 
 }  // namespace
@@ -64,6 +67,7 @@ struct Localizer::Impl {
   std::vector<std::vector<int>> by_camera;  // candidate ids per camera
   Eigen::MatrixXd edge;                     // pairwise epipolar chi2, +inf if gated out
   std::vector<char> used;
+  const std::vector<PredictedTarget>* predictions = nullptr;
 
   explicit Impl(const Localizer& s) : self(s) {}
 
@@ -144,7 +148,7 @@ struct Localizer::Impl {
       if (!point) return std::nullopt;
       if (point->chi2 <= self.point_gate_chi2_[members.size()]) {
         if (!Plausible(*point, views)) return std::nullopt;
-        return Hypothesis{members, *point};
+        return Hypothesis{members, *point, MatchesPrediction(*point)};
       }
       if (members.size() == 2) return std::nullopt;
       std::size_t worst = 0;
@@ -172,6 +176,59 @@ struct Localizer::Impl {
       nearest = std::min(nearest, ray.norm());
     }
     return nearest >= o.min_range_m && nearest <= o.max_range_m;
+  }
+
+  // Track-aided association. A point within a prediction's 3D gate.
+  bool MatchesPrediction(const TriangulatedPoint& p) const {
+    if (!predictions) return false;
+    for (const PredictedTarget& t : *predictions) {
+      const Eigen::Vector3d d = p.position_in_world - t.position_in_world;
+      const Eigen::Matrix3d S = p.covariance + t.covariance;
+      if (d.dot(S.ldlt().solve(d)) <= self.prediction_point_chi2_) return true;
+    }
+    return false;
+  }
+
+  // One hypothesis per prediction: in every camera, the candidate whose
+  // bearing is closest (chi-square, 2 dof, in the tangent plane of the
+  // predicted bearing, with the candidate's bearing covariance plus the
+  // prediction's covariance seen from the camera) within the gate.
+  std::vector<Hypothesis> PredictedHypotheses() const {
+    std::vector<Hypothesis> out;
+    if (!predictions) return out;
+    std::set<std::vector<int>> seen;
+    for (const PredictedTarget& t : *predictions) {
+      std::vector<int> members;
+      for (std::size_t c = 0; c < by_camera.size(); ++c) {
+        const Eigen::Vector3d ray = t.position_in_world - self.world_from_cam_[c].translation;
+        const double range = ray.norm();
+        if (!(range > 0)) continue;
+        const Eigen::Vector3d u = ray / range;
+        const Eigen::Matrix3d J = (Eigen::Matrix3d::Identity() - u * u.transpose()) / range;
+        const Eigen::Matrix3d predicted_cov = J * t.covariance * J.transpose();
+        Eigen::Matrix<double, 3, 2> E;  // tangent basis at u
+        E.col(0) = u.unitOrthogonal();
+        E.col(1) = u.cross(E.col(0));
+        int best = -1;
+        double best_chi2 = self.prediction_bearing_chi2_;
+        for (int k : by_camera[c]) {
+          const Candidate& cand = candidates[k];
+          if (cand.bearing.dot(u) <= 0) continue;
+          const Eigen::Vector2d d = E.transpose() * (cand.bearing - u);
+          const Eigen::Matrix2d S = E.transpose() * (cand.covariance + predicted_cov) * E;
+          const double chi2 = d.dot(S.ldlt().solve(d));
+          if (chi2 < best_chi2) {
+            best_chi2 = chi2;
+            best = k;
+          }
+        }
+        if (best >= 0) members.push_back(best);
+      }
+      // (Evaluate drops an inconsistent view while >= 3 remain.)
+      if (members.size() < 2 || !seen.insert(members).second) continue;
+      if (auto h = Evaluate(members); h && h->predicted) out.push_back(std::move(*h));
+    }
+    return out;
   }
 
   // Groups of >= 3 views: grown from every pairwise edge by adding, camera
@@ -212,10 +269,12 @@ struct Localizer::Impl {
     return out;
   }
 
-  // Greedy selection, most views first, then lowest chi2; a group that lost
-  // candidates to an accepted one is re-evaluated without them.
+  // Greedy selection, most views first, then lowest chi2 (with predictions:
+  // those consistent with one first); a group that lost candidates to an
+  // accepted one is re-evaluated without them.
   void SelectMultiView(std::vector<Hypothesis> pool, std::vector<Hypothesis>* accepted) {
     auto better = [](const Hypothesis& a, const Hypothesis& b) {
+      if (a.predicted != b.predicted) return a.predicted;
       if (a.members.size() != b.members.size()) return a.members.size() > b.members.size();
       return a.point.chi2 < b.point.chi2;
     };
@@ -251,6 +310,19 @@ struct Localizer::Impl {
       if (self.rig_.cameras[c].camera.Sees(ray)) likelihood *= o.miss_probability;
     }
     return likelihood >= o.min_two_view_miss_likelihood;
+  }
+
+  // Two-view hypotheses seeded by predictions, lowest chi2 first, on free
+  // candidates only.
+  void SelectPredictedTwoView(std::vector<Hypothesis> seeds, std::vector<Hypothesis>* accepted) {
+    std::sort(seeds.begin(), seeds.end(),
+              [](const Hypothesis& a, const Hypothesis& b) { return a.point.chi2 < b.point.chi2; });
+    for (Hypothesis& h : seeds) {
+      if (h.members.size() != 2 || used[h.members[0]] || used[h.members[1]]) continue;
+      if (!SupportedTwoView(h)) continue;
+      used[h.members[0]] = used[h.members[1]] = 1;
+      accepted->push_back(std::move(h));
+    }
   }
 
   // Two-view points among the remaining candidates: per camera pair, a
@@ -306,18 +378,31 @@ Localizer::Localizer(const Rig& rig, const LocalizerOptions& options)
   point_gate_chi2_.assign(rig_.cameras.size() + 1, 0.0);
   for (std::size_t n = 2; n <= rig_.cameras.size(); ++n)
     point_gate_chi2_[n] = ChiSquareQuantile(options_.point_gate_probability, 2 * n - 3);
+  prediction_bearing_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 2);
+  prediction_point_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 3);
 }
 
 std::vector<LocalizedPoint> Localizer::Localize(const FrameCandidates& input) const {
+  return Localize(input, {});
+}
+
+std::vector<LocalizedPoint> Localizer::Localize(
+    const FrameCandidates& input, const std::vector<PredictedTarget>& predictions) const {
   if (input.pixels.size() != rig_.cameras.size())
     throw std::invalid_argument("Localizer::Localize: " + std::to_string(input.pixels.size()) +
                                 " candidate lists for " + std::to_string(rig_.cameras.size()) +
                                 " cameras");
   Impl impl(*this);
+  if (!predictions.empty()) impl.predictions = &predictions;
   impl.Unproject(input);
   impl.BuildEdges();
   std::vector<Hypothesis> accepted;
-  impl.SelectMultiView(impl.MultiViewHypotheses(), &accepted);
+  std::vector<Hypothesis> pool = impl.MultiViewHypotheses();
+  std::vector<Hypothesis> two_view_seeds;
+  for (Hypothesis& h : impl.PredictedHypotheses())
+    (h.members.size() >= 3 ? pool : two_view_seeds).push_back(std::move(h));
+  impl.SelectMultiView(std::move(pool), &accepted);
+  impl.SelectPredictedTwoView(std::move(two_view_seeds), &accepted);
   impl.SelectTwoView(&accepted);
 
   std::vector<LocalizedPoint> points;

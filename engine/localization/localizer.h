@@ -18,6 +18,7 @@
 
 #include "engine/camera/rig.h"
 #include "engine/localization/localized_point.h"
+#include "engine/localization/predicted_target.h"
 
 namespace skywatch {
 
@@ -54,6 +55,11 @@ struct LocalizerOptions {
   // More candidates than this in one camera: the extra ones (last in the
   // input) are ignored, which bounds the work per frame.
   int max_candidates_per_camera = 64;
+  // Track-aided association (Localize with predictions): a candidate is in
+  // a prediction's angular gate when the chi-square (2 dof) of its bearing
+  // to the predicted one, with both covariances, is below this quantile; a
+  // point is consistent with a prediction below the 3-dof quantile.
+  double prediction_gate_probability = 0.999;
 
   void Check() const;  // throws std::invalid_argument naming the field
 };
@@ -72,6 +78,12 @@ class Localizer {
 
   // pixels.size() must equal the number of cameras (std::invalid_argument).
   std::vector<LocalizedPoint> Localize(const FrameCandidates& candidates) const;
+  // Track-aided: `predictions` (e.g. confirmed tracks predicted to this
+  // frame's time) seed one hypothesis each from the candidates in their
+  // angular gates, and hypotheses consistent with a prediction are selected
+  // before the others (docs/tracking.md). No predictions: same as above.
+  std::vector<LocalizedPoint> Localize(const FrameCandidates& candidates,
+                                       const std::vector<PredictedTarget>& predictions) const;
 
   const LocalizerOptions& options() const { return options_; }
 
@@ -81,7 +93,9 @@ class Localizer {
   LocalizerOptions options_;
   std::vector<Rigid3d> world_from_cam_;
   double pair_gate_chi2_ = 0.0;
-  std::vector<double> point_gate_chi2_;  // by number of views
+  std::vector<double> point_gate_chi2_;   // by number of views
+  double prediction_bearing_chi2_ = 0.0;  // 2 dof
+  double prediction_point_chi2_ = 0.0;    // 3 dof
 };
 
 }  // namespace skywatch

@@ -1,0 +1,87 @@
+// Issue 6 acceptance on the simulator's observation mode, in process:
+// sim::GenerateObservations -> Localizer -> Tracker, scored against the
+// simulator's truth (drones; birds are "don't care"), 10 seeds a scenario.
+#include "tests/tracking/sim_tracking.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "engine/sim/presets.h"
+
+namespace skywatch::testing {
+namespace {
+
+constexpr int kSeeds = 10;
+
+void Print(const std::string& name, int seed, const SimTrackingResult& r) {
+  std::cout << name << " seed " << seed << ": MOTA " << r.mot.mota << " IDF1 " << r.identity.idf1
+            << " IDSW " << r.mot.id_switches << " FN " << r.mot.false_negatives << " FP "
+            << r.mot.false_positives << " of " << r.mot.num_truth << " RMSE " << r.mot.rmse_m
+            << " (points " << r.point_rmse_m << ") bird reports " << r.bird_reports
+            << " false points " << r.false_points << "/" << r.points << "\n";
+}
+
+void ExpectAcceptance(const sim::Scenario& scenario) {
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const SimTrackingResult r = RunSimTracking(scenario, seed);
+    Print(scenario.name, seed, r);
+    EXPECT_GE(r.mot.mota, 0.95) << scenario.name << " seed " << seed;
+    EXPECT_GE(r.identity.idf1, 0.95) << scenario.name << " seed " << seed;
+    EXPECT_EQ(r.mot.id_switches, 0) << scenario.name << " seed " << seed;
+    EXPECT_LT(r.mot.rmse_m, r.point_rmse_m) << scenario.name << " seed " << seed;
+  }
+}
+
+TEST(SimTracking, CrossingPresetTenSeeds) { ExpectAcceptance(sim::PresetScenario("crossing")); }
+
+TEST(SimTracking, TwoDronesCrossingAt30To150DegreesWithTenPercentMisses) {
+  for (double angle : {30.0, 60.0, 90.0, 120.0, 150.0})
+    ExpectAcceptance(CrossingScenario(2, angle));
+}
+
+TEST(SimTracking, ThreeToFiveDronesCrossingOnePoint) {
+  ExpectAcceptance(CrossingScenario(3, 60.0));
+  ExpectAcceptance(CrossingScenario(4, 45.0));
+  ExpectAcceptance(CrossingScenario(5, 36.0));
+}
+
+// Track-aided association (Localizer::Localize with the tracker's
+// predictions) against the plain localiser on the same candidates.
+TEST(SimTracking, TrackAidedAssociationInCrowdedFrames) {
+  std::vector<sim::Scenario> scenarios = {sim::PresetScenario("swarm"), FormationScenario(5, 2.0),
+                                          FormationScenario(6, 1.5), FormationScenario(8, 1.2)};
+  for (const sim::Scenario& scenario : scenarios) {
+    std::int64_t false_points[2] = {0, 0}, errors[2] = {0, 0}, switches[2] = {0, 0};
+    std::int64_t drone_points[2] = {0, 0};
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      for (int aided = 0; aided < 2; ++aided) {
+        SimTrackingOptions o;
+        o.track_aided = aided == 1;
+        const SimTrackingResult r = RunSimTracking(scenario, seed, o);
+        Print(scenario.name + (aided ? " aided" : " plain"), seed, r);
+        false_points[aided] += r.false_points;
+        drone_points[aided] += r.drone_points;
+        errors[aided] += r.mot.false_negatives + r.mot.false_positives + r.mot.id_switches;
+        switches[aided] += r.mot.id_switches;
+      }
+    }
+    std::cout << scenario.name << " totals plain/aided: false points " << false_points[0] << "/"
+              << false_points[1] << " drone points " << drone_points[0] << "/" << drone_points[1]
+              << " MOT errors " << errors[0] << "/" << errors[1] << " IDSW " << switches[0] << "/"
+              << switches[1] << "\n";
+    // Never worse; in the formations (aligned with a baseline) most ghost
+    // triangulations are gone and more drone points are found.
+    EXPECT_LE(errors[1], errors[0]) << scenario.name;
+    EXPECT_LE(switches[1], switches[0]) << scenario.name;
+    EXPECT_LE(false_points[1], false_points[0]) << scenario.name;
+    EXPECT_GE(drone_points[1], drone_points[0]) << scenario.name;
+    if (scenario.name.rfind("formation", 0) == 0) {
+      EXPECT_LE(4 * false_points[1], false_points[0]) << scenario.name;
+      EXPECT_GT(drone_points[1], drone_points[0] + drone_points[0] / 50) << scenario.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace skywatch::testing
