@@ -42,6 +42,7 @@ SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t se
   SimTrackingResult result;
   std::vector<metrics::MotFrame> mot(frames.size());
   double point_sq = 0.0;
+  result.min_separation_m = std::numeric_limits<double>::infinity();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     std::vector<PredictedTarget> predicted;
     if (options.track_aided) {
@@ -61,6 +62,11 @@ SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t se
     }
     for (const TrackState& s : tracker.Update(frames[f].frame, frames[f].time, points))
       mot[f].hypotheses.push_back({s.id, s.position});
+    for (std::size_t i = 0; i < truth[f].uavs.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        result.min_separation_m =
+            std::min(result.min_separation_m,
+                     (truth[f].uavs[i].state.position - truth[f].uavs[j].state.position).norm());
     for (std::size_t i = 0; i < truth[f].uavs.size(); ++i)
       mot[f].truth.push_back({static_cast<std::int64_t>(i), truth[f].uavs[i].state.position});
     for (const auto& b : truth[f].birds) mot[f].dont_care.push_back({0, b.state.position});

@@ -31,7 +31,8 @@ struct SimTrackingResult {
   std::int64_t false_points = 0;
   // Points within threshold_m of a drone.
   std::int64_t drone_points = 0;
-  double point_rmse_m = 0.0;  // of the drone points to their drone
+  double point_rmse_m = 0.0;      // of the drone points to their drone
+  double min_separation_m = 0.0;  // closest approach of two drones (truth)
 };
 
 SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t seed,
@@ -43,7 +44,7 @@ SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t se
 // angle_deg), altitude 35 + altitude_step_m * k at the crossing. Misses:
 // miss_probability per camera and frame.
 sim::Scenario CrossingScenario(int num_drones, double angle_deg, double miss_probability = 0.1,
-                               double altitude_step_m = 0.6, double duration_s = 8.0,
+                               double altitude_step_m = 0.3, double duration_s = 8.0,
                                double speed_mps = 10.0);
 
 // A crowded formation above the crossing preset's array: `num_drones`

@@ -19,7 +19,8 @@ void Print(const std::string& name, int seed, const SimTrackingResult& r) {
             << " IDSW " << r.mot.id_switches << " FN " << r.mot.false_negatives << " FP "
             << r.mot.false_positives << " of " << r.mot.num_truth << " RMSE " << r.mot.rmse_m
             << " (points " << r.point_rmse_m << ") bird reports " << r.bird_reports
-            << " false points " << r.false_points << "/" << r.points << "\n";
+            << " false points " << r.false_points << "/" << r.points << " closest approach "
+            << r.min_separation_m << "\n";
 }
 
 void ExpectAcceptance(const sim::Scenario& scenario) {
