@@ -19,7 +19,7 @@ skywatch_test(detection_test
 
 # Side by side with OpenCV's background subtractors (MOG2, KNN and, when
 # libopencv-contrib-dev is installed, bgsegm GSOC/LSBP).
-set(SKYWATCH_DETECTION_BENCH_DEPS skywatch::detection opencv_video)
+set(SKYWATCH_DETECTION_BENCH_DEPS skywatch::detection skywatch::sim opencv_video)
 set(SKYWATCH_HAVE_BGSEGM OFF)
 if(TARGET opencv_bgsegm)
   set(SKYWATCH_HAVE_BGSEGM ON)

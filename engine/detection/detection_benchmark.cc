@@ -1,7 +1,6 @@
 // The detection stage against OpenCV's background subtractors, side by side
-// in one run, one thread (cv::setNumThreads(1)), 1024x1024 mono frames: a
-// synthetic sky (gradient + sensor noise) with a few small dark drones moving
-// across it. The frames are generated here (no dependency on engine/sim).
+// in one run, one thread (cv::setNumThreads(1)), 1024x1024 mono frames
+// rendered by the simulator (engine/sim, preset "swarm").
 //
 //   detection_benchmark [--benchmark_filter=...]
 //
@@ -20,6 +19,8 @@
 
 #include "engine/detection/detector.h"
 #include "engine/detection/vibe.h"
+#include "engine/sim/presets.h"
+#include "engine/sim/simulator.h"
 
 #ifdef SKYWATCH_HAVE_BGSEGM
 #include <opencv2/bgsegm.hpp>
@@ -31,30 +32,18 @@ namespace {
 constexpr int kSize = 1024;
 constexpr int kFrames = 48;
 
+// Camera 1 of the simulator's "swarm" preset (1024x1024 mono fisheye, five
+// UAVs, sensor noise), rendered once.
 const std::vector<cv::Mat>& Frames() {
   static const std::vector<cv::Mat> frames = [] {
-    std::mt19937 rng(42);
-    std::normal_distribution<float> noise(0.f, 2.5f);
-    cv::Mat sky(kSize, kSize, CV_32FC1);
-    for (int y = 0; y < kSize; ++y) {
-      for (int x = 0; x < kSize; ++x) sky.at<float>(y, x) = 150.f + 0.05f * y + 0.01f * x;
-    }
-    std::vector<cv::Mat> out;
+    sim::Simulator simulator(sim::PresetScenario("swarm"), 1);
+    std::vector<cv::Mat> out, images;
     for (int i = 0; i < kFrames; ++i) {
-      cv::Mat f = sky.clone();
-      for (auto& v : cv::Mat_<float>(f)) v += noise(rng);
-      for (int d = 0; d < 5; ++d) {
-        const cv::Point2f p(100.f + 170.f * d + 3.f * i,
-                            200.f + 120.f * d + 1.5f * i * (d % 2 ? 1 : -1));
-        cv::circle(f, p, 3 + d % 3, cv::Scalar(60), cv::FILLED, cv::LINE_AA);
-        for (int r = 0; r < 4; ++r) {  // rotors, separate blobs
-          const cv::Point2f q = p + cv::Point2f(r % 2 ? 8.f : -8.f, r / 2 ? 8.f : -8.f);
-          cv::circle(f, q, 2, cv::Scalar(90), cv::FILLED, cv::LINE_AA);
-        }
-      }
-      cv::Mat u8;
-      f.convertTo(u8, CV_8UC1);
-      out.push_back(u8);
+      simulator.Render(&images);
+      cv::Mat grey = images.at(0);
+      if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+      CV_Assert(grey.cols == kSize && grey.rows == kSize && grey.type() == CV_8UC1);
+      out.push_back(grey.clone());
     }
     return out;
   }();
@@ -86,10 +75,9 @@ void BM_VibeModel(benchmark::State& state) {
   const auto& frames = Frames();
   Vibe vibe;
   vibe.Initialize(frames[0]);
-  cv::Mat fg;
   std::size_t i = 1;
   for (auto _ : state) {
-    vibe.Apply(frames[i], &fg);
+    vibe.Apply(frames[i]);
     i = i + 1 < frames.size() ? i + 1 : 1;
   }
   SetCounters(state);

@@ -32,6 +32,20 @@ bool HasColour(const cv::Mat& bgr) {
 
 }  // namespace
 
+long Detector::MaskedCount(const cv::Mat& raw, const std::vector<RowSpan>& spans) const {
+  if (mask_.empty()) return vibe_.foreground_count();
+  long count = 0;
+  for (int y = 0; y < raw.rows; ++y) {
+    const RowSpan s = spans[y];
+    const std::uint8_t* __restrict f = raw.ptr<std::uint8_t>(y);
+    const std::uint8_t* __restrict m = mask_.ptr<std::uint8_t>(y);
+    int row = 0;
+    for (int x = s.begin; x < s.end; ++x) row += (f[x] & (m[x] ? 1 : 0));
+    count += row;
+  }
+  return count;
+}
+
 void DetectorOptions::Check() const {
   vibe.Check();
   regions.Check();
@@ -100,23 +114,33 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
     frames_since_init_ = 0;
     return {};
   }
-  vibe_.Apply(image, &foreground_);
+  vibe_.Apply(image);
   ++frames_since_init_;
-  if (!mask_.empty()) cv::bitwise_and(foreground_, mask_, foreground_);
+  const cv::Mat& raw = vibe_.foreground();
+  const std::vector<RowSpan>& spans = vibe_.foreground_spans();
   const int usable_area = mask_.empty() ? image.cols * image.rows : std::max(1, mask_area_);
   const bool global_change =
-      cv::countNonZero(foreground_) > options_.reinit_foreground_fraction * usable_area;
+      MaskedCount(raw, spans) > options_.reinit_foreground_fraction * usable_area;
   if (options_.median_size == 3) {
-    BinaryMedian3x3(foreground_, &filtered_);
-  } else if (options_.median_size > 1) {
-    cv::medianBlur(foreground_, filtered_, options_.median_size);
+    SparseBinaryMedian3x3(raw, mask_, spans, &filtered_, &filtered_spans_);
   } else {
-    filtered_ = foreground_;
+    // The general path (5x5 median or none): whole-image passes.
+    if (mask_.empty()) {
+      raw.copyTo(foreground_);
+    } else {
+      cv::bitwise_and(raw, mask_, foreground_);
+    }
+    if (options_.median_size > 1) {
+      cv::medianBlur(foreground_, filtered_, options_.median_size);
+    } else {
+      foreground_.copyTo(filtered_);
+    }
+    filtered_spans_.clear();
   }
   Regions regions;
   if (!global_change) {
     if (labels_.size() != filtered_.size()) labels_.create(filtered_.size(), CV_32SC1);
-    regions = ExtractRegions(filtered_, options_.regions, labels_);
+    regions = ExtractRegions(filtered_, options_.regions, labels_, filtered_spans_);
   }
   if (global_change || !regions.usable) {
     ++stats_.reinitializations;
@@ -173,7 +197,7 @@ void Detector::AbsorbRegion(const Regions& regions, int index, const cv::Mat& im
     }
   }
   cv::dilate(which, which, cv::Mat());
-  cv::bitwise_and(which, foreground_(roi), which);
+  cv::bitwise_and(which, vibe_.foreground()(roi), which);
   vibe_.Absorb(image, roi, which);
 }
 
@@ -196,7 +220,7 @@ bool Detector::MeasureRegion(const Regions& regions, int index, const cv::Mat& i
     const std::uint8_t* px = image.ptr<std::uint8_t>(y);
     const int* labels = regions.labels.ptr<int>(y);
     const std::uint8_t* fg = filtered_.ptr<std::uint8_t>(y);
-    const std::uint8_t* raw_fg = foreground_.ptr<std::uint8_t>(y);
+    const std::uint8_t* raw_fg = vibe_.foreground().ptr<std::uint8_t>(y);
     const std::uint8_t* mask = mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y);
     for (int x = x0; x <= x1; ++x) {
       if (mask && !mask[x]) continue;

@@ -94,13 +94,17 @@ class Detector {
   bool MeasureRegion(const Regions& regions, int index, const cv::Mat& image,
                      Measurement* out) const;
   void AbsorbRegion(const Regions& regions, int index, const cv::Mat& image);
+  // Foreground pixels of the model's mask inside the camera mask.
+  long MaskedCount(const cv::Mat& raw, const std::vector<RowSpan>& spans) const;
 
   DetectorOptions options_;
   Vibe vibe_;
   TemporalFilter temporal_;
   cv::Mat mask_;
   int mask_area_ = 0;
-  cv::Mat foreground_, filtered_, labels_;
+  cv::Mat foreground_;  // masked model foreground (only for median_size != 3)
+  cv::Mat filtered_, labels_;
+  std::vector<RowSpan> filtered_spans_;  // of filtered_ (empty: unknown)
   bool use_colour_ = false;
   int frames_since_init_ = 0;
   DetectorStats stats_;

@@ -30,55 +30,119 @@ void RegionOptions::Check() const {
   Require(max_components >= 1, "max_components", "must be >= 1");
 }
 
-void BinaryMedian3x3(const cv::Mat& in, cv::Mat* out) {
+void SparseBinaryMedian3x3(const cv::Mat& in, const cv::Mat& mask,
+                           const std::vector<RowSpan>& in_spans, cv::Mat* out,
+                           std::vector<RowSpan>* out_spans) {
   CV_Assert(in.type() == CV_8UC1 && in.data != out->data);
-  out->create(in.size(), CV_8UC1);
+  CV_Assert(mask.empty() || (mask.type() == CV_8UC1 && mask.size() == in.size()));
   const int w = in.cols, h = in.rows;
+  CV_Assert(static_cast<int>(in_spans.size()) == h);
+  if (out->size() != in.size() || out->type() != CV_8UC1 ||
+      static_cast<int>(out_spans->size()) != h) {
+    out->create(in.size(), CV_8UC1);
+    out->setTo(0);
+  } else {
+    for (int y = 0; y < h; ++y) {
+      const RowSpan s = (*out_spans)[y];
+      if (!s.empty())
+        std::fill(out->ptr<std::uint8_t>(y) + s.begin, out->ptr<std::uint8_t>(y) + s.end, 0);
+    }
+  }
+  out_spans->assign(h, RowSpan{});
   std::vector<std::uint8_t> column(static_cast<std::size_t>(w) + 2);
   for (int y = 0; y < h; ++y) {
-    const std::uint8_t* __restrict a = in.ptr<std::uint8_t>(std::max(0, y - 1));
-    const std::uint8_t* __restrict b = in.ptr<std::uint8_t>(y);
-    const std::uint8_t* __restrict c = in.ptr<std::uint8_t>(std::min(h - 1, y + 1));
-    std::uint8_t* __restrict col = column.data() + 1;
-    for (int x = 0; x < w; ++x) {
-      col[x] = static_cast<std::uint8_t>((a[x] != 0) + (b[x] != 0) + (c[x] != 0));
+    const int ya = std::max(0, y - 1), yc = std::min(h - 1, y + 1);
+    int lo = w, hi = 0;
+    for (const int r : {ya, y, yc}) {
+      if (in_spans[r].empty()) continue;
+      lo = std::min(lo, in_spans[r].begin);
+      hi = std::max(hi, in_spans[r].end);
     }
-    col[-1] = col[0];
-    col[w] = col[w - 1];
+    // A majority of 9 needs 5 neighbours, so the output stays within the
+    // input's columns (the replicated border included).
+    if (lo >= hi) continue;
+    const std::uint8_t* __restrict a = in.ptr<std::uint8_t>(ya);
+    const std::uint8_t* __restrict b = in.ptr<std::uint8_t>(y);
+    const std::uint8_t* __restrict c = in.ptr<std::uint8_t>(yc);
+    std::uint8_t* __restrict col = column.data() + 1;
+    const int x0 = std::max(0, lo - 1), x1 = std::min(w, hi + 1);
+    if (mask.empty()) {
+      for (int x = x0; x < x1; ++x) {
+        col[x] = static_cast<std::uint8_t>((a[x] != 0) + (b[x] != 0) + (c[x] != 0));
+      }
+    } else {
+      const std::uint8_t* __restrict ma = mask.ptr<std::uint8_t>(ya);
+      const std::uint8_t* __restrict mb = mask.ptr<std::uint8_t>(y);
+      const std::uint8_t* __restrict mc = mask.ptr<std::uint8_t>(yc);
+      for (int x = x0; x < x1; ++x) {
+        col[x] = static_cast<std::uint8_t>(((a[x] & ma[x]) != 0) + ((b[x] & mb[x]) != 0) +
+                                           ((c[x] & mc[x]) != 0));
+      }
+    }
+    col[x0 - 1] = x0 == 0 ? col[0] : 0;
+    col[x1] = x1 == w ? col[w - 1] : 0;
     std::uint8_t* __restrict o = out->ptr<std::uint8_t>(y);
-    for (int x = 0; x < w; ++x) {
+    for (int x = lo; x < hi; ++x) {
       o[x] = (col[x - 1] + col[x] + col[x + 1]) >= 5 ? 255 : 0;
     }
+    while (lo < hi && !o[lo]) ++lo;
+    while (hi > lo && !o[hi - 1]) --hi;
+    if (lo < hi) (*out_spans)[y] = RowSpan{lo, hi};
   }
 }
 
+void BinaryMedian3x3(const cv::Mat& in, cv::Mat* out) {
+  CV_Assert(in.type() == CV_8UC1);
+  const std::vector<RowSpan> all(in.rows, RowSpan{0, in.cols});
+  std::vector<RowSpan> out_spans;
+  SparseBinaryMedian3x3(in, cv::Mat(), all, out, &out_spans);
+}
+
 Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
-                       cv::Mat label_storage) {
+                       cv::Mat label_storage, const std::vector<RowSpan>& spans) {
   Regions out;
   if (label_storage.size() == foreground.size() && label_storage.type() == CV_32SC1) {
     out.labels = label_storage;
   } else {
     out.labels.create(foreground.size(), CV_32SC1);
   }
-  // Bands of 16-row stripes that hold foreground; components cannot cross
-  // an empty stripe, so labelling each band alone is exact.
-  constexpr int kStripe = 16;
-  std::vector<cv::Range> bands;
-  for (int y = 0; y < foreground.rows; y += kStripe) {
-    const cv::Range rows(y, std::min(foreground.rows, y + kStripe));
-    if (cv::countNonZero(foreground.rowRange(rows)) == 0) continue;
-    if (!bands.empty() && bands.back().end == rows.start) {
-      bands.back().end = rows.end;
-    } else {
-      bands.push_back(rows);
+  // Bands of consecutive non-empty rows, each over the columns its spans
+  // cover.
+  std::vector<RowSpan> row_spans = spans;
+  if (static_cast<int>(row_spans.size()) != foreground.rows) {
+    row_spans.assign(foreground.rows, RowSpan{});
+    for (int y = 0; y < foreground.rows; ++y) {
+      const std::uint8_t* p = foreground.ptr<std::uint8_t>(y);
+      int lo = 0, hi = foreground.cols;
+      while (lo < hi && !p[lo]) ++lo;
+      while (hi > lo && !p[hi - 1]) --hi;
+      row_spans[y] = RowSpan{lo, hi};
     }
+  }
+  std::vector<cv::Rect> bands;
+  bool open = false;
+  for (int y = 0; y < foreground.rows; ++y) {
+    const RowSpan s = row_spans[y];
+    if (s.empty()) {
+      open = false;
+      continue;
+    }
+    if (!open) {
+      bands.emplace_back(s.begin, y, s.end - s.begin, 1);
+      open = true;
+      continue;
+    }
+    cv::Rect& b = bands.back();
+    const int x0 = std::min(b.x, s.begin), x1 = std::max(b.x + b.width, s.end);
+    b = cv::Rect(x0, b.y, x1 - x0, b.height + 1);
   }
   cv::Mat stats(1, 5, CV_32S, cv::Scalar(0));  // row 0: background
   int n = 1;
-  for (const cv::Range& band : bands) {
-    cv::Mat band_labels = out.labels.rowRange(band), band_stats, centroids;
-    const int bn = cv::connectedComponentsWithStats(
-        foreground.rowRange(band), band_labels, band_stats, centroids, 8, CV_32S, cv::CCL_DEFAULT);
+  cv::Mat band_stats, centroids;
+  for (const cv::Rect& band : bands) {
+    cv::Mat band_labels = out.labels(band);
+    const int bn = cv::connectedComponentsWithStats(foreground(band), band_labels, band_stats,
+                                                    centroids, 8, CV_32S, cv::CCL_DEFAULT);
     if (bn <= 1) continue;
     if (n - 1 + bn - 1 > options.max_components) {
       n += bn - 1;
@@ -88,9 +152,10 @@ Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
       int* l = band_labels.ptr<int>(y);
       for (int x = 0; x < band_labels.cols; ++x) l[x] += l[x] > 0 ? n - 1 : 0;
     }
-    band_stats = band_stats.rowRange(1, bn).clone();
-    band_stats.col(cv::CC_STAT_TOP) += band.start;
-    stats.push_back(band_stats);
+    cv::Mat rows = band_stats.rowRange(1, bn).clone();
+    rows.col(cv::CC_STAT_TOP) += band.y;
+    rows.col(cv::CC_STAT_LEFT) += band.x;
+    stats.push_back(rows);
     n += bn - 1;
   }
   out.num_components = n - 1;

@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "engine/detection/vibe.h"
+
 namespace skywatch {
 
 struct RegionOptions {
@@ -36,16 +38,28 @@ struct Regions {
   bool usable = true;  // false when there were more than max_components
 };
 
-// `foreground`: CV_8UC1, non-zero = foreground. Only the horizontal bands of
-// the image that hold foreground are labelled (a sky is mostly empty); label
-// values outside the foreground are unspecified. `label_storage`, when it has
+// `foreground`: CV_8UC1, non-zero = foreground. Only the bands of
+// consecutive non-empty rows are labelled, each only over the columns its
+// rows' spans cover (a sky is mostly empty; components cannot cross an empty
+// row, so this is exact); label values outside the foreground are
+// unspecified. `spans` (one per row, see RowSpan) bound the foreground; empty
+// vector = unknown, the whole mask is scanned. `label_storage`, when it has
 // the mask's size and CV_32S, is reused for `labels` (no per-frame allocation).
 Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
-                       cv::Mat label_storage = cv::Mat());
+                       cv::Mat label_storage = cv::Mat(), const std::vector<RowSpan>& spans = {});
 
 // 3x3 median of a binary (0 / non-zero) mask, i.e. a majority vote of the 9
 // neighbours (borders replicated), written as byte arithmetic that the
 // compiler vectorises; `out` becomes 0 / 255.
 void BinaryMedian3x3(const cv::Mat& in, cv::Mat* out);
+
+// The same median of (`in` AND `mask`) (mask may be empty = everything),
+// computed only next to the foreground: `in_spans` bound `in`'s non-zero
+// pixels row by row. On entry `out_spans` bound where `out` may be non-zero
+// (only those columns are cleared; an empty vector or an `out` of another
+// size: all of it); on return they bound the new `out` tightly.
+void SparseBinaryMedian3x3(const cv::Mat& in, const cv::Mat& mask,
+                           const std::vector<RowSpan>& in_spans, cv::Mat* out,
+                           std::vector<RowSpan>* out_spans);
 
 }  // namespace skywatch

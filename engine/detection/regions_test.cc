@@ -3,9 +3,78 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 namespace skywatch {
 namespace {
+
+// Random blobs (some touching the border) on an empty 200x150 mask.
+cv::Mat RandomBlobs(std::mt19937& rng, int count) {
+  cv::Mat fg(150, 200, CV_8UC1, cv::Scalar(0));
+  std::uniform_int_distribution<int> x(-3, 202), y(-3, 152), r(0, 4);
+  for (int i = 0; i < count; ++i) {
+    cv::circle(fg, cv::Point(x(rng), y(rng)), r(rng), cv::Scalar(255), cv::FILLED);
+  }
+  return fg;
+}
+
+std::vector<RowSpan> TightSpans(const cv::Mat& m) {
+  std::vector<RowSpan> spans(m.rows);
+  for (int y = 0; y < m.rows; ++y) {
+    int lo = 0, hi = m.cols;
+    while (lo < hi && !m.at<std::uint8_t>(y, lo)) ++lo;
+    while (hi > lo && !m.at<std::uint8_t>(y, hi - 1)) --hi;
+    spans[y] = {lo, hi};
+  }
+  return spans;
+}
+
+TEST(BinaryMedian, SparseMedianEqualsOpenCvMedianFrameAfterFrame) {
+  // The same output buffer and spans over several frames, as the detector
+  // uses them: what an earlier frame left must be cleared.
+  std::mt19937 rng(3);
+  cv::Mat out;
+  std::vector<RowSpan> out_spans;
+  cv::Mat mask(150, 200, CV_8UC1, cv::Scalar(255));
+  mask(cv::Rect(0, 0, 60, 40)).setTo(0);
+  for (int frame = 0; frame < 6; ++frame) {
+    const cv::Mat fg = RandomBlobs(rng, 10 + 20 * frame % 50);
+    const bool masked = frame % 2 == 1;
+    SparseBinaryMedian3x3(fg, masked ? mask : cv::Mat(), TightSpans(fg), &out, &out_spans);
+    cv::Mat input = fg.clone(), expected;
+    if (masked) cv::bitwise_and(fg, mask, input);
+    cv::medianBlur(input, expected, 3);  // replicated borders, like ours
+    EXPECT_EQ(cv::countNonZero(out != expected), 0) << "frame " << frame;
+    EXPECT_EQ(out_spans.size(), 150u);
+    const auto tight = TightSpans(expected);
+    for (int y = 0; y < 150; ++y) {
+      if (tight[y].empty()) {
+        EXPECT_TRUE(out_spans[y].empty()) << y;
+      } else {
+        EXPECT_EQ(out_spans[y].begin, tight[y].begin) << y;
+        EXPECT_EQ(out_spans[y].end, tight[y].end) << y;
+      }
+    }
+  }
+}
+
+TEST(Regions, LabellingOnSpansEqualsLabellingTheWholeMask) {
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 5; ++trial) {
+    const cv::Mat fg = RandomBlobs(rng, 40);
+    const Regions whole = ExtractRegions(fg, RegionOptions{});
+    const Regions sparse = ExtractRegions(fg, RegionOptions{}, cv::Mat(), TightSpans(fg));
+    ASSERT_EQ(whole.num_components, sparse.num_components);
+    ASSERT_EQ(whole.regions.size(), sparse.regions.size());
+    for (std::size_t i = 0; i < whole.regions.size(); ++i) {
+      EXPECT_EQ(whole.regions[i].x0, sparse.regions[i].x0);
+      EXPECT_EQ(whole.regions[i].y0, sparse.regions[i].y0);
+      EXPECT_EQ(whole.regions[i].x1, sparse.regions[i].x1);
+      EXPECT_EQ(whole.regions[i].y1, sparse.regions[i].y1);
+      EXPECT_EQ(whole.regions[i].area, sparse.regions[i].area);
+    }
+  }
+}
 
 TEST(Regions, PropellerFragmentsMergeIntoOneRegion) {
   // A drone seen as a body and four rotor blobs with gaps of 2-3 px.

@@ -13,6 +13,10 @@ void Require(bool ok, const char* field, const std::string& what) {
   if (!ok) throw std::invalid_argument(std::string("VibeOptions.") + field + ": " + what);
 }
 
+void ClearColumns(std::uint8_t* row, int begin, int end) {
+  if (begin < end) std::fill(row + begin, row + end, std::uint8_t{0});
+}
+
 }  // namespace
 
 void VibeOptions::Check() const {
@@ -57,17 +61,38 @@ void Vibe::Initialize(const cv::Mat& frame) {
   plane_size_ = static_cast<std::size_t>(width_) * height_;
   samples_.assign(plane_size_ * options_.num_samples * channels_, 0);
   fg_run_.assign(plane_size_, 0);
+  run_rows_.assign(height_, 0);
   row_count_.assign(width_, 0);
   row_dist_.assign(width_, 0);
-  std::mt19937 rng(options_.seed ^ 0x9e3779b9u);
-  std::uniform_int_distribution<int> offset(-1, 1);
+  foreground_ = cv::Mat::zeros(height_, width_, CV_8UC1);
+  spans_.assign(height_, RowSpan{});
+  foreground_count_ = 0;
+  // Random 3x3 neighbours from a xorshift generator, 8 bits an offset
+  // ((byte * 3) >> 8 is in {0, 1, 2}): a re-initialisation on a global change
+  // must take milliseconds, not the ~0.5 s of a std distribution per draw.
+  std::uint64_t state = 0x9e3779b97f4a7c15ull ^ options_.seed;
+  std::uint64_t bits = 0;
+  int bits_left = 0;
+  auto offset = [&]() {
+    if (bits_left == 0) {
+      state ^= state << 13;
+      state ^= state >> 7;
+      state ^= state << 17;
+      bits = state;
+      bits_left = 8;
+    }
+    const int o = static_cast<int>(((bits & 0xff) * 3) >> 8) - 1;
+    bits >>= 8;
+    --bits_left;
+    return o;
+  };
   for (int k = 0; k < options_.num_samples; ++k) {
     for (int y = 0; y < height_; ++y) {
       const int row = y * width_;
       for (int x = 0; x < width_; ++x) {
         // Sample 0 is the pixel itself so a clean first frame is a clean model.
-        const int sx = k == 0 ? x : std::clamp(x + offset(rng), 0, width_ - 1);
-        const int sy = k == 0 ? y : std::clamp(y + offset(rng), 0, height_ - 1);
+        const int sx = k == 0 ? x : std::clamp(x + offset(), 0, width_ - 1);
+        const int sy = k == 0 ? y : std::clamp(y + offset(), 0, height_ - 1);
         const std::uint8_t* src = frame.ptr<std::uint8_t>(sy) + sx * channels_;
         for (int c = 0; c < channels_; ++c) Plane(k, c)[row + x] = src[c];
       }
@@ -98,77 +123,106 @@ void Vibe::Absorb(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat& whic
 }
 
 void Vibe::Apply(const cv::Mat& frame, cv::Mat* foreground) {
+  Apply(frame);
+  foreground_.copyTo(*foreground);
+}
+
+void Vibe::Apply(const cv::Mat& frame) {
   if (frame.cols != width_ || frame.rows != height_ || frame.channels() != channels_ ||
       frame.depth() != CV_8U) {
     throw std::invalid_argument("Vibe::Apply: frame size/type differs from the model");
   }
-  Segment(frame, foreground);
-  Update(frame, *foreground);
+  Segment(frame);
+  Update(frame);
 }
 
-void Vibe::Segment(const cv::Mat& frame, cv::Mat* foreground) {
-  foreground->create(height_, width_, CV_8UC1);
+// Each row: N passes of byte arithmetic over the columns still undecided.
+// Every few planes the row is checked: when every pixel has #min matches the
+// row is background (typical of sky rows after two or three planes);
+// otherwise the columns at both ends that are decided are dropped, so a row
+// crossed by a drone only keeps working around the drone.
+void Vibe::Segment(const cv::Mat& frame) {
   const int n = options_.num_samples;
-  const std::uint8_t min_matches = static_cast<std::uint8_t>(options_.min_matches);
+  const int min_matches_i = options_.min_matches;
+  const std::uint8_t min_matches = static_cast<std::uint8_t>(min_matches_i);
   const int w = width_;
   std::uint8_t* __restrict count = row_count_.data();
   if (channels_ == 3) cv::split(frame, split_);
   const std::uint8_t radius = static_cast<std::uint8_t>(options_.radius);
   const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * options_.radius);
+  foreground_count_ = 0;
   for (int y = 0; y < height_; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w;
+    int lo = 0, hi = w;
+    bool done = false;
     std::fill(count, count + w, std::uint8_t{0});
-    for (int k = 0; k < n; ++k) {
+    for (int k = 0; k < n && !done; ++k) {
       if (channels_ == 1) {
         const std::uint8_t* __restrict f = frame.ptr<std::uint8_t>(y);
         const std::uint8_t* __restrict s = Plane(k, 0) + row;
-        for (int x = 0; x < w; ++x) {
+        for (int x = lo; x < hi; ++x) {
           const std::uint8_t d =
               static_cast<std::uint8_t>(std::max(f[x], s[x]) - std::min(f[x], s[x]));
           count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius ? 1 : 0));
         }
       } else {
         std::uint16_t* __restrict dist = row_dist_.data();
-        std::fill(dist, dist + w, std::uint16_t{0});
+        std::fill(dist + lo, dist + hi, std::uint16_t{0});
         for (int c = 0; c < 3; ++c) {
           const std::uint8_t* __restrict f = split_[c].ptr<std::uint8_t>(y);
           const std::uint8_t* __restrict s = Plane(k, c) + row;
-          for (int x = 0; x < w; ++x) {
+          for (int x = lo; x < hi; ++x) {
             dist[x] =
                 static_cast<std::uint16_t>(dist[x] + std::max(f[x], s[x]) - std::min(f[x], s[x]));
           }
         }
-        for (int x = 0; x < w; ++x) {
+        for (int x = lo; x < hi; ++x) {
           count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
         }
       }
-      // Early exit for the row once every pixel has #min matches (typical of
-      // sky rows after two or three planes). Checked every few planes so the
-      // check costs less than it saves.
-      if (k + 1 >= options_.min_matches && ((k + 1 - options_.min_matches) % 3 == 0)) {
+      if (k + 1 >= min_matches_i && ((k + 1 - min_matches_i) % 3 == 0)) {
         std::uint8_t lowest = 255;
-        for (int x = 0; x < w; ++x) lowest = std::min(lowest, count[x]);
-        if (lowest >= min_matches) break;
+        for (int x = lo; x < hi; ++x) lowest = std::min(lowest, count[x]);
+        if (lowest >= min_matches) {
+          done = true;
+        } else {
+          while (count[lo] >= min_matches) ++lo;
+          while (count[hi - 1] >= min_matches) --hi;
+        }
       }
     }
-    std::uint8_t* __restrict out = foreground->ptr<std::uint8_t>(y);
-    for (int x = 0; x < w; ++x) out[x] = count[x] < min_matches ? 255 : 0;
+    if (done) lo = hi = 0;
+    // Clear what the previous frame wrote outside this frame's span.
+    std::uint8_t* __restrict out = foreground_.ptr<std::uint8_t>(y);
+    const RowSpan previous = spans_[y];
+    ClearColumns(out, previous.begin, std::min(previous.end, lo));
+    ClearColumns(out, std::max(previous.begin, hi), previous.end);
+    int fg = 0;
+    for (int x = lo; x < hi; ++x) {
+      const std::uint8_t v = count[x] < min_matches ? 255 : 0;
+      out[x] = v;
+      fg += v & 1;
+    }
+    spans_[y] = RowSpan{lo, hi};
+    foreground_count_ += fg;
   }
 }
 
-void Vibe::Update(const cv::Mat& frame, const cv::Mat& foreground) {
+void Vibe::Update(const cv::Mat& frame) {
   const int w = width_, h = height_;
   const int absorb = options_.absorb_after_frames;
-  // Consecutive-foreground counters (vectorised pass).
+  // Consecutive-foreground counters, only on rows that hold foreground now
+  // or a non-zero counter from before.
   if (absorb > 0) {
-    std::uint8_t* __restrict run = fg_run_.data();
     for (int y = 0; y < h; ++y) {
-      const std::uint8_t* __restrict fg = foreground.ptr<std::uint8_t>(y);
-      std::uint8_t* __restrict r = run + static_cast<std::size_t>(y) * w;
+      if (spans_[y].empty() && !run_rows_[y]) continue;
+      const std::uint8_t* __restrict fg = foreground_.ptr<std::uint8_t>(y);
+      std::uint8_t* __restrict r = fg_run_.data() + static_cast<std::size_t>(y) * w;
       for (int x = 0; x < w; ++x) {
         const std::uint8_t next = static_cast<std::uint8_t>(r[x] + (r[x] < 255 ? 1 : 0));
         r[x] = fg[x] ? next : 0;
       }
+      run_rows_[y] = !spans_[y].empty();
     }
   }
   auto updatable = [&](int x, int y, const std::uint8_t* fg_row) {
@@ -176,7 +230,7 @@ void Vibe::Update(const cv::Mat& frame, const cv::Mat& foreground) {
   };
   const int c_count = channels_;
   for (int y = 0; y < h; ++y) {
-    const std::uint8_t* fg_row = foreground.ptr<std::uint8_t>(y);
+    const std::uint8_t* fg_row = foreground_.ptr<std::uint8_t>(y);
     const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
     // Self update: positions along the row drawn with mean gap phi.
     int t = table_pos_;

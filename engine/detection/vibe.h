@@ -22,6 +22,13 @@
 
 namespace skywatch {
 
+// Columns [begin, end) of one image row that hold every non-zero pixel of a
+// mask row (begin == end: the row is empty). Lets later stages skip empty sky.
+struct RowSpan {
+  int begin = 0, end = 0;
+  bool empty() const { return begin >= end; }
+};
+
 struct VibeOptions {
   int num_samples = 20;   // N
   int radius = 20;        // R, in grey levels (colour: L1 over 3 channels <= 3R)
@@ -51,6 +58,14 @@ class Vibe {
   // Classifies `frame` (same size and type as at Initialize) into
   // `foreground` (CV_8UC1, 255 = foreground) and updates the model.
   void Apply(const cv::Mat& frame, cv::Mat* foreground);
+  // The same, into the model's own mask (foreground()); the cheaper form:
+  // only the rows and columns that held foreground are cleared and written.
+  void Apply(const cv::Mat& frame);
+  // The last foreground mask (CV_8UC1, 255 = foreground), its per-row spans
+  // and its number of foreground pixels.
+  const cv::Mat& foreground() const { return foreground_; }
+  const std::vector<RowSpan>& foreground_spans() const { return spans_; }
+  long foreground_count() const { return foreground_count_; }
 
   // Replaces every sample of the pixels of `roi` where `which` is non-zero
   // (CV_8UC1, roi-sized) by the current value: used to absorb a ghost at once.
@@ -62,8 +77,8 @@ class Vibe {
   const VibeOptions& options() const { return options_; }
 
  private:
-  void Segment(const cv::Mat& frame, cv::Mat* foreground);
-  void Update(const cv::Mat& frame, const cv::Mat& foreground);
+  void Segment(const cv::Mat& frame);
+  void Update(const cv::Mat& frame);
   std::uint8_t* Plane(int sample, int channel) {
     return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
   }
@@ -74,8 +89,12 @@ class Vibe {
   VibeOptions options_;
   int width_ = 0, height_ = 0, channels_ = 0;
   std::size_t plane_size_ = 0;
-  std::vector<std::uint8_t> samples_;    // N * channels planes of width*height
-  std::vector<std::uint8_t> fg_run_;     // consecutive foreground frames, saturating
+  std::vector<std::uint8_t> samples_;   // N * channels planes of width*height
+  std::vector<std::uint8_t> fg_run_;    // consecutive foreground frames, saturating
+  std::vector<std::uint8_t> run_rows_;  // per row: some fg_run_ value is non-zero
+  cv::Mat foreground_;
+  std::vector<RowSpan> spans_;  // of foreground_ (empty vector: not yet written)
+  long foreground_count_ = 0;
   std::vector<cv::Mat> split_;           // colour input split into planes
   std::vector<std::uint8_t> row_count_;  // per-row match counters
   std::vector<std::uint16_t> row_dist_;  // per-row colour distance

@@ -122,6 +122,32 @@ TEST(Vibe, BackgroundUpdatesFollowSlowDrift) {
   }
 }
 
+TEST(Vibe, SpansBoundTheForegroundAndTheCountIsExact) {
+  std::mt19937 rng(4);
+  const cv::Mat bg = Background(160, 120, rng, 2.0);
+  Vibe vibe;
+  vibe.Initialize(bg);
+  cv::Mat copy;
+  for (int i = 0; i < 8; ++i) {
+    cv::Mat f = bg.clone();
+    cv::circle(f, cv::Point(20 + 15 * i, 30 + 8 * i), 4, cv::Scalar(250), cv::FILLED);
+    vibe.Apply(f, &copy);
+    const cv::Mat& fg = vibe.foreground();
+    EXPECT_EQ(cv::countNonZero(copy != fg), 0);
+    EXPECT_EQ(vibe.foreground_count(), cv::countNonZero(fg));
+    EXPECT_GT(vibe.foreground_count(), 20);
+    ASSERT_EQ(vibe.foreground_spans().size(), 120u);
+    for (int y = 0; y < 120; ++y) {
+      const RowSpan s = vibe.foreground_spans()[y];
+      for (int x = 0; x < 160; ++x) {
+        if (fg.at<std::uint8_t>(y, x)) {
+          ASSERT_TRUE(x >= s.begin && x < s.end) << x << "," << y << " frame " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(Vibe, RejectsAFrameOfAnotherSize) {
   Vibe vibe;
   vibe.Initialize(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
