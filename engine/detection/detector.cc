@@ -140,7 +140,18 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   Regions regions;
   if (!global_change) {
     if (labels_.size() != filtered_.size()) labels_.create(filtered_.size(), CV_32SC1);
-    regions = ExtractRegions(filtered_, options_.regions, labels_, filtered_spans_);
+    // Ghost test per component first: a ghost next to the object that left
+    // it would otherwise merge with it and pull its centre.
+    const ComponentFilter not_a_ghost = [this, &image](const cv::Mat& labels, int label,
+                                                       const Region& box) {
+      const Member member = [label](int l) { return l == label; };
+      Measurement m;
+      if (!MeasureRegion(labels, box, member, image, &m) || !IsGhost(m)) return true;
+      ++stats_.ghosts;
+      AbsorbRegion(labels, box, member, image);
+      return false;
+    };
+    regions = ExtractRegions(filtered_, options_.regions, labels_, filtered_spans_, not_a_ghost);
   }
   if (global_change || !regions.usable) {
     ++stats_.reinitializations;
@@ -153,10 +164,11 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   std::vector<Candidate> measured;
   for (int i = 0; i < static_cast<int>(regions.regions.size()); ++i) {
     Measurement m;
-    if (!MeasureRegion(regions, i, image, &m)) continue;
-    if (m.frame_step < options_.ghost_ratio * m.model_step) {
+    const Member member = [&regions, i](int label) { return regions.region_of_label[label] == i; };
+    if (!MeasureRegion(regions.labels, regions.regions[i], member, image, &m)) continue;
+    if (IsGhost(m)) {
       ++stats_.ghosts;
-      AbsorbRegion(regions, i, image);
+      AbsorbRegion(regions.labels, regions.regions[i], member, image);
       continue;
     }
     if (m.model_contrast < options_.min_contrast) {
@@ -184,16 +196,16 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   return out;
 }
 
-void Detector::AbsorbRegion(const Regions& regions, int index, const cv::Mat& image) {
-  const Region& r = regions.regions[index];
+void Detector::AbsorbRegion(const cv::Mat& labels_mat, const Region& r, const Member& member,
+                            const cv::Mat& image) {
   const cv::Rect roi(r.x0, r.y0, r.width(), r.height());
   cv::Mat which(roi.size(), CV_8UC1, cv::Scalar(0));
   for (int y = 0; y < roi.height; ++y) {
-    const int* labels = regions.labels.ptr<int>(roi.y + y) + roi.x;
+    const int* labels = labels_mat.ptr<int>(roi.y + y) + roi.x;
+    const std::uint8_t* fg = filtered_.ptr<std::uint8_t>(roi.y + y) + roi.x;
     for (int x = 0; x < roi.width; ++x) {
       // The raw foreground too: the median filter trims the ghost's rim.
-      if (labels[x] > 0 && regions.region_of_label[labels[x]] == index)
-        which.at<std::uint8_t>(y, x) = 255;
+      if (fg[x] && labels[x] > 0 && member(labels[x])) which.at<std::uint8_t>(y, x) = 255;
     }
   }
   cv::dilate(which, which, cv::Mat());
@@ -201,10 +213,9 @@ void Detector::AbsorbRegion(const Regions& regions, int index, const cv::Mat& im
   vibe_.Absorb(image, roi, which);
 }
 
-bool Detector::MeasureRegion(const Regions& regions, int index, const cv::Mat& image,
-                             Measurement* m) const {
+bool Detector::MeasureRegion(const cv::Mat& labels_mat, const Region& r, const Member& member,
+                             const cv::Mat& image, Measurement* m) const {
   Candidate* out = &m->candidate;
-  const Region& r = regions.regions[index];
   const int channels = image.channels();
   const int size = std::max(r.width(), r.height());
   const int ring =
@@ -218,14 +229,14 @@ bool Detector::MeasureRegion(const Regions& regions, int index, const cv::Mat& i
   int area = 0;
   for (int y = y0; y <= y1; ++y) {
     const std::uint8_t* px = image.ptr<std::uint8_t>(y);
-    const int* labels = regions.labels.ptr<int>(y);
+    const int* labels = labels_mat.ptr<int>(y);
     const std::uint8_t* fg = filtered_.ptr<std::uint8_t>(y);
     const std::uint8_t* raw_fg = vibe_.foreground().ptr<std::uint8_t>(y);
     const std::uint8_t* mask = mask_.empty() ? nullptr : mask_.ptr<std::uint8_t>(y);
     for (int x = x0; x <= x1; ++x) {
       if (mask && !mask[x]) continue;
-      const bool member = fg[x] && labels[x] > 0 && regions.region_of_label[labels[x]] == index;
-      if (!member && (fg[x] || raw_fg[x])) continue;  // other foreground: neither
+      const bool inside = fg[x] && labels[x] > 0 && member(labels[x]);
+      if (!inside && (fg[x] || raw_fg[x])) continue;  // other foreground: neither
       double diff = 0, value = 0, model = 0;
       for (int c = 0; c < channels; ++c) {
         const double v = px[x * channels + c];
@@ -237,7 +248,7 @@ bool Detector::MeasureRegion(const Regions& regions, int index, const cv::Mat& i
       diff /= channels;
       value /= channels;
       model /= channels;
-      if (member) {
+      if (inside) {
         member_i += value;
         member_b += model;
         sw += diff;

@@ -6,6 +6,7 @@
 // temporal filter (persistence and coherent motion). One instance per camera;
 // not thread-safe (the live pipeline gives each camera its own worker).
 // docs/detection.md explains every choice.
+#include <functional>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -91,9 +92,15 @@ class Detector {
     double frame_step = 0;      // D_frame of the ghost test
     double model_step = 0;      // D_model
   };
-  bool MeasureRegion(const Regions& regions, int index, const cv::Mat& image,
-                     Measurement* out) const;
-  void AbsorbRegion(const Regions& regions, int index, const cv::Mat& image);
+  // A region's pixels: foreground of the box whose label passes `member`.
+  using Member = std::function<bool(int label)>;
+  bool MeasureRegion(const cv::Mat& labels, const Region& box, const Member& member,
+                     const cv::Mat& image, Measurement* out) const;
+  void AbsorbRegion(const cv::Mat& labels, const Region& box, const Member& member,
+                    const cv::Mat& image);
+  bool IsGhost(const Measurement& m) const {
+    return m.frame_step < options_.ghost_ratio * m.model_step;
+  }
   // Foreground pixels of the model's mask inside the camera mask.
   long MaskedCount(const cv::Mat& raw, const std::vector<RowSpan>& spans) const;
 

@@ -99,7 +99,8 @@ void BinaryMedian3x3(const cv::Mat& in, cv::Mat* out) {
 }
 
 Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
-                       cv::Mat label_storage, const std::vector<RowSpan>& spans) {
+                       cv::Mat label_storage, const std::vector<RowSpan>& spans,
+                       const ComponentFilter& keep_component) {
   Regions out;
   if (label_storage.size() == foreground.size() && label_storage.type() == CV_32SC1) {
     out.labels = label_storage;
@@ -174,11 +175,25 @@ Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
                 s[cv::CC_STAT_LEFT] + s[cv::CC_STAT_WIDTH] - 1,
                 s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] - 1, s[cv::CC_STAT_AREA]};
   }
+  std::vector<char> dropped(n, 0);
+  if (keep_component) {
+    for (int i = 1; i < n; ++i) {
+      Region box;
+      box.x0 = boxes[i].x0;
+      box.y0 = boxes[i].y0;
+      box.x1 = boxes[i].x1;
+      box.y1 = boxes[i].y1;
+      box.area = boxes[i].area;
+      dropped[i] = keep_component(out.labels, i, box) ? 0 : 1;
+    }
+  }
   // Union-find over pairs of nearby boxes, pairs pruned by sorting on x.
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<int> order;
-  for (int i = 1; i < n; ++i) order.push_back(i);
+  for (int i = 1; i < n; ++i) {
+    if (!dropped[i]) order.push_back(i);
+  }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return boxes[a].x0 < boxes[b].x0; });
   const int max_side =
       static_cast<int>(options.max_size_fraction * std::min(foreground.cols, foreground.rows));
@@ -200,6 +215,7 @@ Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
   std::vector<int> region_of_root(n, -1);
   std::vector<Region> merged;
   for (int i = 1; i < n; ++i) {
+    if (dropped[i]) continue;
     const int root = Find(parent, i);
     if (region_of_root[root] < 0) {
       region_of_root[root] = static_cast<int>(merged.size());

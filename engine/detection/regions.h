@@ -3,6 +3,7 @@
 // merging of components that lie close together (a drone's spinning
 // propellers and its body often come out as separate blobs), then size and
 // shape limits.
+#include <functional>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -45,8 +46,14 @@ struct Regions {
 // unspecified. `spans` (one per row, see RowSpan) bound the foreground; empty
 // vector = unknown, the whole mask is scanned. `label_storage`, when it has
 // the mask's size and CV_32S, is reused for `labels` (no per-frame allocation).
+// `keep_component`, when set, sees each connected component (its label in
+// `labels` and its box, area) before merging; components it rejects are
+// neither merged nor reported (the detector drops ghosts there, before a
+// ghost can merge with the object that left it).
+using ComponentFilter = std::function<bool(const cv::Mat& labels, int label, const Region& box)>;
 Regions ExtractRegions(const cv::Mat& foreground, const RegionOptions& options,
-                       cv::Mat label_storage = cv::Mat(), const std::vector<RowSpan>& spans = {});
+                       cv::Mat label_storage = cv::Mat(), const std::vector<RowSpan>& spans = {},
+                       const ComponentFilter& keep_component = {});
 
 // 3x3 median of a binary (0 / non-zero) mask, i.e. a majority vote of the 9
 // neighbours (borders replicated), written as byte arithmetic that the
