@@ -225,6 +225,10 @@ class Calibrator {
     // (its required-trials estimate overflows).
     ro.min_num_trials = std::min(o_.ransac_max_trials, 100);
     ro.seed = o_.seed + 7919 * static_cast<std::uint64_t>(c);
+    // No linear refit on all inliers: the eight-point least squares is
+    // degenerate when the lamp flew at one altitude (planar points); the
+    // five-point model is refined by the bundle adjustment instead.
+    ro.refit_on_inliers = false;
     Ransac<EssentialMatrixEstimator> ransac(ro);
     const auto report = ransac.Estimate(pairs);
     *ransac_inliers = report.num_inliers;
@@ -410,6 +414,12 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
                                     const std::vector<MeasuredBaseline>& baselines,
                                     const ExtrinsicOptions& options) {
   options.Check();
+  // Share of the run: bearings 5 %, pairwise links 45 %, bundle adjustment
+  // rounds 45 %, scale and report 5 %.
+  auto progress = [&](const char* stage, double fraction) {
+    if (options.progress) options.progress(stage, std::clamp(fraction, 0.0, 1.0));
+  };
+  progress("bearings", 0.0);
   const int n_cams = static_cast<int>(rig.cameras.size());
   if (n_cams < 2) throw InputError("rig: self-calibration needs at least two cameras");
   for (const MeasuredBaseline& b : baselines) {
@@ -460,6 +470,12 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
   result.cameras[ref].status = "reference";
   Calibrator cal(&p, options);
   std::vector<bool> failed(n_cams, false);
+  auto link_progress = [&] {
+    int done = 0;
+    for (int c = 0; c < n_cams; ++c) done += p.registered[c] || failed[c];
+    progress("pairwise", 0.05 + 0.45 * (done - 1) / (n_cams - 1));
+  };
+  link_progress();
   int scale_cam = -1;
   // Register cameras one by one, each through the calibrated camera it
   // shares most spots with.
@@ -485,9 +501,11 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
     if (!why.empty()) {
       failed[best_c] = true;
       rep.status = why;
+      link_progress();
       continue;
     }
     p.registered[best_c] = true;
+    link_progress();
     rep.status = "calibrated";
     if (first) scale_cam = best_c;
     cal.ClassifyAll();
@@ -511,6 +529,7 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
     result.rig.cameras[ref].world_from_cam = Rigid3d();
     for (const MeasuredBaseline& b : baselines)
       result.baselines.push_back({b.a, b.b, b.distance_m});
+    progress("done", 1.0);
     return result;
   }
 
@@ -519,6 +538,7 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
   for (int round = 0; round < options.ba_rounds; ++round) {
     const bool last = round + 1 == options.ba_rounds;
     const bool intr = options.refine_intrinsics && last;
+    progress("bundle_adjustment", 0.5 + 0.45 * round / options.ba_rounds);
     BundleAdjust(p, options, ref, scale_cam, intr, &intrinsics);
     if (intr) {
       // New intrinsics -> new bearings and pixel angles.
@@ -536,6 +556,7 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
     if (!last) cal.ClassifyAll();
   }
 
+  progress("scale", 0.95);
   // Metric scale: least squares over the baselines between calibrated cameras.
   auto centre = [&](int c) {
     const Rigid3d& T = p.cam_from_world[c];
@@ -618,6 +639,7 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
     }
     rep.coverage = valid > 0 ? static_cast<double>(hit) / valid : 0.0;
   }
+  progress("done", 1.0);
   return result;
 }
 

@@ -16,6 +16,7 @@
 // The result is in the reference camera's frame (first camera of the rig,
 // identity pose).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,12 @@ struct MeasuredBaseline {
   CameraId b;
   double distance_m = 0.0;
 };
+
+// Progress of a calibration run: the stage ("bearings", "pairwise",
+// "bundle_adjustment", "scale", "done") and the fraction of the whole run
+// done (0..1, non-decreasing; "done" is 1). Called on the calling thread; the
+// server turns it into engine/events CalibrationProgress events.
+using CalibrationProgressFn = std::function<void(const std::string& stage, double fraction)>;
 
 struct ExtrinsicOptions {
   // Angular inlier gate, in pixels of each camera (converted with its
@@ -51,6 +58,7 @@ struct ExtrinsicOptions {
   // coverage figure of the report.
   int coverage_grid = 16;
   int num_threads = 1;
+  CalibrationProgressFn progress;  // optional
 
   void Check() const;  // throws std::invalid_argument naming the field
 };

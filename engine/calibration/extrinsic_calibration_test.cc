@@ -71,6 +71,38 @@ TEST(EssentialMatrix, RecoversRelativePoseFromBearingsWithOutliers) {
   EXPECT_LT((pose->translation - t).norm(), 1e-6);
 }
 
+// The five-point solver: one of its solutions is the true essential matrix
+// (up to scale and sign) for exact correspondences, also with bearings past
+// 90 degrees and points on a plane.
+TEST(EssentialMatrix, FivePointContainsTheTrueSolution) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(0.5 * g(rng), Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized())
+            .toRotationMatrix();
+    const Eigen::Vector3d t = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    Eigen::Matrix3d tx;
+    tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+    const Eigen::Matrix3d E = (tx * R).normalized();
+    const bool planar = trial % 2 == 1;
+    std::vector<BearingPair> pairs;
+    for (int i = 0; i < 5; ++i) {
+      Eigen::Vector3d X(g(rng) * 8, g(rng) * 8, planar ? 10.0 : 10.0 + 3 * g(rng));
+      pairs.push_back({X.normalized(), (R * X + t).normalized()});
+    }
+    const auto models = EssentialMatrixEstimator().Estimate(pairs);
+    ASSERT_FALSE(models.empty()) << trial;
+    double best = 1e9;
+    for (const Eigen::Matrix3d& M : models) {
+      const Eigen::Matrix3d Mn = M.normalized();
+      best = std::min({best, (Mn - E).norm(), (Mn + E).norm()});
+      for (const auto& p : pairs) EXPECT_LT(EpipolarAngle(M, p.f1, p.f2), 1e-8) << trial;
+    }
+    EXPECT_LT(best, 1e-6) << "trial " << trial << (planar ? " (planar)" : "");
+  }
+}
+
 Errors ExpectCalibrates(int num_cameras, std::uint64_t seed, double max_rot_deg, double max_rel,
                         std::uint64_t ransac_seed = 0) {
   SyntheticFlightOptions so;
@@ -112,6 +144,30 @@ TEST(ExtrinsicCalibration, TwentySeededRerunsAllConverge) {
   }
   std::printf("20 reruns: worst rotation %.4f deg, worst centre %.4f %%\n", worst_rot,
               100 * worst_pos);
+}
+
+// A lamp flown at nearly one altitude (25 m +- 0.5 m, 2 % of the depth):
+// nearly planar points, where the linear eight-point solver is close to
+// degenerate; the five-point RANSAC + bundle adjustment still calibrates.
+// (At +- 5 cm both solvers fail: a plane seen by two cameras has two exact
+// relative poses, the homography's twofold ambiguity; docs/calibration.md.)
+TEST(ExtrinsicCalibration, NearPlanarFlightCalibrates) {
+  for (int cams : {2, 3}) {
+    SyntheticFlightOptions so;
+    so.num_cameras = cams;
+    so.seed = 51 + cams;
+    so.min_height_m = 24.5;
+    so.max_height_m = 25.5;
+    const SyntheticFlight flight = MakeSyntheticFlight(so);
+    const ExtrinsicResult r =
+        CalibrateExtrinsics(flight.intrinsics, flight.spots, flight.baselines);
+    for (const auto& c : r.cameras) EXPECT_TRUE(c.calibrated) << c.id << ": " << c.status;
+    const Errors e = Compare(flight.truth_in_reference, r.rig);
+    EXPECT_LT(e.max_rotation_deg, 0.02) << cams << " cameras";
+    EXPECT_LT(e.max_relative_position, 0.003) << cams << " cameras";
+    std::printf("near-planar, %d cameras: max rotation error %.4f deg, centre %.4f %%\n", cams,
+                e.max_rotation_deg, 100 * e.max_relative_position);
+  }
 }
 
 // Cameras on a line, each seeing only a piece of the sky (100 degree field of
@@ -177,7 +233,24 @@ TEST(ExtrinsicCalibration, ReportsCoverageAndBaselines) {
   so.num_cameras = 3;
   so.seed = 41;
   const SyntheticFlight flight = MakeSyntheticFlight(so);
-  const ExtrinsicResult r = CalibrateExtrinsics(flight.intrinsics, flight.spots, flight.baselines);
+  ExtrinsicOptions eo;
+  std::vector<std::pair<std::string, double>> steps;
+  eo.progress = [&](const std::string& stage, double f) { steps.emplace_back(stage, f); };
+  const ExtrinsicResult r =
+      CalibrateExtrinsics(flight.intrinsics, flight.spots, flight.baselines, eo);
+  // Progress: every stage in order, fractions non-decreasing, ending at 1.
+  ASSERT_GE(steps.size(), 6u);
+  std::vector<std::string> stages;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (stages.empty() || stages.back() != steps[i].first) stages.push_back(steps[i].first);
+    if (i > 0) {
+      EXPECT_GE(steps[i].second, steps[i - 1].second) << steps[i].first;
+    }
+  }
+  EXPECT_EQ(stages, (std::vector<std::string>{"bearings", "pairwise", "bundle_adjustment", "scale",
+                                              "done"}));
+  EXPECT_EQ(steps.back().second, 1.0);
+  EXPECT_NEAR(steps[steps.size() - 3].second, 0.5 + 0.45 * 2 / 3, 1e-12);  // last BA round
   for (const auto& c : r.cameras) {
     EXPECT_GT(c.coverage, 0.05);
     EXPECT_LE(c.coverage, 1.0);

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace skywatch {
@@ -130,10 +131,17 @@ std::optional<SpotCentre> LocateSpotCentre(const cv::Mat& image, const cv::Rect&
   // Conditioning: coordinates relative to the peak pixel, scaled.
   const double ox = peak_i % W, oy = peak_i / W;
   const double s = 2.0 / std::max(W, H);
-  thread_local std::vector<std::uint8_t> mask;
+  // Region membership by stamp (mask[i] == stamp: in this level's region),
+  // so no clearing per level; every scan is limited to the region's box.
+  thread_local std::vector<std::uint32_t> mask;
+  thread_local std::uint32_t stamp = 0;
   thread_local std::vector<int> stack;
-  mask.resize(static_cast<std::size_t>(W) * H);
-  stack.reserve(static_cast<std::size_t>(W) * H);
+  if (mask.size() < static_cast<std::size_t>(W) * H) {
+    mask.assign(static_cast<std::size_t>(W) * H, 0);
+    stamp = 0;
+  }
+  stack.reserve(2 * static_cast<std::size_t>(W) * H);
+  const int peak_x = peak_i % W, peak_y = peak_i / W;
   std::vector<Eigen::Vector2d> centres;
   centres.reserve(options.levels.size());
   SpotCentre out;
@@ -142,60 +150,85 @@ std::optional<SpotCentre> LocateSpotCentre(const cv::Mat& image, const cv::Rect&
   const std::size_t middle = options.levels.size() / 2;
   for (std::size_t li = 0; li < options.levels.size(); ++li) {
     const float L = static_cast<float>(background + options.levels[li] * peak);
+    if (++stamp == 0) {  // wrapped: start again from a clean mask
+      std::fill(mask.begin(), mask.end(), 0);
+      stamp = 1;
+    }
     // Region above L connected to the peak (4-connectivity).
-    std::fill(mask.begin(), mask.end(), 0);
+    // The stack holds (x, y) pairs: no integer division per pixel.
     stack.clear();
-    stack.push_back(peak_i);
-    mask[peak_i] = 1;
+    stack.push_back(peak_x);
+    stack.push_back(peak_y);
+    mask[peak_i] = stamp;
     bool touches_border = false;
+    int x0 = W, x1 = -1, y0 = H, y1 = -1;
     while (!stack.empty()) {
-      const int i = stack.back();
+      const int y = stack.back();
       stack.pop_back();
-      const int x = i % W, y = i / W;
+      const int x = stack.back();
+      stack.pop_back();
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
       if (x == 0 || y == 0 || x == W - 1 || y == H - 1) {
         touches_border = true;
-        continue;
+        break;
       }
-      for (int n : {i - 1, i + 1, i - W, i + W}) {
-        if (!mask[n] && v[n] >= L) {
-          mask[n] = 1;
-          stack.push_back(n);
+      const int i = y * W + x;
+      const int nbr[4] = {i - 1, i + 1, i - W, i + W};
+      const int nx[4] = {x - 1, x + 1, x, x};
+      const int ny[4] = {y, y, y - 1, y + 1};
+      for (int k = 0; k < 4; ++k) {
+        const int n = nbr[k];
+        if (mask[n] != stamp && v[n] >= L) {
+          mask[n] = stamp;
+          stack.push_back(nx[k]);
+          stack.push_back(ny[k]);
         }
       }
     }
     if (touches_border) continue;  // the ROI cuts this contour
-    // Sub-pixel crossings on the edges leaving the region.
-    Eigen::Matrix<double, 5, 5> N = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+    // Sub-pixel crossings on the edges leaving the region; the normal
+    // equations of the conic fit accumulated as plain sums (design vector
+    // m = (x^2 - y^2, xy, x, y, 1), rhs = -y^2 m).
+    double acc[20] = {};
     int n_points = 0;
     auto add = [&](double x, double y) {
       x = (x - ox) * s;
       y = (y - oy) * s;
-      Eigen::Matrix<double, 5, 1> m;
-      m << x * x - y * y, x * y, x, y, 1.0;
-      N.selfadjointView<Eigen::Upper>().rankUpdate(m);
-      rhs -= (y * y) * m;
+      const double m[5] = {x * x - y * y, x * y, x, y, 1.0};
+      const double yy = y * y;
+      int k = 0;
+      for (int r = 0; r < 5; ++r)
+        for (int c = r; c < 5; ++c) acc[k++] += m[r] * m[c];
+      for (int r = 0; r < 5; ++r) acc[15 + r] -= yy * m[r];
       ++n_points;
     };
-    for (int y = 1; y < H - 1; ++y) {
-      for (int x = 1; x < W - 1; ++x) {
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
         const int i = y * W + x;
-        if (!mask[i]) continue;
+        if (mask[i] != stamp) continue;
         const float vi = v[i];
         const int nbr[4] = {i - 1, i + 1, i - W, i + W};
         const int dx[4] = {-1, 1, 0, 0};
         const int dy[4] = {0, 0, -1, 1};
         for (int k = 0; k < 4; ++k) {
           const int n = nbr[k];
-          if (mask[n]) continue;
+          if (mask[n] == stamp) continue;
           const float vn = v[n];
           const double frac = vi > vn ? (vi - L) / (vi - vn) : 0.5;
           add(x + dx[k] * frac, y + dy[k] * frac);
         }
       }
     }
+    Eigen::Matrix<double, 5, 5> N;
+    Eigen::Matrix<double, 5, 1> rhs;
+    for (int r = 0, k = 0; r < 5; ++r) {
+      for (int c = r; c < 5; ++c, ++k) N(r, c) = N(c, r) = acc[k];
+      rhs[r] = acc[15 + r];
+    }
     if (n_points < 6) continue;
-    N = N.selfadjointView<Eigen::Upper>();
     const auto fit = FitEllipse(N, rhs);
     if (!fit) continue;
     const Eigen::Vector2d c(fit->centre.x() / s + ox + roi.x, fit->centre.y() / s + oy + roi.y);

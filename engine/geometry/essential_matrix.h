@@ -4,11 +4,14 @@
 // Convention: x2 = R * x1 + t (cam2_from_cam1), E = [t]_x R, so that
 // f2^T E f1 = 0 for unit bearings f1 (camera 1) and f2 (camera 2).
 //
-// The estimator is the linear eight-point algorithm written on bearings
-// (valid past 90 degrees, where pinhole coordinates do not exist; unit
-// vectors are already well conditioned, so no Hartley normalisation is
-// needed). Its residual is angular: the larger of the two angles between a
-// bearing and the epipolar plane of its partner, in radians.
+// The minimal solver is the five-point algorithm (Stewenius, Engels and
+// Nister 2006: Groebner basis, 10x10 action matrix), written on bearings, so
+// it is valid past 90 degrees where pinhole coordinates do not exist, and it
+// is not degenerate when the points lie on a plane (a lamp flown at constant
+// altitude), unlike the linear eight-point algorithm, which is kept for the
+// least-squares refit of >= 8 correspondences (do not refit on planar data).
+// The residual is angular: the larger of the two angles between a bearing
+// and the epipolar plane of its partner, in radians.
 #include <Eigen/Core>
 #include <optional>
 #include <vector>
@@ -25,10 +28,12 @@ class EssentialMatrixEstimator {
  public:
   using Sample = BearingPair;
   using Model = Eigen::Matrix3d;  // essential matrix
-  static constexpr int kMinNumSamples = 8;
+  static constexpr int kMinNumSamples = 5;
 
-  // Least-squares essential matrix of >= 8 correspondences (one model, or
-  // none if degenerate), projected onto the essential manifold.
+  // Five correspondences: the up to ten essential matrices of the
+  // five-point solver. Eight or more: the linear least-squares essential
+  // matrix projected onto the essential manifold (one model). Six or seven:
+  // none.
   std::vector<Model> Estimate(const std::vector<Sample>& samples) const;
   // Angular epipolar error of each correspondence (radians).
   void Residuals(const std::vector<Sample>& samples, const Model& E,
