@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <opencv2/core/utils/logger.hpp>
 
@@ -30,7 +31,11 @@ void AddDetectCommand(CLI::App& app, Action* run) {
         }
       }
       // OpenCV/FFmpeg warnings would break the one-line error contract.
+      // FFmpeg's own log ("moov atom not found" on a corrupt file) does not go
+      // through OpenCV's logger: OpenCV reads OPENCV_FFMPEG_LOGLEVEL when it
+      // opens a file, -8 is AV_LOG_QUIET (a value the user set is kept).
       cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+      setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
       std::vector<Observation2d> rows;
       for (const auto& [id, file] : videos) {
         const auto mask_it = masks.find(id);

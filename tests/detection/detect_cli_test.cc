@@ -63,8 +63,9 @@ class DetectCli : public ::testing::Test {
   std::string dir_;
 };
 
-// DISABLED: some rows are off the target (not yet diagnosed), see docs/detection.md.
-TEST_F(DetectCli, DISABLED_WritesObservationsWithBoxesAtTheTargetPositions) {
+// Every row on the target: the ghost of the first frame used to merge with the
+// target that left it (frames 4-6 were 3 px off), see docs/detection.md.
+TEST_F(DetectCli, WritesObservationsWithBoxesAtTheTargetPositions) {
   const std::string a = WriteVideo(dir_, "a", 40);
   const std::string b = WriteVideo(dir_, "b", 30);
   const std::string out = dir_ + "/detections.csv";
@@ -112,8 +113,9 @@ TEST_F(DetectCli, DamagedFramesMidStreamAreSkippedNotFatal) {
   EXPECT_GE(ReadObservations(out).size(), 20u);
 }
 
-// DISABLED: two cases print a second stderr line (FFmpeg/OpenCV noise), see docs/detection.md.
-TEST_F(DetectCli, DISABLED_BadInputIsExit2WithOneLineAndNoOutput) {
+// The corrupt and truncated files used to add FFmpeg's own "moov atom not
+// found" line (it bypasses OpenCV's logger), see docs/detection.md.
+TEST_F(DetectCli, BadInputIsExit2WithOneLineAndNoOutput) {
   const std::string out = dir_ + "/detections.csv";
   const std::string garbage = dir_ + "/garbage.mp4";
   {
