@@ -7,7 +7,7 @@ find_package(Boost 1.74 REQUIRED)
 skywatch_library(server
   SOURCES api.cc auth.cc demo_engine.cc event_json.cc http_server.cc hub.cc serve.cc
           static_files.cc
-  DEPS skywatch::sim skywatch::tracking skywatch::localization skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+  DEPS skywatch::surveillance skywatch::sim skywatch::tracking skywatch::localization skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(skywatch
   cli/main.cc
@@ -22,7 +22,7 @@ add_executable(skywatch
 target_compile_options(skywatch PRIVATE ${SKYWATCH_WARNINGS})
 target_include_directories(skywatch PRIVATE ${SKYWATCH_SOURCE_ROOT})
 target_link_libraries(skywatch PRIVATE CLI11::CLI11 skywatch::io skywatch::server)
-foreach(optional_module sim localization tracking detection calibration pipeline guidance)
+foreach(optional_module sim localization tracking detection calibration pipeline surveillance guidance)
   if(TARGET skywatch_${optional_module})
     target_link_libraries(skywatch PRIVATE skywatch::${optional_module})
   endif()

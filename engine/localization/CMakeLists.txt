@@ -1,5 +1,5 @@
 skywatch_library(localization
-  SOURCES localizer.cc
+  SOURCES localizer.cc frame_candidates.cc
   DEPS skywatch::geometry skywatch::camera)
 # Synthetic scenes for tests and benchmarks (not linked into the product).
 skywatch_library(localization_testing

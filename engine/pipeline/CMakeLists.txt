@@ -19,3 +19,10 @@ skywatch_test(pipeline_test
 skywatch_benchmark(pipeline_benchmark
   SOURCES pipeline_benchmark.cc
   DEPS skywatch::pipeline)
+
+# The surveillance pipeline: the real detection, localisation and tracking
+# stages composed on the machinery above (surveillance_pipeline.h).
+skywatch_library(surveillance
+  SOURCES surveillance_pipeline.cc simulated_cameras.cc
+  DEPS skywatch::pipeline skywatch::detection skywatch::localization skywatch::tracking
+       skywatch::sim)

@@ -1,19 +1,154 @@
+// skywatch bench: the whole surveillance pipeline (detection per camera,
+// association + localisation, tracking, a sink) on frames rendered by the
+// simulator ahead of time, in two runs:
+//   throughput - unpaced, every frame processed (offline policies): frame
+//                sets per second and the per-stage table;
+//   realtime   - paced at --rate with the live policies (drop oldest):
+//                whether it keeps up, drops, frame -> track event latency.
+// Prints one JSON object (docs/pipeline.md, "Measured").
+#include <stdlib.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/error.h"
+#include "engine/pipeline/simulated_cameras.h"
+#include "engine/pipeline/surveillance_pipeline.h"
+#include "engine/sim/presets.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
+namespace {
+
+using nlohmann::json;
+
+struct BenchOptions {
+  int cameras = 4, size = 1024, frames = 300;
+  int rendered = 48;  // frame sets rendered ahead and replayed back and forth
+  double rate_hz = 30;
+  std::uint64_t seed = 1;
+};
+
+// The swarm preset with `cameras` cameras (the preset's four, repeated 40 m
+// further east for more) of size x size pixels (intrinsics scaled).
+sim::Scenario BenchScenario(const BenchOptions& o) {
+  json preset = json::parse(sim::PresetJson("swarm"));
+  const json base = preset["rig"]["cameras"];
+  json cameras = json::array();
+  const double scale = o.size / base[0]["width"].get<double>();
+  for (int i = 0; i < o.cameras; ++i) {
+    json cam = base[i % base.size()];
+    cam["id"] = "cam" + std::to_string(i + 1);
+    cam["width"] = o.size;
+    cam["height"] = o.size;
+    for (const char* key : {"fx", "fy", "cx", "cy"})
+      cam["intrinsics"][key] = cam["intrinsics"][key].get<double>() * scale;
+    cam["mount"]["position"][0] =
+        cam["mount"]["position"][0].get<double>() + 40.0 * static_cast<double>(i / base.size());
+    cameras.push_back(cam);
+  }
+  preset["rig"]["cameras"] = cameras;
+  return sim::ScenarioFromJson(preset.dump(), "bench scenario");
+}
+
+json Ms(const TimingSummary& t) { return {{"mean_ms", t.mean_ms}, {"p99_ms", t.p99_ms}}; }
+
+json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
+  json stages = json::array();
+  for (const StageStats& st : s.stages) {
+    json row = {{"stage", st.name},
+                {"items", st.timing.count},
+                {"mean_ms", st.timing.mean_ms},
+                {"p99_ms", st.timing.p99_ms}};
+    if (st.queue_capacity > 0) row["drops"] = st.drops;
+    stages.push_back(row);
+  }
+  std::int64_t frame_drops = 0;
+  for (const CameraHealthStats& c : s.cameras) frame_drops += c.drops + c.late;
+  return {{"frame_sets", s.frame_sets},
+          {"frame_sets_per_s", wall_s > 0 ? s.frame_sets / wall_s : 0.0},
+          {"complete_sets", s.complete_sets},
+          {"partial_sets", s.partial_sets},
+          {"dropped_sets", s.dropped_sets},
+          {"dropped_frames", frame_drops},
+          {"latency_ms", Ms(s.latency)},
+          {"track_rows", tracks},
+          {"stages", stages}};
+}
+
+json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, bool realtime) {
+  SurveillanceOptions options;
+  options.pipeline =
+      realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
+  std::int64_t tracks = 0;
+  SurveillancePipeline pipeline(
+      rig, frames.Sources(o.frames, realtime ? o.rate_hz : 0), options,
+      [&](SurveillanceResult& r) { tracks += static_cast<std::int64_t>(r.update.tracks.size()); });
+  const TimeNs t0 = SteadyNowNs();
+  pipeline.Start();
+  pipeline.Wait();
+  const double wall_s = static_cast<double>(SteadyNowNs() - t0) * 1e-9;
+  if (const std::string error = pipeline.FirstStageError(); !error.empty())
+    throw std::runtime_error("bench: " + error);
+  json out = RunJson(pipeline.Stats(), wall_s, tracks);
+  out["wall_s"] = wall_s;
+  if (realtime) out["rate_hz"] = o.rate_hz;
+  return out;
+}
+
+int RunBench(const BenchOptions& o) {
+  if (o.cameras < 1 || o.cameras > 16) throw InputError("--cameras: must be 1..16");
+  if (o.size < 64 || o.size > 4096) throw InputError("--size: must be 64..4096 pixels");
+  if (o.frames < 1) throw InputError("--frames: must be >= 1");
+  if (o.rendered < 1) throw InputError("--rendered: must be >= 1");
+  if (!(o.rate_hz >= 0)) throw InputError("--rate: must be >= 0");
+  const sim::Scenario scenario = BenchScenario(o);
+  const TimeNs r0 = SteadyNowNs();
+  const RenderedCameras frames(scenario, o.seed, std::min(o.rendered, o.frames));
+  const double render_s = static_cast<double>(SteadyNowNs() - r0) * 1e-9;
+
+  double load[3] = {0, 0, 0};
+  json result = {{"cameras", o.cameras},
+                 {"size", o.size},
+                 {"frames", o.frames},
+                 {"rendered_sets", frames.num_sets()},
+                 {"render_s", render_s}};
+  getloadavg(load, 3);
+  result["load_average_before"] = {load[0], load[1], load[2]};
+  const json throughput = Run(scenario.rig, frames, o, false);
+  result["throughput"] = throughput;
+  result["frame_sets_per_s"] = throughput["frame_sets_per_s"];
+  result["stages"] = throughput["stages"];
+  if (o.rate_hz > 0) {
+    const json realtime = Run(scenario.rig, frames, o, true);
+    result["realtime"] = realtime;
+    result["latency_p99_ms"] = realtime["latency_ms"]["p99_ms"];
+    result["drops"] = realtime["dropped_sets"].get<std::int64_t>() +
+                      realtime["dropped_frames"].get<std::int64_t>();
+  }
+  getloadavg(load, 3);
+  result["load_average_after"] = {load[0], load[1], load[2]};
+  std::cout << result.dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
 
 void AddBenchCommand(CLI::App& app, Action* run) {
   auto* cmd = app.add_subcommand(
       "bench", "Measure the pipeline on synthetic frames (prints one JSON object)");
-  struct Opts {
-    int cameras = 4, size = 1024, frames = 300;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<BenchOptions>();
   cmd->add_option("--cameras", o->cameras, "Number of cameras")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame width and height in pixels")->capture_default_str();
-  cmd->add_option("--frames", o->frames, "Frame sets to process")->capture_default_str();
-  cmd->callback(
-      [run] { *run = [] { return NotImplemented("bench", "the pipeline is issue 8"); }; });
+  cmd->add_option("--frames", o->frames, "Frame sets to process per run")->capture_default_str();
+  cmd->add_option("--rate", o->rate_hz,
+                  "Frame rate of the real-time run, Hz (0: throughput run only)")
+      ->capture_default_str();
+  cmd->add_option("--rendered", o->rendered,
+                  "Frame sets rendered ahead of time (replayed back and forth)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
+  cmd->callback([run, o] { *run = [o] { return RunBench(*o); }; });
 }
 
 }  // namespace skywatch::cli

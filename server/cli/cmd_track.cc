@@ -1,14 +1,20 @@
 // skywatch track: association + 3D localisation (+ tracking) from 2D
-// candidates (--observations) or, later, from videos (--video).
+// candidates (--observations) or from videos through the full pipeline
+// (--video: detection per camera, then the same stages).
 #include <cmath>
+#include <iostream>
 #include <map>
+#include <opencv2/core/utils/logger.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "engine/core/error.h"
 #include "engine/io/csv_io.h"
 #include "engine/io/rig_io.h"
+#include "engine/localization/frame_candidates.h"
 #include "engine/localization/localizer.h"
+#include "engine/pipeline/file_sources.h"
+#include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/tracking/tracker.h"
 #include "server/cli/commands.h"
 
@@ -24,34 +30,6 @@ struct TrackOptions {
   double max_range_m = std::numeric_limits<double>::infinity();
   double miss_probability = 0.1;
 };
-
-// One synchronised frame set of the observation file.
-struct FrameSet {
-  double t = 0.0;
-  FrameCandidates candidates;
-};
-
-std::map<FrameIndex, FrameSet> GroupByFrame(const std::vector<Observation2d>& rows, const Rig& rig,
-                                            const std::string& path) {
-  std::map<FrameIndex, FrameSet> frames;
-  for (const Observation2d& row : rows) {
-    auto [it, inserted] = frames.try_emplace(row.frame);
-    FrameSet& set = it->second;
-    if (inserted) {
-      set.t = row.t;
-      set.candidates.frame = row.frame;
-      set.candidates.time = SecondsToNs(row.t);
-      set.candidates.pixels.assign(rig.cameras.size(), {});
-    } else if (std::abs(set.t - row.t) > 1e-3) {
-      std::ostringstream msg;
-      msg << path << ": frame " << row.frame << " has rows with different t (" << set.t << " and "
-          << row.t << ")";
-      throw InputError(msg.str());
-    }
-    set.candidates.pixels[rig.IndexOf(row.camera)].emplace_back(row.x, row.y);
-  }
-  return frames;
-}
 
 LocalizerOptions MakeLocalizerOptions(const TrackOptions& o) {
   LocalizerOptions options;
@@ -106,39 +84,110 @@ std::vector<TrackRow> TrackPoints(
   return rows;
 }
 
-int RunObservations(const TrackOptions& o) {
-  const Rig rig = ReadRig(o.rig);
+Rig ReadCalibratedRig(const std::string& path) {
+  Rig rig = ReadRig(path);
   for (const RigCamera& cam : rig.cameras) {
     if (!cam.world_from_cam)
-      throw InputError(o.rig + ": camera '" + cam.id +
+      throw InputError(path + ": camera '" + cam.id +
                        "' has no pose (track needs a calibrated rig; run calibrate extrinsics)");
   }
-  if (rig.cameras.empty()) throw InputError(o.rig + ": the rig has no cameras");
+  if (rig.cameras.empty()) throw InputError(path + ": the rig has no cameras");
+  return rig;
+}
+
+PointRow ToPointRow(const LocalizedPoint& p) {
+  PointRow row;
+  row.frame = p.frame;
+  row.t = NsToSeconds(p.time);
+  row.x = p.position_in_world.x();
+  row.y = p.position_in_world.y();
+  row.z = p.position_in_world.z();
+  row.n_views = p.NumViews();
+  row.reproj_rms_px = p.reproj_rms_px;
+  return row;
+}
+
+int RunObservations(const TrackOptions& o) {
+  const Rig rig = ReadCalibratedRig(o.rig);
   const LocalizerOptions options = MakeLocalizerOptions(o);
   const std::vector<Observation2d> rows = ReadObservations(o.observations, &rig);
-  const auto frames = GroupByFrame(rows, rig, o.observations);
+  const std::vector<FrameCandidates> frames = GroupByFrame(rows, rig, o.observations);
 
   // Association + localisation: one call per frame set.
   const Localizer localizer(rig, options);
   std::vector<std::pair<FrameCandidates, std::vector<LocalizedPoint>>> points_per_frame;
   std::vector<PointRow> point_rows;
-  for (const auto& [frame, set] : frames) {
-    std::vector<LocalizedPoint> points = localizer.Localize(set.candidates);
-    for (const LocalizedPoint& p : points) {
-      PointRow row;
-      row.frame = frame;
-      row.t = set.t;
-      row.x = p.position_in_world.x();
-      row.y = p.position_in_world.y();
-      row.z = p.position_in_world.z();
-      row.n_views = p.NumViews();
-      row.reproj_rms_px = p.reproj_rms_px;
-      point_rows.push_back(row);
-    }
-    points_per_frame.emplace_back(set.candidates, std::move(points));
+  for (const FrameCandidates& set : frames) {
+    std::vector<LocalizedPoint> points = localizer.Localize(set);
+    for (const LocalizedPoint& p : points) point_rows.push_back(ToPointRow(p));
+    points_per_frame.emplace_back(set, std::move(points));
   }
 
   const std::vector<TrackRow> track_rows = TrackPoints(points_per_frame, o.observations);
+  if (!o.points_out.empty()) WritePoints(o.points_out, point_rows);
+  WriteTracks(o.out, track_rows);
+  return kExitOk;
+}
+
+// The full pipeline on recorded videos (one per rig camera): every frame is
+// processed (offline policies), frame sets by index in the file.
+int RunVideos(const TrackOptions& o) {
+  const Rig rig = ReadCalibratedRig(o.rig);
+  const auto videos = ParseIdPairs(o.videos, "--video");
+  for (const auto& [id, file] : videos) {
+    if (rig.IndexOf(id) < 0)
+      throw InputError("--video " + id + "=" + file + ": camera '" + id + "' is not in " + o.rig);
+  }
+  // OpenCV/FFmpeg warnings would break the one-line error contract.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  std::vector<std::string> files;
+  for (const RigCamera& cam : rig.cameras) {
+    const auto it = videos.find(cam.id);
+    if (it == videos.end()) throw InputError("--video: no video for camera '" + cam.id + "'");
+    files.push_back(it->second);
+    VideoFileOptions v;
+    v.path = it->second;
+    auto source = std::make_unique<VideoFileSource>(v);
+    source->Open();  // bad files are input errors here, not camera faults later
+    source->Close();
+    sources.push_back(std::move(source));
+  }
+  SurveillanceOptions options;
+  options.localizer = MakeLocalizerOptions(o);
+  // Frames of the wrong size would give pixels of another camera model.
+  options.detectors = [&rig](int c) -> DetectFunction {
+    auto detector = std::make_shared<Detector>();
+    const RigCamera& cam = rig.cameras[c];
+    return [detector, &cam](const Frame& f) {
+      if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
+        throw InputError("camera '" + cam.id + "': video frames are " +
+                         std::to_string(f.image.cols) + "x" + std::to_string(f.image.rows) +
+                         ", the rig says " + std::to_string(cam.camera.width()) + "x" +
+                         std::to_string(cam.camera.height()));
+      return detector->Process(f.image);
+    };
+  };
+  std::vector<TrackRow> track_rows;
+  std::vector<PointRow> point_rows;
+  std::vector<Observation2d> detection_rows;
+  SurveillancePipeline pipeline(rig, std::move(sources), options, [&](SurveillanceResult& r) {
+    for (const TrackState& s : r.tracks) track_rows.push_back(ToTrackRow(s));
+    for (const LocalizedPoint& p : r.points) point_rows.push_back(ToPointRow(p));
+    detection_rows.insert(detection_rows.end(), r.detections.begin(), r.detections.end());
+  });
+  pipeline.Start();
+  pipeline.Wait();
+  if (const std::string error = pipeline.FirstStageError(); !error.empty())
+    throw InputError("track: " + error);
+  const PipelineStats stats = pipeline.Stats();
+  for (std::size_t c = 0; c < files.size(); ++c) {
+    if (stats.cameras[c].frames == 0) throw InputError(files[c] + ": no decodable frame");
+  }
+  std::cout << stats.frame_sets << " frame sets (" << stats.partial_sets << " partial), "
+            << detection_rows.size() << " detections, " << point_rows.size() << " points, "
+            << track_rows.size() << " track rows\n";
+  if (!o.detections_out.empty()) WriteObservations(o.detections_out, detection_rows);
   if (!o.points_out.empty()) WritePoints(o.points_out, point_rows);
   WriteTracks(o.out, track_rows);
   return kExitOk;
@@ -171,8 +220,7 @@ void AddTrackCommand(CLI::App& app, Action* run) {
     *run = [o] {
       if (!o->observations.empty() && !o->videos.empty())
         throw InputError("track: give either --observations or --video, not both");
-      if (!o->videos.empty())
-        return NotImplemented("track --video", "the detection pipeline is not wired yet");
+      if (!o->videos.empty()) return RunVideos(*o);
       if (o->observations.empty())
         throw InputError("track: --observations (or --video) is required");
       return RunObservations(*o);

@@ -1,0 +1,123 @@
+#include "engine/pipeline/simulated_cameras.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace skywatch {
+namespace {
+
+constexpr std::int64_t kForgetAfterFrames = 64;
+
+TimeNs FrameTime(std::int64_t k, double frame_rate) {
+  return SecondsToNs(static_cast<double>(k) / frame_rate);
+}
+
+}  // namespace
+
+RenderedCameras::RenderedCameras(const sim::Scenario& scenario, std::uint64_t seed, int sets)
+    : num_cameras_(static_cast<int>(scenario.rig.cameras.size())),
+      frame_rate_(scenario.frame_rate) {
+  if (sets < 1) throw std::invalid_argument("RenderedCameras: sets must be >= 1");
+  sim::Simulator simulator(scenario, seed);
+  auto images = std::make_shared<std::vector<std::vector<cv::Mat>>>(sets);
+  for (auto& set : *images) simulator.Render(&set);
+  images_ = std::move(images);
+}
+
+int RenderedCameras::SetForFrame(std::int64_t k) const {
+  const std::int64_t n = num_sets();
+  if (n == 1) return 0;
+  const std::int64_t period = 2 * (n - 1);
+  const std::int64_t phase = k % period;
+  return static_cast<int>(phase < n ? phase : period - phase);
+}
+
+std::unique_ptr<FrameSource> RenderedCameras::Source(int camera, std::int64_t frames,
+                                                     double rate_hz) const {
+  if (camera < 0 || camera >= num_cameras_)
+    throw std::invalid_argument("RenderedCameras: no camera " + std::to_string(camera));
+  auto next = std::make_shared<std::int64_t>(0);
+  CallbackSourceOptions options;
+  options.name = "rendered[" + std::to_string(camera) + "]";
+  options.rate_hz = rate_hz;
+  auto grab = [this, images = images_, camera, frames, next](std::chrono::milliseconds) {
+    if (*next >= frames) return GrabResult::End();
+    Frame f;
+    f.frame_id = *next;
+    f.time = FrameTime(*next, frame_rate_);
+    f.image = (*images)[SetForFrame(*next)][camera].clone();
+    ++*next;
+    return GrabResult::Of(std::move(f));
+  };
+  return std::make_unique<CallbackSource>(std::move(grab), options);
+}
+
+std::vector<std::unique_ptr<FrameSource>> RenderedCameras::Sources(std::int64_t frames,
+                                                                   double rate_hz) const {
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  for (int c = 0; c < num_cameras_; ++c) sources.push_back(Source(c, frames, rate_hz));
+  return sources;
+}
+
+SimulatedObservations::SimulatedObservations(sim::Scenario scenario, std::uint64_t seed)
+    : scenario_(std::move(scenario)), simulator_(scenario_, seed), rng_(seed, 7) {}
+
+std::vector<std::unique_ptr<FrameSource>> SimulatedObservations::Sources(double rate_hz,
+                                                                         std::int64_t frames) {
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  for (std::size_t c = 0; c < scenario_.rig.cameras.size(); ++c) {
+    auto next = std::make_shared<std::int64_t>(0);
+    CallbackSourceOptions options;
+    options.name = "simulated " + scenario_.rig.cameras[c].id;
+    options.rate_hz = rate_hz;
+    const double frame_rate = scenario_.frame_rate;
+    auto grab = [next, frame_rate, frames](std::chrono::milliseconds) {
+      if (frames >= 0 && *next >= frames) return GrabResult::End();
+      Frame f;
+      f.frame_id = *next;
+      f.time = FrameTime(*next, frame_rate);
+      f.image = cv::Mat(1, 1, CV_8UC1, cv::Scalar(0));  // the candidates stand for the image
+      ++*next;
+      return GrabResult::Of(std::move(f));
+    };
+    sources.push_back(std::make_unique<CallbackSource>(std::move(grab), options));
+  }
+  return sources;
+}
+
+DetectorFactory SimulatedObservations::Detectors() {
+  return [this](int camera) -> DetectFunction {
+    return [this, camera](const Frame& f) { return Take(f.frame_id, camera); };
+  };
+}
+
+std::vector<Candidate> SimulatedObservations::Take(std::int64_t k, int camera) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const int num_cameras = static_cast<int>(scenario_.rig.cameras.size());
+  while (simulator_.next_frame() <= k) {
+    const sim::FrameTruth truth = simulator_.Skip();
+    Pending& p = pending_[truth.frame];
+    p.cameras.assign(num_cameras, {});
+    p.remaining = num_cameras;
+    for (const Observation2d& o : sim::ObservationsForFrame(scenario_, truth, &rng_)) {
+      const int c = scenario_.rig.IndexOf(o.camera);
+      if (c < 0) continue;
+      Candidate cand;
+      cand.x = o.x;
+      cand.y = o.y;
+      cand.w = o.HasBox() ? o.w : 0;
+      cand.h = o.HasBox() ? o.h : 0;
+      cand.score = std::isfinite(o.score) ? o.score : 0;
+      p.cameras[c].push_back(cand);
+    }
+  }
+  pending_.erase(pending_.begin(), pending_.lower_bound(k - kForgetAfterFrames));
+  const auto it = pending_.find(k);
+  if (it == pending_.end()) return {};
+  std::vector<Candidate> out = std::move(it->second.cameras[camera]);
+  if (--it->second.remaining == 0) pending_.erase(it);
+  return out;
+}
+
+}  // namespace skywatch

@@ -1,0 +1,73 @@
+#pragma once
+// The simulator as the pipeline's cameras (engine/sim), two ways:
+//
+// * RenderedCameras: frame sets rendered ahead of time and replayed forwards
+//   and backwards (0, 1, ..., n-1, n-2, ..., 1, 0, 1, ...), so a long run
+//   needs only n sets in memory and the motion stays continuous (targets
+//   turn round at the ends). `skywatch bench` measures on these.
+// * SimulatedObservations: no images; each camera's source delivers an empty
+//   frame at the scenario's rate and its detection stage returns the
+//   simulator's candidates for that frame (observation mode: pixel noise,
+//   misses, clutter, birds). The demo site of `skywatch serve` runs on it at
+//   a few percent of a core; everything after detection is the real code.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "engine/pipeline/frame_source.h"
+#include "engine/pipeline/surveillance_pipeline.h"
+#include "engine/sim/rng.h"
+#include "engine/sim/scenario.h"
+#include "engine/sim/simulator.h"
+
+namespace skywatch {
+
+class RenderedCameras {
+ public:
+  // Renders `sets` (>= 1) frame sets of `scenario`.
+  RenderedCameras(const sim::Scenario& scenario, std::uint64_t seed, int sets);
+  // Camera c's frames: `frames` frames (then kEnd), paced at rate_hz (0 = as
+  // fast as asked); every frame is a fresh copy, as a camera's buffer is.
+  std::unique_ptr<FrameSource> Source(int camera, std::int64_t frames, double rate_hz) const;
+  std::vector<std::unique_ptr<FrameSource>> Sources(std::int64_t frames, double rate_hz) const;
+  int num_sets() const { return static_cast<int>(images_->size()); }
+  double frame_rate() const { return frame_rate_; }
+  // Index of the rendered set replayed as frame k.
+  int SetForFrame(std::int64_t k) const;
+
+ private:
+  std::shared_ptr<const std::vector<std::vector<cv::Mat>>> images_;  // [set][camera]
+  int num_cameras_ = 0;
+  double frame_rate_ = 0;
+};
+
+class SimulatedObservations {
+ public:
+  SimulatedObservations(sim::Scenario scenario, std::uint64_t seed);
+  // One source per rig camera, paced at rate_hz (0 = as fast as asked),
+  // `frames` frames (< 0: endless). Frame k of every camera is the
+  // simulator's frame k.
+  std::vector<std::unique_ptr<FrameSource>> Sources(double rate_hz, std::int64_t frames = -1);
+  // For SurveillanceOptions::detectors.
+  DetectorFactory Detectors();
+  const Rig& rig() const { return scenario_.rig; }
+
+ private:
+  // Camera c's candidates of frame k, simulated on first demand. Frames are
+  // forgotten once every camera has taken them (or when far behind).
+  std::vector<Candidate> Take(std::int64_t k, int camera);
+
+  sim::Scenario scenario_;
+  std::mutex mutex_;
+  sim::Simulator simulator_;
+  sim::Rng rng_;
+  struct Pending {
+    std::vector<std::vector<Candidate>> cameras;
+    int remaining = 0;
+  };
+  std::map<std::int64_t, Pending> pending_;
+};
+
+}  // namespace skywatch

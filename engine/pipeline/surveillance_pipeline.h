@@ -1,0 +1,112 @@
+#pragma once
+// The surveillance pipeline: the real stages plugged into Pipeline<D, R>
+// (docs/pipeline.md, "The surveillance pipeline"):
+//
+//   frames --sync--> detect[c] (one Detector per camera, its own thread)
+//          --> fuse: MakeFrameCandidates -> Localizer -> Tracker
+//          --> sink: the caller's function gets a SurveillanceResult
+//              (per-camera detections, 3D points, the TrackUpdate event)
+//
+// Used by `skywatch track --video`, `skywatch bench` and the demo site of
+// `skywatch serve`. Detection can be replaced per camera (the demo's
+// observation mode plugs the simulator's candidates in here), everything
+// after it is always the production code.
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "engine/camera/rig.h"
+#include "engine/core/observation.h"
+#include "engine/detection/detector.h"
+#include "engine/events/events.h"
+#include "engine/localization/localized_point.h"
+#include "engine/localization/localizer.h"
+#include "engine/pipeline/pipeline.h"
+#include "engine/tracking/tracker.h"
+
+namespace skywatch {
+
+// One camera's candidates in one frame set, as observation rows (frame, t,
+// camera id, x, y, w, h, score).
+using CameraDetections = std::vector<Observation2d>;
+
+// The detection stage of one camera (called from that camera's worker only).
+using DetectFunction = std::function<std::vector<Candidate>(const Frame&)>;
+// Makes camera c's detection stage; called once per camera at construction.
+using DetectorFactory = std::function<DetectFunction(int camera)>;
+
+struct SurveillanceOptions {
+  PipelineOptions pipeline = PipelineOptions::Offline();
+  DetectorOptions detector;
+  std::vector<cv::Mat> masks;  // per camera in rig order (empty Mat or none: no mask)
+  LocalizerOptions localizer;
+  TrackerOptions tracker;
+  // Empty: a Detector(detector) per camera with masks[c].
+  DetectorFactory detectors;
+};
+
+// What one frame set yields, handed to the sink.
+struct SurveillanceResult {
+  FrameIndex frame = 0;
+  TimeNs time = 0;
+  CameraMask cameras = 0;                 // cameras present in the set
+  std::vector<Observation2d> detections;  // every camera's candidates, rig order
+  std::vector<LocalizedPoint> points;     // after association + triangulation
+  std::vector<TrackState> tracks;         // the tracker's report (confirmed, coasting)
+  events::TrackUpdate update;             // the same tracks as the engine's event
+};
+
+// The tracker's report as the engine's event (t in rig seconds).
+events::TrackUpdate ToTrackUpdate(FrameIndex frame, TimeNs time,
+                                  const std::vector<TrackState>& tracks);
+
+// Candidates of camera `camera_id` in frame set (frame, time) as rows.
+CameraDetections ToObservations(FrameIndex frame, TimeNs time, const CameraId& camera_id,
+                                const std::vector<Candidate>& candidates);
+
+class SurveillancePipeline {
+ public:
+  using Sink = std::function<void(SurveillanceResult&)>;  // on the sink thread, set order
+
+  // `sources[c]` delivers rig camera c. Throws std::invalid_argument when the
+  // rig lacks a pose, the counts differ or an option is bad.
+  SurveillancePipeline(const Rig& rig, std::vector<std::unique_ptr<FrameSource>> sources,
+                       SurveillanceOptions options, Sink sink);
+  ~SurveillancePipeline();
+  SurveillancePipeline(const SurveillancePipeline&) = delete;
+  SurveillancePipeline& operator=(const SurveillancePipeline&) = delete;
+
+  void SetCameraStateCallback(CameraStateCallback callback);  // before Start()
+  void Start();
+  void Stop();  // drains: every synchronised set reaches the sink
+  void Wait();  // until every source has ended and everything has drained
+
+  // The machinery's snapshot with stage names by camera id ("detect[cam1]")
+  // and the fusion stage split into "localize" and "track".
+  PipelineStats Stats() const;
+  events::HealthUpdate Health(double t) const;
+  // The first exception message of a detect or fuse stage ("" if none): the
+  // machinery only counts them, offline callers turn this into an error.
+  std::string FirstStageError() const;
+
+  const Rig& rig() const { return rig_; }
+  const std::vector<CameraId>& camera_ids() const { return camera_ids_; }
+
+ private:
+  SurveillanceResult Fuse(const DetectedSet<CameraDetections>& set);
+  void NoteError(const std::string& stage, const std::exception& e);
+
+  Rig rig_;
+  std::vector<CameraId> camera_ids_;
+  Localizer localizer_;
+  Tracker tracker_;  // fusion thread only
+  std::vector<DetectFunction> detect_;
+  TimingRecorder localize_timing_, track_timing_;
+  mutable std::mutex error_mutex_;
+  std::string first_error_;
+  std::unique_ptr<Pipeline<CameraDetections, SurveillanceResult>> pipeline_;
+};
+
+}  // namespace skywatch
