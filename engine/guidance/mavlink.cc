@@ -1,6 +1,8 @@
 #include "engine/guidance/mavlink.h"
 
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace skywatch::mavlink {
 namespace {
@@ -28,39 +30,28 @@ T Get(const std::vector<std::uint8_t>& p, std::size_t offset) {
   return v;
 }
 
-// Full (extension included) payload lengths, for zero-extension on decode.
-std::size_t FullLength(std::uint32_t msgid) {
-  switch (msgid) {
-    case kHeartbeat:
-      return 9;
-    case kCommandLong:
-      return 33;
-    case kCommandAck:
-      return 10;
-    case kSetPositionTargetLocalNed:
-      return 53;
-    case kLandingTarget:
-      return 60;
-  }
-  return 0;
+constexpr MessageInfo kMessages[] = {
+    {kHeartbeat, 50, 9},       {kCommandLong, 152, 33},
+    {kCommandAck, 143, 10},    {kSetPositionTargetLocalNed, 143, 53},
+    {kLandingTarget, 200, 60},
+};
+
+// The writer's bytes, checked against the table's full length.
+std::vector<std::uint8_t> Finish(Writer& w, std::uint32_t msgid) {
+  std::vector<std::uint8_t> p = w.Take();
+  const MessageInfo* info = FindMessage(msgid);
+  if (!info || p.size() != info->full_length)
+    throw std::logic_error("mavlink: payload size of message " + std::to_string(msgid) +
+                           " disagrees with the message table");
+  return p;
 }
 
 }  // namespace
 
-std::optional<std::uint8_t> CrcExtra(std::uint32_t msgid) {
-  switch (msgid) {
-    case kHeartbeat:
-      return 50;
-    case kCommandLong:
-      return 152;
-    case kCommandAck:
-      return 143;
-    case kSetPositionTargetLocalNed:
-      return 143;
-    case kLandingTarget:
-      return 200;
-  }
-  return std::nullopt;
+const MessageInfo* FindMessage(std::uint32_t msgid) {
+  for (const MessageInfo& m : kMessages)
+    if (m.id == msgid) return &m;
+  return nullptr;
 }
 
 std::uint16_t Crc16(const std::uint8_t* data, std::size_t n, std::uint16_t crc) {
@@ -73,14 +64,10 @@ std::uint16_t Crc16(const std::uint8_t* data, std::size_t n, std::uint16_t crc) 
 }
 
 std::vector<std::uint8_t> EncodePayload(const Heartbeat& m) {
-  return Writer()
-      .Put(m.custom_mode)
-      .Put(m.type)
-      .Put(m.autopilot)
-      .Put(m.base_mode)
-      .Put(m.system_status)
-      .Put(m.mavlink_version)
-      .Take();
+  Writer w;
+  w.Put(m.custom_mode).Put(m.type).Put(m.autopilot).Put(m.base_mode).Put(m.system_status);
+  w.Put(m.mavlink_version);
+  return Finish(w, kHeartbeat);
 }
 
 std::vector<std::uint8_t> EncodePayload(const SetPositionTargetLocalNed& m) {
@@ -89,25 +76,21 @@ std::vector<std::uint8_t> EncodePayload(const SetPositionTargetLocalNed& m) {
   for (float f : {m.x, m.y, m.z, m.vx, m.vy, m.vz, m.afx, m.afy, m.afz, m.yaw, m.yaw_rate})
     w.Put(f);
   w.Put(m.type_mask).Put(m.target_system).Put(m.target_component).Put(m.coordinate_frame);
-  return w.Take();
+  return Finish(w, kSetPositionTargetLocalNed);
 }
 
 std::vector<std::uint8_t> EncodePayload(const CommandLong& m) {
   Writer w;
   for (float f : m.param) w.Put(f);
   w.Put(m.command).Put(m.target_system).Put(m.target_component).Put(m.confirmation);
-  return w.Take();
+  return Finish(w, kCommandLong);
 }
 
 std::vector<std::uint8_t> EncodePayload(const CommandAck& m) {
-  return Writer()
-      .Put(m.command)
-      .Put(m.result)
-      .Put(m.progress)
-      .Put(m.result_param2)
-      .Put(m.target_system)
-      .Put(m.target_component)
-      .Take();
+  Writer w;
+  w.Put(m.command).Put(m.result).Put(m.progress).Put(m.result_param2).Put(m.target_system);
+  w.Put(m.target_component);
+  return Finish(w, kCommandAck);
 }
 
 std::vector<std::uint8_t> EncodePayload(const LandingTarget& m) {
@@ -117,7 +100,7 @@ std::vector<std::uint8_t> EncodePayload(const LandingTarget& m) {
   w.Put(m.target_num).Put(m.frame);
   for (float f : {m.x, m.y, m.z, m.q[0], m.q[1], m.q[2], m.q[3]}) w.Put(f);
   w.Put(m.type).Put(m.position_valid);
-  return w.Take();
+  return Finish(w, kLandingTarget);
 }
 
 std::vector<std::uint8_t> EncodeFrame(FrameHeader h, std::vector<std::uint8_t> payload) {
@@ -136,8 +119,10 @@ std::vector<std::uint8_t> EncodeFrame(FrameHeader h, std::vector<std::uint8_t> p
   f.push_back(static_cast<std::uint8_t>((h.msgid >> 16) & 0xFF));
   f.insert(f.end(), payload.begin(), payload.end());
   std::uint16_t crc = Crc16(f.data() + 1, f.size() - 1);
-  const std::uint8_t extra = CrcExtra(h.msgid).value_or(0);
-  crc = Crc16(&extra, 1, crc);
+  const MessageInfo* info = FindMessage(h.msgid);
+  if (!info)
+    throw std::logic_error("mavlink: cannot encode unknown message " + std::to_string(h.msgid));
+  crc = Crc16(&info->crc_extra, 1, crc);
   f.push_back(static_cast<std::uint8_t>(crc & 0xFF));
   f.push_back(static_cast<std::uint8_t>(crc >> 8));
   return f;
@@ -158,13 +143,13 @@ std::vector<DecodedFrame> Decoder::Feed(const std::uint8_t* data, std::size_t n)
     if (buffer_.size() - i < total) break;
     const std::uint8_t* f = buffer_.data() + i;
     const std::uint32_t msgid = f[7] | (f[8] << 8) | (f[9] << 16);
-    const auto extra = CrcExtra(msgid);
+    const MessageInfo* info = FindMessage(msgid);
     std::uint16_t crc = Crc16(f + 1, 9 + len);
-    if (extra) crc = Crc16(&*extra, 1, crc);
+    if (info) crc = Crc16(&info->crc_extra, 1, crc);
     const std::uint16_t got = static_cast<std::uint16_t>(f[10 + len] | (f[11 + len] << 8));
-    if (!extra || f[2] != 0 || crc != got) {
-      // Unknown message, signed frame or corrupt: resynchronise one byte on.
-      if (extra && crc != got) ++crc_errors_;
+    if (!info || f[2] != 0 || crc != got || len > info->full_length) {
+      // Unknown message, signed frame, corrupt or too long: resynchronise one byte on.
+      if (info && crc != got) ++crc_errors_;
       ++i;
       ++skipped_bytes_;
       continue;
@@ -172,7 +157,7 @@ std::vector<DecodedFrame> Decoder::Feed(const std::uint8_t* data, std::size_t n)
     DecodedFrame d;
     d.header = {f[4], f[5], f[6], msgid};
     d.payload.assign(f + 10, f + 10 + len);
-    if (d.payload.size() < FullLength(msgid)) d.payload.resize(FullLength(msgid), 0);
+    d.payload.resize(info->full_length, 0);  // MAVLink 2 zero-extension
     out.push_back(std::move(d));
     i += total;
   }

@@ -21,8 +21,18 @@ enum MessageId : std::uint32_t {
   kLandingTarget = 149,
 };
 
-// CRC_EXTRA of a message id we know; nullopt for others.
-std::optional<std::uint8_t> CrcExtra(std::uint32_t msgid);
+// What the codec knows of a message: its CRC_EXTRA and its payload length
+// with the MAVLink 2 extension fields. One table (mavlink.cc) serves the
+// encoder (payload size), the CRC and the decoder (zero-extension, longest
+// frame accepted). (MAVLink 2 truncation makes a minimum length meaningless
+// on decode, so the table has none.)
+struct MessageInfo {
+  std::uint32_t id;
+  std::uint8_t crc_extra;
+  std::uint8_t full_length;
+};
+// The entry of a message id we know; nullptr for others.
+const MessageInfo* FindMessage(std::uint32_t msgid);
 
 // CRC-16/MCRF4XX (X.25), as MAVLink uses it.
 std::uint16_t Crc16(const std::uint8_t* data, std::size_t n, std::uint16_t crc = 0xFFFF);
@@ -82,7 +92,7 @@ struct FrameHeader {
   std::uint32_t msgid = 0;
 };
 
-// Payload (un-truncated) encoders.
+// Payload (un-truncated, full_length bytes) encoders.
 std::vector<std::uint8_t> EncodePayload(const Heartbeat& m);
 std::vector<std::uint8_t> EncodePayload(const SetPositionTargetLocalNed& m);
 std::vector<std::uint8_t> EncodePayload(const CommandLong& m);

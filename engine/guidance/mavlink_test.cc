@@ -78,7 +78,42 @@ TEST(Mavlink, LandingTargetHasExtensions) {
   LandingTarget lt;
   lt.x = 1.5f;
   EXPECT_EQ(EncodePayload(lt).size(), 60u);
-  EXPECT_EQ(*CrcExtra(kLandingTarget), 200);
+  ASSERT_NE(FindMessage(kLandingTarget), nullptr);
+  EXPECT_EQ(FindMessage(kLandingTarget)->crc_extra, 200);
+}
+
+TEST(Mavlink, OneTableForCrcExtraAndLengths) {
+  // CRC_EXTRA as ../shared/toolchain.md lists them, and every encoder's
+  // payload at the table's full length.
+  const std::pair<std::uint32_t, int> extras[] = {{kHeartbeat, 50},
+                                                  {kSetPositionTargetLocalNed, 143},
+                                                  {kCommandLong, 152},
+                                                  {kCommandAck, 143},
+                                                  {kLandingTarget, 200}};
+  for (const auto& [id, extra] : extras) {
+    ASSERT_NE(FindMessage(id), nullptr) << id;
+    EXPECT_EQ(FindMessage(id)->crc_extra, extra) << id;
+  }
+  EXPECT_EQ(FindMessage(999), nullptr);
+  EXPECT_EQ(EncodePayload(Heartbeat{}).size(), FindMessage(kHeartbeat)->full_length);
+  EXPECT_EQ(EncodePayload(CommandLong{}).size(), FindMessage(kCommandLong)->full_length);
+  EXPECT_EQ(EncodePayload(CommandAck{}).size(), FindMessage(kCommandAck)->full_length);
+  EXPECT_EQ(EncodePayload(SetPositionTargetLocalNed{}).size(),
+            FindMessage(kSetPositionTargetLocalNed)->full_length);
+  EXPECT_EQ(EncodePayload(LandingTarget{}).size(), FindMessage(kLandingTarget)->full_length);
+  EXPECT_THROW(EncodeFrame({0, 1, 1, 999}, {1, 2}), std::logic_error);
+}
+
+TEST(Mavlink, RejectsAFrameLongerThanTheMessage) {
+  // A HEARTBEAT claiming 10 payload bytes (full length 9) with a valid CRC.
+  std::vector<std::uint8_t> f = {0xFD, 10, 0, 0, 0, 1, 1, 0, 0, 0};
+  for (int i = 0; i < 10; ++i) f.push_back(static_cast<std::uint8_t>(i + 1));
+  std::uint16_t crc = Crc16(f.data() + 1, f.size() - 1);
+  crc = Crc16(&FindMessage(kHeartbeat)->crc_extra, 1, crc);
+  f.push_back(static_cast<std::uint8_t>(crc & 0xFF));
+  f.push_back(static_cast<std::uint8_t>(crc >> 8));
+  Decoder d;
+  EXPECT_TRUE(d.Feed(f.data(), f.size()).empty());
 }
 
 }  // namespace
