@@ -262,6 +262,7 @@ void AddCalibrateCommand(CLI::App& app, Action* run) {
     std::string rig, observations, out, report;
     std::vector<std::string> baselines;
     ExtrinsicOptions options;
+    bool progress = false;
   };
   auto ex = std::make_shared<Extr>();
   auto* extr =
@@ -282,12 +283,20 @@ void AddCalibrateCommand(CLI::App& app, Action* run) {
       ->capture_default_str();
   extr->add_flag("--refine-intrinsics", ex->options.refine_intrinsics,
                  "Also refine each camera's intrinsics in bundle adjustment");
+  extr->add_flag("--progress", ex->progress,
+                 "Print progress lines (stage, fraction) on stderr while calibrating");
   extr->callback([run, ex] {
     *run = [ex] {
       try {
         ex->options.Check();
       } catch (const std::invalid_argument& e) {
         throw InputError(e.what());
+      }
+      if (ex->progress) {
+        ex->options.progress = [](const std::string& stage, double fraction) {
+          std::cerr << "skywatch calibrate extrinsics: progress " << stage << " "
+                    << static_cast<int>(std::lround(100 * fraction)) << " %\n";
+        };
       }
       return RunExtrinsics(ex->rig, ex->observations, ex->baselines, ex->out, ex->report,
                            ex->options);
