@@ -47,6 +47,12 @@ void GuidanceOptions::Check() const {
   positive(max_position_sigma_m, "max_position_sigma_m");
   positive(hold_timeout_s, "hold_timeout_s");
   positive(link_timeout_s, "link_timeout_s");
+  positive(blind_descent_speed_mps, "blind_descent_speed_mps");
+  positive(disturbance_time_constant_s, "disturbance_time_constant_s");
+  positive(land_tolerance_m, "land_tolerance_m");
+  positive(land_settle_timeout_s, "land_settle_timeout_s");
+  if (!(land_coast_s >= 0))
+    throw std::invalid_argument("guidance option land_coast_s must be >= 0");
   if (!(land_height_m >= 0))
     throw std::invalid_argument("guidance option land_height_m must be >= 0");
   if (cruise_speed_mps > max_speed_mps || descent_speed_mps > max_speed_mps) {
@@ -171,13 +177,43 @@ GuidanceStep Step(const GuidanceState& prev, const GuidanceInput& in, const Guid
       break;
     }
     case Phase::kDescend: {
-      v_world.head<2>() = ClampNorm(Eigen::Vector3d(to_pad.x(), to_pad.y(), 0) * o.hold_gain_per_s,
-                                    o.cruise_speed_mps)
-                              .head<2>();
-      v_world.z() = -o.descent_speed_mps;
-      if (in.position.z() - in.pad.z() <= o.land_height_m) {
-        Enter(&s, Phase::kLand, in.now, "blind-zone boundary reached");
-        v_world.setZero();
+      // Stage 2. Disturbance: what the vehicle does beyond our (lagged)
+      // command; its slow part is the drift the blind descent will suffer.
+      const Eigen::Vector2d error_velocity =
+          in.velocity.head<2>() - prev.last_command_world.head<2>();
+      if (usable && dt > 0)
+        s.disturbance +=
+            (error_velocity - s.disturbance) * std::min(1.0, dt / o.disturbance_time_constant_s);
+      const double blind_s = o.land_height_m / o.blind_descent_speed_mps;
+      const Eigen::Vector2d aim = in.pad.head<2>() - s.disturbance * blind_s;
+      Eigen::Vector2d v_xy = (aim - in.position.head<2>()) * o.hold_gain_per_s - s.disturbance;
+      if (v_xy.norm() > o.cruise_speed_mps) v_xy *= o.cruise_speed_mps / v_xy.norm();
+      v_world.head<2>() = v_xy;
+      // Touchdown if the land command went out now: today's velocity error
+      // coasts on briefly, the drift lasts the whole blind descent.
+      const Eigen::Vector2d touchdown = in.position.head<2>() +
+                                        (in.velocity.head<2>() - s.disturbance) * o.land_coast_s +
+                                        s.disturbance * blind_s;
+      cmd.touchdown_valid = true;
+      cmd.predicted_touchdown = Eigen::Vector3d(touchdown.x(), touchdown.y(), in.pad.z());
+      // Slow down into the land height rather than overshoot it into the
+      // blind zone (the vehicle lags); then hold that height.
+      const double above = in.position.z() - in.pad.z() - o.land_height_m;
+      if (above <= o.land_tolerance_m && !s.settling) {
+        s.settling = true;
+        s.settle_since = in.now;
+      }
+      v_world.z() = s.settling ? std::clamp(-o.height_gain_per_s * above, -o.descent_speed_mps,
+                                            o.descent_speed_mps)
+                               : -std::min(o.descent_speed_mps, o.height_gain_per_s * above);
+      if (s.settling && usable) {
+        const bool on_target = (touchdown - in.pad.head<2>()).norm() <= o.land_tolerance_m;
+        if (on_target || Seconds(in.now - s.settle_since) >= o.land_settle_timeout_s) {
+          Enter(&s, Phase::kLand, in.now,
+                on_target ? "blind-zone boundary reached, touchdown predicted on the pad"
+                          : "blind-zone boundary reached, settle timeout");
+          v_world.setZero();
+        }
       }
       break;
     }
@@ -203,6 +239,10 @@ GuidanceStep Step(const GuidanceState& prev, const GuidanceInput& in, const Guid
   cmd.land = s.phase == Phase::kLand;
   cmd.send_setpoint =
       s.phase != Phase::kLand && s.phase != Phase::kLanded && s.phase != Phase::kIdle;
+  cmd.pad_valid = usable && (s.phase == Phase::kAlign || s.phase == Phase::kApproach ||
+                             s.phase == Phase::kDescend || s.phase == Phase::kLand);
+  if (cmd.pad_valid)  // a rotation, the same for a displacement as for a velocity
+    cmd.pad_body = BodyFromWorldVelocity(in.pad - in.position, in.yaw_rad);
   return out;
 }
 

@@ -38,8 +38,22 @@ struct GuidanceOptions {
   double max_yaw_rate_rps = 0.6;
   double yaw_gain_per_s = 1.5;
   double align_tolerance_rad = 0.05;
-  double target_yaw_rad = -M_PI / 2;   // the seed: body x along world -y
-  double land_height_m = 1.0;          // blind-zone boundary above the pad
+  double target_yaw_rad = -M_PI / 2;  // the seed: body x along world -y
+  double land_height_m = 1.0;         // blind-zone boundary above the pad
+  // The blind final descent (docs/recovery.md, "Land trigger"). Below
+  // land_height_m the vehicle lands on its own at its configured land speed
+  // (ArduPilot LAND_SPEED, PX4 MPC_LAND_SPEED) and nothing corrects it, so
+  // guidance (1) estimates the disturbance velocity the vehicle's own loop
+  // leaves (track velocity minus command, low-pass) and feeds it forward,
+  // (2) holds an aim point upwind of the pad by that drift times the blind
+  // descent time, and (3) at land_height_m stops and sends the land command
+  // only once the touchdown it predicts is within land_tolerance_m of the
+  // pad (or after land_settle_timeout_s).
+  double blind_descent_speed_mps = 0.5;
+  double disturbance_time_constant_s = 2.0;
+  double land_coast_s = 0.7;  // how long today's velocity error persists after the land command
+  double land_tolerance_m = 0.03;
+  double land_settle_timeout_s = 4.0;
   double max_track_age_s = 0.3;        // older -> hold
   double max_position_sigma_m = 0.25;  // sqrt(largest eigenvalue) above -> hold
   double hold_timeout_s = 2.0;         // hold this long -> abort
@@ -73,6 +87,9 @@ struct GuidanceState {
   double approach_height = 0.0;                              // z kept during stage 1
   Eigen::Vector3d approach_start = Eigen::Vector3d::Zero();  // the seed's I_uav
   Eigen::Vector3d last_command_world = Eigen::Vector3d::Zero();
+  Eigen::Vector2d disturbance = Eigen::Vector2d::Zero();  // estimated, world, stage 2
+  bool settling = false;  // at the land height, waiting for a good touchdown prediction
+  TimeNs settle_since = 0;
   std::string reason;  // why the last transition happened
 };
 
@@ -83,6 +100,14 @@ struct GuidanceCommand {
   double yaw_rate_rps = 0.0;  // positive: clockwise seen from above (FRD)
   bool land = false;          // send MAV_CMD_NAV_LAND
   bool send_setpoint = true;  // false once landing/landed/aborted-and-stopped
+  // The pad relative to the UAV in the body FRD frame (for LANDING_TARGET),
+  // valid while guiding on a usable track.
+  bool pad_valid = false;
+  Eigen::Vector3d pad_body = Eigen::Vector3d::Zero();
+  // Where guidance expects the vehicle to touch down if it landed now
+  // (world), valid in stage 2.
+  bool touchdown_valid = false;
+  Eigen::Vector3d predicted_touchdown = Eigen::Vector3d::Zero();
 };
 
 struct GuidanceStep {

@@ -48,9 +48,11 @@ TEST(Guidance, StagesInOrderAndLimits) {
   Eigen::Vector3d p(6, -3, 4);
   double yaw = 0.4;  // not aligned yet
   std::vector<Phase> seen;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
   for (int i = 0; i < 3000; ++i) {
     const TimeNs now = SecondsToNs(0.04 * (i + 1));
     GuidanceInput in = Tracked(now, p);
+    in.velocity = v;
     in.yaw_rad = yaw;
     in.operator_start = true;
     const auto step = Step(s, in, o);
@@ -62,7 +64,8 @@ TEST(Guidance, StagesInOrderAndLimits) {
     if (s.phase == Phase::kApproach) {
       EXPECT_NEAR(step.command.velocity_world.z(), 0.0, 1e-9);  // constant height
     }
-    p += step.command.velocity_world * 0.04;  // an ideal vehicle
+    v = step.command.velocity_world;  // an ideal vehicle
+    p += v * 0.04;
     if (s.phase == Phase::kLand) break;
   }
   const std::vector<Phase> expected = {Phase::kAlign, Phase::kApproach, Phase::kDescend,
@@ -70,6 +73,62 @@ TEST(Guidance, StagesInOrderAndLimits) {
   EXPECT_EQ(seen, expected);
   EXPECT_LT(p.head<2>().norm(), 0.07);
   EXPECT_NEAR(p.z(), 1.0, 0.05);
+}
+
+TEST(Guidance, BlindDescentDriftIsEstimatedAndAimedUpwind) {
+  // A vehicle that follows commands but drifts at 3 cm/s (what its own loop
+  // leaves of the wind). After the land command nothing corrects it: it
+  // drifts for land_height / blind_descent_speed seconds. Without the
+  // disturbance estimate it would touch down about d/k + d T = 10 cm off.
+  GuidanceOptions o;
+  o.land_height_m = 1.0;
+  o.blind_descent_speed_mps = 0.5;
+  const Eigen::Vector3d drift(0.03, -0.015, 0);
+  GuidanceState s;
+  s.phase = Phase::kDescend;
+  Eigen::Vector3d p(0.02, 0.01, 3.0), v = drift;
+  TimeNs now = SecondsToNs(1.0);
+  s.last_step = now;
+  for (int i = 0; i < 3000 && s.phase == Phase::kDescend; ++i) {
+    now += SecondsToNs(0.04);
+    GuidanceInput in = Tracked(now, p);
+    in.velocity = v;
+    const auto step = Step(s, in, o);
+    s = step.state;
+    EXPECT_TRUE(step.command.touchdown_valid);
+    v = step.command.velocity_world + drift;
+    p += v * 0.04;
+  }
+  ASSERT_EQ(s.phase, Phase::kLand) << s.reason;
+  EXPECT_NEAR((s.disturbance - drift.head<2>()).norm(), 0.0, 0.005);
+  EXPECT_NEAR(p.z(), 1.0, 0.05);
+  p += drift * (o.land_height_m / o.blind_descent_speed_mps);  // the blind descent
+  EXPECT_LT(p.head<2>().norm(), 0.03);
+}
+
+TEST(Guidance, LandWaitsForAGoodTouchdownPrediction) {
+  // At the land height, moving sideways at 0.2 m/s: the predicted touchdown
+  // is off the pad, so guidance stops and waits instead of landing.
+  GuidanceOptions o;
+  o.land_height_m = 1.0;
+  GuidanceState s;
+  s.phase = Phase::kDescend;
+  s.last_step = SecondsToNs(1.0);
+  GuidanceInput in = Tracked(SecondsToNs(1.04), Eigen::Vector3d(0, 0, 0.99));
+  in.velocity = Eigen::Vector3d(0.2, 0, 0);
+  auto step = Step(s, in, o);
+  EXPECT_EQ(step.state.phase, Phase::kDescend);
+  EXPECT_TRUE(step.state.settling);
+  EXPECT_GT(step.command.predicted_touchdown.x(), 0.1);
+  EXPECT_GE(step.command.velocity_world.z(), -1e-9);  // no further descent
+  // Still, it lands after the settle timeout rather than hovering forever.
+  s = step.state;
+  in.now = SecondsToNs(1.04 + o.land_settle_timeout_s + 0.1);
+  in.track_time = in.now;
+  in.last_heartbeat = in.now;
+  step = Step(s, in, o);
+  EXPECT_EQ(step.state.phase, Phase::kLand);
+  EXPECT_NE(step.state.reason.find("timeout"), std::string::npos);
 }
 
 TEST(Guidance, LostTrackHoldsThenAborts) {

@@ -6,7 +6,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <thread>
 
 #include "engine/core/error.h"
 
@@ -43,6 +46,12 @@ UdpLink::~UdpLink() {
 }
 
 bool UdpLink::Send(const std::vector<std::uint8_t>& frame) {
+  // Paced: UDP has no back-pressure and the simulator produces frames far
+  // faster than real time; a receiver on the same machine whose socket
+  // buffer overflows would silently lose them.
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_send_) std::this_thread::sleep_until(next_send_);
+  next_send_ = std::max(now, next_send_) + std::chrono::microseconds(kMinSendIntervalUs);
   const auto n =
       ::sendto(fd_, frame.data(), frame.size(), 0, reinterpret_cast<const sockaddr*>(addr_.data()),
                static_cast<socklen_t>(addr_.size()));

@@ -85,6 +85,7 @@ RecoveryTrialResult RunRecoveryTrial(const Rig& rig, const RecoveryTrialOptions&
 
   GuidanceOptions gopt = o.guidance;
   gopt.land_height_m = BlindZoneHeight(rig, pad) + 0.1;
+  gopt.blind_descent_speed_mps = o.vehicle.land_speed_mps;  // the vehicle's configured land speed
   gopt.Check();
 
   LocalizerOptions lopt;

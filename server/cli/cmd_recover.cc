@@ -1,6 +1,7 @@
 // skywatch recover --sim: closed-loop guided landings against the built-in
 // UAV simulator, observed through the real localisation and tracking path.
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -52,6 +53,20 @@ class MavlinkStreamer {
       land_sent_ = true;
     }
     if (!cmd.land) land_sent_ = false;
+    if (cmd.pad_valid) {
+      // Precision-landing path: PX4 reads x/y/z (position_valid), ArduPilot
+      // the angles; both in MAV_FRAME_BODY_FRD.
+      LandingTarget lt;
+      lt.time_usec = static_cast<std::uint64_t>(now / 1000);
+      const Eigen::Vector3d& p = cmd.pad_body;
+      lt.x = static_cast<float>(p.x());
+      lt.y = static_cast<float>(p.y());
+      lt.z = static_cast<float>(p.z());
+      lt.angle_x = static_cast<float>(std::atan2(p.x(), p.z()));
+      lt.angle_y = static_cast<float>(std::atan2(p.y(), p.z()));
+      lt.distance = static_cast<float>(p.norm());
+      link_.Send(Encode(lt, kLandingTarget, seq_++));
+    }
   }
   std::uint64_t sent() const { return link_.sent(); }
 
