@@ -334,6 +334,108 @@ paths:
           $ref: "#/components/responses/Unauthorized"
         "403":
           $ref: "#/components/responses/Forbidden"
+  /zones:
+    get:
+      summary: The protected zones the alert rules watch (the site config's and those added here).
+      responses:
+        "200":
+          description: Zones
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/Zone"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+    post:
+      summary: Add a zone (admin). Validated strictly (unknown keys, a self-intersecting polygon, z_min >= z_max are 400); the alert rules use it from the next frame set.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/Zone"
+      responses:
+        "201":
+          description: Stored, as the server reads it
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Zone"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: A zone with this id exists (PUT /zones/{id} replaces it)
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /zones/{id}:
+    put:
+      summary: Create or replace the zone with this id (admin); the body's id may be omitted and must otherwise match.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: "#/components/schemas/Zone"
+      responses:
+        "200":
+          description: Replaced
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Zone"
+        "201":
+          description: Created
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Zone"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+    delete:
+      summary: Delete a zone (admin). A zone of the site config comes back at the next start.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+      responses:
+        "200":
+          description: Deleted
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, deleted]
+                properties:
+                  id:
+                    type: string
+                  deleted:
+                    type: boolean
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
 components:
   securitySchemes:
     bearer:
@@ -428,6 +530,7 @@ components:
           type: number
         kind:
           type: string
+          description: "zone_entry, predicted_entry (will enter within the rules' horizon at its current velocity) or loiter"
         track_id:
           type: integer
         zone:
@@ -536,6 +639,67 @@ components:
                 type: integer
               height:
                 type: integer
+    Zone:
+      description: A protected volume in the world frame (metres, z up), a prism over a simple polygon or a vertical cylinder, between z_min and z_max
+      oneOf:
+        - $ref: "#/components/schemas/PrismZone"
+        - $ref: "#/components/schemas/CylinderZone"
+    PrismZone:
+      type: object
+      required: [id, type, polygon, z_min, z_max]
+      properties:
+        id:
+          type: string
+          description: 1 to 64 characters of A-Z a-z 0-9 _ - .
+        type:
+          type: string
+          enum: [prism]
+        polygon:
+          type: array
+          minItems: 3
+          items:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items:
+              type: number
+        z_min:
+          type: number
+        z_max:
+          type: number
+    CylinderZone:
+      type: object
+      required: [id, type, center, radius, z_min, z_max]
+      properties:
+        id:
+          type: string
+        type:
+          type: string
+          enum: [cylinder]
+        center:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items:
+            type: number
+        radius:
+          type: number
+        z_min:
+          type: number
+        z_max:
+          type: number
+    Zones:
+      type: object
+      description: WebSocket message of type zones, sent to every client after a zone is created, replaced or deleted
+      required: [type, zones]
+      properties:
+        type:
+          type: string
+          enum: [zones]
+        zones:
+          type: array
+          items:
+            $ref: "#/components/schemas/Zone"
     TokenInfo:
       type: object
       required: [id, role, label, created_at, revoked]

@@ -8,6 +8,7 @@
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
 #include "server/event_json.h"
+#include "server/zone_json.h"
 
 namespace skywatch::server {
 
@@ -133,6 +134,10 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
   Add("POST", "/tokens", Role::kAdmin, std::bind(&Api::PostToken, this, _1));
   Add("DELETE", "/tokens/{id}", Role::kAdmin, std::bind(&Api::DeleteToken, this, _1));
   Add("GET", "/audit", Role::kAdmin, std::bind(&Api::GetAudit, this, _1));
+  Add("GET", "/zones", Role::kViewer, std::bind(&Api::GetZones, this, _1));
+  Add("POST", "/zones", Role::kAdmin, std::bind(&Api::PostZone, this, _1));
+  Add("PUT", "/zones/{id}", Role::kAdmin, std::bind(&Api::PutZone, this, _1));
+  Add("DELETE", "/zones/{id}", Role::kAdmin, std::bind(&Api::DeleteZone, this, _1));
 }
 
 void Api::Add(const std::string& method, const std::string& path, Role role, Handler handler) {
@@ -445,6 +450,67 @@ Response Api::GetAudit(Call& call) {
                        {"detail", e.detail}});
   }
   return Json(call.request, http::status::ok, entries);
+}
+
+Response Api::GetZones(Call& call) {
+  json zones = json::array();
+  for (const auto& zone : StoredZones(store_)) zones.push_back(ZoneJson(zone));
+  return Json(call.request, http::status::ok, zones);
+}
+
+Response Api::PostZone(Call& call) {
+  const alerts::Zone zone = ParseZone(ParseBody(call.request), "", "POST /zones");
+  for (const auto& stored : store_.Zones()) {
+    if (stored.id == zone.id) {
+      return ErrorResponse(http::status::conflict,
+                           "zone " + zone.id + " exists (PUT /zones/" + zone.id + " replaces it)",
+                           call.request.version(), call.request.keep_alive());
+    }
+  }
+  const double now = WallNow();
+  const json body = ZoneJson(zone);
+  store_.PutZone({zone.id, body.dump(), call.who.name, now});
+  store_.Audit(call.who.name, "zone.create", "zone " + zone.id, now);
+  ZonesChanged();
+  return Json(call.request, http::status::created, body);
+}
+
+Response Api::PutZone(Call& call) {
+  const std::string& id = call.params.at(0);
+  const std::string source = "PUT /zones/" + id;
+  json body = ParseBody(call.request);
+  if (body.is_object() && !body.contains("id")) body["id"] = id;  // the path names it
+  const alerts::Zone zone = ParseZone(body, "", source);
+  if (zone.id != id) {
+    throw InputError(source + ": id: \"" + zone.id + "\" differs from the path's \"" + id + "\"");
+  }
+  bool existed = false;
+  for (const auto& stored : store_.Zones()) existed = existed || stored.id == id;
+  const double now = WallNow();
+  const json canonical = ZoneJson(zone);
+  store_.PutZone({zone.id, canonical.dump(), call.who.name, now});
+  store_.Audit(call.who.name, existed ? "zone.replace" : "zone.create", "zone " + zone.id, now);
+  ZonesChanged();
+  return Json(call.request, existed ? http::status::ok : http::status::created, canonical);
+}
+
+Response Api::DeleteZone(Call& call) {
+  const std::string& id = call.params.at(0);
+  if (!store_.DeleteZone(id)) {
+    return ErrorResponse(http::status::not_found, "no such zone: " + id, call.request.version(),
+                         call.request.keep_alive());
+  }
+  store_.Audit(call.who.name, "zone.delete", "zone " + id, WallNow());
+  ZonesChanged();
+  return Json(call.request, http::status::ok, {{"id", id}, {"deleted", true}});
+}
+
+void Api::ZonesChanged() {
+  auto zones = StoredZones(store_);
+  json list = json::array();
+  for (const auto& zone : zones) list.push_back(ZoneJson(zone));
+  hub_->BroadcastZones(list);
+  if (options_.zones_changed) options_.zones_changed(std::move(zones));
 }
 
 Response Api::StreamWithoutUpgrade(Call& call) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "db/store.h"
+#include "engine/alerts/zone.h"
 #include "server/auth.h"
 #include "server/hub.h"
 #include "server/metrics.h"
@@ -35,6 +36,9 @@ struct RouteInfo {
 struct ApiOptions {
   std::size_t history_max_points = 1000000;
   std::size_t alerts_limit = 1000;
+  // Called with every stored zone after a zone is created, replaced or
+  // deleted (serve hands them to the engine's alert rules).
+  std::function<void(std::vector<alerts::Zone>)> zones_changed;
 };
 
 // A JSON error response {"error": message}.
@@ -91,6 +95,11 @@ class Api {
   Response PostToken(Call& call);
   Response DeleteToken(Call& call);
   Response GetAudit(Call& call);
+  Response GetZones(Call& call);
+  Response PostZone(Call& call);
+  Response PutZone(Call& call);
+  Response DeleteZone(Call& call);
+  void ZonesChanged();
   Response StreamWithoutUpgrade(Call& call);
 
   db::Store& store_;

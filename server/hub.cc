@@ -160,6 +160,12 @@ void Hub::BroadcastAlert(const db::AlertRecord& alert) {
   BroadcastLocked(message, MessageKind::kOther);
 }
 
+void Hub::BroadcastZones(const json& zones) {
+  auto message = Message({{"type", "zones"}, {"zones", zones}});
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  BroadcastLocked(message, MessageKind::kOther);
+}
+
 void Hub::PublishHealth() {
   json envelope = Health();
   envelope["type"] = "health";

@@ -62,6 +62,8 @@ class Hub : public std::enable_shared_from_this<Hub> {
 
   // Sends an alert (new or changed, e.g. acknowledged) to every client.
   void BroadcastAlert(const db::AlertRecord& alert);
+  // Sends {"type": "zones", "zones": [...]} to every client (after an edit).
+  void BroadcastZones(const nlohmann::json& zones);
   // Sends the current health to every client (the server calls it each second).
   void PublishHealth();
 

@@ -8,20 +8,27 @@
 #include <iostream>
 
 #include "db/store.h"
+#include "engine/alerts/alert_monitor.h"
 #include "engine/core/error.h"
 #include "engine/events/events.h"
 #include "server/demo_engine.h"
 #include "server/http_server.h"
+#include "server/site_config.h"
+#include "server/zone_json.h"
 
 namespace skywatch::server {
 
 namespace net = boost::asio;
 
 int RunServe(const ServeOptions& options) {
-  if (!options.config.empty()) {
-    throw InputError("serve --config " + options.config +
-                     ": site configurations are not supported yet (issue 8); run without "
-                     "--config for the demo site");
+  const SiteConfig site =
+      options.config.empty() ? DemoSiteConfig() : ReadSiteConfig(options.config);
+  if (site.source != SiteSource::kDemo) {
+    // Validated above (rig, one input per camera, zones); the live engine for
+    // these sources is issue 8's (docs/server.md "Site configuration").
+    throw InputError("serve --config " + options.config + ": source \"" +
+                     SiteSourceName(site.source) +
+                     "\" is valid but not runnable by serve yet (only \"demo\" is)");
   }
   ServerOptions server_options;
   ParseListenAddress(options.listen, "--listen", &server_options);
@@ -32,13 +39,23 @@ int RunServe(const ServeOptions& options) {
   auto store = db::OpenSqliteStore(store_options);
   events::EventBus bus;
 
+  // Zones: the site's are (re)written at every start, zones added through the
+  // API stay; the alert rules run on the bus from before the engine starts.
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  for (const auto& zone : site.zones) {
+    store->PutZone({zone.id, ZoneJson(zone).dump(), "site config", now});
+  }
+  alerts::AlertMonitor alert_monitor(bus, site.rules, StoredZones(*store));
+  server_options.api.zones_changed = [&alert_monitor](std::vector<alerts::Zone> zones) {
+    alert_monitor.SetZones(std::move(zones));
+  };
+
   const char* env_token = std::getenv("SKYWATCH_ADMIN_TOKEN");
   std::optional<std::string> admin_token;
   if (env_token != nullptr && env_token[0] != '\0') admin_token = std::string(env_token);
   Server server(server_options, *store, bus, admin_token);
 
-  const double now =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   const std::string token_file =
       !options.token_file.empty() ? options.token_file
                                   : (options.db == ":memory:" ? std::string("skywatch.admin-token")
@@ -58,8 +75,11 @@ int RunServe(const ServeOptions& options) {
             << server.port() << " (database " << options.db << ")\n";
   if (!store->ActiveRig()) store->AddRigVersion(DemoRigJson(), "demo site", now);
   auto engine = StartDemoEngine(bus);
-  std::cerr << "skywatch serve: demo site running (simulated cameras and detections, real "
-               "association, localisation and tracking)\n";
+  std::cerr << "skywatch serve: "
+            << (options.config.empty() ? std::string("demo site") : "site " + site.name)
+            << " running (demo source: simulated cameras and detections, real association, "
+               "localisation and tracking), "
+            << alert_monitor.Zones().size() << " zones watched\n";
 
   // Retention once a minute, on the rig clock of the newest live data (track
   // times are rig-clock seconds, not wall-clock).

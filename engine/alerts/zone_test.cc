@@ -73,8 +73,14 @@ TEST(Zone, CheckRejectsBadZones) {
   EXPECT_NO_THROW(Cylinder(0, 0, 1, 0, 1).Check());
   EXPECT_THROW(Cylinder(0, 0, 0, 0, 1).Check(), std::invalid_argument);
   EXPECT_THROW(Cylinder(0, 0, 1, 5, 5).Check(), std::invalid_argument);
-  Zone bowtie{"b", PrismShape{{{0, 0}, {10, 10}, {10, 0}, {0, 10}}}, 0, 10};
-  EXPECT_THROW(bowtie.Check(), std::invalid_argument);
+  // A bow-tie with non-zero signed area: edges 0 and 2 cross at (6.7, 6.7).
+  Zone bowtie{"b", PrismShape{{{0, 0}, {10, 10}, {10, 0}, {0, 20}}}, 0, 10};
+  try {
+    bowtie.Check();
+    ADD_FAILURE() << "a bow-tie passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("edges 0 and 2 cross"), std::string::npos) << e.what();
+  }
   Zone line{"l", PrismShape{{{0, 0}, {1, 1}, {2, 2}}}, 0, 10};
   EXPECT_THROW(line.Check(), std::invalid_argument);
   Zone two{"t", PrismShape{{{0, 0}, {1, 1}}}, 0, 10};

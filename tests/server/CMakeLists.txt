@@ -4,13 +4,15 @@ target_include_directories(skywatch_server_testing PUBLIC ${SKYWATCH_SOURCE_ROOT
 target_link_libraries(skywatch_server_testing PUBLIC skywatch::server)
 
 skywatch_test(server_test
-  SOURCES server_test.cc stream_test.cc event_bus_test.cc openapi_test.cc
+  SOURCES server_test.cc stream_test.cc event_bus_test.cc openapi_test.cc zones_test.cc
   DEPS skywatch_server_testing skywatch::server)
 target_compile_definitions(server_test PRIVATE
   SKYWATCH_OPENAPI="${SKYWATCH_SOURCE_ROOT}/docs/openapi.yaml")
 
-# `skywatch serve` as a process (needs the executable).
+# `skywatch serve` as a process (needs the executable); the kill -9 test reads
+# the database file with SQLite directly.
+find_package(SQLite3 REQUIRED)
 skywatch_test(serve_test
-  SOURCES serve_test.cc
-  DEPS skywatch_server_testing skywatch::server)
+  SOURCES serve_test.cc serve_site_test.cc
+  DEPS skywatch_server_testing skywatch::server SQLite::SQLite3)
 add_dependencies(serve_test skywatch)

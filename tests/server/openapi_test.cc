@@ -167,6 +167,15 @@ class Validator {
     if (type == "number" && !value.is_number()) return fail("expected a number");
     if (type == "integer" && !value.is_number_integer()) return fail("expected an integer");
     if (type == "boolean" && !value.is_boolean()) return fail("expected a boolean");
+    if (schema.contains("oneOf")) {  // exactly one alternative fits
+      int fits = 0;
+      for (const auto& alternative : schema["oneOf"]) {
+        std::vector<std::string> sub;
+        Check(alternative, value, where, &sub);
+        fits += sub.empty() ? 1 : 0;
+      }
+      if (fits != 1) fail("fits " + std::to_string(fits) + " of the oneOf alternatives, not 1");
+    }
     if (schema.contains("enum")) {
       bool found = false;
       for (const auto& e : schema["enum"]) found = found || e == value;
@@ -273,6 +282,12 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       R"({"version": 1, "cameras": [{"id": "cam1", "model": "pinhole", "width": 640,
           "height": 480, "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240}}]})";
 
+  const std::string kZone =
+      R"({"id": "tower", "type": "cylinder", "center": [5, -17.5], "radius": 8, "z_min": 0,
+          "z_max": 80})";
+  const std::string kPrism =
+      R"({"id": "pad", "type": "prism", "polygon": [[0, 0], [10, 0], [10, 10]], "z_min": 0,
+          "z_max": 30})";
   struct Call {
     std::string method, doc_path, target, token, body;
   };
@@ -317,6 +332,23 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"delete", "/tokens/{id}", "/tokens/4", a, ""},
       {"delete", "/tokens/{id}", "/tokens/1", o, ""},
       {"delete", "/tokens/{id}", "/tokens/1", "", ""},
+      {"get", "/zones", "/zones", v, ""},
+      {"get", "/zones", "/zones", "", ""},
+      {"post", "/zones", "/zones", a, kZone},
+      {"post", "/zones", "/zones", a, kZone},
+      {"post", "/zones", "/zones", a, R"({"id": "x", "type": "cone"})"},
+      {"post", "/zones", "/zones", o, kZone},
+      {"post", "/zones", "/zones", "", kZone},
+      {"put", "/zones/{id}", "/zones/pad", a, kPrism},
+      {"put", "/zones/{id}", "/zones/pad", a, kPrism},
+      {"put", "/zones/{id}", "/zones/other", a, kPrism},
+      {"put", "/zones/{id}", "/zones/pad", o, kPrism},
+      {"put", "/zones/{id}", "/zones/pad", "", kPrism},
+      {"get", "/zones", "/zones", v, ""},
+      {"delete", "/zones/{id}", "/zones/tower", a, ""},
+      {"delete", "/zones/{id}", "/zones/tower", a, ""},
+      {"delete", "/zones/{id}", "/zones/pad", o, ""},
+      {"delete", "/zones/{id}", "/zones/pad", "", ""},
       {"get", "/audit", "/audit", a, ""},
       {"get", "/audit", "/audit", o, ""},
       {"get", "/audit", "/audit", "", ""},

@@ -13,76 +13,11 @@
 #include <regex>
 #include <thread>
 
+#include "tests/server/serve_process.h"
 #include "tests/server/server_fixture.h"
 
 namespace skywatch::server::testing {
 namespace {
-
-struct ServeProcess {
-  pid_t pid = -1;
-  int err_fd = -1;
-  std::string err;
-
-  explicit ServeProcess(const std::vector<std::string>& args) {
-    int pipe_fds[2];
-    if (::pipe(pipe_fds) != 0) throw std::runtime_error("pipe");
-    pid = ::fork();
-    if (pid == 0) {
-      ::dup2(pipe_fds[1], 2);
-      ::close(pipe_fds[0]);
-      ::unsetenv("SKYWATCH_ADMIN_TOKEN");
-      std::vector<char*> argv;
-      std::string binary = SKYWATCH_BINARY;
-      argv.push_back(binary.data());
-      std::vector<std::string> copy = args;
-      for (auto& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(binary.c_str(), argv.data());
-      ::_exit(127);
-    }
-    ::close(pipe_fds[1]);
-    err_fd = pipe_fds[0];
-  }
-
-  // Reads stderr until `pattern` matches or the timeout passes.
-  std::smatch WaitFor(const std::regex& pattern, int timeout_ms = 10000) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-    std::smatch match;
-    while (!std::regex_search(err, match, pattern) && std::chrono::steady_clock::now() < end) {
-      pollfd p{err_fd, POLLIN, 0};
-      if (::poll(&p, 1, 50) > 0) {
-        char buffer[512];
-        const auto n = ::read(err_fd, buffer, sizeof(buffer));
-        if (n <= 0) break;
-        err.append(buffer, static_cast<std::size_t>(n));
-      }
-    }
-    std::regex_search(err, match, pattern);
-    return match;
-  }
-
-  int Stop(int signal) {
-    ::kill(pid, signal);
-    int status = 0;
-    for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) ::usleep(25000);
-    if (::waitpid(pid, &status, WNOHANG) == 0 && !WIFEXITED(status)) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      return -1;
-    }
-    WaitFor(std::regex("stopped"), 500);
-    pid = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-
-  ~ServeProcess() {
-    if (pid > 0) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, nullptr, 0);
-    }
-    if (err_fd >= 0) ::close(err_fd);
-  }
-};
 
 TEST(Serve, FirstStartTokenAuthAndCleanStop) {
   const auto dir = FreshDir("serve");

@@ -1,0 +1,43 @@
+#pragma once
+// The site configuration of `skywatch serve --config site.json`
+// (docs/server.md "Site configuration"): where the frames come from, the
+// camera layout, the protected zones and the alert rules' parameters.
+// Strict: unknown keys, wrong types, missing files and bad zones are an
+// InputError naming the file and the JSON path.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/alerts/zone.h"
+#include "engine/alerts/zone_alerter.h"
+#include "engine/core/types.h"
+
+namespace skywatch::server {
+
+enum class SiteSource {
+  kDemo,    // the built-in demo site: simulated cameras and detections
+  kVideo,   // recorded videos, one per camera
+  kAravis,  // GigE Vision / USB3 Vision cameras through Aravis
+};
+const char* SiteSourceName(SiteSource source);
+
+struct SiteConfig {
+  std::string name = "demo";
+  SiteSource source = SiteSource::kDemo;
+  std::string rig_json;  // the rig file's text; empty for the demo (the simulator's rig)
+  // Per camera of the rig, in rig order: a video path (kVideo, resolved
+  // against the config's folder) or an Aravis device id (kAravis).
+  std::vector<std::pair<CameraId, std::string>> inputs;
+  std::vector<alerts::Zone> zones;
+  alerts::AlertRules rules;
+};
+
+SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
+                           const std::string& base_dir);
+SiteConfig ReadSiteConfig(const std::string& path);
+
+// What `serve` runs without --config: the demo source, two zones on the
+// demo drones' paths, default rules.
+SiteConfig DemoSiteConfig();
+
+}  // namespace skywatch::server

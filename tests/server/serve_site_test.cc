@@ -1,0 +1,255 @@
+// `skywatch serve` as a process with a site configuration: zones and alert
+// rules from the config raise alerts on the demo source; bad configs exit 2
+// with one stderr line; a SIGKILL during writes loses at most the last
+// flush of track points and the database stays intact.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "db/store.h"
+#include "tests/server/serve_process.h"
+#include "tests/server/server_fixture.h"
+
+namespace skywatch::server::testing {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string Write(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A started `serve`: its port and admin token.
+struct Started {
+  unsigned short port = 0;
+  std::string token;
+};
+
+Started WaitUntilServing(ServeProcess& serve, const std::string& db) {
+  Started started;
+  const auto listening = serve.WaitFor(std::regex("listening on http://127\\.0\\.0\\.1:(\\d+)"));
+  if (listening.empty()) throw std::runtime_error("serve did not start: " + serve.err);
+  started.port = static_cast<unsigned short>(std::stoi(listening[1]));
+  if (serve.WaitFor(std::regex("zones watched")).empty()) {
+    throw std::runtime_error("no engine: " + serve.err);
+  }
+  std::ifstream(db + ".admin-token") >> started.token;
+  return started;
+}
+
+// Polls GET /alerts until an alert in `zone` arrives; the oldest such.
+json WaitForAlert(HttpClient& client, const std::string& token, const std::string& zone,
+                  double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    json oldest = nullptr;
+    for (const auto& a : client.Get("/api/v1/alerts", token).Json()) {  // newest first
+      if (a["zone"] == zone) oldest = a;
+    }
+    if (!oldest.is_null()) return oldest;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return nullptr;
+}
+
+TEST(ServeSite, TheDemoSiteHasZonesThatRaiseAlerts) {
+  const auto dir = FreshDir("serve_demo_zones");
+  const std::string db = (dir / "sky.db").string();
+  ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+  const Started s = WaitUntilServing(serve, db);
+  HttpClient client(s.port);
+  const auto zones = client.Get("/api/v1/zones", s.token).Json();
+  ASSERT_EQ(zones.size(), 2u) << zones.dump();
+  // uav1 crosses "tower" about 3 s into the demo; the prediction comes first.
+  const json alert = WaitForAlert(client, s.token, "tower", 15);
+  ASSERT_FALSE(alert.is_null()) << serve.err;
+  EXPECT_EQ(alert["acknowledged"], false);
+  EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
+}
+
+TEST(ServeSite, ConfigZonesAndRulesDriveTheAlerts) {
+  const auto dir = FreshDir("serve_site");
+  const std::string db = (dir / "sky.db").string();
+  // One zone across uav1's first leg, (-30,-20,40) -> (40,-15,45) at 8 m/s
+  // (it is at x = -15 after about 1.9 s); only the entry rule on.
+  const std::string config = Write(dir / "site.json", R"({
+    "version": 1,
+    "name": "test field",
+    "source": {"type": "demo"},
+    "zones": [{"id": "gate", "type": "prism",
+               "polygon": [[-15, -30], [5, -30], [5, 0], [-15, 0]], "z_min": 0, "z_max": 100}],
+    "alerts": {"predict_horizon_s": 0, "loiter_s": 0}
+  })");
+  ServeProcess serve({"serve", "--config", config, "--db", db, "--listen", "127.0.0.1:0"});
+  const Started s = WaitUntilServing(serve, db);
+  EXPECT_NE(serve.err.find("site test field running"), std::string::npos) << serve.err;
+  HttpClient client(s.port);
+  const auto zones = client.Get("/api/v1/zones", s.token).Json();
+  ASSERT_EQ(zones.size(), 1u);
+  EXPECT_EQ(zones[0]["id"], "gate");
+  const json alert = WaitForAlert(client, s.token, "gate", 15);
+  ASSERT_FALSE(alert.is_null()) << serve.err;
+  EXPECT_EQ(alert["kind"], "zone_entry");
+  EXPECT_LT(alert["t"].get<double>(), 6.0);
+  for (const auto& a : client.Get("/api/v1/alerts", s.token).Json()) {
+    EXPECT_EQ(a["kind"], "zone_entry") << "the other rules are off";
+  }
+  // The stored track point at the alert's time is inside the gate.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // > one store flush
+  const double t = alert["t"].get<double>();
+  const auto point = client.Get("/api/v1/tracks/history?from=" + std::to_string(t - 1e-4) +
+                                    "&to=" + std::to_string(t + 1e-4) +
+                                    "&id=" + std::to_string(alert["track_id"].get<int>()),
+                                s.token);
+  ASSERT_EQ(point.status, 200);
+  ASSERT_FALSE(point.Json().empty()) << point.body;
+  const auto p = point.Json()[0]["position"];
+  EXPECT_GE(p[0].get<double>(), -15);
+  EXPECT_LE(p[0].get<double>(), 5);
+  EXPECT_GE(p[1].get<double>(), -30);
+  EXPECT_LE(p[1].get<double>(), 0);
+  EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
+}
+
+TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
+  const auto dir = FreshDir("serve_bad_site");
+  const std::string db = (dir / "sky.db").string();
+  const std::string rig = Write(dir / "rig.json", R"({"version": 1, "cameras": [
+    {"id": "cam1", "model": "pinhole", "width": 640, "height": 480,
+     "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240},
+     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})");
+  Write(dir / "cam1.mp4", "not really a video, but a file");
+  const std::string zone =
+      R"({"id": "z", "type": "cylinder", "center": [0, 0], "radius": 5, "z_min": 0, "z_max": 9})";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"source": {"type": "demo"},)", "invalid JSON"},
+      {R"({"source": {"type": "demo"}, "zonez": []})", "zonez: unknown key"},
+      {R"({"zones": []})", "missing required key 'source'"},
+      {R"({"source": {"type": "webcam"}})", "source.type: expected \"demo\", \"video\""},
+      {R"({"source": {"type": "demo"}, "rig": "rig.json"})", "rig: the demo source"},
+      {R"({"source": {"type": "demo"}, "zones": [)" + zone + "," + zone + "]}",
+       "zones[1].id: duplicate zone id"},
+      {R"({"source": {"type": "demo"}, "zones": [{"id": "z", "type": "cylinder",
+           "center": [0, 0], "radius": -5, "z_min": 0, "z_max": 9}]})",
+       "zones[0]: zone 'z': radius must be > 0"},
+      {R"({"source": {"type": "demo"}, "alerts": {"loiter_s": -1}})", "alerts.loiter_s"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}})",
+       "missing required key 'rig'"},
+      {R"({"source": {"type": "video", "videos": {}}, "rig": "rig.json"})",
+       "source.videos: no entry for camera cam1"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4", "cam9": "x.mp4"}},
+           "rig": "rig.json"})",
+       "source.videos.cam9: not a camera of the rig"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "gone.mp4"}}, "rig": "rig.json"})",
+       "source.videos.cam1: no such file"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": "none.json"})",
+       "rig: cannot read"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": {"cameras": 1}})",
+       "cameras"},
+      // Valid, but the engine for recorded videos is not wired into serve yet.
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": "rig.json"})",
+       "source \"video\" is valid but not runnable by serve yet"},
+  };
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::string config = Write(dir / ("site" + std::to_string(i++) + ".json"), text);
+    const auto [status, err] = RunToExit({"serve", "--config", config, "--db", db});
+    EXPECT_EQ(status, 2) << text << "\n" << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find(expected), std::string::npos) << "expected '" << expected << "' in " << err;
+    EXPECT_NE(err.find(config), std::string::npos) << "the file is named: " << err;
+  }
+  EXPECT_FALSE(fs::exists(db)) << "a bad config is refused before the database is opened";
+}
+
+// The newest track point time and the point count in a database file, read
+// with SQLite directly; and its integrity check.
+struct DbState {
+  double max_t = -1;
+  std::int64_t points = 0;
+  std::string integrity;
+};
+
+DbState ReadDb(const std::string& path) {
+  DbState state;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return state;
+  }
+  const auto query = [&](const char* sql, auto&& row) {
+    sqlite3_stmt* stmt = nullptr;
+    sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr);
+    while (stmt != nullptr && sqlite3_step(stmt) == SQLITE_ROW) row(stmt);
+    sqlite3_finalize(stmt);
+  };
+  query("SELECT COUNT(*), MAX(t) FROM track_points", [&](sqlite3_stmt* s) {
+    state.points = sqlite3_column_int64(s, 0);
+    state.max_t = sqlite3_column_double(s, 1);
+  });
+  query("PRAGMA integrity_check", [&](sqlite3_stmt* s) {
+    state.integrity += reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  });
+  sqlite3_close(db);
+  return state;
+}
+
+TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
+  const auto dir = FreshDir("serve_kill9");
+  const std::string db = (dir / "sky.db").string();
+  double live_t = 0;
+  std::int64_t stored_before = 0;
+  std::int64_t alerts_before = 0;
+  {
+    ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+    const Started s = WaitUntilServing(serve, db);
+    HttpClient client(s.port);
+    // Let it store a few seconds of tracks, then kill it mid-stream.
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          const auto h = client.Get("/api/v1/health").Json();
+          return h.contains("store") && h["store"]["written_points"].get<std::int64_t>() > 200;
+        },
+        std::chrono::seconds(15)))
+        << serve.err;
+    alerts_before = static_cast<std::int64_t>(client.Get("/api/v1/alerts", s.token).Json().size());
+    stored_before =
+        client.Get("/api/v1/health").Json()["store"]["written_points"].get<std::int64_t>();
+    for (const auto& track : client.Get("/api/v1/tracks", s.token).Json()) {
+      live_t = std::max(live_t, track["t"].get<double>());
+    }
+    ::kill(serve.pid, SIGKILL);
+    int status = 0;
+    ::waitpid(serve.pid, &status, 0);
+    serve.pid = -1;
+    ASSERT_TRUE(WIFSIGNALED(status));
+  }
+  const DbState after_kill = ReadDb(db);
+  EXPECT_EQ(after_kill.integrity, "ok");
+  EXPECT_GE(after_kill.points, stored_before);
+  // Points are committed every 0.2 s: at most the last second is missing.
+  EXPECT_GE(after_kill.max_t, live_t - 1.0) << "live " << live_t;
+  std::cout << "kill -9: " << after_kill.points << " points stored, newest t " << after_kill.max_t
+            << " s, newest live t " << live_t << " s\n";
+
+  // The restarted server opens the file, keeps the token, serves the history.
+  ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+  const Started s = WaitUntilServing(serve, db);
+  HttpClient client(s.port);
+  const auto history = client.Get("/api/v1/tracks/history?from=0&to=1e9", s.token);
+  ASSERT_EQ(history.status, 200) << serve.err;
+  EXPECT_GE(static_cast<std::int64_t>(history.Json().size()), after_kill.points);
+  EXPECT_GE(static_cast<std::int64_t>(client.Get("/api/v1/alerts", s.token).Json().size()),
+            alerts_before);
+  EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
+  EXPECT_EQ(ReadDb(db).integrity, "ok");
+}
+
+}  // namespace
+}  // namespace skywatch::server::testing
