@@ -38,10 +38,6 @@ const CHROMIUM_ARGS = [
   "--disable-component-update",
   "--disable-sync",
 ];
-// Routes the console asks for that a server may not have yet: their 404 is
-// logged by Chromium as a console error, but it is not a console bug. Each
-// such message is printed as a note. (GET /api/v1/zones: docs/console.md.)
-const OPTIONAL_ROUTES = [/\/api\/v1\/zones(\?|$)/];
 
 function parseArgs(argv) {
   const o = {
@@ -168,8 +164,7 @@ async function main() {
       if (msg.type() !== "error") return;
       const where = msg.location()?.url ?? "";
       const text = `${msg.text()}${where ? ` (${where})` : ""}`.replace(/access_token=[^&'"\s]+/g, "access_token=<token>");
-      if (/Failed to load resource/.test(msg.text()) && OPTIONAL_ROUTES.some((r) => r.test(where))) notes.push(text);
-      else if (wrongToken && /status of 401/.test(msg.text())) notes.push(`wrong token: ${text}`);
+      if (wrongToken && /status of 401/.test(msg.text())) notes.push(`wrong token: ${text}`);
       else if (outage && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(msg.text())) notes.push(`during the outage: ${text}`);
       else errors.push(text);
     });

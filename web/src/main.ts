@@ -286,6 +286,10 @@ class Console {
       case "candidates":
         this.cameraPanels.setCandidates(env.data.cameras);
         break;
+      case "zones":
+        this.zones = env.data; // every stored zone: an empty list means none
+        this.dirty = true;
+        break;
       case "unknown":
         break; // newer server: ignore what we do not know
       case "invalid":

@@ -34,6 +34,26 @@ describe("parseEnvelope", () => {
     expect(acked.type === "alert" && acked.data.acknowledged_at).toBe(1700000000.5);
   });
 
+  it("parses a zones message as Hub::BroadcastZones sends it", () => {
+    const e = parseEnvelope(
+      JSON.stringify({
+        type: "zones",
+        zones: [
+          { id: "tower", type: "cylinder", center: [5, -17.5], radius: 8, z_min: 0, z_max: 80 },
+          { id: "field", type: "prism", polygon: [[0, 0], [10, 0], [10, 10]], z_min: 0, z_max: 60 },
+        ],
+      }),
+    );
+    expect(e.type).toBe("zones");
+    if (e.type !== "zones") return;
+    expect(e.data).toEqual([
+      { id: "tower", type: "cylinder", center: [5, -17.5], radius: 8, zMin: 0, zMax: 80 },
+      { id: "field", type: "prism", polygon: [[0, 0], [10, 0], [10, 10]], zMin: 0, zMax: 60 },
+    ]);
+    expect(parseEnvelope('{"type":"zones","zones":[]}')).toEqual({ type: "zones", data: [] });
+    expect(parseEnvelope('{"type":"zones"}').type).toBe("invalid");
+  });
+
   it("parses health as Hub::Health builds it", () => {
     const e = parseEnvelope(
       JSON.stringify({
@@ -79,7 +99,7 @@ describe("parseEnvelope", () => {
   });
 
   it("reports unknown types and invalid messages without throwing", () => {
-    expect(parseEnvelope('{"type":"zones","zones":[]}')).toEqual({ type: "unknown", messageType: "zones" });
+    expect(parseEnvelope('{"type":"weather","rain":1}')).toEqual({ type: "unknown", messageType: "weather" });
     expect(parseEnvelope("not json").type).toBe("invalid");
     expect(parseEnvelope("[1,2]").type).toBe("invalid");
     expect(parseEnvelope('{"no":"type"}').type).toBe("invalid");

@@ -4,6 +4,7 @@
 //
 // Shapes follow ../shared/spec/interfaces.md ("HTTP API") and the server's
 // server/event_json.cc / server/hub.cc.
+import { parseZones, type Zone } from "./zones";
 
 export type Vec3 = [number, number, number];
 
@@ -95,6 +96,7 @@ export type Envelope =
   | { type: "health"; data: Health }
   | { type: "calibration"; data: Calibration }
   | { type: "candidates"; data: CandidatesFrame }
+  | { type: "zones"; data: Zone[] }
   | { type: "unknown"; messageType: string }
   | { type: "invalid"; error: string };
 
@@ -249,6 +251,9 @@ export function parseEnvelope(text: string): Envelope {
         return { type: "calibration", data: parseCalibration(v) };
       case "candidates":
         return { type: "candidates", data: parseCandidates(v) };
+      case "zones": // sent after every zone edit (docs/server.md)
+        if (!Array.isArray(v.zones)) throw new ParseError("zones: 'zones' must be an array");
+        return { type: "zones", data: parseZones(v) };
       default:
         return { type: "unknown", messageType: v.type };
     }

@@ -1,0 +1,51 @@
+# The web console's tests, run by ctest like every other test (docs/console.md
+# "Tests in CI"): its Vitest unit tests, a type-checked production build into
+# the build tree, and the browser end-to-end test against a real
+# `skywatch serve` in Debian's Chromium (playwright-core).
+#
+# They need Node.js, web/node_modules and /usr/bin/chromium:
+# deploy/install-web-deps.sh installs them, and deploy/test.sh (CI) runs it
+# and configures with -DSKYWATCH_WEB_TESTS=ON, so a missing piece fails CI
+# instead of skipping. A developer build without npm leaves them out.
+find_program(SKYWATCH_NPM npm)
+find_program(SKYWATCH_NODE node)
+set(web_tests_default OFF)
+if(SKYWATCH_NPM AND SKYWATCH_NODE AND EXISTS ${SKYWATCH_SOURCE_ROOT}/web/node_modules)
+  set(web_tests_default ON)
+endif()
+option(SKYWATCH_WEB_TESTS "Run the web console's unit and browser tests with ctest"
+       ${web_tests_default})
+if(NOT SKYWATCH_WEB_TESTS OR NOT SKYWATCH_BUILD_TESTS)
+  return()
+endif()
+if(NOT SKYWATCH_NPM OR NOT SKYWATCH_NODE)
+  message(FATAL_ERROR "SKYWATCH_WEB_TESTS=ON needs node and npm (deploy/install-web-deps.sh)")
+endif()
+
+set(web_dir ${SKYWATCH_SOURCE_ROOT}/web)
+set(web_dist ${CMAKE_BINARY_DIR}/web-dist)
+
+add_test(NAME console_unit_tests COMMAND ${SKYWATCH_NPM} test --silent
+         WORKING_DIRECTORY ${web_dir})
+set_tests_properties(console_unit_tests PROPERTIES TIMEOUT 300)
+
+# Type check + Vite build into the build tree (the source tree's web/dist is
+# the developer's), shared by the e2e test through a fixture.
+add_test(NAME console_typecheck COMMAND ${SKYWATCH_NPM} exec --no -- tsc --noEmit
+         WORKING_DIRECTORY ${web_dir})
+add_test(NAME console_bundle
+         COMMAND ${SKYWATCH_NPM} exec --no -- vite build --outDir ${web_dist} --emptyOutDir
+                 --logLevel warn
+         WORKING_DIRECTORY ${web_dir})
+set_tests_properties(console_typecheck PROPERTIES TIMEOUT 300)
+set_tests_properties(console_bundle PROPERTIES TIMEOUT 300 FIXTURES_SETUP console_dist)
+
+# The browser test: serial, so the 15 s "tracks shown" bound is not measured
+# against a machine busy with the other tests.
+add_test(NAME console_e2e
+         COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/console_e2e.mjs
+                 --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
+                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts
+         WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
+set_tests_properties(console_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED console_dist)
