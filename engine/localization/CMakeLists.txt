@@ -6,7 +6,7 @@ skywatch_library(localization_testing
   SOURCES testing/synthetic_scene.cc
   DEPS skywatch::localization)
 skywatch_test(localization_test
-  SOURCES localizer_test.cc
+  SOURCES localizer_test.cc frame_candidates_test.cc
   DEPS skywatch::localization_testing)
 skywatch_benchmark(localization_benchmark
   SOURCES localizer_benchmark.cc

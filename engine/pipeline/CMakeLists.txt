@@ -26,3 +26,6 @@ skywatch_library(surveillance
   SOURCES surveillance_pipeline.cc simulated_cameras.cc
   DEPS skywatch::pipeline skywatch::detection skywatch::localization skywatch::tracking
        skywatch::sim)
+skywatch_test(surveillance_pipeline_test
+  SOURCES surveillance_pipeline_test.cc
+  DEPS skywatch::surveillance)

@@ -7,7 +7,9 @@
 //                whether it keeps up, drops, frame -> track event latency.
 // Prints one JSON object (docs/pipeline.md, "Measured").
 #include <stdlib.h>
+#include <sys/resource.h>
 
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -51,6 +53,15 @@ sim::Scenario BenchScenario(const BenchOptions& o) {
   return sim::ScenarioFromJson(preset.dump(), "bench scenario");
 }
 
+// CPU seconds of the whole process so far (every thread): the load-independent
+// cost, next to wall-clock rates that depend on what else the machine runs.
+double ProcessCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 json Ms(const TimingSummary& t) { return {{"mean_ms", t.mean_ms}, {"p99_ms", t.p99_ms}}; }
 
 json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
@@ -85,13 +96,17 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
       rig, frames.Sources(o.frames, realtime ? o.rate_hz : 0), options,
       [&](SurveillanceResult& r) { tracks += static_cast<std::int64_t>(r.update.tracks.size()); });
   const TimeNs t0 = SteadyNowNs();
+  const double cpu0 = ProcessCpuSeconds();
   pipeline.Start();
   pipeline.Wait();
   const double wall_s = static_cast<double>(SteadyNowNs() - t0) * 1e-9;
+  const double cpu_s = ProcessCpuSeconds() - cpu0;
   if (const std::string error = pipeline.FirstStageError(); !error.empty())
     throw std::runtime_error("bench: " + error);
   json out = RunJson(pipeline.Stats(), wall_s, tracks);
   out["wall_s"] = wall_s;
+  out["cpu_s"] = cpu_s;
+  out["cpu_ms_per_set"] = 1e3 * cpu_s / std::max<std::int64_t>(1, pipeline.Stats().frame_sets);
   if (realtime) out["rate_hz"] = o.rate_hz;
   return out;
 }

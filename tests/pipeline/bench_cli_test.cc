@@ -1,0 +1,65 @@
+// `skywatch bench`: the JSON it prints has the documented shape and values
+// that agree with what was asked (not the speed: that is measured by hand,
+// docs/pipeline.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "tests/testing/run_command.h"
+
+namespace skywatch {
+namespace {
+
+TEST(BenchCli, PrintsOneJsonObjectWithStagesRatesAndLatency) {
+  const auto r = testing::RunSkywatch({"bench", "--cameras", "3", "--size", "256", "--frames", "40",
+                                       "--rendered", "8", "--rate", "40"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cameras"], 3);
+  EXPECT_EQ(j["size"], 256);
+  EXPECT_EQ(j["rendered_sets"], 8);
+  // Throughput run: every set processed, complete, nothing dropped.
+  const auto& t = j["throughput"];
+  EXPECT_EQ(t["frame_sets"], 40);
+  EXPECT_EQ(t["complete_sets"], 40);
+  EXPECT_EQ(t["dropped_sets"], 0);
+  EXPECT_GT(j["frame_sets_per_s"].get<double>(), 0.0);
+  std::set<std::string> stages;
+  for (const auto& s : j["stages"]) {
+    stages.insert(s["stage"].get<std::string>());
+    EXPECT_GE(s["p99_ms"].get<double>(), 0.0) << s;
+    EXPECT_GE(s["mean_ms"].get<double>(), 0.0) << s;
+    EXPECT_LT(s["mean_ms"].get<double>(), 10000.0) << s;
+  }
+  for (const char* name :
+       {"capture[cam1]", "detect[cam1]", "detect[cam3]", "fusion", "localize", "track", "sink"})
+    EXPECT_TRUE(stages.count(name)) << name << " missing in " << j["stages"];
+  for (const auto& s : j["stages"]) {
+    if (s["stage"].get<std::string>().rfind("detect[", 0) == 0) {
+      EXPECT_EQ(s["items"], 40) << s;
+    }
+  }
+  // Real-time run: paced, so it cannot be faster than the rate; every set
+  // is delivered or counted as dropped.
+  const auto& rt = j["realtime"];
+  EXPECT_EQ(rt["rate_hz"], 40.0);
+  EXPECT_LE(rt["frame_sets_per_s"].get<double>(), 40.0 * 1.1);
+  EXPECT_EQ(rt["frame_sets"].get<int>() + rt["dropped_sets"].get<int>(), 40);
+  EXPECT_GT(j["latency_p99_ms"].get<double>(), 0.0);
+  EXPECT_GE(rt["latency_ms"]["p99_ms"].get<double>(), rt["latency_ms"]["mean_ms"].get<double>());
+  EXPECT_GE(j["drops"].get<int>(), 0);
+}
+
+TEST(BenchCli, BadValuesExitTwo) {
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"bench", "--cameras", "0"}, {"bench", "--size", "8"}, {"bench", "--frames", "0"}}) {
+    const auto r = testing::RunSkywatch(args);
+    EXPECT_EQ(r.exit_code, 2) << args[1];
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace skywatch
