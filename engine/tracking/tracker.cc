@@ -74,6 +74,8 @@ void TrackerOptions::Check() const {
   Require(std::isfinite(static_chi2) && static_chi2 > 0, p + "static_chi2 must be > 0");
   Require(static_consistency_probability > 0 && static_consistency_probability < 1,
           p + "static_consistency_probability must be in (0, 1)");
+  Require(std::isfinite(static_min_scatter_ratio) && static_min_scatter_ratio >= 1,
+          p + "static_min_scatter_ratio must be >= 1");
   Require(std::isfinite(static_window_s) && static_window_s > 0, p + "static_window_s must be > 0");
   Require(std::isfinite(ambiguity_margin) && ambiguity_margin >= 0,
           p + "ambiguity_margin must be >= 0");
@@ -441,8 +443,9 @@ bool Tracker::Moved(Track* t, const Eigen::Vector3d& z, const Eigen::Matrix3d& R
   const double chi2 =
       t->scatter_quadratic -
       t->scatter_weighted_sum.dot(t->scatter_information.ldlt().solve(t->scatter_weighted_sum));
-  return chi2 >
-         ChiSquareQuantile(options_.static_consistency_probability, 3 * (t->scatter_count - 1));
+  const int dof = 3 * (t->scatter_count - 1);
+  return chi2 > options_.static_min_scatter_ratio * dof &&
+         chi2 > ChiSquareQuantile(options_.static_consistency_probability, dof);
 }
 
 TrackState Tracker::Report(const Track& t) const {

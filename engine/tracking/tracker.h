@@ -53,8 +53,8 @@ struct TrackerOptions {
   // Life cycle: confirmed after confirm_hits updates within the last
   // confirm_window frames; a confirmed track coasts without points for up to
   // max_coast_s and is reported while coasting for up to report_coast_s.
-  int confirm_hits = 4;
-  int confirm_window = 5;
+  int confirm_hits = 8;
+  int confirm_window = 10;
   double max_coast_s = 1.5;
   double report_coast_s = 0.5;
   // A tentative track is dropped after this long without a point.
@@ -77,13 +77,16 @@ struct TrackerOptions {
   // significant (static_chi2, 3 dof), or (b) the scatter of its points
   // around their weighted mean, over at most static_window_s, is
   // inconsistent with their covariances (chi-square with 3 (n-1) dof above
-  // its static_consistency_probability quantile): a hovering drone wanders,
-  // a fixed light does not. Once moved, a track is never a ghost again (a
-  // drone that flies in and hovers stays confirmed).
+  // its static_consistency_probability quantile, and above
+  // static_min_scatter_ratio times its dof, a margin for a localiser that
+  // understates its noise): a hovering drone wanders, a fixed light does
+  // not. Once moved, a track is never a ghost again (a drone that flies in
+  // and hovers stays confirmed).
   bool suppress_static = true;
   double static_radius_m = 1.0;
   double static_chi2 = 16.27;
   double static_consistency_probability = 0.999999;
+  double static_min_scatter_ratio = 3.0;
   double static_window_s = 3.0;
 
   // Initial velocity sigma per axis = factor * class max speed.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <random>
@@ -213,6 +214,7 @@ TEST(Tracker, HoveringDroneSeenFromBirthIsConfirmedOnceItWanders) {
       EXPECT_EQ(out.size(), 1u) << "t = " << t;
     }
   }
+  std::cout << "hovering from birth: confirmed after " << confirmed_at << " s\n";
   EXPECT_GE(confirmed_at, 0.0);
   EXPECT_LT(confirmed_at, 3.0);  // before it could be classified static
   EXPECT_EQ(tracker.stats().static_ghosts, 0);
@@ -232,6 +234,17 @@ TEST(Tracker, StaticFalsePointFromBirthIsSuppressedForAMinute) {
     EXPECT_EQ(tracker.stats().static_ghosts, 1) << sigma;
     EXPECT_EQ(tracker.stats().tracks_started, 1) << sigma;
   }
+  // Also when the localiser understates the light's noise by 30 %.
+  Tracker tracker;
+  std::mt19937_64 rng(14);
+  std::normal_distribution<double> n(0.0, 0.13);
+  const Eigen::Vector3d lamp(-20.0, 40.0, 8.0);
+  for (int f = 0; f < 60 * kFps; ++f) {
+    const auto out = tracker.Update(f, FrameTime(f),
+                                    {Point(lamp + Eigen::Vector3d(n(rng), n(rng), n(rng)), 0.1)});
+    ASSERT_TRUE(out.empty()) << "understated noise, frame " << f;
+  }
+  EXPECT_EQ(tracker.stats().static_ghosts, 1);
 }
 
 TEST(Tracker, TooFastTargetIsAFalseTarget) {
