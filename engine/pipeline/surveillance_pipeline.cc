@@ -140,8 +140,10 @@ SurveillanceResult SurveillancePipeline::Fuse(const DetectedSet<CameraDetections
     }
   }
   const TimeNs t0 = SteadyNowNs();
+  // Track-aided association: the confirmed tracks predicted to this set.
   result.points = localizer_.Localize(
-      MakeFrameCandidates(result.frame, result.time, rig_, result.detections, "detections"));
+      MakeFrameCandidates(result.frame, result.time, rig_, result.detections, "detections"),
+      ToPredictedTargets(tracker_.Predict(result.time)));
   const TimeNs t1 = SteadyNowNs();
   result.tracks = tracker_.Update(result.frame, result.time, result.points);
   const TimeNs t2 = SteadyNowNs();

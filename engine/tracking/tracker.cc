@@ -468,6 +468,14 @@ TrackState Tracker::Report(const Track& t) const {
   return s;
 }
 
+std::vector<PredictedTarget> ToPredictedTargets(const std::vector<TrackPrediction>& predictions) {
+  std::vector<PredictedTarget> targets;
+  targets.reserve(predictions.size());
+  for (const TrackPrediction& p : predictions)
+    targets.push_back({p.position, p.position_covariance});
+  return targets;
+}
+
 std::vector<TrackPrediction> Tracker::Predict(TimeNs time) const {
   std::vector<TrackPrediction> out;
   for (const Track& t : tracks_) {

@@ -20,6 +20,7 @@
 #include "engine/core/types.h"
 #include "engine/geometry/assignment.h"
 #include "engine/localization/localized_point.h"
+#include "engine/localization/predicted_target.h"
 #include "engine/tracking/motion_model.h"
 
 namespace skywatch {
@@ -133,6 +134,12 @@ struct TrackPrediction {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // incl. process noise
 };
+
+// Predictions as the localiser's hints for track-aided association
+// (Localizer::Localize(candidates, predictions), docs/tracking.md): every
+// producer of 3D tracks calls `Localize(set, ToPredictedTargets(
+// tracker.Predict(set.time)))` before `tracker.Update(...)`.
+std::vector<PredictedTarget> ToPredictedTargets(const std::vector<TrackPrediction>& predictions);
 
 struct TrackerStats {
   std::int64_t frames = 0;

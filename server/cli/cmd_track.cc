@@ -65,25 +65,6 @@ LocalizerOptions MakeLocalizerOptions(const TrackOptions& o) {
   return options;
 }
 
-// Tracking: the per-frame points, in time order, through the multi-target
-// tracker; confirmed (and briefly coasting) tracks only.
-std::vector<TrackRow> TrackPoints(
-    const std::vector<std::pair<FrameCandidates, std::vector<LocalizedPoint>>>& points_per_frame,
-    const std::string& observations_path) {
-  std::vector<TrackRow> rows;
-  Tracker tracker;
-  for (const auto& [set, points] : points_per_frame) {
-    try {
-      for (const TrackState& s : tracker.Update(set.frame, set.time, points))
-        rows.push_back(ToTrackRow(s));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(observations_path + ": frame " + std::to_string(set.frame) + ": " +
-                       e.what());
-    }
-  }
-  return rows;
-}
-
 Rig ReadCalibratedRig(const std::string& path) {
   Rig rig = ReadRig(path);
   for (const RigCamera& cam : rig.cameras) {
@@ -113,17 +94,25 @@ int RunObservations(const TrackOptions& o) {
   const std::vector<Observation2d> rows = ReadObservations(o.observations, &rig);
   const std::vector<FrameCandidates> frames = GroupByFrame(rows, rig, o.observations);
 
-  // Association + localisation: one call per frame set.
+  // Association + localisation (aided by the tracks predicted to the set),
+  // then tracking: one frame set at a time, in time order. Confirmed (and
+  // briefly coasting) tracks only.
   const Localizer localizer(rig, options);
-  std::vector<std::pair<FrameCandidates, std::vector<LocalizedPoint>>> points_per_frame;
+  Tracker tracker;
   std::vector<PointRow> point_rows;
+  std::vector<TrackRow> track_rows;
   for (const FrameCandidates& set : frames) {
-    std::vector<LocalizedPoint> points = localizer.Localize(set);
+    const std::vector<LocalizedPoint> points =
+        localizer.Localize(set, ToPredictedTargets(tracker.Predict(set.time)));
     for (const LocalizedPoint& p : points) point_rows.push_back(ToPointRow(p));
-    points_per_frame.emplace_back(set, std::move(points));
+    try {
+      for (const TrackState& s : tracker.Update(set.frame, set.time, points))
+        track_rows.push_back(ToTrackRow(s));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(o.observations + ": frame " + std::to_string(set.frame) + ": " + e.what());
+    }
   }
 
-  const std::vector<TrackRow> track_rows = TrackPoints(points_per_frame, o.observations);
   if (!o.points_out.empty()) WritePoints(o.points_out, point_rows);
   WriteTracks(o.out, track_rows);
   return kExitOk;

@@ -44,11 +44,9 @@ SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t se
   double point_sq = 0.0;
   result.min_separation_m = std::numeric_limits<double>::infinity();
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    std::vector<PredictedTarget> predicted;
-    if (options.track_aided) {
-      for (const TrackPrediction& p : tracker.Predict(frames[f].time))
-        predicted.push_back({p.position, p.position_covariance});
-    }
+    const std::vector<PredictedTarget> predicted =
+        options.track_aided ? ToPredictedTargets(tracker.Predict(frames[f].time))
+                            : std::vector<PredictedTarget>{};
     const auto points = localizer.Localize(frames[f], predicted);
     for (const LocalizedPoint& p : points) {
       ++result.points;
