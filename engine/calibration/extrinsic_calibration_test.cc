@@ -132,6 +132,8 @@ Errors ExpectCalibrates(int num_cameras, std::uint64_t seed, double max_rot_deg,
 TEST(ExtrinsicCalibration, TwoCamerasWithinAcceptance) { ExpectCalibrates(2, 11, 0.02, 0.003); }
 TEST(ExtrinsicCalibration, ThreeCamerasWithinAcceptance) { ExpectCalibrates(3, 12, 0.02, 0.003); }
 TEST(ExtrinsicCalibration, FourCamerasWithinAcceptance) { ExpectCalibrates(4, 13, 0.02, 0.003); }
+// The upper end of the supported array size (2 to 8 cameras).
+TEST(ExtrinsicCalibration, EightCamerasWithinAcceptance) { ExpectCalibrates(8, 14, 0.02, 0.003); }
 
 // 20 seeded reruns (new flight, outliers and RANSAC seed each time) must all
 // converge to the acceptance tolerances.
