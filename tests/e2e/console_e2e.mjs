@@ -212,8 +212,12 @@ async function main() {
       // rows are live (10+ updates a second): a click must still select
       const row = confirmed.first();
       const id = await row.getAttribute("data-track-id");
-      await row.click({ timeout: 5000 });
-      const selected = await page.locator(`#track-list tbody tr[data-track-id="${id}"].selected`).count();
+      // click this row by id: `first()` re-resolves and may be another row by then
+      await page.locator(`#track-list tbody tr[data-track-id="${id}"]`).click({ timeout: 5000 });
+      // the console applies the selection at its next render (animation frame)
+      const selectedRow = page.locator(`#track-list tbody tr[data-track-id="${id}"].selected`);
+      await selectedRow.waitFor({ timeout: 3000 }).catch(() => {});
+      const selected = await selectedRow.count();
       check("clicking a track row selects it", selected === 1, `track ${id}`);
     }
     const connState = await page.getAttribute("#conn-state", "data-state");
@@ -227,7 +231,9 @@ async function main() {
       await ackButton.waitFor({ state: "visible", timeout: o.alertTimeout * 1000 });
       const item = ackButton.locator("xpath=ancestor::div[contains(@class,'alert')][1]");
       const id = await item.getAttribute("data-alert-id");
-      await ackButton.click();
+      // The list re-renders as alerts arrive (newest unacknowledged first), so
+      // click the button of this alert, not whatever is first by then.
+      await page.locator(`.alert[data-alert-id="${id}"] button.ack`).click({ timeout: 5000 });
       await page.locator(`.alert[data-alert-id="${id}"][data-acknowledged="true"]`).waitFor({ timeout: 5000 });
       const r = await fetch(`${server.url}/api/v1/alerts`, { headers: { Authorization: `Bearer ${server.token}` } });
       const list = await r.json();
