@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "engine/core/observation.h"
 #include "engine/detection/regions.h"
 #include "engine/detection/temporal_filter.h"
 #include "engine/detection/vibe.h"
@@ -22,6 +23,22 @@ struct Candidate {
   int area = 0;         // foreground pixels
   double score = 0;     // local contrast: signal / local background noise
 };
+
+// A candidate of camera `camera` at frame `frame` (time t, seconds) as a row
+// of the observation format (spec: frame,t,camera,x,y,w,h,score).
+inline Observation2d ToObservation(const Candidate& c, FrameIndex frame, double t,
+                                   const CameraId& camera) {
+  Observation2d o;
+  o.frame = frame;
+  o.t = t;
+  o.camera = camera;
+  o.x = c.x;
+  o.y = c.y;
+  o.w = c.w;
+  o.h = c.h;
+  o.score = c.score;
+  return o;
+}
 
 enum class ColourMode {
   kAuto,    // colour model only when the first frame really has colour

@@ -97,18 +97,8 @@ std::vector<Observation2d> DetectVideo(const std::string& video_path, const Came
     ++local.frames_decoded;
     const double t =
         fps > 0 ? static_cast<double>(index) / fps : capture.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
-    for (const Candidate& c : detector.Process(frame)) {
-      Observation2d o;
-      o.frame = index;
-      o.t = t;
-      o.camera = camera;
-      o.x = c.x;
-      o.y = c.y;
-      o.w = c.w;
-      o.h = c.h;
-      o.score = c.score;
-      rows.push_back(o);
-    }
+    for (const Candidate& c : detector.Process(frame))
+      rows.push_back(ToObservation(c, index, t, camera));
   }
   if (local.frames_decoded == 0) {
     throw InputError(video_path + ": no decodable frame (corrupt or empty video)");

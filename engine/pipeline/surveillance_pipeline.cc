@@ -55,18 +55,8 @@ CameraDetections ToObservations(FrameIndex frame, TimeNs time, const CameraId& c
                                 const std::vector<Candidate>& candidates) {
   CameraDetections rows;
   rows.reserve(candidates.size());
-  for (const Candidate& c : candidates) {
-    Observation2d row;
-    row.frame = frame;
-    row.t = NsToSeconds(time);
-    row.camera = camera_id;
-    row.x = c.x;
-    row.y = c.y;
-    row.w = c.w;
-    row.h = c.h;
-    row.score = c.score;
-    rows.push_back(std::move(row));
-  }
+  for (const Candidate& c : candidates)
+    rows.push_back(ToObservation(c, frame, NsToSeconds(time), camera_id));
   return rows;
 }
 
