@@ -14,5 +14,5 @@ target_compile_definitions(server_test PRIVATE
 find_package(SQLite3 REQUIRED)
 skywatch_test(serve_test
   SOURCES serve_test.cc serve_site_test.cc
-  DEPS skywatch_server_testing skywatch::server SQLite::SQLite3)
+  DEPS skywatch_server_testing skywatch_testing skywatch::server SQLite::SQLite3)
 add_dependencies(serve_test skywatch)

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/testing/run_command.h"
+
 namespace skywatch::server::testing {
 
 struct ServeProcess {
@@ -27,14 +29,7 @@ struct ServeProcess {
       ::dup2(pipe_fds[1], 2);
       ::close(pipe_fds[0]);
       ::unsetenv("SKYWATCH_ADMIN_TOKEN");
-      std::vector<char*> argv;
-      std::string binary = SKYWATCH_BINARY;
-      argv.push_back(binary.data());
-      std::vector<std::string> copy = args;
-      for (auto& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(binary.c_str(), argv.data());
-      ::_exit(127);
+      skywatch::testing::ExecSkywatch(args);
     }
     ::close(pipe_fds[1]);
     err_fd = pipe_fds[0];

@@ -30,6 +30,17 @@ std::string MakeTempDir(const std::string& prefix) {
   return dir.string();
 }
 
+void ExecSkywatch(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string bin = SKYWATCH_BINARY;
+  argv.push_back(bin.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(bin.c_str(), argv.data());
+  ::_exit(127);
+}
+
 CommandResult RunSkywatch(const std::vector<std::string>& args) {
   const std::string dir = MakeTempDir("skywatch_cmd");
   const std::string out_path = dir + "/out", err_path = dir + "/err";
@@ -40,14 +51,7 @@ CommandResult RunSkywatch(const std::vector<std::string>& args) {
     const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(out, 1);
     ::dup2(err, 2);
-    std::vector<char*> argv;
-    std::string bin = SKYWATCH_BINARY;
-    argv.push_back(bin.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
+    ExecSkywatch(args);
   }
   int status = 0;
   ::waitpid(pid, &status, 0);

@@ -15,6 +15,10 @@ struct CommandResult {
 // is passed as is).
 CommandResult RunSkywatch(const std::vector<std::string>& args);
 
+// In a forked child: replaces the process with `skywatch args...` (the
+// build's binary); exits 127 if exec fails. Never returns.
+[[noreturn]] void ExecSkywatch(const std::vector<std::string>& args);
+
 // A fresh empty folder under the system temp dir, removed by the caller.
 std::string MakeTempDir(const std::string& prefix);
 
