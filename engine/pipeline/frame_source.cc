@@ -62,7 +62,9 @@ CallbackSource::CallbackSource(GrabFn grab, CallbackSourceOptions options, HookF
 
 void CallbackSource::Open() {
   if (on_open_) on_open_();
-  pacer_.Reset();
+  // The pacing schedule survives a re-open: a camera that was down for a
+  // while resumes at its rate, it does not burst through the frames of its
+  // outage (which ran it ahead of the other cameras, issue #8).
   SetOpen(true);
 }
 

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <iostream>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -118,31 +117,53 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   pipeline.Start();
   pipeline.Wait();
 
+  // Every set is delivered; during the outage each holds exactly the three
+  // healthy cameras (a down camera never stalls or drops the others), after
+  // it all four again.
   ASSERT_EQ(results.size(), 160u);
-  std::map<FrameIndex, std::set<TrackId>> ids;
-  int with_camera_after = 0;
+  std::map<FrameIndex, std::set<TrackId>> confirmed, reported;
   for (const auto& r : results) {
-    if (r.frame >= 60 && r.frame < 80) {
-      EXPECT_FALSE(r.cameras & CameraBit(1)) << r.frame;
+    const bool outage = r.frame >= 60 && r.frame < 80;
+    EXPECT_EQ(r.cameras, outage ? CameraMask{0b1101} : CameraMask{0b1111}) << r.frame;
+    for (const auto& t : r.update.tracks) {
+      reported[r.frame].insert(t.id);
+      if (t.state == "confirmed") confirmed[r.frame].insert(t.id);
     }
-    if (r.frame >= 90 && (r.cameras & CameraBit(1))) ++with_camera_after;
-    for (const auto& t : r.update.tracks) ids[r.frame].insert(t.id);
   }
-  EXPECT_GE(with_camera_after, 65);  // of 70: it rejoined
-  // Tracks confirmed before the fault, still reported at its end: printed,
-  // not asserted. It held in a first build of this tree and failed (all
-  // tracks renewed) after engine/tracking was rebuilt with uncommitted
-  // tracking changes; to be re-checked once tracking is committed.
-  ASSERT_FALSE(ids[59].empty());
-  int kept = 0;
-  for (TrackId id : ids[59]) kept += static_cast<int>(ids[79].count(id));
-  std::cout << "tracks at frame 59: " << ids[59].size() << ", still reported at 79: " << kept
-            << "\n";
+  // Track continuity: every track confirmed before the fault is reported,
+  // with the same id, in every set of the outage, and confirmed again right
+  // after it. With three cameras a UAV is now and then seen by one camera
+  // only (a miss in another) and coasts for that set: 5 of 80 track-sets
+  // here, never before the fault; at most 1 in 5 is allowed.
+  ASSERT_EQ(confirmed[59].size(), 4u);
+  int coasting = 0;
+  for (FrameIndex k = 60; k <= 90; ++k) {
+    for (TrackId id : confirmed[59]) {
+      EXPECT_TRUE(reported[k].count(id)) << "track " << id << " lost at frame " << k;
+      if (k >= 81) {
+        EXPECT_TRUE(confirmed[k].count(id)) << "track " << id << " at frame " << k;
+      }
+      if (k < 80) coasting += confirmed[k].count(id) ? 0 : 1;
+    }
+  }
+  EXPECT_LE(coasting, 16);
+  // Counted: camera 1 marked down once, re-opened for each failing frame,
+  // missing from exactly the 20 sets of its outage; nobody's frame was late.
   const PipelineStats stats = pipeline.Stats();
-  EXPECT_GE(stats.cameras[1].faults, 1);
-  EXPECT_GE(stats.cameras[1].source_errors + stats.cameras[1].faults, 1);
-  ASSERT_GE(states.size(), 2u);
-  EXPECT_NE(std::find(states.begin(), states.end(), CameraState::kDown), states.end());
+  EXPECT_EQ(stats.cameras[1].faults, 1);
+  EXPECT_EQ(stats.cameras[1].reopen_attempts, 20);
+  EXPECT_EQ(stats.cameras[1].missing, 20);
+  EXPECT_EQ(stats.cameras[1].frames, 140);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_EQ(stats.cameras[c].late, 0) << c;
+    if (c != 1) {
+      EXPECT_EQ(stats.cameras[c].missing, 0) << c;
+    }
+  }
+  EXPECT_EQ(stats.complete_sets + stats.partial_sets, 160);
+  // Up, down at frame 60, up again (rejoined) at frame 80, ended.
+  EXPECT_EQ(states, (std::vector<CameraState>{CameraState::kUp, CameraState::kDown,
+                                              CameraState::kUp, CameraState::kEnded}));
   EXPECT_EQ(pipeline.FirstStageError(), "");
 }
 

@@ -145,6 +145,14 @@ bool Synchronizer::Ready(const OpenSet& open, TimeNs now, bool* by_deadline) con
   return false;
 }
 
+bool Synchronizer::Overflowing(const OpenSet& oldest) const {
+  if (static_cast<int>(open_.size()) > num_cameras() * options_.max_open_sets) return true;
+  for (int c = 0; c < num_cameras(); ++c) {
+    if (oldest.set.Has(c) && cameras_[c].pending > options_.max_open_sets) return true;
+  }
+  return false;
+}
+
 FrameSet Synchronizer::Emit(OpenSet open) {
   FrameSet set = std::move(open.set);
   for (int c = 0; c < num_cameras(); ++c) {
@@ -168,8 +176,13 @@ FrameSet Synchronizer::Emit(OpenSet open) {
 
 std::vector<FrameSet> Synchronizer::Poll(TimeNs now) {
   std::vector<FrameSet> out;
-  // Too many open: the oldest go first.
-  while (static_cast<int>(open_.size()) > options_.max_open_sets) {
+  // Overflow: the oldest set goes while a camera it holds has more than
+  // max_open_sets frames waiting (the cameras missing from it are that far
+  // behind), or while more sets are open than all cameras' windows together
+  // (a memory bound). Never merely because sets are open: a camera that runs
+  // ahead opens sets of its own, and forcing the oldest out for those would
+  // drop the frames the healthy cameras are still delivering (issue #8).
+  while (!open_.empty() && Overflowing(open_.front())) {
     ++counters_.overflow_sets;
     out.push_back(Emit(std::move(open_.front())));
     open_.pop_front();

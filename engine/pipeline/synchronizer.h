@@ -10,7 +10,10 @@
 //    (frames of one camera arrive in order, so it will never come);
 //  - its deadline passed: max_wait after its first frame arrived (a late or
 //    dead camera never stalls the others);
-//  - more than max_open_sets sets are open (the oldest goes).
+//  - overflow: a camera it holds has more than max_open_sets frames
+//    waiting, or more than num_cameras * max_open_sets sets are open. A
+//    camera that runs ahead only fills its own window (CanAccept turns
+//    false), it never pushes out a set the others are still filling.
 // Sets leave in key order; a set that is ready forces out every earlier one.
 // A frame whose set has already left is late: dropped and counted.
 #include <cstdint>
@@ -35,8 +38,8 @@ struct SynchronizerOptions {
   std::int64_t frame_id_wrap = 0;
   bool frame_id_skips_zero = false;  // GigE Vision: block id 0 is never used (65535 -> 1)
   TimeNs max_wait = 100'000'000;     // host time a set waits for late cameras
-  int max_open_sets = 8;
-  void Check() const;  // throws std::invalid_argument naming the field
+  int max_open_sets = 8;             // frames one camera may have waiting in open sets
+  void Check() const;                // throws std::invalid_argument naming the field
 };
 
 struct SyncCounters {
@@ -95,6 +98,7 @@ class Synchronizer {
   };
 
   bool Ready(const OpenSet& open, TimeNs now, bool* by_deadline) const;
+  bool Overflowing(const OpenSet& oldest) const;
   FrameSet Emit(OpenSet open);
   void Insert(OpenSet open);
 

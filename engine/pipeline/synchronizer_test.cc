@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace skywatch {
@@ -175,6 +176,43 @@ TEST(Synchronizer, OverflowForcesTheOldestOut) {
   EXPECT_EQ(sets[1].key, 1);
   EXPECT_EQ(sync.open_sets(), 3);
   EXPECT_EQ(sync.counters().overflow_sets, 2);
+}
+
+// Issue #8: camera 1 was down and came back ahead of the others (a source
+// that raced through its outage), so it had max_open_sets sets of its own
+// open while cameras 0, 2, 3 were still filling earlier sets. Frames arrive
+// one camera at a time with a Poll in between (as the synchroniser thread
+// interleaves them). Overflow used to count every open set and force the
+// oldest out as soon as camera 0 opened the next one, before cameras 2 and 3
+// delivered it: their frames were then late, and the sets held camera 0 only.
+TEST(Synchronizer, CameraAheadNeverPushesOutTheSetsOfTheOthers) {
+  SynchronizerOptions o = FrameIdOptions();
+  o.max_wait = std::numeric_limits<TimeNs>::max() / 4;  // offline: no deadline
+  Synchronizer sync(4, o);
+  std::vector<FrameSet> all;
+  auto add = [&](int camera, std::int64_t id) {
+    ASSERT_TRUE(sync.CanAccept(camera)) << camera << " " << id;
+    EXPECT_TRUE(sync.Add(MakeFrame(camera, id, id), 0)) << id;
+    for (FrameSet& s : sync.Poll(0)) all.push_back(std::move(s));
+  };
+  std::int64_t camera1_next = 80;  // its frames 60-79 were lost
+  for (std::int64_t k = 60; k < 100; ++k) {
+    add(0, k);
+    while (camera1_next < 100 && sync.CanAccept(1)) add(1, camera1_next++);
+    add(2, k);
+    add(3, k);
+  }
+  for (FrameSet& s : sync.Flush()) all.push_back(std::move(s));
+  ASSERT_EQ(all.size(), 40u);
+  for (std::size_t n = 0; n < all.size(); ++n) {
+    const std::int64_t k = 60 + static_cast<std::int64_t>(n);
+    EXPECT_EQ(all[n].key, k);
+    EXPECT_EQ(all[n].cameras, k < 80 ? CameraMask{0b1101} : CameraMask{0b1111}) << k;
+  }
+  EXPECT_EQ(sync.counters().late_frames, 0);
+  EXPECT_EQ(sync.counters().overflow_sets, 0);
+  EXPECT_EQ(sync.missing(1), 20);
+  for (int c : {0, 2, 3}) EXPECT_EQ(sync.missing(c), 0) << c;
 }
 
 TEST(Synchronizer, DuplicateFrameIsDropped) {
