@@ -61,6 +61,16 @@ void TrackerOptions::Check() const {
           p + "kinematic_sigmas must be >= 0");
   Require(std::isfinite(min_point_sigma_m) && min_point_sigma_m >= 0,
           p + "min_point_sigma_m must be >= 0");
+  Require(detection_probability > 0 && detection_probability < 1,
+          p + "detection_probability must be in (0, 1)");
+  Require(false_point_probability > 0 && false_point_probability < 1,
+          p + "false_point_probability must be in (0, 1)");
+  Require(std::isfinite(false_point_view_factor) && false_point_view_factor > 0 &&
+              false_point_view_factor <= 1,
+          p + "false_point_view_factor must be in (0, 1]");
+  Require(std::isfinite(confirm_score) && std::isfinite(delete_score) && delete_score < 0 &&
+              confirm_score > 0,
+          p + "confirm_score must be > 0 and delete_score < 0");
   Require(confirm_window >= 1 && confirm_window <= 64, p + "confirm_window must be in [1, 64]");
   Require(confirm_hits >= 1 && confirm_hits <= confirm_window,
           p + "confirm_hits must be in [1, confirm_window]");
@@ -116,6 +126,17 @@ TrackRow ToTrackRow(const TrackState& s) {
 }
 
 Tracker::Tracker(TrackerOptions options) : options_(std::move(options)) { options_.Check(); }
+
+double Tracker::HitScore(const Innovation& in, int views) const {
+  // ln [P_D N(nu; 0, S) V_gate / p_false(views)], V_gate = 4/3 pi gate^1.5
+  // sqrt(det S): det S cancels.
+  const int extra_views = std::max(0, views - 2);
+  const double log_false = std::log(options_.false_point_probability) +
+                           extra_views * std::log(options_.false_point_view_factor);
+  const double log_gate_volume = std::log(4.0 / 3.0 * M_PI) + 1.5 * std::log(options_.gate_chi2);
+  return std::log(options_.detection_probability) - 1.5 * std::log(2.0 * M_PI) + log_gate_volume -
+         0.5 * in.mahalanobis2 - log_false;
+}
 
 double Tracker::NoisePsd(int class_index) const {
   const auto& c = options_.classes[class_index];
@@ -309,9 +330,21 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   std::vector<char> drop(tracks_.size(), 0);
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     Track& t = tracks_[i];
-    if (t.assigned_point < 0) continue;
+    if (t.assigned_point < 0) {
+      t.score += std::log1p(-options_.detection_probability);
+      continue;
+    }
     const auto& z = points[t.assigned_point].position_in_world;
     const Innovation in = ComputeInnovation(t.current, z, R[t.assigned_point]);
+    t.score += HitScore(in, points[t.assigned_point].NumViews());
+    if (t.status != TrackStatus::kTentative &&
+        NsToSeconds(time - t.update_time) > options_.report_coast_s) {
+      t.before_reacquisition = t.posterior;
+      t.before_reacquisition_time = t.update_time;
+      t.reacquiring = true;
+    } else if ((t.hit_history & 7) == 6) {
+      t.reacquiring = false;  // this is the third update in a row
+    }
     t.current = UpdateState(t.current, in);
     t.posterior = t.current;
     t.update_time = time;
@@ -382,13 +415,20 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     const double since_update = NsToSeconds(time - t.update_time);
     const double age = NsToSeconds(time - t.birth_time);
     if (t.status == TrackStatus::kTentative) {
-      if (since_update > options_.tentative_max_coast_s) {
+      const bool by_score = options_.confirmation == TrackerOptions::Confirmation::kScore;
+      if (since_update > options_.tentative_max_coast_s ||
+          (by_score && t.score < options_.delete_score)) {
         drop[i] = 1;
       } else if (!t.has_moved && age >= options_.static_window_s) {
         t.status = TrackStatus::kStatic;
         ++stats_.static_ghosts;
-      } else if (t.has_moved &&
-                 CountHits(t.hit_history, options_.confirm_window) >= options_.confirm_hits) {
+      } else if (t.has_moved && (by_score ? t.score >= options_.confirm_score
+                                          : CountHits(t.hit_history, options_.confirm_window) >=
+                                                options_.confirm_hits)) {
+        if (t.id < 0 && ContinueCoastingTrack(t, drop)) {
+          drop[i] = 1;  // handed to the coasting track it continues
+          continue;
+        }
         t.status = TrackStatus::kConfirmed;
         if (t.id < 0) t.id = next_id_++;
         ++stats_.tracks_confirmed;
@@ -416,6 +456,49 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   std::sort(reported.begin(), reported.end(),
             [](const TrackState& a, const TrackState& b) { return a.id < b.id; });
   return reported;
+}
+
+bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped) {
+  // A track confirmed near a confirmed one that is coasting is most likely
+  // that UAV back after a miss whose point fell outside the coasting
+  // track's gate (e.g. after a clutter point pulled it off): the coasting
+  // track takes the new estimate and keeps its id.
+  const Eigen::Vector3d p = tentative.current.x.head<3>();
+  const Eigen::Matrix3d P = tentative.current.P.topLeftCorner<3, 3>();
+  Track* best = nullptr;
+  double best_d2 = options_.gate_chi2;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track& c = tracks_[i];
+    if (dropped[i] || c.status != TrackStatus::kConfirmed || c.assigned_point >= 0 ||
+        c.update_time >= time_ || NsToSeconds(time_ - c.update_time) > options_.max_coast_s)
+      continue;
+    auto distance2 = [&](const KinematicState& predicted) {
+      const Eigen::Vector3d d = p - predicted.x.head<3>();
+      const Eigen::Matrix3d C = P + predicted.P.topLeftCorner<3, 3>();
+      return d.dot(C.ldlt().solve(d));
+    };
+    double d2 = distance2(c.current);
+    if (!KinematicallyReachable(c, p, P)) d2 = std::numeric_limits<double>::infinity();
+    if (c.reacquiring)  // the re-acquiring point may have been a false one
+      d2 = std::min(d2, distance2(PredictState(options_.motion_model, c.before_reacquisition,
+                                               NsToSeconds(time_ - c.before_reacquisition_time),
+                                               NoisePsd(c.class_index))));
+    if (d2 <= best_d2) {
+      best_d2 = d2;
+      best = &c;
+    }
+  }
+  if (best == nullptr) return false;
+  best->posterior = tentative.posterior;
+  best->current = tentative.current;
+  best->update_time = tentative.update_time;
+  best->hit_history = tentative.hit_history;
+  best->num_updates += tentative.num_updates;
+  best->assigned_point = tentative.assigned_point;
+  best->has_moved = true;
+  best->reacquiring = false;
+  ++stats_.tracks_continued;
+  return true;
 }
 
 bool Tracker::Moved(Track* t, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
@@ -464,6 +547,7 @@ TrackState Tracker::Report(const Track& t) const {
   s.position_covariance = t.current.PositionCovariance();
   s.velocity_covariance = t.current.VelocityCovariance();
   s.num_updates = t.num_updates;
+  s.score = t.score;
   s.assigned_point = t.assigned_point;
   return s;
 }

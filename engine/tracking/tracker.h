@@ -51,9 +51,30 @@ struct TrackerOptions {
   // over-confident localisation.
   double min_point_sigma_m = 0.02;
 
-  // Life cycle: confirmed after confirm_hits updates within the last
-  // confirm_window frames; a confirmed track coasts without points for up to
+  // Life cycle. Confirmation rule (docs/tracking.md, "Life cycle"):
+  // kScore (default) is a sequential likelihood-ratio test (track score):
+  // each point assigned to a track adds the log-likelihood ratio "the
+  // track's target" against "a false point in its gate",
+  //   ln(P_D N(nu; 0, S) / (p_false(views) / V_gate)),
+  // V_gate the volume of the chi-square gate (so the score does not depend
+  // on how precise the points are, only on how well they fit), and each
+  // frame without a point adds ln(1 - P_D). A tentative track is confirmed
+  // when its score reaches confirm_score and deleted when it falls below
+  // delete_score. kMOfN confirms after confirm_hits updates within the last
+  // confirm_window frames. A confirmed track coasts without points for up to
   // max_coast_s and is reported while coasting for up to report_coast_s.
+  enum class Confirmation { kScore, kMOfN };
+  Confirmation confirmation = Confirmation::kScore;
+  double detection_probability = 0.9;  // P_D of a point for a real target
+  // Probability that a false point (clutter, ghost triangulation) built
+  // from two views falls in a track's gate in one frame; each further view
+  // multiplies it by false_point_view_factor (a false point that a third
+  // camera confirms is rare). Defaults: a two-view track needs ~9 points,
+  // a three-view one 4.
+  double false_point_probability = 0.02;
+  double false_point_view_factor = 2e-5;
+  double confirm_score = 40.0;
+  double delete_score = -6.0;
   int confirm_hits = 8;
   int confirm_window = 10;
   double max_coast_s = 1.5;
@@ -119,6 +140,7 @@ struct TrackState {
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // m^2
   Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Zero();  // (m/s)^2
   int num_updates = 0;
+  double score = 0.0;       // confirmation score (log-likelihood ratio)
   int assigned_point = -1;  // index into this frame's points, or -1
 };
 
@@ -152,6 +174,7 @@ struct TrackerStats {
   std::int64_t static_ghosts = 0;         // tracks classified static
   std::int64_t kinematic_rejections = 0;  // gated pairs refused by speed/accel bounds
   std::int64_t ambiguous_holds = 0;       // updates skipped as ambiguous
+  std::int64_t tracks_continued = 0;      // new tracks handed to a coasting one
 };
 
 class Tracker {
@@ -188,10 +211,18 @@ class Tracker {
     TimeNs update_time = 0;
     TimeNs birth_time = 0;
     std::uint64_t hit_history = 0;  // bit k: a point k frames ago
+    double score = 0.0;             // log-likelihood ratio, target vs false points
     int num_updates = 0;
     Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // first position
     Eigen::Matrix3d anchor_covariance = Eigen::Matrix3d::Identity();
     bool has_moved = false;
+    // Posterior before a point that re-acquired the track after it was lost
+    // (no point for more than report_coast_s), kept until three updates in a
+    // row confirm that point: if it was a false point that pulled the track
+    // off, a new track of the same UAV can still be handed back.
+    KinematicState before_reacquisition;
+    TimeNs before_reacquisition_time = 0;
+    bool reacquiring = false;
     // Scatter of the points about their weighted mean (relative to the
     // anchor) while the track has not moved: sum of R^-1, of R^-1 d and of
     // d^T R^-1 d, number of points, start of the accumulation.
@@ -216,6 +247,12 @@ class Tracker {
   // Static-ghost test for a track that has not moved yet, with its point z.
   bool Moved(Track* track, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
   double NoisePsd(int class_index) const;
+  // Hands a tentative track about to be confirmed to a compatible coasting
+  // confirmed track (which keeps its id); true if one took it.
+  // (tracks flagged in `dropped` are not candidates).
+  bool ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped);
+  // Score increment of a point with `views` views and this innovation.
+  double HitScore(const Innovation& innovation, int views) const;
 
   TrackerOptions options_;
   TrackerStats stats_;

@@ -62,6 +62,7 @@ TEST(TrackerOptions, CheckNamesTheWrongField) {
 
 TEST(Tracker, ConfirmsAfterMOfNAndKeepsTheId) {
   TrackerOptions o;
+  o.confirmation = TrackerOptions::Confirmation::kMOfN;
   Tracker tracker(o);
   const Eigen::Vector3d v(5.0, 0.0, 0.0);
   TrackId id = -1;
@@ -85,6 +86,98 @@ TEST(Tracker, ConfirmsAfterMOfNAndKeepsTheId) {
   ASSERT_EQ(last.size(), 1u);
   EXPECT_LT((last[0].velocity - v).norm(), 0.3);
   EXPECT_EQ(tracker.stats().tracks_confirmed, 1);
+}
+
+LocalizedPoint PointWithViews(const Eigen::Vector3d& p, int views, double sigma = 0.05) {
+  LocalizedPoint lp = Point(p, sigma);
+  for (int c = 0; c < views; ++c) lp.views.push_back({c, 0});
+  return lp;
+}
+
+// Frame (0-based) at which a 10 m/s target seen in every frame with points
+// of `views` views is first reported; -1 if not within `frames` frames.
+int FirstReportedFrame(int views, int frames, TrackerOptions o = {}) {
+  Tracker tracker(o);
+  const Eigen::Vector3d v(10.0, 0.0, 0.0);
+  for (int f = 0; f < frames; ++f)
+    if (!tracker.Update(f, FrameTime(f), {PointWithViews(v * (f / kFps), views)}).empty()) return f;
+  return -1;
+}
+
+TEST(Tracker, ScoreConfirmsThreeViewTargetsInFourFramesTwoViewOnesInEightOrMore) {
+  // Sequential likelihood-ratio score: a three-view point is strong
+  // evidence, a two-view one weak (docs/tracking.md, Life cycle).
+  EXPECT_EQ(FirstReportedFrame(3, 30), 3);
+  EXPECT_EQ(FirstReportedFrame(4, 30), 3);  // as strong as three (no longer the limit)
+  const int two_view = FirstReportedFrame(2, 30);
+  EXPECT_GE(two_view, 7);  // 8 noise-free points
+  EXPECT_LE(two_view, 11);
+  // A target seen in two views for 0.2 s (7 frames) is never confirmed.
+  EXPECT_EQ(FirstReportedFrame(2, 7), -1);
+  // The M-of-N rule ignores the views.
+  TrackerOptions m;
+  m.confirmation = TrackerOptions::Confirmation::kMOfN;
+  m.confirm_hits = 4;
+  m.confirm_window = 5;
+  EXPECT_EQ(FirstReportedFrame(2, 30, m), 3);
+  EXPECT_EQ(FirstReportedFrame(3, 30, m), 3);
+}
+
+TEST(Tracker, ScoreDeletesATentativeTrackThatStopsGettingPoints) {
+  TrackerOptions o;
+  o.tentative_max_coast_s = 10.0;  // only the score may delete it
+  Tracker tracker(o);
+  const Eigen::Vector3d v(10.0, 0.0, 0.0);
+  for (int f = 0; f < 3; ++f) tracker.Update(f, FrameTime(f), {PointWithViews(v * (f / kFps), 2)});
+  ASSERT_EQ(tracker.AllTracks().size(), 1u);
+  const double score = tracker.AllTracks()[0].score;
+  EXPECT_GT(score, 0.0);
+  // Each miss costs ln(1 - P_D) = -2.3: deleted once below delete_score.
+  const int misses_to_delete = static_cast<int>(std::floor((score - o.delete_score) /
+                                                           -std::log1p(-o.detection_probability))) +
+                               1;
+  for (int f = 3; f < 3 + misses_to_delete - 1; ++f) tracker.Update(f, FrameTime(f), {});
+  EXPECT_EQ(tracker.AllTracks().size(), 1u);
+  tracker.Update(3 + misses_to_delete, FrameTime(3 + misses_to_delete), {});
+  EXPECT_TRUE(tracker.AllTracks().empty());
+  EXPECT_EQ(tracker.stats().tracks_confirmed, 0);
+}
+
+// A drone lost for 0.9 s is re-acquired by a false point 0.8 m off its
+// path, which pulls the track off; its own points then start a new track.
+// When that one is confirmed it is handed to the coasting track (tested
+// against its state before the false point), which keeps its id.
+TEST(Tracker, DroneBackAfterAFalseReacquisitionKeepsItsId) {
+  for (const auto rule :
+       {TrackerOptions::Confirmation::kScore, TrackerOptions::Confirmation::kMOfN}) {
+    TrackerOptions o;
+    o.confirmation = rule;
+    o.confirm_hits = 4;
+    o.confirm_window = 5;
+    Tracker tracker(o);
+    const Eigen::Vector3d v(5.0, 0.0, 0.0);
+    auto at = [&](int f) { return PointWithViews(v * (f / kFps), 3); };
+    TrackId id = -1;
+    for (int f = 0; f < 30; ++f) {
+      const auto out = tracker.Update(f, FrameTime(f), {at(f)});
+      if (!out.empty()) id = out[0].id;
+    }
+    ASSERT_EQ(id, 1);
+    for (int f = 30; f < 57; ++f) tracker.Update(f, FrameTime(f), {});
+    LocalizedPoint false_point = at(57);
+    false_point.position_in_world += Eigen::Vector3d(0.0, 0.8, 0.0);
+    auto out = tracker.Update(57, FrameTime(57), {false_point});
+    ASSERT_EQ(tracker.stats().tracks_started, 1);  // the false point took the track
+    std::map<TrackId, int> reports;
+    for (int f = 58; f < 90; ++f)
+      for (const auto& s : tracker.Update(f, FrameTime(f), {at(f)}))
+        if ((s.position - at(f).position_in_world).norm() < 0.5) ++reports[s.id];
+    EXPECT_EQ(tracker.stats().tracks_started, 2);  // the drone's own points started one
+    EXPECT_EQ(tracker.stats().tracks_continued, 1);
+    ASSERT_EQ(reports.size(), 1u);
+    EXPECT_EQ(reports.begin()->first, id);
+    EXPECT_GE(reports.begin()->second, 27);
+  }
 }
 
 TEST(Tracker, TimeMustNotGoBackwards) {

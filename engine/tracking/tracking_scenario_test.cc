@@ -133,13 +133,25 @@ TEST(CrossingTest, ConstantAccelerationModelAlsoKeepsIds) {
   std::cout << "[crossing CA model, 3 angles x 5 seeds] id switches " << total_switches << "\n";
 }
 
-TEST(BlackoutTest, DroneMissedForOneSecondRejoinsItsOwnTrack) {
+// With the score rule and with a fast 4-of-5 rule: in seed 2 a clutter
+// point re-acquires the coasting track at 9.9 s and pulls it 1.3 m off, the
+// drone's own points then fall outside its gate and start a new track; a
+// fast rule confirms that one while the old track still coasts, and only
+// the hand-back to the coasting track (its state before the re-acquiring
+// point) keeps the id.
+class BlackoutTest : public ::testing::TestWithParam<TrackerOptions::Confirmation> {};
+
+TEST_P(BlackoutTest, DroneMissedForOneSecondRejoinsItsOwnTrack) {
+  TrackerOptions to;
+  to.confirmation = GetParam();
+  to.confirm_hits = 4;
+  to.confirm_window = 5;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     SyntheticStreamOptions so = StreamOptions(seed + 500);
     so.duration_s = 14.0;
     auto targets = SwarmScenario(3, so.duration_s, 8.0, 0.6, seed);
     targets[0].blackouts.push_back({9.0, 10.0});  // after the crossing
-    const RunResult r = RunScenario(targets, so);
+    const RunResult r = RunScenario(targets, so, to);
     // The ids reported near drone 1 before and after the gap.
     std::set<TrackId> before, after;
     for (size_t f = 0; f < r.frames.size(); ++f) {
@@ -158,6 +170,9 @@ TEST(BlackoutTest, DroneMissedForOneSecondRejoinsItsOwnTrack) {
     EXPECT_EQ(r.mot.id_switches, 0) << "seed " << seed << ": " << Summary(r);
   }
 }
+INSTANTIATE_TEST_SUITE_P(Rules, BlackoutTest,
+                         ::testing::Values(TrackerOptions::Confirmation::kScore,
+                                           TrackerOptions::Confirmation::kMOfN));
 
 TEST(FalseTargetTest, BirdAndStaticGhostAreNeverReported) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {

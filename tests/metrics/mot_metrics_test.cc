@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
+
+#include "tests/metrics/mot_frames.h"
 
 namespace skywatch::metrics {
 namespace {
@@ -160,6 +164,41 @@ TEST(Metrics, DontCareNeverTakesAHypothesisFromTheTruth) {
   const ClearMotResult r = ComputeClearMot(frames, 1.0);
   EXPECT_EQ(r.matches, 1);
   EXPECT_EQ(r.false_negatives, 0);
+}
+
+TEST(Metrics, FramesFromRowsScoresTheDistractorsAsDontCare) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "skywatch_metrics_distractors.csv").string();
+  {
+    std::ofstream out(path);
+    out << "frame,t,id,kind,x,y,z\n0,0.0,bird1,bird,10,0,0\n1,0.05,bird1,bird,10.5,0,0\n"
+           "5,0.25,bird1,bird,99,0,0\n";
+  }
+  const std::vector<DistractorRow> birds = ReadDistractors(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(birds.size(), 3u);
+  EXPECT_EQ(birds[1].frame, 1);
+  EXPECT_DOUBLE_EQ(birds[1].position.x(), 10.5);
+  std::vector<GtRow> truth(2);
+  truth[0].frame = 0;
+  truth[1].frame = 1;
+  truth[0].uav_id = truth[1].uav_id = "uav1";
+  std::vector<TrackRow> tracks(4);
+  tracks[0].frame = 0;  // on the drone
+  tracks[1].frame = 1;
+  tracks[2].frame = 0;  // on the bird
+  tracks[2].x = 10.1;
+  tracks[3].frame = 1;
+  tracks[3].x = 10.4;
+  tracks[0].track_id = tracks[1].track_id = 1;
+  tracks[2].track_id = tracks[3].track_id = 2;
+  const auto with = ComputeClearMot(FramesFromRows(truth, tracks, birds), 1.0);
+  EXPECT_EQ(with.false_positives, 0);
+  EXPECT_EQ(with.matches, 2);
+  EXPECT_DOUBLE_EQ(with.mota, 1.0);
+  const auto without = ComputeClearMot(FramesFromRows(truth, tracks), 1.0);
+  EXPECT_EQ(without.false_positives, 2);
+  EXPECT_THROW(ReadDistractors(path), std::runtime_error);  // gone
 }
 
 TEST(Metrics, Rmse) {

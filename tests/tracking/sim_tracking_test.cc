@@ -30,24 +30,17 @@ void ExpectAcceptance(const sim::Scenario& scenario) {
     EXPECT_GE(r.mot.mota, 0.95) << scenario.name << " seed " << seed;
     EXPECT_GE(r.identity.idf1, 0.95) << scenario.name << " seed " << seed;
     EXPECT_EQ(r.mot.id_switches, 0) << scenario.name << " seed " << seed;
+    EXPECT_EQ(r.mot.false_positives, 0) << scenario.name << " seed " << seed;
     EXPECT_LT(r.mot.rmse_m, r.point_rmse_m) << scenario.name << " seed " << seed;
   }
 }
 
-// The preset as it is: 4 s at 20 fps, so the 8-of-10 confirmation alone
-// misses 7 of each drone's 80 frames (MOTA <= 0.9125): the MOTA
-// >= 0.95 is NOT met here (docs/tracking.md); no ID switch, IDF1 >= 0.95.
+// The preset as it is: 4 s at 20 fps, so every frame of confirmation delay
+// costs 1/80 of a drone's MOTA; with the score rule three-view drones are
+// confirmed on their 4th point (docs/tracking.md).
 TEST(SimTracking, CrossingPresetTenSeeds) {
   const sim::Scenario scenario = sim::PresetScenario("crossing");
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    const SimTrackingResult r = RunSimTracking(scenario, seed);
-    Print(scenario.name, seed, r);
-    EXPECT_EQ(r.mot.id_switches, 0) << "seed " << seed;
-    EXPECT_EQ(r.mot.false_positives, 0) << "seed " << seed;
-    EXPECT_GE(r.mot.mota, 0.90) << "seed " << seed;
-    EXPECT_GE(r.identity.idf1, 0.95) << "seed " << seed;
-    EXPECT_LT(r.mot.rmse_m, r.point_rmse_m) << "seed " << seed;
-  }
+  ExpectAcceptance(scenario);
 }
 
 TEST(SimTracking, TwoDronesCrossingAt30To150DegreesWithTenPercentMisses) {
