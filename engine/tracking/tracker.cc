@@ -325,6 +325,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     (tracks_[i].status == TrackStatus::kTentative ? tentative : established).push_back(i);
   Associate(established, points, R, /*resolve_ambiguity=*/true, &used);
   Associate(tentative, points, R, /*resolve_ambiguity=*/false, &used);
+  const std::vector<char> ambiguous = AmbiguousTentativeHits(tentative, points, R);
 
   // Kalman updates and motion constraints.
   std::vector<char> drop(tracks_.size(), 0);
@@ -336,7 +337,9 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     }
     const auto& z = points[t.assigned_point].position_in_world;
     const Innovation in = ComputeInnovation(t.current, z, R[t.assigned_point]);
-    t.score += HitScore(in, points[t.assigned_point].NumViews());
+    // A point a tentative track shares with another, or chose among several,
+    // updates it but is no evidence that it is a target.
+    if (!ambiguous[i]) t.score += HitScore(in, points[t.assigned_point].NumViews());
     if (t.status != TrackStatus::kTentative &&
         NsToSeconds(time - t.update_time) > options_.report_coast_s) {
       t.before_reacquisition = t.posterior;
@@ -456,6 +459,37 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   std::sort(reported.begin(), reported.end(),
             [](const TrackState& a, const TrackState& b) { return a.id < b.id; });
   return reported;
+}
+
+std::vector<char> Tracker::AmbiguousTentativeHits(const std::vector<int>& tentative,
+                                                  const std::vector<LocalizedPoint>& points,
+                                                  const std::vector<Eigen::Matrix3d>& R) const {
+  // Gated (tentative track, point) pairs; a tentative track's hit is
+  // ambiguous when its gate holds another point or its point lies in
+  // another tentative track's gate (e.g. UAVs in formation before the
+  // velocities are known: a track can hop from one to the next).
+  std::vector<char> ambiguous(tracks_.size(), 0);
+  std::vector<int> gating(points.size(), 0);
+  for (int i : tentative) {
+    const Track& t = tracks_[i];
+    if (t.assigned_point < 0) continue;
+    const Eigen::Vector3d p = t.current.x.head<3>();
+    const double var = t.current.P.topLeftCorner<3, 3>().trace();
+    int in_gate = 0;
+    for (size_t j = 0; j < points.size(); ++j) {
+      const Eigen::Vector3d& z = points[j].position_in_world;
+      if (!z.allFinite() || (z - p).squaredNorm() > options_.gate_chi2 * (var + R[j].trace()))
+        continue;
+      const Innovation in = ComputeInnovation(t.current, z, R[j]);
+      if (!in.valid || in.mahalanobis2 > options_.gate_chi2) continue;
+      ++in_gate;
+      ++gating[j];
+    }
+    if (in_gate > 1) ambiguous[i] = 1;
+  }
+  for (int i : tentative)
+    if (tracks_[i].assigned_point >= 0 && gating[tracks_[i].assigned_point] > 1) ambiguous[i] = 1;
+  return ambiguous;
 }
 
 bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped) {

@@ -247,6 +247,11 @@ class Tracker {
   // Static-ghost test for a track that has not moved yet, with its point z.
   bool Moved(Track* track, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
   double NoisePsd(int class_index) const;
+  // Per track: true for a tentative track whose point this frame was not
+  // the only one in its gate or is in another tentative track's gate.
+  std::vector<char> AmbiguousTentativeHits(const std::vector<int>& tentative,
+                                           const std::vector<LocalizedPoint>& points,
+                                           const std::vector<Eigen::Matrix3d>& R) const;
   // Hands a tentative track about to be confirmed to a compatible coasting
   // confirmed track (which keeps its id); true if one took it.
   // (tracks flagged in `dropped` are not candidates).

@@ -82,6 +82,9 @@ TEST(SimTracking, TrackAidedAssociationInCrowdedFrames) {
     // triangulations are gone and more drone points are found.
     EXPECT_LE(errors[1], errors[0]) << scenario.name;
     EXPECT_LE(switches[1], switches[0]) << scenario.name;
+    // Also at start-up in the formations, where a fast-confirmed tentative
+    // track could hop from drone to drone (ambiguous hits do not score).
+    EXPECT_EQ(switches[1], 0) << scenario.name;
     EXPECT_LE(false_points[1], false_points[0]) << scenario.name;
     EXPECT_GE(drone_points[1], drone_points[0]) << scenario.name;
     if (scenario.name.rfind("formation", 0) == 0) {
