@@ -5,18 +5,19 @@
 #include <iostream>
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <algorithm>
 #include <filesystem>
 
 #include "engine/calibration/extrinsic_calibration.h"
 #include "engine/calibration/intrinsic_calibration.h"
+#include "engine/calibration/lamp_spots.h"
 #include "engine/calibration/spot_extractor.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/io/csv_io.h"
 #include "engine/io/rig_io.h"
+#include "engine/pipeline/file_sources.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
@@ -186,41 +187,18 @@ int RunIntrinsics(const std::string& dir, const std::string& board_arg, double s
 }
 
 int RunSpots(const std::vector<std::string>& video_args, const std::string& out) {
-  const auto videos = ParseIdPairs(video_args, "--video");
-  std::vector<Observation2d> rows;
-  for (const auto& [id, path] : videos) {
-    cv::VideoCapture cap(path);
-    if (!cap.isOpened()) throw InputError(path + ": cannot open video");
-    double fps = cap.get(cv::CAP_PROP_FPS);
-    if (!(fps > 0 && fps < 10000)) fps = 0;
-    SpotExtractor extractor;
-    cv::Mat frame;
-    FrameIndex index = 0;
-    for (; cap.read(frame); ++index) {
-      if (frame.empty()) continue;
-      const auto spot = extractor.Process(frame);
-      if (!spot) continue;
-      Observation2d o;
-      o.frame = index;
-      o.t = fps > 0 ? index / fps : cap.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
-      o.camera = id;
-      o.x = spot->centre.x();
-      o.y = spot->centre.y();
-      o.w = spot->width_px;
-      o.h = spot->height_px;
-      o.score = spot->score;
-      rows.push_back(o);
-    }
-    if (index == 0) throw InputError(path + ": no frame could be decoded");
-    std::cerr << "skywatch calibrate spots: " << id << ": lamp found in "
-              << std::count_if(rows.begin(), rows.end(),
-                               [&](const Observation2d& o) { return o.camera == id; })
-              << " of " << index << " frames\n";
+  std::vector<LampSpotSource> sources;
+  for (const auto& [id, path] : ParseIdPairs(video_args, "--video")) {
+    VideoFileOptions video;
+    video.path = path;
+    sources.push_back({id, std::make_unique<VideoFileSource>(video), 0});
   }
-  std::stable_sort(rows.begin(), rows.end(), [](const Observation2d& a, const Observation2d& b) {
-    return a.frame < b.frame;
-  });
-  WriteObservations(out, rows);
+  const SpotExtractionResult result = ExtractLampSpots(sources);
+  for (const CameraSpotProgress& c : result.cameras) {
+    std::cerr << "skywatch calibrate spots: " << c.camera << ": lamp found in " << c.spots << " of "
+              << c.frames << " frames\n";
+  }
+  WriteObservations(out, result.spots);
   return kExitOk;
 }
 
