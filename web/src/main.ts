@@ -11,6 +11,7 @@ import { CameraPanels } from "./views/camera_panels";
 import { trackColor } from "./views/colors";
 import { esc, HealthView } from "./views/health_view";
 import { PlanView } from "./views/plan_view";
+import { Wizard } from "./views/wizard";
 import type { SceneData, SceneView } from "./views/scene_data";
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string): T => {
@@ -62,6 +63,7 @@ class Console {
   private dirty = true;
   private started = false;
   private cameraPanels = new CameraPanels($("camera-panels"));
+  private wizard = new Wizard(this.api);
   private healthView = new HealthView($("health-table"), $("health-warnings"), $("chart-fps"), $("chart-stages"));
 
   constructor() {
@@ -281,6 +283,7 @@ class Console {
         const el = $("calibration");
         el.hidden = false;
         el.textContent = `calibration ${env.data.stage} ${(env.data.progress * 100).toFixed(0)}% ${env.data.message}`;
+        this.wizard.onProgress(env.data);
         break;
       }
       case "candidates":
@@ -537,6 +540,13 @@ class Console {
       void this.login(token);
     });
     $("logout").addEventListener("click", () => this.logout());
+    const calibrate = document.createElement("button");
+    calibrate.type = "button";
+    calibrate.id = "open-wizard";
+    calibrate.textContent = "Calibrate";
+    calibrate.title = "Guided calibration of the camera array (lamp flight)";
+    calibrate.addEventListener("click", () => void this.wizard.open());
+    $("logout").before(calibrate);
     $("view-3d").addEventListener("click", () => this.setView("3d", true));
     $("view-plan").addEventListener("click", () => this.setView("plan", true));
     $("view-fit").addEventListener("click", () => this.view?.fit());

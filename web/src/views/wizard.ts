@@ -1,0 +1,406 @@
+// The guided calibration wizard (issue 10, docs/calibration.md "Wizard"):
+// six steps over /api/v1/calibration. The server holds the session, so the
+// page resumes wherever the operator left it; progress comes as `calibration`
+// stream messages (onProgress) and from polling while the flight or the
+// solve runs. Every error the server returns is shown as its message.
+import uPlot from "uplot";
+import "uplot/dist/uPlot.min.css";
+import "./wizard.css";
+import type { ApiClient, ApiResult } from "../api";
+import { esc } from "./health_view";
+import {
+  coverageCells,
+  currentStep,
+  histogramSeries,
+  parseBaselineRows,
+  parseWizardState,
+  reviewBounds,
+  stepReachable,
+  WIZARD_STEPS,
+  type CameraCoverage,
+  type CameraFlight,
+  type Review,
+  type WizardState,
+  type WizardStep,
+} from "../wizard_state";
+
+const TITLES: Record<WizardStep, string> = {
+  cameras: "1 Cameras",
+  baselines: "2 Baselines",
+  flight: "3 Lamp flight",
+  solve: "4 Solve",
+  review: "5 Review",
+  save: "6 Save",
+};
+const PALETTE = ["#7fc4ff", "#ffb347", "#9be37b", "#ff7a9c", "#c79bff", "#ffe066", "#5ee6d0", "#ff9f6b"];
+
+export class Wizard {
+  private root: HTMLElement;
+  private state: WizardState | null = null;
+  private review: Review | null = null;
+  private shown: WizardStep = "cameras";
+  private timer: number | null = null;
+  private plot: uPlot | null = null;
+  private progressText = "";
+
+  constructor(private api: ApiClient) {
+    this.root = document.createElement("div");
+    this.root.id = "wizard";
+    this.root.hidden = true;
+    document.body.appendChild(this.root);
+  }
+
+  async open(): Promise<void> {
+    this.root.hidden = false;
+    await this.refresh(true);
+  }
+
+  close(): void {
+    this.root.hidden = true;
+    this.stopPolling();
+  }
+
+  // A `calibration` stream message: {stage, progress, message}.
+  onProgress(data: { stage: string; progress: number; message: string }): void {
+    this.progressText = `${data.stage} ${(data.progress * 100).toFixed(0)} % ${data.message}`;
+    const el = this.root.querySelector<HTMLElement>("#wz-live");
+    if (el) el.textContent = this.progressText;
+    const bar = this.root.querySelector<HTMLProgressElement>("#wz-progress");
+    if (bar) bar.value = data.progress;
+    if (!this.root.hidden && (data.stage === "done" || data.stage === "failed" || data.progress >= 1)) void this.refresh(false);
+  }
+
+  private async call<T>(method: string, path: string, body?: unknown): Promise<ApiResult<T>> {
+    const r = await this.api.request<T>(method, `/calibration${path}`, body);
+    this.setError(r.ok ? "" : r.error);
+    return r;
+  }
+
+  private setError(text: string): void {
+    const el = this.root.querySelector<HTMLElement>("#wz-error");
+    if (el) el.textContent = text;
+  }
+
+  private async refresh(jump: boolean): Promise<void> {
+    const r = await this.api.get<unknown>("/calibration");
+    if (!r.ok) {
+      this.renderShell();
+      this.setError(r.error);
+      return;
+    }
+    try {
+      this.state = parseWizardState(r.data);
+    } catch (e) {
+      this.renderShell();
+      this.setError(String(e));
+      return;
+    }
+    if (jump) this.shown = currentStep(this.state);
+    if (!stepReachable(this.state, this.shown)) this.shown = currentStep(this.state);
+    if (this.shown === "review" || this.shown === "save") {
+      const rv = await this.api.get<Review>("/calibration/review");
+      this.review = rv.ok ? rv.data : null;
+    }
+    this.render();
+    const busy = this.state.flight.status === "running" || this.state.solve.status === "running";
+    if (busy) this.startPolling();
+    else this.stopPolling();
+  }
+
+  private startPolling(): void {
+    if (this.timer !== null) return;
+    this.timer = window.setInterval(() => void this.refresh(false), 700);
+  }
+
+  private stopPolling(): void {
+    if (this.timer !== null) window.clearInterval(this.timer);
+    this.timer = null;
+  }
+
+  private go(step: WizardStep): void {
+    this.shown = step;
+    void this.refresh(false);
+  }
+
+  private renderShell(): HTMLElement {
+    this.root.innerHTML = `
+      <div class="wz-row"><h2>Calibration wizard</h2><span class="wz-note" id="wz-site"></span>
+        <span style="flex:1"></span><button type="button" id="wz-close">Close</button></div>
+      <div class="wz-steps" id="wz-steps"></div>
+      <div class="wz-page" id="wz-page"></div>
+      <div class="wz-error" id="wz-error" role="alert"></div>`;
+    this.root.querySelector("#wz-close")!.addEventListener("click", () => this.close());
+    return this.root.querySelector<HTMLElement>("#wz-page")!;
+  }
+
+  private render(): void {
+    const s = this.state!;
+    const page = this.renderShell();
+    this.root.querySelector("#wz-site")!.textContent = s.site;
+    const steps = this.root.querySelector<HTMLElement>("#wz-steps")!;
+    for (const step of WIZARD_STEPS) {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.id = `wz-step-${step}`;
+      b.textContent = TITLES[step];
+      b.disabled = !stepReachable(s, step);
+      if (step === this.shown) b.setAttribute("aria-current", "step");
+      b.addEventListener("click", () => this.go(step));
+      steps.appendChild(b);
+    }
+    page.dataset.step = this.shown;
+    if (s.error) this.setError(s.error);
+    ({ cameras: () => this.renderCameras(page), baselines: () => this.renderBaselines(page), flight: () => this.renderFlight(page),
+       solve: () => this.renderSolve(page), review: () => this.renderReview(page), save: () => this.renderSave(page) })[this.shown]();
+  }
+
+  private renderCameras(page: HTMLElement): void {
+    const s = this.state!;
+    const rows = s.site_cameras
+      .map((c) => `<tr><td><input type="checkbox" data-cam="${esc(c.id)}" ${s.cameras.length === 0 || s.cameras.includes(c.id) ? "checked" : ""}/></td>
+        <td>${esc(c.id)}</td><td>${esc(c.model)}</td><td>${c.width} x ${c.height}</td><td>${c.fov_deg ?? "–"}°</td><td>stored</td></tr>`)
+      .join("");
+    page.innerHTML = `<h3>Cameras and intrinsics</h3>
+      <p class="wz-note">The site's cameras with their stored intrinsics. Paste a rig.json of calibrated intrinsics to replace them (optional).</p>
+      <table><thead><tr><th></th><th>camera</th><th>model</th><th>image</th><th>field of view</th><th>intrinsics</th></tr></thead><tbody>${rows}</tbody></table>
+      <textarea id="wz-intrinsics" rows="3" cols="80" placeholder="optional: rig.json with intrinsics"></textarea>
+      <div class="wz-row"><button type="button" id="wz-cameras-next">Use these cameras</button></div>`;
+    page.querySelector("#wz-cameras-next")!.addEventListener("click", async () => {
+      const cameras = [...page.querySelectorAll<HTMLInputElement>("input[data-cam]")].filter((i) => i.checked).map((i) => i.dataset.cam!);
+      const text = page.querySelector<HTMLTextAreaElement>("#wz-intrinsics")!.value.trim();
+      let intrinsics: unknown = null;
+      if (text) {
+        try {
+          intrinsics = JSON.parse(text);
+        } catch {
+          this.setError("The intrinsics are not valid JSON.");
+          return;
+        }
+      }
+      const r = await this.call("PUT", "/cameras", { cameras, intrinsics });
+      if (r.ok) this.go("baselines");
+    });
+  }
+
+  private renderBaselines(page: HTMLElement): void {
+    const s = this.state!;
+    const options = (sel: string) => ["", ...s.cameras].map((c) => `<option value="${esc(c)}" ${c === sel ? "selected" : ""}>${esc(c) || "–"}</option>`).join("");
+    const rows = [...s.baselines, ...Array.from({ length: Math.max(1, 3 - s.baselines.length) }, () => ({ a: "", b: "", distance_m: NaN }))];
+    page.innerHTML = `<h3>Measured baselines</h3>
+      <p class="wz-note">Distances between camera centres, measured on site (metres). At least one; more make the scale better.</p>
+      <table><tbody>${rows
+        .map((b, i) => `<tr data-row="${i}"><td><select class="wz-a">${options(b.a)}</select></td><td>to</td><td><select class="wz-b">${options(b.b)}</select></td>
+          <td><input class="wz-d" size="8" value="${Number.isFinite(b.distance_m) ? b.distance_m : ""}"/> m</td></tr>`)
+        .join("")}</tbody></table>
+      <div class="wz-row"><button type="button" id="wz-baselines-next">Save baselines</button></div>`;
+    page.querySelector("#wz-baselines-next")!.addEventListener("click", async () => {
+      const form = [...page.querySelectorAll<HTMLElement>("tr[data-row]")].map((tr) => ({
+        a: tr.querySelector<HTMLSelectElement>(".wz-a")!.value,
+        b: tr.querySelector<HTMLSelectElement>(".wz-b")!.value,
+        distance: tr.querySelector<HTMLInputElement>(".wz-d")!.value,
+      }));
+      const parsed = parseBaselineRows(form, s.cameras);
+      if (!parsed.ok) {
+        this.setError(parsed.error);
+        return;
+      }
+      const r = await this.call("PUT", "/baselines", { baselines: parsed.baselines });
+      if (r.ok) this.go("flight");
+    });
+  }
+
+  private renderFlight(page: HTMLElement): void {
+    const f = this.state!.flight;
+    const running = f.status === "running";
+    page.innerHTML = `<h3>Lamp flight</h3>
+      <p class="wz-note">Fly the lamp through every camera's view. Shaded cells have spots; dark cells are outside the lens's field of view.</p>
+      <div class="wz-row"><button type="button" id="wz-flight-start" ${running ? "disabled" : ""}>${f.status === "idle" ? "Start lamp flight" : "Fly again"}</button>
+        <button type="button" id="wz-flight-stop" ${running ? "" : "disabled"}>Stop</button>
+        <progress id="wz-progress" max="1" value="${f.progress}"></progress><span id="wz-flight-status">${esc(f.status)}, ${f.spots} spots</span></div>
+      <div class="wz-note" id="wz-live">${esc(this.progressText)}</div>
+      <ul class="wz-guidance" id="wz-guidance">${(f.coverage?.guidance ?? []).map((g) => `<li>${esc(g)}</li>`).join("")}</ul>
+      <div class="wz-cams" id="wz-coverage"></div>
+      <div class="wz-row"><button type="button" id="wz-flight-next" ${f.spots > 0 && !running ? "" : "disabled"}>Next: solve</button></div>`;
+    const host = page.querySelector<HTMLElement>("#wz-coverage")!;
+    for (const cov of f.coverage?.cameras ?? []) {
+      const live = f.cameras.find((c) => c.id === cov.id);
+      host.appendChild(this.coverageTile(cov, live));
+    }
+    page.querySelector("#wz-flight-start")!.addEventListener("click", async () => {
+      if ((await this.call("POST", "/flight")).ok) void this.refresh(false);
+    });
+    page.querySelector("#wz-flight-stop")!.addEventListener("click", async () => {
+      if ((await this.call("DELETE", "/flight")).ok) void this.refresh(false);
+    });
+    page.querySelector("#wz-flight-next")!.addEventListener("click", () => this.go("solve"));
+  }
+
+  private coverageTile(cov: CameraCoverage, live: CameraFlight | undefined): HTMLElement {
+    const tile = document.createElement("div");
+    tile.className = "wz-cam";
+    const size = 160;
+    const canvas = document.createElement("canvas");
+    canvas.width = canvas.height = size;
+    const g = canvas.getContext("2d");
+    if (g) {
+      const cell = size / cov.grid;
+      coverageCells(cov).forEach((v, i) => {
+        const x = (i % cov.grid) * cell;
+        const y = Math.floor(i / cov.grid) * cell;
+        g.fillStyle = v === "out" ? "#000" : v === 0 ? "#1b2633" : `rgba(155, 227, 123, ${0.25 + 0.75 * v})`;
+        g.fillRect(x + 0.5, y + 0.5, cell - 1, cell - 1);
+      });
+      if (live?.last_spot) {
+        const w = this.state!.site_cameras.find((c) => c.id === cov.id);
+        const sx = size / (w?.width ?? 1024);
+        const sy = size / (w?.height ?? 1024);
+        g.strokeStyle = "#ff7a9c";
+        g.lineWidth = 2;
+        g.beginPath();
+        g.arc(live.last_spot.x * sx, live.last_spot.y * sy, 5, 0, 2 * Math.PI);
+        g.stroke();
+      }
+    }
+    const label = document.createElement("div");
+    label.textContent = `${cov.id}: ${live?.spots ?? cov.spots} spots in ${live?.frames ?? 0} frames, ${(cov.fraction * 100).toFixed(0)} % of the view`;
+    tile.append(canvas, label);
+    return tile;
+  }
+
+  private renderSolve(page: HTMLElement): void {
+    const s = this.state!;
+    const running = s.solve.status === "running";
+    page.innerHTML = `<h3>Self-calibration</h3>
+      <p class="wz-note">${s.flight.spots} spots, ${s.baselines.length} measured baselines.</p>
+      <div class="wz-row"><button type="button" id="wz-solve" ${running ? "disabled" : ""}>Solve</button>
+        <progress id="wz-progress" max="1" value="${s.solve.progress}"></progress><span id="wz-solve-status">${esc(s.solve.status)} ${esc(s.solve.stage)}</span></div>
+      <div class="wz-note" id="wz-live">${esc(this.progressText)}</div>
+      <div class="wz-row"><button type="button" id="wz-solve-next" ${s.solve.status === "done" ? "" : "disabled"}>Next: review</button></div>`;
+    page.querySelector("#wz-solve")!.addEventListener("click", async () => {
+      if ((await this.call("POST", "/solve")).ok) void this.refresh(false);
+    });
+    page.querySelector("#wz-solve-next")!.addEventListener("click", () => this.go("review"));
+  }
+
+  private renderReview(page: HTMLElement): void {
+    const rv = this.review;
+    if (!rv) {
+      page.innerHTML = `<p>No solved calibration yet.</p>`;
+      return;
+    }
+    const fmt = (v: number | null, d = 3) => (v === null ? "–" : v.toFixed(d));
+    page.innerHTML = `<h3>Review</h3>
+      <table id="wz-review-cams"><thead><tr><th>camera</th><th>status</th><th>RMS px</th><th>inliers</th><th>outliers</th><th>coverage</th><th>position m</th></tr></thead><tbody>${rv.cameras
+        .map((c) => `<tr><td>${esc(c.id)}</td><td>${esc(c.status)}</td><td>${fmt(c.reprojection_rms_px, 4)}</td><td>${c.inliers}</td><td>${c.outliers}</td>
+          <td>${(c.coverage * 100).toFixed(0)} %</td><td>${c.position ? c.position.map((v) => v.toFixed(3)).join(", ") : "–"}</td></tr>`)
+        .join("")}</tbody></table>
+      <table id="wz-review-baselines"><thead><tr><th>baseline</th><th>measured m</th><th>calibrated m</th><th>error m</th></tr></thead><tbody>${rv.baselines
+        .map((b) => `<tr><td>${esc(b.a)}–${esc(b.b)}</td><td>${b.measured_m.toFixed(3)}</td><td>${fmt(b.calibrated_m)}</td><td>${fmt(b.error_m, 4)}</td></tr>`)
+        .join("")}</tbody></table>
+      <div class="wz-cams"><div id="wz-histogram"></div><div class="wz-cam"><canvas id="wz-cloud" width="360" height="260"></canvas><span class="wz-note">plan view: cameras and ${rv.num_points} lamp points</span></div></div>
+      <div class="wz-cams" id="wz-residuals"></div>
+      <div class="wz-row"><button type="button" id="wz-accept">Accept</button><button type="button" id="wz-redo">Redo the flight</button></div>`;
+    this.plot?.destroy();
+    this.plot = new uPlot(
+      {
+        title: "reprojection residuals",
+        width: 380,
+        height: 240,
+        scales: { x: { time: false } },
+        axes: [{ stroke: "#8aa0b6", label: "px" }, { stroke: "#8aa0b6", label: "spots" }],
+        series: [{}, ...rv.cameras.map((c, i) => ({ label: c.id, stroke: PALETTE[i % PALETTE.length], width: 1.5 }))],
+      },
+      histogramSeries(rv) as uPlot.AlignedData,
+      page.querySelector<HTMLElement>("#wz-histogram")!,
+    );
+    this.drawCloud(page.querySelector<HTMLCanvasElement>("#wz-cloud")!, rv);
+    const res = page.querySelector<HTMLElement>("#wz-residuals")!;
+    for (const c of rv.cameras) res.appendChild(this.residualTile(c));
+    page.querySelector("#wz-accept")!.addEventListener("click", () => this.go("save"));
+    page.querySelector("#wz-redo")!.addEventListener("click", () => this.go("flight"));
+  }
+
+  private drawCloud(canvas: HTMLCanvasElement, rv: Review): void {
+    const g = canvas.getContext("2d");
+    if (!g) return;
+    const b = reviewBounds(rv);
+    const scale = Math.min(canvas.width / (b.maxX - b.minX), canvas.height / (b.maxY - b.minY));
+    const px = (x: number, y: number): [number, number] => [(x - b.minX) * scale, canvas.height - (y - b.minY) * scale];
+    g.fillStyle = "#9be37b";
+    for (const p of rv.points) {
+      const [x, y] = px(p[0], p[1]);
+      g.fillRect(x - 1, y - 1, 2, 2);
+    }
+    rv.cameras.forEach((c, i) => {
+      if (!c.position) return;
+      const [x, y] = px(c.position[0], c.position[1]);
+      g.fillStyle = PALETTE[i % PALETTE.length];
+      g.beginPath();
+      g.arc(x, y, 5, 0, 2 * Math.PI);
+      g.fill();
+      g.fillText(c.id, x + 7, y - 7);
+    });
+  }
+
+  // Residuals over the image: each spot's error vector, 200x.
+  private residualTile(c: Review["cameras"][number]): HTMLElement {
+    const tile = document.createElement("div");
+    tile.className = "wz-cam";
+    const size = 180;
+    const canvas = document.createElement("canvas");
+    canvas.width = canvas.height = size;
+    const g = canvas.getContext("2d");
+    if (g) {
+      const s = size / Math.max(c.width, c.height);
+      g.strokeStyle = "#1b2633";
+      g.beginPath();
+      g.arc(size / 2, size / 2, size / 2 - 1, 0, 2 * Math.PI);
+      g.stroke();
+      g.strokeStyle = "#ffb347";
+      for (const [x, y, dx, dy] of c.residuals) {
+        g.beginPath();
+        g.moveTo(x * s, y * s);
+        g.lineTo((x + 200 * dx) * s, (y + 200 * dy) * s);
+        g.stroke();
+      }
+    }
+    const label = document.createElement("div");
+    label.textContent = `${c.id}: residuals x200`;
+    tile.append(canvas, label);
+    return tile;
+  }
+
+  private renderSave(page: HTMLElement): void {
+    const s = this.state!;
+    page.innerHTML = `<h3>Save the camera layout</h3>
+      <div class="wz-row"><button type="button" id="wz-save" ${this.review ? "" : "disabled"}>Save as the active layout</button>
+        <span id="wz-saved">${s.saved_version !== null ? `saved as version ${s.saved_version}` : ""}</span></div>
+      <h3>Layout versions</h3><table id="wz-layouts"><tbody></tbody></table><pre id="wz-layout-view" class="wz-note"></pre>`;
+    page.querySelector("#wz-save")!.addEventListener("click", async () => {
+      if ((await this.call("POST", "/save")).ok) void this.refresh(false);
+    });
+    void this.loadLayouts(page);
+  }
+
+  private async loadLayouts(page: HTMLElement): Promise<void> {
+    const r = await this.api.get<{ version: number; active: boolean; changed_by: string; changed_at: number; cameras: number }[]>("/calibration/layouts");
+    if (!r.ok) return;
+    const body = page.querySelector<HTMLElement>("#wz-layouts tbody");
+    if (!body) return;
+    body.innerHTML = r.data
+      .slice()
+      .reverse()
+      .map((v) => `<tr><td>version ${v.version}</td><td>${v.active ? "active" : ""}</td><td>${esc(v.changed_by)}</td>
+        <td>${new Date(v.changed_at * 1000).toISOString().slice(0, 19)}</td><td>${v.cameras} cameras</td>
+        <td><button type="button" data-view="${v.version}">View</button> <button type="button" data-restore="${v.version}" ${v.active ? "disabled" : ""}>Restore</button></td></tr>`)
+      .join("");
+    body.addEventListener("click", async (e) => {
+      const t = e.target as HTMLElement;
+      if (t.dataset.view) {
+        const v = await this.call<{ rig: unknown }>("GET", `/layouts/${t.dataset.view}`);
+        if (v.ok) page.querySelector("#wz-layout-view")!.textContent = JSON.stringify(v.data.rig, null, 1).slice(0, 4000);
+      }
+      if (t.dataset.restore && (await this.call("POST", `/layouts/${t.dataset.restore}/restore`)).ok) void this.refresh(false);
+    });
+  }
+}

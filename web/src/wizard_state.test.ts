@@ -1,0 +1,123 @@
+import { describe, expect, it } from "vitest";
+import {
+  coverageCells,
+  currentStep,
+  histogramSeries,
+  parseBaselineRows,
+  parseWizardState,
+  reviewBounds,
+  stepReachable,
+  type Review,
+  type WizardState,
+} from "./wizard_state";
+
+function state(step: string): WizardState {
+  return parseWizardState({
+    step,
+    site: "demo",
+    site_cameras: [],
+    cameras: ["cam1", "cam2"],
+    baselines: [],
+    flight: { status: "idle", progress: 0, spots: 0, cameras: [], coverage: null },
+    solve: { status: "idle", stage: "", progress: 0 },
+    saved_version: null,
+    error: null,
+  });
+}
+
+describe("wizard state", () => {
+  it("parses the server's state and rejects what it is not", () => {
+    expect(state("flight").step).toBe("flight");
+    expect(() => parseWizardState({ step: "flight" })).toThrow("'site_cameras' missing");
+    expect(() => parseWizardState([])).toThrow("expected an object");
+    expect(() => state("bogus")).toThrow("unknown step 'bogus'");
+  });
+
+  it("resumes at the server's step; later steps are locked", () => {
+    const s = state("flight");
+    expect(currentStep(s)).toBe("flight");
+    expect(stepReachable(s, "cameras")).toBe(true);
+    expect(stepReachable(s, "flight")).toBe(true);
+    expect(stepReachable(s, "solve")).toBe(false);
+    expect(currentStep(state("saved"))).toBe("save");
+    expect(stepReachable(state("saved"), "review")).toBe(true);
+  });
+
+  it("checks the baseline rows before they are sent", () => {
+    const cams = ["cam1", "cam2", "cam3"];
+    expect(parseBaselineRows([{ a: "", b: "", distance: "" }], cams)).toEqual({
+      ok: false,
+      error: "Enter at least one measured distance between two camera centres.",
+    });
+    expect(parseBaselineRows([{ a: "cam1", b: "cam1", distance: "3" }], cams)).toEqual({
+      ok: false,
+      error: "Baseline 1: the two cameras must differ.",
+    });
+    expect(parseBaselineRows([{ a: "cam1", b: "cam2", distance: "-1" }], cams).ok).toBe(false);
+    expect(parseBaselineRows([{ a: "cam1", b: "cam2", distance: "" }], cams).ok).toBe(false);
+    expect(parseBaselineRows([{ a: "cam1", b: "cam9", distance: "2" }], cams)).toEqual({
+      ok: false,
+      error: "Baseline 1: choose two of the chosen cameras.",
+    });
+    expect(
+      parseBaselineRows(
+        [
+          { a: "cam1", b: "cam2", distance: "12.01" },
+          { a: "", b: "", distance: " " },
+          { a: "cam1", b: "cam3", distance: "11.99" },
+        ],
+        cams,
+      ),
+    ).toEqual({
+      ok: true,
+      baselines: [
+        { a: "cam1", b: "cam2", distance_m: 12.01 },
+        { a: "cam1", b: "cam3", distance_m: 11.99 },
+      ],
+    });
+  });
+
+  it("turns the review into plot data", () => {
+    const cam = (id: string, hist: number[], position: [number, number, number] | null) => ({
+      id,
+      calibrated: true,
+      status: "calibrated",
+      reprojection_rms_px: 0.01,
+      spots: 10,
+      inliers: 10,
+      outliers: 0,
+      coverage: 0.2,
+      width: 1024,
+      height: 1024,
+      position,
+      rotation: null,
+      histogram: hist,
+      residuals: [],
+    });
+    const review: Review = {
+      cameras: [cam("cam1", [3, 1, 0, 0], [0, 0, 0]), cam("cam2", [2, 2, 0, 1], [12, -4, 0])],
+      histogram_bin_px: 0.25,
+      points: [[6, 30, 25]],
+      num_points: 1,
+      baselines: [],
+      metric_scale: true,
+      baseline_rms_m: 0.01,
+    };
+    expect(histogramSeries(review)).toEqual([
+      [0.125, 0.375, 0.625, 0.875],
+      [3, 1, 0, 0],
+      [2, 2, 0, 1],
+    ]);
+    const b = reviewBounds(review);
+    expect(b.minX).toBeCloseTo(-1.7);
+    expect(b.maxX).toBeCloseTo(13.7);
+    expect(b.minY).toBeCloseTo(-5.7);
+    expect(b.maxY).toBeCloseTo(31.7);
+  });
+
+  it("shades coverage cells relative to the fullest, outside the view apart", () => {
+    expect(
+      coverageCells({ id: "cam1", spots: 6, grid: 2, cells: [0, 4, 2, 0], in_view: [0, 1, 1, 1], fraction: 0.67, empty_regions: [] }),
+    ).toEqual(["out", 1, 0.5, 0]);
+  });
+});
