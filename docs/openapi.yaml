@@ -193,7 +193,7 @@ paths:
           $ref: "#/components/responses/Unauthorized"
   /stream:
     get:
-      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
+      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), recovery (RecoveryStatus + type; the newest one is also in the snapshot). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
       parameters:
         - name: access_token
           in: query
@@ -436,6 +436,96 @@ paths:
           $ref: "#/components/responses/Forbidden"
         "404":
           $ref: "#/components/responses/NotFound"
+  /recovery:
+    get:
+      summary: "The recovery controller's state (docs/recovery.md \"Console\"): the armed track, the guidance phase, the distance to the pad, the last command. Extension of the spec (docs/server.md \"Recovery\"). A site without a recoverable vehicle answers available false."
+      responses:
+        "200":
+          description: Recovery status
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/RecoveryStatus"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /recovery/arm:
+    post:
+      summary: Select a live track for recovery and arm (operator or admin; audit-logged). Refused while guidance runs (abort first); after a landing or an abort it starts afresh.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [track_id]
+              properties:
+                track_id:
+                  type: integer
+      responses:
+        "200":
+          description: Armed; the new status
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/RecoveryStatus"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          description: No live track with this id
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+        "409":
+          description: Guidance is running
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+        "503":
+          $ref: "#/components/responses/NoRecoveryVehicle"
+  /recovery/start:
+    post:
+      summary: Start guidance on the armed track (operator or admin; audit-logged). The next frame set aligns the vehicle, then approach, descent and the land command follow.
+      responses:
+        "200":
+          description: Started; the status (the phase changes at the next frame set)
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/RecoveryStatus"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: Not armed, not idle, the track not usable (stale, too uncertain) or the vehicle not heard; the message says which
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+        "503":
+          $ref: "#/components/responses/NoRecoveryVehicle"
+  /recovery/abort:
+    post:
+      summary: "At any moment (operator or admin; audit-logged): while guiding, abort, and a hover set-point goes out at once; otherwise disarm. Never refused."
+      responses:
+        "200":
+          description: The new status
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/RecoveryStatus"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "503":
+          $ref: "#/components/responses/NoRecoveryVehicle"
 components:
   securitySchemes:
     bearer:
@@ -462,6 +552,12 @@ components:
             $ref: "#/components/schemas/Error"
     NotFound:
       description: No such object
+      content:
+        application/json:
+          schema:
+            $ref: "#/components/schemas/Error"
+    NoRecoveryVehicle:
+      description: The site has no recoverable vehicle (no recovery controller)
       content:
         application/json:
           schema:
@@ -714,3 +810,60 @@ components:
           type: number
         revoked:
           type: boolean
+    RecoveryStatus:
+      type: object
+      description: "GET /recovery, the commands' replies and the WebSocket message of type recovery (sent when the status changes: every frame set while a track is armed, and on every command). Fields that are not known are absent: track_id when not armed, position and the distances without a live track, heartbeat_age_s for a vehicle never heard, vehicle_position when the vehicle reports none."
+      required: [available, t, armed, track_usable, phase, reason, pad, command, vehicle]
+      properties:
+        type:
+          type: string
+          enum: [recovery]
+        available:
+          type: boolean
+          description: false when the site has no recoverable vehicle
+        t:
+          type: number
+          description: Rig clock seconds of the latest frame set
+        armed:
+          type: boolean
+        track_id:
+          type: integer
+        track_usable:
+          type: boolean
+          description: The armed track is live, fresh and certain enough to guide on
+        phase:
+          type: string
+          enum: [idle, align, approach, descend, land, landed, hold, abort]
+        reason:
+          type: string
+          description: Why the last transition happened (e.g. "operator start", "track stale", "track lost during hold - no track", "operator abort")
+        position:
+          $ref: "#/components/schemas/Vector3"
+        pad:
+          $ref: "#/components/schemas/Vector3"
+        distance_horizontal_m:
+          type: number
+        distance_vertical_m:
+          type: number
+          description: Height of the track above the pad
+        command:
+          type: object
+          required: [velocity, yaw_rate_rps, land_sent]
+          properties:
+            velocity:
+              $ref: "#/components/schemas/Vector3"
+            yaw_rate_rps:
+              type: number
+            land_sent:
+              type: boolean
+        vehicle:
+          type: string
+          description: The vehicle link, e.g. "simulated" or "mavlink udp:192.168.1.20:14550"
+        heartbeat_age_s:
+          type: number
+        vehicle_position:
+          $ref: "#/components/schemas/Vector3"
+          description: Where the vehicle says it is (its own estimate; guidance flies on the track)
+        may_command:
+          type: boolean
+          description: GET and the command replies only - whether the caller's token may arm, start and abort

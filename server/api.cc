@@ -118,7 +118,8 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
       hub_(std::move(hub)),
       metrics_(metrics),
       static_files_(std::move(static_files)),
-      options_(options) {
+      options_(options),
+      recovery_(store) {
   using std::placeholders::_1;
   Add("GET", "/health", Role::kNone, std::bind(&Api::GetHealth, this, _1));
   Add("GET", "/tracks", Role::kViewer, std::bind(&Api::GetTracks, this, _1));
@@ -138,6 +139,17 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
   Add("POST", "/zones", Role::kAdmin, std::bind(&Api::PostZone, this, _1));
   Add("PUT", "/zones/{id}", Role::kAdmin, std::bind(&Api::PutZone, this, _1));
   Add("DELETE", "/zones/{id}", Role::kAdmin, std::bind(&Api::DeleteZone, this, _1));
+  const auto reply = [this](Call& call, const RecoveryApi::Reply& r) {
+    return Json(call.request, r.first, r.second);
+  };
+  Add("GET", "/recovery", Role::kViewer,
+      [this, reply](Call& c) { return reply(c, recovery_.Get(c.who)); });
+  Add("POST", "/recovery/arm", Role::kOperator,
+      [this, reply](Call& c) { return reply(c, recovery_.Arm(c.request.body(), c.who)); });
+  Add("POST", "/recovery/start", Role::kOperator,
+      [this, reply](Call& c) { return reply(c, recovery_.Start(c.who)); });
+  Add("POST", "/recovery/abort", Role::kOperator,
+      [this, reply](Call& c) { return reply(c, recovery_.Abort(c.who)); });
 }
 
 void Api::Add(const std::string& method, const std::string& path, Role role, Handler handler) {

@@ -17,6 +17,7 @@
 #include "server/auth.h"
 #include "server/hub.h"
 #include "server/metrics.h"
+#include "server/recovery_api.h"
 #include "server/static_files.h"
 
 namespace skywatch::server {
@@ -58,6 +59,9 @@ class Api {
   std::variant<Principal, Response> AuthorizeStream(const Request& request);
 
   std::vector<RouteInfo> Routes() const;
+
+  // The recovery console's routes; serve hands it the engine's controller.
+  RecoveryApi& recovery() { return recovery_; }
 
   // Prometheus text exposition (GET /metrics).
   std::string RenderMetrics();
@@ -109,6 +113,7 @@ class Api {
   StaticFiles static_files_;
   ApiOptions options_;
   std::vector<Route> routes_;
+  RecoveryApi recovery_;
 };
 
 }  // namespace skywatch::server

@@ -19,24 +19,26 @@
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/presets.h"
+#include "server/demo_recovery.h"
 
 namespace skywatch::server {
 namespace {
 
 class DemoEngine : public RunningEngine {
  public:
-  explicit DemoEngine(events::EventBus& bus)
-      : bus_(bus), simulated_(sim::PresetScenario("demo"), 1) {
+  DemoEngine(events::EventBus& bus, double speed)
+      : bus_(bus), simulated_(WithRecoveryDrone(sim::PresetScenario("demo")), 1) {
     const sim::Scenario scenario = sim::PresetScenario("demo");
     SurveillanceOptions options;
     options.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
     options.detectors = simulated_.Detectors();
-    pipeline_ = std::make_unique<SurveillancePipeline>(simulated_.rig(),
-                                                       simulated_.Sources(scenario.frame_rate),
-                                                       options, [this](SurveillanceResult& r) {
-                                                         last_t_ = r.update.t;
-                                                         bus_.Publish(std::move(r.update));
-                                                       });
+    recovery_ = std::make_unique<DemoRecovery>(bus_, simulated_);
+    pipeline_ = std::make_unique<SurveillancePipeline>(
+        simulated_.rig(), simulated_.Sources(scenario.frame_rate * speed), options,
+        [this](SurveillanceResult& r) {
+          last_t_ = r.update.t;
+          bus_.Publish(std::move(r.update));
+        });
     pipeline_->Start();
     health_thread_ = std::thread([this] { HealthLoop(); });
   }
@@ -49,6 +51,7 @@ class DemoEngine : public RunningEngine {
     health_thread_.join();
     pipeline_->Stop();
   }
+  guidance::RecoveryController* recovery() override { return &recovery_->controller(); }
 
  private:
   void HealthLoop() {
@@ -64,6 +67,7 @@ class DemoEngine : public RunningEngine {
 
   events::EventBus& bus_;
   SimulatedObservations simulated_;
+  std::unique_ptr<DemoRecovery> recovery_;  // the cooperative drone, seen by simulated_
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::atomic<double> last_t_{0};
   std::mutex mutex_;
@@ -74,8 +78,8 @@ class DemoEngine : public RunningEngine {
 
 }  // namespace
 
-std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus) {
-  return std::make_unique<DemoEngine>(bus);
+std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus, double speed) {
+  return std::make_unique<DemoEngine>(bus, speed);
 }
 
 std::string DemoRigJson() { return RigToJson(sim::PresetScenario("demo").rig); }

@@ -7,16 +7,23 @@
 
 #include "engine/events/events.h"
 
+namespace skywatch::guidance {
+class RecoveryController;
+}
+
 namespace skywatch::server {
 
 // A running engine; destroying it stops it (drains its stages).
 class RunningEngine {
  public:
   virtual ~RunningEngine() = default;
+  // The controller of the site's recoverable vehicle; nullptr: none.
+  virtual guidance::RecoveryController* recovery() { return nullptr; }
 };
 
-// Starts the demo engine on its own thread (real time, the preset's rate).
-std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus);
+// Starts the demo engine on its own thread (real time, the preset's rate;
+// `speed` > 1 runs the simulated site that much faster, for tests).
+std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus, double speed = 1.0);
 // The demo site's rig (rig.json text), stored as the active layout when the
 // store has none.
 std::string DemoRigJson();

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "server/event_json.h"
+#include "server/recovery_api.h"
 
 namespace skywatch::server {
 
@@ -64,6 +65,11 @@ void Hub::OnEvent(const events::Event& event) {
                    if (pending_calibration_) ++metrics_.events_coalesced;
                    pending_calibration_ = progress;
                  },
+                 [this](const events::RecoveryStatus& status) {
+                   std::lock_guard<std::mutex> lock(pending_mutex_);
+                   if (pending_recovery_) ++metrics_.events_coalesced;
+                   pending_recovery_ = status;
+                 },
                  [this](const events::Alert& alert) {
                    std::lock_guard<std::mutex> lock(pending_mutex_);
                    if (pending_alerts_.size() >= options_.max_pending_alerts) {
@@ -91,12 +97,14 @@ void Hub::Drain() {
   std::optional<events::HealthUpdate> health;
   std::optional<events::CalibrationProgress> calibration;
   std::deque<events::Alert> alerts;
+  std::optional<events::RecoveryStatus> recovery;
   {
     std::lock_guard<std::mutex> lock(pending_mutex_);
     tracks.swap(pending_tracks_);
     health.swap(pending_health_);
     calibration.swap(pending_calibration_);
     alerts.swap(pending_alerts_);
+    recovery.swap(pending_recovery_);
     drain_scheduled_ = false;
   }
   if (tracks) {
@@ -116,6 +124,13 @@ void Hub::Drain() {
     std::lock_guard<std::mutex> lock(state_mutex_);
     last_calibration_message_ = Message(envelope);
     BroadcastLocked(last_calibration_message_, MessageKind::kOther);
+  }
+  if (recovery) {
+    json envelope = RecoveryStatusJson(*recovery);
+    envelope["type"] = "recovery";
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    last_recovery_message_ = Message(envelope);
+    BroadcastLocked(last_recovery_message_, MessageKind::kOther);
   }
   for (const auto& alert : alerts) {
     db::AlertRecord record = ToAlertRecord(alert);
@@ -183,6 +198,7 @@ void Hub::Join(const std::shared_ptr<StreamClient>& client) {
   if (last_tracks_message_) client->Send(last_tracks_message_, MessageKind::kTracks);
   client->Send(health_message, MessageKind::kOther);
   if (last_calibration_message_) client->Send(last_calibration_message_, MessageKind::kOther);
+  if (last_recovery_message_) client->Send(last_recovery_message_, MessageKind::kOther);
   // Inside the lock, so an alert stored meanwhile is either here or broadcast
   // to this client afterwards (possibly both: clients key alerts by id).
   std::vector<db::AlertRecord> alerts;

@@ -86,6 +86,7 @@ class Hub : public std::enable_shared_from_this<Hub> {
   std::optional<events::HealthUpdate> pending_health_;
   std::optional<events::CalibrationProgress> pending_calibration_;
   std::deque<events::Alert> pending_alerts_;
+  std::optional<events::RecoveryStatus> pending_recovery_;
   bool drain_scheduled_ = false;
 
   // Live state and clients.
@@ -94,6 +95,7 @@ class Hub : public std::enable_shared_from_this<Hub> {
   events::TrackUpdate live_tracks_;
   std::shared_ptr<const std::string> last_tracks_message_;
   std::shared_ptr<const std::string> last_calibration_message_;
+  std::shared_ptr<const std::string> last_recovery_message_;
   std::optional<events::HealthUpdate> engine_health_;
   std::chrono::steady_clock::time_point engine_health_at_;
   std::int64_t tracks_seq_ = 0;

@@ -74,7 +74,8 @@ int RunServe(const ServeOptions& options) {
   std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
             << server.port() << " (database " << options.db << ")\n";
   if (!store->ActiveRig()) store->AddRigVersion(DemoRigJson(), "demo site", now);
-  auto engine = StartDemoEngine(bus);
+  auto engine = StartDemoEngine(bus, options.demo_speed);
+  server.api().recovery().SetController(engine->recovery());
   std::cerr << "skywatch serve: "
             << (options.config.empty() ? std::string("demo site") : "site " + site.name)
             << " running (demo source: simulated cameras and detections, real association, "
@@ -107,6 +108,7 @@ int RunServe(const ServeOptions& options) {
   });
   main_ioc.run();
 
+  server.api().recovery().SetController(nullptr);
   engine.reset();  // the engine first: nothing is published after this
   server.Stop();
   store->Flush();

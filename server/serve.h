@@ -9,8 +9,9 @@ struct ServeOptions {
   std::string config;  // site configuration; empty: the demo site
   std::string db = "skywatch.db";
   std::string listen = "127.0.0.1:8080";
-  std::string web;         // console static files; empty: none
-  std::string token_file;  // where a first-start admin token goes; empty: <db>.admin-token
+  std::string web;          // console static files; empty: none
+  std::string token_file;   // where a first-start admin token goes; empty: <db>.admin-token
+  double demo_speed = 1.0;  // the demo site's simulated seconds per second
 };
 
 // Blocks until SIGINT/SIGTERM; returns the exit status. Throws InputError for

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/core/types.h"
+#include "engine/events/recovery_status.h"
 
 namespace skywatch::events {
 
@@ -75,7 +76,7 @@ struct CalibrationProgress {
   std::string message;
 };
 
-using Event = std::variant<TrackUpdate, HealthUpdate, Alert, CalibrationProgress>;
+using Event = std::variant<TrackUpdate, HealthUpdate, Alert, CalibrationProgress, RecoveryStatus>;
 
 // Thread-safe publish/subscribe of Events. Publish() calls every handler
 // synchronously on the publisher's thread, outside the bus's lock, so a

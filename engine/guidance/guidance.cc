@@ -72,6 +72,14 @@ Eigen::Vector3d ClampNorm(const Eigen::Vector3d& v, double max_norm) {
   return n > max_norm ? Eigen::Vector3d(v * (max_norm / n)) : v;
 }
 
+void Enter(GuidanceState* s, Phase phase, TimeNs now, const std::string& reason) {
+  s->phase = phase;
+  s->phase_since = now;
+  s->reason = reason;
+}
+
+}  // namespace
+
 bool TrackUsable(const GuidanceInput& in, const GuidanceOptions& o, std::string* why) {
   if (!in.has_track) {
     *why = "no track";
@@ -90,14 +98,6 @@ bool TrackUsable(const GuidanceInput& in, const GuidanceOptions& o, std::string*
   }
   return true;
 }
-
-void Enter(GuidanceState* s, Phase phase, TimeNs now, const std::string& reason) {
-  s->phase = phase;
-  s->phase_since = now;
-  s->reason = reason;
-}
-
-}  // namespace
 
 GuidanceStep Step(const GuidanceState& prev, const GuidanceInput& in, const GuidanceOptions& o) {
   GuidanceStep out{prev, {}};

@@ -115,6 +115,10 @@ struct GuidanceStep {
   GuidanceCommand command;
 };
 
+// Whether guidance may act on the track of `input` (present, fresh, certain);
+// otherwise `why` says what is wrong ("no track", "track stale", ...).
+bool TrackUsable(const GuidanceInput& input, const GuidanceOptions& options, std::string* why);
+
 // The pure guidance law.
 GuidanceStep Step(const GuidanceState& state, const GuidanceInput& input,
                   const GuidanceOptions& options);

@@ -92,11 +92,28 @@ DetectorFactory SimulatedObservations::Detectors() {
   };
 }
 
+void SimulatedObservations::SetExternalUav(const std::string& id, PositionAt position) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t i = 0; i < scenario_.uavs.size(); ++i) {
+    if (scenario_.uavs[i].id != id) continue;
+    external_uav_ = static_cast<int>(i);
+    external_position_ = std::move(position);
+    return;
+  }
+  throw std::invalid_argument("SimulatedObservations: the scenario has no UAV " + id);
+}
+
 std::vector<Candidate> SimulatedObservations::Take(std::int64_t k, int camera) {
   std::lock_guard<std::mutex> lock(mutex_);
   const int num_cameras = static_cast<int>(scenario_.rig.cameras.size());
   while (simulator_.next_frame() <= k) {
-    const sim::FrameTruth truth = simulator_.Skip();
+    sim::FrameTruth truth = simulator_.Skip();
+    if (external_position_) {
+      sim::ObjectTruth& uav = truth.uavs[external_uav_];
+      uav.state.position = external_position_(SecondsToNs(truth.t));
+      for (int c = 0; c < num_cameras; ++c)
+        uav.cameras[c] = sim::ProjectToCamera(scenario_.rig.cameras[c], uav.state.position);
+    }
     Pending& p = pending_[truth.frame];
     p.cameras.assign(num_cameras, {});
     p.remaining = num_cameras;

@@ -10,10 +10,13 @@
 //   simulator's candidates for that frame (observation mode: pixel noise,
 //   misses, clutter, birds). The demo site of `skywatch serve` runs on it at
 //   a few percent of a core; everything after detection is the real code.
+#include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "engine/pipeline/frame_source.h"
@@ -52,6 +55,12 @@ class SimulatedObservations {
   std::vector<std::unique_ptr<FrameSource>> Sources(double rate_hz, std::int64_t frames = -1);
   // For SurveillanceOptions::detectors.
   DetectorFactory Detectors();
+  // The scenario's UAV `id` flies under outside control (e.g. the demo's
+  // cooperative drone, flown by a vehicle simulator in a closed loop): the
+  // truth of every frame not yet simulated takes its position from
+  // `position(frame time)`, before the candidates are drawn as for any UAV.
+  using PositionAt = std::function<Eigen::Vector3d(TimeNs)>;
+  void SetExternalUav(const std::string& id, PositionAt position);
   const Rig& rig() const { return scenario_.rig; }
 
  private:
@@ -68,6 +77,8 @@ class SimulatedObservations {
     int remaining = 0;
   };
   std::map<std::int64_t, Pending> pending_;
+  int external_uav_ = -1;
+  PositionAt external_position_;
 };
 
 }  // namespace skywatch

@@ -15,6 +15,10 @@ void AddServeCommand(CLI::App& app, Action* run) {
   cmd->add_option("--web", options->web, "Folder with the web console's static files");
   cmd->add_option("--token-file", options->token_file,
                   "Where the first start writes the admin token (default: <db>.admin-token)");
+  cmd->add_option("--demo-speed", options->demo_speed,
+                  "The demo site's simulated time per real second (tests: > 1)")
+      ->check(CLI::Range(0.1, 20.0))
+      ->capture_default_str();
   cmd->callback([run, options] { *run = [options] { return server::RunServe(*options); }; });
 }
 

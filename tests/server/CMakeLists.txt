@@ -16,3 +16,9 @@ skywatch_test(serve_test
   SOURCES serve_test.cc serve_site_test.cc
   DEPS skywatch_server_testing skywatch_testing skywatch::server SQLite::SQLite3)
 add_dependencies(serve_test skywatch)
+
+# The recovery console's API, the demo site's drone landed end to end
+# (docs/server.md "Recovery").
+skywatch_test(recovery_api_test
+  SOURCES recovery_api_test.cc
+  DEPS skywatch_server_testing skywatch::server)

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "engine/guidance/recovery_controller.h"
+#include "engine/guidance/sim_vehicle.h"
 #include "tests/server/server_fixture.h"
 
 namespace skywatch::server::testing {
@@ -260,8 +262,14 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   ServerOptions options;
   options.body_limit = 16 << 10;  // small, so that a 413 needs only a small request
   TestServer s(options);
+  // A recovery controller (a simulated vehicle) for the /recovery routes.
+  guidance::SimulatedVehicle vehicle({});
+  guidance::RecoveryController recovery(s.bus, vehicle, {});
+  s.server->api().recovery().SetController(&recovery);
   // Some data, so that arrays are not empty and every schema is exercised.
-  s.bus.Publish(MakeTracks(5, 2));
+  auto tracks = MakeTracks(5, 2);
+  tracks.tracks[0].covariance = {1e-4, 0, 0, 0, 1e-4, 0, 0, 0, 1e-4};  // certain: can start
+  s.bus.Publish(tracks);
   events::HealthUpdate health;
   health.fps = 20;
   health.cameras = {{"cam1", "ok", 20, 0, 0.05}};
@@ -352,6 +360,20 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"get", "/audit", "/audit", a, ""},
       {"get", "/audit", "/audit", o, ""},
       {"get", "/audit", "/audit", "", ""},
+      {"get", "/recovery", "/recovery", v, ""},
+      {"get", "/recovery", "/recovery", "", ""},
+      {"post", "/recovery/arm", "/recovery/arm", o, R"({"track_id": 77})"},
+      {"post", "/recovery/start", "/recovery/start", o, ""},
+      {"post", "/recovery/arm", "/recovery/arm", o, R"({"track_id": "1"})"},
+      {"post", "/recovery/arm", "/recovery/arm", v, R"({"track_id": 1})"},
+      {"post", "/recovery/arm", "/recovery/arm", "", R"({"track_id": 1})"},
+      {"post", "/recovery/arm", "/recovery/arm", o, R"({"track_id": 1})"},
+      {"post", "/recovery/start", "/recovery/start", v, ""},
+      {"post", "/recovery/start", "/recovery/start", "", ""},
+      {"post", "/recovery/start", "/recovery/start", a, ""},
+      {"get", "/recovery", "/recovery", v, ""},
+      {"post", "/recovery/abort", "/recovery/abort", v, ""},
+      {"post", "/recovery/abort", "/recovery/abort", "", ""},
   };
   std::set<std::string> exercised;
   std::set<std::string> statuses_seen;
@@ -383,6 +405,33 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
     validator.Check(content["schema"], body, what, &errors);
     EXPECT_TRUE(errors.empty()) << ::testing::PrintToString(errors);
   }
+  {
+    // Recovery: arming while guiding (409) and aborting (200) need the phase
+    // to move (a frame set), 503 no controller.
+    const auto seen = [&](const std::string& op, const HttpResult& r) {
+      statuses_seen.insert(op + " " + std::to_string(r.status));
+      if (r.status != 200) return;
+      std::vector<std::string> errors;
+      validator.Check(spec["components"]["schemas"]["RecoveryStatus"], r.Json(), op, &errors);
+      EXPECT_TRUE(errors.empty()) << ::testing::PrintToString(errors);
+    };
+    s.bus.Publish(tracks);
+    ASSERT_EQ(recovery.Status().phase, "align");
+    const auto busy =
+        client.Request(http::verb::post, "/api/v1/recovery/arm", o, R"({"track_id": 1})");
+    EXPECT_EQ(busy.status, 409);
+    seen("post /recovery/arm", busy);
+    const auto aborted = client.Request(http::verb::post, "/api/v1/recovery/abort", a);
+    EXPECT_EQ(aborted.Json()["phase"], "abort");
+    seen("post /recovery/abort", aborted);
+    s.server->api().recovery().SetController(nullptr);
+    for (const std::string route : {"arm", "start", "abort"}) {
+      const auto r =
+          client.Request(http::verb::post, "/api/v1/recovery/" + route, o, R"({"track_id": 1})");
+      EXPECT_EQ(r.status, 503) << route;
+      seen("post /recovery/" + route, r);
+    }
+  }
   // Every documented operation was called, and every documented status seen
   // at least once (101 is checked by the stream tests).
   for (const auto& [path, ops] : spec["paths"].items()) {
@@ -409,12 +458,20 @@ TEST(OpenApi, StreamMessagesMatchTheDocument) {
   events::CalibrationProgress progress;
   progress.stage = "spots";
   s.bus.Publish(progress);
+  events::RecoveryStatus recovery;
+  recovery.armed = true;
+  recovery.track_id = 4;
+  recovery.phase = "descend";
+  recovery.has_position = true;
+  recovery.heartbeat_age_s = 0.2;
+  s.bus.Publish(recovery);
   const std::map<std::string, std::string> schema_of = {{"tracks", "Tracks"},
                                                         {"alert", "Alert"},
                                                         {"health", "Health"},
-                                                        {"calibration", "Calibration"}};
+                                                        {"calibration", "Calibration"},
+                                                        {"recovery", "RecoveryStatus"}};
   std::set<std::string> seen;
-  while (seen.size() < 4) {
+  while (seen.size() < 5) {
     const auto message = ws.ReadJson(std::chrono::seconds(3));
     ASSERT_TRUE(message) << "saw only " << seen.size() << " types";
     const std::string type = (*message)["type"];
