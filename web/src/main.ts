@@ -11,6 +11,7 @@ import { CameraPanels } from "./views/camera_panels";
 import { trackColor } from "./views/colors";
 import { esc, HealthView } from "./views/health_view";
 import { PlanView } from "./views/plan_view";
+import { RecoveryView } from "./views/recovery";
 import { Wizard } from "./views/wizard";
 import type { SceneData, SceneView } from "./views/scene_data";
 
@@ -64,6 +65,7 @@ class Console {
   private started = false;
   private cameraPanels = new CameraPanels($("camera-panels"));
   private wizard = new Wizard(this.api);
+  private recoveryView = new RecoveryView($("right"), this.api);
   private healthView = new HealthView($("health-table"), $("health-warnings"), $("chart-fps"), $("chart-stages"));
 
   constructor() {
@@ -126,7 +128,7 @@ class Console {
     if (list.tracks.length > 0) this.onTracks({ t: list.tracks[0].t, frame: 0, seq: 0, tracks: list.tracks });
     this.started = true;
     this.stream.start();
-    await Promise.all([this.loadRig(), this.loadAlerts(), this.loadZones()]);
+    await Promise.all([this.loadRig(), this.loadAlerts(), this.loadZones(), this.recoveryView.load()]);
   }
 
   private logout(): void {
@@ -293,6 +295,9 @@ class Console {
         this.zones = env.data; // every stored zone: an empty list means none
         this.dirty = true;
         break;
+      case "recovery":
+        this.recoveryView.onMessage(env.data);
+        break;
       case "unknown":
         break; // newer server: ignore what we do not know
       case "invalid":
@@ -417,6 +422,7 @@ class Console {
     }
     this.cameraPanels.setTracks(tracks, this.mode === "live");
     this.renderTrackList(tracks, alerted);
+    this.recoveryView.setPicked(this.selected, this.mode === "live" && tracks.some((tr) => tr.id === this.selected));
     const stale = this.mode === "live" && this.live && Date.now() - this.liveAt > 3000;
     $("clock").textContent = t === null ? "t = –" : `t = ${t.toFixed(2)} s${stale ? " (no frames)" : ""}`;
   }

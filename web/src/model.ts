@@ -5,6 +5,7 @@
 // Shapes follow ../shared/spec/interfaces.md ("HTTP API") and the server's
 // server/event_json.cc / server/hub.cc.
 import { parseZones, type Zone } from "./zones";
+import { parseRecovery, type RecoveryStatus } from "./recovery_model";
 
 export type Vec3 = [number, number, number];
 
@@ -97,6 +98,7 @@ export type Envelope =
   | { type: "calibration"; data: Calibration }
   | { type: "candidates"; data: CandidatesFrame }
   | { type: "zones"; data: Zone[] }
+  | { type: "recovery"; data: RecoveryStatus }
   | { type: "unknown"; messageType: string }
   | { type: "invalid"; error: string };
 
@@ -254,6 +256,8 @@ export function parseEnvelope(text: string): Envelope {
       case "zones": // sent after every zone edit (docs/server.md)
         if (!Array.isArray(v.zones)) throw new ParseError("zones: 'zones' must be an array");
         return { type: "zones", data: parseZones(v) };
+      case "recovery": // the recovery controller's status (docs/server.md "Recovery")
+        return { type: "recovery", data: parseRecovery(v) };
       default:
         return { type: "unknown", messageType: v.type };
     }
