@@ -55,9 +55,12 @@ void SetCounters(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// range(0) = 1: the per-pixel adaptive radius (VibeOptions::adaptive_radius).
 void BM_Detector(benchmark::State& state) {
   const auto& frames = Frames();
-  Detector detector;
+  DetectorOptions options;
+  options.vibe.adaptive_radius = state.range(0) != 0;
+  Detector detector(options);
   detector.Process(frames[0]);
   std::size_t i = 1;
   std::size_t candidates = 0;
@@ -69,7 +72,7 @@ void BM_Detector(benchmark::State& state) {
   SetCounters(state);
   state.counters["cand/frame"] = static_cast<double>(candidates) / state.iterations();
 }
-BENCHMARK(BM_Detector)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Detector)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void BM_VibeModel(benchmark::State& state) {
   const auto& frames = Frames();

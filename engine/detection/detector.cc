@@ -210,6 +210,15 @@ void Detector::AbsorbRegion(const cv::Mat& labels_mat, const Region& r, const Me
   }
   cv::dilate(which, which, cv::Mat());
   cv::bitwise_and(which, vibe_.foreground()(roi), which);
+  // ... but not into another component (an object beside the ghost).
+  for (int y = 0; y < roi.height; ++y) {
+    const int* labels = labels_mat.ptr<int>(roi.y + y) + roi.x;
+    const std::uint8_t* fg = filtered_.ptr<std::uint8_t>(roi.y + y) + roi.x;
+    std::uint8_t* w = which.ptr<std::uint8_t>(y);
+    for (int x = 0; x < roi.width; ++x) {
+      if (fg[x] && labels[x] > 0 && !member(labels[x])) w[x] = 0;
+    }
+  }
   vibe_.Absorb(image, roi, which);
 }
 
@@ -240,7 +249,9 @@ bool Detector::MeasureRegion(const cv::Mat& labels_mat, const Region& r, const M
       double diff = 0, value = 0, model = 0;
       for (int c = 0; c < channels; ++c) {
         const double v = px[x * channels + c];
-        const double b = vibe_.BackgroundMean(x, y, c);
+        // The median of the samples, not their mean: stale samples (a
+        // ghost's rim, a slow target's trail) do not pull it.
+        const double b = vibe_.BackgroundMedian(x, y, c);
         value += v;
         model += b;
         diff += std::abs(v - b);

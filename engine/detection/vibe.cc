@@ -1,6 +1,7 @@
 #include "engine/detection/vibe.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
 #include <stdexcept>
@@ -17,6 +18,37 @@ void ClearColumns(std::uint8_t* row, int begin, int end) {
   if (begin < end) std::fill(row + begin, row + end, std::uint8_t{0});
 }
 
+// Batcher's odd-even merge sort for the next power of two >= n, without the
+// comparators that touch an index >= n (those pad with +infinity: no-ops).
+std::vector<std::pair<std::uint8_t, std::uint8_t>> SortingNetwork(int n) {
+  int p2 = 1;
+  while (p2 < n) p2 *= 2;
+  std::vector<std::pair<std::uint8_t, std::uint8_t>> out;
+  for (int p = 1; p < p2; p *= 2) {
+    for (int k = p; k >= 1; k /= 2) {
+      for (int j = k % p; j + k < p2; j += 2 * k) {
+        for (int i = 0; i < std::min(k, p2 - j - k); ++i) {
+          const int a = i + j, b = i + j + k;
+          if (a / (2 * p) == b / (2 * p) && b < n) {
+            out.emplace_back(static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b));
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// From sorted samples: the width of the shortest window of h of them (for
+// h = n/2 the "shorth"). A minority of stale samples (a ghost's rim, a slow
+// object's trail) moves neither it nor the median, where the standard
+// deviation of all samples would grow with them.
+float ShorthWidth(const std::uint8_t* sorted, int n, int h) {
+  int width = 255;
+  for (int i = 0; i + h - 1 < n; ++i) width = std::min(width, sorted[i + h - 1] - sorted[i]);
+  return static_cast<float>(width);
+}
+
 }  // namespace
 
 void VibeOptions::Check() const {
@@ -27,10 +59,38 @@ void VibeOptions::Check() const {
   Require(subsampling >= 1 && subsampling <= 256, "subsampling", "must be in [1, 256]");
   Require(absorb_after_frames >= 0 && absorb_after_frames <= 255, "absorb_after_frames",
           "must be in [0, 255]");
+  Require(!adaptive_radius || (min_radius >= 1 && min_radius <= radius), "min_radius",
+          "must be in [1, radius]");
+  Require(radius_window > 0 && radius_window <= 1, "radius_window", "must be in (0, 1]");
+  Require(radius_per_sigma > 0 && radius_per_sigma <= 100, "radius_per_sigma",
+          "must be in (0, 100]");
+  Require(radius_refresh_frames >= 1 && radius_refresh_frames <= 1024, "radius_refresh_frames",
+          "must be in [1, 1024]");
 }
 
 Vibe::Vibe(VibeOptions options) : options_(options) {
   options_.Check();
+  network_ = SortingNetwork(options_.num_samples);
+  window_ = std::clamp(static_cast<int>(std::lround(options_.radius_window * options_.num_samples)),
+                       2, options_.num_samples);
+  {
+    // E[width of the shortest window of h of n samples] for unit Gaussian
+    // noise, by simulation (fixed seed: every Vibe gets the same value).
+    std::mt19937 g(12345);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    const int n = options_.num_samples;
+    double total = 0;
+    constexpr int kDraws = 4000;
+    std::vector<double> v(n);
+    for (int d = 0; d < kDraws; ++d) {
+      for (double& x : v) x = unit(g);
+      std::sort(v.begin(), v.end());
+      double best = 1e9;
+      for (int i = 0; i + window_ - 1 < n; ++i) best = std::min(best, v[i + window_ - 1] - v[i]);
+      total += best;
+    }
+    width_per_sigma_ = static_cast<float>(total / kDraws);
+  }
   std::mt19937 rng(options_.seed);
   const int phi = options_.subsampling;
   std::uniform_int_distribution<int> jump(1, std::max(1, 2 * phi - 1));
@@ -64,6 +124,9 @@ void Vibe::Initialize(const cv::Mat& frame) {
   run_rows_.assign(height_, 0);
   row_count_.assign(width_, 0);
   row_dist_.assign(width_, 0);
+  row_sigma_.assign(width_, 0);
+  row_shorth_.assign(width_, 0);
+  sort_rows_.assign(static_cast<std::size_t>(width_) * options_.num_samples, 0);
   foreground_ = cv::Mat::zeros(height_, width_, CV_8UC1);
   spans_.assign(height_, RowSpan{});
   foreground_count_ = 0;
@@ -98,6 +161,72 @@ void Vibe::Initialize(const cv::Mat& frame) {
       }
     }
   }
+  radius_.assign(plane_size_, static_cast<std::uint8_t>(options_.radius));
+  refresh_row_ = 0;
+  RefreshRadius(0, height_);
+}
+
+int Vibe::RadiusFromSigma(float sigma) const {
+  if (!options_.adaptive_radius) return options_.radius;
+  const float r = std::ceil(static_cast<float>(options_.radius_per_sigma) * sigma);
+  return static_cast<int>(
+      std::clamp(r, static_cast<float>(options_.min_radius), static_cast<float>(options_.radius)));
+}
+
+// Per row: the samples of each channel are sorted column-wise by a sorting
+// network of byte min/max passes (vectorised), the shorth is the minimum of
+// (sorted[i + h - 1] - sorted[i]); then R = RadiusFromSigma(mean sigma over
+// the channels).
+void Vibe::RefreshRadius(int y0, int y1) {
+  if (!options_.adaptive_radius) return;
+  const int n = options_.num_samples;
+  const int h = window_;
+  const int w = width_;
+  const float k = static_cast<float>(options_.radius_per_sigma);
+  const float channels = static_cast<float>(channels_);
+  const float lo = static_cast<float>(options_.min_radius);
+  const float hi = static_cast<float>(options_.radius);
+  float* __restrict total = row_sigma_.data();
+  std::uint8_t* __restrict shorth = row_shorth_.data();
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * w;
+    std::fill(total, total + w, 0.0f);
+    for (int c = 0; c < channels_; ++c) {
+      for (int s = 0; s < n; ++s) {
+        std::copy(Plane(s, c) + row, Plane(s, c) + row + w, sort_rows_.data() + s * w);
+      }
+      for (const auto& [ia, ib] : network_) {
+        std::uint8_t* __restrict a = sort_rows_.data() + ia * w;
+        std::uint8_t* __restrict b = sort_rows_.data() + ib * w;
+        for (int x = 0; x < w; ++x) {
+          const std::uint8_t u = std::min(a[x], b[x]), v = std::max(a[x], b[x]);
+          a[x] = u;
+          b[x] = v;
+        }
+      }
+      std::fill(shorth, shorth + w, std::uint8_t{255});
+      for (int i = 0; i + h - 1 < n; ++i) {
+        const std::uint8_t* __restrict first = sort_rows_.data() + i * w;
+        const std::uint8_t* __restrict last = sort_rows_.data() + (i + h - 1) * w;
+        for (int x = 0; x < w; ++x) {
+          shorth[x] = std::min(shorth[x], static_cast<std::uint8_t>(last[x] - first[x]));
+        }
+      }
+      for (int x = 0; x < w; ++x) total[x] += static_cast<float>(shorth[x]) / width_per_sigma_;
+    }
+    std::uint8_t* __restrict r = radius_.data() + row;
+    for (int x = 0; x < w; ++x) {
+      // The operations of RadiusFromSigma(NoiseSigma(x, y)), in its order.
+      r[x] = static_cast<std::uint8_t>(std::clamp(std::ceil(k * (total[x] / channels)), lo, hi));
+    }
+  }
+}
+
+std::vector<std::uint8_t> Vibe::Samples(int x, int y, int c) const {
+  const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
+  std::vector<std::uint8_t> v(options_.num_samples);
+  for (int k = 0; k < options_.num_samples; ++k) v[k] = Plane(k, c)[p];
+  return v;
 }
 
 float Vibe::BackgroundMean(int x, int y, int c) const {
@@ -105,6 +234,27 @@ float Vibe::BackgroundMean(int x, int y, int c) const {
   int sum = 0;
   for (int k = 0; k < options_.num_samples; ++k) sum += Plane(k, c)[p];
   return static_cast<float>(sum) / static_cast<float>(options_.num_samples);
+}
+
+float Vibe::BackgroundMedian(int x, int y, int c) const {
+  const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
+  const int n = options_.num_samples;
+  std::uint8_t v[64];
+  for (int k = 0; k < n; ++k) v[k] = Plane(k, c)[p];
+  std::nth_element(v, v + n / 2, v + n);
+  if (n % 2) return v[n / 2];
+  const std::uint8_t below = *std::max_element(v, v + n / 2);
+  return 0.5f * (static_cast<float>(below) + static_cast<float>(v[n / 2]));
+}
+
+float Vibe::NoiseSigma(int x, int y) const {
+  float sigma = 0;
+  for (int c = 0; c < channels_; ++c) {
+    std::vector<std::uint8_t> v = Samples(x, y, c);
+    std::sort(v.begin(), v.end());
+    sigma += ShorthWidth(v.data(), options_.num_samples, window_) / width_per_sigma_;
+  }
+  return sigma / static_cast<float>(channels_);
 }
 
 void Vibe::Absorb(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat& which) {
@@ -134,6 +284,10 @@ void Vibe::Apply(const cv::Mat& frame) {
   }
   Segment(frame);
   Update(frame);
+  const int rows = (height_ + options_.radius_refresh_frames - 1) / options_.radius_refresh_frames;
+  const int end = std::min(height_, refresh_row_ + rows);
+  RefreshRadius(refresh_row_, end);
+  refresh_row_ = end < height_ ? end : 0;
 }
 
 // Each row: N passes of byte arithmetic over the columns still undecided.
@@ -148,11 +302,10 @@ void Vibe::Segment(const cv::Mat& frame) {
   const int w = width_;
   std::uint8_t* __restrict count = row_count_.data();
   if (channels_ == 3) cv::split(frame, split_);
-  const std::uint8_t radius = static_cast<std::uint8_t>(options_.radius);
-  const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * options_.radius);
   foreground_count_ = 0;
   for (int y = 0; y < height_; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w;
+    const std::uint8_t* __restrict radius = radius_.data() + row;
     int lo = 0, hi = w;
     bool done = false;
     std::fill(count, count + w, std::uint8_t{0});
@@ -163,7 +316,7 @@ void Vibe::Segment(const cv::Mat& frame) {
         for (int x = lo; x < hi; ++x) {
           const std::uint8_t d =
               static_cast<std::uint8_t>(std::max(f[x], s[x]) - std::min(f[x], s[x]));
-          count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius ? 1 : 0));
+          count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius[x] ? 1 : 0));
         }
       } else {
         std::uint16_t* __restrict dist = row_dist_.data();
@@ -177,6 +330,7 @@ void Vibe::Segment(const cv::Mat& frame) {
           }
         }
         for (int x = lo; x < hi; ++x) {
+          const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * radius[x]);
           count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
         }
       }

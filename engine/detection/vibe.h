@@ -18,6 +18,7 @@
 // come from precomputed tables as in the authors' reference code.
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 namespace skywatch {
@@ -31,7 +32,8 @@ struct RowSpan {
 
 struct VibeOptions {
   int num_samples = 20;   // N
-  int radius = 20;        // R, in grey levels (colour: L1 over 3 channels <= 3R)
+  int radius = 20;        // R, in grey levels (colour: L1 over 3 channels <= 3R);
+                          // with adaptive_radius the upper bound of each pixel's R
   int min_matches = 2;    // #min
   int subsampling = 16;   // phi: time subsampling factor of the updates
   bool propagate = true;  // spatial propagation of updates to a neighbour
@@ -39,6 +41,19 @@ struct VibeOptions {
   // the model anyway, so that objects that stopped (and ghosts of objects
   // that left) melt into the background. 0 disables it.
   int absorb_after_frames = 90;
+  // Per-pixel matching radius (in the spirit of ViBe+ and PBAS; off by
+  // default, see docs/detection.md for the measured trade-off): each pixel's
+  // R is radius_per_sigma times the noise of its own samples (a robust sigma:
+  // the shortest window holding radius_window of them, see NoiseSigma;
+  // colour: the mean over the channels), at least min_radius and at most
+  // `radius`. A calm sky pixel gets a small R, so faint point targets cross
+  // it, while cluttered pixels keep up to the paper's R. Recomputed for
+  // 1/radius_refresh_frames of the rows each frame (all rows at Initialize).
+  bool adaptive_radius = false;
+  double radius_window = 0.5;
+  int min_radius = 6;
+  double radius_per_sigma = 4.0;
+  int radius_refresh_frames = 16;
   std::uint32_t seed = 1;
   void Check() const;  // throws std::invalid_argument naming the bad field
 };
@@ -73,12 +88,31 @@ class Vibe {
 
   // Mean of the samples of pixel (x, y) in channel c: the background estimate.
   float BackgroundMean(int x, int y, int c = 0) const;
+  // Median of the samples of pixel (x, y) in channel c: a background
+  // estimate that a minority of stale samples (a ghost's rim, the trail of a
+  // slow object) does not pull.
+  float BackgroundMedian(int x, int y, int c = 0) const;
+  // The samples of pixel (x, y), channel c (for inspection and tests).
+  std::vector<std::uint8_t> Samples(int x, int y, int c = 0) const;
+  // Matching radius of pixel (x, y) in grey levels (per channel): the last
+  // refresh's RadiusFromSigma(NoiseSigma(x, y)), or `radius` when the
+  // radius is not adaptive.
+  int Radius(int x, int y) const { return radius_[static_cast<std::size_t>(y) * width_ + x]; }
+  // Robust noise of pixel (x, y) from its current samples, grey levels: the
+  // width of the shortest window that holds radius_window of them (sorted)
+  // over that width's mean for unit Gaussian noise (0.94 for half of 20);
+  // colour: the mean over the channels. A minority of stale samples (a
+  // ghost's rim, a slow object's trail) does not move it.
+  float NoiseSigma(int x, int y) const;
+  int RadiusFromSigma(float sigma) const;
 
   const VibeOptions& options() const { return options_; }
 
  private:
   void Segment(const cv::Mat& frame);
   void Update(const cv::Mat& frame);
+  // Recomputes the radius of rows [y0, y1) from their samples.
+  void RefreshRadius(int y0, int y1);
   std::uint8_t* Plane(int sample, int channel) {
     return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
   }
@@ -98,6 +132,14 @@ class Vibe {
   std::vector<cv::Mat> split_;           // colour input split into planes
   std::vector<std::uint8_t> row_count_;  // per-row match counters
   std::vector<std::uint16_t> row_dist_;  // per-row colour distance
+  std::vector<std::uint8_t> radius_;     // per-pixel matching radius
+  // Radius refresh: per-row scratch, the sorting network of N samples.
+  std::vector<float> row_sigma_;
+  std::vector<std::uint8_t> row_shorth_, sort_rows_;
+  std::vector<std::pair<std::uint8_t, std::uint8_t>> network_;
+  int window_ = 10;            // samples in the shortest window
+  float width_per_sigma_ = 1;  // its expected width for unit Gaussian noise
+  int refresh_row_ = 0;        // next row of the radius refresh
 
   // Random tables (reference implementation style).
   static constexpr int kTableSize = 4096;  // > any row width / subsampling

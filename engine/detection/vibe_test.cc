@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
@@ -146,6 +147,87 @@ TEST(Vibe, SpansBoundTheForegroundAndTheCountIsExact) {
       }
     }
   }
+}
+
+// The adaptive radius: a calm pixel gets a small R, a noisy one a large R;
+// the row-wise refresh (sorting network) equals the per-pixel definition
+// RadiusFromSigma(NoiseSigma) everywhere; a faint target invisible at the
+// paper's R = 20 is foreground with it.
+TEST(Vibe, AdaptiveRadiusFollowsEachPixelsNoise) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> calm(0.0, 1.5), noisy(0.0, 8.0);
+  auto frame = [&]() {
+    cv::Mat img(40, 80, CV_8UC1);
+    for (int y = 0; y < img.rows; ++y) {
+      for (int x = 0; x < img.cols; ++x) {
+        const double n = x < 40 ? calm(rng) : noisy(rng);
+        img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(120 + n);
+      }
+    }
+    return img;
+  };
+  VibeOptions o;
+  o.adaptive_radius = true;
+  o.radius_refresh_frames = 1;  // every row refreshed each frame: exact
+  Vibe vibe(o);
+  vibe.Initialize(frame());
+  for (int i = 0; i < 40; ++i) vibe.Apply(frame());
+  int calm_sum = 0, noisy_sum = 0;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 80; ++x) {
+      ASSERT_EQ(vibe.Radius(x, y), vibe.RadiusFromSigma(vibe.NoiseSigma(x, y))) << x << "," << y;
+      (x < 40 ? calm_sum : noisy_sum) += vibe.Radius(x, y);
+    }
+  }
+  const double calm_r = calm_sum / 1600.0, noisy_r = noisy_sum / 1600.0;
+  EXPECT_LE(calm_r, 7.0);  // 4 x 1.5 = 6, floor 6
+  EXPECT_GE(calm_r, 6.0);
+  EXPECT_GE(noisy_r, 15.0);  // 4 x 8 = 32, capped at 20 (per-pixel estimates vary)
+  // A 12-level spot on the calm side: foreground; at the fixed R = 20 not.
+  cv::Mat f = frame();
+  f.at<std::uint8_t>(20, 20) = 132;
+  VibeOptions fixed_o;
+  Vibe fixed(fixed_o);
+  fixed.Initialize(frame());
+  for (int i = 0; i < 5; ++i) fixed.Apply(frame());
+  vibe.Apply(f);
+  fixed.Apply(f);
+  EXPECT_TRUE(vibe.foreground().at<std::uint8_t>(20, 20));
+  EXPECT_FALSE(fixed.foreground().at<std::uint8_t>(20, 20));
+}
+
+TEST(Vibe, RefreshedRadiusEqualsTheDefinitionRightAfterInitialisation) {
+  std::mt19937 rng(9);
+  VibeOptions o;
+  o.adaptive_radius = true;
+  Vibe vibe(o);
+  vibe.Initialize(Background(64, 48, rng, 4.0));
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      ASSERT_EQ(vibe.Radius(x, y), vibe.RadiusFromSigma(vibe.NoiseSigma(x, y))) << x << "," << y;
+    }
+  }
+}
+
+// Stale samples in a minority (a quarter of the 3x3 neighbourhood the
+// samples are drawn from holds another value) move neither the median
+// background nor the robust noise, where the mean moves.
+TEST(Vibe, MedianAndNoiseIgnoreAMinorityOfStaleSamples) {
+  cv::Mat img(10, 10, CV_8UC1, cv::Scalar(100));
+  img.at<std::uint8_t>(4, 4) = 160;
+  img.at<std::uint8_t>(6, 6) = 160;
+  VibeOptions o;
+  o.adaptive_radius = true;
+  Vibe vibe(o);
+  vibe.Initialize(img);
+  const auto samples = vibe.Samples(5, 5);
+  const auto stale = std::count(samples.begin(), samples.end(), 160);
+  ASSERT_GE(stale, 2);
+  ASSERT_LT(stale, 10);
+  EXPECT_GT(vibe.BackgroundMean(5, 5), 105.0f);
+  EXPECT_FLOAT_EQ(vibe.BackgroundMedian(5, 5), 100.0f);
+  EXPECT_FLOAT_EQ(vibe.NoiseSigma(5, 5), 0.0f);
+  EXPECT_EQ(vibe.Radius(5, 5), o.min_radius);
 }
 
 TEST(Vibe, RejectsAFrameOfAnotherSize) {
