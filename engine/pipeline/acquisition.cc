@@ -173,6 +173,7 @@ void Acquisition::CaptureLoop(int c) {
     }
     GrabResult result;
     const TimeNs t0 = SteadyNowNs();
+    const TimeNs cpu0 = ThreadCpuNs();
     try {
       result = camera.source->Grab(opt.grab_timeout);
     } catch (const std::exception& e) {
@@ -183,7 +184,7 @@ void Acquisition::CaptureLoop(int c) {
     if (result.status == GrabStatus::kFrame) {
       result.frame.camera = c;
       result.frame.arrival = t1;
-      camera.grab_timing.Record(t1 - t0, t1);
+      camera.grab_timing.Record(t1 - t0, t1, ThreadCpuNs() - cpu0);
       SetState(c, CameraState::kUp, "");  // before the push: the synchroniser waits for it
       backoff = opt.retry_initial;
       last_progress = t1;

@@ -73,6 +73,16 @@ class BoundedQueue {
     return result;
   }
 
+  // Waits until there is room (or the queue is closed); false if closed.
+  // A single producer that waits here before it takes its next item from
+  // upstream never holds an item while it waits: with a kDropOldest queue
+  // upstream, what it takes is the newest, not one that went stale.
+  bool WaitForRoom() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    not_full_.wait(lock, [&] { return closed_ || static_cast<int>(items_.size()) < capacity_; });
+    return !closed_;
+  }
+
   // Waits for an item; std::nullopt once the queue is closed and empty.
   std::optional<T> Pop() {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -131,7 +141,7 @@ class BoundedQueue {
     ++counters_.popped;
     UpdateDepth();
     lock.unlock();
-    not_full_.notify_one();
+    not_full_.notify_all();  // a blocked Push() and a WaitForRoom() may both wait
     return item;
   }
   void UpdateDepth() {

@@ -64,14 +64,28 @@ struct PipelineStages {
 struct PipelineOptions {
   AcquisitionOptions acquisition;
   int detect_queue_capacity = 2;  // frames per camera waiting for detection (kBlock)
-  int fusion_queue_capacity = 4;  // frame sets waiting for their detections / fusion (kBlock)
-  int sink_queue_capacity = 8;    // results waiting for the sink
+  // Frame sets in flight between dispatch and fusion, besides the one fusion
+  // is waiting for (kBlock). Dispatch takes the next set from the
+  // synchroniser only when there is room, so it never holds a stale one.
+  int fusion_queue_capacity = 4;
+  int sink_queue_capacity = 8;  // results waiting for the sink
   QueuePolicy sink_policy = QueuePolicy::kBlock;
-  // Live cameras: capture and frame sets drop the oldest (a slow stage
-  // costs frames, never latency), sets wait at most 100 ms for a camera.
+  // Live cameras: latency is bounded by design, a slow or loaded machine
+  // drops frame sets instead of queueing them (docs/pipeline.md, "Latency
+  // by design"): capture keeps at most 2 frames per camera and the
+  // synchroniser hands on only the newest set (both drop the oldest); a set
+  // waits at most 100 ms for a late camera (not less: a camera whose frames
+  // come consistently later than that after the others' would have every
+  // frame late, docs/pipeline.md); at most 2 sets are between
+  // dispatch and the end of fusion (one being detected, one queued behind
+  // it), so a set starts detection at most one set's detection time after
+  // it left the synchroniser.
   static PipelineOptions Live(SyncMode mode = SyncMode::kFrameId) {
     PipelineOptions o;
     o.acquisition.sync.mode = mode;
+    o.acquisition.capture.queue_capacity = 2;
+    o.acquisition.set_queue_capacity = 1;
+    o.fusion_queue_capacity = 1;
     return o;
   }
   // Recorded footage (`skywatch track --video`): every frame is processed,
@@ -230,7 +244,10 @@ class Pipeline {
   }
 
   void DispatchLoop() {
-    while (std::optional<FrameSet> set = acquisition_.output().Pop()) {
+    // Room first, then the newest set: never hold a set while waiting.
+    while (sets_queue_.WaitForRoom()) {
+      std::optional<FrameSet> set = acquisition_.output().Pop();
+      if (!set) break;
       auto pending = std::make_shared<Pending>();
       pending->set.detections.resize(set->frames.size());
       pending->remaining = set->Count();
@@ -250,6 +267,7 @@ class Pipeline {
     while (std::optional<std::shared_ptr<Pending>> job = w.queue.Pop()) {
       const Pending& p = **job;
       const TimeNs t0 = SteadyNowNs();
+      const TimeNs cpu0 = ThreadCpuNs();
       std::optional<D> detections;
       try {
         detections = stages_.detect(*p.set.frames.frames[c]);
@@ -257,7 +275,7 @@ class Pipeline {
         ++w.errors;
       }
       const TimeNs t1 = SteadyNowNs();
-      w.timing.Record(t1 - t0, t1);
+      w.timing.Record(t1 - t0, t1, ThreadCpuNs() - cpu0);
       (*job)->Put(c, std::move(detections));
     }
   }
@@ -266,14 +284,15 @@ class Pipeline {
     while (std::optional<std::shared_ptr<Pending>> pending = sets_queue_.Pop()) {
       (*pending)->Wait();
       const TimeNs t0 = SteadyNowNs();
+      const TimeNs cpu0 = ThreadCpuNs();
       try {
         R result = stages_.fuse((*pending)->set);
         const TimeNs t1 = SteadyNowNs();
-        fusion_timing_.Record(t1 - t0, t1);
+        fusion_timing_.Record(t1 - t0, t1, ThreadCpuNs() - cpu0);
         sink_queue_.Push(Output{std::move(*pending), std::move(result)});
       } catch (const std::exception&) {
         const TimeNs t1 = SteadyNowNs();
-        fusion_timing_.Record(t1 - t0, t1);
+        fusion_timing_.Record(t1 - t0, t1, ThreadCpuNs() - cpu0);
         ++fusion_errors_;
       }
     }
@@ -283,13 +302,14 @@ class Pipeline {
   void SinkLoop() {
     while (std::optional<Output> out = sink_queue_.Pop()) {
       const TimeNs t0 = SteadyNowNs();
+      const TimeNs cpu0 = ThreadCpuNs();
       try {
         stages_.sink(out->pending->set, out->result);
       } catch (const std::exception&) {
         ++sink_errors_;
       }
       const TimeNs t1 = SteadyNowNs();
-      sink_timing_.Record(t1 - t0, t1);
+      sink_timing_.Record(t1 - t0, t1, ThreadCpuNs() - cpu0);
       latency_.Record(t1 - out->pending->set.frames.earliest_arrival, t1);
     }
     finished_ = true;

@@ -6,12 +6,20 @@
 #include <cstdio>
 #include <sstream>
 
+#include <time.h>
+
 namespace skywatch {
 
 TimeNs SteadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+TimeNs ThreadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 TimingRecorder::TimingRecorder(int window)
@@ -28,6 +36,13 @@ void TimingRecorder::Record(TimeNs duration, TimeNs end) {
   sum_ms_ += static_cast<double>(duration) * 1e-6;
 }
 
+void TimingRecorder::Record(TimeNs duration, TimeNs end, TimeNs cpu) {
+  Record(duration, end);
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++cpu_count_;
+  cpu_sum_ms_ += static_cast<double>(cpu) * 1e-6;
+}
+
 TimingSummary TimingRecorder::Summary() const {
   std::vector<TimeNs> window;
   TimeNs first_end = 0, last_end = 0;
@@ -37,6 +52,7 @@ TimingSummary TimingRecorder::Summary() const {
     summary.count = count_;
     if (count_ == 0) return summary;
     summary.mean_ms = sum_ms_ / static_cast<double>(count_);
+    if (cpu_count_ > 0) summary.cpu_mean_ms = cpu_sum_ms_ / static_cast<double>(cpu_count_);
     const int size = static_cast<int>(durations_.size());
     const int oldest = filled_ < size ? 0 : next_;
     const int newest = (next_ - 1 + size) % size;
@@ -63,6 +79,8 @@ void TimingRecorder::Reset() {
   next_ = filled_ = 0;
   count_ = 0;
   sum_ms_ = 0;
+  cpu_count_ = 0;
+  cpu_sum_ms_ = 0;
 }
 
 const char* CameraStateName(CameraState state) {

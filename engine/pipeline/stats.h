@@ -15,6 +15,9 @@ namespace skywatch {
 // Steady (monotonic) host clock in nanoseconds: stage times, arrival stamps,
 // latencies, deadlines.
 TimeNs SteadyNowNs();
+// CPU time consumed so far by the calling thread (CLOCK_THREAD_CPUTIME_ID):
+// a stage's own cost, apart from the time it waited for a core.
+TimeNs ThreadCpuNs();
 
 struct TimingSummary {
   std::int64_t count = 0;  // samples since the start
@@ -22,6 +25,7 @@ struct TimingSummary {
   double p99_ms = 0;       // over the last `window` samples
   double max_ms = 0;       // over the last `window` samples
   double rate_hz = 0;      // samples per second over the last `window` samples
+  double cpu_mean_ms = 0;  // thread CPU time per sample, over the samples that carry one
 };
 
 // Durations of one stage (or latencies): running mean over everything, p99
@@ -31,6 +35,8 @@ class TimingRecorder {
   explicit TimingRecorder(int window = 1024);
   // `duration` of one item that finished at `end` (steady clock).
   void Record(TimeNs duration, TimeNs end);
+  // The same with the CPU time the stage's thread spent on the item.
+  void Record(TimeNs duration, TimeNs end, TimeNs cpu);
   TimingSummary Summary() const;
   void Reset();
 
@@ -42,6 +48,8 @@ class TimingRecorder {
   int filled_ = 0;
   std::int64_t count_ = 0;
   double sum_ms_ = 0;
+  std::int64_t cpu_count_ = 0;
+  double cpu_sum_ms_ = 0;
 };
 
 // One stage of the pipeline in the snapshot (like the seed's Table 3).

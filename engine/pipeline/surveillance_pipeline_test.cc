@@ -119,12 +119,19 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
 
   // Every set is delivered; during the outage each holds exactly the three
   // healthy cameras (a down camera never stalls or drops the others), after
-  // it all four again.
+  // it all four again. While camera 1 is down nothing waits for it, so when
+  // it rejoins, the others may have emitted a set or two without it (its
+  // first frames late, by scheduling: seen once in three runs under load):
+  // sets 80-84 need only the three healthy cameras.
   ASSERT_EQ(results.size(), 160u);
   std::map<FrameIndex, std::set<TrackId>> confirmed, reported;
   for (const auto& r : results) {
     const bool outage = r.frame >= 60 && r.frame < 80;
-    EXPECT_EQ(r.cameras, outage ? CameraMask{0b1101} : CameraMask{0b1111}) << r.frame;
+    if (r.frame >= 80 && r.frame < 85) {
+      EXPECT_EQ(r.cameras & 0b1101, CameraMask{0b1101}) << r.frame;
+    } else {
+      EXPECT_EQ(r.cameras, outage ? CameraMask{0b1101} : CameraMask{0b1111}) << r.frame;
+    }
     for (const auto& t : r.update.tracks) {
       reported[r.frame].insert(t.id);
       if (t.state == "confirmed") confirmed[r.frame].insert(t.id);
@@ -132,7 +139,7 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   }
   // Track continuity: every track confirmed before the fault is reported,
   // with the same id, in every set of the outage, and confirmed again right
-  // after it. With three cameras a UAV is now and then seen by one camera
+  // after it (and its rejoin). With three cameras a UAV is now and then seen by one camera
   // only (a miss in another) and coasts for that set: 5 of 80 track-sets
   // here, never before the fault; at most 1 in 5 is allowed.
   ASSERT_EQ(confirmed[59].size(), 4u);
@@ -140,7 +147,7 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   for (FrameIndex k = 60; k <= 90; ++k) {
     for (TrackId id : confirmed[59]) {
       EXPECT_TRUE(reported[k].count(id)) << "track " << id << " lost at frame " << k;
-      if (k >= 81) {
+      if (k >= 86) {
         EXPECT_TRUE(confirmed[k].count(id)) << "track " << id << " at frame " << k;
       }
       if (k < 80) coasting += confirmed[k].count(id) ? 0 : 1;
@@ -148,17 +155,18 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   }
   EXPECT_LE(coasting, 16);
   // Counted: camera 1 marked down once, re-opened for each failing frame,
-  // missing from exactly the 20 sets of its outage; nobody's frame was late.
+  // missing from the 20 sets of its outage (and at most the first sets after
+  // it: its rejoin frames, counted late); no healthy camera's frame was late.
   const PipelineStats stats = pipeline.Stats();
   EXPECT_EQ(stats.cameras[1].faults, 1);
   EXPECT_EQ(stats.cameras[1].reopen_attempts, 20);
-  EXPECT_EQ(stats.cameras[1].missing, 20);
+  EXPECT_GE(stats.cameras[1].missing, 20);
+  EXPECT_LE(stats.cameras[1].missing, 25);
+  EXPECT_EQ(stats.cameras[1].missing - 20, stats.cameras[1].late);
   EXPECT_EQ(stats.cameras[1].frames, 140);
-  for (int c = 0; c < 4; ++c) {
+  for (int c : {0, 2, 3}) {
     EXPECT_EQ(stats.cameras[c].late, 0) << c;
-    if (c != 1) {
-      EXPECT_EQ(stats.cameras[c].missing, 0) << c;
-    }
+    EXPECT_EQ(stats.cameras[c].missing, 0) << c;
   }
   EXPECT_EQ(stats.complete_sets + stats.partial_sets, 160);
   // Up, down at frame 60, up again (rejoined) at frame 80, ended.

@@ -62,7 +62,9 @@ double ProcessCpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-json Ms(const TimingSummary& t) { return {{"mean_ms", t.mean_ms}, {"p99_ms", t.p99_ms}}; }
+json Ms(const TimingSummary& t) {
+  return {{"mean_ms", t.mean_ms}, {"p99_ms", t.p99_ms}, {"max_ms", t.max_ms}};
+}
 
 json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
   json stages = json::array();
@@ -70,7 +72,8 @@ json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
     json row = {{"stage", st.name},
                 {"items", st.timing.count},
                 {"mean_ms", st.timing.mean_ms},
-                {"p99_ms", st.timing.p99_ms}};
+                {"p99_ms", st.timing.p99_ms},
+                {"cpu_mean_ms", st.timing.cpu_mean_ms}};
     if (st.queue_capacity > 0) row["drops"] = st.drops;
     stages.push_back(row);
   }
