@@ -526,6 +526,322 @@ paths:
           $ref: "#/components/responses/Forbidden"
         "503":
           $ref: "#/components/responses/NoRecoveryVehicle"
+  /calibration:
+    get:
+      summary: The calibration wizard's whole state (docs/calibration.md "Wizard"); `step` is where the operator is (cameras, baselines, flight, solve, review, saved).
+      responses:
+        "200":
+          description: Wizard state
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationState"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "503":
+          description: The site offers no calibration wizard
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/reset:
+    post:
+      summary: Start the wizard over (operator); refused (409) while the flight or the solve runs.
+      responses:
+        "200":
+          description: The fresh state
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationState"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: The flight or the solve is running
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/cameras:
+    put:
+      summary: "Step 1 (operator): the cameras to calibrate, at least two of the site's; optional `intrinsics`, a rig.json object whose cameras' intrinsics replace the stored ones. Later steps that no longer fit are cleared."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [cameras]
+              properties:
+                cameras:
+                  type: array
+                  items:
+                    type: string
+                intrinsics:
+                  type: object
+      responses:
+        "200":
+          description: The new state
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationState"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: The flight or the solve is running
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/baselines:
+    put:
+      summary: "Step 2 (operator): measured distances between camera centres, at least one, each between two chosen cameras, distance_m > 0."
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [baselines]
+              properties:
+                baselines:
+                  type: array
+                  items:
+                    $ref: "#/components/schemas/CalibrationBaseline"
+      responses:
+        "200":
+          description: The new state
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationState"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: No cameras chosen yet, or the flight or the solve is running
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/flight:
+    get:
+      summary: "Step 3: the lamp flight's progress, per-camera counts and last spot, coverage map and guidance."
+      responses:
+        "200":
+          description: Flight
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationFlight"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+    post:
+      summary: "Start the lamp flight (operator): spot extraction on the site's flight sources (demo site: the simulated calibration-flight, 2 fps x 30 s); progress as `calibration` stream messages with stage `spots`."
+      responses:
+        "202":
+          description: Started
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationFlight"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: Already running, or no cameras chosen
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+    delete:
+      summary: Stop the running flight (operator); the spots found so far are kept.
+      responses:
+        "202":
+          description: Stopping
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationFlight"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: No flight is running
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/solve:
+    post:
+      summary: "Step 4 (operator): the extrinsic self-calibration; progress as `calibration` stream messages (bearings, pairwise, bundle_adjustment, scale, done). 400 for a missing baseline, a camera with no spots, too few correspondences."
+      responses:
+        "202":
+          description: Started
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationSolve"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: The flight or the solve is running, or no cameras chosen
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/review:
+    get:
+      summary: "Step 5: per-camera reprojection RMS, residual histogram and residuals, camera poses, the lamp's point cloud, measured vs calibrated baselines."
+      responses:
+        "200":
+          description: Review
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationReview"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "409":
+          description: Nothing solved yet
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/save:
+    post:
+      summary: "Step 6 (operator): the solved rig becomes a new active camera-layout version (GET /rig); audit-logged, the review stored as a calibration report."
+      responses:
+        "200":
+          description: Saved
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [version, active]
+                properties:
+                  version:
+                    type: integer
+                  active:
+                    type: boolean
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "409":
+          description: Nothing solved, a camera left uncalibrated, or no metric scale
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /calibration/layouts:
+    get:
+      summary: Every stored camera-layout version, oldest first.
+      responses:
+        "200":
+          description: Versions
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  type: object
+                  required: [version, active, changed_by, changed_at, cameras]
+                  properties:
+                    version:
+                      type: integer
+                    active:
+                      type: boolean
+                    changed_by:
+                      type: string
+                    changed_at:
+                      type: number
+                    cameras:
+                      type: integer
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /calibration/layouts/{id}:
+    get:
+      summary: One stored layout version with its rig.json.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The version
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [version, active, changed_by, changed_at, rig]
+                properties:
+                  version:
+                    type: integer
+                  active:
+                    type: boolean
+                  changed_by:
+                    type: string
+                  changed_at:
+                    type: number
+                  rig:
+                    type: object
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /calibration/layouts/{id}/restore:
+    post:
+      summary: Make an earlier layout version active again, as a new version (operator; audit-logged).
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: Restored
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [version, restored_from, active]
+                properties:
+                  version:
+                    type: integer
+                  restored_from:
+                    type: integer
+                  active:
+                    type: boolean
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
 components:
   securitySchemes:
     bearer:
@@ -867,3 +1183,223 @@ components:
         may_command:
           type: boolean
           description: GET and the command replies only - whether the caller's token may arm, start and abort
+    CalibrationBaseline:
+      type: object
+      required: [a, b, distance_m]
+      properties:
+        a:
+          type: string
+        b:
+          type: string
+        distance_m:
+          type: number
+    CalibrationSolve:
+      type: object
+      required: [status, stage, progress]
+      properties:
+        status:
+          type: string
+          enum: [idle, running, done, failed]
+        stage:
+          type: string
+        progress:
+          type: number
+    CalibrationFlight:
+      type: object
+      required: [status, progress, spots, cameras, coverage]
+      properties:
+        status:
+          type: string
+          enum: [idle, running, done, cancelled, failed]
+        progress:
+          type: number
+        spots:
+          type: integer
+        cameras:
+          type: array
+          items:
+            type: object
+            required: [id, frames, spots, last_spot]
+            properties:
+              id:
+                type: string
+              frames:
+                type: integer
+              spots:
+                type: integer
+              last_spot:
+                type: object
+                nullable: true
+        coverage:
+          type: object
+          nullable: true
+          required: [correspondences, target, enough, guidance, cameras]
+          properties:
+            correspondences:
+              type: integer
+            target:
+              type: integer
+            enough:
+              type: boolean
+            guidance:
+              type: array
+              items:
+                type: string
+            cameras:
+              type: array
+              items:
+                type: object
+                required: [id, spots, grid, cells, in_view, fraction, empty_regions]
+                properties:
+                  id:
+                    type: string
+                  spots:
+                    type: integer
+                  grid:
+                    type: integer
+                  cells:
+                    type: array
+                    items:
+                      type: integer
+                  in_view:
+                    type: array
+                    items:
+                      type: integer
+                  fraction:
+                    type: number
+                  empty_regions:
+                    type: array
+                    items:
+                      type: string
+    CalibrationState:
+      type: object
+      required: [step, site, site_cameras, cameras, baselines, flight, solve, saved_version, error]
+      properties:
+        step:
+          type: string
+          enum: [cameras, baselines, flight, solve, review, saved]
+        site:
+          type: string
+        site_cameras:
+          type: array
+          items:
+            type: object
+            required: [id, model, width, height, fov_deg, params]
+            properties:
+              id:
+                type: string
+              model:
+                type: string
+              width:
+                type: integer
+              height:
+                type: integer
+              fov_deg:
+                type: number
+                nullable: true
+              params:
+                type: array
+                items:
+                  type: number
+        cameras:
+          type: array
+          items:
+            type: string
+        baselines:
+          type: array
+          items:
+            $ref: "#/components/schemas/CalibrationBaseline"
+        flight:
+          $ref: "#/components/schemas/CalibrationFlight"
+        solve:
+          $ref: "#/components/schemas/CalibrationSolve"
+        saved_version:
+          type: integer
+          nullable: true
+        error:
+          type: string
+          nullable: true
+    CalibrationReview:
+      type: object
+      required: [cameras, histogram_bin_px, points, num_points, baselines, metric_scale, baseline_rms_m]
+      properties:
+        cameras:
+          type: array
+          items:
+            type: object
+            required: [id, calibrated, status, reprojection_rms_px, spots, inliers, outliers, coverage, width, height, position, rotation, histogram, residuals]
+            properties:
+              id:
+                type: string
+              calibrated:
+                type: boolean
+              status:
+                type: string
+              reprojection_rms_px:
+                type: number
+                nullable: true
+              spots:
+                type: integer
+              inliers:
+                type: integer
+              outliers:
+                type: integer
+              coverage:
+                type: number
+              width:
+                type: integer
+              height:
+                type: integer
+              position:
+                type: array
+                nullable: true
+                items:
+                  type: number
+              rotation:
+                type: array
+                nullable: true
+                items:
+                  type: number
+              histogram:
+                type: array
+                items:
+                  type: integer
+              residuals:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+        histogram_bin_px:
+          type: number
+        points:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+        num_points:
+          type: integer
+        baselines:
+          type: array
+          items:
+            type: object
+            required: [a, b, measured_m, calibrated_m, error_m]
+            properties:
+              a:
+                type: string
+              b:
+                type: string
+              measured_m:
+                type: number
+              calibrated_m:
+                type: number
+                nullable: true
+              error_m:
+                type: number
+                nullable: true
+        metric_scale:
+          type: boolean
+        baseline_rms_m:
+          type: number
+          nullable: true

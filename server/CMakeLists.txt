@@ -9,6 +9,10 @@ skywatch_library(server
           recovery_api.cc serve.cc site_config.cc static_files.cc zone_json.cc
   DEPS skywatch::alerts skywatch::guidance skywatch::surveillance skywatch::sim skywatch::tracking skywatch::localization skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 
+# The browser calibration wizard (docs/calibration.md "Wizard").
+target_sources(skywatch_server PRIVATE calibration_api.cc calibration_session.cc demo_calibration.cc)
+target_link_libraries(skywatch_server PUBLIC skywatch::calibration)
+
 add_executable(skywatch
   cli/main.cc
   cli/cli_common.cc

@@ -139,6 +139,12 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
   Add("POST", "/zones", Role::kAdmin, std::bind(&Api::PostZone, this, _1));
   Add("PUT", "/zones/{id}", Role::kAdmin, std::bind(&Api::PutZone, this, _1));
   Add("DELETE", "/zones/{id}", Role::kAdmin, std::bind(&Api::DeleteZone, this, _1));
+  for (auto& route : calibration_.Routes()) {
+    Add(route.method, route.path, route.role, [this, handle = route.handle](Call& call) {
+      const auto [status, body] = handle(call.request.body(), call.params, call.who);
+      return Json(call.request, status, body);
+    });
+  }
   const auto reply = [this](Call& call, const RecoveryApi::Reply& r) {
     return Json(call.request, r.first, r.second);
   };

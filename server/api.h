@@ -15,6 +15,7 @@
 #include "db/store.h"
 #include "engine/alerts/zone.h"
 #include "server/auth.h"
+#include "server/calibration_api.h"
 #include "server/hub.h"
 #include "server/metrics.h"
 #include "server/recovery_api.h"
@@ -59,6 +60,9 @@ class Api {
   std::variant<Principal, Response> AuthorizeStream(const Request& request);
 
   std::vector<RouteInfo> Routes() const;
+
+  // The calibration wizard's routes; serve hands it the session.
+  CalibrationApi& calibration() { return calibration_; }
 
   // The recovery console's routes; serve hands it the engine's controller.
   RecoveryApi& recovery() { return recovery_; }
@@ -113,6 +117,7 @@ class Api {
   StaticFiles static_files_;
   ApiOptions options_;
   std::vector<Route> routes_;
+  CalibrationApi calibration_{store_};
   RecoveryApi recovery_;
 };
 

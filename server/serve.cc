@@ -11,6 +11,7 @@
 #include "engine/alerts/alert_monitor.h"
 #include "engine/core/error.h"
 #include "engine/events/events.h"
+#include "server/demo_calibration.h"
 #include "server/demo_engine.h"
 #include "server/http_server.h"
 #include "server/site_config.h"
@@ -54,7 +55,17 @@ int RunServe(const ServeOptions& options) {
   const char* env_token = std::getenv("SKYWATCH_ADMIN_TOKEN");
   std::optional<std::string> admin_token;
   if (env_token != nullptr && env_token[0] != '\0') admin_token = std::string(env_token);
+  // The browser calibration wizard (demo site: the simulated calibration
+  // flight); its state lives next to the database, so the wizard resumes.
+  std::unique_ptr<CalibrationSession> calibration;
+  if (site.source == SiteSource::kDemo) {
+    CalibrationSessionOptions calibration_options;
+    if (options.db != ":memory:") calibration_options.state_path = options.db + ".calibration.json";
+    calibration =
+        std::make_unique<CalibrationSession>(DemoCalibrationSite(), bus, calibration_options);
+  }
   Server server(server_options, *store, bus, admin_token);
+  server.api().calibration().SetSession(calibration.get());
 
   const std::string token_file =
       !options.token_file.empty() ? options.token_file

@@ -22,3 +22,9 @@ add_dependencies(serve_test skywatch)
 skywatch_test(recovery_api_test
   SOURCES recovery_api_test.cc
   DEPS skywatch_server_testing skywatch::server)
+
+# The browser calibration wizard's routes (server/calibration_api.h) on the
+# simulated calibration flight.
+skywatch_test(calibration_api_test
+  SOURCES calibration_api_test.cc
+  DEPS skywatch_server_testing skywatch::server)

@@ -1,0 +1,48 @@
+#pragma once
+// The calibration wizard's routes under /api/v1/calibration (docs/server.md
+// "Calibration wizard", docs/openapi.yaml): a thin JSON layer over the
+// CalibrationSession, mounted by Api. Reading needs a viewer token, every
+// change an operator (or admin) token. Bad input is 400 with {"error": ...}
+// naming the field (InputError); a request that does not fit the wizard's
+// state (solve before a flight, a second flight while one runs) is 409; a
+// server without a session (a site that offers no calibration) answers 503.
+#include <atomic>
+#include <boost/beast/http/status.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "db/store.h"
+#include "server/auth.h"
+
+namespace skywatch::server {
+
+class CalibrationSession;
+
+class CalibrationApi {
+ public:
+  using Reply = std::pair<boost::beast::http::status, nlohmann::json>;
+  using Handle = std::function<Reply(const std::string& body,
+                                     const std::vector<std::string>& params, const Principal& who)>;
+  struct Route {
+    std::string method;
+    std::string path;  // under /api/v1
+    Role role;
+    Handle handle;
+  };
+
+  explicit CalibrationApi(db::Store& store) : store_(store) {}
+  // The session to drive (nullptr: none). It must outlive its use: set
+  // nullptr before destroying it.
+  void SetSession(CalibrationSession* session) { session_ = session; }
+  std::vector<Route> Routes();
+
+ private:
+  CalibrationSession& Session();  // throws NoSession (-> 503)
+  db::Store& store_;
+  std::atomic<CalibrationSession*> session_{nullptr};
+};
+
+}  // namespace skywatch::server

@@ -1,0 +1,289 @@
+// The calibration wizard's routes over a real socket, on the demo site's
+// simulated calibration flight (calibration-flight preset shortened to 2 fps
+// x 30 s, rendered in process): every step, the bad-input errors, progress on
+// the WebSocket, the saved layout against the simulator's truth, layout
+// restore, and resuming from the persisted state.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "engine/camera/rigid.h"
+#include "engine/io/rig_io.h"
+#include "server/calibration_session.h"
+#include "server/demo_calibration.h"
+#include "server/http_server.h"
+#include "tests/server/server_fixture.h"
+#include "tests/server/test_client.h"
+
+namespace skywatch::server {
+namespace {
+
+using nlohmann::json;
+using testing::HttpClient;
+using testing::HttpResult;
+using testing::WaitFor;
+using testing::WsClient;
+
+// A server with the wizard mounted on `site`, its state persisted in `state_path`.
+struct WizardServer {
+  WizardServer(CalibrationSite site, const std::string& state_path) {
+    db::SqliteStoreOptions store_options;
+    store_options.path = ":memory:";
+    store_options.flush_interval_s = 0.05;
+    store = db::OpenSqliteStore(store_options);
+    CalibrationSessionOptions options;
+    options.state_path = state_path;
+    session = std::make_unique<CalibrationSession>(std::move(site), bus, options);
+    ServerOptions server_options;
+    server_options.address = "127.0.0.1";
+    server_options.port = 0;
+    server = std::make_unique<Server>(server_options, *store, bus, std::nullopt);
+    server->api().calibration().SetSession(session.get());
+    server->Start();
+    viewer = server->auth().CreateToken(Role::kViewer, "viewer", 1.0).first;
+    op = server->auth().CreateToken(Role::kOperator, "operator", 1.0).first;
+    client = std::make_unique<HttpClient>(server->port());
+  }
+  ~WizardServer() {
+    client.reset();
+    server.reset();
+    session.reset();
+    store.reset();
+  }
+  HttpResult Call(http::verb method, const std::string& path, const json& body = nullptr,
+                  const std::string& token = "") {
+    return client->Request(method, "/api/v1/calibration" + path, token.empty() ? op : token,
+                           body.is_null() ? "" : body.dump());
+  }
+  std::string Error(const HttpResult& r) { return r.Json().value("error", std::string()); }
+
+  std::unique_ptr<db::Store> store;
+  events::EventBus bus;
+  std::unique_ptr<CalibrationSession> session;
+  std::unique_ptr<Server> server;
+  std::unique_ptr<HttpClient> client;
+  std::string viewer, op;
+};
+
+const json kCameras = {{"cameras", {"cam1", "cam2", "cam3", "cam4"}}};
+// The preset's mounts are 12 m apart; measured with 1 cm errors.
+const json kBaselines = {{"baselines",
+                          {{{"a", "cam1"}, {"b", "cam2"}, {"distance_m", 12.01}},
+                           {{"a", "cam1"}, {"b", "cam3"}, {"distance_m", 11.99}}}}};
+
+TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
+  const auto dir = testing::FreshDir("calibration_wizard");
+  const std::string state = (dir / "wizard.json").string();
+  WizardServer s(DemoCalibrationSite(), state);
+  using http::verb;
+
+  // Step 1: cameras.
+  auto r = s.Call(verb::get, "", nullptr, s.viewer);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.Json()["step"], "cameras");
+  EXPECT_EQ(r.Json()["site_cameras"].size(), 4u);
+  EXPECT_EQ(s.Call(verb::put, "/cameras", kCameras, s.viewer).status, 403);
+  r = s.Call(verb::put, "/cameras", {{"cameras", {"cam1", "cam7"}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r), "cameras: unknown camera 'cam7'");
+  EXPECT_EQ(s.Error(s.Call(verb::put, "/cameras", {{"cameras", {"cam1"}}})),
+            "cameras: choose at least two cameras");
+  r = s.Call(verb::put, "/cameras", kCameras);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.Json()["step"], "baselines");
+
+  // Step 2: baselines; the solve refuses to run without one.
+  r = s.Call(verb::put, "/baselines", {{"baselines", json::array()}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r), "baselines: enter at least one measured distance between camera centres");
+  r = s.Call(verb::post, "/solve");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r),
+            "no measured baseline: enter at least one distance between camera centres (step 2)");
+  r = s.Call(verb::put, "/baselines",
+             {{"baselines", {{{"a", "cam1"}, {"b", "cam2"}, {"distance_m", -3}}}}});
+  EXPECT_EQ(s.Error(r), "baselines[0]: distance_m must be a positive number of metres");
+  r = s.Call(verb::put, "/baselines", {{"baselines", {{{"a", "cam1"}, {"b", "cam2"}}}}});
+  EXPECT_EQ(s.Error(r), "baselines[0].distance_m: expected the measured distance in metres");
+  ASSERT_EQ(s.Call(verb::put, "/baselines", kBaselines).status, 200);
+  r = s.Call(verb::post, "/solve");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r), "no spots yet: fly the lamp first (step 3)");
+  EXPECT_EQ(s.Call(verb::get, "/review", nullptr, s.viewer).status, 409);
+
+  // Step 3: the lamp flight, progress on the WebSocket.
+  WsClient ws(s.server->port(), "/api/v1/stream", s.viewer);
+  r = s.Call(verb::post, "/flight");
+  ASSERT_EQ(r.status, 202) << r.body;
+  EXPECT_EQ(s.Call(verb::post, "/flight").status, 409);
+  const auto progress = ws.ReadType("calibration", std::chrono::seconds(30));
+  ASSERT_TRUE(progress);
+  EXPECT_EQ((*progress)["stage"], "spots");
+  ASSERT_TRUE(WaitFor([&] { return s.Call(verb::get, "/flight").Json()["status"] != "running"; },
+                      std::chrono::seconds(120)));
+  const json flight = s.Call(verb::get, "/flight", nullptr, s.viewer).Json();
+  ASSERT_EQ(flight["status"], "done") << flight.dump();
+  EXPECT_EQ(flight["progress"], 1.0);
+  const json& coverage = flight["coverage"];
+  // 60 frame sets flown: the lamp is seen by two or more cameras in nearly all.
+  EXPECT_GE(coverage["correspondences"].get<int>(), 50);
+  EXPECT_TRUE(coverage["enough"].get<bool>());
+  EXPECT_EQ(coverage["guidance"].back(),
+            "enough spots: " + std::to_string(coverage["correspondences"].get<int>()) + " / 40");
+  for (const auto& c : flight["cameras"]) {
+    EXPECT_EQ(c["frames"], 60) << c.dump();
+    EXPECT_GE(c["spots"].get<int>(), 30) << c.dump();
+  }
+  for (const auto& c : coverage["cameras"]) {
+    // The lawn-mower patch covers part of each image: guidance names the rest.
+    EXPECT_GT(c["fraction"].get<double>(), 0.05);
+    EXPECT_LT(c["fraction"].get<double>(), 0.9);
+    EXPECT_FALSE(c["empty_regions"].empty());
+  }
+
+  // Step 4: solve, progress as `calibration` messages up to "done".
+  r = s.Call(verb::post, "/solve");
+  ASSERT_EQ(r.status, 202) << r.body;
+  bool done = false;
+  for (int i = 0; i < 200 && !done; ++i) {
+    const auto m = ws.ReadType("calibration", std::chrono::seconds(60));
+    ASSERT_TRUE(m);
+    done = (*m)["stage"] == "done" && (*m)["progress"] == 1.0;
+  }
+  EXPECT_TRUE(done);
+  s.session->WaitIdle();
+
+  // Step 5: review.
+  r = s.Call(verb::get, "/review", nullptr, s.viewer);
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json review = r.Json();
+  ASSERT_EQ(review["cameras"].size(), 4u);
+  for (const auto& c : review["cameras"]) {
+    EXPECT_TRUE(c["calibrated"].get<bool>()) << c["status"];
+    EXPECT_LT(c["reprojection_rms_px"].get<double>(), 0.1);
+    int counted = 0;
+    for (int n : c["histogram"]) counted += n;
+    EXPECT_GE(counted, c["inliers"].get<int>());
+    EXPECT_FALSE(c["residuals"].empty());
+  }
+  EXPECT_GE(review["points"].size(), 50u);
+  for (const auto& b : review["baselines"])
+    EXPECT_LT(std::abs(b["error_m"].get<double>()), 0.02) << b.dump();
+  EXPECT_EQ(s.Call(verb::get, "", nullptr, s.viewer).Json()["step"], "review");
+
+  // Step 6: save; the active layout is the simulator's truth (camera 1's frame).
+  const auto before = s.store->RigVersions();
+  r = s.Call(verb::post, "/save");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const std::int64_t version = r.Json()["version"];
+  const auto rig_text = s.client->Request(verb::get, "/api/v1/rig", s.viewer);
+  ASSERT_EQ(rig_text.status, 200);
+  const Rig rig = ParseRig(rig_text.body, "GET /rig");
+  const Rig truth = DemoFlightScenario().rig;
+  ASSERT_EQ(rig.cameras.size(), 4u);
+  const Rigid3d ref_from_world = truth.cameras[0].world_from_cam->Inverse();
+  double worst_rot = 0, worst_rel = 0;
+  for (std::size_t c = 0; c < 4; ++c) {
+    ASSERT_TRUE(rig.cameras[c].world_from_cam);
+    const Rigid3d expected = ref_from_world * *truth.cameras[c].world_from_cam;
+    const Rigid3d& got = *rig.cameras[c].world_from_cam;
+    worst_rot = std::max(worst_rot, RotationAngle(got.rotation, expected.rotation) * 180 / M_PI);
+    worst_rel = std::max(worst_rel, (got.translation - expected.translation).norm() / 12.0);
+  }
+  EXPECT_LT(worst_rot, 0.05);
+  EXPECT_LT(worst_rel, 0.005);
+  std::printf(
+      "wizard on the simulated flight: max rotation error %.4f deg, max centre error %.3f %%\n",
+      worst_rot, 100 * worst_rel);
+  EXPECT_EQ(s.Call(verb::get, "", nullptr, s.viewer).Json()["saved_version"], version);
+
+  // Layouts: listed, viewed, an earlier one restored as a new active version.
+  r = s.Call(verb::get, "/layouts", nullptr, s.viewer);
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.Json().size(), before.size() + 1);
+  EXPECT_EQ(s.Call(verb::get, "/layouts/999", nullptr, s.viewer).status, 404);
+  EXPECT_EQ(s.Call(verb::get, "/layouts/x1", nullptr, s.viewer).status, 400);
+  r = s.Call(verb::get, "/layouts/" + std::to_string(version), nullptr, s.viewer);
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.Json()["rig"]["cameras"].size(), 4u);
+  EXPECT_EQ(
+      s.Call(verb::post, "/layouts/" + std::to_string(version) + "/restore", nullptr, s.viewer)
+          .status,
+      403);
+  r = s.Call(verb::post, "/layouts/" + std::to_string(version) + "/restore");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const auto active = s.store->ActiveRig();
+  ASSERT_TRUE(active);
+  EXPECT_EQ(active->id, r.Json()["version"].get<std::int64_t>());
+  EXPECT_EQ(active->json, rig_text.body);
+
+  // Leaving and coming back: a new session on the same state file resumes.
+  events::EventBus bus;
+  CalibrationSessionOptions options;
+  options.state_path = state;
+  CalibrationSession resumed(DemoCalibrationSite(), bus, options);
+  const json again = resumed.State();
+  EXPECT_EQ(again["step"], "saved");
+  EXPECT_EQ(again["baselines"].size(), 2u);
+  EXPECT_EQ(again["flight"]["spots"], flight["spots"]);
+  EXPECT_EQ(resumed.Review(), review);
+  EXPECT_EQ(resumed.RigToSave(), rig_text.body);
+}
+
+// A flight in which one camera never sees the lamp, and one too short.
+TEST(CalibrationApi, SolveRefusesACameraWithoutSpotsAndTooFewSpots) {
+  DemoFlightOptions short_flight;
+  short_flight.duration_s = 5;  // 10 frame sets
+  CalibrationSite site = DemoCalibrationSite(short_flight);
+  const auto demo_open = site.open_flight;
+  site.open_flight = [demo_open](const std::vector<CameraId>& ids) {
+    auto sources = demo_open(ids);
+    // cam4 is capped: black frames in its place.
+    for (auto& src : sources) {
+      if (src.camera != "cam4") continue;
+      auto frames = std::make_shared<int>(0);
+      src.source = std::make_unique<CallbackSource>([frames](std::chrono::milliseconds) {
+        if ((*frames)++ >= 10) return GrabResult::End();
+        Frame f;
+        f.frame_id = *frames - 1;
+        f.image = cv::Mat(1024, 1024, CV_8U, cv::Scalar(0));
+        return GrabResult::Of(std::move(f));
+      });
+    }
+    return sources;
+  };
+  WizardServer s(std::move(site), "");
+  using http::verb;
+  ASSERT_EQ(s.Call(verb::put, "/cameras", kCameras).status, 200);
+  ASSERT_EQ(s.Call(verb::put, "/baselines", kBaselines).status, 200);
+  ASSERT_EQ(s.Call(verb::post, "/flight").status, 202);
+  s.session->WaitIdle();
+  const json flight = s.Call(verb::get, "/flight").Json();
+  ASSERT_EQ(flight["status"], "done");
+  EXPECT_EQ(flight["cameras"][3]["spots"], 0);
+  const json& guidance = flight["coverage"]["guidance"];
+  EXPECT_NE(std::find(guidance.begin(), guidance.end(),
+                      "cam4 has no spots: fly the lamp where it can see it"),
+            guidance.end())
+      << guidance.dump();
+  auto r = s.Call(verb::post, "/solve");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r), "cam4 has no spots: fly the lamp through its view (step 3)");
+  // Without cam4: 10 frame sets are too few.
+  ASSERT_EQ(s.Call(verb::put, "/cameras", {{"cameras", {"cam1", "cam2", "cam3"}}}).status, 200);
+  ASSERT_EQ(s.Call(verb::put, "/baselines", kBaselines).status, 200);
+  ASSERT_EQ(s.Call(verb::post, "/flight").status, 202);
+  s.session->WaitIdle();
+  r = s.Call(verb::post, "/solve");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r),
+            "too few spots: 10 frames seen by two or more cameras, at least 30 are "
+            "needed (step 3)");
+  EXPECT_EQ(s.Call(verb::post, "/save").status, 409);
+  EXPECT_EQ(s.Call(verb::delete_, "/flight").status, 409);  // none running
+}
+
+}  // namespace
+}  // namespace skywatch::server
