@@ -49,3 +49,13 @@ add_test(NAME console_e2e
          WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
 set_tests_properties(console_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED console_dist)
+
+# The recovery panel in the browser on the demo site's cooperative drone:
+# arm, start, approach, abort -> hover (docs/console.md "Recovery").
+add_test(NAME recovery_e2e
+         COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/recovery_e2e.mjs
+                 --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
+                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/recovery
+         WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
+set_tests_properties(recovery_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED console_dist)

@@ -1,0 +1,180 @@
+// Browser test of the console's recovery panel (docs/console.md "Recovery")
+// against a real `skywatch serve` (the demo site and its cooperative drone),
+// in Debian's Chromium through playwright-core.
+//
+//   node tests/e2e/recovery_e2e.mjs --skywatch build/x/server/skywatch --web build/x/web-dist
+//
+// Options: --web DIR (built console, default web/dist), --artifacts DIR
+// (screenshots; default build/test-artifacts/e2e), --keep (leave the temp
+// folder).
+//
+// Checks: with a viewer token the panel shows the status but every button is
+// disabled; with the admin token: pick the drone's track in the track list,
+// Arm, Start; the phase badge goes align -> approach (the distance to the pad
+// shrinks, the command shown is not zero); Abort: the badge says abort, the
+// command shown is zero and the vehicle hovers (its reported position moves
+// < 0.3 m over 2 s); screenshots of the approach and the abort; no console
+// errors. The full landing is the server test's (tests/server/recovery_api_test.cc).
+// Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+import { CHROMIUM, CHROMIUM_ARGS, chromium, repo, startSkywatch } from "./e2e_common.mjs";
+
+function parseArgs(argv) {
+  const o = {
+    skywatch: process.env.SKYWATCH_BIN ?? "",
+    web: path.join(repo, "web/dist"),
+    artifacts: process.env.SKYWATCH_TEST_ARTIFACTS ? path.join(process.env.SKYWATCH_TEST_ARTIFACTS, "e2e") : path.join(repo, "build/test-artifacts/e2e"),
+    keep: false,
+  };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    const next = () => {
+      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
+      return argv[++i];
+    };
+    if (a === "--skywatch") o.skywatch = next();
+    else if (a === "--web") o.web = path.resolve(next());
+    else if (a === "--artifacts") o.artifacts = path.resolve(next());
+    else if (a === "--keep") o.keep = true;
+    else throw new Error(`unknown argument ${a}`);
+  }
+  if (!o.skywatch) throw new Error("give --skywatch PATH (or SKYWATCH_BIN)");
+  return o;
+}
+
+const results = [];
+function check(name, ok, detail = "") {
+  results.push({ name, ok });
+  console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
+  return ok;
+}
+
+async function api(server, token, method, route, body) {
+  const r = await fetch(`${server.url}/api/v1${route}`, {
+    method,
+    headers: { Authorization: `Bearer ${token}`, "Content-Type": "application/json" },
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+  return { status: r.status, data: await r.json() };
+}
+
+// The confirmed track within 3 m of the drone's loiter circle (5 m above the
+// demo pad at 8.5, 8; centre 3 m east and 2 m north of it).
+async function droneTrack(server, token, timeoutMs) {
+  const end = Date.now() + timeoutMs;
+  while (Date.now() < end) {
+    const { data } = await api(server, token, "GET", "/tracks");
+    for (const t of data) {
+      const [x, y, z] = t.position;
+      if (Math.hypot(x - 11.5, y - 10, z - 5) < 3 && t.state === "confirmed") return t.id;
+    }
+    await new Promise((r) => setTimeout(r, 200));
+  }
+  return null;
+}
+
+const badge = (page) => page.textContent("#recovery-phase");
+const waitPhase = (page, phases, timeout) =>
+  page.waitForFunction((list) => list.includes(document.getElementById("recovery-phase")?.textContent ?? ""), phases, { timeout, polling: 100 });
+const kv = (page, key) => page.textContent(`#recovery-body .kv[data-key="${key}"] .v`);
+
+async function main() {
+  const o = parseArgs(process.argv.slice(2));
+  if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first`);
+  if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
+  fs.mkdirSync(o.artifacts, { recursive: true });
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-recovery-e2e-"));
+  const server = await startSkywatch(o.skywatch, o.web, tmp);
+  console.log(`server: ${o.skywatch} serve on ${server.url}`);
+  const context = await chromium.launchPersistentContext(path.join(tmp, "chromium-profile"), {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1600, height: 1000 },
+  });
+  const errors = [];
+  try {
+    const page = context.pages()[0] ?? (await context.newPage());
+    page.on("console", (msg) => {
+      if (msg.type() === "error") errors.push(msg.text().replace(/access_token=[^&'"\s]+/g, "access_token=<token>"));
+    });
+    page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
+    const login = async (token) => {
+      await page.goto(server.url + "/", { waitUntil: "load" });
+      await page.evaluate(() => localStorage.clear());
+      await page.goto(server.url + "/", { waitUntil: "load" });
+      await page.fill("#token-input", token);
+      await page.click("#token-submit");
+      await page.locator("#login").waitFor({ state: "hidden", timeout: 10000 });
+    };
+
+    const id = await droneTrack(server, server.token, 20000);
+    if (!check("the demo drone is tracked", id !== null)) return;
+
+    // A viewer sees the status, commands nothing.
+    const viewer = await api(server, server.token, "POST", "/tokens", { role: "viewer", label: "e2e viewer" });
+    await login(viewer.data.token);
+    await page.locator(`#track-list tbody tr[data-track-id="${id}"]`).click();
+    await page.waitForFunction(() => /read only/.test(document.getElementById("recovery-hint")?.textContent ?? ""), null, { timeout: 10000 });
+    const disabled = await page.evaluate(() => ["arm", "start", "abort"].map((b) => document.getElementById(`recovery-${b}`).disabled));
+    check("viewer token: Arm, Start and Abort disabled", disabled.every(Boolean), JSON.stringify(disabled));
+
+    // The admin arms the drone's track and starts.
+    await login(server.token);
+    await page.locator(`#track-list tbody tr[data-track-id="${id}"]`).click();
+    await page.waitForFunction(() => !document.getElementById("recovery-arm").disabled, null, { timeout: 10000 });
+    await page.click("#recovery-arm");
+    await page.waitForFunction(() => !document.getElementById("recovery-start").disabled, null, { timeout: 10000 });
+    check("armed", /^T\d+$/.test((await kv(page, "track")) ?? ""), await kv(page, "track"));
+    const before = await api(server, server.token, "GET", "/recovery");
+    await page.click("#recovery-start");
+    await waitPhase(page, ["align", "approach"], 10000);
+    check("start: guidance aligns the drone", true, await badge(page));
+    await waitPhase(page, ["approach", "descend"], 20000);
+    await page.waitForTimeout(1500);
+    const during = await api(server, server.token, "GET", "/recovery");
+    const toPad = await kv(page, "to pad");
+    const command = (await kv(page, "command")) ?? "";
+    check(
+      "approach: the distance to the pad shrinks, shown live",
+      during.data.distance_horizontal_m < before.data.distance_horizontal_m - 0.3 && /m horizontal/.test(toPad ?? ""),
+      `${before.data.distance_horizontal_m.toFixed(2)} -> ${during.data.distance_horizontal_m.toFixed(2)} m; panel: ${toPad}`,
+    );
+    check("approach: a non-zero command is shown", !/^v 0\.00, 0\.00, 0\.00/.test(command) && /m\/s/.test(command), command);
+    await page.screenshot({ path: path.join(o.artifacts, "recovery-approach.png") });
+
+    // Abort at once: hover.
+    await page.click("#recovery-abort");
+    await waitPhase(page, ["abort"], 5000);
+    const abortedCommand = (await kv(page, "command")) ?? "";
+    check("abort: phase abort, zero velocity commanded", /^v 0\.00, 0\.00, 0\.00/.test(abortedCommand), abortedCommand);
+    await page.waitForTimeout(1000);  // the vehicle brakes (0.35 s lag)
+    const p0 = (await api(server, server.token, "GET", "/recovery")).data.vehicle_position;
+    await page.waitForTimeout(2000);
+    const after = (await api(server, server.token, "GET", "/recovery")).data;
+    const moved = Math.hypot(...after.vehicle_position.map((v, k) => v - p0[k]));
+    check("abort: the drone hovers", after.phase === "abort" && moved < 0.3, `moved ${moved.toFixed(3)} m in 2 s, ${after.distance_vertical_m?.toFixed(2)} m above the pad`);
+    const shot = path.join(o.artifacts, "recovery-abort.png");
+    await page.screenshot({ path: shot });
+    console.log(`screenshot: ${shot}`);
+    const audit = await api(server, server.token, "GET", "/audit");
+    const actions = audit.data.map((e) => e.action).filter((a) => a.startsWith("recovery."));
+    check("commands audit-logged", ["recovery.abort", "recovery.start", "recovery.arm"].every((a) => actions.includes(a)), actions.join(", "));
+    check("no console errors", errors.length === 0, errors.slice(0, 10).join(" | "));
+  } finally {
+    await context.close();
+    await server.close();
+    if (!o.keep) fs.rmSync(tmp, { recursive: true, force: true });
+  }
+}
+
+try {
+  await main();
+} catch (e) {
+  check("test ran", false, e instanceof Error ? e.message : String(e));
+}
+const failed = results.filter((r) => !r.ok).length;
+console.log(`${results.length - failed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
