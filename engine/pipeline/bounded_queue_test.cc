@@ -42,6 +42,31 @@ TEST(BoundedQueue, BlockWaitsForRoomAndLosesNothing) {
   EXPECT_LE(q.counters().max_depth, 2);
 }
 
+// The dispatch stage waits for room before it takes the next set from a
+// drop-oldest queue upstream, so what it takes is the newest set.
+TEST(BoundedQueue, WaitForRoomReturnsOnceThereIsRoomAndFalseWhenClosed) {
+  BoundedQueue<int> upstream(1, QueuePolicy::kDropOldest);
+  BoundedQueue<int> q(1, QueuePolicy::kBlock);
+  q.Push(0);
+  std::atomic<bool> room{false};
+  std::thread producer([&] {
+    room = q.WaitForRoom();
+    q.Push(*upstream.TryPop());
+  });
+  for (int i = 1; i <= 5; ++i) upstream.Push(i);  // 1-4 go stale and are dropped
+  EXPECT_FALSE(room.load());
+  EXPECT_EQ(q.Pop(), 0);
+  producer.join();
+  EXPECT_TRUE(room.load());
+  EXPECT_EQ(q.Pop(), 5);
+  EXPECT_EQ(upstream.counters().dropped, 4);
+  q.Push(6);
+  std::thread closed([&] { room = q.WaitForRoom(); });
+  q.Close();
+  closed.join();
+  EXPECT_FALSE(room.load());
+}
+
 TEST(BoundedQueue, CloseDrainsThenEnds) {
   BoundedQueue<int> q(4, QueuePolicy::kBlock);
   q.Push(7);

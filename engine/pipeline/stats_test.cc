@@ -30,6 +30,17 @@ TEST(TimingRecorder, WindowKeepsTheRecentSamplesOnly) {
   EXPECT_NEAR(s.rate_hz, 1000.0, 1e-6);
 }
 
+TEST(TimingRecorder, CpuMeanIsOverTheSamplesThatCarryOne) {
+  TimingRecorder r;
+  r.Record(10'000'000, 1);  // wall only
+  r.Record(20'000'000, 2, 4'000'000);
+  r.Record(30'000'000, 3, 2'000'000);
+  const TimingSummary s = r.Summary();
+  EXPECT_DOUBLE_EQ(s.mean_ms, 20.0);
+  EXPECT_DOUBLE_EQ(s.cpu_mean_ms, 3.0);
+  EXPECT_GT(ThreadCpuNs(), 0);
+}
+
 TEST(TimingRecorder, EmptyIsZero) {
   const TimingSummary s = TimingRecorder().Summary();
   EXPECT_EQ(s.count, 0);

@@ -145,11 +145,21 @@ void RunInsideNamespace() {
   }
   ASSERT_TRUE(cameras[0]->Health().open && cameras[1]->Health().open);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // The next trigger only once both cameras delivered this one: the fake
+  // fills a frame from its own thread, which a loaded machine can hold back
+  // for more than a fixed 100 ms trigger period; it then read the next
+  // trigger's number, or merged two triggers into one frame (its block ids
+  // count frames, not triggers), and the test failed without any fault of
+  // the pipeline (2 of 4 runs at load 7-10).
   for (int k = 0; k < kTriggers; ++k) {
     trigger = k;
     cameras[0]->SoftwareTrigger();
     cameras[1]->SoftwareTrigger();
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // 10 Hz
+    for (int i = 0; i < 500; ++i) {
+      if (cameras[0]->Health().frames > k && cameras[1]->Health().frames > k) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
   pipeline.Stop();
