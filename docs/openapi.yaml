@@ -193,7 +193,7 @@ paths:
           $ref: "#/components/responses/Unauthorized"
   /stream:
     get:
-      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), recovery (RecoveryStatus + type; the newest one is also in the snapshot). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
+      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), candidates (Candidates + type, the newest only for a slow client), recovery (RecoveryStatus + type; the newest one is also in the snapshot). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
       parameters:
         - name: access_token
           in: query
@@ -842,6 +842,36 @@ paths:
           $ref: "#/components/responses/Forbidden"
         "404":
           $ref: "#/components/responses/NotFound"
+  /cameras/{id}/image:
+    get:
+      summary: "The newest display image of a camera (a downscaled JPEG the engine makes at the site's images_rate_hz, 2 per second by default, at most 320 px on its longer side). Headers: X-Image-Time (rig s), X-Image-Frame (the camera's frame id), X-Source-Width and X-Source-Height (the camera's raw size, the pixels of the candidates), ETag. Extension of the spec (docs/server.md)."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+        - name: If-None-Match
+          in: header
+          required: false
+          schema:
+            type: string
+      responses:
+        "200":
+          description: The image
+          content:
+            image/jpeg:
+              schema:
+                type: string
+                format: binary
+        "204":
+          description: A camera of the active rig that has sent no image yet
+        "304":
+          description: The image is still the one whose ETag was sent in If-None-Match
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
 components:
   securitySchemes:
     bearer:
@@ -1030,6 +1060,45 @@ components:
           type: number
         message:
           type: string
+    Candidates:
+      type: object
+      description: "Stream message candidates (+ type): each rig camera's 2D candidates of one frame set (at most 10 per second) and what association made of them. Extension of the spec (docs/server.md)."
+      required: [t, frame, cameras]
+      properties:
+        t:
+          type: number
+        frame:
+          type: integer
+        cameras:
+          type: array
+          items:
+            type: object
+            required: [camera, candidates]
+            properties:
+              camera:
+                type: string
+              candidates:
+                type: array
+                items:
+                  type: object
+                  required: [x, y, w, h, score]
+                  properties:
+                    x:
+                      type: number
+                    y:
+                      type: number
+                    w:
+                      type: number
+                    h:
+                      type: number
+                    score:
+                      type: number
+                    point:
+                      type: integer
+                      description: Index of the 3D point of this frame set the candidate was triangulated into (absent when none)
+                    track_id:
+                      type: integer
+                      description: The confirmed track that point was assigned to (absent when none)
     Rig:
       type: object
       description: The rig file format of the spec

@@ -11,8 +11,9 @@
 #   detection   - background model and candidate extraction
 #   calibration - intrinsics, lamp spots, extrinsic self-calibration
 #   pipeline    - real-time stages, frame sources, events
+#   display     - camera images and candidates for the console (JPEG, throttled)
 #   guidance    - recovery (landing) guidance and MAVLink
-foreach(module core camera io geometry localization tracking alerts sim detection calibration pipeline guidance)
+foreach(module core camera io geometry localization tracking alerts sim detection calibration pipeline display guidance)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -7,6 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
+#include "server/camera_image_api.h"
 #include "server/event_json.h"
 #include "server/zone_json.h"
 
@@ -156,6 +157,9 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
       [this, reply](Call& c) { return reply(c, recovery_.Start(c.who)); });
   Add("POST", "/recovery/abort", Role::kOperator,
       [this, reply](Call& c) { return reply(c, recovery_.Abort(c.who)); });
+  Add("GET", "/cameras/{id}/image", Role::kViewer, [this](Call& call) {
+    return CameraImageResponse(call.request, *hub_, store_, metrics_, call.params.at(0));
+  });
 }
 
 void Api::Add(const std::string& method, const std::string& path, Role role, Handler handler) {
@@ -570,6 +574,12 @@ std::string Api::RenderMetrics() {
   counter("skywatch_alerts_total", "alerts received", metrics_.alerts);
   counter("skywatch_events_coalesced_total", "events replaced before the server sent them",
           metrics_.events_coalesced);
+  counter("skywatch_candidate_updates_total", "CandidateUpdate events received",
+          metrics_.candidate_updates);
+  counter("skywatch_camera_images_total", "camera images received from the engine",
+          metrics_.camera_images);
+  counter("skywatch_camera_image_bytes_served_total", "JPEG bytes sent by GET /cameras/{id}/image",
+          metrics_.camera_image_bytes_served);
   gauge("skywatch_tracks", "live confirmed tracks", static_cast<double>(hub_->LiveTrackCount()));
   const auto engine = hub_->EngineHealth();
   gauge("skywatch_fps", "frame sets per second through the pipeline", engine ? engine->fps : 0.0);

@@ -15,6 +15,8 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/display/candidate_views.h"
+#include "engine/display/simulated_images.h"
 #include "engine/io/rig_io.h"
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/pipeline/surveillance_pipeline.h"
@@ -27,7 +29,9 @@ namespace {
 class DemoEngine : public RunningEngine {
  public:
   DemoEngine(events::EventBus& bus, double speed)
-      : bus_(bus), simulated_(WithRecoveryDrone(sim::PresetScenario("demo")), 1) {
+      : bus_(bus),
+        simulated_(WithRecoveryDrone(sim::PresetScenario("demo")), 1),
+        candidates_(bus, simulated_.rig()) {
     const sim::Scenario scenario = sim::PresetScenario("demo");
     SurveillanceOptions options;
     options.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
@@ -36,10 +40,14 @@ class DemoEngine : public RunningEngine {
     pipeline_ = std::make_unique<SurveillancePipeline>(
         simulated_.rig(), simulated_.Sources(scenario.frame_rate * speed), options,
         [this](SurveillanceResult& r) {
+          candidates_.PublishCandidates(r);
           last_t_ = r.update.t;
           bus_.Publish(std::move(r.update));
         });
     pipeline_->Start();
+    // The console's camera images: the scenario rendered small, 2 Hz.
+    images_ = std::make_unique<display::SimulatedImageFeed>(bus_, scenario, 1,
+                                                            [this] { return last_t_.load(); });
     health_thread_ = std::thread([this] { HealthLoop(); });
   }
   ~DemoEngine() override {
@@ -49,6 +57,7 @@ class DemoEngine : public RunningEngine {
     }
     cv_.notify_all();
     health_thread_.join();
+    images_.reset();
     pipeline_->Stop();
   }
   guidance::RecoveryController* recovery() override { return &recovery_->controller(); }
@@ -68,7 +77,9 @@ class DemoEngine : public RunningEngine {
   events::EventBus& bus_;
   SimulatedObservations simulated_;
   std::unique_ptr<DemoRecovery> recovery_;  // the cooperative drone, seen by simulated_
+  display::ResultPublisher candidates_;
   std::unique_ptr<SurveillancePipeline> pipeline_;
+  std::unique_ptr<display::SimulatedImageFeed> images_;
   std::atomic<double> last_t_{0};
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -53,6 +53,21 @@ json CalibrationJson(const events::CalibrationProgress& progress) {
           {"message", progress.message}};
 }
 
+json CandidatesJson(const events::CandidateUpdate& update) {
+  json cameras = json::array();
+  for (const auto& camera : update.cameras) {
+    json list = json::array();
+    for (const auto& c : camera.candidates) {
+      json j = {{"x", c.x}, {"y", c.y}, {"w", c.w}, {"h", c.h}, {"score", c.score}};
+      if (c.point >= 0) j["point"] = c.point;
+      if (c.track_id >= 0) j["track_id"] = c.track_id;
+      list.push_back(std::move(j));
+    }
+    cameras.push_back({{"camera", camera.camera}, {"candidates", std::move(list)}});
+  }
+  return {{"t", update.t}, {"frame", update.frame}, {"cameras", std::move(cameras)}};
+}
+
 db::TrackPointRecord ToTrackPoint(const events::TrackState& track) {
   db::TrackPointRecord p;
   p.track_id = track.id;

@@ -14,6 +14,8 @@ nlohmann::json CameraHealthJson(const events::CameraHealth& camera);
 nlohmann::json StageJson(const events::StageTiming& stage);
 nlohmann::json AlertJson(const db::AlertRecord& alert);
 nlohmann::json CalibrationJson(const events::CalibrationProgress& progress);
+// {t, frame, cameras: [{camera, candidates: [{x, y, w, h, score[, point][, track_id]}]}]}
+nlohmann::json CandidatesJson(const events::CandidateUpdate& update);
 
 db::TrackPointRecord ToTrackPoint(const events::TrackState& track);
 db::AlertRecord ToAlertRecord(const events::Alert& alert);

@@ -117,10 +117,11 @@ class WebSocketSession : public StreamClient,
 
   void OnSend(std::shared_ptr<const std::string> message, MessageKind kind) {
     if (closed_) return;
-    if (kind == MessageKind::kTracks) {
-      // Skip the front when it is being written: its buffer must stay as is.
+    if (kind != MessageKind::kOther) {
+      // Latest wins per kind. Skip the front when it is being written: its
+      // buffer must stay as is.
       for (std::size_t i = writing_ ? 1 : 0; i < queue_.size(); ++i) {
-        if (queue_[i].kind == MessageKind::kTracks) {
+        if (queue_[i].kind == kind) {
           queue_[i].data = std::move(message);
           ++metrics_.ws_tracks_replaced;
           if (++dropped_since_write_ > options_.ws_max_dropped) CloseSlow();

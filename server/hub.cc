@@ -65,6 +65,17 @@ void Hub::OnEvent(const events::Event& event) {
                    if (pending_calibration_) ++metrics_.events_coalesced;
                    pending_calibration_ = progress;
                  },
+                 [this](const events::CandidateUpdate& update) {
+                   ++metrics_.candidate_updates;
+                   std::lock_guard<std::mutex> lock(pending_mutex_);
+                   if (pending_candidates_) ++metrics_.events_coalesced;
+                   pending_candidates_ = update;
+                 },
+                 [this](const events::CameraImage& image) {
+                   ++metrics_.camera_images;
+                   std::lock_guard<std::mutex> lock(images_mutex_);
+                   latest_images_[image.camera] = image;
+                 },
                  [this](const events::RecoveryStatus& status) {
                    std::lock_guard<std::mutex> lock(pending_mutex_);
                    if (pending_recovery_) ++metrics_.events_coalesced;
@@ -96,6 +107,7 @@ void Hub::Drain() {
   std::optional<events::TrackUpdate> tracks;
   std::optional<events::HealthUpdate> health;
   std::optional<events::CalibrationProgress> calibration;
+  std::optional<events::CandidateUpdate> candidates;
   std::deque<events::Alert> alerts;
   std::optional<events::RecoveryStatus> recovery;
   {
@@ -103,6 +115,7 @@ void Hub::Drain() {
     tracks.swap(pending_tracks_);
     health.swap(pending_health_);
     calibration.swap(pending_calibration_);
+    candidates.swap(pending_candidates_);
     alerts.swap(pending_alerts_);
     recovery.swap(pending_recovery_);
     drain_scheduled_ = false;
@@ -117,6 +130,13 @@ void Hub::Drain() {
     live_tracks_ = std::move(*tracks);
     last_tracks_message_ = Message(envelope);
     BroadcastLocked(last_tracks_message_, MessageKind::kTracks);
+  }
+  if (candidates) {
+    json envelope = CandidatesJson(*candidates);
+    envelope["type"] = "candidates";
+    auto message = Message(envelope);
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    BroadcastLocked(message, MessageKind::kCandidates);
   }
   if (calibration) {
     json envelope = CalibrationJson(*calibration);
@@ -151,6 +171,13 @@ void Hub::Drain() {
     }
     PublishHealth();
   }
+}
+
+std::optional<events::CameraImage> Hub::LatestImage(const std::string& camera) {
+  std::lock_guard<std::mutex> lock(images_mutex_);
+  const auto it = latest_images_.find(camera);
+  if (it == latest_images_.end()) return std::nullopt;
+  return it->second;
 }
 
 void Hub::BroadcastLocked(const std::shared_ptr<const std::string>& message, MessageKind kind) {

@@ -11,6 +11,7 @@
 #include <boost/asio/io_context.hpp>
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -24,7 +25,9 @@
 
 namespace skywatch::server {
 
-enum class MessageKind { kTracks, kOther };
+// kTracks and kCandidates are "latest wins" per client (a newer one replaces
+// a queued one of the same kind); kOther messages queue.
+enum class MessageKind { kTracks, kCandidates, kOther };
 
 // A WebSocket client as the hub sees it.
 class StreamClient {
@@ -59,6 +62,8 @@ class Hub : public std::enable_shared_from_this<Hub> {
   std::size_t LiveTrackCount();
   nlohmann::json Health();  // GET /health
   std::optional<events::HealthUpdate> EngineHealth();
+  // The newest CameraImage of a camera (GET /cameras/{id}/image).
+  std::optional<events::CameraImage> LatestImage(const std::string& camera);
 
   // Sends an alert (new or changed, e.g. acknowledged) to every client.
   void BroadcastAlert(const db::AlertRecord& alert);
@@ -85,9 +90,15 @@ class Hub : public std::enable_shared_from_this<Hub> {
   std::optional<events::TrackUpdate> pending_tracks_;
   std::optional<events::HealthUpdate> pending_health_;
   std::optional<events::CalibrationProgress> pending_calibration_;
+  std::optional<events::CandidateUpdate> pending_candidates_;
   std::deque<events::Alert> pending_alerts_;
   std::optional<events::RecoveryStatus> pending_recovery_;
   bool drain_scheduled_ = false;
+
+  // Newest image per camera, replaced by the bus handler (the JPEG bytes are
+  // shared, never copied).
+  std::mutex images_mutex_;
+  std::map<std::string, events::CameraImage> latest_images_;
 
   // Live state and clients.
   std::mutex state_mutex_;

@@ -22,6 +22,9 @@ struct Metrics {
   std::atomic<std::int64_t> alerts{0};
   std::atomic<std::int64_t> calibration_updates{0};
   std::atomic<std::int64_t> events_coalesced{0};  // bus events replaced before the hub ran
+  std::atomic<std::int64_t> candidate_updates{0};
+  std::atomic<std::int64_t> camera_images{0};              // CameraImage events from the engine
+  std::atomic<std::int64_t> camera_image_bytes_served{0};  // JPEG bytes of GET /cameras/{id}/image
 
   void CountStatus(int status) {
     if (status < 400) {

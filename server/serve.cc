@@ -15,6 +15,7 @@
 #include "server/demo_engine.h"
 #include "server/http_server.h"
 #include "server/site_config.h"
+#include "server/site_engine.h"
 #include "server/zone_json.h"
 
 namespace skywatch::server {
@@ -24,13 +25,7 @@ namespace net = boost::asio;
 int RunServe(const ServeOptions& options) {
   const SiteConfig site =
       options.config.empty() ? DemoSiteConfig() : ReadSiteConfig(options.config);
-  if (site.source != SiteSource::kDemo) {
-    // Validated above (rig, one input per camera, zones); the live engine for
-    // these sources is issue 8's (docs/server.md "Site configuration").
-    throw InputError("serve --config " + options.config + ": source \"" +
-                     SiteSourceName(site.source) +
-                     "\" is valid but not runnable by serve yet (only \"demo\" is)");
-  }
+  CheckSiteInputs(site, options.config);  // bad videos exit 2 before the database opens
   ServerOptions server_options;
   ParseListenAddress(options.listen, "--listen", &server_options);
   server_options.web_root = options.web;
@@ -84,14 +79,21 @@ int RunServe(const ServeOptions& options) {
   server.Start();
   std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
             << server.port() << " (database " << options.db << ")\n";
-  if (!store->ActiveRig()) store->AddRigVersion(DemoRigJson(), "demo site", now);
-  auto engine = StartDemoEngine(bus, options.demo_speed);
+  const bool demo = site.source == SiteSource::kDemo;
+  // The layout the engine runs on is the active one (the console draws it).
+  const std::string rig_json = demo ? DemoRigJson() : site.rig_json;
+  if (const auto active = store->ActiveRig(); !active || (!demo && active->json != rig_json))
+    store->AddRigVersion(rig_json, demo ? "demo site" : "site config", now);
+  auto engine = demo ? StartDemoEngine(bus, options.demo_speed) : StartSiteEngine(bus, site);
   server.api().recovery().SetController(engine->recovery());
   std::cerr << "skywatch serve: "
             << (options.config.empty() ? std::string("demo site") : "site " + site.name)
-            << " running (demo source: simulated cameras and detections, real association, "
-               "localisation and tracking), "
-            << alert_monitor.Zones().size() << " zones watched\n";
+            << " running ("
+            << (demo ? "demo source: simulated cameras and detections, real association, "
+                       "localisation and tracking"
+                     : std::string(SiteSourceName(site.source)) +
+                           " source: detection, association, localisation and tracking")
+            << "), " << alert_monitor.Zones().size() << " zones watched\n";
 
   // Retention once a minute, on the rig clock of the newest live data (track
   // times are rig-clock seconds, not wall-clock).

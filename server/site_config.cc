@@ -118,15 +118,20 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     config.inputs = PerCamera(src, "videos", config.rig_json, source);
     for (auto& [camera, video] : config.inputs) {
       const fs::path file = Resolve(video, base_dir);
-      if (!fs::is_regular_file(file)) {
+      if (!fs::is_regular_file(file) && !fs::is_directory(file)) {
         sim::FailAt(source, src.ChildPath("videos") + "." + camera,
-                    "no such file " + file.string());
+                    "no such file or folder " + file.string());
       }
       video = file.string();
     }
+    config.realtime = src.Bool("realtime", true);
+    config.fps = src.Number("fps", 0, 0, 1000);
   } else if (config.source == SiteSource::kAravis) {
     config.inputs = PerCamera(src, "cameras", config.rig_json, source);
+    config.fps = src.Number("fps", 0, 0, 1000);
+    config.aravis_fake = src.Bool("fake_interface", false);
   }
+  if (src.Has("images_rate_hz")) config.images_rate_hz = src.Number("images_rate_hz", 2, 0, 30);
   src.Done();
   if (site.Has("zones")) {
     const json& zones = site.Array("zones");

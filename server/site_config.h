@@ -28,6 +28,17 @@ struct SiteConfig {
   // Per camera of the rig, in rig order: a video path (kVideo, resolved
   // against the config's folder) or an Aravis device id (kAravis).
   std::vector<std::pair<CameraId, std::string>> inputs;
+  // kVideo: replay at the recordings' rate with live policies (true), or
+  // every frame as fast as possible (false: offline policies). An input may
+  // be a folder of images (frame id = position in name order).
+  bool realtime = true;
+  // kVideo: frames per second of image folders (and override of the
+  // videos' own rate); kAravis: the cameras' free-run frame rate. 0 = the
+  // files' own (25 for a folder) / the cameras' setting.
+  double fps = 0;
+  bool aravis_fake = false;  // kAravis: enable Aravis's in-process "Fake" interface (tests, demos)
+  // Camera images for the console (engine/display): per camera, per second.
+  double images_rate_hz = 2;
   std::vector<alerts::Zone> zones;
   alerts::AlertRules rules;
 };

@@ -76,7 +76,42 @@ struct CalibrationProgress {
   std::string message;
 };
 
-using Event = std::variant<TrackUpdate, HealthUpdate, Alert, CalibrationProgress, RecoveryStatus>;
+// One camera's candidates of one frame set and what association made of
+// them (the console draws them on the camera's image): raw pixels (spec
+// convention), the box, and the 3D point / track the candidate went into.
+struct CandidateView {
+  double x = 0, y = 0;
+  double w = 0, h = 0;  // 0 when the detector gave no box
+  double score = 0;
+  int point = -1;         // index of the 3D point of this frame set it was triangulated into
+  TrackId track_id = -1;  // the confirmed track that point was assigned to, -1 if none
+};
+struct CameraCandidates {
+  CameraId camera;
+  std::vector<CandidateView> candidates;
+};
+// Per frame set (throttled by the engine): every camera of the rig, in rig
+// order, with the candidates it had (an absent camera has none).
+struct CandidateUpdate {
+  double t = 0;
+  FrameIndex frame = 0;
+  std::vector<CameraCandidates> cameras;
+};
+
+// A camera's latest image for display: downscaled, JPEG-encoded in the
+// engine, a few per second at most (engine/display). Candidates are in the
+// camera's raw pixels: scale by width / source_width to draw on the image.
+struct CameraImage {
+  double t = 0;
+  std::int64_t frame = 0;  // the camera's frame id
+  CameraId camera;
+  int width = 0, height = 0;                // of the JPEG
+  int source_width = 0, source_height = 0;  // of the camera (the rig's image size)
+  std::shared_ptr<const std::string> jpeg;  // shared: never copied on the way to clients
+};
+
+using Event = std::variant<TrackUpdate, HealthUpdate, Alert, CalibrationProgress, CandidateUpdate,
+                           CameraImage, RecoveryStatus>;
 
 // Thread-safe publish/subscribe of Events. Publish() calls every handler
 // synchronously on the publisher's thread, outside the bus's lock, so a

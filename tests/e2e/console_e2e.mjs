@@ -10,7 +10,8 @@
 // --alert-timeout S (30), --keep (leave the temp folder).
 //
 // Checks: the console asks for the token and accepts it; at least two
-// confirmed tracks are listed within 15 s of logging in; an alert can be
+// confirmed tracks are listed within 15 s of logging in; every camera panel
+// draws its camera's image (real server only); an alert can be
 // acknowledged (the button, then the server's GET /alerts agrees); history
 // playback loads stored points; no console errors and no uncaught page errors.
 // Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
@@ -222,6 +223,37 @@ async function main() {
     }
     const connState = await page.getAttribute("#conn-state", "data-state");
     check("WebSocket live", connState === "live", `state ${connState}`);
+
+    // Camera panels: the real server sends each camera's image
+    // (GET /cameras/{id}/image); the test double has none (204).
+    if (!o.fake) {
+      let imageDetail = "";
+      let imagesOk = false;
+      try {
+        await page.waitForFunction(
+          () => {
+            const panels = [...document.querySelectorAll("#camera-panels .cam-panel")];
+            return panels.length > 0 && panels.every((p) => p.dataset.imageT !== undefined);
+          },
+          null,
+          { timeout: 10000, polling: 200 },
+        );
+        // Drawn, not only fetched: the panel's centre is the image's, not the
+        // empty image circle's colour (#111a24).
+        const centres = await page.evaluate(() =>
+          [...document.querySelectorAll("#camera-panels .cam-panel")].map((p) => {
+            const c = p.querySelector("canvas");
+            const px = c.getContext("2d").getImageData(Math.floor(c.width / 2), Math.floor(c.height / 2), 1, 1).data;
+            return { camera: p.dataset.camera, t: p.dataset.imageT, rgb: [px[0], px[1], px[2]] };
+          }),
+        );
+        imagesOk = centres.every((c) => !(c.rgb[0] === 0x11 && c.rgb[1] === 0x1a && c.rgb[2] === 0x24));
+        imageDetail = centres.map((c) => `${c.camera} t ${c.t} centre rgb ${c.rgb.join(",")}`).join("; ");
+      } catch (e) {
+        imageDetail = `not every panel shows an image within 10 s (${e instanceof Error ? e.message.split("\n")[0] : e})`;
+      }
+      check("camera panels show the cameras' images", imagesOk, imageDetail);
+    }
 
     // Acknowledge an alert through the UI; the server must agree.
     const ackButton = page.locator('.alert[data-acknowledged="false"] button.ack').first();

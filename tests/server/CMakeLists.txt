@@ -5,7 +5,8 @@ target_link_libraries(skywatch_server_testing PUBLIC skywatch::server)
 
 skywatch_test(server_test
   SOURCES server_test.cc stream_test.cc event_bus_test.cc openapi_test.cc zones_test.cc
-  DEPS skywatch_server_testing skywatch::server)
+          camera_stream_test.cc
+  DEPS skywatch_server_testing skywatch::server skywatch::display)
 target_compile_definitions(server_test PRIVATE
   SKYWATCH_OPENAPI="${SKYWATCH_SOURCE_ROOT}/docs/openapi.yaml")
 
@@ -13,7 +14,7 @@ target_compile_definitions(server_test PRIVATE
 # the database file with SQLite directly.
 find_package(SQLite3 REQUIRED)
 skywatch_test(serve_test
-  SOURCES serve_test.cc serve_site_test.cc
+  SOURCES serve_test.cc serve_site_test.cc serve_video_test.cc
   DEPS skywatch_server_testing skywatch_testing skywatch::server SQLite::SQLite3)
 add_dependencies(serve_test skywatch)
 

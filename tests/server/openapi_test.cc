@@ -280,6 +280,12 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   alert.track_id = 1;
   alert.zone = "z";
   s.bus.Publish(alert);
+  // An image of a camera ("camx") that the rig PUT below does not have.
+  events::CameraImage image;
+  image.camera = "camx";
+  image.frame = 3;
+  image.jpeg = std::make_shared<const std::string>("\xff\xd8 not really a jpeg");
+  s.bus.Publish(image);
   HttpClient client(s.port());
   ASSERT_TRUE(WaitFor([&] {
     return client.Get("/api/v1/alerts", s.viewer).Json().size() == 1 &&
@@ -360,6 +366,10 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"get", "/audit", "/audit", a, ""},
       {"get", "/audit", "/audit", o, ""},
       {"get", "/audit", "/audit", "", ""},
+      {"get", "/cameras/{id}/image", "/cameras/camx/image", v, ""},
+      {"get", "/cameras/{id}/image", "/cameras/cam1/image", v, ""},  // in the rig, no image: 204
+      {"get", "/cameras/{id}/image", "/cameras/nocam/image", v, ""},
+      {"get", "/cameras/{id}/image", "/cameras/camx/image", "", ""},
       {"get", "/recovery", "/recovery", v, ""},
       {"get", "/recovery", "/recovery", "", ""},
       {"post", "/recovery/arm", "/recovery/arm", o, R"({"track_id": 77})"},
@@ -404,6 +414,17 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
     std::vector<std::string> errors;
     validator.Check(content["schema"], body, what, &errors);
     EXPECT_TRUE(errors.empty()) << ::testing::PrintToString(errors);
+  }
+  {
+    // 304: If-None-Match with the image's ETag (HttpClient sends no extra headers).
+    const auto first = client.Get("/api/v1/cameras/camx/image", v);
+    const std::string etag(first.raw[http::field::etag]);
+    ASSERT_FALSE(etag.empty());
+    const std::string reply = RawExchange(
+        s.port(), "GET /api/v1/cameras/camx/image HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                      v + "\r\nIf-None-Match: " + etag + "\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(StatusOf(reply), 304) << reply;
+    if (StatusOf(reply) == 304) statuses_seen.insert("get /cameras/{id}/image 304");
   }
   {
     // Recovery: arming while guiding (409) and aborting (200) need the phase
@@ -458,6 +479,10 @@ TEST(OpenApi, StreamMessagesMatchTheDocument) {
   events::CalibrationProgress progress;
   progress.stage = "spots";
   s.bus.Publish(progress);
+  events::CandidateUpdate candidates;
+  candidates.cameras = {{"cam1", {{1, 2, 3, 4, 0.5, 0, 7}, {5, 6, 0, 0, 0.1, -1, -1}}},
+                        {"cam2", {}}};
+  s.bus.Publish(candidates);
   events::RecoveryStatus recovery;
   recovery.armed = true;
   recovery.track_id = 4;
@@ -465,13 +490,11 @@ TEST(OpenApi, StreamMessagesMatchTheDocument) {
   recovery.has_position = true;
   recovery.heartbeat_age_s = 0.2;
   s.bus.Publish(recovery);
-  const std::map<std::string, std::string> schema_of = {{"tracks", "Tracks"},
-                                                        {"alert", "Alert"},
-                                                        {"health", "Health"},
-                                                        {"calibration", "Calibration"},
-                                                        {"recovery", "RecoveryStatus"}};
+  const std::map<std::string, std::string> schema_of = {
+      {"tracks", "Tracks"},           {"alert", "Alert"},           {"health", "Health"},
+      {"calibration", "Calibration"}, {"candidates", "Candidates"}, {"recovery", "RecoveryStatus"}};
   std::set<std::string> seen;
-  while (seen.size() < 5) {
+  while (seen.size() < 6) {
     const auto message = ws.ReadJson(std::chrono::seconds(3));
     ASSERT_TRUE(message) << "saw only " << seen.size() << " types";
     const std::string type = (*message)["type"];

@@ -152,9 +152,12 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
        "rig: cannot read"},
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": {"cameras": 1}})",
        "cameras"},
-      // Valid, but the engine for recorded videos is not wired into serve yet.
+      // Valid JSON, but the file is no video.
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": "rig.json"})",
-       "source \"video\" is valid but not runnable by serve yet"},
+       "source.videos.cam1: "},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}, "fps": -1},
+           "rig": "rig.json"})",
+       "source.fps"},
   };
   int i = 0;
   for (const auto& [text, expected] : cases) {

@@ -24,6 +24,13 @@ export function saveToken(token: string): void {
   }
 }
 
+export interface CameraImageResult {
+  status: number; // 200 with an image; 204 none yet; 0 network failure
+  tag: string; // the ETag: the same image when unchanged
+  blob?: Blob;
+  t?: number; // rig time of the image (X-Image-Time)
+}
+
 export class ApiClient {
   constructor(private token: () => string) {}
 
@@ -65,6 +72,27 @@ export class ApiClient {
       return { ok: false, status: response.status, error: `${response.status}: ${msg}` };
     }
     return { ok: true, status: response.status, data: data as T, headers: response.headers };
+  }
+
+  // GET /cameras/{id}/image: the camera's newest display JPEG. `cache:
+  // "no-cache"` revalidates with the ETag, so an unchanged image costs a 304
+  // (the browser hands back its cached copy with the same tag).
+  async image(camera: string): Promise<CameraImageResult> {
+    const token = this.token();
+    if (!token) return { status: 401, tag: "" }; // logged out: the browser would log a 401
+    const headers: Record<string, string> = { Authorization: `Bearer ${token}` };
+    try {
+      const response = await fetch(`${API_BASE}/cameras/${encodeURIComponent(camera)}/image`, {
+        headers,
+        cache: "no-cache",
+      });
+      if (response.status !== 200) return { status: response.status, tag: "" };
+      const blob = await response.blob();
+      const t = Number(response.headers.get("X-Image-Time"));
+      return { status: 200, tag: response.headers.get("ETag") ?? "", blob, t: Number.isFinite(t) ? t : undefined };
+    } catch {
+      return { status: 0, tag: "" };
+    }
   }
 
   get<T = unknown>(path: string): Promise<ApiResult<T>> {

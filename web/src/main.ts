@@ -63,7 +63,7 @@ class Console {
   private has3d = false;
   private dirty = true;
   private started = false;
-  private cameraPanels = new CameraPanels($("camera-panels"));
+  private cameraPanels = new CameraPanels($("camera-panels"), (camera) => this.api.image(camera));
   private wizard = new Wizard(this.api);
   private recoveryView = new RecoveryView($("right"), this.api);
   private healthView = new HealthView($("health-table"), $("health-warnings"), $("chart-fps"), $("chart-stages"));

@@ -89,12 +89,12 @@ describe("parseEnvelope", () => {
   });
 
   it("parses candidates and drops malformed ones", () => {
-    const e = parseEnvelope('{"type":"candidates","t":1,"frame":2,"cameras":[{"camera":"cam1","candidates":[{"x":1,"y":2,"w":3,"h":4,"track_id":9},{"x":"bad","y":1},{"x":5,"y":6}]}]}');
+    const e = parseEnvelope('{"type":"candidates","t":1,"frame":2,"cameras":[{"camera":"cam1","candidates":[{"x":1,"y":2,"w":3,"h":4,"point":0,"track_id":9},{"x":"bad","y":1},{"x":5,"y":6,"point":1}]}]}');
     expect(e.type).toBe("candidates");
     if (e.type !== "candidates") return;
     expect(e.data.cameras[0].candidates).toEqual([
-      { x: 1, y: 2, w: 3, h: 4, track_id: 9 },
-      { x: 5, y: 6 },
+      { x: 1, y: 2, w: 3, h: 4, point: 0, track_id: 9 },
+      { x: 5, y: 6, point: 1 },
     ]);
   });
 

@@ -69,15 +69,16 @@ export interface Calibration {
   message: string;
 }
 
-// 2D candidates of one camera at one frame set (not yet sent by the server;
-// the shape the console accepts is described in docs/console.md).
+// 2D candidates of one camera at one frame set ("candidates" stream
+// message, docs/server.md).
 export interface Candidate {
   x: number;
   y: number;
   w?: number;
   h?: number;
   score?: number;
-  track_id?: number; // set when association assigned it to a track
+  point?: number; // index of the 3D point of that frame set it was triangulated into
+  track_id?: number; // set when association assigned it to a confirmed track
 }
 
 export interface CameraCandidates {
@@ -216,6 +217,7 @@ function parseCandidate(v: Json): Candidate | null {
   if (typeof v.w === "number") c.w = v.w;
   if (typeof v.h === "number") c.h = v.h;
   if (typeof v.score === "number") c.score = v.score;
+  if (typeof v.point === "number") c.point = v.point;
   if (typeof v.track_id === "number") c.track_id = v.track_id;
   return c;
 }

@@ -1,11 +1,25 @@
-// Live view per camera. The server streams no images yet: each panel shows
-// the camera's fisheye image circle (dark), the 2D candidates the server
-// sends in "candidates" envelopes (boxes; associated ones in their track's
-// colour) and, as a dashed marker, where each live track projects through
-// the camera's own lens model.
+// Live view per camera: the camera's newest image (GET /cameras/{id}/image,
+// a downscaled JPEG the engine makes a few times a second; polled while
+// live, revalidated by ETag) or, without one, the fisheye image circle
+// (dark); on it the 2D candidates of the "candidates" stream messages (boxes:
+// in their track's colour with its id when association assigned them to a
+// confirmed track, cyan when triangulated into a point without a track,
+// yellow when unassociated) and, as a dashed marker, where each live track
+// projects through the camera's own lens model.
+import type { CameraImageResult } from "../api";
 import { imageCircleRadius, projectWorld, type RigCamera } from "../geometry";
 import type { CameraCandidates, Track } from "../model";
 import { trackColor } from "./colors";
+
+export type ImageLoader = (camera: string) => Promise<CameraImageResult>;
+
+export const IMAGE_POLL_MS = 500;
+
+interface CameraImage {
+  bitmap: ImageBitmap;
+  tag: string;
+  t?: number;
+}
 
 export class CameraPanels {
   private panels = new Map<string, { root: HTMLElement; canvas: HTMLCanvasElement; info: HTMLElement }>();
@@ -13,11 +27,24 @@ export class CameraPanels {
   private candidates = new Map<string, { at: number; list: CameraCandidates }>();
   private tracks: Track[] = [];
   private showCandidates = true;
+  private images = new Map<string, CameraImage>();
+  private loading = new Set<string>();
+  private poll: ReturnType<typeof setInterval> | undefined;
 
-  constructor(private host: HTMLElement) {}
+  constructor(
+    private host: HTMLElement,
+    private loadImage?: ImageLoader,
+  ) {}
 
   setCameras(cameras: RigCamera[]): void {
     this.cameras = cameras;
+    this.images.clear();
+    if (this.poll !== undefined) clearInterval(this.poll);
+    this.poll = undefined;
+    if (this.loadImage && cameras.length > 0) {
+      this.poll = setInterval(() => this.pollImages(), IMAGE_POLL_MS);
+      this.pollImages();
+    }
     this.host.replaceChildren();
     this.panels.clear();
     if (cameras.length === 0) {
@@ -58,6 +85,27 @@ export class CameraPanels {
     this.draw();
   }
 
+  // One request in flight per camera; a new tag is decoded and drawn.
+  private pollImages(): void {
+    if (!this.loadImage || !this.showCandidates || document.hidden) return;
+    for (const cam of this.cameras) {
+      if (this.loading.has(cam.id)) continue;
+      this.loading.add(cam.id);
+      void this.loadImage(cam.id)
+        .then(async (r) => {
+          if (r.status !== 200 || !r.blob || r.tag === this.images.get(cam.id)?.tag) return;
+          const bitmap = await createImageBitmap(r.blob);
+          this.images.get(cam.id)?.bitmap.close();
+          this.images.set(cam.id, { bitmap, tag: r.tag, t: r.t });
+          this.draw();
+        })
+        .catch(() => {
+          // an undecodable image: keep the previous one
+        })
+        .finally(() => this.loading.delete(cam.id));
+    }
+  }
+
   draw(): void {
     const now = Date.now();
     for (const cam of this.cameras) {
@@ -83,10 +131,20 @@ export class CameraPanels {
       ctx.strokeStyle = "#1d2a38";
       ctx.strokeRect(ox, oy, cam.width * s, cam.height * s);
       const [ccx, ccy] = px(cam.cx, cam.cy);
+      // The live image belongs to the live candidates, not to playback.
+      const image = this.showCandidates ? this.images.get(cam.id) : undefined;
+      if (image) {
+        ctx.drawImage(image.bitmap, ox, oy, cam.width * s, cam.height * s);
+        panel.root.dataset.imageT = image.t === undefined ? "" : image.t.toFixed(2);
+      } else {
+        delete panel.root.dataset.imageT;
+      }
       ctx.beginPath();
       ctx.arc(ccx, ccy, imageCircleRadius(cam) * s, 0, Math.PI * 2);
-      ctx.fillStyle = "#111a24";
-      ctx.fill();
+      if (!image) {
+        ctx.fillStyle = "#111a24";
+        ctx.fill();
+      }
       ctx.strokeStyle = "#2d4258";
       ctx.stroke();
 
@@ -120,16 +178,23 @@ export class CameraPanels {
           const [x, y] = px(c.x, c.y);
           const w = Math.max(5, (c.w ?? 0) * s);
           const h = Math.max(5, (c.h ?? 0) * s);
-          ctx.strokeStyle = c.track_id !== undefined ? trackColor(c.track_id) : "#ffd23f";
+          const color = c.track_id !== undefined ? trackColor(c.track_id) : c.point !== undefined ? "#5ce1e6" : "#ffd23f";
+          ctx.strokeStyle = color;
           ctx.lineWidth = 1.5;
           ctx.strokeRect(x - w / 2, y - h / 2, w, h);
+          if (c.track_id !== undefined) {
+            ctx.fillStyle = color;
+            ctx.font = "10px sans-serif";
+            ctx.fillText(`${c.track_id}`, x + w / 2 + 2, y + h / 2 + 8);
+          }
         }
       }
+      const what = entry ? `${nCand} candidates · ${nTracks} tracks in view` : `no candidate stream · ${nTracks} tracks projected`;
       info.textContent = !this.showCandidates
         ? `playback · ${nTracks} tracks projected`
-        : entry
-        ? `${nCand} candidates · ${nTracks} tracks in view`
-        : `no image or candidate stream · ${nTracks} tracks projected`;
+        : image
+        ? `${what} · image t ${image.t === undefined ? "?" : image.t.toFixed(1)} s`
+        : `no image · ${what}`;
     }
   }
 }

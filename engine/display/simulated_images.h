@@ -1,0 +1,47 @@
+#pragma once
+// The demo site's camera images. The demo runs the simulator in observation
+// mode (no images), so for the console the same scenario and seed are
+// rendered again with every camera scaled down to the display size
+// (ScaledCamera), on a thread of their own at CameraImageOptions::rate_hz,
+// each time at the frame the pipeline has reached. At 256 px this costs a
+// small fraction of rendering the full frames (docs/server.md).
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "engine/display/camera_images.h"
+#include "engine/events/events.h"
+#include "engine/sim/scenario.h"
+
+namespace skywatch::display {
+
+// `scenario` with every camera scaled so its longer side is max_side.
+sim::Scenario DisplayScenario(const sim::Scenario& scenario, int max_side);
+
+class SimulatedImageFeed {
+ public:
+  // `current_t` is the rig time (s) of the newest frame set the pipeline
+  // published; each tick renders the simulator's frame at that time.
+  SimulatedImageFeed(events::EventBus& bus, const sim::Scenario& scenario, std::uint64_t seed,
+                     std::function<double()> current_t, CameraImageOptions options = {});
+  ~SimulatedImageFeed();  // stops and joins the thread
+  SimulatedImageFeed(const SimulatedImageFeed&) = delete;
+  SimulatedImageFeed& operator=(const SimulatedImageFeed&) = delete;
+
+ private:
+  void Run(sim::Scenario scenario, std::uint64_t seed);
+
+  events::EventBus& bus_;
+  std::function<double()> current_t_;
+  CameraImageOptions options_;
+  std::vector<CameraId> camera_ids_;
+  std::vector<std::pair<int, int>> source_sizes_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace skywatch::display

@@ -1,0 +1,206 @@
+#include "server/site_engine.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <opencv2/core/utils/logger.hpp>
+
+#include "engine/core/error.h"
+#include "engine/display/camera_images.h"
+#include "engine/display/candidate_views.h"
+#include "engine/io/rig_io.h"
+#include "engine/pipeline/aravis_source.h"
+#include "engine/pipeline/file_sources.h"
+#include "engine/pipeline/surveillance_pipeline.h"
+
+namespace skywatch::server {
+namespace {
+
+std::unique_ptr<FrameSource> VideoInput(const std::string& path, const SiteConfig& site) {
+  if (std::filesystem::is_directory(path)) {
+    ImageFolderOptions o;
+    o.folder = path;
+    o.fps = site.fps > 0 ? site.fps : 25;
+    o.realtime = site.realtime;
+    return std::make_unique<ImageFolderSource>(o);
+  }
+  VideoFileOptions o;
+  o.path = path;
+  o.fps = site.fps;
+  o.realtime = site.realtime;
+  return std::make_unique<VideoFileSource>(o);
+}
+
+std::unique_ptr<FrameSource> AravisInput(const RigCamera& camera, const std::string& device,
+                                         const SiteConfig& site) {
+  AravisOptions o;
+  o.device_id = device;
+  // The rig's image size is the region read out (the calibration's pixels).
+  o.width = camera.camera.width();
+  o.height = camera.camera.height();
+  o.enable_fake_interface = site.aravis_fake;
+  if (site.fps > 0) o.frame_rate_hz = site.fps;
+  // Free-running cameras have unrelated clocks and block ids: frame sets
+  // by host reception time (docs/server.md).
+  o.host_timestamps = true;
+  o.name = "aravis:" + camera.id + "=" + device;
+  return std::make_unique<AravisSource>(o);
+}
+
+std::vector<std::unique_ptr<FrameSource>> Sources(const SiteConfig& site, const Rig& rig) {
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  for (std::size_t c = 0; c < site.inputs.size(); ++c) {  // rig order
+    const std::string& input = site.inputs[c].second;
+    sources.push_back(site.source == SiteSource::kVideo ? VideoInput(input, site)
+                                                        : AravisInput(rig.cameras[c], input, site));
+  }
+  return sources;
+}
+
+// FFmpeg's demuxers write their own complaints ("moov atom not found") to
+// stderr, past OpenCV's log level: silenced while a file is probed, so a bad
+// video is the one-line InputError below.
+class QuietStderr {
+ public:
+  QuietStderr() : saved_(::dup(2)) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      ::dup2(null, 2);
+      ::close(null);
+    }
+  }
+  ~QuietStderr() {
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_;
+};
+
+}  // namespace
+
+void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
+  if (site.source == SiteSource::kDemo) return;
+  const Rig rig = ParseRig(site.rig_json, config + ": rig");
+  for (const RigCamera& cam : rig.cameras) {
+    if (!cam.world_from_cam)
+      throw InputError(config + ": rig: camera " + cam.id +
+                       " has no pose (serve needs a calibrated rig)");
+  }
+  if (site.source != SiteSource::kVideo) return;
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  auto sources = Sources(site, rig);
+  for (std::size_t c = 0; c < sources.size(); ++c) {
+    try {
+      const QuietStderr quiet;
+      sources[c]->Open();
+      sources[c]->Close();
+    } catch (const std::exception& e) {
+      throw InputError(config + ": source.videos." + site.inputs[c].first + ": " + e.what());
+    }
+  }
+}
+
+namespace {
+
+class SiteEngine : public RunningEngine {
+ public:
+  SiteEngine(events::EventBus& bus, const SiteConfig& site)
+      : bus_(bus),
+        rig_(ParseRig(site.rig_json, "site rig")),
+        images_(static_cast<int>(rig_.cameras.size()), site.images_rate_hz),
+        publisher_(bus, rig_) {
+    image_options_.rate_hz = site.images_rate_hz;
+    SurveillanceOptions options;
+    if (site.source == SiteSource::kVideo) {
+      options.pipeline =
+          site.realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
+    } else {
+      options.pipeline = PipelineOptions::Live(SyncMode::kTimestamp);
+    }
+    options.detectors = [this](int c) { return CameraStage(c); };
+    try {
+      pipeline_ = std::make_unique<SurveillancePipeline>(
+          rig_, Sources(site, rig_), options, [this](SurveillanceResult& r) { publisher_(r); });
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("serve: ") + e.what());
+    }
+    pipeline_->Start();
+    health_thread_ = std::thread([this] { HealthLoop(); });
+  }
+  ~SiteEngine() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    health_thread_.join();
+    pipeline_->Stop();
+  }
+
+ private:
+  // Camera c's detection stage: the production detector, and a display
+  // image now and then (on this camera's own thread).
+  DetectFunction CameraStage(int c) {
+    auto detector = std::make_shared<Detector>();
+    const RigCamera& cam = rig_.cameras[static_cast<std::size_t>(c)];
+    return [this, detector, &cam, c](const Frame& f) {
+      if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
+        throw InputError("camera '" + cam.id + "': frames are " + std::to_string(f.image.cols) +
+                         "x" + std::to_string(f.image.rows) + ", the rig says " +
+                         std::to_string(cam.camera.width()) + "x" +
+                         std::to_string(cam.camera.height()));
+      if (images_.Due(c))
+        bus_.Publish(display::EncodeCameraImage(cam.id, f.image, NsToSeconds(f.time), f.frame_id,
+                                                image_options_));
+      return detector->Process(f.image);
+    };
+  }
+
+  void HealthLoop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!cv_.wait_for(lock, std::chrono::seconds(1), [this] { return stop_; })) {
+      try {
+        bus_.Publish(pipeline_->Health(publisher_.last_t()));
+      } catch (const std::exception& e) {
+        std::cerr << "skywatch serve: site engine health: " << e.what() << "\n";
+      }
+    }
+  }
+
+  events::EventBus& bus_;
+  Rig rig_;
+  display::CameraImageOptions image_options_;
+  display::RateLimiter images_;
+  display::ResultPublisher publisher_;
+  std::unique_ptr<SurveillancePipeline> pipeline_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread health_thread_;
+};
+
+}  // namespace
+
+std::unique_ptr<RunningEngine> StartSiteEngine(events::EventBus& bus, const SiteConfig& site) {
+  if (site.source == SiteSource::kDemo)
+    throw std::invalid_argument("StartSiteEngine: the demo source is StartDemoEngine's");
+  // OpenCV/FFmpeg warnings would break the one-line error contract.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  return std::make_unique<SiteEngine>(bus, site);
+}
+
+}  // namespace skywatch::server

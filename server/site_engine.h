@@ -1,0 +1,26 @@
+#pragma once
+// The engine of `skywatch serve --config site.json` for real frames (the
+// "video" and "aravis" sources, docs/server.md "Site configuration"): the
+// surveillance pipeline (engine/pipeline/surveillance_pipeline.h) with the
+// production detector per camera on the site's frame sources and rig. It
+// publishes what the demo engine publishes (TrackUpdate every frame set,
+// HealthUpdate every second) plus the console's CandidateUpdate and
+// CameraImage events (engine/display), so the server, store and console
+// work unchanged.
+#include <memory>
+
+#include "engine/events/events.h"
+#include "server/demo_engine.h"
+#include "server/site_config.h"
+
+namespace skywatch::server {
+
+// What serve checks before it opens the database: every rig camera has a
+// pose, and every video / image folder opens. InputError naming `config`
+// (the file) and the JSON path. An Aravis camera is not opened here: one
+// that is down at start is retried by the pipeline and shown in health.
+void CheckSiteInputs(const SiteConfig& site, const std::string& config);
+
+std::unique_ptr<RunningEngine> StartSiteEngine(events::EventBus& bus, const SiteConfig& site);
+
+}  // namespace skywatch::server
