@@ -13,8 +13,8 @@ namespace skywatch {
 namespace {
 
 TEST(BenchCli, PrintsOneJsonObjectWithStagesRatesAndLatency) {
-  const auto r = testing::RunSkywatch({"bench", "--cameras", "3", "--size", "256", "--frames", "40",
-                                       "--rendered", "8", "--rate", "40"});
+  const auto r = testing::RunSkywatch({"bench", "--cameras", "3", "--size", "256", "--frames", "24",
+                                       "--rendered", "8", "--rate", "60"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["cameras"], 3);
@@ -22,8 +22,8 @@ TEST(BenchCli, PrintsOneJsonObjectWithStagesRatesAndLatency) {
   EXPECT_EQ(j["rendered_sets"], 8);
   // Throughput run: every set processed, complete, nothing dropped.
   const auto& t = j["throughput"];
-  EXPECT_EQ(t["frame_sets"], 40);
-  EXPECT_EQ(t["complete_sets"], 40);
+  EXPECT_EQ(t["frame_sets"], 24);
+  EXPECT_EQ(t["complete_sets"], 24);
   EXPECT_EQ(t["dropped_sets"], 0);
   EXPECT_GT(j["frame_sets_per_s"].get<double>(), 0.0);
   std::set<std::string> stages;
@@ -38,15 +38,18 @@ TEST(BenchCli, PrintsOneJsonObjectWithStagesRatesAndLatency) {
     EXPECT_TRUE(stages.count(name)) << name << " missing in " << j["stages"];
   for (const auto& s : j["stages"]) {
     if (s["stage"].get<std::string>().rfind("detect[", 0) == 0) {
-      EXPECT_EQ(s["items"], 40) << s;
+      EXPECT_EQ(s["items"], 24) << s;
+      // CPU time of the detection thread per frame: real work, at most its wall time.
+      EXPECT_GT(s["cpu_mean_ms"].get<double>(), 0.0) << s;
+      EXPECT_LE(s["cpu_mean_ms"].get<double>(), s["mean_ms"].get<double>() * 1.05 + 0.1) << s;
     }
   }
   // Real-time run: paced, so it cannot be faster than the rate; every set
   // is delivered or counted as dropped.
   const auto& rt = j["realtime"];
-  EXPECT_EQ(rt["rate_hz"], 40.0);
-  EXPECT_LE(rt["frame_sets_per_s"].get<double>(), 40.0 * 1.1);
-  EXPECT_EQ(rt["frame_sets"].get<int>() + rt["dropped_sets"].get<int>(), 40);
+  EXPECT_EQ(rt["rate_hz"], 60.0);
+  EXPECT_LE(rt["frame_sets_per_s"].get<double>(), 60.0 * 1.1);
+  EXPECT_EQ(rt["frame_sets"].get<int>() + rt["dropped_sets"].get<int>(), 24);
   EXPECT_GT(j["latency_p99_ms"].get<double>(), 0.0);
   EXPECT_GE(rt["latency_ms"]["p99_ms"].get<double>(), rt["latency_ms"]["mean_ms"].get<double>());
   EXPECT_GE(j["drops"].get<int>(), 0);
