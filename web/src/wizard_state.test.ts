@@ -41,6 +41,10 @@ describe("wizard state", () => {
     expect(stepReachable(s, "solve")).toBe(false);
     expect(currentStep(state("saved"))).toBe("save");
     expect(stepReachable(state("saved"), "review")).toBe(true);
+    const solved = state("review");
+    expect(stepReachable(solved, "save")).toBe(false);
+    solved.solve.status = "done";
+    expect(stepReachable(solved, "save")).toBe(true);
   });
 
   it("checks the baseline rows before they are sent", () => {

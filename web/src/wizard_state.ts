@@ -113,8 +113,10 @@ export function currentStep(state: WizardState): WizardStep {
   return state.step === "saved" ? "save" : state.step;
 }
 
-// Steps up to the current one may be revisited; later ones are locked.
+// Steps up to the current one may be revisited; later ones are locked,
+// except saving once a solve is done (the review's "Accept").
 export function stepReachable(state: WizardState, step: WizardStep): boolean {
+  if (step === "save" && state.solve.status === "done") return true;
   return WIZARD_STEPS.indexOf(step) <= WIZARD_STEPS.indexOf(currentStep(state));
 }
 
