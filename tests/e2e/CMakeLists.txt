@@ -59,3 +59,13 @@ add_test(NAME recovery_e2e
          WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
 set_tests_properties(recovery_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
                      FIXTURES_REQUIRED console_dist)
+
+# The calibration wizard walked in the browser on the demo site's simulated
+# flight (rendered and searched for spots by the server: ~10 s of CPU).
+add_test(NAME wizard_e2e
+         COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/wizard_e2e.mjs
+                 --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
+                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/wizard
+         WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
+set_tests_properties(wizard_e2e PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED console_dist)

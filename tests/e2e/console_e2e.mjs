@@ -15,30 +15,12 @@
 // acknowledged (the button, then the server's GET /alerts agrees); history
 // playback loads stored points; no console errors and no uncaught page errors.
 // Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
-import { spawn } from "node:child_process";
-import { createRequire } from "node:module";
 import crypto from "node:crypto";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-
-const here = path.dirname(fileURLToPath(import.meta.url));
-const repo = path.resolve(here, "../..");
-const require = createRequire(path.join(repo, "web/package.json"));
-const { chromium } = require("playwright-core");
-
-const CHROMIUM = "/usr/bin/chromium";
-const CHROMIUM_ARGS = [
-  "--headless",
-  "--no-sandbox",
-  "--disable-gpu",
-  "--disable-quic",
-  "--no-first-run",
-  "--disable-background-networking",
-  "--disable-component-update",
-  "--disable-sync",
-];
+import { CHROMIUM, CHROMIUM_ARGS, chromium, repo, startSkywatch } from "./e2e_common.mjs";
 
 function parseArgs(argv) {
   const o = {
@@ -70,58 +52,6 @@ function parseArgs(argv) {
   }
   if (!o.fake && !o.skywatch) throw new Error("give --fake, or --skywatch PATH (or SKYWATCH_BIN)");
   return o;
-}
-
-// Starts `skywatch serve` on an ephemeral port (--listen 127.0.0.1:0) with a
-// temporary database and an admin token from SKYWATCH_ADMIN_TOKEN; resolves
-// when it prints the port it listens on.
-function startSkywatch(bin, web, tmp) {
-  const token = crypto.randomBytes(24).toString("hex");
-  const db = path.join(tmp, "skywatch.db");
-  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, "--web", web];
-  const child = spawn(path.resolve(bin), args, {
-    env: { ...process.env, SKYWATCH_ADMIN_TOKEN: token },
-    stdio: ["ignore", "pipe", "pipe"],
-  });
-  const log = fs.createWriteStream(path.join(tmp, "serve.log"));
-  let stderr = "";
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => {
-      child.kill("SIGKILL");
-      reject(new Error(`skywatch serve did not report its port within 20 s; stderr:\n${stderr}`));
-    }, 20000);
-    child.stdout.pipe(log);
-    child.stderr.on("data", (chunk) => {
-      log.write(chunk);
-      stderr += chunk.toString();
-      const m = stderr.match(/listening on http:\/\/([\d.]+):(\d+)/);
-      if (m) {
-        clearTimeout(timer);
-        resolve({
-          url: `http://${m[1]}:${m[2]}`,
-          token,
-          stderr: () => stderr,
-          async close() {
-            if (child.exitCode !== null) return child.exitCode;
-            const done = new Promise((r) => child.once("exit", (code, sig) => r(code ?? sig)));
-            child.kill("SIGTERM");
-            const t = setTimeout(() => child.kill("SIGKILL"), 10000);
-            const code = await done;
-            clearTimeout(t);
-            return code;
-          },
-        });
-      }
-    });
-    child.once("exit", (code) => {
-      clearTimeout(timer);
-      reject(new Error(`skywatch serve exited (${code}) before listening; stderr:\n${stderr}`));
-    });
-    child.once("error", (e) => {
-      clearTimeout(timer);
-      reject(e);
-    });
-  });
 }
 
 const results = [];
