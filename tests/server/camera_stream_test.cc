@@ -76,6 +76,8 @@ TEST(CameraImages, TheNewestImageIsServedByteForByte) {
 TEST(CameraImages, CandidatesStreamWithTheirPointAndTrack) {
   TestServer s;
   WsClient ws(s.port(), "/api/v1/stream", s.viewer);
+  // Joined once the snapshot arrives (candidates are not in it).
+  ASSERT_TRUE(ws.ReadType("health", 3s));
   events::CandidateUpdate update;
   update.t = 2.5;
   update.frame = 25;
