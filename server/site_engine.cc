@@ -170,15 +170,17 @@ class SiteEngine : public RunningEngine {
     };
   }
 
+  // Health at once (a short offline replay can end within the first
+  // second), then every second.
   void HealthLoop() {
     std::unique_lock<std::mutex> lock(mutex_);
-    while (!cv_.wait_for(lock, std::chrono::seconds(1), [this] { return stop_; })) {
+    do {
       try {
         bus_.Publish(pipeline_->Health(publisher_.last_t()));
       } catch (const std::exception& e) {
         std::cerr << "skywatch serve: site engine health: " << e.what() << "\n";
       }
-    }
+    } while (!cv_.wait_for(lock, std::chrono::seconds(1), [this] { return stop_; }));
   }
 
   events::EventBus& bus_;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/core/error.h"
+#include "engine/detection/detector.h"
 #include "engine/io/csv_io.h"
 #include "engine/io/rig_io.h"
 #include "engine/localization/frame_candidates.h"
@@ -29,6 +30,7 @@ struct TrackOptions {
   double ground_z = -std::numeric_limits<double>::infinity();
   double max_range_m = std::numeric_limits<double>::infinity();
   double miss_probability = 0.1;
+  bool adaptive_radius = false;  // detector: per-pixel ViBe radius (docs/detection.md)
 };
 
 LocalizerOptions MakeLocalizerOptions(const TrackOptions& o) {
@@ -145,8 +147,10 @@ int RunVideos(const TrackOptions& o) {
   SurveillanceOptions options;
   options.localizer = MakeLocalizerOptions(o);
   // Frames of the wrong size would give pixels of another camera model.
-  options.detectors = [&rig](int c) -> DetectFunction {
-    auto detector = std::make_shared<Detector>();
+  DetectorOptions detector_options;
+  detector_options.vibe.adaptive_radius = o.adaptive_radius;
+  options.detectors = [&rig, detector_options](int c) -> DetectFunction {
+    auto detector = std::make_shared<Detector>(detector_options);
     const RigCamera& cam = rig.cameras[c];
     return [detector, &cam](const Frame& f) {
       if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
@@ -194,6 +198,9 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_option("--out", o->out, "tracks.csv to write")->required();
   cmd->add_option("--points-out", o->points_out, "points.csv to write (per-frame 3D points)");
   cmd->add_option("--detections-out", o->detections_out, "detections.csv to write (video mode)");
+  cmd->add_flag("--adaptive-radius", o->adaptive_radius,
+                "Video mode: per-pixel background radius, for small faint targets on a calm sky "
+                "(more false candidates on cluttered skies; docs/detection.md)");
   cmd->add_option("--pixel-sigma", o->pixel_sigma_px,
                   "Standard deviation of a candidate's position, pixels (default 0.5)");
   cmd->add_option(

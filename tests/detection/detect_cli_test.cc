@@ -90,10 +90,13 @@ TEST_F(DetectCli, WritesObservationsWithBoxesAtTheTargetPositions) {
     EXPECT_NEAR(o.h, 7, 2);
     EXPECT_NEAR(o.t, o.frame / 25.0, 1e-6);
   }
-  // Everything after the warm-up and confirmation frames, one row a frame.
-  EXPECT_GE(a_rows, 40 - 5);
+  // Everything after the warm-up and confirmation frames, one row a frame:
+  // frames 0-5 (the disc is within ~11 px of the first frame's ghost until
+  // frame 5; 0-4 before the median-background change of the adaptive-radius
+  // round, docs/detection.md).
+  EXPECT_GE(a_rows, 40 - 6);
   EXPECT_LE(a_rows, 40);
-  EXPECT_GE(b_rows, 30 - 5);
+  EXPECT_GE(b_rows, 30 - 6);
   EXPECT_LE(b_rows, 30);
 }
 

@@ -2,10 +2,13 @@
 // preset (five UAVs close together above four cameras), the full pipeline
 // (ViBe detection per camera, association, localisation, tracking) runs on
 // the videos, and tracks.csv is scored against gt.csv with CLEAR MOT (1 m
-// threshold). The acceptance (MOTA >= 0.90) is DISABLED_ until the
-// detector finds the swarm's 1-3 px UAVs (docs/detection.md: recall
-// 0.17-0.39 on this footage); what the pipeline itself guarantees - every
-// frame set processed, tracks where UAVs are, no identity confusion - is
+// threshold). The detector runs with the per-pixel adaptive radius
+// (`--adaptive-radius`, docs/detection.md: recall 0.77-0.83 per camera here,
+// 0.17-0.39 without). The acceptance (MOTA >= 0.90) is DISABLED_:
+// MOTA is 0.74; the rest is the first 5-8 frames (background model start-up
+// and confirmation), the diffuse uav2 and uav4 over moving cloud edges.
+// What the pipeline itself guarantees - every frame set processed, tracks
+// where UAVs are, no false tracks or identity confusion, a MOTA floor - is
 // asserted now.
 #include <gtest/gtest.h>
 
@@ -35,9 +38,16 @@ class TrackVideo : public ::testing::Test {
     std::ofstream(d + "/swarm4s.json") << scenario.dump();
     r = testing::RunSkywatch({"simulate", "--scenario", d + "/swarm4s.json", "--out", d + "/sim"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::vector<std::string> args = {
-        "track",        "--rig",           d + "/sim/rig.json", "--out",       d + "/tracks.csv",
-        "--points-out", d + "/points.csv", "--detections-out",  d + "/det.csv"};
+    std::vector<std::string> args = {"track",
+                                     "--rig",
+                                     d + "/sim/rig.json",
+                                     "--out",
+                                     d + "/tracks.csv",
+                                     "--points-out",
+                                     d + "/points.csv",
+                                     "--detections-out",
+                                     d + "/det.csv",
+                                     "--adaptive-radius"};
     for (const auto& a : Videos()) args.push_back(a);
     r = testing::RunSkywatch(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -75,6 +85,10 @@ TEST_F(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
   const std::string& d = *dir_;
   const auto mot = Mot();
   ASSERT_GT(mot.num_hypotheses, 0);
+  // The adaptive radius finds the faint drones the fixed R=20 misses: MOTA
+  // 0.18 -> 0.74 on this 4 s swarm (seed 1); a floor against regressions
+  // until the acceptance above (0.90) is met.
+  EXPECT_GE(mot.mota, 0.70);
   // What is reported is real: few false tracks, close to the truth, no
   // identity switch.
   EXPECT_LE(mot.false_positives, mot.num_hypotheses / 10);
