@@ -24,7 +24,10 @@ std::shared_ptr<const std::string> Message(const json& j) {
 }  // namespace
 
 Hub::Hub(boost::asio::io_context& ioc, db::Store& store, Metrics& metrics, HubOptions options)
-    : ioc_(ioc), store_(store), metrics_(metrics), options_(options) {}
+    : store_(store),
+      metrics_(metrics),
+      options_(options),
+      drain_strand_(boost::asio::make_strand(ioc)) {}
 
 void Hub::Attach(events::EventBus& bus) {
   Detach();
@@ -100,7 +103,7 @@ void Hub::ScheduleDrain() {
     if (drain_scheduled_) return;
     drain_scheduled_ = true;
   }
-  boost::asio::post(ioc_, [self = shared_from_this()] { self->Drain(); });
+  boost::asio::post(drain_strand_, [self = shared_from_this()] { self->Drain(); });
 }
 
 void Hub::Drain() {

@@ -4,11 +4,13 @@
 //  - subscribes to the bus; its handler never blocks the publisher: track
 //    points go to the store's queue, the event itself into a "latest wins"
 //    slot (tracks, health, calibration) or a bounded alert queue, and one
-//    drain is posted to the io_context;
+//    drain is posted to the io_context (on a strand: drains never overlap,
+//    so messages leave in the order the bus delivered them);
 //  - the drain serialises each message once and hands the same bytes to every
 //    WebSocket client (weak pointers: a client that went away is skipped);
 //  - keeps the live state for GET /tracks and GET /health.
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/strand.hpp>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -78,7 +80,6 @@ class Hub : public std::enable_shared_from_this<Hub> {
   void Drain();
   void BroadcastLocked(const std::shared_ptr<const std::string>& message, MessageKind kind);
 
-  boost::asio::io_context& ioc_;
   db::Store& store_;
   Metrics& metrics_;
   HubOptions options_;
@@ -94,6 +95,10 @@ class Hub : public std::enable_shared_from_this<Hub> {
   std::deque<events::Alert> pending_alerts_;
   std::optional<events::RecoveryStatus> pending_recovery_;
   bool drain_scheduled_ = false;
+  // Drains run one at a time and in the order they were scheduled (the
+  // io_context has several threads): two drains side by side could broadcast
+  // a newer alert or tracks frame before an older one.
+  boost::asio::strand<boost::asio::io_context::executor_type> drain_strand_;
 
   // Newest image per camera, replaced by the bus handler (the JPEG bytes are
   // shared, never copied).
