@@ -2,12 +2,15 @@
 
 #include <arv.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/pipeline/aravis_settings.h"
 #include "engine/pipeline/stats.h"
 
 namespace skywatch {
@@ -19,40 +22,6 @@ void ThrowIf(GError* error, const std::string& what) {
   std::string message = what + ": " + error->message;
   g_error_free(error);
   throw std::runtime_error(message);
-}
-
-struct PixelLayout {
-  int cv_type = -1;
-  int bytes_per_pixel = 0;
-  int bayer_code = -1;  // cvtColor code to BGR, -1 if none
-  bool rgb = false;     // RGB8 -> swap to BGR
-};
-
-PixelLayout LayoutOf(ArvPixelFormat format) {
-  switch (format) {
-    case ARV_PIXEL_FORMAT_MONO_8:
-      return {CV_8UC1, 1, -1, false};
-    case ARV_PIXEL_FORMAT_MONO_10:
-    case ARV_PIXEL_FORMAT_MONO_12:
-    case ARV_PIXEL_FORMAT_MONO_14:
-    case ARV_PIXEL_FORMAT_MONO_16:
-      return {CV_16UC1, 2, -1, false};
-    case ARV_PIXEL_FORMAT_RGB_8_PACKED:
-      return {CV_8UC3, 3, -1, true};
-    case ARV_PIXEL_FORMAT_BGR_8_PACKED:
-      return {CV_8UC3, 3, -1, false};
-    // OpenCV names Bayer patterns by the second row's first two pixels.
-    case ARV_PIXEL_FORMAT_BAYER_RG_8:
-      return {CV_8UC1, 1, cv::COLOR_BayerBG2BGR, false};
-    case ARV_PIXEL_FORMAT_BAYER_GR_8:
-      return {CV_8UC1, 1, cv::COLOR_BayerGB2BGR, false};
-    case ARV_PIXEL_FORMAT_BAYER_GB_8:
-      return {CV_8UC1, 1, cv::COLOR_BayerGR2BGR, false};
-    case ARV_PIXEL_FORMAT_BAYER_BG_8:
-      return {CV_8UC1, 1, cv::COLOR_BayerRG2BGR, false};
-    default:
-      return {};
-  }
 }
 
 // Opening and closing cameras is serialised process-wide: concurrent device
@@ -70,7 +39,10 @@ void AravisOptions::Check() const {
     throw std::invalid_argument("AravisOptions: set exactly one of device_id and gv_address");
   if (!gv_address.empty() && gv_interface_address.empty())
     throw std::invalid_argument("AravisOptions.gv_interface_address is needed with gv_address");
-  if (pixel_format.empty()) throw std::invalid_argument("AravisOptions.pixel_format is empty");
+  const auto& formats = AravisPixelFormats();
+  if (std::find(formats.begin(), formats.end(), pixel_format) == formats.end())
+    throw std::invalid_argument("AravisOptions.pixel_format '" + pixel_format +
+                                "' is not one that is converted");
   if (width < 0 || height < 0 || x_offset < 0 || y_offset < 0)
     throw std::invalid_argument("AravisOptions: region values must be >= 0");
   if (exposure_us && !(*exposure_us > 0))
@@ -78,6 +50,10 @@ void AravisOptions::Check() const {
   if (frame_rate_hz && !(*frame_rate_hz > 0))
     throw std::invalid_argument("AravisOptions.frame_rate_hz must be > 0");
   if (buffer_count < 2) throw std::invalid_argument("AravisOptions.buffer_count must be >= 2");
+  if (gain && !std::isfinite(*gain))
+    throw std::invalid_argument("AravisOptions.gain is not finite");
+  if (trigger_activation && trigger_activation->empty())
+    throw std::invalid_argument("AravisOptions.trigger_activation is empty");
   if (trigger == TriggerMode::kHardware && hardware_trigger_source.empty())
     throw std::invalid_argument("AravisOptions.hardware_trigger_source is empty");
 }
@@ -87,8 +63,10 @@ struct AravisSource::Impl {
   ArvStream* stream = nullptr;
   int width = 0, height = 0;
   ArvPixelFormat pixel_format = 0;
-  PixelLayout layout;
+  aravis::PixelLayout layout;
   std::mutex control_mutex;  // GenICam feature access (trigger vs. open/close)
+  mutable std::mutex applied_mutex;
+  AravisApplied applied;
 
   void Release() {
     if (camera != nullptr) {
@@ -123,6 +101,10 @@ std::string AravisSource::Describe() const {
 void* AravisSource::native_camera() const { return impl_->camera; }
 int AravisSource::width() const { return impl_->width; }
 int AravisSource::height() const { return impl_->height; }
+AravisApplied AravisSource::applied() const {
+  std::lock_guard<std::mutex> lock(impl_->applied_mutex);
+  return impl_->applied;
+}
 
 void AravisSource::Open() {
   std::lock_guard<std::mutex> setup_lock(DeviceSetupMutex());
@@ -153,43 +135,7 @@ void AravisSource::Open() {
     if (impl_->camera == nullptr) throw std::runtime_error(Describe() + ": no such camera");
     ArvCamera* cam = impl_->camera;
 
-    arv_camera_set_pixel_format_from_string(cam, options_.pixel_format.c_str(), &error);
-    ThrowIf(error, Describe() + ": pixel format " + options_.pixel_format);
-    if (options_.width > 0 || options_.height > 0) {
-      gint x, y, w, h;
-      arv_camera_get_region(cam, &x, &y, &w, &h, &error);
-      ThrowIf(error, Describe() + ": region");
-      arv_camera_set_region(cam, options_.x_offset, options_.y_offset,
-                            options_.width > 0 ? options_.width : w,
-                            options_.height > 0 ? options_.height : h, &error);
-      ThrowIf(error, Describe() + ": region");
-    }
-    if (options_.exposure_us) {
-      arv_camera_set_exposure_time(cam, *options_.exposure_us, &error);
-      ThrowIf(error, Describe() + ": exposure");
-    }
-    if (options_.gain) {
-      arv_camera_set_gain(cam, *options_.gain, &error);
-      ThrowIf(error, Describe() + ": gain");
-    }
-    switch (options_.trigger) {
-      case TriggerMode::kFreeRun:
-        arv_camera_clear_triggers(cam, &error);
-        ThrowIf(error, Describe() + ": free-run mode");
-        if (options_.frame_rate_hz) {
-          arv_camera_set_frame_rate(cam, *options_.frame_rate_hz, &error);
-          ThrowIf(error, Describe() + ": frame rate");
-        }
-        break;
-      case TriggerMode::kSoftware:
-        arv_camera_set_trigger(cam, "Software", &error);
-        ThrowIf(error, Describe() + ": software trigger mode");
-        break;
-      case TriggerMode::kHardware:
-        arv_camera_set_trigger(cam, options_.hardware_trigger_source.c_str(), &error);
-        ThrowIf(error, Describe() + ": hardware trigger " + options_.hardware_trigger_source);
-        break;
-    }
+    AravisApplied applied = aravis::ApplySettings(cam, options_, Describe());
     if (arv_camera_is_gv_device(cam) && options_.gv_packet_size > 0) {
       arv_camera_gv_set_packet_size(cam, options_.gv_packet_size, &error);
       ThrowIf(error, Describe() + ": packet size");
@@ -199,7 +145,7 @@ void AravisSource::Open() {
     ThrowIf(error, Describe() + ": region");
     impl_->pixel_format = arv_camera_get_pixel_format(cam, &error);
     ThrowIf(error, Describe() + ": pixel format");
-    impl_->layout = LayoutOf(impl_->pixel_format);
+    impl_->layout = aravis::LayoutOf(impl_->pixel_format);
     if (impl_->layout.cv_type < 0) {
       throw std::runtime_error(Describe() + ": pixel format " + options_.pixel_format +
                                " is not supported");
@@ -217,11 +163,14 @@ void AravisSource::Open() {
     ThrowIf(error, Describe() + ": acquisition mode");
     arv_camera_start_acquisition(cam, &error);
     ThrowIf(error, Describe() + ": cannot start the acquisition");
+    std::lock_guard<std::mutex> applied_lock(impl_->applied_mutex);
+    impl_->applied = std::move(applied);
   } catch (...) {
     impl_->Release();
     throw;
   }
   SetOpen(true);
+  if (options_.on_open) options_.on_open(applied());
 }
 
 void AravisSource::SoftwareTrigger() {
@@ -243,7 +192,7 @@ GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
   if (arv_buffer_get_status(buffer) != ARV_BUFFER_STATUS_SUCCESS) {
     CountError("buffer status " + std::to_string(static_cast<int>(arv_buffer_get_status(buffer))));
   } else {
-    const PixelLayout& layout = impl_->layout;
+    const aravis::PixelLayout& layout = impl_->layout;
     const int w = arv_buffer_get_image_width(buffer);
     const int h = arv_buffer_get_image_height(buffer);
     size_t size = 0;
@@ -261,6 +210,8 @@ GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
         cv::cvtColor(view, frame.image, layout.bayer_code);
       } else if (layout.rgb) {
         cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
+      } else if (options_.to_8bit && layout.significant_bits > 8) {
+        view.convertTo(frame.image, CV_8U, 1.0 / (1 << (layout.significant_bits - 8)));
       } else {
         frame.image = view.clone();  // the buffer goes back to the stream
       }

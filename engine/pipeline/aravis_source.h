@@ -7,9 +7,11 @@
 // camera's clock; host_timestamps = true takes the host's reception time).
 //
 // Aravis is a C/GLib library: its types stay inside aravis_source.cc.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/pipeline/frame_source.h"
 
@@ -20,6 +22,8 @@ enum class TriggerMode {
   kSoftware,  // a frame per SoftwareTrigger() call (TriggerSource=Software)
   kHardware,  // a frame per edge on `hardware_trigger_source` (shared trigger line)
 };
+
+struct AravisApplied;
 
 struct AravisOptions {
   // Either a device id as Aravis lists it (arv-tool-0.8: "Fake_1" for the
@@ -33,20 +37,51 @@ struct AravisOptions {
   std::string gv_interface_address;
   bool enable_fake_interface = false;  // arv_enable_interface("Fake") first (tests, demos)
 
-  std::string pixel_format = "Mono8";  // Mono8, Mono10/12/16 (as 16 bit), RGB8, BGR8, Bayer??8
-  int width = 0, height = 0;           // region of interest; 0 = keep the camera's
+  // One of AravisPixelFormats(): Mono8, Mono10/12/14/16 (16 bit, or 8 bit
+  // with to_8bit), RGB8, BGR8, BayerRG8/GR8/GB8/BG8 (-> BGR).
+  std::string pixel_format = "Mono8";
+  bool to_8bit = false;       // Mono10..16: deliver CV_8U (the top 8 significant bits)
+  int width = 0, height = 0;  // region of interest; 0 = keep the camera's
   int x_offset = 0, y_offset = 0;
   std::optional<double> exposure_us;
-  std::optional<double> gain;           // camera units (dB on most)
+  std::optional<double> gain;           // the camera's Gain (dB by SFNC) or, without one, GainRaw
   std::optional<double> frame_rate_hz;  // free run only
   TriggerMode trigger = TriggerMode::kFreeRun;
   std::string hardware_trigger_source = "Line1";
+  std::optional<std::string> trigger_activation;  // kHardware: RisingEdge, FallingEdge, ...
   int buffer_count = 8;
   int gv_packet_size = 0;  // 0 = Aravis's automatic negotiation
   bool host_timestamps = false;
-  std::string name;    // Describe(); default "aravis:<device>"
+  std::string name;  // Describe(); default "aravis:<device>"
+  // Called at the end of every successful Open() (on the opening thread)
+  // with what the camera accepted: to log it.
+  std::function<void(const AravisApplied&)> on_open;
   void Check() const;  // throws std::invalid_argument naming the field
 };
+
+// The pixel formats AravisSource converts (GenICam SFNC names).
+const std::vector<std::string>& AravisPixelFormats();
+
+// What the camera reports after Open() applied the options (read back with
+// arv_camera_get_*: a camera clamps and rounds). A value is nullopt when the
+// camera has no such feature.
+struct AravisApplied {
+  std::string pixel_format;
+  int width = 0, height = 0;
+  std::optional<double> exposure_us;
+  std::optional<double> gain;
+  std::string gain_feature;             // "Gain" or "GainRaw" (raw steps, not dB)
+  std::optional<double> frame_rate_hz;  // free run only
+  std::string trigger_mode;             // TriggerMode of FrameStart: "Off" / "On" ("" if none)
+  std::string trigger_source;           // when triggered
+  std::string trigger_activation;       // when triggered and the camera has the feature
+  // Asked for but not applied as asked: out of the camera's range (clamped)
+  // or a feature the camera does not have (left at the camera's setting).
+  std::vector<std::string> warnings;
+};
+// One line: "Mono8 640x480, exposure 1234 us (asked 1234.6), gain 3 GainRaw,
+// trigger software, ...; warnings: ...".
+std::string FormatApplied(const AravisOptions& asked, const AravisApplied& applied);
 
 class AravisSource : public FrameSource {
  public:
@@ -67,6 +102,8 @@ class AravisSource : public FrameSource {
   // The region actually configured (after Open()).
   int width() const;
   int height() const;
+  // What the camera accepted at the last Open() (thread-safe).
+  AravisApplied applied() const;
 
  private:
   struct Impl;

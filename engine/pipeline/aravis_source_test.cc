@@ -138,6 +138,163 @@ TEST(AravisSource, UnknownDeviceFailsToOpenWithAMessage) {
   EXPECT_THROW(source.Grab(std::chrono::milliseconds(1)), std::runtime_error);
 }
 
+// The settings reach the camera and what it accepted is read back: the
+// fake keeps whole microseconds of exposure and whole raw gain steps, its
+// frame period is whole microseconds, and it has GainRaw but no Gain (dB).
+TEST(AravisSource, SettingsAreAppliedAndReadBack) {
+  AravisOptions o = FakeOptions();
+  o.exposure_us = 1234.6;
+  o.gain = 3;
+  o.frame_rate_hz = 30;
+  std::vector<AravisApplied> opened;
+  o.on_open = [&](const AravisApplied& a) { opened.push_back(a); };
+  AravisSource source(o);
+  source.Open();
+  ArvCamera* camera = static_cast<ArvCamera*>(source.native_camera());
+  GError* error = nullptr;
+  EXPECT_DOUBLE_EQ(arv_camera_get_exposure_time(camera, &error), 1234);
+  EXPECT_DOUBLE_EQ(arv_camera_get_gain(camera, &error), 3);
+  EXPECT_NEAR(arv_camera_get_frame_rate(camera, &error), 1e6 / 33333, 1e-9);
+  EXPECT_STREQ(arv_camera_get_pixel_format_as_string(camera, &error), "Mono8");
+  EXPECT_STREQ(arv_camera_get_string(camera, "TriggerMode", &error), "Off");
+  ASSERT_EQ(error, nullptr);
+  const AravisApplied a = source.applied();
+  source.Close();
+  ASSERT_EQ(opened.size(), 1u);
+  EXPECT_EQ(opened[0].exposure_us, a.exposure_us);
+  EXPECT_EQ(a.pixel_format, "Mono8");
+  EXPECT_EQ(a.width, 640);
+  EXPECT_EQ(a.height, 480);
+  EXPECT_DOUBLE_EQ(*a.exposure_us, 1234);
+  EXPECT_DOUBLE_EQ(*a.gain, 3);
+  EXPECT_EQ(a.gain_feature, "GainRaw");
+  EXPECT_NEAR(*a.frame_rate_hz, 30.0003, 1e-4);
+  EXPECT_EQ(a.trigger_mode, "Off");
+  ASSERT_EQ(a.warnings.size(), 1u);  // gain in raw steps, not dB
+  EXPECT_NE(a.warnings[0].find("GainRaw"), std::string::npos) << a.warnings[0];
+  const std::string line = FormatApplied(o, a);
+  EXPECT_NE(line.find("exposure 1234 us (asked 1234.6)"), std::string::npos) << line;
+  EXPECT_NE(line.find("free run at 30.0003 Hz (asked 30)"), std::string::npos) << line;
+}
+
+// Out of the camera's range: clamped to it, with a warning; the frames go on.
+TEST(AravisSource, OutOfRangeValuesAreClampedWithAWarning) {
+  AravisOptions o = FakeOptions();
+  o.exposure_us = 2;       // the fake's ExposureTimeAbs: [10, 1e7] us
+  o.gain = 20;             // GainRaw: [0, 10]
+  o.frame_rate_hz = 5000;  // [0.1, 1000] Hz
+  AravisSource source(o);
+  source.Open();
+  const AravisApplied a = source.applied();
+  EXPECT_EQ(GrabFrames(source, 2).size(), 2u);
+  source.Close();
+  EXPECT_DOUBLE_EQ(*a.exposure_us, 10);
+  EXPECT_DOUBLE_EQ(*a.gain, 10);
+  EXPECT_DOUBLE_EQ(*a.frame_rate_hz, 1000);
+  int clamped = 0;
+  for (const std::string& w : a.warnings)
+    clamped += w.find("outside the camera's range") != std::string::npos;
+  EXPECT_EQ(clamped, 3) << FormatApplied(o, a);
+}
+
+// Trigger modes as the camera reports them. (The in-process fake's stream
+// ignores the trigger and runs at its own rate: one frame per trigger is
+// asserted on the GigE Vision fake, tests/pipeline/gige_fake_camera_test.cc.)
+TEST(AravisSource, TriggerModesReachTheCamera) {
+  AravisOptions o = FakeOptions();
+  o.gain.reset();  // no GainRaw warning
+  o.trigger = TriggerMode::kSoftware;
+  {
+    AravisSource source(o);
+    source.Open();
+    const AravisApplied a = source.applied();
+    ArvCamera* camera = static_cast<ArvCamera*>(source.native_camera());
+    GError* error = nullptr;
+    EXPECT_STREQ(arv_camera_get_trigger_source(camera, &error), "Software");
+    EXPECT_NO_THROW(source.SoftwareTrigger());
+    source.Close();
+    EXPECT_EQ(a.trigger_mode, "On");
+    EXPECT_EQ(a.trigger_source, "Software");
+    EXPECT_FALSE(a.frame_rate_hz.has_value()) << "no frame rate when triggered";
+  }
+  o.trigger = TriggerMode::kHardware;
+  o.hardware_trigger_source = "Line0";
+  o.trigger_activation = "RisingEdge";
+  {
+    AravisSource source(o);
+    source.Open();
+    const AravisApplied a = source.applied();
+    source.Close();
+    EXPECT_EQ(a.trigger_mode, "On");
+    EXPECT_EQ(a.trigger_source, "Line0");
+    EXPECT_EQ(a.trigger_activation, "RisingEdge");
+    EXPECT_EQ(FormatApplied(o, a),
+              "Mono8 640x480, exposure 10000 us, GainRaw 0, trigger Line0 "
+              "RisingEdge (TriggerMode On)");
+  }
+}
+
+// What the camera does not offer is a clear error at Open() naming what it
+// does offer (the capture thread marks the camera down with that message).
+TEST(AravisSource, SettingsTheCameraDoesNotOfferFailWithTheOffer) {
+  const auto open_error = [](AravisOptions o) {
+    AravisSource source(o);
+    try {
+      source.Open();
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("opened");
+  };
+  AravisOptions o = FakeOptions();
+  o.pixel_format = "Mono12";
+  std::string e = open_error(o);
+  EXPECT_NE(e.find("pixel format Mono12 is not offered by the camera (it offers"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("Mono16"), std::string::npos) << e;
+  o = FakeOptions();
+  o.trigger = TriggerMode::kHardware;  // Line1 by default; the fake has Line0 only
+  e = open_error(o);
+  EXPECT_NE(e.find("TriggerSource Line1 is not offered by the camera (it offers Line0, Software)"),
+            std::string::npos)
+      << e;
+  o.hardware_trigger_source = "Line0";
+  o.trigger_activation = "FallingEdge";
+  e = open_error(o);
+  EXPECT_NE(e.find("TriggerActivation FallingEdge is not offered"), std::string::npos) << e;
+}
+
+// Mono16 -> 8 bit for the detector: the top 8 bits.
+void FillMono16(ArvBuffer* buffer, void*, guint32, guint32, ArvPixelFormat) {
+  size_t size = 0;
+  auto* pixels = static_cast<std::uint16_t*>(const_cast<void*>(arv_buffer_get_data(buffer, &size)));
+  const int n = arv_buffer_get_image_width(buffer) * arv_buffer_get_image_height(buffer);
+  for (int i = 0; i < n; ++i) pixels[i] = static_cast<std::uint16_t>(0x1234 + 0x100 * (i % 4));
+}
+
+TEST(AravisSource, SixteenBitFramesConvertToEightBit) {
+  AravisOptions o = FakeOptions();
+  o.pixel_format = "Mono16";
+  o.to_8bit = true;
+  AravisSource source(o);
+  source.Open();
+  ArvCamera* camera = static_cast<ArvCamera*>(source.native_camera());
+  arv_fake_camera_set_fill_pattern(
+      arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera))), FillMono16,
+      nullptr);
+  bool seen = false;
+  for (const Frame& f : GrabFrames(source, 15)) {
+    ASSERT_EQ(f.image.type(), CV_8UC1);
+    if (f.image.at<std::uint8_t>(0, 0) != 0x12) continue;
+    seen = true;
+    EXPECT_EQ(f.image.at<std::uint8_t>(0, 1), 0x13);
+    EXPECT_EQ(f.image.at<std::uint8_t>(0, 3), 0x15);
+  }
+  source.Close();
+  EXPECT_TRUE(seen);
+}
+
 TEST(AravisSource, OptionsAreChecked) {
   AravisOptions o;
   EXPECT_THROW(o.Check(), std::invalid_argument);  // no device
@@ -146,6 +303,12 @@ TEST(AravisSource, OptionsAreChecked) {
   EXPECT_THROW(o.Check(), std::invalid_argument);  // both
   o.gv_address.clear();
   o.buffer_count = 1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o.buffer_count = 8;
+  o.pixel_format = "YUV422";
+  EXPECT_THROW(o.Check(), std::invalid_argument);  // not converted
+  o.pixel_format = "Mono8";
+  o.trigger_activation = "";
   EXPECT_THROW(o.Check(), std::invalid_argument);
 }
 

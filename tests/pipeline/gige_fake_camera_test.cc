@@ -104,6 +104,8 @@ void RunInsideNamespace() {
     o.width = 640;
     o.height = 480;
     o.trigger = TriggerMode::kSoftware;
+    o.exposure_us = 5000 + 1000 * c;  // read back below
+    o.gain = 2 + c;
     o.name = serials[c];
     auto source = std::make_unique<AravisSource>(o);
     cameras[c] = source.get();
@@ -183,6 +185,16 @@ void RunInsideNamespace() {
   }
   EXPECT_EQ(stats.complete_sets, kTriggers);
   EXPECT_EQ(stats.partial_sets, 0);
+  // The settings as the cameras accepted them, and exactly one frame per
+  // trigger (none in the 400 ms without triggers at the end).
+  for (int c = 0; c < 2; ++c) {
+    const AravisApplied a = cameras[c]->applied();
+    EXPECT_DOUBLE_EQ(a.exposure_us.value_or(-1), 5000 + 1000 * c);
+    EXPECT_DOUBLE_EQ(a.gain.value_or(-1), 2 + c);
+    EXPECT_EQ(a.trigger_mode, "On");
+    EXPECT_EQ(a.trigger_source, "Software");
+    EXPECT_EQ(a.pixel_format, "Mono8");
+  }
   for (const CameraHealthStats& c : stats.cameras) {
     EXPECT_EQ(c.frames, kTriggers);
     EXPECT_EQ(c.source_errors, 0);
