@@ -1,5 +1,7 @@
 #include "server/site_config.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -60,21 +62,24 @@ SiteSource ParseSourceType(sim::StrictObject& o) {
   o.Fail("type", "expected \"demo\", \"video\" or \"aravis\", found \"" + type + "\"");
 }
 
-// {"cam1": "...", ...}: one entry per rig camera, in rig order.
-std::vector<std::pair<CameraId, std::string>> PerCamera(sim::StrictObject& o,
-                                                        const std::string& key,
-                                                        const std::string& rig_json,
-                                                        const std::string& source) {
+// {"cam1": ..., ...}: one entry per rig camera, in rig order (the values
+// unchecked, with their JSON paths).
+struct CameraEntry {
+  CameraId camera;
+  const json* value;
+  std::string path;
+};
+
+std::vector<CameraEntry> PerCamera(sim::StrictObject& o, const std::string& key,
+                                   const std::string& rig_json, const std::string& source) {
   const json& map = o.Get(key);
   const std::string path = o.ChildPath(key);
-  if (!map.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": \"...\", ...}");
+  if (!map.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": ..., ...}");
   const Rig rig = ParseRig(rig_json, source + ": rig");
-  std::vector<std::pair<CameraId, std::string>> out;
+  std::vector<CameraEntry> out;
   for (const auto& camera : rig.cameras) {
     if (!map.contains(camera.id)) sim::FailAt(source, path, "no entry for camera " + camera.id);
-    const json& v = map.at(camera.id);
-    if (!v.is_string()) sim::FailAt(source, path + "." + camera.id, "expected a string");
-    out.emplace_back(camera.id, v.get<std::string>());
+    out.push_back({camera.id, &map.at(camera.id), path + "." + camera.id});
   }
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (rig.IndexOf(it.key()) < 0) {
@@ -82,6 +87,133 @@ std::vector<std::pair<CameraId, std::string>> PerCamera(sim::StrictObject& o,
     }
   }
   return out;
+}
+
+std::string Short(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+std::string Joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// pixel_format, exposure_us, gain_db of `o` over `defaults`.
+AravisCameraSettings CameraSettings(sim::StrictObject& o, AravisCameraSettings s) {
+  if (o.Has("pixel_format")) {
+    s.pixel_format = o.String("pixel_format");
+    const auto& formats = AravisPixelFormats();
+    if (std::find(formats.begin(), formats.end(), s.pixel_format) == formats.end())
+      o.Fail("pixel_format", "\"" + s.pixel_format + "\" is not one of " + Joined(formats));
+  }
+  if (o.Has("exposure_us")) s.exposure_us = o.Number("exposure_us", 0, 1, 1e7);
+  if (o.Has("gain_db")) s.gain_db = o.Number("gain_db", 0, -100, 100);
+  return s;
+}
+
+// "trigger": "free_run" | "software" | {"mode": ..., "source": "Line1",
+// "activation": "RisingEdge"} (source and activation: hardware only).
+void ParseTrigger(sim::StrictObject& src, AravisSiteSettings& a) {
+  if (!src.Has("trigger")) return;
+  const json& t = src.Get("trigger");
+  const std::string path = src.ChildPath("trigger");
+  const auto mode_of = [&](const std::string& mode, const std::string& at) {
+    if (mode == "free_run") return TriggerMode::kFreeRun;
+    if (mode == "software") return TriggerMode::kSoftware;
+    if (mode == "hardware") return TriggerMode::kHardware;
+    sim::FailAt(src.source(), at,
+                "expected \"free_run\", \"software\" or \"hardware\", found \"" + mode + "\"");
+  };
+  if (t.is_string()) {
+    a.trigger = mode_of(t.get<std::string>(), path);
+    return;
+  }
+  if (!t.is_object()) sim::FailAt(src.source(), path, "expected a mode string or an object");
+  sim::StrictObject o = src.Object("trigger");
+  a.trigger = mode_of(o.String("mode"), o.ChildPath("mode"));
+  if (a.trigger == TriggerMode::kHardware) {
+    a.trigger_source = o.String("source", a.trigger_source);
+    if (a.trigger_source.empty()) o.Fail("source", "must not be empty");
+    if (o.Has("activation")) {
+      static const std::vector<std::string> kActivations = {"RisingEdge", "FallingEdge", "AnyEdge",
+                                                            "LevelHigh", "LevelLow"};
+      a.trigger_activation = o.String("activation");
+      if (std::find(kActivations.begin(), kActivations.end(), *a.trigger_activation) ==
+          kActivations.end())
+        o.Fail("activation",
+               "\"" + *a.trigger_activation + "\" is not one of " + Joined(kActivations));
+    }
+  }
+  for (const char* key : {"source", "activation"}) {
+    if (a.trigger != TriggerMode::kHardware && o.Has(key))
+      o.Fail(key, "only for the hardware trigger");
+  }
+  o.Done();
+}
+
+// "sync": {"mode": "frame_id" | "timestamp", "tolerance_ms", "max_wait_ms"}.
+void ParseSync(sim::StrictObject& src, double fps, AravisSiteSettings& a) {
+  a.sync = a.trigger == TriggerMode::kFreeRun ? SyncMode::kTimestamp : SyncMode::kFrameId;
+  if (!src.Has("sync")) return;
+  sim::StrictObject o = src.Object("sync");
+  if (o.Has("mode")) {
+    const std::string mode = o.String("mode");
+    if (mode == "frame_id") {
+      a.sync = SyncMode::kFrameId;
+    } else if (mode == "timestamp") {
+      a.sync = SyncMode::kTimestamp;
+    } else {
+      o.Fail("mode", "expected \"frame_id\" or \"timestamp\", found \"" + mode + "\"");
+    }
+  }
+  if (a.sync == SyncMode::kFrameId && a.trigger == TriggerMode::kFreeRun) {
+    o.Fail("mode",
+           "frame_id needs a shared trigger (source.trigger software or hardware): free-running "
+           "cameras count their frames independently");
+  }
+  if (a.sync == SyncMode::kTimestamp && o.Has("tolerance_ms")) {
+    const double ms = o.Number("tolerance_ms", 5, 0.01, 1000);
+    if (fps > 0 && ms >= 500 / fps)
+      o.Fail("tolerance_ms", "must be below half the frame period (" + Short(500 / fps) +
+                                 " ms at " + Short(fps) + " fps)");
+    a.sync_tolerance = static_cast<TimeNs>(ms * 1e6);
+  }
+  if (a.sync == SyncMode::kFrameId && o.Has("tolerance_ms"))
+    o.Fail("tolerance_ms", "only for sync by timestamp (frame_id sets are exact)");
+  if (o.Has("max_wait_ms"))
+    a.sync_max_wait = static_cast<TimeNs>(o.Number("max_wait_ms", 100, 1, 10000) * 1e6);
+  o.Done();
+}
+
+// The "aravis" source: device per camera (a string, or an object with
+// "device" and that camera's settings), the shared settings, trigger, sync.
+void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& config) {
+  config.fps = src.Number("fps", 0, 0, 1000);
+  config.aravis_fake = src.Bool("fake_interface", false);
+  AravisSiteSettings& a = config.aravis;
+  const AravisCameraSettings shared = CameraSettings(src, {});
+  ParseTrigger(src, a);
+  if (a.trigger == TriggerMode::kSoftware && config.fps <= 0)
+    src.Fail("fps", "the software trigger needs the rate to fire it at (fps > 0)");
+  if (a.trigger == TriggerMode::kHardware && src.Has("fps"))
+    src.Fail("fps", "the hardware trigger line sets the frame rate: give no fps");
+  ParseSync(src, config.fps, a);
+  for (const CameraEntry& e : PerCamera(src, "cameras", config.rig_json, source)) {
+    if (e.value->is_string()) {
+      config.inputs.emplace_back(e.camera, e.value->get<std::string>());
+      a.cameras.push_back(shared);
+      continue;
+    }
+    if (!e.value->is_object())
+      sim::FailAt(source, e.path, "expected a device id or {\"device\": ..., settings}");
+    sim::StrictObject camera(*e.value, e.path, &source);
+    config.inputs.emplace_back(e.camera, camera.String("device"));
+    a.cameras.push_back(CameraSettings(camera, shared));
+    camera.Done();
+  }
 }
 
 }  // namespace
@@ -115,7 +247,10 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     config.rig_json = RigText(site, source, base_dir);
   }
   if (config.source == SiteSource::kVideo) {
-    config.inputs = PerCamera(src, "videos", config.rig_json, source);
+    for (const CameraEntry& e : PerCamera(src, "videos", config.rig_json, source)) {
+      if (!e.value->is_string()) sim::FailAt(source, e.path, "expected a string");
+      config.inputs.emplace_back(e.camera, e.value->get<std::string>());
+    }
     for (auto& [camera, video] : config.inputs) {
       const fs::path file = Resolve(video, base_dir);
       if (!fs::is_regular_file(file) && !fs::is_directory(file)) {
@@ -127,9 +262,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     config.realtime = src.Bool("realtime", true);
     config.fps = src.Number("fps", 0, 0, 1000);
   } else if (config.source == SiteSource::kAravis) {
-    config.inputs = PerCamera(src, "cameras", config.rig_json, source);
-    config.fps = src.Number("fps", 0, 0, 1000);
-    config.aravis_fake = src.Bool("fake_interface", false);
+    ParseAravis(src, source, config);
   }
   if (src.Has("images_rate_hz")) config.images_rate_hz = src.Number("images_rate_hz", 2, 0, 30);
   src.Done();

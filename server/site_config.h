@@ -4,6 +4,7 @@
 // camera layout, the protected zones and the alert rules' parameters.
 // Strict: unknown keys, wrong types, missing files and bad zones are an
 // InputError naming the file and the JSON path.
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,8 @@
 #include "engine/alerts/zone.h"
 #include "engine/alerts/zone_alerter.h"
 #include "engine/core/types.h"
+#include "engine/pipeline/aravis_source.h"
+#include "engine/pipeline/synchronizer.h"
 
 namespace skywatch::server {
 
@@ -20,6 +23,28 @@ enum class SiteSource {
   kAravis,  // GigE Vision / USB3 Vision cameras through Aravis
 };
 const char* SiteSourceName(SiteSource source);
+
+// One Aravis camera's image settings: the source's, or the camera's own
+// where its entry is an object (docs/server.md "Aravis camera settings").
+struct AravisCameraSettings {
+  std::string pixel_format = "Mono8";
+  std::optional<double> exposure_us;
+  std::optional<double> gain_db;
+};
+
+// The "aravis" source's acquisition: settings per camera (rig order, like
+// SiteConfig::inputs), the array's trigger and how frames become sets.
+struct AravisSiteSettings {
+  std::vector<AravisCameraSettings> cameras;
+  TriggerMode trigger = TriggerMode::kFreeRun;
+  std::string trigger_source = "Line1";  // kHardware
+  std::optional<std::string> trigger_activation;
+  // Default: by timestamp (host reception time) for free-running cameras,
+  // by frame id for a triggered array (every camera counts the same triggers).
+  SyncMode sync = SyncMode::kTimestamp;
+  TimeNs sync_tolerance = 5'000'000;  // kTimestamp
+  TimeNs sync_max_wait = 100'000'000;
+};
 
 struct SiteConfig {
   std::string name = "demo";
@@ -33,10 +58,12 @@ struct SiteConfig {
   // be a folder of images (frame id = position in name order).
   bool realtime = true;
   // kVideo: frames per second of image folders (and override of the
-  // videos' own rate); kAravis: the cameras' free-run frame rate. 0 = the
-  // files' own (25 for a folder) / the cameras' setting.
+  // videos' own rate); kAravis: the cameras' free-run frame rate, or the
+  // rate serve fires software triggers at. 0 = the files' own (25 for a
+  // folder) / the cameras' setting.
   double fps = 0;
-  bool aravis_fake = false;  // kAravis: enable Aravis's in-process "Fake" interface (tests, demos)
+  bool aravis_fake = false;   // kAravis: enable Aravis's in-process "Fake" interface (tests, demos)
+  AravisSiteSettings aravis;  // kAravis
   // Camera images for the console (engine/display): per camera, per second.
   double images_rate_hz = 2;
   std::vector<alerts::Zone> zones;

@@ -20,6 +20,7 @@
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
+#include "engine/pipeline/trigger_clock.h"
 
 namespace skywatch::server {
 namespace {
@@ -39,28 +40,17 @@ std::unique_ptr<FrameSource> VideoInput(const std::string& path, const SiteConfi
   return std::make_unique<VideoFileSource>(o);
 }
 
-std::unique_ptr<FrameSource> AravisInput(const RigCamera& camera, const std::string& device,
-                                         const SiteConfig& site) {
-  AravisOptions o;
-  o.device_id = device;
-  // The rig's image size is the region read out (the calibration's pixels).
-  o.width = camera.camera.width();
-  o.height = camera.camera.height();
-  o.enable_fake_interface = site.aravis_fake;
-  if (site.fps > 0) o.frame_rate_hz = site.fps;
-  // Free-running cameras have unrelated clocks and block ids: frame sets
-  // by host reception time (docs/server.md).
-  o.host_timestamps = true;
-  o.name = "aravis:" + camera.id + "=" + device;
-  return std::make_unique<AravisSource>(o);
-}
-
-std::vector<std::unique_ptr<FrameSource>> Sources(const SiteConfig& site, const Rig& rig) {
+std::vector<std::unique_ptr<FrameSource>> Sources(const SiteConfig& site, const Rig& rig,
+                                                  std::vector<AravisSource*>* cameras = nullptr) {
   std::vector<std::unique_ptr<FrameSource>> sources;
   for (std::size_t c = 0; c < site.inputs.size(); ++c) {  // rig order
-    const std::string& input = site.inputs[c].second;
-    sources.push_back(site.source == SiteSource::kVideo ? VideoInput(input, site)
-                                                        : AravisInput(rig.cameras[c], input, site));
+    if (site.source == SiteSource::kVideo) {
+      sources.push_back(VideoInput(site.inputs[c].second, site));
+      continue;
+    }
+    auto camera = std::make_unique<AravisSource>(SiteAravisOptions(site, rig, c));
+    if (cameras != nullptr) cameras->push_back(camera.get());
+    sources.push_back(std::move(camera));
   }
   return sources;
 }
@@ -91,6 +81,58 @@ class QuietStderr {
 };
 
 }  // namespace
+
+AravisOptions SiteAravisOptions(const SiteConfig& site, const Rig& rig, std::size_t c) {
+  const RigCamera& camera = rig.cameras.at(c);
+  const std::string& device = site.inputs.at(c).second;
+  const AravisSiteSettings& a = site.aravis;
+  AravisOptions o;
+  o.device_id = device;
+  // The rig's image size is the region read out (the calibration's pixels).
+  o.width = camera.camera.width();
+  o.height = camera.camera.height();
+  o.enable_fake_interface = site.aravis_fake;
+  if (c < a.cameras.size()) {
+    o.pixel_format = a.cameras[c].pixel_format;
+    o.exposure_us = a.cameras[c].exposure_us;
+    o.gain = a.cameras[c].gain_db;
+  }
+  o.to_8bit = true;  // the detector takes 8-bit images
+  o.trigger = a.trigger;
+  o.hardware_trigger_source = a.trigger_source;
+  o.trigger_activation = a.trigger_activation;
+  if (a.trigger == TriggerMode::kFreeRun && site.fps > 0) o.frame_rate_hz = site.fps;
+  // Unrelated camera clocks: the host's reception time is the one clock
+  // (frame-id sets take their time from it too).
+  o.host_timestamps = true;
+  o.name = "aravis:" + camera.id + "=" + device;
+  // What the camera accepted, at every (re-)open: a camera clamps and rounds.
+  o.on_open = [id = camera.id, device, asked = o](const AravisApplied& applied) {
+    std::cerr << "skywatch serve: camera " << id << " (" << device
+              << "): " << FormatApplied(asked, applied) << "\n";
+  };
+  return o;
+}
+
+PipelineOptions SitePipelineOptions(const SiteConfig& site) {
+  if (site.source == SiteSource::kVideo)
+    return site.realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
+  PipelineOptions o = PipelineOptions::Live(site.aravis.sync);
+  SynchronizerOptions& sync = o.acquisition.sync;
+  sync.tolerance = site.aravis.sync_tolerance;
+  sync.max_wait = site.aravis.sync_max_wait;
+  // GigE Vision block ids: 16 bit, 0 unused.
+  sync.frame_id_wrap = 65536;
+  sync.frame_id_skips_zero = true;
+  // Triggered cameras deliver only on triggers: a pause of a hardware
+  // trigger line is no fault; software triggers wait up to 2 s for every
+  // camera to be armed (SoftwareTriggerClock) before the first.
+  if (site.aravis.trigger == TriggerMode::kHardware)
+    o.acquisition.capture.stall_timeout = 10'000'000'000;
+  if (site.aravis.trigger == TriggerMode::kSoftware)
+    o.acquisition.capture.stall_timeout = 3'000'000'000;
+  return o;
+}
 
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
   if (site.source == SiteSource::kDemo) return;
@@ -125,20 +167,21 @@ class SiteEngine : public RunningEngine {
         publisher_(bus, rig_) {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
-    if (site.source == SiteSource::kVideo) {
-      options.pipeline =
-          site.realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
-    } else {
-      options.pipeline = PipelineOptions::Live(SyncMode::kTimestamp);
-    }
+    options.pipeline = SitePipelineOptions(site);
     options.detectors = [this](int c) { return CameraStage(c); };
+    std::vector<AravisSource*> cameras;
     try {
-      pipeline_ = std::make_unique<SurveillancePipeline>(
-          rig_, Sources(site, rig_), options, [this](SurveillanceResult& r) { publisher_(r); });
+      pipeline_ =
+          std::make_unique<SurveillancePipeline>(rig_, Sources(site, rig_, &cameras), options,
+                                                 [this](SurveillanceResult& r) { publisher_(r); });
     } catch (const std::invalid_argument& e) {
       throw InputError(std::string("serve: ") + e.what());
     }
     pipeline_->Start();
+    // One trigger epoch for the whole array (the pipeline owns the cameras
+    // and outlives the clock).
+    if (site.source == SiteSource::kAravis && site.aravis.trigger == TriggerMode::kSoftware)
+      trigger_ = std::make_unique<SoftwareTriggerClock>(cameras, site.fps);
     health_thread_ = std::thread([this] { HealthLoop(); });
   }
   ~SiteEngine() override {
@@ -148,6 +191,7 @@ class SiteEngine : public RunningEngine {
     }
     cv_.notify_all();
     health_thread_.join();
+    trigger_.reset();
     pipeline_->Stop();
   }
 
@@ -189,6 +233,7 @@ class SiteEngine : public RunningEngine {
   display::RateLimiter images_;
   display::ResultPublisher publisher_;
   std::unique_ptr<SurveillancePipeline> pipeline_;
+  std::unique_ptr<SoftwareTriggerClock> trigger_;
   std::mutex mutex_;
   std::condition_variable cv_;
   bool stop_ = false;

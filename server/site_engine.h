@@ -9,7 +9,10 @@
 // work unchanged.
 #include <memory>
 
+#include "engine/camera/rig.h"
 #include "engine/events/events.h"
+#include "engine/pipeline/aravis_source.h"
+#include "engine/pipeline/pipeline.h"
 #include "server/demo_engine.h"
 #include "server/site_config.h"
 
@@ -20,6 +23,15 @@ namespace skywatch::server {
 // (the file) and the JSON path. An Aravis camera is not opened here: one
 // that is down at start is retried by the pipeline and shown in health.
 void CheckSiteInputs(const SiteConfig& site, const std::string& config);
+
+// The "aravis" source's camera c (rig order) as AravisSource options: the
+// rig's image size as the region, the config's settings and trigger, host
+// timestamps, 8-bit frames, and a stderr line at every open with what the
+// camera accepted (FormatApplied).
+AravisOptions SiteAravisOptions(const SiteConfig& site, const Rig& rig, std::size_t c);
+// The pipeline's policies for the site's source: live or offline replay
+// for videos; live, with the config's synchronisation, for cameras.
+PipelineOptions SitePipelineOptions(const SiteConfig& site);
 
 std::unique_ptr<RunningEngine> StartSiteEngine(events::EventBus& bus, const SiteConfig& site);
 

@@ -7,7 +7,7 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 skywatch_library(pipeline
   SOURCES stats.cc frame_source.cc file_sources.cc aravis_source.cc aravis_settings.cc
-          synchronizer.cc
+          synchronizer.cc trigger_clock.cc
           acquisition.cc
   DEPS skywatch::camera skywatch::core opencv_core opencv_imgproc opencv_videoio
        opencv_imgcodecs Threads::Threads PkgConfig::ARAVIS)

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "engine/pipeline/acquisition.h"
+#include "engine/pipeline/trigger_clock.h"
 
 namespace skywatch {
 namespace {
@@ -293,6 +295,47 @@ TEST(AravisSource, SixteenBitFramesConvertToEightBit) {
   }
   source.Close();
   EXPECT_TRUE(seen);
+}
+
+// The array's software trigger: no tick before every camera is open (their
+// frame ids must count the same triggers), then every camera at each tick.
+// The in-process fake's trigger register shows each one (its stream ignores
+// it; frames per trigger are the GigE test's).
+TEST(SoftwareTriggerClock, WaitsForEveryCameraThenTriggersAllAtEachTick) {
+  AravisOptions o = FakeOptions();
+  o.trigger = TriggerMode::kSoftware;
+  AravisSource a(o), b(o);
+  a.Open();
+  SoftwareTriggerClock clock({&a, &b}, 20);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_EQ(clock.ticks(), 0) << "camera b is not open yet";
+  b.Open();
+  const auto fake = [](AravisSource& s) {
+    return arv_fake_device_get_fake_camera(
+        ARV_FAKE_DEVICE(arv_camera_get_device(static_cast<ArvCamera*>(s.native_camera()))));
+  };
+  const auto start = std::chrono::steady_clock::now();
+  while (clock.ticks() == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(2))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_GT(clock.ticks(), 0);
+  for (AravisSource* s : {&a, &b}) {
+    EXPECT_TRUE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
+    EXPECT_FALSE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));  // > 2 periods
+  for (AravisSource* s : {&a, &b})
+    EXPECT_TRUE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
+  const std::int64_t ticks = clock.ticks();
+  EXPECT_GE(ticks, 3);
+  EXPECT_LE(ticks, 8);                             // 20 Hz for ~130 ms, never a burst
+  const std::int64_t triggers = clock.triggers();  // read after ticks: one more tick may be in
+  EXPECT_GE(triggers, 2 * ticks);
+  EXPECT_LE(triggers, 2 * (ticks + 1));
+  b.Close();  // a closed camera is skipped, not an error
+  std::this_thread::sleep_for(std::chrono::milliseconds(120));
+  EXPECT_GT(clock.ticks(), ticks);
+  EXPECT_LT(clock.triggers(), 2 * clock.ticks());
+  a.Close();
 }
 
 TEST(AravisSource, OptionsAreChecked) {

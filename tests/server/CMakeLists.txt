@@ -29,3 +29,11 @@ skywatch_test(recovery_api_test
 skywatch_test(calibration_api_test
   SOURCES calibration_api_test.cc
   DEPS skywatch_server_testing skywatch::server)
+target_compile_definitions(calibration_api_test PRIVATE
+  SKYWATCH_OPENAPI="${SKYWATCH_SOURCE_ROOT}/docs/openapi.yaml")
+
+# The site config's Aravis camera settings into Aravis's in-process fake
+# camera (server/site_config.*, SiteAravisOptions in server/site_engine.h).
+skywatch_test(site_aravis_test
+  SOURCES site_aravis_test.cc
+  DEPS skywatch::server)

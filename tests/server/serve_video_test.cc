@@ -191,7 +191,8 @@ TEST(ServeAravis, FakeCameraFramesHealthAndImagesFlow) {
      "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})";
   std::ofstream(d / "site.json") << R"({
     "name": "fake gige",
-    "source": {"type": "aravis", "cameras": {"cam1": "Fake_1"}, "fake_interface": true, "fps": 20},
+    "source": {"type": "aravis", "cameras": {"cam1": "Fake_1"}, "fake_interface": true, "fps": 20,
+               "exposure_us": 1500.5, "gain_db": 2},
     "rig": "rig.json"
   })";
   ServeProcess serve(
@@ -211,6 +212,12 @@ TEST(ServeAravis, FakeCameraFramesHealthAndImagesFlow) {
   }
   ASSERT_FALSE(camera.is_null()) << serve.err;
   std::cout << "serve aravis: " << camera.dump() << "\n";
+  // What the camera accepted, as it reports it (whole microseconds).
+  EXPECT_FALSE(serve
+                   .WaitFor(std::regex("camera cam1 \\(Fake_1\\): Mono8 320x240, exposure 1500 us "
+                                       "\\(asked 1500\\.5\\), GainRaw 2, free run at 20 Hz"))
+                   .empty())
+      << serve.err;
   EXPECT_EQ(camera["id"], "cam1");
   EXPECT_EQ(camera["state"], "ok");
   EXPECT_LT(camera["fps"].get<double>(), 25);  // the configured 20 Hz

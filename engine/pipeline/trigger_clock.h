@@ -1,0 +1,47 @@
+#pragma once
+// A software trigger for an array of cameras: SoftwareTrigger() on every
+// open camera at the same tick, `rate_hz` ticks a second from one epoch, as
+// a shared hardware trigger line would. Frame ids then count the same
+// triggers on every camera (frame-id synchronisation), provided every
+// camera is acquiring before the first tick: the clock waits up to
+// `arm_timeout` for all of them to be open. A camera that is down is
+// skipped (its capture thread re-opens it); one that re-opens later counts
+// from its own start (docs/pipeline.md, "Trigger").
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "engine/pipeline/aravis_source.h"
+
+namespace skywatch {
+
+class SoftwareTriggerClock {
+ public:
+  SoftwareTriggerClock(std::vector<AravisSource*> cameras, double rate_hz,
+                       std::chrono::milliseconds arm_timeout = std::chrono::seconds(2));
+  ~SoftwareTriggerClock();  // stops the clock
+  SoftwareTriggerClock(const SoftwareTriggerClock&) = delete;
+  SoftwareTriggerClock& operator=(const SoftwareTriggerClock&) = delete;
+
+  std::int64_t ticks() const { return ticks_.load(); }
+  // Triggers that reached a camera, summed over the cameras.
+  std::int64_t triggers() const { return triggers_.load(); }
+
+ private:
+  void Run();
+
+  std::vector<AravisSource*> cameras_;
+  std::chrono::nanoseconds period_;
+  std::chrono::milliseconds arm_timeout_;
+  std::atomic<std::int64_t> ticks_{0}, triggers_{0};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace skywatch
