@@ -215,6 +215,51 @@ TEST(Synchronizer, CameraAheadNeverPushesOutTheSetsOfTheOthers) {
   for (int c : {0, 2, 3}) EXPECT_EQ(sync.missing(c), 0) << c;
 }
 
+// A hardware-triggered array whose camera clocks drift apart (no PTP):
+// camera 1 runs 3 ms a frame ahead of camera 0, camera 2 1.5 ms behind, and
+// their GigE block ids wrap 65535 -> 1 halfway. By frame id every trigger is
+// one complete set with its own cameras' frames; by timestamp the same
+// frames fall apart once the drift passes the tolerance.
+TEST(Synchronizer, FrameIdSetsHoldDespiteDriftingClocks) {
+  const TimeNs drift[3] = {0, 3 * kMs, -1500'000};
+  const auto run = [&](SynchronizerOptions o) {
+    Synchronizer sync(3, o);
+    std::vector<FrameSet> sets;
+    for (int k = 0; k < 40; ++k) {
+      const std::int64_t raw = (65515 + k - 1) % 65535 + 1;  // 65515..65535, 1..19
+      const TimeNs now = k * 40 * kMs;                       // 25 Hz triggers
+      for (int c = 0; c < 3; ++c) {
+        sync.Add(MakeFrame(c, raw, 1'000'000 * kMs + now + k * drift[c]), now + c * kMs);
+      }
+      for (FrameSet& s : sync.Poll(now + 3 * kMs)) sets.push_back(std::move(s));
+    }
+    for (FrameSet& s : sync.Flush()) sets.push_back(std::move(s));
+    return std::make_pair(sets, sync.counters());
+  };
+  SynchronizerOptions by_id = FrameIdOptions();
+  by_id.frame_id_wrap = 65536;
+  by_id.frame_id_skips_zero = true;
+  const auto [sets, counters] = run(by_id);
+  ASSERT_EQ(sets.size(), 40u);
+  for (int k = 0; k < 40; ++k) {
+    EXPECT_EQ(sets[k].index, k);
+    ASSERT_EQ(sets[k].cameras, CameraMask{0b111}) << "set " << k;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(sets[k].frames[c]->time, 1'000'000 * kMs + k * 40 * kMs + k * drift[c]);
+    }
+  }
+  EXPECT_EQ(counters.complete, 40);
+  EXPECT_EQ(counters.late_frames, 0);
+
+  SynchronizerOptions by_time;
+  by_time.mode = SyncMode::kTimestamp;
+  by_time.tolerance = 5 * kMs;
+  by_time.max_wait = 50 * kMs;
+  const auto [time_sets, time_counters] = run(by_time);
+  EXPECT_GT(time_counters.partial, 20) << "the drift (up to 117 ms) splits the sets";
+  EXPECT_LT(time_counters.complete, 5);
+}
+
 TEST(Synchronizer, DuplicateFrameIsDropped) {
   Synchronizer sync(2, FrameIdOptions());
   EXPECT_TRUE(sync.Add(MakeFrame(0, 3, 0), 0));
