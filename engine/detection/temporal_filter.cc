@@ -56,6 +56,13 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     track_of_point[i] = j;
     track_taken[j] = true;
   }
+  // Frames of the window before the (re)start could hold no hit: over the
+  // frames seen so far the same hit rate is asked for, at least two hits
+  // (docs/detection.md, "Start-up").
+  frames_seen_ = std::min(frames_seen_ + 1, options_.window);
+  const int needed_hits =
+      std::max(std::min(2, options_.confirm_hits),
+               (options_.confirm_hits * frames_seen_ + options_.window - 1) / options_.window);
   std::vector<bool> confirmed(points.size(), false);
   constexpr double kAlpha = 0.6, kBeta = 0.2, kResidualRate = 0.3;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
@@ -73,8 +80,8 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     t.hit_bits |= 1u;
     t.misses = 0;
     ++t.hits;
-    confirmed[i] = PopCount(t.hit_bits) >= options_.confirm_hits &&
-                   std::sqrt(t.residual2) <= options_.max_incoherence;
+    confirmed[i] =
+        PopCount(t.hit_bits) >= needed_hits && std::sqrt(t.residual2) <= options_.max_incoherence;
   }
   // Age out unmatched tracklets, start new ones.
   std::vector<Tracklet> kept;
@@ -95,7 +102,7 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     t.y = points[i].y;
     t.size = points[i].size;
     kept.push_back(t);
-    confirmed[i] = options_.confirm_hits <= 1;
+    confirmed[i] = needed_hits <= 1;
   }
   tracklets_ = std::move(kept);
   return confirmed;

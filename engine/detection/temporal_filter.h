@@ -4,6 +4,9 @@
 // association). A candidate is reported only once its tracklet has been seen
 // in `confirm_hits` of the last `window` frames and its motion is coherent
 // (positions predicted by the tracklet within a fraction of its size).
+// Right after the start (or a Reset, when the background model restarts)
+// the window is shorter: `confirm_hits` scaled to the frames seen so far, at
+// least two (docs/detection.md, "Start-up").
 // Clutter from a real sky (cloud edges, swaying leaves, sensor flicker)
 // rarely persists at one coherent place; a drone does.
 #include <cstdint>
@@ -34,7 +37,10 @@ class TemporalFilter {
   // Associates this frame's points; returns for each point whether it is
   // confirmed (persistent and coherent).
   std::vector<bool> Update(const std::vector<TrackedPoint>& points);
-  void Reset() { tracklets_.clear(); }
+  void Reset() {
+    tracklets_.clear();
+    frames_seen_ = 0;
+  }
   int num_tracklets() const { return static_cast<int>(tracklets_.size()); }
 
  private:
@@ -47,6 +53,7 @@ class TemporalFilter {
   };
   TemporalOptions options_;
   std::vector<Tracklet> tracklets_;
+  int frames_seen_ = 0;  // Update calls since the start or Reset, up to window
 };
 
 }  // namespace skywatch

@@ -3,18 +3,42 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 namespace skywatch {
 namespace {
 
 TEST(TemporalFilter, SteadyMoverIsConfirmedAfterThreeHits) {
   TemporalFilter f;
+  // Past the start-up (the window is full of frames seen).
+  for (int i = 0; i < 5; ++i) f.Update({});
   for (int i = 0; i < 10; ++i) {
     const auto c = f.Update({{100.0 + 3 * i, 50.0 - 1.5 * i, 8}});
     ASSERT_EQ(c.size(), 1u);
     EXPECT_EQ(c[0], i >= 2) << i;
   }
   EXPECT_EQ(f.num_tracklets(), 1);
+}
+
+TEST(TemporalFilter, AtTheStartTheHitRateOfTheFramesSeenCounts) {
+  // 3 of 5 scaled to the frames seen since the start (or a Reset), at least
+  // two hits: frames 1-3 need 2, frames 4 and 5 need 3 (ceil(3 x 4 / 5)).
+  struct Case {
+    int empty_frames;            // frames seen before the mover appears
+    std::vector<bool> expected;  // per frame of the mover
+  };
+  for (const Case& c : {Case{0, {false, true, true, true, true, true}},
+                        Case{2, {false, false, true, true, true, true}}}) {
+    TemporalFilter f;
+    for (int i = 0; i < c.empty_frames; ++i) f.Update({});
+    for (int i = 0; i < static_cast<int>(c.expected.size()); ++i) {
+      EXPECT_EQ(f.Update({{100.0 + 3 * i, 50.0, 8}})[0], c.expected[i])
+          << "after " << c.empty_frames << " empty frames, hit " << i + 1;
+    }
+    f.Reset();
+    EXPECT_FALSE(f.Update({{10.0, 10.0, 8}})[0]);  // one hit never confirms
+    EXPECT_TRUE(f.Update({{12.0, 10.0, 8}})[0]);   // two in the two frames since the Reset
+  }
 }
 
 TEST(TemporalFilter, HoveringTargetIsConfirmed) {

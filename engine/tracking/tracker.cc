@@ -127,12 +127,14 @@ TrackRow ToTrackRow(const TrackState& s) {
 
 Tracker::Tracker(TrackerOptions options) : options_(std::move(options)) { options_.Check(); }
 
+double Tracker::ExtraViewScore(int views) const {
+  return -std::max(0, views - 2) * std::log(options_.false_point_view_factor);
+}
+
 double Tracker::HitScore(const Innovation& in, int views) const {
   // ln [P_D N(nu; 0, S) V_gate / p_false(views)], V_gate = 4/3 pi gate^1.5
   // sqrt(det S): det S cancels.
-  const int extra_views = std::max(0, views - 2);
-  const double log_false = std::log(options_.false_point_probability) +
-                           extra_views * std::log(options_.false_point_view_factor);
+  const double log_false = std::log(options_.false_point_probability) - ExtraViewScore(views);
   const double log_gate_volume = std::log(4.0 / 3.0 * M_PI) + 1.5 * std::log(options_.gate_chi2);
   return std::log(options_.detection_probability) - 1.5 * std::log(2.0 * M_PI) + log_gate_volume -
          0.5 * in.mahalanobis2 - log_false;
@@ -406,6 +408,8 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     t.anchor_covariance = R[j];
     t.has_moved = !options_.suppress_static;
     t.assigned_point = j;
+    // The first point's evidence beyond two views (docs/tracking.md).
+    t.score = ExtraViewScore(points[j].NumViews());
     tracks_.push_back(t);
     drop.push_back(0);
     ++stats_.tracks_started;

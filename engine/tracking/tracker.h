@@ -258,6 +258,10 @@ class Tracker {
   bool ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped);
   // Score increment of a point with `views` views and this innovation.
   double HitScore(const Innovation& innovation, int views) const;
+  // -ln(false_point_view_factor) per view beyond two: what the extra views
+  // of a point say against a false point (part of HitScore, and the score
+  // a new track starts with).
+  double ExtraViewScore(int views) const;
 
   TrackerOptions options_;
   TrackerStats stats_;
