@@ -1,6 +1,7 @@
 #include "engine/pipeline/frame_source.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 
@@ -42,6 +43,29 @@ bool Pacer::Wait(std::chrono::milliseconds timeout) {
   // Never accumulate a backlog after a stall: at most one period behind.
   next_ = std::max(next_ + period, SteadyNowNs() - period);
   return true;
+}
+
+SharedTrigger::SharedTrigger(double rate_hz, double backlog_s)
+    : period_(static_cast<TimeNs>(1e9 / rate_hz)),
+      backlog_ticks_(static_cast<std::int64_t>(std::ceil(backlog_s * rate_hz))) {
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz))
+    throw std::invalid_argument("SharedTrigger: rate_hz must be > 0");
+  if (!(backlog_s >= 0)) throw std::invalid_argument("SharedTrigger: backlog_s must be >= 0");
+}
+
+std::int64_t SharedTrigger::Next(std::int64_t last, std::chrono::milliseconds timeout) {
+  const TimeNs now = SteadyNowNs();
+  TimeNs epoch = 0;  // the first call sets it; later ones read it
+  if (epoch_.compare_exchange_strong(epoch, now)) epoch = now;
+  const std::int64_t fired = (now - epoch) / period_;  // the newest tick that has fired
+  const std::int64_t k = std::max(last + 1, fired - backlog_ticks_);
+  const TimeNs due = epoch + k * period_;
+  if (due - now > std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count()) {
+    std::this_thread::sleep_for(timeout);
+    return -1;
+  }
+  if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+  return k;
 }
 
 void CallbackSourceOptions::Check() const {

@@ -76,6 +76,28 @@ class Pacer {
   TimeNs next_ = 0;
 };
 
+// The trigger line of a simulated camera array: tick k fires at epoch + k /
+// rate_hz, the epoch being the first call by any camera. Each camera takes
+// the ticks in order and its frame id is the tick, so frame k is the same
+// instant on every camera whatever the scheduling. A camera whose thread
+// stalled catches up through the ticks it missed, at most `backlog_s` of
+// them (older ones are lost, as a driver's buffer pool loses them). A
+// per-camera pacer instead offset a stalled camera's frame ids for good, and
+// frame-id synchronisation then never put two cameras in one set again.
+class SharedTrigger {
+ public:
+  explicit SharedTrigger(double rate_hz, double backlog_s = 1.0);
+  // The first tick after `last` (-1 before the first) that is at most
+  // backlog_s old, once it has fired; -1 if it fires more than `timeout`
+  // from now (after sleeping `timeout`: the caller reports a timeout).
+  std::int64_t Next(std::int64_t last, std::chrono::milliseconds timeout);
+
+ private:
+  TimeNs period_;
+  std::int64_t backlog_ticks_;
+  std::atomic<TimeNs> epoch_{0};
+};
+
 // A source whose frames come from a function: the simulator, synthetic
 // benchmark frames, test doubles. `grab` may throw (a device fault) or
 // return Timeout (a stall) or End.

@@ -438,5 +438,42 @@ TEST(Pipeline, MissingStageIsRejected) {
   EXPECT_THROW(TestPipeline(Sources(cams), {}, stages), std::invalid_argument);
 }
 
+// SharedTrigger (frame_source.h): ticks in order at the rate; a camera
+// that starts or stalls late catches up through the ticks it missed (within
+// the backlog), beyond it loses the oldest; a tick too far away is a timeout.
+TEST(SharedTrigger, TicksInOrderCatchUpWithinTheBacklogAndLoseTheOldestBeyond) {
+  SharedTrigger trigger(100, /*backlog_s=*/0.05);  // 10 ms period, 5 ticks buffered
+  const TimeNs start = SteadyNowNs();
+  std::int64_t a = -1;
+  for (int i = 0; i < 10; ++i) {
+    const std::int64_t k = trigger.Next(a, std::chrono::milliseconds(100));
+    ASSERT_EQ(k, a + 1);
+    a = k;
+  }
+  // Ticks 0..9 fired at 0..90 ms: never early.
+  EXPECT_GE(SteadyNowNs() - start, 89 * kMs);
+  // A second camera that starts now is within the backlog: it begins at
+  // tick >= 4 at once (ticks older than 5 periods are lost), then keeps pace.
+  const std::int64_t b = trigger.Next(-1, std::chrono::milliseconds(100));
+  EXPECT_GE(b, 3);
+  // Camera a stalls for 100 ms (10 ticks): it resumes 5 ticks back, not 10.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::int64_t resumed = trigger.Next(a, std::chrono::milliseconds(100));
+  EXPECT_GE(resumed, a + 5);
+  // Caught up, the next tick is up to 10 ms away: a call with no timeout
+  // times out (unless this thread was descheduled past a tick: then retry).
+  std::int64_t next = resumed;
+  int timeouts = 0;
+  for (int i = 0; i < 20 && timeouts == 0; ++i) {
+    const std::int64_t k = trigger.Next(next, std::chrono::milliseconds(0));
+    if (k < 0)
+      ++timeouts;
+    else
+      next = k;
+  }
+  EXPECT_EQ(timeouts, 1);
+  EXPECT_THROW(SharedTrigger(0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace skywatch

@@ -13,6 +13,35 @@ TimeNs FrameTime(std::int64_t k, double frame_rate) {
   return SecondsToNs(static_cast<double>(k) / frame_rate);
 }
 
+// One simulated camera: frame k = make(k) (frame_id and time set here), k
+// from 0 to frames - 1 (frames < 0: endless). With a trigger, k is its tick
+// (paced, the same instant on every camera of the array); without, the
+// frames come as fast as asked.
+std::unique_ptr<FrameSource> SimulatedSource(std::string name,
+                                             std::shared_ptr<SharedTrigger> trigger,
+                                             std::int64_t frames, double frame_rate,
+                                             std::function<cv::Mat(std::int64_t)> make) {
+  auto last = std::make_shared<std::int64_t>(-1);
+  CallbackSourceOptions options;
+  options.name = std::move(name);
+  auto grab = [=](std::chrono::milliseconds timeout) {
+    const std::int64_t k = trigger ? trigger->Next(*last, timeout) : *last + 1;
+    if (k < 0) return GrabResult::Timeout();
+    if (frames >= 0 && k >= frames) return GrabResult::End();
+    *last = k;
+    Frame f;
+    f.frame_id = k;
+    f.time = FrameTime(k, frame_rate);
+    f.image = make(k);
+    return GrabResult::Of(std::move(f));
+  };
+  return std::make_unique<CallbackSource>(std::move(grab), options);
+}
+
+std::shared_ptr<SharedTrigger> TriggerFor(double rate_hz) {
+  return rate_hz > 0 ? std::make_shared<SharedTrigger>(rate_hz) : nullptr;
+}
+
 }  // namespace
 
 RenderedCameras::RenderedCameras(const sim::Scenario& scenario, std::uint64_t seed, int sets)
@@ -34,29 +63,20 @@ int RenderedCameras::SetForFrame(std::int64_t k) const {
 }
 
 std::unique_ptr<FrameSource> RenderedCameras::Source(int camera, std::int64_t frames,
-                                                     double rate_hz) const {
+                                                     std::shared_ptr<SharedTrigger> trigger) const {
   if (camera < 0 || camera >= num_cameras_)
     throw std::invalid_argument("RenderedCameras: no camera " + std::to_string(camera));
-  auto next = std::make_shared<std::int64_t>(0);
-  CallbackSourceOptions options;
-  options.name = "rendered[" + std::to_string(camera) + "]";
-  options.rate_hz = rate_hz;
-  auto grab = [this, images = images_, camera, frames, next](std::chrono::milliseconds) {
-    if (*next >= frames) return GrabResult::End();
-    Frame f;
-    f.frame_id = *next;
-    f.time = FrameTime(*next, frame_rate_);
-    f.image = (*images)[SetForFrame(*next)][camera].clone();
-    ++*next;
-    return GrabResult::Of(std::move(f));
-  };
-  return std::make_unique<CallbackSource>(std::move(grab), options);
+  return SimulatedSource("rendered[" + std::to_string(camera) + "]", std::move(trigger), frames,
+                         frame_rate_, [this, images = images_, camera](std::int64_t k) {
+                           return (*images)[SetForFrame(k)][camera].clone();
+                         });
 }
 
 std::vector<std::unique_ptr<FrameSource>> RenderedCameras::Sources(std::int64_t frames,
                                                                    double rate_hz) const {
+  const auto trigger = TriggerFor(rate_hz);
   std::vector<std::unique_ptr<FrameSource>> sources;
-  for (int c = 0; c < num_cameras_; ++c) sources.push_back(Source(c, frames, rate_hz));
+  for (int c = 0; c < num_cameras_; ++c) sources.push_back(Source(c, frames, trigger));
   return sources;
 }
 
@@ -65,23 +85,13 @@ SimulatedObservations::SimulatedObservations(sim::Scenario scenario, std::uint64
 
 std::vector<std::unique_ptr<FrameSource>> SimulatedObservations::Sources(double rate_hz,
                                                                          std::int64_t frames) {
+  const auto trigger = TriggerFor(rate_hz);
   std::vector<std::unique_ptr<FrameSource>> sources;
-  for (std::size_t c = 0; c < scenario_.rig.cameras.size(); ++c) {
-    auto next = std::make_shared<std::int64_t>(0);
-    CallbackSourceOptions options;
-    options.name = "simulated " + scenario_.rig.cameras[c].id;
-    options.rate_hz = rate_hz;
-    const double frame_rate = scenario_.frame_rate;
-    auto grab = [next, frame_rate, frames](std::chrono::milliseconds) {
-      if (frames >= 0 && *next >= frames) return GrabResult::End();
-      Frame f;
-      f.frame_id = *next;
-      f.time = FrameTime(*next, frame_rate);
-      f.image = cv::Mat(1, 1, CV_8UC1, cv::Scalar(0));  // the candidates stand for the image
-      ++*next;
-      return GrabResult::Of(std::move(f));
-    };
-    sources.push_back(std::make_unique<CallbackSource>(std::move(grab), options));
+  for (const auto& camera : scenario_.rig.cameras) {
+    // The candidates stand for the image.
+    sources.push_back(
+        SimulatedSource("simulated " + camera.id, trigger, frames, scenario_.frame_rate,
+                        [](std::int64_t) { return cv::Mat(1, 1, CV_8UC1, cv::Scalar(0)); }));
   }
   return sources;
 }

@@ -31,9 +31,12 @@ class RenderedCameras {
  public:
   // Renders `sets` (>= 1) frame sets of `scenario`.
   RenderedCameras(const sim::Scenario& scenario, std::uint64_t seed, int sets);
-  // Camera c's frames: `frames` frames (then kEnd), paced at rate_hz (0 = as
-  // fast as asked); every frame is a fresh copy, as a camera's buffer is.
-  std::unique_ptr<FrameSource> Source(int camera, std::int64_t frames, double rate_hz) const;
+  // Camera c's frames: `frames` frames (then kEnd), at the trigger's ticks
+  // (null: as fast as asked); every frame is a fresh copy, as a camera's
+  // buffer is.
+  std::unique_ptr<FrameSource> Source(int camera, std::int64_t frames,
+                                      std::shared_ptr<SharedTrigger> trigger) const;
+  // Every camera, on one SharedTrigger at rate_hz (0 = as fast as asked).
   std::vector<std::unique_ptr<FrameSource>> Sources(std::int64_t frames, double rate_hz) const;
   int num_sets() const { return static_cast<int>(images_->size()); }
   double frame_rate() const { return frame_rate_; }
@@ -49,9 +52,9 @@ class RenderedCameras {
 class SimulatedObservations {
  public:
   SimulatedObservations(sim::Scenario scenario, std::uint64_t seed);
-  // One source per rig camera, paced at rate_hz (0 = as fast as asked),
-  // `frames` frames (< 0: endless). Frame k of every camera is the
-  // simulator's frame k.
+  // One source per rig camera on one SharedTrigger at rate_hz (0 = as fast
+  // as asked), `frames` frames (< 0: endless). Frame k of every camera is
+  // the simulator's frame k.
   std::vector<std::unique_ptr<FrameSource>> Sources(double rate_hz, std::int64_t frames = -1);
   // For SurveillanceOptions::detectors.
   DetectorFactory Detectors();

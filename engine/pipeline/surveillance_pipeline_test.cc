@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/sim/presets.h"
@@ -172,6 +173,58 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   // Up, down at frame 60, up again (rejoined) at frame 80, ended.
   EXPECT_EQ(states, (std::vector<CameraState>{CameraState::kUp, CameraState::kDown,
                                               CameraState::kUp, CameraState::kEnded}));
+  EXPECT_EQ(pipeline.FirstStageError(), "");
+}
+
+// A camera whose capture thread stalls once (the machine busy elsewhere).
+class StallingSource : public FrameSource {
+ public:
+  StallingSource(std::unique_ptr<FrameSource> inner, std::int64_t at, std::chrono::milliseconds d)
+      : inner_(std::move(inner)), at_(at), stall_(d) {}
+  void Open() override { inner_->Open(); }
+  GrabResult Grab(std::chrono::milliseconds timeout) override {
+    GrabResult r = inner_->Grab(timeout);
+    if (r.status == GrabStatus::kFrame && r.frame.frame_id == at_)
+      std::this_thread::sleep_for(stall_);
+    return r;
+  }
+  void Close() override { inner_->Close(); }
+  std::string Describe() const override { return inner_->Describe(); }
+
+ private:
+  std::unique_ptr<FrameSource> inner_;
+  std::int64_t at_;
+  std::chrono::milliseconds stall_;
+};
+
+// The demo's set-up (live policies, frame-id sync, paced sources): a camera
+// that stalls for 0.4 s catches up through the trigger ticks it missed, so
+// its frame k is again the others' frame k and the sets hold every camera
+// again. (Paced on its own, it stayed 0.4 s behind for good and the demo
+// lost every track under load.)
+TEST(SurveillancePipeline, AStalledCameraRejoinsTheSameTriggerTicks) {
+  const sim::Scenario scenario = sim::PresetScenario("demo");
+  SimulatedObservations simulated(scenario, 1);
+  SurveillanceOptions options;
+  options.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
+  options.detectors = simulated.Detectors();
+  auto sources = simulated.Sources(50, 100);
+  sources[2] =
+      std::make_unique<StallingSource>(std::move(sources[2]), 20, std::chrono::milliseconds(400));
+  std::vector<SurveillanceResult> results;
+  SurveillancePipeline pipeline(simulated.rig(), std::move(sources), options,
+                                [&](SurveillanceResult& r) { results.push_back(std::move(r)); });
+  pipeline.Start();
+  pipeline.Wait();
+  ASSERT_FALSE(results.empty());
+  int full_after = 0, after = 0;
+  for (const auto& r : results) {
+    if (r.frame < 70) continue;  // the stall ends at about frame 40
+    ++after;
+    full_after += r.cameras == CameraMask{0b1111} ? 1 : 0;
+  }
+  ASSERT_GE(after, 20);
+  EXPECT_GE(full_after, after - 2) << full_after << " of " << after << " sets after the stall";
   EXPECT_EQ(pipeline.FirstStageError(), "");
 }
 
