@@ -19,46 +19,20 @@ import crypto from "node:crypto";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, repo, startSkywatch } from "./e2e_common.mjs";
+import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
+
+const { check, finish } = makeChecks();
 
 function parseArgs(argv) {
-  const o = {
-    fake: false,
-    skywatch: process.env.SKYWATCH_BIN ?? "",
-    web: path.join(repo, "web/dist"),
-    artifacts: process.env.SKYWATCH_TEST_ARTIFACTS ? path.join(process.env.SKYWATCH_TEST_ARTIFACTS, "e2e") : path.join(repo, "build/test-artifacts/e2e"),
-    trackTimeout: 15,
-    alertTimeout: 30,
-    keep: false,
-  };
-  for (let i = 0; i < argv.length; ++i) {
-    const a = argv[i];
-    const next = () => {
-      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
-      return argv[++i];
-    };
-    if (a === "--fake") o.fake = true;
-    else if (a === "--skywatch") o.skywatch = next();
-    else if (a === "--web") o.web = path.resolve(next());
-    else if (a === "--artifacts") o.artifacts = path.resolve(next());
-    else if (a === "--track-timeout") o.trackTimeout = Number(next());
-    else if (a === "--alert-timeout") o.alertTimeout = Number(next());
-    else if (a === "--keep") o.keep = true;
-    else if (a === "--help" || a === "-h") {
-      console.log(fs.readFileSync(fileURLToPath(import.meta.url), "utf8").split("\n").filter((l) => l.startsWith("//")).join("\n"));
-      process.exit(0);
-    } else throw new Error(`unknown argument ${a}`);
-  }
-  if (!o.fake && !o.skywatch) throw new Error("give --fake, or --skywatch PATH (or SKYWATCH_BIN)");
-  return o;
-}
-
-const results = [];
-function check(name, ok, detail = "") {
-  results.push({ name, ok });
-  console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
-  return ok;
+  return parseE2eArgs(argv, import.meta.url, {
+    defaults: { fake: false, trackTimeout: 15, alertTimeout: 30 },
+    flags: {
+      "--fake": (o) => (o.fake = true),
+      "--track-timeout": (o, next) => (o.trackTimeout = Number(next())),
+      "--alert-timeout": (o, next) => (o.alertTimeout = Number(next())),
+    },
+    needsSkywatch: (o) => !o.fake,
+  });
 }
 
 async function main() {
@@ -287,6 +261,4 @@ try {
 } catch (e) {
   check("test ran", false, e instanceof Error ? e.message : String(e));
 }
-const failed = results.filter((r) => !r.ok).length;
-console.log(`${results.length - failed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+finish();

@@ -1,4 +1,4 @@
-// Shared by the browser tests (console_e2e.mjs, wizard_e2e.mjs): Debian's
+// Shared by the browser tests (console_e2e, recovery_e2e, wizard_e2e): Debian's
 // Chromium through playwright-core, and `skywatch serve` as a child process.
 import { spawn } from "node:child_process";
 import { createRequire } from "node:module";
@@ -76,3 +76,56 @@ export function startSkywatch(bin, web, tmp) {
   });
 }
 
+
+// The options every browser test takes: --skywatch PATH (or SKYWATCH_BIN),
+// --web DIR (the built console; default web/dist), --artifacts DIR
+// (screenshots; default $SKYWATCH_TEST_ARTIFACTS/e2e or build/test-artifacts/e2e),
+// --keep (leave the temp folder), --help (the script's header comment).
+// `flags` adds a script's own: {"--name": (o, next) => { o.name = next(); }};
+// `defaults` their initial values; `needsSkywatch(o)` says whether the
+// server binary is required.
+export function parseE2eArgs(argv, script, { defaults = {}, flags = {}, needsSkywatch = () => true } = {}) {
+  const o = {
+    skywatch: process.env.SKYWATCH_BIN ?? "",
+    web: path.join(repo, "web/dist"),
+    artifacts: process.env.SKYWATCH_TEST_ARTIFACTS ? path.join(process.env.SKYWATCH_TEST_ARTIFACTS, "e2e") : path.join(repo, "build/test-artifacts/e2e"),
+    keep: false,
+    ...defaults,
+  };
+  for (let i = 0; i < argv.length; ++i) {
+    const a = argv[i];
+    const next = () => {
+      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
+      return argv[++i];
+    };
+    if (a === "--skywatch") o.skywatch = next();
+    else if (a === "--web") o.web = path.resolve(next());
+    else if (a === "--artifacts") o.artifacts = path.resolve(next());
+    else if (a === "--keep") o.keep = true;
+    else if (flags[a]) flags[a](o, next);
+    else if (a === "--help" || a === "-h") {
+      console.log(fs.readFileSync(fileURLToPath(script), "utf8").split("\n").filter((l) => l.startsWith("//")).join("\n"));
+      process.exit(0);
+    } else throw new Error(`unknown argument ${a}`);
+  }
+  if (needsSkywatch(o) && !o.skywatch) throw new Error("give --skywatch PATH (or SKYWATCH_BIN)");
+  return o;
+}
+
+// One line per check ("PASS name — detail"); finish() prints the totals and
+// exits 0 only if every check passed.
+export function makeChecks() {
+  const results = [];
+  return {
+    check(name, ok, detail = "") {
+      results.push({ name, ok });
+      console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
+      return ok;
+    },
+    finish() {
+      const failed = results.filter((r) => !r.ok).length;
+      console.log(`${results.length - failed} passed, ${failed} failed`);
+      process.exit(failed === 0 ? 0 : 1);
+    },
+  };
+}

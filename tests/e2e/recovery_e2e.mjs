@@ -19,37 +19,9 @@
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, repo, startSkywatch } from "./e2e_common.mjs";
+import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
 
-function parseArgs(argv) {
-  const o = {
-    skywatch: process.env.SKYWATCH_BIN ?? "",
-    web: path.join(repo, "web/dist"),
-    artifacts: process.env.SKYWATCH_TEST_ARTIFACTS ? path.join(process.env.SKYWATCH_TEST_ARTIFACTS, "e2e") : path.join(repo, "build/test-artifacts/e2e"),
-    keep: false,
-  };
-  for (let i = 0; i < argv.length; ++i) {
-    const a = argv[i];
-    const next = () => {
-      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
-      return argv[++i];
-    };
-    if (a === "--skywatch") o.skywatch = next();
-    else if (a === "--web") o.web = path.resolve(next());
-    else if (a === "--artifacts") o.artifacts = path.resolve(next());
-    else if (a === "--keep") o.keep = true;
-    else throw new Error(`unknown argument ${a}`);
-  }
-  if (!o.skywatch) throw new Error("give --skywatch PATH (or SKYWATCH_BIN)");
-  return o;
-}
-
-const results = [];
-function check(name, ok, detail = "") {
-  results.push({ name, ok });
-  console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
-  return ok;
-}
+const { check, finish } = makeChecks();
 
 async function api(server, token, method, route, body) {
   const r = await fetch(`${server.url}/api/v1${route}`, {
@@ -61,17 +33,21 @@ async function api(server, token, method, route, body) {
 }
 
 // The confirmed track within 3 m of the drone's loiter circle (5 m above the
-// demo pad at 8.5, 8; centre 3 m east and 2 m north of it).
+// demo pad at 8.5, 8; centre 3 m east and 2 m north of it); null (and the
+// tracks seen, logged) if there is none within the timeout.
 async function droneTrack(server, token, timeoutMs) {
   const end = Date.now() + timeoutMs;
+  let data = [];
   while (Date.now() < end) {
-    const { data } = await api(server, token, "GET", "/tracks");
+    ({ data } = await api(server, token, "GET", "/tracks"));
     for (const t of data) {
       const [x, y, z] = t.position;
       if (Math.hypot(x - 11.5, y - 10, z - 5) < 3 && t.state === "confirmed") return t.id;
     }
     await new Promise((r) => setTimeout(r, 200));
   }
+  const seen = data.map((t) => `T${t.id} ${t.state} at ${t.position.map((v) => v.toFixed(1)).join(", ")}`);
+  console.log(`no drone track within ${timeoutMs / 1000} s; tracks: ${seen.join("; ") || "none"}`);
   return null;
 }
 
@@ -81,7 +57,7 @@ const waitPhase = (page, phases, timeout) =>
 const kv = (page, key) => page.textContent(`#recovery-body .kv[data-key="${key}"] .v`);
 
 async function main() {
-  const o = parseArgs(process.argv.slice(2));
+  const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
   if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first`);
   if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
   fs.mkdirSync(o.artifacts, { recursive: true });
@@ -101,29 +77,53 @@ async function main() {
       if (msg.type() === "error") errors.push(msg.text().replace(/access_token=[^&'"\s]+/g, "access_token=<token>"));
     });
     page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
+    // Logs in as an operator would: "Change token" if a token is in use (not
+    // localStorage.clear(): a page still checking its stored token writes it
+    // back when the check returns, and the next load logs in with it).
+    await page.goto(server.url + "/", { waitUntil: "load" });
     const login = async (token) => {
-      await page.goto(server.url + "/", { waitUntil: "load" });
-      await page.evaluate(() => localStorage.clear());
-      await page.goto(server.url + "/", { waitUntil: "load" });
+      if (await page.locator("#login").isHidden()) await page.click("#logout");
       await page.fill("#token-input", token);
       await page.click("#token-submit");
       await page.locator("#login").waitFor({ state: "hidden", timeout: 10000 });
     };
+    // Picks the drone's track in the track list. Its id is asked for again
+    // each time: the demo drone's track may have been replaced since.
+    const pickDroneTrack = async () => {
+      const end = Date.now() + 20000;
+      let seen = "";
+      let id = null;
+      while (Date.now() < end) {
+        id = await droneTrack(server, server.token, 5000);
+        const row = page.locator(`#track-list tbody tr[data-track-id="${id}"]`);
+        try {
+          // A click on the selected row unselects it.
+          if (!(await row.evaluate((r) => r.classList.contains("selected"), null, { timeout: 2000 }))) await row.click({ timeout: 2000 });
+          return id;
+        } catch {
+          seen = await page.evaluate(() => {
+            const rows = [...document.querySelectorAll("#track-list tbody tr")].map((r) => r.dataset.trackId).join(",");
+            const text = (id) => document.getElementById(id)?.textContent ?? "";
+            return `rows [${rows}], login ${document.getElementById("login")?.hidden ? "hidden" : "shown"}, ${text("conn-state")}, ${text("engine-state")}, ${text("mode-state")}, status "${text("status-msg")}"`;
+          });
+        }
+      }
+      throw new Error(`the drone's track ${id} never appeared in the track list: ${seen}`);
+    };
 
-    const id = await droneTrack(server, server.token, 20000);
-    if (!check("the demo drone is tracked", id !== null)) return;
+    if (!check("the demo drone is tracked", (await droneTrack(server, server.token, 20000)) !== null)) return;
 
     // A viewer sees the status, commands nothing.
     const viewer = await api(server, server.token, "POST", "/tokens", { role: "viewer", label: "e2e viewer" });
     await login(viewer.data.token);
-    await page.locator(`#track-list tbody tr[data-track-id="${id}"]`).click();
+    await pickDroneTrack();
     await page.waitForFunction(() => /read only/.test(document.getElementById("recovery-hint")?.textContent ?? ""), null, { timeout: 10000 });
     const disabled = await page.evaluate(() => ["arm", "start", "abort"].map((b) => document.getElementById(`recovery-${b}`).disabled));
     check("viewer token: Arm, Start and Abort disabled", disabled.every(Boolean), JSON.stringify(disabled));
 
     // The admin arms the drone's track and starts.
     await login(server.token);
-    await page.locator(`#track-list tbody tr[data-track-id="${id}"]`).click();
+    await pickDroneTrack();
     await page.waitForFunction(() => !document.getElementById("recovery-arm").disabled, null, { timeout: 10000 });
     await page.click("#recovery-arm");
     await page.waitForFunction(() => !document.getElementById("recovery-start").disabled, null, { timeout: 10000 });
@@ -133,8 +133,14 @@ async function main() {
     await waitPhase(page, ["align", "approach"], 10000);
     check("start: guidance aligns the drone", true, await badge(page));
     await waitPhase(page, ["approach", "descend"], 20000);
-    await page.waitForTimeout(1500);
-    const during = await api(server, server.token, "GET", "/recovery");
+    // The approach has begun: wait (at most 15 s) until it has brought the
+    // drone 0.5 m nearer the pad than at Start, then read the panel.
+    let during = await api(server, server.token, "GET", "/recovery");
+    for (const end = Date.now() + 15000; Date.now() < end && during.data.distance_horizontal_m > before.data.distance_horizontal_m - 0.5; ) {
+      await page.waitForTimeout(200);
+      during = await api(server, server.token, "GET", "/recovery");
+    }
+    await page.waitForTimeout(300);  // the panel shows the next stream message
     const toPad = await kv(page, "to pad");
     const command = (await kv(page, "command")) ?? "";
     check(
@@ -175,6 +181,4 @@ try {
 } catch (e) {
   check("test ran", false, e instanceof Error ? e.message : String(e));
 }
-const failed = results.filter((r) => !r.ok).length;
-console.log(`${results.length - failed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+finish();
