@@ -566,7 +566,7 @@ paths:
                 $ref: "#/components/schemas/Error"
   /calibration/cameras:
     put:
-      summary: "Step 1 (operator): the cameras to calibrate, at least two of the site's; optional `intrinsics`, a rig.json object whose cameras' intrinsics replace the stored ones. Later steps that no longer fit are cleared."
+      summary: "Step 1 (operator): the cameras to calibrate, at least two of the site's; optional `intrinsics_from`, per camera `stored` (the site's intrinsics) or `chessboard` (its fitted chessboard set, 400 if none); optional `intrinsics`, a rig.json object whose cameras' intrinsics replace the stored ones. Later steps that no longer fit are cleared."
       requestBody:
         required: true
         content:
@@ -580,6 +580,8 @@ paths:
                   items:
                     type: string
                 intrinsics:
+                  type: object
+                intrinsics_from:
                   type: object
       responses:
         "200":
@@ -600,6 +602,124 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
+  /calibration/chessboard/{id}/images:
+    post:
+      summary: "Step 1 (operator): one chessboard image of camera {id} (PNG, JPEG, BMP or TIFF, base64 in `data`; the whole request at most 1 MiB). The board is looked for at once; only its corners are kept. A board other than the set's starts a new set; an image of the same name replaces the earlier one. 400 for a file that is not an image or not the camera's image size; an image without the board is listed with failure `board not found`."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [name, board, data]
+              properties:
+                name:
+                  type: string
+                board:
+                  $ref: "#/components/schemas/Chessboard"
+                data:
+                  type: string
+      responses:
+        "200":
+          description: The camera's chessboard set
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationBoardSet"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+  /calibration/chessboard/{id}/calibrate:
+    post:
+      summary: "Step 1 (operator): fit camera {id}'s intrinsics to its chessboard set (the engine's CalibrateIntrinsics, as `skywatch calibrate intrinsics`); 400 when the board was found in fewer than 3 images. Choose the result with PUT /calibration/cameras intrinsics_from."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+      responses:
+        "200":
+          description: The set with its fit (rms_px, params)
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationBoardSet"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+  /calibration/chessboard/{id}:
+    delete:
+      summary: Forget camera {id}'s chessboard images and fit (operator).
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+      responses:
+        "200":
+          description: The empty set
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/CalibrationBoardSet"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+  /calibration/chessboard/{id}/demo:
+    get:
+      summary: "The demo site's chessboard images of camera {id}, rendered through the simulator's camera (its cameras have no board to photograph); upload them with POST /calibration/chessboard/{id}/images. 404 on a site without them."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: string
+      responses:
+        "200":
+          description: The board and the images
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [board, images]
+                properties:
+                  board:
+                    $ref: "#/components/schemas/Chessboard"
+                  images:
+                    type: array
+                    items:
+                      type: object
+                      required: [name, type, data]
+                      properties:
+                        name:
+                          type: string
+                        type:
+                          type: string
+                        data:
+                          type: string
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
   /calibration/baselines:
     put:
       summary: "Step 2 (operator): measured distances between camera centres, at least one, each between two chosen cameras, distance_m > 0."
@@ -684,6 +804,42 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
+  /calibration/flight/images:
+    get:
+      summary: "Step 3: the newest lamp-flight frame of each chosen camera (at most 2 per second, JPEG with its longer side 256 px, base64 in `data`); draw GET /calibration/flight's last_spot on it scaled by width / source_width. Empty before a flight."
+      responses:
+        "200":
+          description: The frames
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [cameras]
+                properties:
+                  cameras:
+                    type: array
+                    items:
+                      type: object
+                      required: [id, frame, t, width, height, source_width, source_height, data]
+                      properties:
+                        id:
+                          type: string
+                        frame:
+                          type: integer
+                        t:
+                          type: number
+                        width:
+                          type: integer
+                        height:
+                          type: integer
+                        source_width:
+                          type: integer
+                        source_height:
+                          type: integer
+                        data:
+                          type: string
+        "401":
+          $ref: "#/components/responses/Unauthorized"
   /calibration/solve:
     post:
       summary: "Step 4 (operator): the extrinsic self-calibration; progress as `calibration` stream messages (bearings, pairwise, bundle_adjustment, scale, done). 400 for a missing baseline, a camera with no spots, too few correspondences."
@@ -1342,7 +1498,7 @@ components:
                       type: string
     CalibrationState:
       type: object
-      required: [step, site, site_cameras, cameras, baselines, flight, solve, saved_version, error]
+      required: [step, site, site_cameras, cameras, baselines, flight, solve, saved_version, demo_chessboards, error]
       properties:
         step:
           type: string
@@ -1353,10 +1509,16 @@ components:
           type: array
           items:
             type: object
-            required: [id, model, width, height, fov_deg, params]
+            required: [id, model, width, height, fov_deg, params, intrinsics_from, chessboard]
             properties:
               id:
                 type: string
+              intrinsics_from:
+                type: string
+                enum: [stored, chessboard, uploaded]
+              chessboard:
+                $ref: "#/components/schemas/CalibrationBoardSet"
+                nullable: true
               model:
                 type: string
               width:
@@ -1385,9 +1547,60 @@ components:
         saved_version:
           type: integer
           nullable: true
+        demo_chessboards:
+          type: boolean
         error:
           type: string
           nullable: true
+    Chessboard:
+      type: object
+      required: [cols, rows, square_m]
+      properties:
+        cols:
+          type: integer
+        rows:
+          type: integer
+        square_m:
+          type: number
+    CalibrationBoardSet:
+      type: object
+      required: [board, images, found, min_views, rms_px, first_stage_rms_px, params]
+      properties:
+        board:
+          $ref: "#/components/schemas/Chessboard"
+        images:
+          type: array
+          items:
+            type: object
+            required: [name, found, used, failure, rms_px]
+            properties:
+              name:
+                type: string
+              found:
+                type: boolean
+              used:
+                type: boolean
+              failure:
+                type: string
+                nullable: true
+              rms_px:
+                type: number
+                nullable: true
+        found:
+          type: integer
+        min_views:
+          type: integer
+        rms_px:
+          type: number
+          nullable: true
+        first_stage_rms_px:
+          type: number
+          nullable: true
+        params:
+          type: array
+          nullable: true
+          items:
+            type: number
     CalibrationReview:
       type: object
       required: [cameras, histogram_bin_px, points, num_points, baselines, metric_scale, baseline_rms_m]

@@ -10,7 +10,7 @@ skywatch_library(server
   DEPS skywatch::alerts skywatch::guidance skywatch::display skywatch::surveillance skywatch::sim skywatch::tracking skywatch::localization skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 
 # The browser calibration wizard (docs/calibration.md "Wizard").
-target_sources(skywatch_server PRIVATE calibration_api.cc calibration_session.cc demo_calibration.cc)
+target_sources(skywatch_server PRIVATE calibration_api.cc calibration_boards.cc calibration_report.cc calibration_session.cc demo_calibration.cc)
 target_link_libraries(skywatch_server PUBLIC skywatch::calibration)
 
 add_executable(skywatch

@@ -2,10 +2,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
+#include "server/calibration_boards.h"
 #include "server/calibration_session.h"
 
 namespace skywatch::server {
@@ -47,6 +49,25 @@ std::vector<CameraId> ParseCameras(const json& body) {
     ids.push_back(id.get<std::string>());
   }
   return ids;
+}
+
+std::map<CameraId, std::string> ParseIntrinsicsFrom(const json& body) {
+  std::map<CameraId, std::string> from;
+  if (!body.contains("intrinsics_from") || body["intrinsics_from"].is_null()) return from;
+  if (!body["intrinsics_from"].is_object())
+    throw InputError("intrinsics_from: expected {camera: \"stored\" or \"chessboard\"}");
+  for (const auto& [id, source] : body["intrinsics_from"].items()) {
+    if (!source.is_string())
+      throw InputError("intrinsics_from." + id + ": expected \"stored\" or \"chessboard\"");
+    from[id] = source.get<std::string>();
+  }
+  return from;
+}
+
+std::string StringField(const json& body, const char* key) {
+  if (!body.contains(key) || !body[key].is_string() || body[key].get<std::string>().empty())
+    throw InputError(std::string(key) + ": expected a non-empty string");
+  return body[key].get<std::string>();
 }
 
 std::vector<MeasuredBaseline> ParseBaselines(const json& body) {
@@ -124,7 +145,7 @@ std::vector<CalibrationApi::Route> CalibrationApi::Routes() {
         std::optional<Rig> intrinsics;
         if (body.contains("intrinsics") && !body["intrinsics"].is_null())
           intrinsics = ParseRig(body["intrinsics"].dump(), "intrinsics");
-        Session().SetCameras(ParseCameras(body), intrinsics);
+        Session().SetCameras(ParseCameras(body), intrinsics, ParseIntrinsicsFrom(body));
         return Reply{Status::ok, Session().State()};
       });
   add("PUT", "/calibration/baselines", Role::kOperator,
@@ -132,9 +153,36 @@ std::vector<CalibrationApi::Route> CalibrationApi::Routes() {
         Session().SetBaselines(ParseBaselines(Body(text)));
         return Reply{Status::ok, Session().State()};
       });
+  add("POST", "/calibration/chessboard/{id}/images", Role::kOperator,
+      [this](const std::string& text, Params params, const Principal&) {
+        const json body = Body(text);
+        if (!body.contains("board")) throw InputError("board: expected {cols, rows, square_m}");
+        const ChessboardSpec board = ParseBoard(body["board"]);
+        const std::string name = StringField(body, "name");
+        const std::string bytes = DecodeBase64(StringField(body, "data"));
+        return Reply{Status::ok, Session().AddBoardImage(params.at(0), name, bytes, board)};
+      });
+  add("POST", "/calibration/chessboard/{id}/calibrate", Role::kOperator,
+      [this](const std::string&, Params params, const Principal&) {
+        return Reply{Status::ok, Session().CalibrateBoards(params.at(0))};
+      });
+  add("DELETE", "/calibration/chessboard/{id}", Role::kOperator,
+      [this](const std::string&, Params params, const Principal&) {
+        return Reply{Status::ok, Session().ClearBoards(params.at(0))};
+      });
+  add("GET", "/calibration/chessboard/{id}/demo", Role::kViewer,
+      [this](const std::string&, Params params, const Principal&) {
+        auto set = Session().DemoBoards(params.at(0));
+        if (!set) throw Refusal(Status::not_found, "this site offers no demo chessboard images");
+        return Reply{Status::ok, std::move(*set)};
+      });
   add("GET", "/calibration/flight", Role::kViewer,
       [this](const std::string&, Params, const Principal&) {
         return Reply{Status::ok, Session().Flight()};
+      });
+  add("GET", "/calibration/flight/images", Role::kViewer,
+      [this](const std::string&, Params, const Principal&) {
+        return Reply{Status::ok, Session().FlightImages()};
       });
   add("POST", "/calibration/flight", Role::kOperator,
       [this](const std::string&, Params, const Principal&) {

@@ -12,7 +12,9 @@
 #include "engine/camera/camera_models.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/display/camera_images.h"
 #include "engine/io/rig_io.h"
+#include "server/calibration_report.h"
 
 namespace skywatch::server {
 
@@ -103,6 +105,15 @@ void CalibrationSession::JoinWorkerLocked(std::unique_lock<std::mutex>& lock) {
   lock.lock();
 }
 
+void CalibrationSession::ForgetSolveLocked(const std::string& solve_status) {
+  solve_status_ = solve_status;
+  solve_fraction_ = 0;
+  solved_rig_json_.reset();
+  review_ = nullptr;
+  saved_version_.reset();
+  error_.clear();
+}
+
 void CalibrationSession::WaitIdle() {
   std::unique_lock<std::mutex> lock(mutex_);
   JoinWorkerLocked(lock);
@@ -121,10 +132,56 @@ Rig CalibrationSession::ChosenRig() const {
   return rig;
 }
 
+const Camera& CalibrationSession::SiteCamera(const CameraId& id) const {
+  const int i = site_.cameras.IndexOf(id);
+  if (i < 0) throw InputError("unknown camera '" + id + "'");
+  return site_.cameras.cameras[i].camera;
+}
+
 // ---- steps -------------------------------------------------------------------
 
+json CalibrationSession::AddBoardImage(const CameraId& id, const std::string& name,
+                                       const std::string& bytes, const ChessboardSpec& board) {
+  const Camera& camera = SiteCamera(id);
+  BoardImage image = ReadBoardImage(name, bytes, board, camera);  // slow: unlocked
+  std::lock_guard<std::mutex> lock(mutex_);
+  BoardSet& set = boards_[id];
+  set.Add(std::move(image), board, camera);
+  Persist();
+  return BoardSetJson(set);
+}
+
+json CalibrationSession::CalibrateBoards(const CameraId& id) {
+  SiteCamera(id);
+  BoardSet set;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    set = boards_[id];
+  }
+  set.Calibrate(id);  // slow: unlocked
+  std::lock_guard<std::mutex> lock(mutex_);
+  boards_[id] = set;
+  Persist();
+  return BoardSetJson(set);
+}
+
+json CalibrationSession::ClearBoards(const CameraId& id) {
+  SiteCamera(id);
+  std::lock_guard<std::mutex> lock(mutex_);
+  boards_.erase(id);
+  Persist();
+  return BoardSetJson(BoardSet{});
+}
+
+std::optional<json> CalibrationSession::DemoBoards(const CameraId& id) {
+  SiteCamera(id);
+  if (!site_.demo_boards) return std::nullopt;
+  return site_.demo_boards(id);
+}
+
 void CalibrationSession::SetCameras(const std::vector<CameraId>& ids,
-                                    const std::optional<Rig>& intrinsics) {
+                                    const std::optional<Rig>& intrinsics,
+                                    const std::map<CameraId, std::string>& intrinsics_from) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (busy_) throw SessionConflict("the lamp flight or the solve is running: wait or stop it");
   std::set<CameraId> seen;
@@ -134,14 +191,34 @@ void CalibrationSession::SetCameras(const std::vector<CameraId>& ids,
   }
   if (ids.size() < 2) throw InputError("cameras: choose at least two cameras");
   Rig updated = intrinsics_;
+  std::map<CameraId, std::string> from = intrinsics_from_;
+  for (const auto& [id, source] : intrinsics_from) {
+    const int i = updated.IndexOf(id);
+    const std::string where = "intrinsics_from." + id + ": ";
+    if (i < 0) throw InputError(where + "unknown camera");
+    if (source == "stored") {
+      updated.cameras[i].camera = SiteCamera(id);
+      from.erase(id);
+    } else if (source == "chessboard") {
+      const auto it = boards_.find(id);
+      if (it == boards_.end() || !it->second.result)
+        throw InputError(where + "no chessboard calibration yet: upload images and calibrate");
+      updated.cameras[i].camera = it->second.result->camera;
+      from[id] = source;
+    } else {
+      throw InputError(where + "expected \"stored\" or \"chessboard\"");
+    }
+  }
   if (intrinsics) {
     for (const RigCamera& rc : intrinsics->cameras) {
       const int i = updated.IndexOf(rc.id);
       if (i < 0) throw InputError("intrinsics: unknown camera '" + rc.id + "'");
       updated.cameras[i].camera = rc.camera;
+      from[rc.id] = "uploaded";
     }
   }
   intrinsics_ = updated;
+  intrinsics_from_ = from;
   cameras_ = ids;
   // Later steps no longer fit: baselines of dropped cameras, spots, solve.
   std::vector<MeasuredBaseline> kept;
@@ -153,11 +230,7 @@ void CalibrationSession::SetCameras(const std::vector<CameraId>& ids,
   flight_cameras_.clear();
   flight_status_ = "idle";
   flight_fraction_ = 0;
-  solve_status_ = "idle";
-  solved_rig_json_.reset();
-  review_ = nullptr;
-  saved_version_.reset();
-  error_.clear();
+  ForgetSolveLocked("idle");
   Persist();
 }
 
@@ -180,10 +253,7 @@ void CalibrationSession::SetBaselines(const std::vector<MeasuredBaseline>& basel
       throw InputError(where + "distance_m must be a positive number of metres");
   }
   baselines_ = baselines;
-  solve_status_ = solve_status_ == "running" ? solve_status_ : "idle";
-  solved_rig_json_.reset();
-  review_ = nullptr;
-  saved_version_.reset();
+  ForgetSolveLocked("idle");
   Persist();
 }
 
@@ -198,11 +268,8 @@ void CalibrationSession::StartFlight() {
   for (const CameraId& id : cameras_) flight_cameras_.push_back({id, 0, 0, std::nullopt, false});
   flight_status_ = "running";
   flight_fraction_ = 0;
-  solve_status_ = "idle";
-  solved_rig_json_.reset();
-  review_ = nullptr;
-  saved_version_.reset();
-  error_.clear();
+  flight_images_.clear();
+  ForgetSolveLocked("idle");
   cancel_ = false;
   busy_ = true;
   Persist();
@@ -219,6 +286,7 @@ void CalibrationSession::RunFlight() {
   std::string status;
   try {
     std::vector<LampSpotSource> sources = site_.open_flight(ids);
+    TapFlightFrames(&sources);
     SpotExtractionOptions opt;
     opt.cancel = &cancel_;
     opt.progress_every = 2;
@@ -258,6 +326,53 @@ void CalibrationSession::RunFlight() {
   Publish("spots", fraction, "lamp flight " + status);
 }
 
+// Each source handed on through a tap that keeps its newest frame, for the
+// page's live view of the flight (any source: live cameras, recordings, the
+// demo's renders).
+void CalibrationSession::TapFlightFrames(std::vector<LampSpotSource>* sources) {
+  auto limiter = std::make_shared<display::RateLimiter>(static_cast<int>(sources->size()), 2.0);
+  for (std::size_t slot = 0; slot < sources->size(); ++slot) {
+    LampSpotSource& s = (*sources)[slot];
+    std::shared_ptr<FrameSource> inner(std::move(s.source));
+    const CameraId id = s.camera;
+    auto grab = [this, inner, limiter, slot, id](std::chrono::milliseconds timeout) {
+      GrabResult g = inner->Grab(timeout);
+      if (g.status == GrabStatus::kFrame && limiter->Due(static_cast<int>(slot))) {
+        display::CameraImageOptions o;
+        o.max_side = 256;
+        events::CameraImage image = display::EncodeCameraImage(
+            id, g.frame.image, NsToSeconds(g.frame.time), g.frame.frame_id, o);
+        std::lock_guard<std::mutex> lock(mutex_);
+        flight_images_[id] = std::move(image);
+      }
+      return g;
+    };
+    CallbackSourceOptions o;
+    o.name = inner->Describe();
+    s.source = std::make_unique<CallbackSource>(
+        grab, o, [inner] { inner->Open(); }, [inner] { inner->Close(); });
+  }
+}
+
+json CalibrationSession::FlightImages() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  json cams = json::array();
+  for (const CameraId& id : cameras_) {
+    const auto it = flight_images_.find(id);
+    if (it == flight_images_.end() || !it->second.jpeg) continue;
+    const events::CameraImage& im = it->second;
+    cams.push_back({{"id", id},
+                    {"frame", im.frame},
+                    {"t", im.t},
+                    {"width", im.width},
+                    {"height", im.height},
+                    {"source_width", im.source_width},
+                    {"source_height", im.source_height},
+                    {"data", EncodeBase64(*im.jpeg)}});
+  }
+  return {{"cameras", cams}};
+}
+
 void CalibrationSession::StopFlight() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (flight_status_ != "running") throw SessionConflict("no lamp flight is running");
@@ -284,13 +399,8 @@ void CalibrationSession::StartSolve() {
                      std::to_string(options_.min_correspondences) + " are needed (step 3)");
   }
   JoinWorkerLocked(lock);
-  solve_status_ = "running";
-  solve_fraction_ = 0;
+  ForgetSolveLocked("running");
   solve_stage_ = "bearings";
-  solved_rig_json_.reset();
-  review_ = nullptr;
-  saved_version_.reset();
-  error_.clear();
   busy_ = true;
   worker_ = std::thread(&CalibrationSession::RunSolve, this, spots_, baselines_, rig);
 }
@@ -332,27 +442,35 @@ void CalibrationSession::RunSolve(std::vector<Observation2d> spots,
   if (!failure.empty()) Publish("failed", solve_fraction_, failure);
 }
 
+// The histogram's range: fixed, or (histogram_max_px 0) 4 x the worst
+// camera's RMS rounded up to 1, 2 or 5 x 10^k px, so the bins resolve the
+// residuals whether the RMS is 0.03 px or 3 px.
+double CalibrationSession::HistogramMaxPx(const ExtrinsicResult& r) const {
+  if (options_.histogram_max_px > 0) return options_.histogram_max_px;
+  double rms = 0;
+  for (const CameraCalibrationReport& c : r.cameras) {
+    if (std::isfinite(c.reproj_rms_px)) rms = std::max(rms, c.reproj_rms_px);
+  }
+  const double want = std::max(4 * rms, 1e-3);
+  const double decade = std::pow(10.0, std::floor(std::log10(want)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * decade >= want * (1 - 1e-12)) return m * decade;
+  }
+  return 10 * decade;
+}
+
 json CalibrationSession::MakeReview(const ExtrinsicResult& r,
                                     const std::vector<Observation2d>& spots) {
   const int bins = options_.histogram_bins;
-  const double bin_px = options_.histogram_max_px / bins;
+  const double bin_px = HistogramMaxPx(r) / bins;
   std::map<FrameIndex, const LampPoint*> points;
   for (const LampPoint& p : r.points) points[p.frame] = &p;
-  json cams = json::array();
+  json review = ExtrinsicReportJson(r);
   for (std::size_t c = 0; c < r.rig.cameras.size(); ++c) {
     const RigCamera& rc = r.rig.cameras[c];
-    const CameraCalibrationReport& rep = r.cameras[c];
-    json cam = {{"id", rc.id},
-                {"calibrated", rep.calibrated},
-                {"status", rep.status},
-                {"linked_to", rep.linked_to.empty() ? json(nullptr) : json(rep.linked_to)},
-                {"reprojection_rms_px", Number(rep.reproj_rms_px)},
-                {"spots", rep.num_spots},
-                {"inliers", rep.inliers},
-                {"outliers", rep.outliers},
-                {"coverage", rep.coverage},
-                {"width", rc.camera.width()},
-                {"height", rc.camera.height()}};
+    json& cam = review["cameras"][c];
+    cam["width"] = rc.camera.width();
+    cam["height"] = rc.camera.height();
     std::vector<int> hist(bins, 0);
     json residuals = json::array();
     if (rc.world_from_cam) {
@@ -384,28 +502,15 @@ json CalibrationSession::MakeReview(const ExtrinsicResult& r,
     }
     cam["histogram"] = hist;
     cam["residuals"] = residuals;  // [x, y, dx, dy]: spot pixel, projection - spot
-    cams.push_back(cam);
   }
   json cloud = json::array();
   const std::size_t step = std::max<std::size_t>(
       1, (r.points.size() + options_.max_review_points - 1) / options_.max_review_points);
   for (std::size_t i = 0; i < r.points.size(); i += step)
     cloud.push_back({r.points[i].x, r.points[i].y, r.points[i].z});
-  json bl = json::array();
-  for (const BaselineReport& b : r.baselines) {
-    bl.push_back({{"a", b.a},
-                  {"b", b.b},
-                  {"measured_m", b.measured_m},
-                  {"calibrated_m", Number(b.calibrated_m)},
-                  {"error_m", Number(b.calibrated_m - b.measured_m)}});
-  }
-  return {{"cameras", cams},
-          {"histogram_bin_px", bin_px},
-          {"points", cloud},
-          {"num_points", r.points.size()},
-          {"baselines", bl},
-          {"metric_scale", r.metric_scale},
-          {"baseline_rms_m", Number(r.scale_rms_m)}};
+  review["histogram_bin_px"] = bin_px;
+  review["points"] = cloud;
+  return review;
 }
 
 json CalibrationSession::Review() {
@@ -444,14 +549,12 @@ void CalibrationSession::Reset() {
   spots_.clear();
   flight_cameras_.clear();
   flight_status_ = "idle";
-  solve_status_ = "idle";
-  flight_fraction_ = solve_fraction_ = 0;
-  solved_rig_json_.reset();
-  review_ = nullptr;
-  saved_version_.reset();
-  error_.clear();
+  flight_fraction_ = 0;
+  ForgetSolveLocked("idle");
   intrinsics_ = site_.cameras;
   for (RigCamera& rc : intrinsics_.cameras) rc.world_from_cam.reset();
+  intrinsics_from_.clear();
+  boards_.clear();
   Persist();
 }
 
@@ -490,8 +593,12 @@ json CalibrationSession::State() {
     step = "review";
   json site_cams = json::array();
   for (const RigCamera& rc : intrinsics_.cameras) {
+    const auto from = intrinsics_from_.find(rc.id);
+    const auto board = boards_.find(rc.id);
     site_cams.push_back(
         {{"id", rc.id},
+         {"intrinsics_from", from == intrinsics_from_.end() ? "stored" : from->second},
+         {"chessboard", board == boards_.end() ? json(nullptr) : BoardSetJson(board->second)},
          {"model", CameraModelName(rc.camera.model())},
          {"width", rc.camera.width()},
          {"height", rc.camera.height()},
@@ -509,6 +616,7 @@ json CalibrationSession::State() {
           {"solve",
            {{"status", solve_status_}, {"stage", solve_stage_}, {"progress", solve_fraction_}}},
           {"saved_version", saved_version_ ? json(*saved_version_) : json(nullptr)},
+          {"demo_chessboards", static_cast<bool>(site_.demo_boards)},
           {"error", error_.empty() ? json(nullptr) : json(error_)}};
 }
 
@@ -526,9 +634,13 @@ void CalibrationSession::Persist() {
   const auto settled = [](const std::string& s) {
     return s == "running" ? std::string("cancelled") : s;
   };
+  json boards = json::object();
+  for (const auto& [id, set] : boards_) boards[id] = BoardSetToState(set);
   const json state = {{"version", 1},
                       {"cameras", cameras_},
                       {"intrinsics", json::parse(RigToJson(intrinsics_))},
+                      {"intrinsics_from", intrinsics_from_},
+                      {"boards", boards},
                       {"baselines", bl},
                       {"spots", spots},
                       {"flight_cameras", flight_cams},
@@ -555,6 +667,16 @@ void CalibrationSession::Load() {
     }
     intrinsics_ = intrinsics;
     cameras_ = state.at("cameras").get<std::vector<CameraId>>();
+    // Absent from states written before the chessboard step.
+    intrinsics_from_.clear();
+    if (state.contains("intrinsics_from"))
+      intrinsics_from_ = state.at("intrinsics_from").get<std::map<CameraId, std::string>>();
+    boards_.clear();
+    if (state.contains("boards")) {
+      const json& boards = state.at("boards");
+      for (auto it = boards.begin(); it != boards.end(); ++it)
+        boards_[it.key()] = BoardSetFromState(it.value());
+    }
     baselines_.clear();
     for (const auto& b : state.at("baselines"))
       baselines_.push_back({b.at("a").get<std::string>(), b.at("b").get<std::string>(),

@@ -7,6 +7,7 @@
 #include "engine/core/error.h"
 #include "engine/sim/presets.h"
 #include "engine/sim/simulator.h"
+#include "server/calibration_boards.h"
 
 namespace skywatch::server {
 
@@ -54,6 +55,8 @@ class FlightRenderer {
 
 }  // namespace
 
+ChessboardSpec DemoChessboard() { return {9, 6, 0.05}; }
+
 sim::Scenario DemoFlightScenario(const DemoFlightOptions& options) {
   sim::Scenario s = sim::PresetScenario("calibration-flight");
   s.frame_rate = options.frame_rate;
@@ -70,6 +73,13 @@ CalibrationSite DemoCalibrationSite(const DemoFlightOptions& options) {
   site.cameras = scenario.rig;
   site.target_correspondences = options.target_correspondences;
   const std::uint64_t seed = options.seed;
+  const Rig truth = scenario.rig;
+  const int views = options.board_views;
+  site.demo_boards = [truth, views](const CameraId& id) {
+    const int i = truth.IndexOf(id);
+    if (i < 0) throw InputError("the simulated site has no camera '" + id + "'");
+    return DemoBoardImages(truth.cameras[i].camera, DemoChessboard(), views);
+  };
   site.open_flight = [scenario, seed](const std::vector<CameraId>& ids) {
     std::vector<int> indices;
     for (const CameraId& id : ids) {

@@ -1,5 +1,6 @@
 #include "server/site_engine.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
@@ -121,9 +122,15 @@ PipelineOptions SitePipelineOptions(const SiteConfig& site) {
   SynchronizerOptions& sync = o.acquisition.sync;
   sync.tolerance = site.aravis.sync_tolerance;
   sync.max_wait = site.aravis.sync_max_wait;
-  // GigE Vision block ids: 16 bit, 0 unused.
+  // GigE Vision block ids: 16 bit, 0 unused. Each camera counts from its
+  // own acquisition start: a camera that starts late or re-opens after a
+  // fault is aligned by arrival time (docs/pipeline.md), within less than
+  // half a trigger period.
   sync.frame_id_wrap = 65536;
   sync.frame_id_skips_zero = true;
+  sync.align_frame_ids = true;
+  if (site.fps > 0)
+    sync.align_window = std::min<TimeNs>(sync.align_window, static_cast<TimeNs>(0.4e9 / site.fps));
   // Triggered cameras deliver only on triggers: a pause of a hardware
   // trigger line is no fault; software triggers wait up to 2 s for every
   // camera to be armed (SoftwareTriggerClock) before the first.

@@ -13,6 +13,8 @@ void SynchronizerOptions::Check() const {
   if (frame_id_wrap < 0 || frame_id_wrap == 1 || (frame_id_skips_zero && frame_id_wrap == 2))
     throw std::invalid_argument("SynchronizerOptions.frame_id_wrap must be 0 or >= 2");
   if (max_wait < 0) throw std::invalid_argument("SynchronizerOptions.max_wait must be >= 0");
+  if (align_window < 0)
+    throw std::invalid_argument("SynchronizerOptions.align_window must be >= 0");
   if (max_open_sets < 1)
     throw std::invalid_argument("SynchronizerOptions.max_open_sets must be >= 1");
 }
@@ -26,34 +28,65 @@ Synchronizer::Synchronizer(int num_cameras, SynchronizerOptions options)
   }
 }
 
-void Synchronizer::SetActive(int camera, bool active) { cameras_.at(camera).active = active; }
+void Synchronizer::SetActive(int camera, bool active) {
+  CameraSync& cam = cameras_.at(camera);
+  if (active && !cam.active) cam.align = true;  // back from a fault: its ids restarted
+  cam.active = active;
+}
 
 bool Synchronizer::CanAccept(int camera) const {
   return cameras_.at(camera).pending < options_.max_open_sets;
 }
 
-std::int64_t Synchronizer::UnwrapFrameId(std::int64_t raw_id) {
+std::int64_t Synchronizer::IdResidue(std::int64_t raw_id) const {
   if (options_.frame_id_wrap == 0) return raw_id;
-  // Ids live in [0, modulus) after removing the unused 0; the key is the
-  // value congruent to the id that is nearest to the largest key so far,
-  // which is the same for every camera (no per-camera unwrapping state, so
-  // a camera that joins after a wrap gets the same keys as the others).
   const std::int64_t modulus = options_.frame_id_wrap - (options_.frame_id_skips_zero ? 1 : 0);
-  std::int64_t v = (options_.frame_id_skips_zero ? raw_id - 1 : raw_id) % modulus;
-  if (v < 0) v += modulus;
-  std::int64_t key = v;
-  if (reference_key_) {
-    const std::int64_t ref = *reference_key_;
+  const std::int64_t v = (options_.frame_id_skips_zero ? raw_id - 1 : raw_id) % modulus;
+  return v < 0 ? v + modulus : v;
+}
+
+std::int64_t Synchronizer::UnwrapFrameId(std::int64_t raw_id, std::int64_t offset) {
+  // Ids live in [0, modulus) after removing the unused 0; the key is the
+  // value congruent to the id (plus the camera's offset) that is nearest to
+  // the largest key so far, which is the same for every camera (no
+  // per-camera unwrapping state, so a camera that joins after a wrap gets
+  // the same keys as the others).
+  const std::int64_t v = IdResidue(raw_id);
+  std::int64_t key = v + offset;
+  if (options_.frame_id_wrap != 0 && reference_key_) {
+    const std::int64_t modulus = options_.frame_id_wrap - (options_.frame_id_skips_zero ? 1 : 0);
+    const std::int64_t ref = *reference_key_ - offset;  // in the camera's own id space
     const std::int64_t base = ref - (((ref % modulus) + modulus) % modulus);
-    key = base + v;
+    std::int64_t local = base + v;
     for (std::int64_t candidate : {base + v - modulus, base + v + modulus}) {
-      if (std::llabs(candidate - ref) < std::llabs(key - ref)) key = candidate;
+      if (std::llabs(candidate - ref) < std::llabs(local - ref)) local = candidate;
     }
+    key = local + offset;
   }
   reference_key_ = reference_key_ ? std::max(*reference_key_, key) : key;
   return key;
 }
 
+// The offset that gives `frame` the key of the trigger it belongs to: that
+// of the set (open or just emitted) whose earliest arrival is nearest its
+// own within align_window, else the key after the largest so far.
+std::int64_t Synchronizer::AlignedOffset(const Frame& frame) const {
+  std::optional<std::int64_t> key;
+  TimeNs best = options_.align_window + 1;
+  const auto consider = [&](std::int64_t k, TimeNs arrival) {
+    const TimeNs d = std::llabs(arrival - frame.arrival);
+    if (d < best) {
+      best = d;
+      key = k;
+    }
+  };
+  for (const OpenSet& o : open_) {
+    if (!o.set.Has(frame.camera)) consider(o.set.key, o.set.earliest_arrival);
+  }
+  for (const Emitted& e : emitted_) consider(e.key, e.earliest_arrival);
+  if (!key && reference_key_) key = *reference_key_ + 1;
+  return key ? *key - IdResidue(frame.frame_id) : 0;
+}
 void Synchronizer::Insert(OpenSet open) {
   auto it = std::upper_bound(open_.begin(), open_.end(), open.set.key,
                              [](std::int64_t key, const OpenSet& o) { return key < o.set.key; });
@@ -70,7 +103,11 @@ bool Synchronizer::Add(Frame frame, TimeNs now) {
   OpenSet* target = nullptr;
   std::int64_t key = 0;
   if (options_.mode == SyncMode::kFrameId) {
-    key = UnwrapFrameId(frame.frame_id);
+    if (options_.align_frame_ids && cam.align) {
+      cam.offset = AlignedOffset(frame);
+      cam.align = false;
+    }
+    key = UnwrapFrameId(frame.frame_id, cam.offset);
     if (last_emitted_key_ && key <= *last_emitted_key_) {
       ++cam.late;
       ++counters_.late_frames;
@@ -171,6 +208,10 @@ FrameSet Synchronizer::Emit(OpenSet open) {
   set.index = options_.mode == SyncMode::kFrameId ? set.key - *first_key_ : next_index_;
   ++next_index_;
   last_emitted_key_ = set.key;
+  if (options_.align_frame_ids) {
+    emitted_.push_back({set.key, set.earliest_arrival});
+    if (emitted_.size() > 64) emitted_.pop_front();
+  }
   return set;
 }
 

@@ -37,9 +37,20 @@ struct SynchronizerOptions {
   // ids); 0 = they never wrap. Keys are unwrapped to 64 bits.
   std::int64_t frame_id_wrap = 0;
   bool frame_id_skips_zero = false;  // GigE Vision: block id 0 is never used (65535 -> 1)
-  TimeNs max_wait = 100'000'000;     // host time a set waits for late cameras
-  int max_open_sets = 8;             // frames one camera may have waiting in open sets
-  void Check() const;                // throws std::invalid_argument naming the field
+  // kFrameId, live cameras: a camera's ids count from its own acquisition
+  // start, so a camera that started after the trigger did, or re-opened
+  // after a fault, is offset from the others. With this on, a camera's first
+  // frame (at the start and after it was inactive) takes the key of the set
+  // whose earliest arrival (host time) is within `align_window` of its own
+  // arrival, or else the next key after the largest so far (it is the first
+  // of a new trigger), and its later ids keep that offset. `align_window`
+  // must be below half the trigger period and above the spread of one
+  // trigger's arrivals. Off for recorded videos (arrival means nothing).
+  bool align_frame_ids = false;
+  TimeNs align_window = 10'000'000;
+  TimeNs max_wait = 100'000'000;  // host time a set waits for late cameras
+  int max_open_sets = 8;          // frames one camera may have waiting in open sets
+  void Check() const;             // throws std::invalid_argument naming the field
 };
 
 struct SyncCounters {
@@ -81,8 +92,11 @@ class Synchronizer {
   // Emitted sets that do not hold `camera` (its lost frames, as seen downstream).
   std::int64_t missing(int camera) const { return cameras_.at(camera).missing; }
 
-  // kFrameId: the 64-bit key of a raw id (exposed for tests).
-  std::int64_t UnwrapFrameId(std::int64_t raw_id);
+  // kFrameId: the 64-bit key of a raw id of a camera whose ids are `offset`
+  // behind the keys (exposed for tests).
+  std::int64_t UnwrapFrameId(std::int64_t raw_id, std::int64_t offset = 0);
+  // kFrameId with align_frame_ids: camera c's current id offset.
+  std::int64_t frame_id_offset(int camera) const { return cameras_.at(camera).offset; }
 
  private:
   struct CameraSync {
@@ -91,6 +105,12 @@ class Synchronizer {
     int pending = 0;                       // frames waiting in open sets
     std::int64_t late = 0;
     std::int64_t missing = 0;
+    std::int64_t offset = 0;  // key = unwrapped id + offset (align_frame_ids)
+    bool align = true;        // the next frame (re)learns the offset
+  };
+  struct Emitted {
+    std::int64_t key;
+    TimeNs earliest_arrival;
   };
   struct OpenSet {
     FrameSet set;
@@ -98,13 +118,16 @@ class Synchronizer {
   };
 
   bool Ready(const OpenSet& open, TimeNs now, bool* by_deadline) const;
+  std::int64_t AlignedOffset(const Frame& frame) const;
+  std::int64_t IdResidue(std::int64_t raw_id) const;
   bool Overflowing(const OpenSet& oldest) const;
   FrameSet Emit(OpenSet open);
   void Insert(OpenSet open);
 
   SynchronizerOptions options_;
   std::vector<CameraSync> cameras_;
-  std::deque<OpenSet> open_;  // sorted by key
+  std::deque<OpenSet> open_;     // sorted by key
+  std::deque<Emitted> emitted_;  // the last sets out (align_frame_ids)
   std::optional<std::int64_t> last_emitted_key_;
   std::optional<std::int64_t> first_key_;
   std::optional<std::int64_t> reference_key_;  // largest unwrapped id so far

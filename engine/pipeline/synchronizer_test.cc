@@ -260,6 +260,59 @@ TEST(Synchronizer, FrameIdSetsHoldDespiteDriftingClocks) {
   EXPECT_LT(time_counters.complete, 5);
 }
 
+// Live triggered cameras count ids from their own acquisition start: camera
+// 2 started 60k triggers after the others did, camera 1 re-opens after a
+// fault at trigger 30 and counts from 1 again (the others wrap 65535 -> 1
+// meanwhile). With align_frame_ids each joining camera takes the key of the
+// set that arrived with it (or the next key when it is first), so every
+// trigger is one set; without it, their frames never meet the others'.
+TEST(Synchronizer, AlignedFrameIdsRejoinCamerasWhoseCountersRestarted) {
+  const auto run = [](bool align) {
+    SynchronizerOptions o = FrameIdOptions();
+    o.frame_id_wrap = 65536;
+    o.frame_id_skips_zero = true;
+    o.align_frame_ids = align;
+    Synchronizer sync(3, o);
+    std::vector<FrameSet> sets;
+    const auto wrap = [](std::int64_t id) { return (id - 1) % 65535 + 1; };
+    for (int k = 0; k < 50; ++k) {
+      const TimeNs t = k * 40 * kMs;          // 25 Hz
+      if (k == 20) sync.SetActive(1, false);  // stalled: marked down
+      if (k == 30) sync.SetActive(1, true);   // re-opened
+      // The rejoining camera is the first of its trigger; the others within 3 ms.
+      const int order[3] = {k == 30 ? 1 : 0, k == 30 ? 0 : 1, 2};
+      for (int c : order) {
+        if (c == 1 && k >= 20 && k < 30) continue;
+        const std::int64_t id = c == 0   ? wrap(65500 + k)
+                                : c == 1 ? (k < 20 ? wrap(65500 + k) : k - 29)
+                                         : 5000 + k;
+        const TimeNs arrival = t + (c == order[0] ? 0 : 1 + c) * kMs;
+        sync.Add(MakeFrame(c, id, t, arrival), arrival);
+        for (FrameSet& s : sync.Poll(arrival)) sets.push_back(std::move(s));
+      }
+      for (FrameSet& s : sync.Poll(t + 5 * kMs)) sets.push_back(std::move(s));
+    }
+    for (FrameSet& s : sync.Flush()) sets.push_back(std::move(s));
+    return sets;
+  };
+  const std::vector<FrameSet> sets = run(true);
+  ASSERT_EQ(sets.size(), 50u);
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_EQ(sets[k].index, k);
+    const CameraMask expected = k >= 20 && k < 30 ? 0b101 : 0b111;
+    EXPECT_EQ(sets[k].cameras, expected) << "set " << k;
+    for (int c = 0; c < 3; ++c) {
+      if (sets[k].Has(c)) {
+        EXPECT_EQ(sets[k].frames[c]->time, k * 40 * kMs) << "set " << k;
+      }
+    }
+  }
+  // Without alignment camera 2 is never in a set with camera 0.
+  int together = 0;
+  for (const FrameSet& s : run(false)) together += s.Has(0) && s.Has(2);
+  EXPECT_EQ(together, 0);
+}
+
 TEST(Synchronizer, DuplicateFrameIsDropped) {
   Synchronizer sync(2, FrameIdOptions());
   EXPECT_TRUE(sync.Add(MakeFrame(0, 3, 0), 0));

@@ -18,6 +18,7 @@
 #include "engine/io/csv_io.h"
 #include "engine/io/rig_io.h"
 #include "engine/pipeline/file_sources.h"
+#include "server/calibration_report.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
@@ -50,35 +51,6 @@ MeasuredBaseline ParseBaseline(const std::string& v) {
   return b;
 }
 
-json ExtrinsicReportJson(const ExtrinsicResult& r) {
-  json cams = json::array();
-  for (const auto& c : r.cameras) {
-    cams.push_back({{"id", c.id},
-                    {"calibrated", c.calibrated},
-                    {"status", c.status},
-                    {"linked_to", c.linked_to.empty() ? json(nullptr) : json(c.linked_to)},
-                    {"reprojection_rms_px", Number(c.reproj_rms_px)},
-                    {"spots", c.num_spots},
-                    {"inliers", c.inliers},
-                    {"outliers", c.outliers},
-                    {"ransac_inliers", c.ransac_inliers},
-                    {"coverage", c.coverage}});
-  }
-  json bl = json::array();
-  for (const auto& b : r.baselines) {
-    bl.push_back({{"a", b.a},
-                  {"b", b.b},
-                  {"measured_m", b.measured_m},
-                  {"calibrated_m", Number(b.calibrated_m)},
-                  {"error_m", Number(b.calibrated_m - b.measured_m)}});
-  }
-  return {{"cameras", cams},
-          {"baselines", bl},
-          {"metric_scale", r.metric_scale},
-          {"baseline_rms_m", Number(r.scale_rms_m)},
-          {"points", r.points.size()}};
-}
-
 int RunExtrinsics(const std::string& rig_path, const std::string& obs_path,
                   const std::vector<std::string>& baseline_args, const std::string& out,
                   const std::string& report_path, const ExtrinsicOptions& options) {
@@ -87,7 +59,7 @@ int RunExtrinsics(const std::string& rig_path, const std::string& obs_path,
   std::vector<MeasuredBaseline> baselines;
   for (const auto& v : baseline_args) baselines.push_back(ParseBaseline(v));
   const ExtrinsicResult result = CalibrateExtrinsics(rig, spots, baselines, options);
-  const json report = ExtrinsicReportJson(result);
+  const json report = server::ExtrinsicReportJson(result);
   if (!result.metric_scale) {
     std::cerr << "skywatch calibrate extrinsics: warning: no baseline joins two calibrated "
                  "cameras, the rig's scale is arbitrary\n";

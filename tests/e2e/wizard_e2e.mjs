@@ -4,8 +4,9 @@
 //
 //   node tests/e2e/wizard_e2e.mjs --skywatch build/x/server/skywatch --web web/dist [--artifacts DIR]
 //
-// Walks the six steps (cameras, baselines, lamp flight, solve, review,
-// save); on the way checks that bad input gets the server's message on the
+// Walks the six steps (cameras with cam1's intrinsics calibrated from
+// chessboard images uploaded in the file input, baselines, lamp flight,
+// solve, review, save); on the way checks that bad input gets the server's message on the
 // page (a missing baseline, a solve before the flight), that reloading the
 // page resumes at the same step, and at the end that the active layout
 // (GET /api/v1/rig) matches the simulator's truth (skywatch simulate
@@ -108,7 +109,37 @@ async function main() {
     await page.click("#open-wizard");
     await waitStep("cameras");
     check("wizard opens at step 1 with the site's cameras", (await page.locator("input[data-cam]").count()) === 4);
+    await page.waitForFunction(() => document.querySelectorAll("#wz-camera-views [data-cam]").length === 4, null, { timeout: 15000 });
+    const liveImages = await page.locator('#wz-camera-views [data-live="image"]').count();
+    check("step 1 shows a live image of every camera", liveImages === 4, `${liveImages} of 4 with an image`);
     await screenshot("cameras");
+
+    // Step 1, cam1's intrinsics from chessboard images chosen in the file
+    // input: the demo site's set (rendered through the simulator's camera)
+    // and a text file, which is refused by name.
+    await page.click('button[data-board="cam1"]');
+    await page.waitForSelector('#wz-board[data-cam="cam1"]');
+    const auth = { headers: { Authorization: `Bearer ${server.token}` } };
+    const demo = await (await fetch(server.url + "/api/v1/calibration/chessboard/cam1/demo", auth)).json();
+    const boardFiles = demo.images.map((im) => ({ name: im.name, mimeType: im.type, buffer: Buffer.from(im.data, "base64") }));
+    await page.setInputFiles("#wz-board-files", [{ name: "notes.txt", mimeType: "text/plain", buffer: Buffer.from("not an image") }, ...boardFiles]);
+    await page.waitForFunction((n) => document.querySelectorAll("#wz-board-images li").length === n, boardFiles.length, { timeout: 60000 });
+    check("a file that is not an image is refused by name", /'notes.txt' is not an image/.test(await error()), await error());
+    await page.click("#wz-board-calibrate");
+    await page.waitForFunction(() => /RMS \d/.test(document.getElementById("wz-board-result")?.textContent ?? ""), null, { timeout: 30000 });
+    const boardResult = (await page.textContent("#wz-board-result")) ?? "";
+    const boardRms = Number(/RMS ([\d.]+) px/.exec(boardResult)?.[1]);
+    check("cam1 calibrated from the chessboard images, RMS shown", boardRms > 0 && boardRms < 0.15, boardResult);
+    await screenshot("intrinsics");
+    // cam2 with two images: too few views, said in the page.
+    await page.click('button[data-board="cam2"]');
+    await page.waitForSelector('#wz-board[data-cam="cam2"]');
+    await page.setInputFiles("#wz-board-files", boardFiles.slice(0, 2));
+    await page.waitForFunction(() => document.querySelectorAll("#wz-board-images li").length === 2, null, { timeout: 30000 });
+    await page.click("#wz-board-calibrate");
+    await page.waitForFunction(() => /at least 3 are needed/.test(document.getElementById("wz-error")?.textContent ?? ""), null, { timeout: 10000 });
+    check("too few chessboard views are refused with a message", true, await error());
+    await page.selectOption('select.wz-source[data-cam="cam1"]', "chessboard");
     await page.click("#wz-cameras-next");
     await waitStep("baselines");
 
@@ -144,6 +175,9 @@ async function main() {
     const guidance = (await page.textContent("#wz-guidance")) ?? "";
     check("guidance says there are enough spots", /enough spots: \d+ \/ 40/.test(guidance), guidance.replace(/\s+/g, " ").slice(0, 200));
     check("coverage is drawn for every camera", (await page.locator("#wz-coverage canvas").count()) === 4);
+    await page.waitForFunction(() => document.querySelectorAll('#wz-flight-views [data-live="image"]').length === 4, null, { timeout: 15000 }).catch(() => {});
+    const flightViews = await page.locator('#wz-flight-views [data-live="image"]').allTextContents();
+    check("the flight's newest frame of every camera is shown with the lamp's spot", flightViews.length === 4 && flightViews.every((t) => /lamp at \d+, \d+/.test(t)), flightViews.join(" | "));
     await screenshot("flight");
     await page.click("#wz-flight-next");
     await waitStep("solve");
@@ -159,6 +193,14 @@ async function main() {
     const reviewRows = await page.locator("#wz-review-cams tbody tr").allTextContents();
     check("review lists four calibrated cameras", reviewRows.length === 4 && reviewRows.every((r) => /calibrated|reference/.test(r)), reviewRows.join(" | "));
     check("residual histogram plotted (uPlot)", (await page.locator("#wz-histogram .uplot").count()) === 1);
+    const review = await (await fetch(server.url + "/api/v1/calibration/review", auth)).json();
+    const worstRms = Math.max(...review.cameras.map((c) => c.reprojection_rms_px));
+    const range = 20 * review.histogram_bin_px;
+    check("histogram bins scale with the RMS (20 bins over 4-10 x the worst)", range >= 4 * worstRms && range <= 10 * worstRms, `worst RMS ${worstRms.toFixed(4)} px, bins of ${review.histogram_bin_px} px`);
+    await page.waitForSelector("#wz-cloud[data-view]", { timeout: 15000 });
+    const cloudView = await page.getAttribute("#wz-cloud", "data-view");
+    const cloudCanvas = await page.locator("#wz-cloud canvas").count();
+    check("cameras and lamp points drawn (3D view, or plan without WebGL)", cloudCanvas === 1, `${cloudView}: ${(await page.textContent("#wz-cloud-note")) ?? ""}`);
     await screenshot("review");
     await page.click("#wz-accept");
     await waitStep("save");
@@ -170,6 +212,10 @@ async function main() {
     await screenshot("save");
     const rig = await (await fetch(server.url + "/api/v1/rig", { headers: { Authorization: `Bearer ${server.token}` } })).json();
     const e = rigErrors(rig, truth);
+    const state = await (await fetch(server.url + "/api/v1/calibration", { headers: { Authorization: `Bearer ${server.token}` } })).json();
+    const fitted = state.site_cameras[0].chessboard.params;
+    const used = rig.cameras[0].intrinsics;
+    check("the solve used cam1's chessboard intrinsics", used.fx === fitted[0] && used.cx === fitted[2] && state.site_cameras[0].intrinsics_from === "chessboard", `fx ${used.fx} vs ${fitted[0]}`);
     check("active layout matches the truth within 0.05 deg and 0.5 %", e.rot < 0.05 && e.rel < 0.005, `rotation ${e.rot.toFixed(4)} deg, centre ${(100 * e.rel).toFixed(3)} %`);
     const versions = await page.locator("#wz-layouts tbody tr").count();
     check("earlier layout versions are listed", versions >= 2, `${versions} versions`);

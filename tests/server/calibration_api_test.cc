@@ -6,14 +6,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "engine/camera/rigid.h"
 #include "engine/io/rig_io.h"
+#include "server/calibration_boards.h"
 #include "server/calibration_session.h"
 #include "server/demo_calibration.h"
 #include "server/http_server.h"
+#include "tests/server/openapi_spec.h"
 #include "tests/server/server_fixture.h"
 #include "tests/server/test_client.h"
 
@@ -52,10 +58,21 @@ struct WizardServer {
     session.reset();
     store.reset();
   }
+  // Every answer is checked against docs/openapi.yaml (status documented,
+  // JSON body fits the schema); the operations called are collected.
   HttpResult Call(http::verb method, const std::string& path, const json& body = nullptr,
                   const std::string& token = "") {
-    return client->Request(method, "/api/v1/calibration" + path, token.empty() ? op : token,
-                           body.is_null() ? "" : body.dump());
+    HttpResult r = client->Request(method, "/api/v1/calibration" + path, token.empty() ? op : token,
+                                   body.is_null() ? "" : body.dump());
+    std::string verb(http::to_string(method));
+    for (auto& c : verb) c = static_cast<char>(std::tolower(c));
+    const std::string doc_path = testing::DocPath(spec, "/calibration" + path);
+    const auto errors =
+        testing::CheckResponse(spec, validator, verb, doc_path, r.status, r.content_type, r.body);
+    EXPECT_TRUE(errors.empty()) << verb << " " << path << ": " << ::testing::PrintToString(errors)
+                                << " " << r.body.substr(0, 300);
+    called.insert(verb + " " + doc_path);
+    return r;
   }
   std::string Error(const HttpResult& r) { return r.Json().value("error", std::string()); }
 
@@ -65,6 +82,9 @@ struct WizardServer {
   std::unique_ptr<Server> server;
   std::unique_ptr<HttpClient> client;
   std::string viewer, op;
+  const json spec = testing::LoadOpenApi(SKYWATCH_OPENAPI);
+  const testing::Validator validator{spec};
+  std::set<std::string> called;  // "get /calibration/layouts/{id}"
 };
 
 const json kCameras = {{"cameras", {"cam1", "cam2", "cam3", "cam4"}}};
@@ -72,6 +92,30 @@ const json kCameras = {{"cameras", {"cam1", "cam2", "cam3", "cam4"}}};
 const json kBaselines = {{"baselines",
                           {{{"a", "cam1"}, {"b", "cam2"}, {"distance_m", 12.01}},
                            {{"a", "cam1"}, {"b", "cam3"}, {"distance_m", 11.99}}}}};
+
+// Worst pixel distance between two cameras' projections of rays up to
+// `max_deg` off the axis (their parameters trade off against each other).
+double ProjectionDifferencePx(const Camera& a, const Camera& b, double max_deg) {
+  double worst = 0;
+  for (double deg = 0; deg <= max_deg; deg += 2.5) {
+    for (double az = 0; az < 360; az += 45) {
+      const double th = deg * M_PI / 180, ph = az * M_PI / 180;
+      const Eigen::Vector3d ray(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                std::cos(th));
+      const auto pa = a.ImgFromCam(ray);
+      const auto pb = b.ImgFromCam(ray);
+      if (!pa || !pb) return std::numeric_limits<double>::infinity();
+      worst = std::max(worst, (*pa - *pb).norm());
+    }
+  }
+  return worst;
+}
+
+std::string Jpeg(const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  cv::imencode(".jpg", image, bytes);
+  return EncodeBase64(std::string(bytes.begin(), bytes.end()));
+}
 
 TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   const auto dir = testing::FreshDir("calibration_wizard");
@@ -84,15 +128,79 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_EQ(r.Json()["step"], "cameras");
   EXPECT_EQ(r.Json()["site_cameras"].size(), 4u);
+  EXPECT_TRUE(r.Json()["demo_chessboards"].get<bool>());
+
+  // Step 1, cam1's intrinsics from the demo's chessboard images, uploaded
+  // one by one, with the bad uploads refused or listed.
+  const Rig truth = DemoFlightScenario().rig;
+  const auto board_start = std::chrono::steady_clock::now();
+  r = s.Call(verb::get, "/chessboard/cam1/demo", nullptr, s.viewer);
+  ASSERT_EQ(r.status, 200);
+  const json demo = r.Json();
+  ASSERT_EQ(demo["images"].size(), 10u);
+  const auto upload = [&](const std::string& cam, const std::string& name,
+                          const std::string& data) {
+    return s.Call(verb::post, "/chessboard/" + cam + "/images",
+                  {{"name", name}, {"board", demo["board"]}, {"data", data}});
+  };
+  r = upload("cam1", "notes.txt", EncodeBase64("not an image"));
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r), "'notes.txt' is not an image (PNG, JPEG, BMP or TIFF expected)");
+  r = upload("cam1", "small.jpg", Jpeg(cv::Mat(480, 640, CV_8U, cv::Scalar(90))));
+  EXPECT_EQ(s.Error(r), "'small.jpg' is 640 x 480, the camera's images are 1024 x 1024");
+  EXPECT_EQ(s.Error(upload("cam1", "x.jpg", "%%%")), "data: not base64");
+  EXPECT_EQ(s.Error(upload("cam9", "x.jpg", Jpeg(cv::Mat(8, 8, CV_8U)))), "unknown camera 'cam9'");
+  r = upload("cam1", "blank.jpg", Jpeg(cv::Mat(1024, 1024, CV_8U, cv::Scalar(40))));
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.Json()["images"][0]["failure"], "board not found");
+  for (int i = 0; i < 2; ++i) {
+    const json& im = demo["images"][i];
+    r = upload("cam1", im["name"], im["data"]);
+    ASSERT_EQ(r.status, 200) << r.body;
+  }
+  EXPECT_EQ(r.Json()["found"], 2);
+  EXPECT_EQ(r.Json()["images"].size(), 3u);
+  r = s.Call(verb::post, "/chessboard/cam1/calibrate");
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(s.Error(r), "cam1: the board was found in 2 of 3 images, at least 3 are needed");
+  for (std::size_t i = 2; i < demo["images"].size(); ++i) {
+    const json& im = demo["images"][i];
+    ASSERT_EQ(upload("cam1", im["name"], im["data"]).status, 200);
+  }
+  r = s.Call(verb::post, "/chessboard/cam1/calibrate");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json board_fit = r.Json();
+  EXPECT_EQ(board_fit["found"], 10) << board_fit.dump();
+  const double board_rms = board_fit["rms_px"].get<double>();
+  EXPECT_LT(board_rms, 0.15);
+  const Camera& true_cam1 = truth.cameras[0].camera;
+  const Camera fitted_cam1(true_cam1.model(), 1024, 1024,
+                           board_fit["params"].get<std::vector<double>>(), true_cam1.fov_deg());
+  const double board_px = ProjectionDifferencePx(fitted_cam1, true_cam1, 70);
+  EXPECT_LT(board_px, 0.5);
+  std::printf(
+      "cam1 from %d demo chessboard images: RMS %.3f px, projection vs truth <= %.3f px "
+      "within 70 deg (render, uploads and fit %.1f s)\n",
+      board_fit["found"].get<int>(), board_rms, board_px,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - board_start).count());
+  r = s.Call(verb::put, "/cameras",
+             {{"cameras", {"cam1", "cam2"}}, {"intrinsics_from", {{"cam2", "chessboard"}}}});
+  EXPECT_EQ(s.Error(r),
+            "intrinsics_from.cam2: no chessboard calibration yet: upload images and calibrate");
   EXPECT_EQ(s.Call(verb::put, "/cameras", kCameras, s.viewer).status, 403);
   r = s.Call(verb::put, "/cameras", {{"cameras", {"cam1", "cam7"}}});
   EXPECT_EQ(r.status, 400);
   EXPECT_EQ(s.Error(r), "cameras: unknown camera 'cam7'");
   EXPECT_EQ(s.Error(s.Call(verb::put, "/cameras", {{"cameras", {"cam1"}}})),
             "cameras: choose at least two cameras");
-  r = s.Call(verb::put, "/cameras", kCameras);
+  json cameras = kCameras;
+  cameras["intrinsics_from"] = {{"cam1", "chessboard"}, {"cam2", "stored"}};
+  r = s.Call(verb::put, "/cameras", cameras);
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_EQ(r.Json()["step"], "baselines");
+  EXPECT_EQ(r.Json()["site_cameras"][0]["intrinsics_from"], "chessboard");
+  EXPECT_EQ(r.Json()["site_cameras"][0]["chessboard"]["rms_px"], board_rms);
+  EXPECT_EQ(r.Json()["site_cameras"][1]["intrinsics_from"], "stored");
 
   // Step 2: baselines; the solve refuses to run without one.
   r = s.Call(verb::put, "/baselines", {{"baselines", json::array()}});
@@ -143,6 +251,20 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
     EXPECT_FALSE(c["empty_regions"].empty());
   }
 
+  // The flight's newest frame per camera, for the live view.
+  r = s.Call(verb::get, "/flight/images", nullptr, s.viewer);
+  ASSERT_EQ(r.status, 200);
+  ASSERT_EQ(r.Json()["cameras"].size(), 4u);
+  for (const auto& im : r.Json()["cameras"]) {
+    const std::string bytes = DecodeBase64(im["data"].get<std::string>());
+    const cv::Mat jpeg =
+        cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_UNCHANGED);
+    EXPECT_EQ(jpeg.cols, 256);
+    EXPECT_EQ(im["width"], 256);
+    EXPECT_EQ(im["source_width"], 1024);
+    EXPECT_GE(im["frame"].get<int>(), 0);
+  }
+
   // Step 4: solve, progress as `calibration` messages up to "done".
   r = s.Call(verb::post, "/solve");
   ASSERT_EQ(r.status, 202) << r.body;
@@ -168,6 +290,15 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
     EXPECT_GE(counted, c["inliers"].get<int>());
     EXPECT_FALSE(c["residuals"].empty());
   }
+  // The histogram's bins scale with the RMS: 20 bins over 4-10 x the worst.
+  double worst_rms = 0;
+  for (const auto& c : review["cameras"])
+    worst_rms = std::max(worst_rms, c["reprojection_rms_px"].get<double>());
+  const double range = 20 * review["histogram_bin_px"].get<double>();
+  EXPECT_GE(range, 4 * worst_rms);
+  EXPECT_LE(range, 10 * worst_rms);
+  std::printf("review: worst camera RMS %.4f px, histogram 20 bins of %.4f px\n", worst_rms,
+              range / 20);
   EXPECT_GE(review["points"].size(), 50u);
   for (const auto& b : review["baselines"])
     EXPECT_LT(std::abs(b["error_m"].get<double>()), 0.02) << b.dump();
@@ -181,8 +312,10 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   const auto rig_text = s.client->Request(verb::get, "/api/v1/rig", s.viewer);
   ASSERT_EQ(rig_text.status, 200);
   const Rig rig = ParseRig(rig_text.body, "GET /rig");
-  const Rig truth = DemoFlightScenario().rig;
   ASSERT_EQ(rig.cameras.size(), 4u);
+  // The solve used cam1's chessboard intrinsics, the others' stored ones.
+  EXPECT_EQ(rig.cameras[0].camera.params(), fitted_cam1.params());
+  EXPECT_EQ(rig.cameras[1].camera.params(), truth.cameras[1].camera.params());
   const Rigid3d ref_from_world = truth.cameras[0].world_from_cam->Inverse();
   double worst_rot = 0, worst_rel = 0;
   for (std::size_t c = 0; c < 4; ++c) {
@@ -226,10 +359,24 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   CalibrationSession resumed(DemoCalibrationSite(), bus, options);
   const json again = resumed.State();
   EXPECT_EQ(again["step"], "saved");
+  EXPECT_EQ(again["site_cameras"][0]["intrinsics_from"], "chessboard");
+  EXPECT_EQ(again["site_cameras"][0]["chessboard"], board_fit);
   EXPECT_EQ(again["baselines"].size(), 2u);
   EXPECT_EQ(again["flight"]["spots"], flight["spots"]);
   EXPECT_EQ(resumed.Review(), review);
   EXPECT_EQ(resumed.RigToSave(), rig_text.body);
+
+  // The walk called every documented /calibration operation (each answer
+  // was checked against docs/openapi.yaml in Call).
+  s.Call(verb::delete_, "/chessboard/cam2");
+  s.Call(verb::delete_, "/flight");  // 409: none running
+  r = s.Call(verb::post, "/reset");
+  EXPECT_EQ(r.Json()["step"], "cameras");
+  for (auto it = s.spec["paths"].begin(); it != s.spec["paths"].end(); ++it) {
+    if (it.key().rfind("/calibration", 0) != 0) continue;
+    for (auto m = it.value().begin(); m != it.value().end(); ++m)
+      EXPECT_TRUE(s.called.count(m.key() + " " + it.key())) << m.key() << " " << it.key();
+  }
 }
 
 // A flight in which one camera never sees the lamp, and one too short.

@@ -97,6 +97,8 @@ TEST(SiteAravis, TriggerModesReachTheCameraAndChooseFrameIdSets) {
   EXPECT_EQ(p.acquisition.sync.frame_id_wrap, 65536);
   EXPECT_TRUE(p.acquisition.sync.frame_id_skips_zero);
   EXPECT_EQ(p.acquisition.sync.max_wait, 60'000'000);
+  EXPECT_TRUE(p.acquisition.sync.align_frame_ids);         // cameras count from their own start
+  EXPECT_EQ(p.acquisition.sync.align_window, 10'000'000);  // < 0.4 x 40 ms
 
   site = Parse(R"({"type": "aravis", "fake_interface": true,
       "trigger": {"mode": "hardware", "source": "Line0", "activation": "RisingEdge"},

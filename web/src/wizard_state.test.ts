@@ -1,11 +1,14 @@
 import { describe, expect, it } from "vitest";
 import {
+  boardImageProblem,
+  boardSummary,
   coverageCells,
   currentStep,
   histogramSeries,
   parseBaselineRows,
   parseWizardState,
   reviewBounds,
+  reviewScene,
   stepReachable,
   type Review,
   type WizardState,
@@ -21,6 +24,7 @@ function state(step: string): WizardState {
     flight: { status: "idle", progress: 0, spots: 0, cameras: [], coverage: null },
     solve: { status: "idle", stage: "", progress: 0 },
     saved_version: null,
+    demo_chessboards: false,
     error: null,
   });
 }
@@ -123,5 +127,44 @@ describe("wizard state", () => {
     expect(
       coverageCells({ id: "cam1", spots: 6, grid: 2, cells: [0, 4, 2, 0], in_view: [0, 1, 1, 1], fraction: 0.67, empty_regions: [] }),
     ).toEqual(["out", 1, 0.5, 0]);
+  });
+  it("sums up a chessboard set and refuses images too large to upload", () => {
+    expect(boardSummary(null)).toBe("no chessboard images");
+    const image = (name: string, found: boolean) => ({ name, found, used: false, failure: found ? null : "board not found", rms_px: null });
+    const set = {
+      board: { cols: 9, rows: 6, square_m: 0.05 },
+      images: [image("a.jpg", true), image("b.jpg", true), image("c.jpg", false)],
+      found: 2,
+      min_views: 3,
+      rms_px: null,
+      first_stage_rms_px: null,
+      params: null,
+    };
+    expect(boardSummary(set)).toBe("board found in 2 of 3 images (at least 3 needed)");
+    set.images.push(image("d.jpg", true));
+    set.found = 3;
+    expect(boardSummary(set)).toBe("board found in 3 of 4 images, not calibrated yet");
+    expect(boardSummary({ ...set, rms_px: 0.0812 })).toBe("RMS 0.081 px, board found in 3 of 4 images");
+    expect(boardImageProblem("a.jpg", 300_000)).toBeNull();
+    expect(boardImageProblem("big.png", 3_400_000)).toBe("big.png is 3.4 MB: images up to 700 kB can be uploaded (save it as JPEG)");
+  });
+  it("hands the review to the 3D view: solved cameras with the site's field of view, the lamp points", () => {
+    const cam = (id: string, position: [number, number, number] | null) => ({
+      id, calibrated: position !== null, status: "calibrated", reprojection_rms_px: 0.05, spots: 10, inliers: 10, outliers: 0, coverage: 0.5,
+      width: 1024, height: 1024, position, rotation: position ? [1, 0, 0, 0, 1, 0, 0, 0, 1] : null, histogram: [], residuals: [],
+    });
+    const review: Review = {
+      cameras: [cam("cam1", [0, 0, 0]), cam("cam2", null)],
+      histogram_bin_px: 0.01,
+      points: [[1, 2, 25], [3, 4, 26]],
+      num_points: 2,
+      baselines: [],
+      metric_scale: true,
+      baseline_rms_m: 0.01,
+    };
+    const scene = reviewScene(review, [{ id: "cam1", model: "kannala_brandt", width: 1024, height: 1024, fov_deg: 160, intrinsics_from: "stored", chessboard: null }]);
+    expect(scene.cameras.map((c) => [c.id, c.fov_deg, c.t_wc])).toEqual([["cam1", 160, [0, 0, 0]], ["cam2", undefined, null]]);
+    expect(scene.points).toEqual(review.points);
+    expect(scene.tracks).toEqual([]);
   });
 });

@@ -1,3 +1,6 @@
+import type { RigCamera } from "./geometry";
+import type { SceneData } from "./views/scene_data";
+
 // The calibration wizard's state logic (no DOM): the server's
 // GET /api/v1/calibration answer parsed into the page's model, which step
 // may be shown, the baseline form checked before it is sent, and the review
@@ -7,12 +10,30 @@
 export const WIZARD_STEPS = ["cameras", "baselines", "flight", "solve", "review", "save"] as const;
 export type WizardStep = (typeof WIZARD_STEPS)[number];
 
+export interface Chessboard {
+  cols: number;
+  rows: number;
+  square_m: number;
+}
+// A camera's uploaded chessboard images and, once fitted, its intrinsics.
+export interface BoardSet {
+  board: Chessboard;
+  images: { name: string; found: boolean; used: boolean; failure: string | null; rms_px: number | null }[];
+  found: number;
+  min_views: number;
+  rms_px: number | null;
+  first_stage_rms_px: number | null;
+  params: number[] | null;
+}
+export type IntrinsicsSource = "stored" | "chessboard" | "uploaded";
 export interface SiteCamera {
   id: string;
   model: string;
   width: number;
   height: number;
   fov_deg: number | null;
+  intrinsics_from: IntrinsicsSource;
+  chessboard: BoardSet | null;
 }
 export interface Baseline {
   a: string;
@@ -62,6 +83,7 @@ export interface WizardState {
   flight: FlightState;
   solve: SolveState;
   saved_version: number | null;
+  demo_chessboards: boolean;
   error: string | null;
 }
 
@@ -174,4 +196,42 @@ export function reviewBounds(review: Review): { minX: number; maxX: number; minY
   if (xs.length === 0) return { minX: -1, maxX: 1, minY: -1, maxY: 1 };
   const pad = 0.05 * Math.max(1, Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys));
   return { minX: Math.min(...xs) - pad, maxX: Math.max(...xs) + pad, minY: Math.min(...ys) - pad, maxY: Math.max(...ys) + pad };
+}
+
+// One line on a camera's chessboard set for the page.
+export function boardSummary(set: BoardSet | null): string {
+  if (!set || set.images.length === 0) return "no chessboard images";
+  const found = `board found in ${set.found} of ${set.images.length} images`;
+  if (set.rms_px === null)
+    return set.found < set.min_views ? `${found} (at least ${set.min_views} needed)` : `${found}, not calibrated yet`;
+  return `RMS ${set.rms_px.toFixed(3)} px, ${found}`;
+}
+
+// An image too large to upload: the server takes request bodies up to 1 MiB
+// and the image travels as base64 (4/3 of its size) in JSON.
+export const MAX_BOARD_IMAGE_BYTES = 700_000;
+export function boardImageProblem(name: string, size: number): string | null {
+  if (size > MAX_BOARD_IMAGE_BYTES)
+    return `${name} is ${(size / 1e6).toFixed(1)} MB: images up to ${MAX_BOARD_IMAGE_BYTES / 1000} kB can be uploaded (save it as JPEG)`;
+  return null;
+}
+
+// The review as the console's 3D view draws it: the solved cameras (pose,
+// field of view from the site) and the triangulated lamp points.
+export function reviewScene(review: Review, site: SiteCamera[]): SceneData {
+  const cameras: RigCamera[] = review.cameras.map((c) => ({
+    id: c.id,
+    model: "kannala_brandt",
+    width: c.width,
+    height: c.height,
+    fov_deg: site.find((s) => s.id === c.id)?.fov_deg ?? undefined,
+    fx: 0,
+    fy: 0,
+    cx: c.width / 2,
+    cy: c.height / 2,
+    k: [],
+    R_wc: c.rotation,
+    t_wc: c.position,
+  }));
+  return { cameras, zones: [], tracks: [], trails: new Map(), selected: null, alertedTracks: new Set(), points: review.points };
 }

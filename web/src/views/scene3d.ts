@@ -93,7 +93,7 @@ export class Scene3D implements SceneView {
 
   update(data: SceneData): void {
     this.data = data;
-    const key = JSON.stringify([data.cameras.map((c) => [c.id, c.t_wc, c.R_wc]), data.zones]);
+    const key = JSON.stringify([data.cameras.map((c) => [c.id, c.t_wc, c.R_wc]), data.zones, data.points?.length ?? 0]);
     if (key !== this.staticKey) {
       this.staticKey = key;
       this.rebuildStatic(data);
@@ -182,6 +182,12 @@ export class Scene3D implements SceneView {
       const label = textSprite(cam.id, "#cfe8ff");
       label.position.copy(pos).add(new THREE.Vector3(1.5, 0, 1.5));
       this.staticGroup.add(label);
+    }
+
+    if (data.points && data.points.length > 0) {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute("position", new THREE.Float32BufferAttribute(data.points.flat(), 3));
+      this.staticGroup.add(new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x9be37b, size: 3, sizeAttenuation: false })));
     }
 
     for (const z of data.zones) {

@@ -10,6 +10,7 @@ export interface SceneData {
   trails: Map<number, Vec3[]>;
   selected: number | null;
   alertedTracks: Set<number>; // tracks with an unacknowledged alert
+  points?: Vec3[]; // a static point cloud (the calibration wizard's triangulated lamp spots)
 }
 
 export interface SceneView {
@@ -38,6 +39,7 @@ export function sceneBounds(d: SceneData): { min: Vec3; max: Vec3 } {
     }
   }
   for (const t of d.tracks) add(t.position);
+  for (const p of d.points ?? []) add(p);
   for (const trail of d.trails.values()) for (const p of trail) add(p);
   if (!Number.isFinite(min[0])) return { min: [-50, -50, 0], max: [50, 50, 50] };
   const span = Math.max(20, max[0] - min[0], max[1] - min[1]);

@@ -8,16 +8,22 @@ import "uplot/dist/uPlot.min.css";
 import "./wizard.css";
 import type { ApiClient, ApiResult } from "../api";
 import { esc } from "./health_view";
+import type { SceneView } from "./scene_data";
 import {
+  boardImageProblem,
+  boardSummary,
   coverageCells,
   currentStep,
   histogramSeries,
   parseBaselineRows,
   parseWizardState,
   reviewBounds,
+  reviewScene,
   stepReachable,
   WIZARD_STEPS,
   type CameraCoverage,
+  type Chessboard,
+  type SiteCamera,
   type CameraFlight,
   type Review,
   type WizardState,
@@ -34,6 +40,49 @@ const TITLES: Record<WizardStep, string> = {
 };
 const PALETTE = ["#7fc4ff", "#ffb347", "#9be37b", "#ff7a9c", "#c79bff", "#ffe066", "#5ee6d0", "#ff9f6b"];
 
+// A file's bytes as base64 (the upload's `data`).
+function fileBase64(file: File): Promise<string> {
+  return new Promise((resolve, reject) => {
+    const reader = new FileReader();
+    reader.onload = () => resolve(String(reader.result).replace(/^data:[^,]*,/, ""));
+    reader.onerror = () => reject(reader.error ?? new Error(`${file.name}: cannot be read`));
+    reader.readAsDataURL(file);
+  });
+}
+
+// A square canvas with a caption under it, drawn once by `draw`.
+function canvasTile(size: number, label: string, draw: (g: CanvasRenderingContext2D, size: number) => void): HTMLElement {
+  const tile = document.createElement("div");
+  tile.className = "wz-cam";
+  const canvas = document.createElement("canvas");
+  canvas.width = canvas.height = size;
+  const g = canvas.getContext("2d");
+  if (g) draw(g, size);
+  const caption = document.createElement("div");
+  caption.textContent = label;
+  tile.append(canvas, caption);
+  return tile;
+}
+
+// A camera image (or the empty frame) with the lamp's spot circled; `spot`
+// in the camera's raw pixels, `sourceWidth` wide.
+function liveTile(id: string, bitmap: ImageBitmap | null, spot: { x: number; y: number } | null, sourceWidth: number, label: string): HTMLElement {
+  const tile = canvasTile(200, label, (g, size) => {
+    if (bitmap) g.drawImage(bitmap, 0, 0, size, (size * bitmap.height) / bitmap.width);
+    if (spot) {
+      const s = size / sourceWidth;
+      g.strokeStyle = "#ff7a9c";
+      g.lineWidth = 2;
+      g.beginPath();
+      g.arc(spot.x * s, spot.y * s, 7, 0, 2 * Math.PI);
+      g.stroke();
+    }
+  });
+  tile.dataset.cam = id;
+  tile.dataset.live = bitmap ? "image" : "none";
+  return tile;
+}
+
 export class Wizard {
   private root: HTMLElement;
   private state: WizardState | null = null;
@@ -42,6 +91,10 @@ export class Wizard {
   private timer: number | null = null;
   private plot: uPlot | null = null;
   private progressText = "";
+  private boardCam: string | null = null; // the camera whose chessboard panel is open
+  private boardStatus = "";
+  private scene3d: SceneView | null = null;
+  private frameCache = new Map<string, { key: string; bitmap: ImageBitmap }>(); // newest flight frame per camera
 
   constructor(private api: ApiClient) {
     this.root = document.createElement("div");
@@ -135,6 +188,8 @@ export class Wizard {
 
   private render(): void {
     const s = this.state!;
+    this.scene3d?.dispose();
+    this.scene3d = null;
     const page = this.renderShell();
     this.root.querySelector("#wz-site")!.textContent = s.site;
     const steps = this.root.querySelector<HTMLElement>("#wz-steps")!;
@@ -156,17 +211,42 @@ export class Wizard {
 
   private renderCameras(page: HTMLElement): void {
     const s = this.state!;
+    const source = (c: SiteCamera) =>
+      `<select class="wz-source" data-cam="${esc(c.id)}">
+        <option value="stored" ${c.intrinsics_from !== "chessboard" ? "selected" : ""}>${c.intrinsics_from === "uploaded" ? "uploaded" : "stored"}</option>
+        <option value="chessboard" ${c.intrinsics_from === "chessboard" ? "selected" : ""} ${c.chessboard?.rms_px != null ? "" : "disabled"}>chessboard${
+          c.chessboard?.rms_px != null ? ` (RMS ${c.chessboard.rms_px.toFixed(3)} px)` : ""
+        }</option></select>`;
     const rows = s.site_cameras
       .map((c) => `<tr><td><input type="checkbox" data-cam="${esc(c.id)}" ${s.cameras.length === 0 || s.cameras.includes(c.id) ? "checked" : ""}/></td>
-        <td>${esc(c.id)}</td><td>${esc(c.model)}</td><td>${c.width} x ${c.height}</td><td>${c.fov_deg ?? "–"}°</td><td>stored</td></tr>`)
+        <td>${esc(c.id)}</td><td>${esc(c.model)}</td><td>${c.width} x ${c.height}</td><td>${c.fov_deg ?? "–"}°</td><td>${source(c)}</td>
+        <td><button type="button" data-board="${esc(c.id)}" ${this.boardCam === c.id ? 'aria-pressed="true"' : ""}>Chessboard…</button></td>
+        <td class="wz-note">${esc(boardSummary(c.chessboard))}</td></tr>`)
       .join("");
     page.innerHTML = `<h3>Cameras and intrinsics</h3>
-      <p class="wz-note">The site's cameras with their stored intrinsics. Paste a rig.json of calibrated intrinsics to replace them (optional).</p>
-      <table><thead><tr><th></th><th>camera</th><th>model</th><th>image</th><th>field of view</th><th>intrinsics</th></tr></thead><tbody>${rows}</tbody></table>
+      <p class="wz-note">The site's cameras with their stored intrinsics. For each, keep the stored intrinsics or calibrate them from chessboard images (Chessboard…); or paste a rig.json of calibrated intrinsics (optional).</p>
+      <table><thead><tr><th></th><th>camera</th><th>model</th><th>image</th><th>field of view</th><th>intrinsics</th><th></th><th>chessboard</th></tr></thead><tbody>${rows}</tbody></table>
+      <div class="wz-cams" id="wz-camera-views"></div>
+      <div id="wz-board-host"></div>
       <textarea id="wz-intrinsics" rows="3" cols="80" placeholder="optional: rig.json with intrinsics"></textarea>
       <div class="wz-row"><button type="button" id="wz-cameras-next">Use these cameras</button></div>`;
+    page.querySelectorAll<HTMLButtonElement>("button[data-board]").forEach((b) =>
+      b.addEventListener("click", () => {
+        this.boardCam = this.boardCam === b.dataset.board ? null : b.dataset.board!;
+        this.render();
+      }),
+    );
+    void this.showCameraViews(page.querySelector<HTMLElement>("#wz-camera-views")!, s.site_cameras);
+    const cam = s.site_cameras.find((c) => c.id === this.boardCam);
+    if (cam) this.renderBoardPanel(page.querySelector<HTMLElement>("#wz-board-host")!, cam);
     page.querySelector("#wz-cameras-next")!.addEventListener("click", async () => {
       const cameras = [...page.querySelectorAll<HTMLInputElement>("input[data-cam]")].filter((i) => i.checked).map((i) => i.dataset.cam!);
+      const intrinsics_from: Record<string, string> = {};
+      page.querySelectorAll<HTMLSelectElement>("select.wz-source").forEach((sel) => {
+        const c = s.site_cameras.find((x) => x.id === sel.dataset.cam);
+        // "stored" on an uploaded camera keeps the upload (the option reads "uploaded").
+        if (sel.value === "chessboard" || c?.intrinsics_from === "chessboard") intrinsics_from[sel.dataset.cam!] = sel.value;
+      });
       const text = page.querySelector<HTMLTextAreaElement>("#wz-intrinsics")!.value.trim();
       let intrinsics: unknown = null;
       if (text) {
@@ -177,9 +257,87 @@ export class Wizard {
           return;
         }
       }
-      const r = await this.call("PUT", "/cameras", { cameras, intrinsics });
+      const r = await this.call("PUT", "/cameras", { cameras, intrinsics, intrinsics_from });
       if (r.ok) this.go("baselines");
     });
+  }
+
+  // One camera's chessboard images: upload (files, or the demo site's set),
+  // the list with what was found, and the fit with its RMS.
+  private renderBoardPanel(host: HTMLElement, cam: SiteCamera): void {
+    const s = this.state!;
+    const set = cam.chessboard;
+    const board = set?.board ?? { cols: 9, rows: 6, square_m: 0.05 };
+    const p = set?.params;
+    host.innerHTML = `<div class="wz-board" id="wz-board" data-cam="${esc(cam.id)}"><h3>${esc(cam.id)}: intrinsics from chessboard images</h3>
+      <div class="wz-row">board <input id="wz-board-cols" size="3" value="${board.cols}"/> x <input id="wz-board-rows" size="3" value="${board.rows}"/> inner corners,
+        squares <input id="wz-board-square" size="6" value="${board.square_m}"/> m</div>
+      <div class="wz-row"><label>images (${cam.width} x ${cam.height}, PNG or JPEG) <input type="file" id="wz-board-files" multiple accept="image/*"/></label>
+        ${s.demo_chessboards ? '<button type="button" id="wz-board-demo">Upload the demo site\'s chessboard set</button>' : ""}
+        <button type="button" id="wz-board-calibrate" ${set && set.found > 0 ? "" : "disabled"}>Calibrate</button>
+        <button type="button" id="wz-board-clear" ${set && set.images.length > 0 ? "" : "disabled"}>Clear</button>
+        <span class="wz-note" id="wz-board-status">${esc(this.boardStatus)}</span></div>
+      <div class="wz-row" id="wz-board-result">${esc(boardSummary(set))}${
+        p ? ` · fx ${p[0].toFixed(2)} fy ${p[1].toFixed(2)} cx ${p[2].toFixed(2)} cy ${p[3].toFixed(2)} k ${p.slice(4, 8).map((v) => v.toFixed(4)).join(" ")}` : ""
+      }</div>
+      <ul class="wz-board-images" id="wz-board-images">${(set?.images ?? [])
+        .map((im) => `<li class="${im.found ? "" : "wz-bad"}">${esc(im.name)}: ${im.found ? (im.rms_px !== null ? `${im.rms_px.toFixed(3)} px` : "board found") : esc(im.failure ?? "not used")}</li>`)
+        .join("")}</ul></div>`;
+    const spec = (): Chessboard | null => {
+      const v = { cols: Number(host.querySelector<HTMLInputElement>("#wz-board-cols")!.value), rows: Number(host.querySelector<HTMLInputElement>("#wz-board-rows")!.value), square_m: Number(host.querySelector<HTMLInputElement>("#wz-board-square")!.value) };
+      if (!Number.isInteger(v.cols) || !Number.isInteger(v.rows) || v.cols < 2 || v.rows < 2 || !(v.square_m > 0)) {
+        this.setError("The board needs at least 2 x 2 inner corners and a positive square size in metres.");
+        return null;
+      }
+      return v;
+    };
+    host.querySelector<HTMLInputElement>("#wz-board-files")!.addEventListener("change", async (e) => {
+      const files = [...((e.target as HTMLInputElement).files ?? [])];
+      const b = spec();
+      if (!b || files.length === 0) return;
+      const problems: string[] = [];
+      const images: { name: string; data: string }[] = [];
+      for (const f of files) {
+        const problem = boardImageProblem(f.name, f.size);
+        if (problem) problems.push(problem);
+        else images.push({ name: f.name, data: await fileBase64(f) });
+      }
+      await this.uploadBoards(cam.id, b, images, problems);
+    });
+    host.querySelector("#wz-board-demo")?.addEventListener("click", async () => {
+      this.showBoardStatus("rendering the demo set…");
+      const r = await this.call<{ board: Chessboard; images: { name: string; data: string }[] }>("GET", `/chessboard/${encodeURIComponent(cam.id)}/demo`);
+      if (r.ok) await this.uploadBoards(cam.id, r.data.board, r.data.images, []);
+    });
+    host.querySelector("#wz-board-calibrate")!.addEventListener("click", async () => {
+      this.showBoardStatus("calibrating…");
+      const r = await this.call("POST", `/chessboard/${encodeURIComponent(cam.id)}/calibrate`);
+      this.boardStatus = r.ok ? "calibrated" : "";
+      await this.refresh(false);
+      if (!r.ok) this.setError(r.error);
+    });
+    host.querySelector("#wz-board-clear")!.addEventListener("click", async () => {
+      if ((await this.call("DELETE", `/chessboard/${encodeURIComponent(cam.id)}`)).ok) void this.refresh(false);
+    });
+  }
+
+  private showBoardStatus(text: string): void {
+    this.boardStatus = text;
+    const el = this.root.querySelector<HTMLElement>("#wz-board-status");
+    if (el) el.textContent = text;
+  }
+
+  // Uploads one image per request (the server keeps the board's corners);
+  // every refusal is listed with its file's name.
+  private async uploadBoards(cam: string, board: Chessboard, images: { name: string; data: string }[], problems: string[]): Promise<void> {
+    for (const [i, im] of images.entries()) {
+      this.showBoardStatus(`uploading ${i + 1} / ${images.length}: ${im.name}`);
+      const r = await this.api.request("POST", `/calibration/chessboard/${encodeURIComponent(cam)}/images`, { name: im.name, board, data: im.data });
+      if (!r.ok) problems.push(r.error);
+    }
+    this.boardStatus = `${images.length} uploaded`;
+    await this.refresh(false);
+    this.setError(problems.join("\n"));
   }
 
   private renderBaselines(page: HTMLElement): void {
@@ -220,12 +378,14 @@ export class Wizard {
       <div class="wz-note" id="wz-live">${esc(this.progressText)}</div>
       <ul class="wz-guidance" id="wz-guidance">${(f.coverage?.guidance ?? []).map((g) => `<li>${esc(g)}</li>`).join("")}</ul>
       <div class="wz-cams" id="wz-coverage"></div>
+      <h3>Live view</h3><div class="wz-cams" id="wz-flight-views"></div>
       <div class="wz-row"><button type="button" id="wz-flight-next" ${f.spots > 0 && !running ? "" : "disabled"}>Next: solve</button></div>`;
     const host = page.querySelector<HTMLElement>("#wz-coverage")!;
     for (const cov of f.coverage?.cameras ?? []) {
       const live = f.cameras.find((c) => c.id === cov.id);
       host.appendChild(this.coverageTile(cov, live));
     }
+    void this.showFlightViews(page.querySelector<HTMLElement>("#wz-flight-views")!, f.cameras);
     page.querySelector("#wz-flight-start")!.addEventListener("click", async () => {
       if ((await this.call("POST", "/flight")).ok) void this.refresh(false);
     });
@@ -235,14 +395,40 @@ export class Wizard {
     page.querySelector("#wz-flight-next")!.addEventListener("click", () => this.go("solve"));
   }
 
+  // Step 1: each camera's newest live image (GET /cameras/{id}/image).
+  private async showCameraViews(host: HTMLElement, cameras: SiteCamera[]): Promise<void> {
+    for (const cam of cameras) {
+      const r = await this.api.image(cam.id);
+      let bitmap: ImageBitmap | null = null;
+      if (r.status === 200 && r.blob) bitmap = await createImageBitmap(r.blob).catch(() => null);
+      if (!host.isConnected) return;
+      host.appendChild(liveTile(cam.id, bitmap, null, cam.width, bitmap ? `${cam.id}: live` : `${cam.id}: no live image`));
+    }
+  }
+
+  // Step 3: each camera's newest flight frame with the lamp's last spot.
+  private async showFlightViews(host: HTMLElement, cameras: CameraFlight[]): Promise<void> {
+    const r = await this.api.get<{ cameras: { id: string; frame: number; source_width: number; data: string }[] }>("/calibration/flight/images");
+    if (!r.ok) return;
+    for (const im of r.data.cameras) {
+      const key = `${im.id}:${im.frame}`;
+      let bitmap = this.frameCache.get(im.id);
+      if (bitmap?.key !== key) {
+        const blob = new Blob([Uint8Array.from(atob(im.data), (c) => c.charCodeAt(0))], { type: "image/jpeg" });
+        const b = await createImageBitmap(blob).catch(() => null);
+        if (!b) continue;
+        bitmap = { key, bitmap: b };
+        this.frameCache.set(im.id, bitmap);
+      }
+      if (!host.isConnected) return;
+      const spot = cameras.find((c) => c.id === im.id)?.last_spot ?? null;
+      host.appendChild(liveTile(im.id, bitmap.bitmap, spot, im.source_width, `${im.id}: frame ${im.frame}${spot ? `, lamp at ${spot.x.toFixed(0)}, ${spot.y.toFixed(0)} (frame ${spot.frame})` : ", no lamp yet"}`));
+    }
+  }
+
   private coverageTile(cov: CameraCoverage, live: CameraFlight | undefined): HTMLElement {
-    const tile = document.createElement("div");
-    tile.className = "wz-cam";
-    const size = 160;
-    const canvas = document.createElement("canvas");
-    canvas.width = canvas.height = size;
-    const g = canvas.getContext("2d");
-    if (g) {
+    const label = `${cov.id}: ${live?.spots ?? cov.spots} spots in ${live?.frames ?? 0} frames, ${(cov.fraction * 100).toFixed(0)} % of the view`;
+    return canvasTile(160, label, (g, size) => {
       const cell = size / cov.grid;
       coverageCells(cov).forEach((v, i) => {
         const x = (i % cov.grid) * cell;
@@ -260,11 +446,7 @@ export class Wizard {
         g.arc(live.last_spot.x * sx, live.last_spot.y * sy, 5, 0, 2 * Math.PI);
         g.stroke();
       }
-    }
-    const label = document.createElement("div");
-    label.textContent = `${cov.id}: ${live?.spots ?? cov.spots} spots in ${live?.frames ?? 0} frames, ${(cov.fraction * 100).toFixed(0)} % of the view`;
-    tile.append(canvas, label);
-    return tile;
+    });
   }
 
   private renderSolve(page: HTMLElement): void {
@@ -297,7 +479,7 @@ export class Wizard {
       <table id="wz-review-baselines"><thead><tr><th>baseline</th><th>measured m</th><th>calibrated m</th><th>error m</th></tr></thead><tbody>${rv.baselines
         .map((b) => `<tr><td>${esc(b.a)}–${esc(b.b)}</td><td>${b.measured_m.toFixed(3)}</td><td>${fmt(b.calibrated_m)}</td><td>${fmt(b.error_m, 4)}</td></tr>`)
         .join("")}</tbody></table>
-      <div class="wz-cams"><div id="wz-histogram"></div><div class="wz-cam"><canvas id="wz-cloud" width="360" height="260"></canvas><span class="wz-note">plan view: cameras and ${rv.num_points} lamp points</span></div></div>
+      <div class="wz-cams"><div id="wz-histogram"></div><div class="wz-cam"><div id="wz-cloud" class="wz-cloud"></div><span class="wz-note" id="wz-cloud-note"></span></div></div>
       <div class="wz-cams" id="wz-residuals"></div>
       <div class="wz-row"><button type="button" id="wz-accept">Accept</button><button type="button" id="wz-redo">Redo the flight</button></div>`;
     this.plot?.destroy();
@@ -313,11 +495,39 @@ export class Wizard {
       histogramSeries(rv) as uPlot.AlignedData,
       page.querySelector<HTMLElement>("#wz-histogram")!,
     );
-    this.drawCloud(page.querySelector<HTMLCanvasElement>("#wz-cloud")!, rv);
+    void this.showCloud(page.querySelector<HTMLElement>("#wz-cloud")!, rv);
     const res = page.querySelector<HTMLElement>("#wz-residuals")!;
     for (const c of rv.cameras) res.appendChild(this.residualTile(c));
     page.querySelector("#wz-accept")!.addEventListener("click", () => this.go("save"));
     page.querySelector("#wz-redo")!.addEventListener("click", () => this.go("flight"));
+  }
+
+  // The cameras and the triangulated lamp points in the console's 3D view
+  // (views/scene3d.ts, loaded on demand); without WebGL a plan view.
+  private async showCloud(host: HTMLElement, rv: Review): Promise<void> {
+    const note = this.root.querySelector<HTMLElement>("#wz-cloud-note");
+    let mod: typeof import("./scene3d") | null = null;
+    try {
+      mod = await import("./scene3d");
+    } catch {
+      mod = null;
+    }
+    if (!host.isConnected) return; // the page changed meanwhile
+    if (mod && mod.webglAvailable()) {
+      this.scene3d?.dispose();
+      this.scene3d = new mod.Scene3D(host);
+      this.scene3d.update(reviewScene(rv, this.state?.site_cameras ?? []));
+      host.dataset.view = "3d";
+      if (note) note.textContent = `3D: cameras and ${rv.num_points} lamp points (drag to orbit, double-click to fit)`;
+      return;
+    }
+    const canvas = document.createElement("canvas");
+    canvas.width = 360;
+    canvas.height = 260;
+    host.appendChild(canvas);
+    this.drawCloud(canvas, rv);
+    host.dataset.view = "plan";
+    if (note) note.textContent = `plan view (no WebGL): cameras and ${rv.num_points} lamp points`;
   }
 
   private drawCloud(canvas: HTMLCanvasElement, rv: Review): void {
@@ -344,13 +554,7 @@ export class Wizard {
 
   // Residuals over the image: each spot's error vector, 200x.
   private residualTile(c: Review["cameras"][number]): HTMLElement {
-    const tile = document.createElement("div");
-    tile.className = "wz-cam";
-    const size = 180;
-    const canvas = document.createElement("canvas");
-    canvas.width = canvas.height = size;
-    const g = canvas.getContext("2d");
-    if (g) {
+    return canvasTile(180, `${c.id}: residuals x200`, (g, size) => {
       const s = size / Math.max(c.width, c.height);
       g.strokeStyle = "#1b2633";
       g.beginPath();
@@ -363,11 +567,7 @@ export class Wizard {
         g.lineTo((x + 200 * dx) * s, (y + 200 * dy) * s);
         g.stroke();
       }
-    }
-    const label = document.createElement("div");
-    label.textContent = `${c.id}: residuals x200`;
-    tile.append(canvas, label);
-    return tile;
+    });
   }
 
   private renderSave(page: HTMLElement): void {
