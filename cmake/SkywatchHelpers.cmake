@@ -34,7 +34,7 @@ function(skywatch_test NAME)
   if(NOT SKYWATCH_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${NAME} ${ARG_SOURCES})
   target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
   target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
@@ -44,7 +44,9 @@ function(skywatch_test NAME)
     SKYWATCH_BINARY="$<TARGET_FILE_DIR:skywatch>/skywatch"
     SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
   include(GoogleTest)
-  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # PROPERTIES: extra CTest properties of every discovered test (e.g.
+  # FIXTURES_REQUIRED name).
+  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${ARG_PROPERTIES})
 endfunction()
 
 function(skywatch_benchmark NAME)

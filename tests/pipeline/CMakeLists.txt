@@ -8,9 +8,21 @@ skywatch_test(pipeline_gige_test
   SOURCES gige_fake_camera_test.cc
   DEPS skywatch::pipeline PkgConfig::ARAVIS)
 
-# `skywatch track --video` on the simulator's swarm preset (MOTA against
-# gt.csv) and `skywatch bench` (JSON shape).
+# `skywatch bench` (JSON shape).
 skywatch_test(pipeline_cli_test
-  SOURCES track_video_test.cc bench_cli_test.cc
-  DEPS skywatch_testing skywatch_metrics skywatch::io nlohmann_json::nlohmann_json)
+  SOURCES bench_cli_test.cc
+  DEPS skywatch_testing skywatch::io nlohmann_json::nlohmann_json)
 add_dependencies(pipeline_cli_test skywatch)
+
+# `skywatch track --video` on the simulator's swarm preset (MOTA against
+# gt.csv): the fixture renders and tracks once, the tests read its output.
+add_test(NAME TrackVideoRenderSwarm
+  COMMAND ${CMAKE_COMMAND} -DSKYWATCH=$<TARGET_FILE:skywatch>
+          -DOUT=${CMAKE_BINARY_DIR}/test-tmp/track_video_swarm
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/render_track_video.cmake)
+set_tests_properties(TrackVideoRenderSwarm PROPERTIES FIXTURES_SETUP track_video_swarm TIMEOUT 600)
+skywatch_test(pipeline_track_video_test
+  SOURCES track_video_test.cc
+  DEPS skywatch_testing skywatch_metrics skywatch::io
+  PROPERTIES FIXTURES_REQUIRED track_video_swarm)
+add_dependencies(pipeline_track_video_test skywatch)

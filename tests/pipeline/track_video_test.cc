@@ -2,20 +2,22 @@
 // preset (five UAVs close together above four cameras), the full pipeline
 // (ViBe detection per camera, association, localisation, tracking) runs on
 // the videos, and tracks.csv is scored against gt.csv with CLEAR MOT (1 m
-// threshold). The detector runs with the per-pixel adaptive radius
-// (`--adaptive-radius`, docs/detection.md: recall 0.77-0.83 per camera here,
-// 0.17-0.39 without). The acceptance (MOTA >= 0.90) is DISABLED_:
-// MOTA is 0.74; the rest is the first 5-8 frames (background model start-up
-// and confirmation), the diffuse uav2 and uav4 over moving cloud edges.
-// What the pipeline itself guarantees - every frame set processed, tracks
-// where UAVs are, no false tracks or identity confusion, a MOTA floor - is
-// asserted now.
+// threshold). Rendering and tracking (~35 s) happen once, in the CTest
+// fixture TrackVideoRenderSwarm (render_track_video.cmake); the tests read
+// its output. The detector runs with the per-pixel adaptive radius
+// (`--adaptive-radius`, docs/detection.md: recall 0.70-0.77 per camera here,
+// 0.17-0.32 without). The acceptance (MOTA >= 0.90) is DISABLED_:
+// MOTA is 0.743 (77 misses of 300: 3-7 start-up frames per UAV - background
+// model start, per-camera persistence, 3D confirmation - the diffuse uav2
+// after frame 45 and uav4 over moving cloud edges after frame 32; miss budget
+// in docs/detection.md). What the pipeline itself guarantees - every frame
+// set processed, tracks where UAVs are, no false tracks or identity
+// confusion, a MOTA floor - is asserted now.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <set>
 
 #include "engine/io/csv_io.h"
@@ -27,31 +29,15 @@ namespace {
 
 class TrackVideo : public ::testing::Test {
  protected:
+  // The CTest fixture TrackVideoRenderSwarm (render_track_video.cmake) has
+  // rendered the swarm preset, 4 s instead of 10 (test time), and run
+  // `skywatch track --video ... --adaptive-radius` on it, once for all tests.
   static void SetUpTestSuite() {
-    dir_ = new std::string(testing::MakeTempDir("skywatch_track_video"));
-    // The swarm preset, 4 s instead of 10 (test time).
-    auto r = testing::RunSkywatch({"simulate", "--print-preset", "swarm"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    auto scenario = nlohmann::json::parse(r.out);
-    scenario["duration_s"] = 4;
-    const std::string& d = *dir_;
-    std::ofstream(d + "/swarm4s.json") << scenario.dump();
-    r = testing::RunSkywatch({"simulate", "--scenario", d + "/swarm4s.json", "--out", d + "/sim"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::vector<std::string> args = {"track",
-                                     "--rig",
-                                     d + "/sim/rig.json",
-                                     "--out",
-                                     d + "/tracks.csv",
-                                     "--points-out",
-                                     d + "/points.csv",
-                                     "--detections-out",
-                                     d + "/det.csv",
-                                     "--adaptive-radius"};
-    for (const auto& a : Videos()) args.push_back(a);
-    r = testing::RunSkywatch(args);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::cout << r.out;
+    dir_ = new std::string(std::string(SKYWATCH_TEST_TMP) + "/track_video_swarm");
+    ASSERT_TRUE(std::filesystem::exists(*dir_ + "/tracks.csv"))
+        << *dir_ << " is missing: run through ctest (fixture TrackVideoRenderSwarm renders it)";
+    std::ifstream summary(*dir_ + "/track.txt");
+    std::cout << summary.rdbuf();
   }
   static metrics::ClearMotResult Mot() {
     const auto frames = metrics::FramesFromRows(ReadGroundTruth(*dir_ + "/sim/gt.csv"),
@@ -63,10 +49,7 @@ class TrackVideo : public ::testing::Test {
               << " of " << mot.num_truth << ", RMSE " << mot.rmse_m << " m\n";
     return mot;
   }
-  static void TearDownTestSuite() {
-    std::filesystem::remove_all(*dir_);
-    delete dir_;
-  }
+  static void TearDownTestSuite() { delete dir_; }
   static std::vector<std::string> Videos() {
     std::vector<std::string> args;
     for (const char* cam : {"cam1", "cam2", "cam3", "cam4"}) {
@@ -115,12 +98,13 @@ TEST_F(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
 
 TEST_F(TrackVideo, BadInputExitsTwoWithOneLine) {
   const std::string& d = *dir_;
+  const std::string out = testing::MakeTempDir("skywatch_track_video_bad");
   auto one_line = [](const testing::CommandResult& r) {
     return std::count(r.err.begin(), r.err.end(), '\n') == 1;
   };
   // A camera that is not in the rig.
   auto args =
-      std::vector<std::string>{"track", "--rig", d + "/sim/rig.json", "--out", d + "/x.csv"};
+      std::vector<std::string>{"track", "--rig", d + "/sim/rig.json", "--out", out + "/x.csv"};
   auto with = [&](std::vector<std::string> extra) {
     auto a = args;
     a.insert(a.end(), extra.begin(), extra.end());
@@ -137,19 +121,20 @@ TEST_F(TrackVideo, BadInputExitsTwoWithOneLine) {
   EXPECT_NE(r.err.find("no video for camera 'cam2'"), std::string::npos) << r.err;
   // A missing file.
   auto videos = Videos();
-  videos[1] = "cam1=" + d + "/missing.avi";
+  videos[1] = "cam1=" + out + "/missing.avi";
   r = with(videos);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("missing.avi: no such video file"), std::string::npos) << r.err;
   EXPECT_TRUE(one_line(r)) << r.err;
   // A file that is not a video.
-  std::ofstream(d + "/junk.avi") << "not a video\n";
-  videos[1] = "cam1=" + d + "/junk.avi";
+  std::ofstream(out + "/junk.avi") << "not a video\n";
+  videos[1] = "cam1=" + out + "/junk.avi";
   r = with(videos);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("junk.avi"), std::string::npos) << r.err;
   EXPECT_TRUE(one_line(r)) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(d + "/x.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/x.csv"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace
