@@ -123,6 +123,20 @@ TEST(Tracker, ScoreConfirmsThreeViewTargetsInFourFramesTwoViewOnesInEightOrMore)
   EXPECT_EQ(FirstReportedFrame(3, 30, m), 3);
 }
 
+TEST(Tracker, FirstPointScoresItsViewsBeyondTwo) {
+  // A new track starts with what its point's extra views say against a
+  // false point: -ln(false_point_view_factor) each; two views start at 0.
+  const TrackerOptions o;
+  for (int views : {2, 3, 4}) {
+    Tracker tracker(o);
+    tracker.Update(0, FrameTime(0), {PointWithViews(Eigen::Vector3d(5, 5, 30), views)});
+    ASSERT_EQ(tracker.AllTracks().size(), 1u);
+    EXPECT_NEAR(tracker.AllTracks()[0].score, -(views - 2) * std::log(o.false_point_view_factor),
+                1e-9)
+        << views;
+  }
+}
+
 TEST(Tracker, ScoreDeletesATentativeTrackThatStopsGettingPoints) {
   TrackerOptions o;
   o.tentative_max_coast_s = 10.0;  // only the score may delete it
