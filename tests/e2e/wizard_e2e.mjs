@@ -34,9 +34,11 @@ function parseArgs(argv) {
 }
 
 const results = [];
+const t0 = Date.now();
 function check(name, ok, detail = "") {
   results.push({ name, ok });
-  console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
+  const at = ((Date.now() - t0) / 1000).toFixed(1);
+  console.log(`${ok ? "PASS" : "FAIL"} [${at} s] ${name}${detail ? ` — ${detail}` : ""}`);
   return ok;
 }
 
@@ -96,7 +98,13 @@ async function main() {
       if (msg.type() === "error" && !/status of 40[09]/.test(msg.text())) errors.push(msg.text());
     });
     page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
-    const screenshot = async (name) => page.screenshot({ path: path.join(o.artifacts, `wizard-${++shot}-${name}.png`), fullPage: true });
+    // The wizard is a scrolling overlay: grow the viewport to its height for the shot.
+    const screenshot = async (name) => {
+      const height = await page.evaluate(() => document.getElementById("wizard")?.scrollHeight ?? 0);
+      await page.setViewportSize({ width: 1500, height: Math.max(1100, Math.min(4000, height + 40)) });
+      await page.screenshot({ path: path.join(o.artifacts, `wizard-${++shot}-${name}.png`), fullPage: true });
+      await page.setViewportSize({ width: 1500, height: 1100 });
+    };
     const error = async () => (await page.textContent("#wz-error")) ?? "";
     const waitStep = async (step, timeout = 10000) => {
       await page.waitForSelector(`#wz-page[data-step="${step}"]`, { timeout });
@@ -122,9 +130,23 @@ async function main() {
     const auth = { headers: { Authorization: `Bearer ${server.token}` } };
     const demo = await (await fetch(server.url + "/api/v1/calibration/chessboard/cam1/demo", auth)).json();
     const boardFiles = demo.images.map((im) => ({ name: im.name, mimeType: im.type, buffer: Buffer.from(im.data, "base64") }));
-    await page.setInputFiles("#wz-board-files", [{ name: "notes.txt", mimeType: "text/plain", buffer: Buffer.from("not an image") }, ...boardFiles]);
-    await page.waitForFunction((n) => document.querySelectorAll("#wz-board-images li").length === n, boardFiles.length, { timeout: 60000 });
+    // A grey 1024 x 1024 PNG: an image of the right size without a board.
+    const blank = await page.evaluate(() => {
+      const c = document.createElement("canvas");
+      c.width = c.height = 1024;
+      const g = c.getContext("2d");
+      g.fillStyle = "#555";
+      g.fillRect(0, 0, 1024, 1024);
+      return c.toDataURL("image/png").replace(/^data:[^,]*,/, "");
+    });
+    await page.setInputFiles("#wz-board-files", [
+      { name: "notes.txt", mimeType: "text/plain", buffer: Buffer.from("not an image") },
+      { name: "blank.png", mimeType: "image/png", buffer: Buffer.from(blank, "base64") },
+      ...boardFiles,
+    ]);
+    await page.waitForFunction((n) => document.querySelectorAll("#wz-board-images li").length === n, boardFiles.length + 1, { timeout: 60000 });
     check("a file that is not an image is refused by name", /'notes.txt' is not an image/.test(await error()), await error());
+    check("an image without the board is named in the page", /blank.png: the 9 x 6 board was not found/.test(await error()));
     await page.click("#wz-board-calibrate");
     await page.waitForFunction(() => /RMS \d/.test(document.getElementById("wz-board-result")?.textContent ?? ""), null, { timeout: 30000 });
     const boardResult = (await page.textContent("#wz-board-result")) ?? "";
@@ -158,7 +180,7 @@ async function main() {
     await waitStep("flight");
 
     // A solve before any flight: the server's message is shown.
-    await page.click("#wz-step-solve").catch(() => {});
+    await page.click("#wz-step-solve", { timeout: 1000 }).catch(() => {}); // disabled: the click times out
     const solveLocked = await page.isDisabled("#wz-step-solve");
     check("the solve step is locked before the flight", solveLocked);
 

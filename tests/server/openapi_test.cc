@@ -255,7 +255,8 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   // at least once (101 is checked by the stream tests). The wizard's
   // /calibration routes need a lamp flight and a solve to reach their
   // statuses; tests/server/calibration_api_test.cc walks them over a real
-  // socket, but their bodies are not yet validated against this document.
+  // socket, checks every answer against this document (CheckResponse,
+  // tests/server/openapi_spec.h) and that each of them was called.
   for (const auto& [path, ops] : spec["paths"].items()) {
     if (path.rfind("/calibration", 0) == 0) continue;
     for (const auto& [method, op] : ops.items()) {

@@ -21,6 +21,7 @@ import {
   reviewScene,
   stepReachable,
   WIZARD_STEPS,
+  type BoardSet,
   type CameraCoverage,
   type Chessboard,
   type SiteCamera,
@@ -332,8 +333,10 @@ export class Wizard {
   private async uploadBoards(cam: string, board: Chessboard, images: { name: string; data: string }[], problems: string[]): Promise<void> {
     for (const [i, im] of images.entries()) {
       this.showBoardStatus(`uploading ${i + 1} / ${images.length}: ${im.name}`);
-      const r = await this.api.request("POST", `/calibration/chessboard/${encodeURIComponent(cam)}/images`, { name: im.name, board, data: im.data });
+      const r = await this.api.request<BoardSet>("POST", `/calibration/chessboard/${encodeURIComponent(cam)}/images`, { name: im.name, board, data: im.data });
       if (!r.ok) problems.push(r.error);
+      else if (r.data.images.some((x) => x.name === im.name && !x.found))
+        problems.push(`${im.name}: the ${board.cols} x ${board.rows} board was not found (is the whole board in view, and the corner count right?)`);
     }
     this.boardStatus = `${images.length} uploaded`;
     await this.refresh(false);
