@@ -360,16 +360,27 @@ TEST(PipelineFaults, CameraThatNeverOpensDoesNotStallTheOthers) {
   std::mutex mutex;
   TestPipeline pipeline(std::move(sources), o, RecordingStages(&out, &mutex));
   pipeline.Start();
+  // The 40 ticks end at t0 + 0.4 s; wait for 35 sets (on a loaded machine
+  // that takes longer: the wait is up to 5 s, the backoff bound follows it).
   SleepUntil(t0 + 45 * 10 * kMs);
+  const auto sets = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return out.size();
+  };
+  for (int i = 0; i < 450 && sets() < 35; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const double elapsed_s = static_cast<double>(SteadyNowNs() - (t0 - 20 * kMs)) * 1e-9;
   const PipelineStats stats = pipeline.Stats();
+  const int attempts = open_attempts.load();
   pipeline.Stop();
   EXPECT_GE(out.size(), 35u);
   for (const Fused& f : out) EXPECT_EQ(f.cameras & 0b011, CameraMask{0b011});
   EXPECT_EQ(stats.cameras[2].state, CameraState::kDown);
   EXPECT_NE(stats.cameras[2].last_error.find("no such device"), std::string::npos);
-  // Exponential backoff: 20, 40, 80, 80, ... ms over ~0.47 s: few attempts.
-  EXPECT_GE(open_attempts.load(), 3);
-  EXPECT_LE(open_attempts.load(), 9);
+  // Exponential backoff: 20, 40, 80, 80, ... ms: about 3 + elapsed / 80 ms
+  // attempts (~9 over the usual 0.47 s), never one per frame.
+  EXPECT_GE(attempts, 3);
+  EXPECT_LE(attempts, 4 + static_cast<int>(elapsed_s / 0.08)) << elapsed_s << " s";
 }
 
 // Fusion far slower than the cameras: capture never blocks (cameras keep
