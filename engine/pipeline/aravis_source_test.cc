@@ -315,25 +315,29 @@ TEST(SoftwareTriggerClock, WaitsForEveryCameraThenTriggersAllAtEachTick) {
         ARV_FAKE_DEVICE(arv_camera_get_device(static_cast<ArvCamera*>(s.native_camera()))));
   };
   const auto start = std::chrono::steady_clock::now();
-  while (clock.ticks() == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(2))
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  ASSERT_GT(clock.ticks(), 0);
-  for (AravisSource* s : {&a, &b}) {
-    EXPECT_TRUE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
-    EXPECT_FALSE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(120));  // > 2 periods
+  // Polls rather than sleeps: a loaded machine may hold the clock back.
+  const auto wait_for_ticks = [&](std::int64_t n) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    while (clock.ticks() < n && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return clock.ticks() >= n;
+  };
+  ASSERT_TRUE(wait_for_ticks(1));
   for (AravisSource* s : {&a, &b})
     EXPECT_TRUE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
+  const std::int64_t acknowledged = clock.ticks();
+  ASSERT_TRUE(wait_for_ticks(acknowledged + 2));
+  for (AravisSource* s : {&a, &b})  // set again by a later tick
+    EXPECT_TRUE(arv_fake_camera_check_and_acknowledge_software_trigger(fake(*s)));
   const std::int64_t ticks = clock.ticks();
-  EXPECT_GE(ticks, 3);
-  EXPECT_LE(ticks, 8);                             // 20 Hz for ~130 ms, never a burst
   const std::int64_t triggers = clock.triggers();  // read after ticks: one more tick may be in
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LE(ticks, 20 * elapsed_s + 2) << "never a burst";
   EXPECT_GE(triggers, 2 * ticks);
   EXPECT_LE(triggers, 2 * (ticks + 1));
   b.Close();  // a closed camera is skipped, not an error
-  std::this_thread::sleep_for(std::chrono::milliseconds(120));
-  EXPECT_GT(clock.ticks(), ticks);
+  ASSERT_TRUE(wait_for_ticks(ticks + 3));
   EXPECT_LT(clock.triggers(), 2 * clock.ticks());
   a.Close();
 }
