@@ -1,12 +1,12 @@
 skywatch_library(localization
-  SOURCES localizer.cc frame_candidates.cc
+  SOURCES localizer.cc frame_candidates.cc miss_rate_estimator.cc
   DEPS skywatch::geometry skywatch::camera)
 # Synthetic scenes for tests and benchmarks (not linked into the product).
 skywatch_library(localization_testing
   SOURCES testing/synthetic_scene.cc
   DEPS skywatch::localization)
 skywatch_test(localization_test
-  SOURCES localizer_test.cc frame_candidates_test.cc
+  SOURCES localizer_test.cc frame_candidates_test.cc miss_rate_estimator_test.cc
   DEPS skywatch::localization_testing)
 skywatch_benchmark(localization_benchmark
   SOURCES localizer_benchmark.cc

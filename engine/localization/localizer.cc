@@ -40,6 +40,11 @@ void LocalizerOptions::Check() const {
   if (max_candidates_per_camera < 1) fail("max_candidates_per_camera must be >= 1");
   if (!(prediction_gate_probability > 0 && prediction_gate_probability < 1))
     fail("prediction_gate_probability must be in (0, 1)");
+  try {
+    miss_rate.Check();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("LocalizerOptions.") + e.what());
+  }
 }
 
 namespace {
@@ -189,41 +194,81 @@ struct Localizer::Impl {
     return false;
   }
 
-  // One hypothesis per prediction: in every camera, the candidate whose
-  // bearing is closest (chi-square, 2 dof, in the tangent plane of the
-  // predicted bearing, with the candidate's bearing covariance plus the
-  // prediction's covariance seen from the camera) within the gate.
+  // Camera c's candidate whose bearing is closest to prediction t's
+  // (chi-square, 2 dof, in the tangent plane of the predicted bearing, with
+  // the candidate's bearing covariance plus the prediction's covariance seen
+  // from the camera) within the gate; -1 if none.
+  int NearestInGate(const PredictedTarget& t, std::size_t c) const {
+    const Eigen::Vector3d ray = t.position_in_world - self.world_from_cam_[c].translation;
+    const double range = ray.norm();
+    if (!(range > 0)) return -1;
+    const Eigen::Vector3d u = ray / range;
+    const Eigen::Matrix3d J = (Eigen::Matrix3d::Identity() - u * u.transpose()) / range;
+    const Eigen::Matrix3d predicted_cov = J * t.covariance * J.transpose();
+    Eigen::Matrix<double, 3, 2> E;  // tangent basis at u
+    E.col(0) = u.unitOrthogonal();
+    E.col(1) = u.cross(E.col(0));
+    int best = -1;
+    double best_chi2 = self.prediction_bearing_chi2_;
+    for (int k : by_camera[c]) {
+      const Candidate& cand = candidates[k];
+      if (cand.bearing.dot(u) <= 0) continue;
+      const Eigen::Vector2d d = E.transpose() * (cand.bearing - u);
+      const Eigen::Matrix2d S = E.transpose() * (cand.covariance + predicted_cov) * E;
+      const double chi2 = d.dot(S.ldlt().solve(d));
+      if (chi2 < best_chi2) {
+        best_chi2 = chi2;
+        best = k;
+      }
+    }
+    return best;
+  }
+
+  // nearest[p][c] = NearestInGate(prediction p, camera c).
+  std::vector<std::vector<int>> nearest;
+  void GatePredictions() {
+    nearest.clear();
+    if (!predictions) return;
+    for (const PredictedTarget& t : *predictions) {
+      std::vector<int> row(by_camera.size(), -1);
+      for (std::size_t c = 0; c < by_camera.size(); ++c) row[c] = NearestInGate(t, c);
+      nearest.push_back(std::move(row));
+    }
+  }
+
+  // Miss-rate evidence: for every prediction that some camera detected (a
+  // candidate in its gate; a track whose target is gone is no evidence),
+  // each camera that sees the predicted position scores a hit if it has a
+  // candidate in the gate, else a miss.
+  void ObserveMisses(MissRateEstimator* estimator) const {
+    if (!predictions) return;
+    std::vector<int> seeing;
+    for (std::size_t p = 0; p < predictions->size(); ++p) {
+      const Eigen::Vector3d& x = (*predictions)[p].position_in_world;
+      seeing.clear();
+      bool detected = false;
+      for (std::size_t c = 0; c < by_camera.size(); ++c) {
+        const Rigid3d& pose = self.world_from_cam_[c];
+        if (!self.rig_.cameras[c].camera.Sees(pose.rotation.transpose() * (x - pose.translation)))
+          continue;
+        seeing.push_back(static_cast<int>(c));
+        detected = detected || nearest[p][c] >= 0;
+      }
+      if (!detected) continue;
+      for (int c : seeing) estimator->Observe(c, nearest[p][c] >= 0);
+    }
+  }
+
+  // One hypothesis per prediction: in every camera, the nearest candidate in
+  // the gate (GatePredictions).
   std::vector<Hypothesis> PredictedHypotheses() const {
     std::vector<Hypothesis> out;
     if (!predictions) return out;
     std::set<std::vector<int>> seen;
-    for (const PredictedTarget& t : *predictions) {
+    for (std::size_t p = 0; p < predictions->size(); ++p) {
       std::vector<int> members;
-      for (std::size_t c = 0; c < by_camera.size(); ++c) {
-        const Eigen::Vector3d ray = t.position_in_world - self.world_from_cam_[c].translation;
-        const double range = ray.norm();
-        if (!(range > 0)) continue;
-        const Eigen::Vector3d u = ray / range;
-        const Eigen::Matrix3d J = (Eigen::Matrix3d::Identity() - u * u.transpose()) / range;
-        const Eigen::Matrix3d predicted_cov = J * t.covariance * J.transpose();
-        Eigen::Matrix<double, 3, 2> E;  // tangent basis at u
-        E.col(0) = u.unitOrthogonal();
-        E.col(1) = u.cross(E.col(0));
-        int best = -1;
-        double best_chi2 = self.prediction_bearing_chi2_;
-        for (int k : by_camera[c]) {
-          const Candidate& cand = candidates[k];
-          if (cand.bearing.dot(u) <= 0) continue;
-          const Eigen::Vector2d d = E.transpose() * (cand.bearing - u);
-          const Eigen::Matrix2d S = E.transpose() * (cand.covariance + predicted_cov) * E;
-          const double chi2 = d.dot(S.ldlt().solve(d));
-          if (chi2 < best_chi2) {
-            best_chi2 = chi2;
-            best = k;
-          }
-        }
-        if (best >= 0) members.push_back(best);
-      }
+      for (std::size_t c = 0; c < by_camera.size(); ++c)
+        if (nearest[p][c] >= 0) members.push_back(nearest[p][c]);
       // (Evaluate drops an inconsistent view while >= 3 remain.)
       if (members.size() < 2 || !seen.insert(members).second) continue;
       if (auto h = Evaluate(members); h && h->predicted) out.push_back(std::move(*h));
@@ -307,7 +352,8 @@ struct Localizer::Impl {
       const Rigid3d& pose = self.world_from_cam_[c];
       const Eigen::Vector3d ray =
           pose.rotation.transpose() * (h.point.position_in_world - pose.translation);
-      if (self.rig_.cameras[c].camera.Sees(ray)) likelihood *= o.miss_probability;
+      if (self.rig_.cameras[c].camera.Sees(ray))
+        likelihood *= self.miss_rate_.MissProbability(static_cast<int>(c));
     }
     return likelihood >= o.min_two_view_miss_likelihood;
   }
@@ -380,6 +426,8 @@ Localizer::Localizer(const Rig& rig, const LocalizerOptions& options)
     point_gate_chi2_[n] = ChiSquareQuantile(options_.point_gate_probability, 2 * n - 3);
   prediction_bearing_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 2);
   prediction_point_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 3);
+  miss_rate_ = MissRateEstimator(static_cast<int>(rig_.cameras.size()), options_.miss_probability,
+                                 options_.miss_rate);
 }
 
 std::vector<LocalizedPoint> Localizer::Localize(const FrameCandidates& input) const {
@@ -396,6 +444,7 @@ std::vector<LocalizedPoint> Localizer::Localize(
   if (!predictions.empty()) impl.predictions = &predictions;
   impl.Unproject(input);
   impl.BuildEdges();
+  impl.GatePredictions();
   std::vector<Hypothesis> accepted;
   std::vector<Hypothesis> pool = impl.MultiViewHypotheses();
   std::vector<Hypothesis> two_view_seeds;
@@ -404,6 +453,7 @@ std::vector<LocalizedPoint> Localizer::Localize(
   impl.SelectMultiView(std::move(pool), &accepted);
   impl.SelectPredictedTwoView(std::move(two_view_seeds), &accepted);
   impl.SelectTwoView(&accepted);
+  if (options_.estimate_miss_probability) impl.ObserveMisses(&miss_rate_);
 
   std::vector<LocalizedPoint> points;
   points.reserve(accepted.size());

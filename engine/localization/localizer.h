@@ -18,6 +18,7 @@
 
 #include "engine/camera/rig.h"
 #include "engine/localization/localized_point.h"
+#include "engine/localization/miss_rate_estimator.h"
 #include "engine/localization/predicted_target.h"
 
 namespace skywatch {
@@ -52,6 +53,13 @@ struct LocalizerOptions {
   // Set min_two_view_miss_likelihood = 0 to disable.
   double miss_probability = 0.1;
   double min_two_view_miss_likelihood = 0.02;
+  // Per-camera miss probability estimated online (docs/localization.md):
+  // each Localize with predictions counts, for every prediction inside a
+  // camera's view, whether that camera had a candidate in its gate, and the
+  // negative-evidence test then uses the camera's estimate; miss_probability
+  // is the prior. false: miss_probability is used as given.
+  bool estimate_miss_probability = true;
+  MissRateOptions miss_rate;
   // More candidates than this in one camera: the extra ones (last in the
   // input) are ignored, which bounds the work per frame.
   int max_candidates_per_camera = 64;
@@ -82,10 +90,16 @@ class Localizer {
   // frame's time) seed one hypothesis each from the candidates in their
   // angular gates, and hypotheses consistent with a prediction are selected
   // before the others (docs/tracking.md). No predictions: same as above.
+  // With estimate_miss_probability, the predictions also update the
+  // per-camera miss estimate used from the next frame set on.
   std::vector<LocalizedPoint> Localize(const FrameCandidates& candidates,
                                        const std::vector<PredictedTarget>& predictions) const;
 
   const LocalizerOptions& options() const { return options_; }
+  // The miss probability per camera (rig order) the negative-evidence test
+  // uses now: the online estimate, or miss_probability before any
+  // observation (or when estimate_miss_probability is false).
+  std::vector<double> MissProbabilities() const { return miss_rate_.MissProbabilities(); }
 
  private:
   struct Impl;
@@ -96,6 +110,9 @@ class Localizer {
   std::vector<double> point_gate_chi2_;   // by number of views
   double prediction_bearing_chi2_ = 0.0;  // 2 dof
   double prediction_point_chi2_ = 0.0;    // 3 dof
+  // Updated by Localize with predictions: the only state kept across frame
+  // sets (so a Localizer, like a Tracker, serves one stream on one thread).
+  mutable MissRateEstimator miss_rate_;
 };
 
 }  // namespace skywatch
