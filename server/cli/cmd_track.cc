@@ -211,7 +211,8 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_option("--max-range", o->max_range_m,
                   "Largest distance of a point from its nearest camera, metres (default: none)");
   cmd->add_option("--miss-probability", o->miss_probability,
-                  "Probability that a camera misses a visible target (default 0.1)");
+                  "Prior probability that a camera misses a visible target; each camera's "
+                  "rate is then estimated online from the tracks (default 0.1)");
   cmd->callback([run, o] {
     *run = [o] {
       if (!o->observations.empty() && !o->videos.empty())
