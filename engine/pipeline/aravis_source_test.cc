@@ -342,6 +342,86 @@ TEST(SoftwareTriggerClock, WaitsForEveryCameraThenTriggersAllAtEachTick) {
   a.Close();
 }
 
+// Opens `inner` only after a delay: a camera that starts acquiring later
+// than the others, so its frame ids count from a later start.
+class DelayedOpen : public FrameSource {
+ public:
+  DelayedOpen(std::unique_ptr<FrameSource> inner, std::chrono::milliseconds delay)
+      : inner_(std::move(inner)), delay_(delay) {}
+  void Open() override {
+    std::this_thread::sleep_for(delay_);
+    inner_->Open();
+    SetOpen(true);
+  }
+  GrabResult Grab(std::chrono::milliseconds timeout) override {
+    GrabResult r = inner_->Grab(timeout);
+    if (r.status == GrabStatus::kFrame) CountFrame();
+    return r;
+  }
+  void Close() override {
+    inner_->Close();
+    SetOpen(false);
+  }
+  std::string Describe() const override { return inner_->Describe(); }
+
+ private:
+  std::unique_ptr<FrameSource> inner_;
+  std::chrono::milliseconds delay_;
+};
+
+// Two fakes at the same frame rate fill their frames at the same instants
+// (each sleeps to the next multiple of its period on the monotonic clock),
+// as cameras on one trigger line do, but each counts its ids from its own
+// start: camera 1 starts ~300 ms (7 frames) later. Frame-id sets with
+// align_frame_ids put the frames of one instant together all the same.
+TEST(AravisSource, FrameIdSetsAlignCamerasThatStartedLater) {
+  AravisOptions o = FakeOptions();
+  o.width = 64;
+  o.height = 48;
+  o.frame_rate_hz = 25;
+  o.host_timestamps = true;
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  sources.push_back(std::make_unique<AravisSource>(o));
+  sources.push_back(std::make_unique<DelayedOpen>(std::make_unique<AravisSource>(o),
+                                                  std::chrono::milliseconds(300)));
+  AcquisitionOptions a;
+  a.sync.mode = SyncMode::kFrameId;
+  a.sync.frame_id_wrap = 65536;
+  a.sync.frame_id_skips_zero = true;
+  a.sync.align_frame_ids = true;
+  a.sync.align_window = 15'000'000;  // < half the 40 ms period
+  a.set_queue_capacity = 64;
+  Acquisition acquisition(std::move(sources), a);
+  acquisition.Start();
+  std::vector<FrameSet> sets;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(1800);
+  while (std::chrono::steady_clock::now() < end) {
+    if (auto s = acquisition.output().PopFor(std::chrono::milliseconds(100)))
+      sets.push_back(std::move(*s));
+  }
+  acquisition.Stop();
+  int with_both = 0, after_join = 0, together = 0;
+  std::optional<std::int64_t> offset;
+  bool joined = false;
+  for (const FrameSet& s : sets) {
+    joined = joined || s.Has(1);
+    if (!joined) continue;
+    ++after_join;
+    if (!(s.Has(0) && s.Has(1))) continue;
+    ++with_both;
+    const std::int64_t d = s.frames[0]->frame_id - s.frames[1]->frame_id;
+    if (!offset) offset = d;
+    EXPECT_EQ(d, *offset) << "one instant, one id offset";
+    // Host reception times of one instant: apart by scheduling only.
+    together += std::llabs(s.frames[0]->time - s.frames[1]->time) < 20'000'000;
+  }
+  ASSERT_TRUE(offset.has_value()) << sets.size() << " sets, none with both cameras";
+  EXPECT_GE(*offset, 4) << "camera 1 counts from its own, later start";
+  EXPECT_GE(with_both, 20);
+  EXPECT_GE(with_both, after_join * 9 / 10) << with_both << " of " << after_join;
+  EXPECT_GE(together, with_both * 9 / 10) << together << " of " << with_both;
+}
+
 TEST(AravisSource, OptionsAreChecked) {
   AravisOptions o;
   EXPECT_THROW(o.Check(), std::invalid_argument);  // no device
