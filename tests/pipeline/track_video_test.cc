@@ -7,10 +7,14 @@
 // its output. The detector runs with the per-pixel adaptive radius
 // (`--adaptive-radius`, docs/detection.md: recall 0.70-0.77 per camera here,
 // 0.17-0.32 without). The acceptance (MOTA >= 0.90) is DISABLED_:
-// MOTA is 0.743 (77 misses of 300: 3-7 start-up frames per UAV - background
-// model start, per-camera persistence, 3D confirmation - the diffuse uav2
-// after frame 45 and uav4 over moving cloud edges after frame 32; miss budget
-// in docs/detection.md). What the pipeline itself guarantees - every frame
+// MOTA is 0.79 (63 misses of 300; 0.743 and 77 misses with the fixed miss
+// probability 0.1 before association estimated each camera's miss rate
+// online, docs/localization.md - on this 4 s clip the estimates only climb
+// from the prior 0.1 to 0.17-0.20 by the last frame; remaining misses: 3-7
+// start-up frames per UAV - background model start, per-camera persistence,
+// 3D confirmation - the diffuse uav2 after frame 45 and uav4 over moving
+// cloud edges after frame 32; miss budget in docs/detection.md). What the
+// pipeline itself guarantees - every frame
 // set processed, tracks where UAVs are, no false tracks or identity
 // confusion, a MOTA floor - is asserted now.
 #include <gtest/gtest.h>
@@ -69,9 +73,10 @@ TEST_F(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
   const auto mot = Mot();
   ASSERT_GT(mot.num_hypotheses, 0);
   // The adaptive radius finds the faint drones the fixed R=20 misses: MOTA
-  // 0.18 -> 0.74 on this 4 s swarm (seed 1); a floor against regressions
-  // until the acceptance above (0.90) is met.
-  EXPECT_GE(mot.mota, 0.70);
+  // 0.18 -> 0.74 on this 4 s swarm (seed 1); the per-camera miss-rate
+  // estimate keeps two-view points: 0.74 -> 0.79. A floor against
+  // regressions until the acceptance above (0.90) is met.
+  EXPECT_GE(mot.mota, 0.77);
   // What is reported is real: few false tracks, close to the truth, no
   // identity switch.
   EXPECT_LE(mot.false_positives, mot.num_hypotheses / 10);
