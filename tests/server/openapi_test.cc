@@ -36,17 +36,18 @@ TEST(OpenApi, EveryRouteIsDocumentedAndEveryDocumentedRouteExists) {
   const json spec = LoadSpec();
   TestServer s;
   std::set<std::string> server_ops, doc_ops;
-  for (const auto& r : s.server->api().Routes()) server_ops.insert(r.method + " " + r.path);
+  const std::vector<RouteInfo> routes = s.server->api().Routes();  // a copy: one vector
+  for (const auto& r : routes) server_ops.insert(r.method + " " + r.path);
   for (const auto& [path, ops] : spec["paths"].items()) {
     for (const auto& [method, op] : ops.items()) {
       std::string upper = method;
       for (auto& c : upper) c = static_cast<char>(std::toupper(c));
       doc_ops.insert(upper + " " + path);
       const bool open = op.contains("security") && op["security"].empty();
-      const auto route =
-          std::find_if(s.server->api().Routes().begin(), s.server->api().Routes().end(),
-                       [&](const RouteInfo& r) { return r.method == upper && r.path == path; });
-      if (route != s.server->api().Routes().end()) {
+      const auto route = std::find_if(routes.begin(), routes.end(), [&](const RouteInfo& r) {
+        return r.method == upper && r.path == path;
+      });
+      if (route != routes.end()) {
         EXPECT_EQ(open, route->min_role == Role::kNone) << upper << " " << path;
       }
     }
@@ -275,6 +276,10 @@ TEST(OpenApi, StreamMessagesMatchTheDocument) {
   const Validator validator(spec);
   TestServer s;
   WsClient ws(s.port(), "/api/v1/stream", s.viewer);
+  // Publish only once the hub has joined this client (its snapshot holds a
+  // health message): candidates are not in the snapshot, and published
+  // before the join they were never seen (2 of 9 runs).
+  ASSERT_TRUE(ws.ReadType("health", std::chrono::seconds(3)));
   s.bus.Publish(MakeTracks(3, 2));
   events::Alert alert;
   alert.kind = "loiter";

@@ -90,22 +90,35 @@ WsClient::WsClient(unsigned short port, const std::string& target, const std::st
 }
 
 std::optional<std::string> WsClient::Read(std::chrono::milliseconds timeout) {
-  std::optional<std::string> result;
-  bool done = false;
+  // The handler may outlive this call (a read that ignores the cancel), so
+  // it owns what it writes to.
+  struct Outcome {
+    bool done = false;
+    std::optional<std::string> text;
+  };
+  auto outcome = std::make_shared<Outcome>();
   buffer_.clear();
-  ws_.async_read(buffer_, [&](beast::error_code ec, std::size_t) {
-    done = true;
-    if (!ec) result = beast::buffers_to_string(buffer_.data());
+  ws_.async_read(buffer_, [outcome, this](beast::error_code ec, std::size_t) {
+    outcome->done = true;
+    if (!ec) outcome->text = beast::buffers_to_string(buffer_.data());
   });
   ioc_.restart();
   ioc_.run_for(timeout);
-  if (!done) {
-    // Timed out: cancel the read and let its handler run.
+  if (!outcome->done) {
+    // Timed out: cancel the read and let its handler run, for at most a
+    // second (an unbounded run() here once hung a test for 600 s); then
+    // close the socket: this client is done.
     beast::get_lowest_layer(ws_).cancel();
     ioc_.restart();
-    ioc_.run();
+    ioc_.run_for(std::chrono::seconds(1));
+    if (!outcome->done) {
+      beast::error_code ignored;
+      beast::get_lowest_layer(ws_).socket().close(ignored);
+      ioc_.restart();
+      ioc_.run_for(std::chrono::seconds(1));
+    }
   }
-  return result;
+  return outcome->text;
 }
 
 std::optional<nlohmann::json> WsClient::ReadJson(std::chrono::milliseconds timeout) {

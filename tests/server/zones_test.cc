@@ -146,6 +146,11 @@ TEST(Zones, ACrossingTrackRaisesStoredStreamedAcknowledgeableAlerts) {
   HttpClient client(s.port());
   ASSERT_EQ(client.Request(verb::post, "/api/v1/zones", s.admin, kTower).status, 201);
   WsClient ws(s.port(), "/api/v1/stream", s.viewer);
+  // Publish once the hub has joined this client (the snapshot's health):
+  // an alert stored while the client joins comes both in the snapshot and
+  // live (clients key alerts by id; docs/server.md), which this count would
+  // take for two.
+  ASSERT_TRUE(ws.ReadType("health", std::chrono::seconds(3)));
   PublishCrossing(s.bus, 0, 120);
 
   // The stream: predicted entry (frame 15), entry (frame 40), loiter (frame 70).
