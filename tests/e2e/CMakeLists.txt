@@ -40,32 +40,25 @@ add_test(NAME console_bundle
 set_tests_properties(console_typecheck PROPERTIES TIMEOUT 300)
 set_tests_properties(console_bundle PROPERTIES TIMEOUT 300 FIXTURES_SETUP console_dist)
 
-# The browser test: serial, so the 15 s "tracks shown" bound is not measured
-# against a machine busy with the other tests.
-add_test(NAME console_e2e
-         COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/console_e2e.mjs
-                 --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
-                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts
-         WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
-set_tests_properties(console_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
-                     FIXTURES_REQUIRED console_dist)
+# A browser test: node SCRIPT against the built skywatch and console, its
+# screenshots under test-artifacts/ARTIFACTS; serial, so its time bounds
+# (e.g. "tracks shown within 15 s") are not measured against a machine busy
+# with the other tests.
+function(skywatch_e2e_test name artifacts timeout)
+  add_test(NAME ${name}
+           COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.mjs
+                   --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
+                   --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/${artifacts}
+           WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} RUN_SERIAL TRUE
+                       FIXTURES_REQUIRED console_dist)
+endfunction()
 
+# The console: login, tracks, camera images, alerts, playback.
+skywatch_e2e_test(console_e2e "" 300)
 # The recovery panel in the browser on the demo site's cooperative drone:
 # arm, start, approach, abort -> hover (docs/console.md "Recovery").
-add_test(NAME recovery_e2e
-         COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/recovery_e2e.mjs
-                 --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
-                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/recovery
-         WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
-set_tests_properties(recovery_e2e PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
-                     FIXTURES_REQUIRED console_dist)
-
+skywatch_e2e_test(recovery_e2e recovery 300)
 # The calibration wizard walked in the browser on the demo site's simulated
 # flight (rendered and searched for spots by the server: ~10 s of CPU).
-add_test(NAME wizard_e2e
-         COMMAND ${SKYWATCH_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/wizard_e2e.mjs
-                 --skywatch $<TARGET_FILE:skywatch> --web ${web_dist}
-                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/wizard
-         WORKING_DIRECTORY ${SKYWATCH_SOURCE_ROOT})
-set_tests_properties(wizard_e2e PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
-                     FIXTURES_REQUIRED console_dist)
+skywatch_e2e_test(wizard_e2e wizard 400)

@@ -21,7 +21,7 @@ import os from "node:os";
 import path from "node:path";
 import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
 
-const { check, finish } = makeChecks();
+const { check, run } = makeChecks();
 
 function parseArgs(argv) {
   return parseE2eArgs(argv, import.meta.url, {
@@ -256,9 +256,4 @@ async function main() {
   }
 }
 
-try {
-  await main();
-} catch (e) {
-  check("test ran", false, e instanceof Error ? e.message : String(e));
-}
-finish();
+await run(main);

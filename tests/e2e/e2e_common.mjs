@@ -112,20 +112,34 @@ export function parseE2eArgs(argv, script, { defaults = {}, flags = {}, needsSky
   return o;
 }
 
-// One line per check ("PASS name — detail"); finish() prints the totals and
-// exits 0 only if every check passed.
+// One line per check ("PASS [12.3 s] name — detail", the time since the
+// start); failures() counts the failed ones so far; finish() prints the
+// totals and exits 0 only if every check passed; run(main) runs the test
+// (an exception is one failed check, "test ran") and then finishes.
 export function makeChecks() {
   const results = [];
-  return {
+  const t0 = Date.now();
+  const checks = {
     check(name, ok, detail = "") {
       results.push({ name, ok });
-      console.log(`${ok ? "PASS" : "FAIL"} ${name}${detail ? ` — ${detail}` : ""}`);
+      const at = ((Date.now() - t0) / 1000).toFixed(1);
+      console.log(`${ok ? "PASS" : "FAIL"} [${at} s] ${name}${detail ? ` — ${detail}` : ""}`);
       return ok;
     },
+    failures: () => results.filter((r) => !r.ok).length,
     finish() {
-      const failed = results.filter((r) => !r.ok).length;
+      const failed = checks.failures();
       console.log(`${results.length - failed} passed, ${failed} failed`);
       process.exit(failed === 0 ? 0 : 1);
     },
+    async run(main) {
+      try {
+        await main();
+      } catch (e) {
+        checks.check("test ran", false, e instanceof Error ? e.message : String(e));
+      }
+      checks.finish();
+    },
   };
+  return checks;
 }

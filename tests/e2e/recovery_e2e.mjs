@@ -21,7 +21,7 @@ import os from "node:os";
 import path from "node:path";
 import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
 
-const { check, finish } = makeChecks();
+const { check, run } = makeChecks();
 
 async function api(server, token, method, route, body) {
   const r = await fetch(`${server.url}/api/v1${route}`, {
@@ -176,9 +176,4 @@ async function main() {
   }
 }
 
-try {
-  await main();
-} catch (e) {
-  check("test ran", false, e instanceof Error ? e.message : String(e));
-}
-finish();
+await run(main);

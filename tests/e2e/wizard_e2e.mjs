@@ -18,29 +18,9 @@ import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, repo, startSkywatch } from "./e2e_common.mjs";
+import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
 
-function parseArgs(argv) {
-  const o = { skywatch: process.env.SKYWATCH_BIN ?? "", web: path.join(repo, "web/dist"), artifacts: path.join(repo, "build/test-artifacts/e2e") };
-  for (let i = 0; i < argv.length; ++i) {
-    const a = argv[i];
-    if (a === "--skywatch") o.skywatch = argv[++i];
-    else if (a === "--web") o.web = path.resolve(argv[++i]);
-    else if (a === "--artifacts") o.artifacts = path.resolve(argv[++i]);
-    else throw new Error(`unknown argument ${a}`);
-  }
-  if (!o.skywatch) throw new Error("give --skywatch PATH (or SKYWATCH_BIN)");
-  return o;
-}
-
-const results = [];
-const t0 = Date.now();
-function check(name, ok, detail = "") {
-  results.push({ name, ok });
-  const at = ((Date.now() - t0) / 1000).toFixed(1);
-  console.log(`${ok ? "PASS" : "FAIL"} [${at} s] ${name}${detail ? ` — ${detail}` : ""}`);
-  return ok;
-}
+const { check, failures, run } = makeChecks();
 
 // The simulator's truth for the demo flight: same preset, same shortening
 // as server/demo_calibration.h.
@@ -77,7 +57,7 @@ function rigErrors(got, truth) {
 }
 
 async function main() {
-  const o = parseArgs(process.argv.slice(2));
+  const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
   fs.mkdirSync(o.artifacts, { recursive: true });
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-wizard-e2e-"));
   const truth = truthRig(o.skywatch, tmp);
@@ -248,13 +228,7 @@ async function main() {
     await context.close();
     await server.close();
   }
-  const failed = results.filter((r) => !r.ok).length;
-  console.log(`${results.length - failed} passed, ${failed} failed`);
-  if (failed === 0) fs.rmSync(tmp, { recursive: true, force: true });
-  process.exit(failed === 0 ? 0 : 1);
+  if (!o.keep && failures() === 0) fs.rmSync(tmp, { recursive: true, force: true });
 }
 
-main().catch((e) => {
-  console.error(e);
-  process.exit(1);
-});
+await run(main);
