@@ -5,7 +5,7 @@
 # engine only through engine/events (typed events) and persists through db/.
 find_package(Boost 1.74 REQUIRED)
 skywatch_library(server
-  SOURCES api.cc auth.cc camera_image_api.cc demo_engine.cc demo_recovery.cc event_json.cc http_server.cc hub.cc
+  SOURCES api.cc auth.cc camera_image_api.cc demo_engine.cc demo_recovery.cc event_json.cc health_publisher.cc http_server.cc hub.cc
           recovery_api.cc serve.cc site_config.cc site_engine.cc static_files.cc zone_json.cc
   DEPS skywatch::alerts skywatch::guidance skywatch::display skywatch::surveillance skywatch::sim skywatch::tracking skywatch::localization skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 

@@ -6,14 +6,9 @@
 // noise and misses, clutter, a bird), which keeps the demo at a few percent
 // of a core; synchronisation, association, localisation, tracking and the
 // statistics are the production code. TrackUpdate is published every frame
-// set (sink thread), HealthUpdate every second from the pipeline's stats.
+// set (sink thread), HealthUpdate at once and then every second from the
+// pipeline's stats (server/health_publisher.h).
 #include "server/demo_engine.h"
-
-#include <chrono>
-#include <condition_variable>
-#include <iostream>
-#include <mutex>
-#include <thread>
 
 #include "engine/display/candidate_views.h"
 #include "engine/display/simulated_images.h"
@@ -22,6 +17,7 @@
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/presets.h"
 #include "server/demo_recovery.h"
+#include "server/health_publisher.h"
 
 namespace skywatch::server {
 namespace {
@@ -48,32 +44,17 @@ class DemoEngine : public RunningEngine {
     // The console's camera images: the scenario rendered small, 2 Hz.
     images_ = std::make_unique<display::SimulatedImageFeed>(bus_, scenario, 1,
                                                             [this] { return last_t_.load(); });
-    health_thread_ = std::thread([this] { HealthLoop(); });
+    health_ = std::make_unique<HealthPublisher>(
+        bus_, [this] { return pipeline_->Health(last_t_.load()); }, "demo engine health");
   }
   ~DemoEngine() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    health_thread_.join();
+    health_.reset();
     images_.reset();
     pipeline_->Stop();
   }
   guidance::RecoveryController* recovery() override { return &recovery_->controller(); }
 
  private:
-  void HealthLoop() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!cv_.wait_for(lock, std::chrono::seconds(1), [this] { return stop_; })) {
-      try {
-        bus_.Publish(pipeline_->Health(last_t_.load()));
-      } catch (const std::exception& e) {
-        std::cerr << "skywatch serve: demo engine health: " << e.what() << "\n";
-      }
-    }
-  }
-
   events::EventBus& bus_;
   SimulatedObservations simulated_;
   std::unique_ptr<DemoRecovery> recovery_;  // the cooperative drone, seen by simulated_
@@ -81,10 +62,7 @@ class DemoEngine : public RunningEngine {
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::unique_ptr<display::SimulatedImageFeed> images_;
   std::atomic<double> last_t_{0};
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-  std::thread health_thread_;
+  std::unique_ptr<HealthPublisher> health_;
 };
 
 }  // namespace

@@ -1,13 +1,9 @@
 #include "server/site_engine.h"
 
 #include <algorithm>
-#include <chrono>
-#include <condition_variable>
 #include <filesystem>
 #include <iostream>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -22,6 +18,7 @@
 #include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/pipeline/trigger_clock.h"
+#include "server/health_publisher.h"
 
 namespace skywatch::server {
 namespace {
@@ -189,15 +186,11 @@ class SiteEngine : public RunningEngine {
     // and outlives the clock).
     if (site.source == SiteSource::kAravis && site.aravis.trigger == TriggerMode::kSoftware)
       trigger_ = std::make_unique<SoftwareTriggerClock>(cameras, site.fps);
-    health_thread_ = std::thread([this] { HealthLoop(); });
+    health_ = std::make_unique<HealthPublisher>(
+        bus_, [this] { return pipeline_->Health(publisher_.last_t()); }, "site engine health");
   }
   ~SiteEngine() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    health_thread_.join();
+    health_.reset();
     trigger_.reset();
     pipeline_->Stop();
   }
@@ -221,19 +214,6 @@ class SiteEngine : public RunningEngine {
     };
   }
 
-  // Health at once (a short offline replay can end within the first
-  // second), then every second.
-  void HealthLoop() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    do {
-      try {
-        bus_.Publish(pipeline_->Health(publisher_.last_t()));
-      } catch (const std::exception& e) {
-        std::cerr << "skywatch serve: site engine health: " << e.what() << "\n";
-      }
-    } while (!cv_.wait_for(lock, std::chrono::seconds(1), [this] { return stop_; }));
-  }
-
   events::EventBus& bus_;
   Rig rig_;
   display::CameraImageOptions image_options_;
@@ -241,10 +221,7 @@ class SiteEngine : public RunningEngine {
   display::ResultPublisher publisher_;
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::unique_ptr<SoftwareTriggerClock> trigger_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-  std::thread health_thread_;
+  std::unique_ptr<HealthPublisher> health_;
 };
 
 }  // namespace
