@@ -2,12 +2,10 @@
 // Publishes a running engine's HealthUpdate on the bus at once (a short
 // offline replay can end within the first second), then every second, from
 // its own thread, until destroyed. Shared by the demo and the site engines.
-#include <condition_variable>
 #include <functional>
-#include <mutex>
 #include <string>
-#include <thread>
 
+#include "engine/core/stoppable_thread.h"
 #include "engine/events/events.h"
 
 namespace skywatch::server {
@@ -18,20 +16,14 @@ class HealthPublisher {
   // logged as "skywatch serve: <what>: ..." and the loop goes on.
   HealthPublisher(events::EventBus& bus, std::function<events::HealthUpdate()> health,
                   std::string what);
-  ~HealthPublisher();
-  HealthPublisher(const HealthPublisher&) = delete;
-  HealthPublisher& operator=(const HealthPublisher&) = delete;
 
  private:
-  void Run();
+  void Run(const StopSignal& stop);
 
   events::EventBus& bus_;
   std::function<events::HealthUpdate()> health_;
   std::string what_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-  std::thread thread_;
+  StoppableThread thread_;  // last: stops before the members it uses go
 };
 
 }  // namespace skywatch::server

@@ -28,26 +28,15 @@ SimulatedImageFeed::SimulatedImageFeed(events::EventBus& bus, const sim::Scenari
     source_sizes_.emplace_back(cam.camera.width(), cam.camera.height());
   }
   if (options_.rate_hz <= 0) return;
-  thread_ = std::thread([this, display = DisplayScenario(scenario, options_.max_side),
-                         seed]() mutable { Run(std::move(display), seed); });
+  thread_.Start([this, display = DisplayScenario(scenario, options_.max_side),
+                 seed](const StopSignal& stop) mutable { Run(std::move(display), seed, stop); });
 }
 
-SimulatedImageFeed::~SimulatedImageFeed() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-  }
-  cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
-
-void SimulatedImageFeed::Run(sim::Scenario scenario, std::uint64_t seed) {
+void SimulatedImageFeed::Run(sim::Scenario scenario, std::uint64_t seed, const StopSignal& stop) {
   const double frame_rate = scenario.frame_rate;
   sim::Simulator simulator(std::move(scenario), seed);
   const auto period = std::chrono::duration<double>(1.0 / options_.rate_hz);
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (!cv_.wait_for(lock, period, [this] { return stop_; })) {
-    lock.unlock();
+  while (!stop.WaitFor(period)) {
     try {
       const auto k = static_cast<FrameIndex>(std::floor(current_t_() * frame_rate + 1e-6));
       if (k >= simulator.next_frame()) {
@@ -63,7 +52,6 @@ void SimulatedImageFeed::Run(sim::Scenario scenario, std::uint64_t seed) {
     } catch (const std::exception& e) {
       std::cerr << "skywatch: demo camera images: " << e.what() << "\n";
     }
-    lock.lock();
   }
 }
 

@@ -5,12 +5,10 @@
 // (ScaledCamera), on a thread of their own at CameraImageOptions::rate_hz,
 // each time at the frame the pipeline has reached. At 256 px this costs a
 // small fraction of rendering the full frames (docs/server.md).
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <mutex>
-#include <thread>
 
+#include "engine/core/stoppable_thread.h"
 #include "engine/display/camera_images.h"
 #include "engine/events/events.h"
 #include "engine/sim/scenario.h"
@@ -26,22 +24,17 @@ class SimulatedImageFeed {
   // published; each tick renders the simulator's frame at that time.
   SimulatedImageFeed(events::EventBus& bus, const sim::Scenario& scenario, std::uint64_t seed,
                      std::function<double()> current_t, CameraImageOptions options = {});
-  ~SimulatedImageFeed();  // stops and joins the thread
-  SimulatedImageFeed(const SimulatedImageFeed&) = delete;
-  SimulatedImageFeed& operator=(const SimulatedImageFeed&) = delete;
+  // The destructor stops and joins the thread.
 
  private:
-  void Run(sim::Scenario scenario, std::uint64_t seed);
+  void Run(sim::Scenario scenario, std::uint64_t seed, const StopSignal& stop);
 
   events::EventBus& bus_;
   std::function<double()> current_t_;
   CameraImageOptions options_;
   std::vector<CameraId> camera_ids_;
   std::vector<std::pair<int, int>> source_sizes_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-  std::thread thread_;
+  StoppableThread thread_;  // not started at rate 0; last: stops first
 };
 
 }  // namespace skywatch::display

@@ -11,21 +11,11 @@ SoftwareTriggerClock::SoftwareTriggerClock(std::vector<AravisSource*> cameras, d
   if (!(rate_hz > 0 && rate_hz <= 10000))
     throw std::invalid_argument("SoftwareTriggerClock: rate_hz must be in (0, 10000]");
   period_ = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate_hz));
-  thread_ = std::thread([this] { Run(); });
+  thread_.Start([this](const StopSignal& stop) { Run(stop); });
 }
 
-SoftwareTriggerClock::~SoftwareTriggerClock() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-  }
-  cv_.notify_all();
-  thread_.join();
-}
-
-void SoftwareTriggerClock::Run() {
+void SoftwareTriggerClock::Run(const StopSignal& stop) {
   using Clock = std::chrono::steady_clock;
-  std::unique_lock<std::mutex> lock(mutex_);
   const auto all_open = [this] {
     for (const AravisSource* c : cameras_) {
       if (!c->Health().open) return false;
@@ -33,14 +23,14 @@ void SoftwareTriggerClock::Run() {
     return true;
   };
   const auto arm_end = Clock::now() + arm_timeout_;
-  while (!stop_ && !all_open() && Clock::now() < arm_end) {
-    cv_.wait_for(lock, std::chrono::milliseconds(10));
+  while (!all_open() && Clock::now() < arm_end) {
+    if (stop.WaitFor(std::chrono::milliseconds(10))) return;
   }
   // Ticks on a fixed grid from the epoch: a late wake-up neither shifts the
   // following ticks nor bursts to catch up (the ticks it missed are gone).
   const auto epoch = Clock::now();
-  for (std::int64_t k = 0; !stop_;) {
-    if (cv_.wait_until(lock, epoch + k * period_, [this] { return stop_; })) break;
+  for (std::int64_t k = 0;;) {
+    if (stop.WaitUntil(epoch + k * period_)) break;
     for (AravisSource* c : cameras_) {
       if (!c->Health().open) continue;
       try {

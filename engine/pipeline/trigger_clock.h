@@ -9,12 +9,10 @@
 // from its own start (docs/pipeline.md, "Trigger").
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
-#include <thread>
 #include <vector>
 
+#include "engine/core/stoppable_thread.h"
 #include "engine/pipeline/aravis_source.h"
 
 namespace skywatch {
@@ -23,25 +21,20 @@ class SoftwareTriggerClock {
  public:
   SoftwareTriggerClock(std::vector<AravisSource*> cameras, double rate_hz,
                        std::chrono::milliseconds arm_timeout = std::chrono::seconds(2));
-  ~SoftwareTriggerClock();  // stops the clock
-  SoftwareTriggerClock(const SoftwareTriggerClock&) = delete;
-  SoftwareTriggerClock& operator=(const SoftwareTriggerClock&) = delete;
+  // The destructor stops the clock.
 
   std::int64_t ticks() const { return ticks_.load(); }
   // Triggers that reached a camera, summed over the cameras.
   std::int64_t triggers() const { return triggers_.load(); }
 
  private:
-  void Run();
+  void Run(const StopSignal& stop);
 
   std::vector<AravisSource*> cameras_;
   std::chrono::nanoseconds period_;
   std::chrono::milliseconds arm_timeout_;
   std::atomic<std::int64_t> ticks_{0}, triggers_{0};
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  bool stop_ = false;
-  std::thread thread_;
+  StoppableThread thread_;  // last: stops before the members it uses go
 };
 
 }  // namespace skywatch
