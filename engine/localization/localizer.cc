@@ -37,6 +37,8 @@ void LocalizerOptions::Check() const {
   if (!(miss_probability >= 0 && miss_probability <= 1)) fail("miss_probability must be in [0, 1]");
   if (!(min_two_view_miss_likelihood >= 0 && min_two_view_miss_likelihood <= 1))
     fail("min_two_view_miss_likelihood must be in [0, 1]");
+  if (!(track_prior_odds >= 1) || !std::isfinite(track_prior_odds))
+    fail("track_prior_odds must be finite and >= 1");
   if (max_candidates_per_camera < 1) fail("max_candidates_per_camera must be >= 1");
   if (!(prediction_gate_probability > 0 && prediction_gate_probability < 1))
     fail("prediction_gate_probability must be in (0, 1)");
@@ -340,7 +342,8 @@ struct Localizer::Impl {
   }
 
   // Negative evidence: how likely is it that every other camera which sees
-  // the point missed it?
+  // the point missed it? Weighed by the prior odds of a target there: higher
+  // inside a predicted track's gate (track_prior_odds).
   bool SupportedTwoView(const Hypothesis& h) const {
     const LocalizerOptions& o = self.options_;
     if (o.min_two_view_miss_likelihood <= 0) return true;
@@ -355,7 +358,8 @@ struct Localizer::Impl {
       if (self.rig_.cameras[c].camera.Sees(ray))
         likelihood *= self.miss_rate_.MissProbability(static_cast<int>(c));
     }
-    return likelihood >= o.min_two_view_miss_likelihood;
+    const double prior_odds = h.predicted ? o.track_prior_odds : 1.0;
+    return prior_odds * likelihood >= o.min_two_view_miss_likelihood;
   }
 
   // Two-view hypotheses seeded by predictions, lowest chi2 first, on free

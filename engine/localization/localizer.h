@@ -53,6 +53,12 @@ struct LocalizerOptions {
   // Set min_two_view_miss_likelihood = 0 to disable.
   double miss_probability = 0.1;
   double min_two_view_miss_likelihood = 0.02;
+  // Track-aided negative evidence: a two-view point inside a prediction's 3D
+  // gate (a confirmed track's target expected there) has prior odds
+  // `track_prior_odds` times those of a fresh two-view hypothesis, so it is
+  // kept when track_prior_odds * prod(miss) >= min_two_view_miss_likelihood
+  // (docs/localization.md). 1 disables the prior.
+  double track_prior_odds = 50.0;
   // Per-camera miss probability estimated online (docs/localization.md):
   // each Localize with predictions counts, for every prediction inside a
   // camera's view, whether that camera had a candidate in its gate, and the

@@ -38,19 +38,28 @@ TEST(MissRateEstimator, StartsAtThePriorAndFollowsTheObservedRateWithinItsClamp)
 struct MissRun {
   std::vector<double> estimate;
   int two_view_targets = 0, two_view_points = 0;  // true targets detected by exactly 2 cameras
+  int false_points = 0;  // whose views are not all of one target (ghosts, clutter)
 };
+
+// The miss-rate mechanism alone: no track prior in the negative-evidence
+// test (LocalizerOptions::track_prior_odds, tested below).
+LocalizerOptions WithoutTrackPrior(bool estimate) {
+  LocalizerOptions options;
+  options.estimate_miss_probability = estimate;
+  options.track_prior_odds = 1.0;
+  return options;
+}
 
 // Synthetic frames with per-camera miss rates `miss`; the predictions are
 // the true targets (what confirmed tracks give the localiser).
-MissRun LocalizeWithMisses(const std::vector<double>& miss, int frames, bool estimate) {
+MissRun LocalizeWithMisses(const std::vector<double>& miss, int frames,
+                           const LocalizerOptions& options) {
   testing::SyntheticRigOptions rig_options;
   rig_options.num_cameras = static_cast<int>(miss.size());
   const Rig rig = testing::MakeFisheyeRig(rig_options, 11);
   testing::SyntheticSceneOptions scene;
   scene.miss_probability = 0.0;  // applied below, per camera
   scene.bird = false;
-  LocalizerOptions options;
-  options.estimate_miss_probability = estimate;
   Localizer localizer(rig, options);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u01(0, 1);
@@ -58,6 +67,7 @@ MissRun LocalizeWithMisses(const std::vector<double>& miss, int frames, bool est
   for (int f = 0; f < frames; ++f) {
     testing::SyntheticFrame frame = testing::MakeFrame(rig, scene, &rng);
     std::vector<int> views(frame.targets.size(), 0);
+    std::vector<std::vector<int>> kept_sources(miss.size());
     for (std::size_t c = 0; c < miss.size(); ++c) {
       std::vector<Eigen::Vector2d> kept;
       for (std::size_t k = 0; k < frame.candidates.pixels[c].size(); ++k) {
@@ -65,6 +75,7 @@ MissRun LocalizeWithMisses(const std::vector<double>& miss, int frames, bool est
         if (source >= 0 && u01(rng) < miss[c]) continue;
         if (source >= 0) ++views[source];
         kept.push_back(frame.candidates.pixels[c][k]);
+        kept_sources[c].push_back(source);
       }
       frame.candidates.pixels[c] = kept;
     }
@@ -77,6 +88,13 @@ MissRun LocalizeWithMisses(const std::vector<double>& miss, int frames, bool est
     }
     const auto points = localizer.Localize(frame.candidates, predictions);
     if (f < frames / 2) continue;  // count two-view recall once the estimate has settled
+    for (const LocalizedPoint& p : points) {
+      const int source = kept_sources[p.views[0].camera_index][p.views[0].candidate_index];
+      bool one_target = source >= 0;
+      for (const auto& v : p.views)
+        one_target = one_target && kept_sources[v.camera_index][v.candidate_index] == source;
+      run.false_points += !one_target;
+    }
     for (std::size_t i = 0; i < frame.targets.size(); ++i) {
       if (views[i] != 2) continue;
       ++run.two_view_targets;
@@ -90,7 +108,7 @@ MissRun LocalizeWithMisses(const std::vector<double>& miss, int frames, bool est
 }
 
 TEST(LocalizerMissRate, ConvergesToEachCamerasMissRate) {
-  const MissRun run = LocalizeWithMisses({0.3, 0.05, 0.05, 0.05}, 300, true);
+  const MissRun run = LocalizeWithMisses({0.3, 0.05, 0.05, 0.05}, 300, WithoutTrackPrior(true));
   ASSERT_EQ(run.estimate.size(), 4u);
   EXPECT_NEAR(run.estimate[0], 0.3, 0.06);
   for (int c = 1; c < 4; ++c) EXPECT_NEAR(run.estimate[c], 0.05, 0.03) << "camera " << c;
@@ -101,8 +119,8 @@ TEST(LocalizerMissRate, ConvergesToEachCamerasMissRate) {
 // 0.02); with the estimates (0.3^2 >= 0.02) it is kept.
 TEST(LocalizerMissRate, KeepsTwoViewTargetsOfCamerasThatMissOften) {
   const std::vector<double> miss(4, 0.3);
-  const MissRun fixed = LocalizeWithMisses(miss, 200, false);
-  const MissRun adaptive = LocalizeWithMisses(miss, 200, true);
+  const MissRun fixed = LocalizeWithMisses(miss, 200, WithoutTrackPrior(false));
+  const MissRun adaptive = LocalizeWithMisses(miss, 200, WithoutTrackPrior(true));
   for (double p : fixed.estimate) EXPECT_DOUBLE_EQ(p, 0.1);
   for (double p : adaptive.estimate) EXPECT_NEAR(p, 0.3, 0.06);
   ASSERT_GT(adaptive.two_view_targets, 50);
@@ -112,6 +130,30 @@ TEST(LocalizerMissRate, KeepsTwoViewTargetsOfCamerasThatMissOften) {
               adaptive_recall, adaptive.two_view_targets);
   EXPECT_GT(adaptive_recall, 0.8);  // measured 0.872 (fixed prior: 0.165)
   EXPECT_GT(adaptive_recall, fixed_recall + 0.1);
+}
+
+// The track prior: a two-view point inside a prediction's gate has prior
+// odds track_prior_odds (50) times a fresh one's, so with the fixed 0.1 and
+// every camera missing 30 % a tracked target seen by 2 of the 4 cameras that
+// see it is kept (50 * 0.1^2 >= 0.02), where without the prior it was not;
+// the clutter coincidences away from the predictions are judged as before,
+// so there are no more false points.
+TEST(LocalizerMissRate, TrackPriorKeepsTwoViewPointsOfPredictedTargetsOnly) {
+  const std::vector<double> miss(4, 0.3);
+  LocalizerOptions with_prior;
+  with_prior.estimate_miss_probability = false;
+  const MissRun without = LocalizeWithMisses(miss, 200, WithoutTrackPrior(false));
+  const MissRun with = LocalizeWithMisses(miss, 200, with_prior);
+  ASSERT_GT(with.two_view_targets, 50);
+  const double recall_without = double(without.two_view_points) / without.two_view_targets;
+  const double recall_with = double(with.two_view_points) / with.two_view_targets;
+  std::printf(
+      "two-view recall (fixed 0.1): without track prior %.3f, with %.3f (%d targets); "
+      "false points %d / %d\n",
+      recall_without, recall_with, with.two_view_targets, without.false_points, with.false_points);
+  EXPECT_GT(recall_with, 0.8);
+  EXPECT_GT(recall_with, recall_without + 0.3);
+  EXPECT_LE(with.false_points, without.false_points);
 }
 
 }  // namespace

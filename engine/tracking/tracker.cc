@@ -269,7 +269,15 @@ void Tracker::Associate(const std::vector<int>& track_indices,
           NsToSeconds(time_ - track.update_time) < options_.ambiguity_max_hold_s) {
         // Hold the track on its prediction rather than risk a swap; the
         // point is spent (it belongs to one of these tracks).
+        // The point supports every track whose gate holds it and whose own
+        // hold has not expired: the target is still there (docs/tracking.md).
         (*point_used)[cols[c]] = 1;
+        for (int r2 = 0; r2 < static_cast<int>(rows.size()); ++r2) {
+          Track& other = tracks_[track_indices[rows[r2]]];
+          if (std::isfinite(cost(r2, c)) &&
+              NsToSeconds(time_ - other.update_time) < options_.ambiguity_max_hold_s)
+            other.held = true;
+        }
         ++stats_.ambiguous_holds;
         continue;
       }
@@ -316,6 +324,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
         std::max(0.0, t.current.P.topLeftCorner<3, 3>().trace() -
                           3.0 * ProcessNoisePositionVariance(options_.motion_model, dt, psd));
     t.assigned_point = -1;
+    t.held = false;
     t.hit_history <<= 1;
   }
 
@@ -334,6 +343,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     Track& t = tracks_[i];
     if (t.assigned_point < 0) {
+      if (t.held) t.support_time = time;
       t.score += std::log1p(-options_.detection_probability);
       continue;
     }
@@ -353,6 +363,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     t.current = UpdateState(t.current, in);
     t.posterior = t.current;
     t.update_time = time;
+    t.support_time = time;
     t.hit_history |= 1;
     ++t.num_updates;
     ++stats_.assigned_points;
@@ -401,6 +412,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
                                options_.init_accel_sigma_factor * cls.max_accel_mps2);
     t.current = t.posterior;
     t.update_time = time;
+    t.support_time = time;
     t.birth_time = time;
     t.hit_history = 1;
     t.num_updates = 1;
@@ -457,7 +469,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   std::vector<TrackState> reported;
   for (const Track& t : tracks_) {
     if (t.status != TrackStatus::kConfirmed) continue;
-    if (NsToSeconds(time - t.update_time) > options_.report_coast_s) continue;
+    if (NsToSeconds(time - t.support_time) > options_.report_coast_s) continue;
     reported.push_back(Report(t));
   }
   std::sort(reported.begin(), reported.end(),
@@ -530,6 +542,7 @@ bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<ch
   best->posterior = tentative.posterior;
   best->current = tentative.current;
   best->update_time = tentative.update_time;
+  best->support_time = tentative.support_time;
   best->hit_history = tentative.hit_history;
   best->num_updates += tentative.num_updates;
   best->assigned_point = tentative.assigned_point;

@@ -209,6 +209,11 @@ class Tracker {
     int class_index = 0;
     KinematicState posterior;  // at update_time
     TimeNs update_time = 0;
+    // Last time a point supported the track: assigned to it, or held for it
+    // in an ambiguity (a crossing's merged point): the target is still there
+    // though its position is not updated. Reporting while coasting counts
+    // from here.
+    TimeNs support_time = 0;
     TimeNs birth_time = 0;
     std::uint64_t hit_history = 0;  // bit k: a point k frames ago
     double score = 0.0;             // log-likelihood ratio, target vs false points
@@ -234,6 +239,7 @@ class Tracker {
     // This frame:
     KinematicState current;  // predicted, then updated if a point came
     int assigned_point = -1;
+    bool held = false;                        // held on its prediction by an ambiguity this frame
     double deterministic_position_var = 0.0;  // trace of F P F^T, position block
   };
   // Global assignment of the unused valid points to the tracks listed.

@@ -471,6 +471,50 @@ TEST(Tracker, MergedPointHoldsBothTracksOnTheirPredictions) {
   EXPECT_EQ(nearest_target.size(), 2u);
 }
 
+// A merged point supports the tracks it holds: their targets are still
+// there. Found on the rendered crossing preset (uav2: merged points, then no
+// detection for 0.3 s; its track stopped being reported 0.5 s after its last
+// update though the UAV had been in the merged point until 0.35 s before).
+// Here target 2 is missed for 0.4 s right after the merged frames (0.27 s):
+// counting from its last update its track would stop being reported inside
+// the gap; counting from the last merged point it is reported throughout,
+// on target 2, and keeps its id when the target is seen again.
+TEST(Tracker, MergedPointKeepsBothTracksReportedThroughAGapRightAfterIt) {
+  Tracker tracker;
+  const double a = 30.0 * 3.14159265358979 / 180.0;
+  const Eigen::Vector3d v1(8, 0, 0), v2(8 * std::cos(a), 8 * std::sin(a), 0);
+  const Eigen::Vector3d c(0, 60, 20);
+  int last_merged = -1, merged_frames = 0, gap_frames = 0;
+  TrackId id2 = -1;
+  for (int f = 0; f < 150; ++f) {
+    const double t = f / kFps - 2.5;
+    const Eigen::Vector3d p1 = c + v1 * t, p2 = c + v2 * t + Eigen::Vector3d(0, 0, 0.2);
+    const bool merged = (p1 - p2).norm() < 0.6;
+    if (merged) last_merged = f, ++merged_frames;
+    const bool gap = !merged && last_merged >= 0 && (f - last_merged) / kFps <= 0.4;
+    std::vector<LocalizedPoint> points{Point(merged ? 0.5 * (p1 + p2) : p1, 0.1)};
+    if (!merged && !gap) points.push_back(Point(p2, 0.1));
+    const auto out = tracker.Update(f, FrameTime(f), points);
+    if (f == 60) {  // before the crossing: the track on target 2
+      for (const auto& s : out)
+        if ((s.position - p2).norm() < 0.3) id2 = s.id;
+      ASSERT_GE(id2, 0);
+    }
+    if (!gap && !(last_merged >= 0 && f > last_merged && (f - last_merged) / kFps < 0.6)) continue;
+    gap_frames += gap;
+    bool reported = false;
+    for (const auto& s : out) {
+      if (s.id != id2) continue;
+      reported = true;
+      EXPECT_LT((s.position - p2).norm(), 0.5) << "frame " << f;
+    }
+    EXPECT_TRUE(reported) << "frame " << f << ", " << (f - last_merged) / kFps
+                          << " s after the last merged point";
+  }
+  EXPECT_GT(merged_frames, 5);
+  EXPECT_GT(gap_frames, 10);
+}
+
 TEST(Tracker, PredictExtrapolatesConfirmedTracks) {
   Tracker tracker;
   const Eigen::Vector3d v(3.0, -2.0, 0.5);

@@ -55,42 +55,58 @@ TEST(SimTracking, ThreeToFiveDronesCrossingOnePoint) {
 }
 
 // Track-aided association (Localizer::Localize with the tracker's
-// predictions) against the plain localiser on the same candidates.
+// predictions) against the plain localiser on the same candidates, and the
+// track prior of the negative-evidence test (LocalizerOptions::
+// track_prior_odds) against none.
 TEST(SimTracking, TrackAidedAssociationInCrowdedFrames) {
   std::vector<sim::Scenario> scenarios = {sim::PresetScenario("swarm"), FormationScenario(5, 2.0),
                                           FormationScenario(6, 1.5), FormationScenario(8, 1.2)};
+  enum { kPlain, kAidedNoPrior, kAided, kVariants };
+  const char* names[kVariants] = {" plain", " aided, no track prior", " aided"};
   for (const sim::Scenario& scenario : scenarios) {
-    std::int64_t false_points[2] = {0, 0}, errors[2] = {0, 0}, switches[2] = {0, 0};
-    std::int64_t drone_points[2] = {0, 0};
+    std::int64_t false_points[kVariants] = {}, errors[kVariants] = {}, switches[kVariants] = {};
+    std::int64_t drone_points[kVariants] = {}, false_positives[kVariants] = {};
     for (int seed = 1; seed <= kSeeds; ++seed) {
-      for (int aided = 0; aided < 2; ++aided) {
+      for (int v = 0; v < kVariants; ++v) {
         SimTrackingOptions o;
-        o.track_aided = aided == 1;
+        o.track_aided = v != kPlain;
+        if (v == kAidedNoPrior) o.localizer.track_prior_odds = 1.0;
         const SimTrackingResult r = RunSimTracking(scenario, seed, o);
-        Print(scenario.name + (aided ? " aided" : " plain"), seed, r);
-        false_points[aided] += r.false_points;
-        drone_points[aided] += r.drone_points;
-        errors[aided] += r.mot.false_negatives + r.mot.false_positives + r.mot.id_switches;
-        switches[aided] += r.mot.id_switches;
+        Print(scenario.name + names[v], seed, r);
+        false_points[v] += r.false_points;
+        drone_points[v] += r.drone_points;
+        errors[v] += r.mot.false_negatives + r.mot.false_positives + r.mot.id_switches;
+        switches[v] += r.mot.id_switches;
+        false_positives[v] += r.mot.false_positives;
       }
     }
-    std::cout << scenario.name << " totals plain/aided: false points " << false_points[0] << "/"
-              << false_points[1] << " drone points " << drone_points[0] << "/" << drone_points[1]
-              << " MOT errors " << errors[0] << "/" << errors[1] << " IDSW " << switches[0] << "/"
-              << switches[1] << "\n";
+    std::cout << scenario.name << " totals plain / aided without track prior / aided:";
+    for (int v = 0; v < kVariants; ++v)
+      std::cout << " | false points " << false_points[v] << " drone points " << drone_points[v]
+                << " MOT errors " << errors[v] << " FP " << false_positives[v] << " IDSW "
+                << switches[v];
+    std::cout << "\n";
     // Never worse; in the formations (aligned with a baseline) most ghost
     // triangulations are gone and more drone points are found.
-    EXPECT_LE(errors[1], errors[0]) << scenario.name;
-    EXPECT_LE(switches[1], switches[0]) << scenario.name;
+    EXPECT_LE(errors[kAided], errors[kPlain]) << scenario.name;
+    EXPECT_LE(switches[kAided], switches[kPlain]) << scenario.name;
     // Also at start-up in the formations, where a fast-confirmed tentative
     // track could hop from drone to drone (ambiguous hits do not score).
-    EXPECT_EQ(switches[1], 0) << scenario.name;
-    EXPECT_LE(false_points[1], false_points[0]) << scenario.name;
-    EXPECT_GE(drone_points[1], drone_points[0]) << scenario.name;
+    EXPECT_EQ(switches[kAided], 0) << scenario.name;
+    EXPECT_LE(false_points[kAided], false_points[kPlain]) << scenario.name;
+    EXPECT_GE(drone_points[kAided], drone_points[kPlain]) << scenario.name;
     if (scenario.name.rfind("formation", 0) == 0) {
-      EXPECT_LE(5 * false_points[1], false_points[0]) << scenario.name;
-      EXPECT_GT(drone_points[1], drone_points[0] + drone_points[0] / 50) << scenario.name;
+      EXPECT_LE(5 * false_points[kAided], false_points[kPlain]) << scenario.name;
+      EXPECT_GT(drone_points[kAided], drone_points[kPlain] + drone_points[kPlain] / 50)
+          << scenario.name;
     }
+    // The track prior keeps more of the tracked drones' two-view points
+    // without feeding ghosts to the tracks: no more false points, false
+    // positives or MOT errors than without it.
+    EXPECT_LE(false_points[kAided], false_points[kAidedNoPrior]) << scenario.name;
+    EXPECT_LE(false_positives[kAided], false_positives[kAidedNoPrior]) << scenario.name;
+    EXPECT_LE(errors[kAided], errors[kAidedNoPrior]) << scenario.name;
+    EXPECT_GE(drone_points[kAided], drone_points[kAidedNoPrior]) << scenario.name;
   }
 }
 
