@@ -480,31 +480,51 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
 std::vector<char> Tracker::AmbiguousTentativeHits(const std::vector<int>& tentative,
                                                   const std::vector<LocalizedPoint>& points,
                                                   const std::vector<Eigen::Matrix3d>& R) const {
-  // Gated (tentative track, point) pairs; a tentative track's hit is
-  // ambiguous when its gate holds another point or its point lies in
-  // another tentative track's gate (e.g. UAVs in formation before the
-  // velocities are known: a track can hop from one to the next).
-  std::vector<char> ambiguous(tracks_.size(), 0);
-  std::vector<int> gating(points.size(), 0);
+  // Gated (tentative track, point) pairs with their cost (d^2 + ln det S, as
+  // in Associate); a tentative track's hit is ambiguous when its gate holds
+  // another point (e.g. UAVs in formation before the velocities are known,
+  // where a track can hop from one to the next), or when another tentative
+  // track explains its point almost as well (cost within ambiguity_margin).
+  // So the huge gate of a far ghost's track (a clutter burst triangulated at
+  // kilometres) does not make a precise track's point ambiguous: its ln det
+  // S is far larger.
+  struct Gated {
+    int track, point;
+    double cost;
+  };
+  std::vector<Gated> gated;
   for (int i : tentative) {
     const Track& t = tracks_[i];
     if (t.assigned_point < 0) continue;
     const Eigen::Vector3d p = t.current.x.head<3>();
     const double var = t.current.P.topLeftCorner<3, 3>().trace();
-    int in_gate = 0;
-    for (size_t j = 0; j < points.size(); ++j) {
+    for (int j = 0; j < static_cast<int>(points.size()); ++j) {
       const Eigen::Vector3d& z = points[j].position_in_world;
       if (!z.allFinite() || (z - p).squaredNorm() > options_.gate_chi2 * (var + R[j].trace()))
         continue;
       const Innovation in = ComputeInnovation(t.current, z, R[j]);
       if (!in.valid || in.mahalanobis2 > options_.gate_chi2) continue;
-      ++in_gate;
-      ++gating[j];
+      gated.push_back({i, j, in.mahalanobis2 + in.log_det_S});
     }
-    if (in_gate > 1) ambiguous[i] = 1;
   }
-  for (int i : tentative)
-    if (tracks_[i].assigned_point >= 0 && gating[tracks_[i].assigned_point] > 1) ambiguous[i] = 1;
+  // The cost of each track's own hit.
+  std::vector<double> own(tracks_.size(), std::numeric_limits<double>::infinity());
+  for (const Gated& g : gated)
+    if (tracks_[g.track].assigned_point == g.point) own[g.track] = g.cost;
+  // A margin of 0 (ambiguity resolution off) treats any rival as ambiguous.
+  const double margin = options_.ambiguity_margin > 0 ? options_.ambiguity_margin
+                                                      : std::numeric_limits<double>::infinity();
+  std::vector<char> ambiguous(tracks_.size(), 0);
+  for (const Gated& g : gated) {
+    if (tracks_[g.track].assigned_point != g.point) {
+      // Another point in this track's gate that fits almost as well.
+      if (g.cost < own[g.track] + margin) ambiguous[g.track] = 1;
+      continue;
+    }
+    // Another tentative track for this track's point.
+    for (const Gated& h : gated)
+      if (h.point == g.point && h.track != g.track) ambiguous[g.track] = 1;
+  }
   return ambiguous;
 }
 

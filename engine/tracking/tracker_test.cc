@@ -137,6 +137,35 @@ TEST(Tracker, FirstPointScoresItsViewsBeyondTwo) {
   }
 }
 
+// A tentative track's hit scores unless something else explains it almost
+// as well: a second point in its gate that fits within ambiguity_margin
+// (cost d^2 + ln det S) makes it ambiguous, one that fits far worse does not.
+// Found from rendered video with a clutter burst at start-up (~110
+// candidates a camera for 6 frames, 50 points a frame): ghost points in the
+// young tracks' wide gates kept every hit ambiguous and the crossing's UAVs
+// unconfirmed for 6 frames.
+TEST(Tracker, OnlyAPointThatFitsAlmostAsWellMakesATentativeHitAmbiguous) {
+  const Eigen::Vector3d v(10.0, 0.0, 0.0);
+  auto score_after_second_point = [&](double rival_offset_m) {
+    Tracker tracker;
+    tracker.Update(0, FrameTime(0), {PointWithViews(Eigen::Vector3d::Zero(), 3)});
+    const Eigen::Vector3d target = v / kFps;
+    tracker.Update(1, FrameTime(1),
+                   {PointWithViews(target, 3),
+                    PointWithViews(target + Eigen::Vector3d(0, rival_offset_m, 0), 2)});
+    double score = -1e9;
+    for (const auto& t : tracker.AllTracks())
+      if ((t.position - target).norm() < 0.1) score = t.score;
+    return score;
+  };
+  const double first = -std::log(TrackerOptions().false_point_view_factor);  // one extra view
+  // 0.2 m off (d^2 ~ 0.16 against ~0 for the target's own point): ambiguous.
+  EXPECT_NEAR(score_after_second_point(0.2), first, 1e-6);
+  // 1.5 m off: still inside the gate (d^2 ~ 9 < 16.27) but 9 worse than the
+  // target's own point: the hit scores (~16 for a three-view point).
+  EXPECT_GT(score_after_second_point(1.5), first + 14.0);
+}
+
 TEST(Tracker, ScoreDeletesATentativeTrackThatStopsGettingPoints) {
   TrackerOptions o;
   o.tentative_max_coast_s = 10.0;  // only the score may delete it
