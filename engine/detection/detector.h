@@ -56,9 +56,11 @@ struct DetectorOptions {
   // change (cloud shadow, auto exposure, camera knock): the model is
   // re-initialised from the current frame and the frame yields nothing.
   double reinit_foreground_fraction = 0.3;
-  // Frames after (re-)initialisation during which nothing is reported while
-  // ghosts of the initial frame still dissolve.
-  int warmup_frames = 2;
+  // Frames after (re-)initialisation during which nothing is reported. 0
+  // since the start-up bootstrap (VibeOptions::bootstrap_window_px) keeps the
+  // first frame's small objects out of the model: they leave no ghosts to
+  // wait for (docs/detection.md "Start-up"); it was 2.
+  int warmup_frames = 0;
   // Local contrast: mean |frame - background| of the region's pixels over the
   // RMS of (frame - background) in a ring around it (width
   // max(ring_px, ring_rel * size)), floored at noise_floor grey levels.

@@ -134,20 +134,44 @@ TEST(Detector, GlobalIlluminationChangeReinitialisesInsteadOfFlooding) {
 
 TEST(Detector, GhostOfAnObjectInTheFirstFrameIsSuppressed) {
   // The drone is in the first frame and flies away: its first place would be
-  // a ghost in plain ViBe for dozens of frames.
-  std::mt19937 rng(10);
-  Detector detector;
-  cv::Mat first = Sky(200, 160, rng);
-  DrawDrone(&first, 50, 50);
-  detector.Process(first);
-  for (int i = 1; i < 40; ++i) {
-    cv::Mat frame = Sky(200, 160, rng);
-    DrawDrone(&frame, 50 + 3 * i, 50 + 2 * i);
-    for (const auto& c : detector.Process(frame)) {
-      EXPECT_GT(std::hypot(c.x - 50, c.y - 50), 10) << "ghost reported at frame " << i;
+  // a ghost in plain ViBe for dozens of frames. With the start-up bootstrap
+  // (a small object of the first frame is not put in the model) there is no
+  // ghost at all and the drone is reported from frame 2 (two hits of the
+  // temporal filter); with the paper's initialisation the ghost test has to
+  // find and absorb the ghost.
+  for (const bool bootstrap : {true, false}) {
+    std::mt19937 rng(10);
+    DetectorOptions o;
+    if (!bootstrap) o.vibe.bootstrap_window_px = 0;
+    Detector detector(o);
+    cv::Mat first = Sky(200, 160, rng);
+    DrawDrone(&first, 50, 50);
+    detector.Process(first);
+    int first_report = -1;
+    for (int i = 1; i < 40; ++i) {
+      const double cx = 50 + 3 * i, cy = 50 + 2 * i;
+      cv::Mat frame = Sky(200, 160, rng);
+      DrawDrone(&frame, cx, cy);
+      const auto candidates = detector.Process(frame);
+      if (!bootstrap) continue;
+      for (const auto& c : candidates) {
+        // Until the drone (16 px across) has left its first-frame place
+        // the pixels still covering it are not foreground (they match the
+        // first frame): the centre is then off by up to 5 px.
+        const double off = std::hypot(c.x - cx, c.y - cy);
+        EXPECT_LT(off, i < 5 ? 6.0 : 1.5) << "frame " << i << ": " << c.x << "," << c.y;
+        EXPECT_TRUE(off < std::hypot(c.x - 50, c.y - 50))
+            << "ghost reported at frame " << i << ": " << c.x << "," << c.y;
+        if (first_report < 0) first_report = i;
+      }
+    }
+    if (bootstrap) {
+      EXPECT_EQ(first_report, 2);
+      EXPECT_EQ(detector.stats().ghosts, 0);
+    } else {
+      EXPECT_GE(detector.stats().ghosts, 1);
     }
   }
-  EXPECT_GE(detector.stats().ghosts, 1);
 }
 
 TEST(Detector, RandomNoiseBlobsAreRejected) {

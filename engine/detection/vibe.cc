@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,10 @@ void VibeOptions::Check() const {
   Require(radius_window > 0 && radius_window <= 1, "radius_window", "must be in (0, 1]");
   Require(radius_per_sigma > 0 && radius_per_sigma <= 100, "radius_per_sigma",
           "must be in (0, 100]");
+  Require(bootstrap_window_px == 0 || (bootstrap_window_px >= 3 && bootstrap_window_px % 2 == 1),
+          "bootstrap_window_px", "must be 0 (off) or an odd number >= 3");
+  Require(bootstrap_frames >= 1 && bootstrap_frames <= 1000, "bootstrap_frames",
+          "must be in [1, 1000]");
   Require(radius_refresh_frames >= 1 && radius_refresh_frames <= 1024, "radius_refresh_frames",
           "must be in [1, 1024]");
 }
@@ -130,6 +135,10 @@ void Vibe::Initialize(const cv::Mat& frame) {
   foreground_ = cv::Mat::zeros(height_, width_, CV_8UC1);
   spans_.assign(height_, RowSpan{});
   foreground_count_ = 0;
+  // The samples come from the frame with its small objects replaced by the
+  // neighbourhood median (Bootstrap), so neither the objects' own pixels nor
+  // their neighbours (3x3 sampling) hold the objects' values.
+  const cv::Mat source = Bootstrap(frame);
   // Random 3x3 neighbours from a xorshift generator, 8 bits an offset
   // ((byte * 3) >> 8 is in {0, 1, 2}): a re-initialisation on a global change
   // must take milliseconds, not the ~0.5 s of a std distribution per draw.
@@ -156,7 +165,7 @@ void Vibe::Initialize(const cv::Mat& frame) {
         // Sample 0 is the pixel itself so a clean first frame is a clean model.
         const int sx = k == 0 ? x : std::clamp(x + offset(), 0, width_ - 1);
         const int sy = k == 0 ? y : std::clamp(y + offset(), 0, height_ - 1);
-        const std::uint8_t* src = frame.ptr<std::uint8_t>(sy) + sx * channels_;
+        const std::uint8_t* src = source.ptr<std::uint8_t>(sy) + sx * channels_;
         for (int c = 0; c < channels_; ++c) Plane(k, c)[row + x] = src[c];
       }
     }
@@ -164,6 +173,80 @@ void Vibe::Initialize(const cv::Mat& frame) {
   radius_.assign(plane_size_, static_cast<std::uint8_t>(options_.radius));
   refresh_row_ = 0;
   RefreshRadius(0, height_);
+}
+
+cv::Mat Vibe::Bootstrap(const cv::Mat& frame) {
+  boot_pixels_.clear();
+  boot_values_.clear();
+  boot_frames_left_ = 0;
+  bootstrapped_ = 0;
+  if (options_.bootstrap_window_px == 0) return frame;
+  cv::Mat smooth;
+  cv::medianBlur(frame, smooth, options_.bootstrap_window_px);
+  const int w = width_, h = height_;
+  // The frame's noise: a robust sigma (1.4826 x median absolute deviation)
+  // of the frame around the median, mean over channels.
+  std::vector<std::uint16_t> dev(plane_size_);
+  std::vector<long> histogram(256, 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
+    const std::uint8_t* b = smooth.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w * channels_; x += channels_) {
+      int d = 0;
+      for (int c = 0; c < channels_; ++c) d += std::abs(static_cast<int>(f[x + c]) - b[x + c]);
+      dev[static_cast<std::size_t>(y) * w + x / channels_] = static_cast<std::uint16_t>(d);
+      ++histogram[std::min(255, d / channels_)];
+    }
+  }
+  long below = 0;
+  int mad = 0;
+  while (mad < 255 && 2 * (below + histogram[mad]) < static_cast<long>(plane_size_)) {
+    below += histogram[mad++];
+  }
+  const int limit = channels_ * RadiusFromSigma(1.4826f * static_cast<float>(std::max(mad, 1)));
+  cv::Mat source = frame.clone();
+  for (std::size_t p = 0; p < plane_size_; ++p) {
+    if (dev[p] <= limit) continue;
+    boot_pixels_.push_back(static_cast<std::uint32_t>(p));
+    const int x = static_cast<int>(p % w), y = static_cast<int>(p / w);
+    const std::uint8_t* b = smooth.ptr<std::uint8_t>(y) + x * channels_;
+    std::uint8_t* f = source.ptr<std::uint8_t>(y) + x * channels_;
+    for (int c = 0; c < channels_; ++c) {
+      boot_values_.push_back(f[c]);
+      f[c] = b[c];
+    }
+  }
+  boot_frames_left_ = options_.bootstrap_frames;
+  bootstrapped_ = static_cast<long>(boot_pixels_.size());
+  return source;
+}
+
+void Vibe::ApplyBootstrap(const cv::Mat& frame) {
+  if (boot_frames_left_ == 0) return;
+  const bool last = --boot_frames_left_ == 0;
+  std::uint8_t* fg = foreground_.ptr<std::uint8_t>(0);
+  for (std::size_t i = 0; i < boot_pixels_.size(); ++i) {
+    const std::uint32_t p = boot_pixels_[i];
+    if (!fg[p]) continue;
+    const std::size_t x = p % width_, y = p / width_;
+    const std::uint8_t* f = frame.ptr<std::uint8_t>(static_cast<int>(y)) + x * channels_;
+    int d = 0;
+    for (int c = 0; c < channels_; ++c) {
+      d += std::abs(static_cast<int>(f[c]) - boot_values_[i * channels_ + c]);
+    }
+    if (d > channels_ * radius_[p]) continue;  // changed since the first frame
+    fg[p] = 0;
+    --foreground_count_;
+    if (!last) continue;
+    // Static (texture, a parked object): its own value is the background.
+    for (int k = 0; k < options_.num_samples; ++k) {
+      for (int c = 0; c < channels_; ++c) Plane(k, c)[p] = f[c];
+    }
+  }
+  if (last) {
+    boot_pixels_.clear();
+    boot_values_.clear();
+  }
 }
 
 int Vibe::RadiusFromSigma(float sigma) const {
@@ -283,6 +366,7 @@ void Vibe::Apply(const cv::Mat& frame) {
     throw std::invalid_argument("Vibe::Apply: frame size/type differs from the model");
   }
   Segment(frame);
+  ApplyBootstrap(frame);
   Update(frame);
   const int rows = (height_ + options_.radius_refresh_frames - 1) / options_.radius_refresh_frames;
   const int end = std::min(height_, refresh_row_ + rows);

@@ -54,6 +54,20 @@ struct VibeOptions {
   int min_radius = 6;
   double radius_per_sigma = 4.0;
   int radius_refresh_frames = 16;
+  // Start-up without the first frame's objects in the model
+  // (docs/detection.md "Start-up"). At (re-)initialisation a pixel that
+  // differs from the median of its bootstrap_window_px x bootstrap_window_px
+  // neighbourhood by more than the matching radius for the frame's noise (a
+  // small object - a drone, a bird - or fine texture) takes its samples from
+  // that median instead of from the frame. For bootstrap_frames frames such
+  // a pixel is foreground only when it also differs from its own first-frame
+  // value (so static texture is not foreground, but an object that moves off
+  // its first-frame place is, without a ghost and without the 3x3 sampling
+  // widening its footprint); after them the pixels that still match their
+  // first-frame value (static) are absorbed. 0 = the paper's initialisation
+  // from the frame's own pixels everywhere.
+  int bootstrap_window_px = 15;
+  int bootstrap_frames = 8;
   std::uint32_t seed = 1;
   void Check() const;  // throws std::invalid_argument naming the bad field
 };
@@ -107,12 +121,22 @@ class Vibe {
   int RadiusFromSigma(float sigma) const;
 
   const VibeOptions& options() const { return options_; }
+  // Pixels given samples from the neighbourhood median at the last
+  // Initialize (see VibeOptions::bootstrap_window_px).
+  long bootstrapped_pixels() const { return bootstrapped_; }
 
  private:
   void Segment(const cv::Mat& frame);
   void Update(const cv::Mat& frame);
   // Recomputes the radius of rows [y0, y1) from their samples.
   void RefreshRadius(int y0, int y1);
+  // Initialize's bootstrap (see VibeOptions::bootstrap_window_px): records
+  // the small-object pixels and returns the frame with them replaced by the
+  // neighbourhood median (the frame itself when the bootstrap is off).
+  cv::Mat Bootstrap(const cv::Mat& frame);
+  // Clears the foreground of bootstrapped pixels that match their first-frame
+  // value; absorbs those at the end of the bootstrap.
+  void ApplyBootstrap(const cv::Mat& frame);
   std::uint8_t* Plane(int sample, int channel) {
     return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
   }
@@ -137,9 +161,13 @@ class Vibe {
   std::vector<float> row_sigma_;
   std::vector<std::uint8_t> row_shorth_, sort_rows_;
   std::vector<std::pair<std::uint8_t, std::uint8_t>> network_;
-  int window_ = 10;            // samples in the shortest window
-  float width_per_sigma_ = 1;  // its expected width for unit Gaussian noise
-  int refresh_row_ = 0;        // next row of the radius refresh
+  int window_ = 10;                         // samples in the shortest window
+  float width_per_sigma_ = 1;               // its expected width for unit Gaussian noise
+  int refresh_row_ = 0;                     // next row of the radius refresh
+  std::vector<std::uint32_t> boot_pixels_;  // bootstrapped pixels still pending
+  std::vector<std::uint8_t> boot_values_;   // their first-frame values (channels each)
+  int boot_frames_left_ = 0;
+  long bootstrapped_ = 0;
 
   // Random tables (reference implementation style).
   static constexpr int kTableSize = 4096;  // > any row width / subsampling

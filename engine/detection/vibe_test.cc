@@ -80,6 +80,7 @@ TEST(Vibe, GhostOfAnObjectPresentAtInitialisationDissolves) {
   cv::rectangle(first, cv::Rect(30, 30, 10, 10), cv::Scalar(40), cv::FILLED);
   VibeOptions o;
   o.absorb_after_frames = 60;
+  o.bootstrap_window_px = 0;  // the paper's initialisation (the bootstrap: below)
   Vibe vibe(o);
   vibe.Initialize(first);
   cv::Mat fg;
@@ -100,11 +101,82 @@ TEST(Vibe, WithoutUpdatesTheGhostStays) {
   o.absorb_after_frames = 0;
   o.propagate = false;
   o.subsampling = 256;
+  o.bootstrap_window_px = 0;
   Vibe vibe(o);
   vibe.Initialize(first);
   cv::Mat fg;
   for (int i = 0; i < 50; ++i) vibe.Apply(bg, &fg);
   EXPECT_GE(cv::countNonZero(fg), 64);
+}
+
+// A noisy sky (smooth gradient) with a small dark square at (x, y).
+cv::Mat SkyWithSquare(std::mt19937& rng, int x, int y, int side = 4) {
+  cv::Mat img(80, 100, CV_8UC1);
+  std::normal_distribution<double> n(0.0, 2.0);
+  for (int r = 0; r < img.rows; ++r) {
+    for (int c = 0; c < img.cols; ++c) {
+      img.at<std::uint8_t>(r, c) = cv::saturate_cast<std::uint8_t>(150 + 0.2 * r + n(rng));
+    }
+  }
+  if (side > 0) cv::rectangle(img, cv::Rect(x, y, side, side), cv::Scalar(110), cv::FILLED);
+  return img;
+}
+
+TEST(Vibe, BootstrapKeepsAFirstFrameObjectOutOfTheModel) {
+  // A 4x4 object in the first frame moving 1 px a frame: with the paper's
+  // initialisation its place and the 3x3-sampled rim around it are in the
+  // model, so it is not foreground until it has left both, and its first
+  // place stays a ghost; with the bootstrap it is foreground at once except
+  // where it still covers its first-frame pixels, and leaves no ghost.
+  for (const bool bootstrap : {false, true}) {
+    std::mt19937 rng(3);
+    VibeOptions o;
+    o.bootstrap_window_px = bootstrap ? 15 : 0;
+    Vibe vibe(o);
+    vibe.Initialize(SkyWithSquare(rng, 40, 30));
+    EXPECT_EQ(vibe.bootstrapped_pixels(), bootstrap ? 16 : 0);
+    cv::Mat fg;
+    vibe.Apply(SkyWithSquare(rng, 41, 30), &fg);
+    // The column it entered (without the bootstrap: in the 3x3-sampled rim).
+    EXPECT_EQ(cv::countNonZero(fg(cv::Rect(44, 30, 1, 4))), bootstrap ? 4 : 0);
+    vibe.Apply(SkyWithSquare(rng, 42, 30), &fg);
+    if (bootstrap) {
+      EXPECT_EQ(cv::countNonZero(fg(cv::Rect(44, 30, 2, 4))), 8);
+    } else {
+      EXPECT_EQ(cv::countNonZero(fg(cv::Rect(44, 30, 1, 4))), 0);
+    }
+    // The columns it left: a ghost without the bootstrap, sky with it.
+    if (bootstrap) {
+      EXPECT_EQ(cv::countNonZero(fg(cv::Rect(40, 30, 2, 4))), 0);
+    } else {
+      EXPECT_GE(cv::countNonZero(fg(cv::Rect(40, 30, 2, 4))), 2);
+    }
+    // Nothing else anywhere.
+    EXPECT_EQ(cv::countNonZero(fg), cv::countNonZero(fg(cv::Rect(40, 30, 6, 4))));
+  }
+}
+
+TEST(Vibe, BootstrapLearnsStaticSmallObjects) {
+  // A small static object (texture, a parked drone) is never foreground:
+  // during the bootstrap it matches its first-frame value (and, counted as
+  // background, updates its samples), after it it is in the model.
+  std::mt19937 rng(4);
+  VibeOptions o;
+  o.bootstrap_frames = 5;
+  Vibe vibe(o);
+  vibe.Initialize(SkyWithSquare(rng, 20, 20));
+  EXPECT_EQ(vibe.bootstrapped_pixels(), 16);
+  cv::Mat fg;
+  for (int i = 0; i < 30; ++i) {
+    vibe.Apply(SkyWithSquare(rng, 20, 20), &fg);
+    ASSERT_EQ(cv::countNonZero(fg), 0) << "frame " << i + 1;
+  }
+  for (int y = 20; y < 24; ++y) {
+    for (int x = 20; x < 24; ++x) {
+      const auto samples = vibe.Samples(x, y);
+      EXPECT_GE(std::count(samples.begin(), samples.end(), 110), o.min_matches) << x << "," << y;
+    }
+  }
 }
 
 TEST(Vibe, BackgroundUpdatesFollowSlowDrift) {
@@ -218,6 +290,7 @@ TEST(Vibe, MedianAndNoiseIgnoreAMinorityOfStaleSamples) {
   img.at<std::uint8_t>(6, 6) = 160;
   VibeOptions o;
   o.adaptive_radius = true;
+  o.bootstrap_window_px = 0;  // the stale samples come from the initialisation
   Vibe vibe(o);
   vibe.Initialize(img);
   const auto samples = vibe.Samples(5, 5);

@@ -14,15 +14,22 @@ skywatch_test(pipeline_cli_test
   DEPS skywatch_testing skywatch::io nlohmann_json::nlohmann_json)
 add_dependencies(pipeline_cli_test skywatch)
 
-# `skywatch track --video` on the simulator's swarm preset (MOTA against
-# gt.csv): the fixture renders and tracks once, the tests read its output.
-add_test(NAME TrackVideoRenderSwarm
-  COMMAND ${CMAKE_COMMAND} -DSKYWATCH=$<TARGET_FILE:skywatch>
-          -DOUT=${CMAKE_BINARY_DIR}/test-tmp/track_video_swarm
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/render_track_video.cmake)
-set_tests_properties(TrackVideoRenderSwarm PROPERTIES FIXTURES_SETUP track_video_swarm TIMEOUT 600)
+# `skywatch track --video` on the simulator's swarm and crossing presets
+# (MOTA against gt.csv): the fixture's two setup tests render and track each
+# once, the tests read their output.
+foreach(preset swarm crossing)
+  string(SUBSTRING ${preset} 0 1 first)
+  string(TOUPPER ${first} first)
+  string(SUBSTRING ${preset} 1 -1 rest)
+  add_test(NAME TrackVideoRender${first}${rest}
+    COMMAND ${CMAKE_COMMAND} -DSKYWATCH=$<TARGET_FILE:skywatch> -DPRESET=${preset}
+            -DOUT=${CMAKE_BINARY_DIR}/test-tmp/track_video_${preset}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/render_track_video.cmake)
+  set_tests_properties(TrackVideoRender${first}${rest} PROPERTIES
+    FIXTURES_SETUP track_video TIMEOUT 600)
+endforeach()
 skywatch_test(pipeline_track_video_test
   SOURCES track_video_test.cc
   DEPS skywatch_testing skywatch_metrics skywatch::io
-  PROPERTIES FIXTURES_REQUIRED track_video_swarm)
+  PROPERTIES FIXTURES_REQUIRED track_video)
 add_dependencies(pipeline_track_video_test skywatch)

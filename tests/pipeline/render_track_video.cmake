@@ -1,11 +1,11 @@
 # CTest fixture of the track --video tests (tests/pipeline/CMakeLists.txt):
-# renders the swarm preset shortened to 4 s once and runs `skywatch track
-# --video` on it, so the tests that score the result share one render.
-#   cmake -DSKYWATCH=path/to/skywatch -DOUT=dir -P render_track_video.cmake
+# renders a simulator preset (4 s) once and runs `skywatch track --video` on
+# it, so the tests that score the result share one render.
+#   cmake -DSKYWATCH=path/to/skywatch -DPRESET=swarm -DOUT=dir -P render_track_video.cmake
 # Writes OUT/sim (simulate's output), OUT/tracks.csv, points.csv, det.csv and
 # OUT/track.txt (track's summary line); OUT appears only once complete.
 cmake_minimum_required(VERSION 3.19)
-foreach(var SKYWATCH OUT)
+foreach(var SKYWATCH PRESET OUT)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "render_track_video.cmake: -D${var}=... is required")
   endif()
@@ -20,13 +20,17 @@ endfunction()
 set(tmp "${OUT}.partial")
 file(REMOVE_RECURSE "${tmp}" "${OUT}")
 file(MAKE_DIRECTORY "${tmp}")
-run("${SKYWATCH}" simulate --print-preset swarm)
+run("${SKYWATCH}" simulate --print-preset "${PRESET}")
 string(JSON scenario SET "${out}" duration_s 4)
-file(WRITE "${tmp}/swarm4s.json" "${scenario}")
-run("${SKYWATCH}" simulate --scenario "${tmp}/swarm4s.json" --out "${tmp}/sim")
+file(WRITE "${tmp}/${PRESET}4s.json" "${scenario}")
+run("${SKYWATCH}" simulate --scenario "${tmp}/${PRESET}4s.json" --out "${tmp}/sim")
+# One video per camera of the rendered rig (cam1.avi, cam2.avi, ...).
+file(GLOB cameras RELATIVE "${tmp}/sim" "${tmp}/sim/*.avi")
+list(SORT cameras)
 set(videos "")
-foreach(cam cam1 cam2 cam3 cam4)
-  list(APPEND videos --video "${cam}=${tmp}/sim/${cam}.avi")
+foreach(file ${cameras})
+  string(REGEX REPLACE "\\.avi$" "" cam "${file}")
+  list(APPEND videos --video "${cam}=${tmp}/sim/${file}")
 endforeach()
 run("${SKYWATCH}" track --rig "${tmp}/sim/rig.json" --out "${tmp}/tracks.csv"
     --points-out "${tmp}/points.csv" --detections-out "${tmp}/det.csv" --adaptive-radius ${videos})

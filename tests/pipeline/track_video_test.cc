@@ -1,27 +1,25 @@
 // `skywatch track --video` end to end: the simulator renders the swarm
-// preset (five UAVs close together above four cameras), the full pipeline
-// (ViBe detection per camera, association, localisation, tracking) runs on
-// the videos, and tracks.csv is scored against gt.csv with CLEAR MOT (1 m
-// threshold). Rendering and tracking (~35 s) happen once, in the CTest
-// fixture TrackVideoRenderSwarm (render_track_video.cmake); the tests read
-// its output. The detector runs with the per-pixel adaptive radius
-// (`--adaptive-radius`, docs/detection.md: recall 0.70-0.77 per camera here,
-// 0.17-0.32 without). The issue's acceptance (MOTA >= 0.90) is DISABLED_:
-// MOTA is 0.79 (63 misses of 300; 0.743 and 77 misses with the fixed miss
-// probability 0.1 before association estimated each camera's miss rate
-// online, docs/localization.md - on this 4 s clip the estimates only climb
-// from the prior 0.1 to 0.17-0.20 by the last frame; remaining misses: 3-7
-// start-up frames per UAV - background model start, per-camera persistence,
-// 3D confirmation - the diffuse uav2 after frame 45 and uav4 over moving
-// cloud edges after frame 32; miss budget in docs/detection.md). What the
-// pipeline itself guarantees - every frame
-// set processed, tracks where UAVs are, no false tracks or identity
-// confusion, a MOTA floor - is asserted now.
+// preset (five UAVs close together above four cameras) and the crossing
+// preset (two UAVs crossing, three cameras, a bird and a static light), the
+// full pipeline (ViBe detection per camera, association, localisation,
+// tracking) runs on the videos, and tracks.csv is scored against gt.csv with
+// CLEAR MOT and IDF1 (1 m threshold; the crossing's bird as "don't care", as
+// tests/tracking does). Rendering and tracking (~20 s each) happen once, in
+// the CTest fixture track_video (render_track_video.cmake, 4 s clips); the
+// tests read its output. The detector runs with the per-pixel adaptive
+// radius (`--adaptive-radius`, docs/detection.md: swarm recall 0.72-0.79 per
+// camera, 0.17-0.32 without). Measured (seed 1, docs/detection.md "Miss
+// budget"): swarm MOTA 0.873 (38 misses of 300, 0 FP, 0 IDSW), crossing
+// 0.925-0.9375 / IDF1 0.961-0.968 (10-12 of 160, with the tracker of the
+// day). The acceptances (swarm MOTA >= 0.90,
+// issue 8; crossing MOTA >= 0.95, issue 6) are DISABLED_ until met; the
+// floors below guard what is reached.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 
 #include "engine/io/csv_io.h"
@@ -31,52 +29,60 @@
 namespace skywatch {
 namespace {
 
-class TrackVideo : public ::testing::Test {
- protected:
-  // The CTest fixture TrackVideoRenderSwarm (render_track_video.cmake) has
-  // rendered the swarm preset, 4 s instead of 10 (test time), and run
-  // `skywatch track --video ... --adaptive-radius` on it, once for all tests.
-  static void SetUpTestSuite() {
-    dir_ = new std::string(std::string(SKYWATCH_TEST_TMP) + "/track_video_swarm");
-    ASSERT_TRUE(std::filesystem::exists(*dir_ + "/tracks.csv"))
-        << *dir_ << " is missing: run through ctest (fixture TrackVideoRenderSwarm renders it)";
-    std::ifstream summary(*dir_ + "/track.txt");
-    std::cout << summary.rdbuf();
-  }
-  static metrics::ClearMotResult Mot() {
-    const auto frames = metrics::FramesFromRows(ReadGroundTruth(*dir_ + "/sim/gt.csv"),
-                                                ReadTracks(*dir_ + "/tracks.csv"));
-    const auto mot = metrics::ComputeClearMot(frames, 1.0);
-    const auto idm = metrics::ComputeIdentityMetrics(frames, 1.0);
-    std::cout << "swarm from videos: MOTA " << mot.mota << " IDF1 " << idm.idf1 << " IDSW "
-              << mot.id_switches << " FN " << mot.false_negatives << " FP " << mot.false_positives
-              << " of " << mot.num_truth << ", RMSE " << mot.rmse_m << " m\n";
-    return mot;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::vector<std::string> Videos() {
-    std::vector<std::string> args;
-    for (const char* cam : {"cam1", "cam2", "cam3", "cam4"}) {
-      args.push_back("--video");
-      args.push_back(std::string(cam) + "=" + *dir_ + "/sim/" + cam + ".avi");
-    }
-    return args;
-  }
-  static std::string* dir_;
+struct Score {
+  metrics::ClearMotResult mot;
+  metrics::IdentityResult idm;
 };
-std::string* TrackVideo::dir_ = nullptr;
 
-TEST_F(TrackVideo, DISABLED_SwarmPresetMotaAtLeast90Percent) { EXPECT_GE(Mot().mota, 0.90); }
+// The fixture's output directory of `preset` (render_track_video.cmake).
+std::string Dir(const std::string& preset) {
+  return std::string(SKYWATCH_TEST_TMP) + "/track_video_" + preset;
+}
 
-TEST_F(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
-  const std::string& d = *dir_;
-  const auto mot = Mot();
+// Scores the fixture's tracks of `preset`; the distractors (birds) are
+// "don't care" when `distractors_dont_care`.
+Score ScorePreset(const std::string& preset, bool distractors_dont_care) {
+  const std::string d = Dir(preset);
+  EXPECT_TRUE(std::filesystem::exists(d + "/tracks.csv"))
+      << d << " is missing: run through ctest (fixture track_video renders it)";
+  std::ifstream summary(d + "/track.txt");
+  std::cout << summary.rdbuf();
+  const auto frames = metrics::FramesFromRows(
+      ReadGroundTruth(d + "/sim/gt.csv"), ReadTracks(d + "/tracks.csv"),
+      distractors_dont_care ? metrics::ReadDistractors(d + "/sim/gt_distractors.csv")
+                            : std::vector<metrics::DistractorRow>{});
+  Score s{metrics::ComputeClearMot(frames, 1.0), metrics::ComputeIdentityMetrics(frames, 1.0)};
+  std::cout << preset << " from videos: MOTA " << s.mot.mota << " IDF1 " << s.idm.idf1 << " IDSW "
+            << s.mot.id_switches << " FN " << s.mot.false_negatives << " FP "
+            << s.mot.false_positives << " of " << s.mot.num_truth << ", RMSE " << s.mot.rmse_m
+            << " m\n";
+  return s;
+}
+
+metrics::ClearMotResult SwarmMot() { return ScorePreset("swarm", false).mot; }
+Score Crossing() { return ScorePreset("crossing", true); }
+
+std::vector<std::string> SwarmVideos() {
+  std::vector<std::string> args;
+  for (const char* cam : {"cam1", "cam2", "cam3", "cam4"}) {
+    args.push_back("--video");
+    args.push_back(std::string(cam) + "=" + Dir("swarm") + "/sim/" + cam + ".avi");
+  }
+  return args;
+}
+
+TEST(TrackVideo, DISABLED_SwarmPresetMotaAtLeast90Percent) { EXPECT_GE(SwarmMot().mota, 0.90); }
+
+TEST(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
+  const std::string d = Dir("swarm");
+  const auto mot = SwarmMot();
   ASSERT_GT(mot.num_hypotheses, 0);
-  // The adaptive radius finds the faint drones the fixed R=20 misses: MOTA
-  // 0.18 -> 0.74 on this 4 s swarm (seed 1); the per-camera miss-rate
-  // estimate keeps two-view points: 0.74 -> 0.79. A floor against
-  // regressions until the acceptance above (0.90) is met.
-  EXPECT_GE(mot.mota, 0.77);
+  // The adaptive radius finds the faint drones the fixed R=20 misses (MOTA
+  // 0.18 -> 0.74), the per-camera miss-rate estimate and the track prior
+  // keep two-view points (0.74 -> 0.84), the start-up bootstrap reports
+  // first-frame drones from frame 2 (0.84 -> 0.873; deterministic run to
+  // run). A floor against regressions until the acceptance above is met.
+  EXPECT_GE(mot.mota, 0.85);
   // What is reported is real: few false tracks, close to the truth, no
   // identity switch.
   EXPECT_LE(mot.false_positives, mot.num_hypotheses / 10);
@@ -101,8 +107,30 @@ TEST_F(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
   EXPECT_LE(tracks.back().frame, gt.back().frame);
 }
 
-TEST_F(TrackVideo, BadInputExitsTwoWithOneLine) {
-  const std::string& d = *dir_;
+// Issue 6's acceptance from rendered video (MOTA and IDF1 >= 0.95): IDF1 is
+// met, MOTA not yet (10-12 misses of 160: the start-up frames and the
+// frames after the crossing, docs/detection.md "Miss budget").
+TEST(TrackVideo, DISABLED_CrossingPresetMotaAtLeast95Percent) {
+  EXPECT_GE(Crossing().mot.mota, 0.95);
+}
+
+TEST(TrackVideo, CrossingPresetBothUavsTrackedThroughTheCrossing) {
+  const Score s = Crossing();
+  ASSERT_GT(s.mot.num_hypotheses, 0);
+  EXPECT_GE(s.mot.mota, 0.90);
+  EXPECT_GE(s.idm.idf1, 0.95);
+  // The bird and the static light make no track, no identity swaps at the
+  // crossing.
+  EXPECT_EQ(s.mot.false_positives, 0);
+  EXPECT_EQ(s.mot.id_switches, 0);
+  EXPECT_LT(s.mot.rmse_m, 0.2);
+  std::set<std::string> cameras;
+  for (const auto& o : ReadObservations(Dir("crossing") + "/det.csv")) cameras.insert(o.camera);
+  EXPECT_EQ(cameras.size(), 3u);
+}
+
+TEST(TrackVideo, BadInputExitsTwoWithOneLine) {
+  const std::string d = Dir("swarm");
   const std::string out = testing::MakeTempDir("skywatch_track_video_bad");
   auto one_line = [](const testing::CommandResult& r) {
     return std::count(r.err.begin(), r.err.end(), '\n') == 1;
@@ -125,7 +153,7 @@ TEST_F(TrackVideo, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no video for camera 'cam2'"), std::string::npos) << r.err;
   // A missing file.
-  auto videos = Videos();
+  auto videos = SwarmVideos();
   videos[1] = "cam1=" + out + "/missing.avi";
   r = with(videos);
   EXPECT_EQ(r.exit_code, 2);
