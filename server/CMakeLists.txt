@@ -6,11 +6,11 @@
 find_package(Boost 1.74 REQUIRED)
 skywatch_library(server
   SOURCES api.cc auth.cc camera_image_api.cc demo_engine.cc demo_recovery.cc event_json.cc health_publisher.cc http_server.cc hub.cc
-          recovery_api.cc serve.cc site_config.cc site_engine.cc static_files.cc zone_json.cc
+          recovery_api.cc serve.cc site_config.cc site_engine.cc site_layout.cc static_files.cc zone_json.cc
   DEPS skywatch::alerts skywatch::guidance skywatch::display skywatch::surveillance skywatch::sim skywatch::tracking skywatch::localization skywatch::io skywatch::db Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
 
 # The browser calibration wizard (docs/calibration.md "Wizard").
-target_sources(skywatch_server PRIVATE calibration_api.cc calibration_boards.cc calibration_report.cc calibration_session.cc demo_calibration.cc)
+target_sources(skywatch_server PRIVATE calibration_api.cc calibration_boards.cc calibration_report.cc calibration_session.cc demo_calibration.cc site_calibration.cc)
 target_link_libraries(skywatch_server PUBLIC skywatch::calibration)
 
 add_executable(skywatch

@@ -14,8 +14,10 @@
 #include "server/demo_calibration.h"
 #include "server/demo_engine.h"
 #include "server/http_server.h"
+#include "server/site_calibration.h"
 #include "server/site_config.h"
 #include "server/site_engine.h"
+#include "server/site_layout.h"
 #include "server/zone_json.h"
 
 namespace skywatch::server {
@@ -50,15 +52,24 @@ int RunServe(const ServeOptions& options) {
   const char* env_token = std::getenv("SKYWATCH_ADMIN_TOKEN");
   std::optional<std::string> admin_token;
   if (env_token != nullptr && env_token[0] != '\0') admin_token = std::string(env_token);
-  // The browser calibration wizard (demo site: the simulated calibration
-  // flight); its state lives next to the database, so the wizard resumes.
-  std::unique_ptr<CalibrationSession> calibration;
-  if (site.source == SiteSource::kDemo) {
-    CalibrationSessionOptions calibration_options;
-    if (options.db != ":memory:") calibration_options.state_path = options.db + ".calibration.json";
-    calibration =
-        std::make_unique<CalibrationSession>(DemoCalibrationSite(), bus, calibration_options);
+  const bool demo = site.source == SiteSource::kDemo;
+  // The layout the engine runs on is the active one (the console draws it):
+  // the demo's rig, or for a configured site its config's rig unless a
+  // layout saved in the wizard has replaced it (server/site_layout.h).
+  std::optional<SiteLayout> layout;
+  if (demo) {
+    if (!store->ActiveRig()) store->AddRigVersion(DemoRigJson(), "demo site", now);
+  } else {
+    layout = ChooseSiteLayout(*store, site, now);
   }
+  const SiteConfig running = demo ? site : SiteOnLayout(site, layout->rig_json);
+  // The browser calibration wizard (demo site: the simulated calibration
+  // flight; a configured site: its recordings, server/site_calibration.h);
+  // its state lives next to the database, so the wizard resumes.
+  CalibrationSessionOptions calibration_options;
+  if (options.db != ":memory:") calibration_options.state_path = options.db + ".calibration.json";
+  auto calibration = std::make_unique<CalibrationSession>(
+      demo ? DemoCalibrationSite() : SiteCalibration(running), bus, calibration_options);
   Server server(server_options, *store, bus, admin_token);
   server.api().calibration().SetSession(calibration.get());
 
@@ -79,21 +90,32 @@ int RunServe(const ServeOptions& options) {
   server.Start();
   std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
             << server.port() << " (database " << options.db << ")\n";
-  const bool demo = site.source == SiteSource::kDemo;
-  // The layout the engine runs on is the active one (the console draws it).
-  const std::string rig_json = demo ? DemoRigJson() : site.rig_json;
-  if (const auto active = store->ActiveRig(); !active || (!demo && active->json != rig_json))
-    store->AddRigVersion(rig_json, demo ? "demo site" : "site config", now);
-  auto engine = demo ? StartDemoEngine(bus, options.demo_speed) : StartSiteEngine(bus, site);
-  server.api().recovery().SetController(engine->recovery());
-  std::cerr << "skywatch serve: "
-            << (options.config.empty() ? std::string("demo site") : "site " + site.name)
-            << " running ("
-            << (demo ? "demo source: simulated cameras and detections, real association, "
-                       "localisation and tracking"
-                     : std::string(SiteSourceName(site.source)) +
-                           " source: detection, association, localisation and tracking")
-            << "), " << alert_monitor.Zones().size() << " zones watched\n";
+  // A site whose layout has a camera without a pose is not calibrated yet:
+  // no surveillance engine, only the wizard (its saved layout is what the
+  // engine runs on from the next start).
+  const std::string unposed = demo ? "" : CameraWithoutPose(running.rig_json);
+  std::unique_ptr<RunningEngine> engine;
+  if (demo) {
+    engine = StartDemoEngine(bus, options.demo_speed);
+  } else if (unposed.empty()) {
+    engine = StartSiteEngine(bus, running);
+  }
+  server.api().recovery().SetController(engine ? engine->recovery() : nullptr);
+  const std::string name = options.config.empty() ? std::string("demo site") : "site " + site.name;
+  if (layout) std::cerr << "skywatch serve: " << name << " layout: " << layout->note << "\n";
+  if (!engine) {
+    std::cerr << "skywatch serve: " << name << " not calibrated (camera " << unposed
+              << " has no pose): no surveillance engine, calibrate it in the browser's wizard "
+                 "and restart serve; "
+              << alert_monitor.Zones().size() << " zones watched\n";
+  } else {
+    std::cerr << "skywatch serve: " << name << " running ("
+              << (demo ? "demo source: simulated cameras and detections, real association, "
+                         "localisation and tracking"
+                       : std::string(SiteSourceName(site.source)) +
+                             " source: detection, association, localisation and tracking")
+              << "), " << alert_monitor.Zones().size() << " zones watched\n";
+  }
 
   // Retention once a minute, on the rig clock of the newest live data (track
   // times are rig-clock seconds, not wall-clock).

@@ -216,6 +216,48 @@ void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& 
   }
 }
 
+// A video file or image folder named at `path` of `source`, resolved.
+std::string ExistingRecording(const std::string& value, const std::string& base_dir,
+                              const std::string& source, const std::string& path) {
+  const fs::path file = Resolve(value, base_dir);
+  if (!fs::is_regular_file(file) && !fs::is_directory(file))
+    sim::FailAt(source, path, "no such file or folder " + file.string());
+  return file.string();
+}
+
+// "calibration": {"flights": {"cam1": "flight/cam1.avi", ...}, "fps": 25,
+// "target_correspondences": 400} (all optional; flights for any cameras).
+SiteCalibrationSettings ParseCalibration(sim::StrictObject& site, const SiteConfig& config,
+                                         const std::string& source, const std::string& base_dir) {
+  SiteCalibrationSettings c;
+  if (!site.Has("calibration")) return c;
+  sim::StrictObject o = site.Object("calibration");
+  if (config.source == SiteSource::kDemo)
+    site.Fail("calibration", "the demo source flies the simulated calibration flight: give none");
+  if (o.Has("flights")) {
+    const json& flights = o.Get("flights");
+    const std::string path = o.ChildPath("flights");
+    if (!flights.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": path, ...}");
+    const Rig rig = ParseRig(config.rig_json, source + ": rig");
+    for (auto it = flights.begin(); it != flights.end(); ++it) {
+      if (rig.IndexOf(it.key()) < 0)
+        sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+    }
+    for (const auto& camera : rig.cameras) {  // rig order
+      if (!flights.contains(camera.id)) continue;
+      const json& value = flights.at(camera.id);
+      const std::string at = path + "." + camera.id;
+      if (!value.is_string()) sim::FailAt(source, at, "expected a video or image folder path");
+      c.flights.emplace_back(camera.id,
+                             ExistingRecording(value.get<std::string>(), base_dir, source, at));
+    }
+  }
+  c.fps = o.Number("fps", 0, 0, 1000);
+  c.target_correspondences = o.Int("target_correspondences", 400, 30, 1000000);
+  o.Done();
+  return c;
+}
+
 }  // namespace
 
 const char* SiteSourceName(SiteSource source) {
@@ -251,14 +293,8 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
       if (!e.value->is_string()) sim::FailAt(source, e.path, "expected a string");
       config.inputs.emplace_back(e.camera, e.value->get<std::string>());
     }
-    for (auto& [camera, video] : config.inputs) {
-      const fs::path file = Resolve(video, base_dir);
-      if (!fs::is_regular_file(file) && !fs::is_directory(file)) {
-        sim::FailAt(source, src.ChildPath("videos") + "." + camera,
-                    "no such file or folder " + file.string());
-      }
-      video = file.string();
-    }
+    for (auto& [camera, video] : config.inputs)
+      video = ExistingRecording(video, base_dir, source, src.ChildPath("videos") + "." + camera);
     config.realtime = src.Bool("realtime", true);
     config.fps = src.Number("fps", 0, 0, 1000);
   } else if (config.source == SiteSource::kAravis) {
@@ -277,6 +313,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     }
   }
   if (site.Has("alerts")) config.rules = ParseAlertRules(site.Get("alerts"), "alerts", source);
+  config.calibration = ParseCalibration(site, config, source, base_dir);
   site.Done();
   return config;
 }

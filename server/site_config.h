@@ -46,6 +46,18 @@ struct AravisSiteSettings {
   TimeNs sync_max_wait = 100'000'000;
 };
 
+// The optional "calibration" section: where the browser wizard's lamp
+// flight comes from (docs/calibration.md "Wizard", site configs).
+struct SiteCalibrationSettings {
+  // Per camera (rig order, any subset): a recording of the flight (video or
+  // image folder, resolved against the config's folder). A camera not named
+  // flies on its own video (video sites); Aravis cameras need one (no live
+  // flight yet, server/site_calibration.h).
+  std::vector<std::pair<CameraId, std::string>> flights;
+  double fps = 0;  // image-folder flights' rate (25 by default), override of the videos'
+  int target_correspondences = 400;  // "enough spots" from here on
+};
+
 struct SiteConfig {
   std::string name = "demo";
   SiteSource source = SiteSource::kDemo;
@@ -68,6 +80,7 @@ struct SiteConfig {
   double images_rate_hz = 2;
   std::vector<alerts::Zone> zones;
   alerts::AlertRules rules;
+  SiteCalibrationSettings calibration;
 };
 
 SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,

@@ -23,32 +23,14 @@
 namespace skywatch::server {
 namespace {
 
-std::unique_ptr<FrameSource> VideoInput(const std::string& path, const SiteConfig& site) {
-  if (std::filesystem::is_directory(path)) {
-    ImageFolderOptions o;
-    o.folder = path;
-    o.fps = site.fps > 0 ? site.fps : 25;
-    o.realtime = site.realtime;
-    return std::make_unique<ImageFolderSource>(o);
-  }
-  VideoFileOptions o;
-  o.path = path;
-  o.fps = site.fps;
-  o.realtime = site.realtime;
-  return std::make_unique<VideoFileSource>(o);
-}
-
 std::vector<std::unique_ptr<FrameSource>> Sources(const SiteConfig& site, const Rig& rig,
                                                   std::vector<AravisSource*>* cameras = nullptr) {
   std::vector<std::unique_ptr<FrameSource>> sources;
   for (std::size_t c = 0; c < site.inputs.size(); ++c) {  // rig order
-    if (site.source == SiteSource::kVideo) {
-      sources.push_back(VideoInput(site.inputs[c].second, site));
-      continue;
-    }
-    auto camera = std::make_unique<AravisSource>(SiteAravisOptions(site, rig, c));
-    if (cameras != nullptr) cameras->push_back(camera.get());
-    sources.push_back(std::move(camera));
+    std::unique_ptr<FrameSource> source = SiteInput(site, rig, c);
+    if (cameras != nullptr && site.source == SiteSource::kAravis)
+      cameras->push_back(static_cast<AravisSource*>(source.get()));
+    sources.push_back(std::move(source));
   }
   return sources;
 }
@@ -79,6 +61,27 @@ class QuietStderr {
 };
 
 }  // namespace
+
+std::unique_ptr<FrameSource> RecordingSource(const std::string& path, double fps, bool realtime) {
+  if (std::filesystem::is_directory(path)) {
+    ImageFolderOptions o;
+    o.folder = path;
+    o.fps = fps > 0 ? fps : 25;
+    o.realtime = realtime;
+    return std::make_unique<ImageFolderSource>(o);
+  }
+  VideoFileOptions o;
+  o.path = path;
+  o.fps = fps;
+  o.realtime = realtime;
+  return std::make_unique<VideoFileSource>(o);
+}
+
+std::unique_ptr<FrameSource> SiteInput(const SiteConfig& site, const Rig& rig, std::size_t c) {
+  if (site.source == SiteSource::kVideo)
+    return RecordingSource(site.inputs.at(c).second, site.fps, site.realtime);
+  return std::make_unique<AravisSource>(SiteAravisOptions(site, rig, c));
+}
 
 AravisOptions SiteAravisOptions(const SiteConfig& site, const Rig& rig, std::size_t c) {
   const RigCamera& camera = rig.cameras.at(c);
@@ -141,11 +144,6 @@ PipelineOptions SitePipelineOptions(const SiteConfig& site) {
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
   if (site.source == SiteSource::kDemo) return;
   const Rig rig = ParseRig(site.rig_json, config + ": rig");
-  for (const RigCamera& cam : rig.cameras) {
-    if (!cam.world_from_cam)
-      throw InputError(config + ": rig: camera " + cam.id +
-                       " has no pose (serve needs a calibrated rig)");
-  }
   if (site.source != SiteSource::kVideo) return;
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   auto sources = Sources(site, rig);

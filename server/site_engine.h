@@ -18,10 +18,11 @@
 
 namespace skywatch::server {
 
-// What serve checks before it opens the database: every rig camera has a
-// pose, and every video / image folder opens. InputError naming `config`
-// (the file) and the JSON path. An Aravis camera is not opened here: one
-// that is down at start is retried by the pipeline and shown in health.
+// What serve checks before it opens the database: every video / image
+// folder opens. InputError naming `config` (the file) and the JSON path. An
+// Aravis camera is not opened here: one that is down at start is retried by
+// the pipeline and shown in health. (A rig without poses is no error: serve
+// then runs the calibration wizard only, server/site_layout.h.)
 void CheckSiteInputs(const SiteConfig& site, const std::string& config);
 
 // The "aravis" source's camera c (rig order) as AravisSource options: the
@@ -29,6 +30,12 @@ void CheckSiteInputs(const SiteConfig& site, const std::string& config);
 // timestamps, 8-bit frames, and a stderr line at every open with what the
 // camera accepted (FormatApplied).
 AravisOptions SiteAravisOptions(const SiteConfig& site, const Rig& rig, std::size_t c);
+// A video file, or an image folder (frame id = position in name order) at
+// `fps` (0: the video's own rate; 25 for a folder), paced or as fast as read.
+std::unique_ptr<FrameSource> RecordingSource(const std::string& path, double fps, bool realtime);
+// The site's frame source of rig camera c (site.inputs order = rig order):
+// its recording (the site's fps and pacing) or its AravisSource.
+std::unique_ptr<FrameSource> SiteInput(const SiteConfig& site, const Rig& rig, std::size_t c);
 // The pipeline's policies for the site's source: live or offline replay
 // for videos; live, with the config's synchronisation, for cameras.
 PipelineOptions SitePipelineOptions(const SiteConfig& site);

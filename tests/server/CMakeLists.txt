@@ -37,3 +37,14 @@ target_compile_definitions(calibration_api_test PRIVATE
 skywatch_test(site_aravis_test
   SOURCES site_aravis_test.cc
   DEPS skywatch::server)
+
+# The wizard on a configured site: `serve --config` on rendered flight videos
+# with an uncalibrated rig, walked over HTTP (server/site_calibration.h), and
+# which layout a configured site runs on (server/site_layout.h).
+skywatch_test(serve_calibration_test
+  SOURCES serve_calibration_test.cc
+  DEPS skywatch_server_testing skywatch_testing skywatch::server)
+add_dependencies(serve_calibration_test skywatch)
+skywatch_test(site_layout_test
+  SOURCES site_layout_test.cc
+  DEPS skywatch::server)

@@ -13,12 +13,12 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/camera/rigid.h"
 #include "engine/io/rig_io.h"
 #include "server/calibration_boards.h"
 #include "server/calibration_session.h"
 #include "server/demo_calibration.h"
 #include "server/http_server.h"
+#include "tests/server/layout_truth.h"
 #include "tests/server/openapi_spec.h"
 #include "tests/server/server_fixture.h"
 #include "tests/server/test_client.h"
@@ -316,20 +316,12 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   // The solve used cam1's chessboard intrinsics, the others' stored ones.
   EXPECT_EQ(rig.cameras[0].camera.params(), fitted_cam1.params());
   EXPECT_EQ(rig.cameras[1].camera.params(), truth.cameras[1].camera.params());
-  const Rigid3d ref_from_world = truth.cameras[0].world_from_cam->Inverse();
-  double worst_rot = 0, worst_rel = 0;
-  for (std::size_t c = 0; c < 4; ++c) {
-    ASSERT_TRUE(rig.cameras[c].world_from_cam);
-    const Rigid3d expected = ref_from_world * *truth.cameras[c].world_from_cam;
-    const Rigid3d& got = *rig.cameras[c].world_from_cam;
-    worst_rot = std::max(worst_rot, RotationAngle(got.rotation, expected.rotation) * 180 / M_PI);
-    worst_rel = std::max(worst_rel, (got.translation - expected.translation).norm() / 12.0);
-  }
-  EXPECT_LT(worst_rot, 0.05);
-  EXPECT_LT(worst_rel, 0.005);
+  const auto error = testing::LayoutErrorAgainstTruth(rig, truth, 12.0);
+  EXPECT_LT(error.max_rotation_deg, 0.05);
+  EXPECT_LT(error.max_centre_fraction, 0.005);
   std::printf(
       "wizard on the simulated flight: max rotation error %.4f deg, max centre error %.3f %%\n",
-      worst_rot, 100 * worst_rel);
+      error.max_rotation_deg, 100 * error.max_centre_fraction);
   EXPECT_EQ(s.Call(verb::get, "", nullptr, s.viewer).Json()["saved_version"], version);
 
   // Layouts: listed, viewed, an earlier one restored as a new active version.

@@ -1,0 +1,68 @@
+#include "server/site_calibration.h"
+
+#include <algorithm>
+
+#include "engine/core/error.h"
+#include "engine/io/rig_io.h"
+#include "engine/pipeline/file_sources.h"
+#include "server/site_engine.h"
+
+namespace skywatch::server {
+
+namespace {
+
+const std::string* Named(const std::vector<std::pair<CameraId, std::string>>& list,
+                         const CameraId& id) {
+  const auto it =
+      std::find_if(list.begin(), list.end(), [&](const auto& e) { return e.first == id; });
+  return it == list.end() ? nullptr : &it->second;
+}
+
+// The frames a recording holds (0: unknown), for the flight's progress.
+std::int64_t FrameCount(FrameSource& source) {
+  source.Open();
+  std::int64_t n = 0;
+  if (auto* video = dynamic_cast<VideoFileSource*>(&source)) n = video->frame_count();
+  if (auto* folder = dynamic_cast<ImageFolderSource*>(&source))
+    n = static_cast<std::int64_t>(folder->files().size());
+  source.Close();
+  return n;
+}
+
+}  // namespace
+
+CalibrationSite SiteCalibration(const SiteConfig& site) {
+  CalibrationSite out;
+  out.cameras = ParseRig(site.rig_json, "site layout");
+  out.target_correspondences = site.calibration.target_correspondences;
+  const std::size_t recorded = site.calibration.flights.size();
+  out.description =
+      "site " + site.name + " (" + SiteSourceName(site.source) + "): lamp flight from " +
+      (site.source == SiteSource::kVideo
+           ? std::to_string(recorded) + " flight recordings, the other cameras' videos"
+           : std::to_string(recorded) + " flight recordings");
+  out.open_flight = [site](const std::vector<CameraId>& ids) {
+    const double fps = site.calibration.fps > 0 ? site.calibration.fps : site.fps;
+    std::vector<LampSpotSource> sources;
+    for (const CameraId& id : ids) {
+      const auto input = std::find_if(site.inputs.begin(), site.inputs.end(),
+                                      [&](const auto& e) { return e.first == id; });
+      if (input == site.inputs.end()) throw InputError("the site has no camera '" + id + "'");
+      const std::string* path = Named(site.calibration.flights, id);
+      if (path == nullptr && site.source == SiteSource::kVideo) path = &input->second;
+      if (path == nullptr)
+        throw InputError(id +
+                         ": no flight recording: a live flight of Aravis cameras is not "
+                         "supported yet; record the flight and name it in the site config's "
+                         "calibration.flights." +
+                         id);
+      auto source = RecordingSource(*path, fps, false);
+      const std::int64_t frames = FrameCount(*source);
+      sources.push_back({id, std::move(source), frames});
+    }
+    return sources;
+  };
+  return out;
+}
+
+}  // namespace skywatch::server
