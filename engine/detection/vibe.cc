@@ -165,11 +165,17 @@ void Vibe::Initialize(const cv::Mat& frame) {
         // Sample 0 is the pixel itself so a clean first frame is a clean model.
         const int sx = k == 0 ? x : std::clamp(x + offset(), 0, width_ - 1);
         const int sy = k == 0 ? y : std::clamp(y + offset(), 0, height_ - 1);
-        const std::uint8_t* src = source.ptr<std::uint8_t>(sy) + sx * channels_;
+        // A pixel beside a bootstrapped one takes its own value for that
+        // sample: neither the object's value nor the median of a texture.
+        const bool own = !boot_mask_.empty() && boot_mask_.at<std::uint8_t>(sy, sx) &&
+                         !boot_mask_.at<std::uint8_t>(y, x);
+        const std::uint8_t* src = own ? frame.ptr<std::uint8_t>(y) + x * channels_
+                                      : source.ptr<std::uint8_t>(sy) + sx * channels_;
         for (int c = 0; c < channels_; ++c) Plane(k, c)[row + x] = src[c];
       }
     }
   }
+  boot_mask_.release();
   radius_.assign(plane_size_, static_cast<std::uint8_t>(options_.radius));
   refresh_row_ = 0;
   RefreshRadius(0, height_);
@@ -205,9 +211,11 @@ cv::Mat Vibe::Bootstrap(const cv::Mat& frame) {
   }
   const int limit = channels_ * RadiusFromSigma(1.4826f * static_cast<float>(std::max(mad, 1)));
   cv::Mat source = frame.clone();
+  boot_mask_ = cv::Mat::zeros(h, w, CV_8UC1);
   for (std::size_t p = 0; p < plane_size_; ++p) {
     if (dev[p] <= limit) continue;
     boot_pixels_.push_back(static_cast<std::uint32_t>(p));
+    boot_mask_.data[p] = 1;
     const int x = static_cast<int>(p % w), y = static_cast<int>(p / w);
     const std::uint8_t* b = smooth.ptr<std::uint8_t>(y) + x * channels_;
     std::uint8_t* f = source.ptr<std::uint8_t>(y) + x * channels_;
@@ -225,22 +233,33 @@ void Vibe::ApplyBootstrap(const cv::Mat& frame) {
   if (boot_frames_left_ == 0) return;
   const bool last = --boot_frames_left_ == 0;
   std::uint8_t* fg = foreground_.ptr<std::uint8_t>(0);
+  const int w = width_, h = height_;
+  int t = 0;
   for (std::size_t i = 0; i < boot_pixels_.size(); ++i) {
     const std::uint32_t p = boot_pixels_[i];
-    if (!fg[p]) continue;
-    const std::size_t x = p % width_, y = p / width_;
-    const std::uint8_t* f = frame.ptr<std::uint8_t>(static_cast<int>(y)) + x * channels_;
+    const int x = static_cast<int>(p % w), y = static_cast<int>(p / w);
+    const std::uint8_t* f = frame.ptr<std::uint8_t>(y) + x * channels_;
     int d = 0;
     for (int c = 0; c < channels_; ++c) {
       d += std::abs(static_cast<int>(f[c]) - boot_values_[i * channels_ + c]);
     }
-    if (d > channels_ * radius_[p]) continue;  // changed since the first frame
-    fg[p] = 0;
-    --foreground_count_;
-    if (!last) continue;
-    // Static (texture, a parked object): its own value is the background.
+    const bool unchanged = d <= channels_ * radius_[p];  // since the first frame
+    if (fg[p] && unchanged) {
+      fg[p] = 0;
+      --foreground_count_;
+    }
+    // At the end, a pixel that has not changed (static texture, a parked
+    // object), or that is foreground (a moving cloud edge), is re-initialised
+    // from this frame like any pixel at Initialize: its median samples would
+    // otherwise keep it foreground for good (partly updated, it can match two
+    // samples now and lose them to noise later).
+    if (!last || !(unchanged || fg[p])) continue;
     for (int k = 0; k < options_.num_samples; ++k) {
-      for (int c = 0; c < channels_; ++c) Plane(k, c)[p] = f[c];
+      const int sx = k == 0 ? x : std::clamp(x + neighbour_dx_[t], 0, w - 1);
+      const int sy = k == 0 ? y : std::clamp(y + neighbour_dy_[t], 0, h - 1);
+      t = (t + 1) % kTableSize;
+      const std::uint8_t* src = frame.ptr<std::uint8_t>(sy) + sx * channels_;
+      for (int c = 0; c < channels_; ++c) Plane(k, c)[p] = src[c];
     }
   }
   if (last) {

@@ -166,6 +166,7 @@ class Vibe {
   int refresh_row_ = 0;                     // next row of the radius refresh
   std::vector<std::uint32_t> boot_pixels_;  // bootstrapped pixels still pending
   std::vector<std::uint8_t> boot_values_;   // their first-frame values (channels each)
+  cv::Mat boot_mask_;                       // during Initialize: 1 = bootstrapped
   int boot_frames_left_ = 0;
   long bootstrapped_ = 0;
 
