@@ -1549,6 +1549,29 @@ components:
           nullable: true
         demo_chessboards:
           type: boolean
+        discovered_cameras:
+          description: the cameras Aravis finds on the machine (Aravis sites; empty elsewhere), rescanned at most every 10 s
+          type: array
+          items:
+            type: object
+            required: [id, vendor, model, serial, address, protocol, camera]
+            properties:
+              id:
+                type: string
+              vendor:
+                type: string
+              model:
+                type: string
+              serial:
+                type: string
+              address:
+                type: string
+              protocol:
+                type: string
+              camera:
+                description: the site camera configured with this device
+                type: string
+                nullable: true
         error:
           type: string
           nullable: true

@@ -579,6 +579,8 @@ json CalibrationSession::Flight() {
 }
 
 json CalibrationSession::State() {
+  // Outside the lock: a rescan can wait for the network.
+  json discovered = site_.discover_cameras ? site_.discover_cameras() : json::array();
   std::lock_guard<std::mutex> lock(mutex_);
   std::string step = "saved";
   if (cameras_.empty())
@@ -617,6 +619,7 @@ json CalibrationSession::State() {
            {{"status", solve_status_}, {"stage", solve_stage_}, {"progress", solve_fraction_}}},
           {"saved_version", saved_version_ ? json(*saved_version_) : json(nullptr)},
           {"demo_chessboards", static_cast<bool>(site_.demo_boards)},
+          {"discovered_cameras", std::move(discovered)},
           {"error", error_.empty() ? json(nullptr) : json(error_)}};
 }
 

@@ -40,6 +40,10 @@ struct CalibrationSite {
   // where the cameras cannot photograph a board (the demo's simulator);
   // empty: none.
   std::function<nlohmann::json(const CameraId& camera)> demo_boards;
+  // The cameras found on the machine (Aravis sites), for step 1:
+  // [{id, vendor, model, serial, address, protocol, camera}] (camera: the
+  // site camera configured with that device, or null); empty: not offered.
+  std::function<nlohmann::json()> discover_cameras;
 };
 
 // A request that does not fit the session's current state (HTTP 409).

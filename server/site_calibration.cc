@@ -1,9 +1,14 @@
 #include "server/site_calibration.h"
 
 #include <algorithm>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <optional>
 
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
+#include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/file_sources.h"
 #include "server/site_engine.h"
 
@@ -28,6 +33,42 @@ std::int64_t FrameCount(FrameSource& source) {
   source.Close();
   return n;
 }
+
+// The devices Aravis finds, with the site camera configured on each;
+// rescanned at most every 10 s (a GigE Vision discovery waits ~1 s, and the
+// page polls the state).
+class DeviceList {
+ public:
+  explicit DeviceList(const SiteConfig& site) : inputs_(site.inputs), fake_(site.aravis_fake) {}
+  nlohmann::json Get() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    if (!scanned_ || now - *scanned_ > std::chrono::seconds(10)) {
+      list_ = nlohmann::json::array();
+      for (const AravisDeviceInfo& d : DiscoverAravisDevices(fake_)) {
+        const std::string* camera = nullptr;
+        for (const auto& [id, device] : inputs_)
+          if (device == d.id) camera = &id;
+        list_.push_back({{"id", d.id},
+                         {"vendor", d.vendor},
+                         {"model", d.model},
+                         {"serial", d.serial},
+                         {"address", d.address},
+                         {"protocol", d.protocol},
+                         {"camera", camera ? nlohmann::json(*camera) : nlohmann::json(nullptr)}});
+      }
+      scanned_ = now;
+    }
+    return list_;
+  }
+
+ private:
+  std::vector<std::pair<CameraId, std::string>> inputs_;  // camera, device id
+  bool fake_;
+  std::mutex mutex_;
+  std::optional<std::chrono::steady_clock::time_point> scanned_;
+  nlohmann::json list_;
+};
 
 }  // namespace
 
@@ -62,6 +103,10 @@ CalibrationSite SiteCalibration(const SiteConfig& site) {
     }
     return sources;
   };
+  if (site.source == SiteSource::kAravis) {
+    auto devices = std::make_shared<DeviceList>(site);
+    out.discover_cameras = [devices] { return devices->Get(); };
+  }
   return out;
 }
 

@@ -7,7 +7,9 @@
 // opens its own readers, independent of the surveillance engine, and reads
 // every frame as fast as it decodes (frame sets by frame id, as the video
 // site's engine forms them). Aravis cameras fly from recordings only (named
-// in `calibration.flights`); a live flight is refused with that advice.
+// in `calibration.flights`); a live flight is refused with that advice. On
+// an Aravis site step 1 also lists the cameras Aravis finds on the machine
+// (rescanned at most every 10 s), each with the site camera configured on it.
 #include "server/calibration_session.h"
 #include "server/site_config.h"
 

@@ -106,6 +106,20 @@ AravisApplied AravisSource::applied() const {
   return impl_->applied;
 }
 
+std::vector<AravisDeviceInfo> DiscoverAravisDevices(bool enable_fake_interface) {
+  std::lock_guard<std::mutex> setup_lock(DeviceSetupMutex());
+  if (enable_fake_interface) arv_enable_interface("Fake");
+  arv_update_device_list();
+  const auto text = [](const char* s) { return s != nullptr ? std::string(s) : std::string(); };
+  std::vector<AravisDeviceInfo> devices;
+  for (unsigned i = 0, n = arv_get_n_devices(); i < n; ++i) {
+    devices.push_back({text(arv_get_device_id(i)), text(arv_get_device_vendor(i)),
+                       text(arv_get_device_model(i)), text(arv_get_device_serial_nbr(i)),
+                       text(arv_get_device_address(i)), text(arv_get_device_protocol(i))});
+  }
+  return devices;
+}
+
 void AravisSource::Open() {
   std::lock_guard<std::mutex> setup_lock(DeviceSetupMutex());
   std::lock_guard<std::mutex> lock(impl_->control_mutex);

@@ -81,6 +81,16 @@ struct AravisApplied {
 };
 // One line: "Mono8 640x480, exposure 1234 us (asked 1234.6), gain 3 GainRaw,
 // trigger software, ...; warnings: ...".
+// A camera Aravis finds on the machine's interfaces (GigE Vision, USB3
+// Vision; with `enable_fake_interface` also its in-process Fake camera).
+// `id` is what AravisOptions::device_id (and a site config) names.
+struct AravisDeviceInfo {
+  std::string id, vendor, model, serial, address, protocol;
+};
+// Rescans the interfaces (GigE Vision discovery waits for answers: up to
+// about a second), serialised with the cameras' open.
+std::vector<AravisDeviceInfo> DiscoverAravisDevices(bool enable_fake_interface = false);
+
 std::string FormatApplied(const AravisOptions& asked, const AravisApplied& applied);
 
 class AravisSource : public FrameSource {

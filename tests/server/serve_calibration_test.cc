@@ -9,6 +9,7 @@
 // bad `calibration` sections exit 2 with one line naming file and field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -193,6 +194,63 @@ TEST_F(ServeCalibration, WizardOnAVideoSiteSavesTheSimulatorsLayoutAndTheEngineR
   EXPECT_EQ(again.process.Stop(SIGTERM), 0) << again.process.err;
 }
 
+// cam1 and cam2 of `width` x `height`, intrinsics only (no poses).
+json TwoCameraRig(int width, int height) {
+  json rig = {{"cameras", json::array()}};
+  for (const char* id : {"cam1", "cam2"}) {
+    rig["cameras"].push_back({{"id", id},
+                              {"model", "kannala_brandt"},
+                              {"width", width},
+                              {"height", height},
+                              {"intrinsics",
+                               {{"fx", width / 3.0},
+                                {"fy", width / 3.0},
+                                {"cx", width / 2.0},
+                                {"cy", height / 2.0},
+                                {"k", {0, 0, 0, 0}}}}});
+  }
+  return rig;
+}
+
+// An Aravis site without poses: step 1 lists the cameras Aravis finds (its
+// in-process Fake camera) with the site camera configured on each, and a
+// live flight is refused with the advice to record it.
+TEST(ServeCalibrationAravis, Step1ListsTheDiscoveredCamerasAndALiveFlightIsRefused) {
+  const fs::path d = FreshDir("serve_calibration_aravis");
+  std::ofstream(d / "rig.json") << TwoCameraRig(320, 240).dump();
+  std::ofstream(d / "site.json") << R"({"name": "fake", "rig": "rig.json",
+    "source": {"type": "aravis", "cameras": {"cam1": "Fake_1", "cam2": "Elsewhere_2"},
+               "fake_interface": true}})";
+  Serve serve((d / "site.json").string(), (d / "sky.db").string());
+  json state = serve.Call(verb::get, "").Json();
+  const json& found = state["discovered_cameras"];
+  ASSERT_TRUE(found.is_array()) << state.dump();
+  const auto fake =
+      std::find_if(found.begin(), found.end(), [](const json& c) { return c["id"] == "Fake_1"; });
+  ASSERT_NE(fake, found.end()) << found.dump();
+  EXPECT_EQ((*fake)["camera"], "cam1");
+  EXPECT_FALSE((*fake)["model"].get<std::string>().empty()) << fake->dump();
+  for (const json& c : found) {
+    if (c["id"] != "Fake_1") {
+      EXPECT_TRUE(c["camera"].is_null()) << c.dump();
+    }
+  }
+
+  ASSERT_EQ(serve.Call(verb::put, "/cameras", {{"cameras", {"cam1", "cam2"}}}).status, 200);
+  ASSERT_EQ(serve.Call(verb::post, "/flight").status, 202);
+  ASSERT_TRUE(
+      WaitFor([&] { return serve.Call(verb::get, "/flight").Json()["status"] != "running"; },
+              std::chrono::seconds(20)));
+  state = serve.Call(verb::get, "").Json();
+  EXPECT_EQ(state["flight"]["status"], "failed");
+  EXPECT_EQ(state["error"],
+            "lamp flight: cam1: no flight recording: a live flight of Aravis cameras is not "
+            "supported yet; record the flight and name it in the site config's "
+            "calibration.flights.cam1");
+  EXPECT_EQ(serve.process.Stop(SIGTERM), 0) << serve.process.err;
+  fs::remove_all(d);
+}
+
 // Bad `calibration` sections: refused while the config is read, before any
 // video is opened or the database created (so empty files stand in for the
 // videos, and the rig is two cameras).
@@ -200,18 +258,10 @@ class BadCalibrationConfig : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = FreshDir("bad_calibration_config");
-    json rig = {{"cameras", json::array()}};
     for (const char* id : {"cam1", "cam2"}) {
-      rig["cameras"].push_back(
-          {{"id", id},
-           {"model", "kannala_brandt"},
-           {"width", 640},
-           {"height", 480},
-           {"intrinsics",
-            {{"fx", 200}, {"fy", 200}, {"cx", 320}, {"cy", 240}, {"k", {0, 0, 0, 0}}}}});
       std::ofstream(dir_ / (std::string(id) + ".avi"));
     }
-    std::ofstream(dir_ / "rig.json") << rig.dump();
+    std::ofstream(dir_ / "rig.json") << TwoCameraRig(640, 480).dump();
   }
   void TearDown() override { fs::remove_all(dir_); }
 
