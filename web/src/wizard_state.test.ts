@@ -4,6 +4,7 @@ import {
   boardSummary,
   coverageCells,
   currentStep,
+  discoveryGuidance,
   histogramSeries,
   parseBaselineRows,
   parseWizardState,
@@ -30,6 +31,19 @@ function state(step: string): WizardState {
 }
 
 describe("wizard state", () => {
+  it("says which site cameras Aravis did not find and which found devices are not configured", () => {
+    const camera = (id: string) => ({ id, model: "kannala_brandt", width: 1024, height: 1024, fov_deg: 160, intrinsics_from: "stored" as const, chessboard: null });
+    const device = (id: string, cam: string | null) => ({ id, vendor: "Aravis", model: "Fake", serial: id.slice(-1), address: "", protocol: "GigEVision", camera: cam });
+    const s = { ...state("cameras"), site_cameras: [camera("cam1"), camera("cam2")] };
+    // Not an Aravis site (or nothing found): no guidance from discovery.
+    expect(discoveryGuidance(s)).toEqual([]);
+    expect(discoveryGuidance({ ...s, discovered_cameras: [device("Fake_1", "cam1"), device("Fake_2", "cam2")] })).toEqual([]);
+    expect(discoveryGuidance({ ...s, discovered_cameras: [device("Fake_1", "cam1"), device("Fake_3", null)] })).toEqual([
+      "cam2: its configured device was not found on the network",
+      "Fake_3 (Aravis Fake 3) was found but is not in the site config",
+    ]);
+  });
+
   it("parses the server's state and rejects what it is not", () => {
     expect(state("flight").step).toBe("flight");
     expect(() => parseWizardState({ step: "flight" })).toThrow("'site_cameras' missing");

@@ -74,6 +74,17 @@ export interface SolveState {
   stage: string;
   progress: number;
 }
+// A camera Aravis finds on the network (Aravis sites; the server sends an
+// empty list elsewhere), with the site camera configured on that device.
+export interface DiscoveredCamera {
+  id: string;
+  vendor: string;
+  model: string;
+  serial: string;
+  address: string;
+  protocol: string;
+  camera: string | null;
+}
 export interface WizardState {
   step: WizardStep | "saved";
   site: string;
@@ -84,6 +95,7 @@ export interface WizardState {
   solve: SolveState;
   saved_version: number | null;
   demo_chessboards: boolean;
+  discovered_cameras?: DiscoveredCamera[];
   error: string | null;
 }
 
@@ -127,6 +139,24 @@ export function parseWizardState(v: unknown): WizardState {
   if (step !== "saved" && !(WIZARD_STEPS as readonly string[]).includes(step))
     throw new Error(`calibration state: unknown step '${step}'`);
   return v as unknown as WizardState;
+}
+
+// Plain guidance from the discovered cameras: site cameras whose device was
+// not found (unplugged, wrong address, another subnet) and devices found but
+// not in the site config. Nothing when no camera was discovered at all (not
+// an Aravis site, or discovery found nothing: the camera views say more).
+export function discoveryGuidance(state: WizardState): string[] {
+  const found = state.discovered_cameras ?? [];
+  if (found.length === 0) return [];
+  const out: string[] = [];
+  for (const c of state.site_cameras) {
+    if (!found.some((d) => d.camera === c.id)) out.push(`${c.id}: its configured device was not found on the network`);
+  }
+  for (const d of found) {
+    if (d.camera === null)
+      out.push(`${d.id} (${[d.vendor, d.model, d.serial].filter((x) => x).join(" ")}) was found but is not in the site config`);
+  }
+  return out;
 }
 
 // The step the server says the operator is at, as one of the six pages

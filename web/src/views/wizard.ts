@@ -14,6 +14,7 @@ import {
   boardSummary,
   coverageCells,
   currentStep,
+  discoveryGuidance,
   histogramSeries,
   parseBaselineRows,
   parseWizardState,
@@ -40,6 +41,21 @@ const TITLES: Record<WizardStep, string> = {
   save: "6 Save",
 };
 const PALETTE = ["#7fc4ff", "#ffb347", "#9be37b", "#ff7a9c", "#c79bff", "#ffe066", "#5ee6d0", "#ff9f6b"];
+
+// Step 1 on an Aravis site: the cameras Aravis finds, which site camera each
+// is, and what does not match the site config (nothing elsewhere).
+function discoveredTable(s: WizardState): string {
+  const found = s.discovered_cameras ?? [];
+  if (found.length === 0) return "";
+  const rows = found
+    .map((d) => `<tr><td>${esc(d.id)}</td><td>${esc(`${d.vendor} ${d.model}`)}</td><td>${esc(d.serial)}</td>
+      <td>${esc(d.address)}</td><td>${esc(d.protocol)}</td><td>${d.camera === null ? "–" : esc(d.camera)}</td></tr>`)
+    .join("");
+  const guidance = discoveryGuidance(s).map((g) => `<li>${esc(g)}</li>`).join("");
+  return `<h4>Cameras found on the network</h4>
+    <table id="wz-discovered"><thead><tr><th>device</th><th>camera model</th><th>serial</th><th>address</th><th>protocol</th><th>site camera</th></tr></thead><tbody>${rows}</tbody></table>
+    <ul class="wz-guidance" id="wz-discovery-guidance">${guidance}</ul>`;
+}
 
 // A file's bytes as base64 (the upload's `data`).
 function fileBase64(file: File): Promise<string> {
@@ -227,6 +243,7 @@ export class Wizard {
     page.innerHTML = `<h3>Cameras and intrinsics</h3>
       <p class="wz-note">The site's cameras with their stored intrinsics. For each, keep the stored intrinsics or calibrate them from chessboard images (Chessboard…); or paste a rig.json of calibrated intrinsics (optional).</p>
       <table><thead><tr><th></th><th>camera</th><th>model</th><th>image</th><th>field of view</th><th>intrinsics</th><th></th><th>chessboard</th></tr></thead><tbody>${rows}</tbody></table>
+      ${discoveredTable(s)}
       <div class="wz-cams" id="wz-camera-views"></div>
       <div id="wz-board-host"></div>
       <textarea id="wz-intrinsics" rows="3" cols="80" placeholder="optional: rig.json with intrinsics"></textarea>
