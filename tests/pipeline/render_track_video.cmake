@@ -1,6 +1,8 @@
 # CTest fixture of the track --video tests (tests/pipeline/CMakeLists.txt):
-# renders a simulator preset (4 s) once and runs `skywatch track --video` on
-# it, so the tests that score the result share one render.
+# renders a simulator preset at its own length (`simulate --preset`, as
+# issue 8's acceptance says: swarm 10 s, crossing 4 s) once and runs
+# `skywatch track --video` on it, so the tests that score the result share
+# one render.
 #   cmake -DSKYWATCH=path/to/skywatch -DPRESET=swarm -DOUT=dir -P render_track_video.cmake
 # Writes OUT/sim (simulate's output), OUT/tracks.csv, points.csv, det.csv and
 # OUT/track.txt (track's summary line); OUT appears only once complete.
@@ -20,10 +22,7 @@ endfunction()
 set(tmp "${OUT}.partial")
 file(REMOVE_RECURSE "${tmp}" "${OUT}")
 file(MAKE_DIRECTORY "${tmp}")
-run("${SKYWATCH}" simulate --print-preset "${PRESET}")
-string(JSON scenario SET "${out}" duration_s 4)
-file(WRITE "${tmp}/${PRESET}4s.json" "${scenario}")
-run("${SKYWATCH}" simulate --scenario "${tmp}/${PRESET}4s.json" --out "${tmp}/sim")
+run("${SKYWATCH}" simulate --preset "${PRESET}" --out "${tmp}/sim")
 # One video per camera of the rendered rig (cam1.avi, cam2.avi, ...).
 file(GLOB cameras RELATIVE "${tmp}/sim" "${tmp}/sim/*.avi")
 list(SORT cameras)

@@ -4,16 +4,16 @@
 // full pipeline (ViBe detection per camera, association, localisation,
 // tracking) runs on the videos, and tracks.csv is scored against gt.csv with
 // CLEAR MOT and IDF1 (1 m threshold; the crossing's bird as "don't care", as
-// tests/tracking does). Rendering and tracking (~20 s each) happen once, in
-// the CTest fixture track_video (render_track_video.cmake, 4 s clips); the
-// tests read its output. The detector runs with the per-pixel adaptive
-// radius (`--adaptive-radius`, docs/detection.md: swarm recall 0.72-0.79 per
-// camera, 0.17-0.32 without). Measured (seed 1, docs/detection.md "Miss
-// budget"): swarm MOTA 0.873 (38 misses of 300, 0 FP, 0 IDSW), crossing
-// 0.925-0.9375 / IDF1 0.961-0.968 (10-12 of 160, with the tracker of the
-// day). The acceptances (swarm MOTA >= 0.90,
-// issue 8; crossing MOTA >= 0.95, issue 6) are DISABLED_ until met; the
-// floors below guard what is reached.
+// tests/tracking does). Rendering and tracking happen once, in the CTest
+// fixture track_video (render_track_video.cmake: each preset at its own
+// length, swarm 10 s ~30-50 s, crossing 4 s ~15 s); the tests read its
+// output. The detector runs with the per-pixel adaptive radius
+// (`--adaptive-radius`, docs/detection.md: swarm recall 0.72-0.79 per
+// camera, 0.17-0.32 without; the default detector gives the swarm 0.29).
+// Measured (seed 1, deterministic run to run): swarm MOTA 0.949, IDF1 0.974
+// (38 misses of 750, 0 FP, 0 IDSW, RMSE 0.08 m; the first 4 s alone 0.873),
+// crossing 0.9375 / IDF1 0.968 (10 of 160). Issue 6's crossing acceptance
+// (MOTA >= 0.95) is DISABLED_ until met; the floors guard what is reached.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -71,18 +71,22 @@ std::vector<std::string> SwarmVideos() {
   return args;
 }
 
-TEST(TrackVideo, DISABLED_SwarmPresetMotaAtLeast90Percent) { EXPECT_GE(SwarmMot().mota, 0.90); }
+// Issue 8's acceptance: `simulate --preset swarm`, then `track --video`
+// (with --adaptive-radius): MOTA >= 0.90.
+TEST(TrackVideo, SwarmPresetMotaAtLeast90Percent) { EXPECT_GE(SwarmMot().mota, 0.90); }
 
 TEST(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
   const std::string d = Dir("swarm");
-  const auto mot = SwarmMot();
+  const Score s = ScorePreset("swarm", false);
+  const auto& mot = s.mot;
   ASSERT_GT(mot.num_hypotheses, 0);
-  // The adaptive radius finds the faint drones the fixed R=20 misses (MOTA
-  // 0.18 -> 0.74), the per-camera miss-rate estimate and the track prior
-  // keep two-view points (0.74 -> 0.84), the start-up bootstrap reports
-  // first-frame drones from frame 2 (0.84 -> 0.873; deterministic run to
-  // run). A floor against regressions until the acceptance above is met.
-  EXPECT_GE(mot.mota, 0.85);
+  // On the first 4 s: the adaptive radius finds the faint drones the fixed
+  // R=20 misses (MOTA 0.18 -> 0.74), the per-camera miss-rate estimate and
+  // the track prior keep two-view points (0.74 -> 0.84), the start-up
+  // bootstrap reports first-frame drones from frame 2 (0.84 -> 0.873); the
+  // whole 10 s preset gives 0.949. A floor against regressions.
+  EXPECT_GE(mot.mota, 0.93);
+  EXPECT_GE(s.idm.idf1, 0.95);
   // What is reported is real: few false tracks, close to the truth, no
   // identity switch.
   EXPECT_LE(mot.false_positives, mot.num_hypotheses / 10);
