@@ -86,11 +86,10 @@ CalibrationSite SiteCalibration(const SiteConfig& site) {
     const double fps = site.calibration.fps > 0 ? site.calibration.fps : site.fps;
     std::vector<LampSpotSource> sources;
     for (const CameraId& id : ids) {
-      const auto input = std::find_if(site.inputs.begin(), site.inputs.end(),
-                                      [&](const auto& e) { return e.first == id; });
-      if (input == site.inputs.end()) throw InputError("the site has no camera '" + id + "'");
+      const std::string* input = Named(site.inputs, id);
+      if (input == nullptr) throw InputError("the site has no camera '" + id + "'");
       const std::string* path = Named(site.calibration.flights, id);
-      if (path == nullptr && site.source == SiteSource::kVideo) path = &input->second;
+      if (path == nullptr && site.source == SiteSource::kVideo) path = input;
       if (path == nullptr)
         throw InputError(id +
                          ": no flight recording: a live flight of Aravis cameras is not "
