@@ -110,8 +110,7 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   const cv::Mat image = Prepare(frame);
   ++stats_.frames;
   if (!vibe_.initialized()) {
-    vibe_.Initialize(image);
-    frames_since_init_ = 0;
+    Initialize(image);
     return {};
   }
   vibe_.Apply(image);
@@ -155,9 +154,7 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   }
   if (global_change || !regions.usable) {
     ++stats_.reinitializations;
-    vibe_.Initialize(image);
-    temporal_.Reset();
-    frames_since_init_ = 0;
+    Initialize(image);
     return {};
   }
   stats_.raw_regions += static_cast<long>(regions.regions.size());
@@ -194,6 +191,35 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
   }
   stats_.candidates += static_cast<long>(out.size());
   return out;
+}
+
+void Detector::Initialize(const cv::Mat& image) {
+  vibe_.Initialize(image);
+  temporal_.Reset();
+  frames_since_init_ = 0;
+  // The frame's small objects (pixels unlike their neighbourhood median, as
+  // the foreground is: masked, median-filtered, merged into regions within the
+  // size limits) are the temporal filter's observations of this frame, so a
+  // UAV already in view is seen twice at the next frame, where it has moved
+  // and is foreground, and is reported a frame earlier. Objects that do not
+  // move are never foreground and their tracklets age out; fine texture gives
+  // more components than a usable mask and no observation
+  // (docs/detection.md, "Start-up").
+  const cv::Mat& objects = vibe_.initial_objects();
+  if (!options_.use_temporal_filter || objects.empty()) return;
+  cv::Mat mask;
+  cv::compare(objects, 0, mask, cv::CMP_GT);
+  if (!mask_.empty()) cv::bitwise_and(mask, mask_, mask);
+  if (options_.median_size > 1) cv::medianBlur(mask, mask, options_.median_size);
+  if (labels_.size() != mask.size()) labels_.create(mask.size(), CV_32SC1);
+  const Regions regions = ExtractRegions(mask, options_.regions, labels_);
+  if (!regions.usable) return;
+  std::vector<TrackedPoint> points;
+  for (const Region& r : regions.regions) {
+    points.push_back({0.5 * (r.x0 + r.x1), 0.5 * (r.y0 + r.y1),
+                      static_cast<double>(std::max(r.width(), r.height()))});
+  }
+  temporal_.Update(points);
 }
 
 void Detector::AbsorbRegion(const cv::Mat& labels_mat, const Region& r, const Member& member,

@@ -120,6 +120,9 @@ class Detector {
   bool IsGhost(const Measurement& m) const {
     return m.frame_step < options_.ghost_ratio * m.model_step;
   }
+  // (Re)initialises the background model on `image` and restarts the
+  // temporal filter with the frame's small objects as its first hits.
+  void Initialize(const cv::Mat& image);
   // Foreground pixels of the model's mask inside the camera mask.
   long MaskedCount(const cv::Mat& raw, const std::vector<RowSpan>& spans) const;
 

@@ -136,9 +136,10 @@ TEST(Detector, GhostOfAnObjectInTheFirstFrameIsSuppressed) {
   // The drone is in the first frame and flies away: its first place would be
   // a ghost in plain ViBe for dozens of frames. With the start-up bootstrap
   // (a small object of the first frame is not put in the model) there is no
-  // ghost at all and the drone is reported from frame 2 (two hits of the
-  // temporal filter); with the paper's initialisation the ghost test has to
-  // find and absorb the ghost.
+  // ghost at all and the drone is reported from frame 1 (two hits of the
+  // temporal filter: its first-frame place, an object of the bootstrap, and
+  // frame 1, where it has moved); with the paper's initialisation the ghost
+  // test has to find and absorb the ghost.
   for (const bool bootstrap : {true, false}) {
     std::mt19937 rng(10);
     DetectorOptions o;
@@ -166,12 +167,51 @@ TEST(Detector, GhostOfAnObjectInTheFirstFrameIsSuppressed) {
       }
     }
     if (bootstrap) {
-      EXPECT_EQ(first_report, 2);
+      EXPECT_EQ(first_report, 1);
       EXPECT_EQ(detector.stats().ghosts, 0);
     } else {
       EXPECT_GE(detector.stats().ghosts, 1);
     }
   }
+}
+
+TEST(Detector, FirstFrameObjectsThatStayAreNeverReportedOnlyTheOneThatMoves) {
+  // The first frame's small objects are the temporal filter's first hits:
+  // the drone that flies off is reported from frame 1, the twelve static
+  // lights of the same frame (and speckles that flicker on beside nothing)
+  // never are.
+  std::mt19937 rng(12);
+  std::uniform_int_distribution<int> ux(10, 190), uy(10, 150);
+  std::vector<cv::Point> lights;
+  for (int k = 0; k < 12; ++k) lights.emplace_back(ux(rng), uy(rng));
+  auto draw_lights = [&](cv::Mat* frame) {
+    for (const cv::Point& p : lights) cv::circle(*frame, p, 1, cv::Scalar(120), cv::FILLED);
+  };
+  Detector detector;
+  cv::Mat first = Sky(200, 160, rng);
+  draw_lights(&first);
+  DrawDrone(&first, 100, 20);
+  EXPECT_TRUE(detector.Process(first).empty());
+  int on_drone = 0, first_report = -1;
+  long elsewhere = 0;
+  for (int i = 1; i < 40; ++i) {
+    cv::Mat frame = Sky(200, 160, rng);
+    draw_lights(&frame);
+    const double cx = 100, cy = 20 + 3 * i;
+    DrawDrone(&frame, cx, cy);
+    cv::circle(frame, cv::Point(ux(rng), uy(rng)), 2, cv::Scalar(60), cv::FILLED);
+    for (const auto& c : detector.Process(frame)) {
+      if (std::hypot(c.x - cx, c.y - cy) < 6.0) {
+        ++on_drone;
+        if (first_report < 0) first_report = i;
+      } else {
+        ++elsewhere;
+      }
+    }
+  }
+  EXPECT_EQ(first_report, 1);
+  EXPECT_GE(on_drone, 37);
+  EXPECT_LE(elsewhere, 1);  // a chance alignment of a speckle at most
 }
 
 TEST(Detector, RandomNoiseBlobsAreRejected) {

@@ -70,12 +70,22 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     if (j < 0) continue;
     Tracklet& t = tracklets_[j];
     const double rx = points[i].x - t.x, ry = points[i].y - t.y;
-    const double norm = (rx * rx + ry * ry) / std::pow(t.size + options_.gate_px, 2);
-    t.residual2 = (1 - kResidualRate) * t.residual2 + kResidualRate * norm;
-    t.x += kAlpha * rx;
-    t.y += kAlpha * ry;
-    t.vx += kBeta * rx;
-    t.vy += kBeta * ry;
+    if (t.hits == 1) {
+      // Second hit: the velocity is the displacement since the first per frame
+      // (two-point initialisation). Its prediction had no velocity to test, so
+      // the hit says nothing about coherence and adds no residual.
+      t.x = points[i].x;
+      t.y = points[i].y;
+      t.vx = rx / (t.misses + 1);
+      t.vy = ry / (t.misses + 1);
+    } else {
+      const double norm = (rx * rx + ry * ry) / std::pow(t.size + options_.gate_px, 2);
+      t.residual2 = (1 - kResidualRate) * t.residual2 + kResidualRate * norm;
+      t.x += kAlpha * rx;
+      t.y += kAlpha * ry;
+      t.vx += kBeta * rx;
+      t.vy += kBeta * ry;
+    }
     t.size = 0.7 * t.size + 0.3 * points[i].size;
     t.hit_bits |= 1u;
     t.misses = 0;

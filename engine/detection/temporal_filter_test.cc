@@ -41,6 +41,19 @@ TEST(TemporalFilter, AtTheStartTheHitRateOfTheFramesSeenCounts) {
   }
 }
 
+TEST(TemporalFilter, AFastSmallTargetIsCoherentFromItsSecondHit) {
+  // A 3 px drone moving 4.5 px a frame (the crossing preset's uav2 in cam2):
+  // the tracklet's velocity is the displacement between its first two hits,
+  // so its predictions fit from the third on. With the alpha-beta filter's
+  // velocity growing from 0 instead, the lag made it incoherent in its 4th
+  // and 5th frames and it was not reported there.
+  TemporalFilter f;
+  for (int i = 0; i < 12; ++i) {
+    const auto c = f.Update({{375.0 + 0.2 * i, 342.0 + 4.5 * i, 3}});
+    EXPECT_EQ(c[0], i >= 1) << "hit " << i + 1;
+  }
+}
+
 TEST(TemporalFilter, HoveringTargetIsConfirmed) {
   TemporalFilter f;
   std::mt19937 rng(1);

@@ -175,6 +175,7 @@ void Vibe::Initialize(const cv::Mat& frame) {
       }
     }
   }
+  initial_objects_ = boot_mask_;
   boot_mask_.release();
   radius_.assign(plane_size_, static_cast<std::uint8_t>(options_.radius));
   refresh_row_ = 0;

@@ -124,6 +124,11 @@ class Vibe {
   // Pixels given samples from the neighbourhood median at the last
   // Initialize (see VibeOptions::bootstrap_window_px).
   long bootstrapped_pixels() const { return bootstrapped_; }
+  // Those pixels as a mask of the last Initialize's frame (CV_8UC1, 1 =
+  // differs from its neighbourhood median: the frame's small objects and
+  // fine texture); empty when the bootstrap is off. The detector takes the
+  // objects among them as the temporal filter's first observations.
+  const cv::Mat& initial_objects() const { return initial_objects_; }
 
  private:
   void Segment(const cv::Mat& frame);
@@ -167,6 +172,7 @@ class Vibe {
   std::vector<std::uint32_t> boot_pixels_;  // bootstrapped pixels still pending
   std::vector<std::uint8_t> boot_values_;   // their first-frame values (channels each)
   cv::Mat boot_mask_;                       // during Initialize: 1 = bootstrapped
+  cv::Mat initial_objects_;                 // boot_mask_ after Initialize
   int boot_frames_left_ = 0;
   long bootstrapped_ = 0;
 

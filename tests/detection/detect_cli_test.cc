@@ -84,8 +84,13 @@ TEST_F(DetectCli, WritesObservationsWithBoxesAtTheTargetPositions) {
     last_frame = o.frame;
     (o.camera == "camA" ? a_rows : b_rows)++;
     const cv::Point2d p = Target(static_cast<int>(o.frame));
-    EXPECT_NEAR(o.x, p.x, 0.5) << o.frame;
-    EXPECT_NEAR(o.y, p.y, 0.5) << o.frame;
+    // Until the 7 px disc has left its first-frame place (frame 3 at 2.2 px a
+    // frame) the pixels still covering that place are not foreground (the
+    // start-up bootstrap, docs/detection.md) and it is measured on its
+    // leading part: 0.56 px off in frame 2, the first frame it is reported.
+    const double tolerance = o.frame <= 3 ? 1.0 : 0.5;
+    EXPECT_NEAR(o.x, p.x, tolerance) << o.frame;
+    EXPECT_NEAR(o.y, p.y, tolerance) << o.frame;
     EXPECT_NEAR(o.w, 7, 2);
     EXPECT_NEAR(o.h, 7, 2);
     EXPECT_NEAR(o.t, o.frame / 25.0, 1e-6);
