@@ -15,21 +15,41 @@ skywatch_test(pipeline_cli_test
 add_dependencies(pipeline_cli_test skywatch)
 
 # `skywatch track --video` on the simulator's swarm and crossing presets
-# (MOTA against gt.csv): the fixture's two setup tests render and track each
-# once, the tests read their output.
-foreach(preset swarm crossing)
-  string(SUBSTRING ${preset} 0 1 first)
+# (MOTA against gt.csv) and on the crossing scenarios of scenarios/*.json:
+# each fixture setup test renders and tracks one input once
+# (render_track_video.cmake, output in test-tmp/track_video_NAME), the tests
+# read its output. track_video_render(NAME FIXTURE ARGS...): ARGS are
+# render_track_video.cmake's -DPRESET=... or -DSCENARIO=... [-DDROP_VIDEOS=ON].
+function(track_video_render name fixture)
+  string(SUBSTRING ${name} 0 1 first)
   string(TOUPPER ${first} first)
-  string(SUBSTRING ${preset} 1 -1 rest)
+  string(SUBSTRING ${name} 1 -1 rest)
   add_test(NAME TrackVideoRender${first}${rest}
-    COMMAND ${CMAKE_COMMAND} -DSKYWATCH=$<TARGET_FILE:skywatch> -DPRESET=${preset}
-            -DOUT=${CMAKE_BINARY_DIR}/test-tmp/track_video_${preset}
+    COMMAND ${CMAKE_COMMAND} -DSKYWATCH=$<TARGET_FILE:skywatch> ${ARGN}
+            -DOUT=${CMAKE_BINARY_DIR}/test-tmp/track_video_${name}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/render_track_video.cmake)
   set_tests_properties(TrackVideoRender${first}${rest} PROPERTIES
-    FIXTURES_SETUP track_video TIMEOUT 600)
+    FIXTURES_SETUP ${fixture} TIMEOUT 600)
+endfunction()
+foreach(preset swarm crossing)
+  track_video_render(${preset} track_video -DPRESET=${preset})
 endforeach()
 skywatch_test(pipeline_track_video_test
-  SOURCES track_video_test.cc
+  SOURCES track_video_test.cc track_video_score.cc
   DEPS skywatch_testing skywatch_metrics skywatch::io
   PROPERTIES FIXTURES_REQUIRED track_video)
 add_dependencies(pipeline_track_video_test skywatch)
+
+# Issue 6's crossing scenarios from rendered video (crossing_video_test.cc,
+# docs/tracking.md): their own fixture, so that the preset tests above do
+# not wait for them; the tests read only the CSV files.
+file(GLOB crossing_scenarios CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.json)
+foreach(file ${crossing_scenarios})
+  get_filename_component(name ${file} NAME_WE)
+  track_video_render(${name} crossing_video -DSCENARIO=${file} -DDROP_VIDEOS=ON)
+endforeach()
+skywatch_test(pipeline_crossing_video_test
+  SOURCES crossing_video_test.cc track_video_score.cc
+  DEPS skywatch_testing skywatch_metrics skywatch::io
+  PROPERTIES FIXTURES_REQUIRED crossing_video)
+add_dependencies(pipeline_crossing_video_test skywatch)

@@ -23,7 +23,7 @@
 #include <set>
 
 #include "engine/io/csv_io.h"
-#include "tests/metrics/mot_frames.h"
+#include "tests/pipeline/track_video_score.h"
 #include "tests/testing/run_command.h"
 
 namespace skywatch {
@@ -35,28 +35,13 @@ struct Score {
 };
 
 // The fixture's output directory of `preset` (render_track_video.cmake).
-std::string Dir(const std::string& preset) {
-  return std::string(SKYWATCH_TEST_TMP) + "/track_video_" + preset;
-}
+std::string Dir(const std::string& preset) { return testing::TrackVideoDir(preset); }
 
 // Scores the fixture's tracks of `preset`; the distractors (birds) are
 // "don't care" when `distractors_dont_care`.
 Score ScorePreset(const std::string& preset, bool distractors_dont_care) {
-  const std::string d = Dir(preset);
-  EXPECT_TRUE(std::filesystem::exists(d + "/tracks.csv"))
-      << d << " is missing: run through ctest (fixture track_video renders it)";
-  std::ifstream summary(d + "/track.txt");
-  std::cout << summary.rdbuf();
-  const auto frames = metrics::FramesFromRows(
-      ReadGroundTruth(d + "/sim/gt.csv"), ReadTracks(d + "/tracks.csv"),
-      distractors_dont_care ? metrics::ReadDistractors(d + "/sim/gt_distractors.csv")
-                            : std::vector<metrics::DistractorRow>{});
-  Score s{metrics::ComputeClearMot(frames, 1.0), metrics::ComputeIdentityMetrics(frames, 1.0)};
-  std::cout << preset << " from videos: MOTA " << s.mot.mota << " IDF1 " << s.idm.idf1 << " IDSW "
-            << s.mot.id_switches << " FN " << s.mot.false_negatives << " FP "
-            << s.mot.false_positives << " of " << s.mot.num_truth << ", RMSE " << s.mot.rmse_m
-            << " m\n";
-  return s;
+  const testing::TrackVideoScore s = testing::ScoreTrackVideo(preset, distractors_dont_care);
+  return {s.mot, s.identity};
 }
 
 metrics::ClearMotResult SwarmMot() { return ScorePreset("swarm", false).mot; }
