@@ -7,6 +7,7 @@
 
 #include "engine/guidance/frames.h"
 #include "engine/localization/localizer.h"
+#include "engine/tracking/frame_fusion.h"
 #include "engine/tracking/tracker.h"
 
 namespace skywatch::guidance {
@@ -88,16 +89,15 @@ RecoveryTrialResult RunRecoveryTrial(const Rig& rig, const RecoveryTrialOptions&
   gopt.blind_descent_speed_mps = o.vehicle.land_speed_mps;  // the vehicle's configured land speed
   gopt.Check();
 
-  LocalizerOptions lopt;
-  lopt.pixel_sigma_px = o.pixel_sigma_px;
-  lopt.miss_probability = o.miss_probability;
-  const Localizer localizer(rig, lopt);
-  TrackerOptions topt;
-  topt.classes[0].max_speed_mps = 10.0;
+  FusionOptions fopt;
+  fopt.localizer.pixel_sigma_px = o.pixel_sigma_px;
+  fopt.localizer.miss_probability = o.miss_probability;
+  fopt.tracker.classes[0].max_speed_mps = 10.0;
   // The recovered UAV is cooperative and hovers while waiting for the
   // operator: static-ghost suppression would never confirm it.
-  topt.suppress_static = false;
-  Tracker tracker(topt);
+  fopt.tracker.suppress_static = false;
+  FrameFusion fusion(rig, fopt);
+  const Tracker& tracker = fusion.tracker();
 
   const double dt = 1.0 / o.camera_rate_hz;
   const TimeNs step_ns = SecondsToNs(dt);
@@ -128,8 +128,7 @@ RecoveryTrialResult RunRecoveryTrial(const Rig& rig, const RecoveryTrialOptions&
     // 2. Localisation and tracking of what has arrived (latency).
     while (!pending.empty() && pending.front().time + SecondsToNs(o.latency_s) <= now) {
       const PendingFrame& f = pending.front();
-      const auto points = localizer.Localize(f.candidates);
-      const auto tracks = tracker.Update(f.frame, f.time, points);
+      const auto tracks = fusion.Process(f.candidates).tracks;
       selected_state.reset();
       for (const auto& t : tracks) {
         if (!selected && t.status == TrackStatus::kConfirmed)

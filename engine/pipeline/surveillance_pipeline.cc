@@ -63,7 +63,7 @@ CameraDetections ToObservations(FrameIndex frame, TimeNs time, const CameraId& c
 SurveillancePipeline::SurveillancePipeline(const Rig& rig,
                                            std::vector<std::unique_ptr<FrameSource>> sources,
                                            SurveillanceOptions options, Sink sink)
-    : rig_(rig), localizer_(rig, options.localizer), tracker_(options.tracker) {
+    : rig_(rig), fusion_(rig, FusionOptions{options.localizer, options.tracker}) {
   if (sources.size() != rig_.cameras.size())
     throw std::invalid_argument("SurveillancePipeline: " + std::to_string(sources.size()) +
                                 " sources for " + std::to_string(rig_.cameras.size()) + " cameras");
@@ -130,12 +130,13 @@ SurveillanceResult SurveillancePipeline::Fuse(const DetectedSet<CameraDetections
     }
   }
   const TimeNs t0 = SteadyNowNs();
-  // Track-aided association: the confirmed tracks predicted to this set.
-  result.points = localizer_.Localize(
-      MakeFrameCandidates(result.frame, result.time, rig_, result.detections, "detections"),
-      ToPredictedTargets(tracker_.Predict(result.time)));
+  // Track-aided association (the confirmed tracks predicted to this set),
+  // then points and single-view bearings to the tracker.
+  const FrameCandidates candidates =
+      MakeFrameCandidates(result.frame, result.time, rig_, result.detections, "detections");
+  result.points = fusion_.Localize(candidates);
   const TimeNs t1 = SteadyNowNs();
-  result.tracks = tracker_.Update(result.frame, result.time, result.points);
+  result.tracks = fusion_.Track(candidates, result.points);
   const TimeNs t2 = SteadyNowNs();
   localize_timing_.Record(t1 - t0, t1);
   track_timing_.Record(t2 - t1, t2);

@@ -3,7 +3,7 @@
 // (docs/pipeline.md, "The surveillance pipeline"):
 //
 //   frames --sync--> detect[c] (one Detector per camera, its own thread)
-//          --> fuse: MakeFrameCandidates -> Localizer -> Tracker
+//          --> fuse: MakeFrameCandidates -> FrameFusion (Localizer -> Tracker)
 //          --> sink: the caller's function gets a SurveillanceResult
 //              (per-camera detections, 3D points, the TrackUpdate event)
 //
@@ -24,6 +24,7 @@
 #include "engine/localization/localized_point.h"
 #include "engine/localization/localizer.h"
 #include "engine/pipeline/pipeline.h"
+#include "engine/tracking/frame_fusion.h"
 #include "engine/tracking/tracker.h"
 
 namespace skywatch {
@@ -100,8 +101,7 @@ class SurveillancePipeline {
 
   Rig rig_;
   std::vector<CameraId> camera_ids_;
-  Localizer localizer_;
-  Tracker tracker_;  // fusion thread only
+  FrameFusion fusion_;  // fusion thread only
   std::vector<DetectFunction> detect_;
   TimingRecorder localize_timing_, track_timing_;
   mutable std::mutex error_mutex_;

@@ -1,12 +1,9 @@
-# Multi-target 3D tracking. Consumes LocalizedPoint (engine/localization,
-# header-only value type) and the global assignment of engine/geometry.
-set(TRACKING_DEPS skywatch::geometry skywatch::camera skywatch::core Eigen3::Eigen)
-if(TARGET skywatch::localization)
-  list(APPEND TRACKING_DEPS skywatch::localization)
-endif()
+# Multi-target 3D tracking. Consumes LocalizedPoint (engine/localization)
+# and the global assignment of engine/geometry; frame_fusion.cc runs the
+# localiser and the tracker of one frame set.
 skywatch_library(tracking
-  SOURCES motion_model.cc tracker.cc track_projection.cc
-  DEPS ${TRACKING_DEPS})
+  SOURCES motion_model.cc tracker.cc track_projection.cc frame_fusion.cc
+  DEPS skywatch::localization skywatch::geometry skywatch::camera skywatch::core Eigen3::Eigen)
 
 # Synthetic point streams: test and benchmark support only.
 add_library(skywatch_tracking_synthetic STATIC synthetic_stream.cc)
@@ -15,8 +12,8 @@ target_compile_options(skywatch_tracking_synthetic PRIVATE ${SKYWATCH_WARNINGS})
 target_link_libraries(skywatch_tracking_synthetic PUBLIC skywatch::core Eigen3::Eigen)
 
 skywatch_test(tracking_test
-  SOURCES motion_model_test.cc tracker_test.cc track_projection_test.cc
-  DEPS skywatch::tracking skywatch_tracking_synthetic)
+  SOURCES motion_model_test.cc tracker_test.cc track_projection_test.cc bearing_update_test.cc
+  DEPS skywatch::tracking skywatch_tracking_synthetic skywatch::localization_testing)
 skywatch_test(tracking_scenario_test
   SOURCES tracking_scenario_test.cc
   DEPS skywatch::tracking skywatch_tracking_synthetic skywatch_metrics)

@@ -1,6 +1,8 @@
 #include "engine/tracking/motion_model.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 namespace skywatch {
@@ -87,6 +89,49 @@ KinematicState UpdateState(const KinematicState& predicted, const Innovation& in
   // K = P H^T S^-1 with H = [I 0 0]: P H^T is the first three columns of P.
   const Eigen::Matrix<double, 9, 3> PHt = predicted.P.leftCols<3>();
   const Eigen::Matrix<double, 9, 3> K = PHt * innovation.S_inv;
+  KinematicState out;
+  out.x = predicted.x + K * innovation.residual;
+  out.P = predicted.P - K * PHt.transpose();
+  out.P = 0.5 * (out.P + out.P.transpose()).eval();
+  return out;
+}
+
+BearingInnovation ComputeBearingInnovation(const KinematicState& predicted,
+                                           const Eigen::Vector3d& origin,
+                                           const Eigen::Vector3d& direction,
+                                           const Eigen::Matrix3d& covariance) {
+  BearingInnovation in;
+  const Eigen::Vector3d d = predicted.x.head<3>() - origin;
+  const double range = d.norm();
+  if (!(range > 0.0) || !std::isfinite(range)) return in;
+  const Eigen::Vector3d b = d / range;
+  const double c = b.dot(direction);
+  if (!(c > 0.0)) return in;  // behind the camera
+  const Eigen::Vector3d helper =
+      std::abs(b.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  Eigen::Matrix<double, 3, 2> E;
+  E.col(0) = b.cross(helper).normalized();
+  E.col(1) = b.cross(E.col(0));
+  in.range_m = range;
+  in.residual = E.transpose() * direction / c;
+  in.H = E.transpose() / range;
+  const Eigen::Matrix3d P = predicted.P.topLeftCorner<3, 3>();
+  in.along_ray_sigma_m = std::sqrt(std::max(0.0, b.dot(P * b)));
+  in.S = in.H * P * in.H.transpose() + E.transpose() * covariance * E;
+  in.S = 0.5 * (in.S + in.S.transpose()).eval();
+  const double det = in.S.determinant();
+  if (!(det > 0.0) || !std::isfinite(det)) return in;
+  in.S_inv = in.S.inverse();
+  in.mahalanobis2 = in.residual.dot(in.S_inv * in.residual);
+  in.log_det_S = std::log(det);
+  in.valid = std::isfinite(in.mahalanobis2) && in.mahalanobis2 >= 0.0;
+  return in;
+}
+
+KinematicState UpdateState(const KinematicState& predicted, const BearingInnovation& innovation) {
+  // H_full = [H 0 0]: P H_full^T = P.leftCols<3>() H^T.
+  const Eigen::Matrix<double, 9, 2> PHt = predicted.P.leftCols<3>() * innovation.H.transpose();
+  const Eigen::Matrix<double, 9, 2> K = PHt * innovation.S_inv;
   KinematicState out;
   out.x = predicted.x + K * innovation.residual;
   out.P = predicted.P - K * PHt.transpose();

@@ -60,4 +60,32 @@ Innovation ComputeInnovation(const KinematicState& predicted, const Eigen::Vecto
 // posterior. `innovation` must come from ComputeInnovation on `predicted`.
 KinematicState UpdateState(const KinematicState& predicted, const Innovation& innovation);
 
+// Innovation of a single-view measurement: a unit bearing `direction`
+// (world frame) seen from `origin` (the camera centre), with `covariance`
+// (rad^2, world frame, of the unit vector; rank 2), against the predicted
+// position. 2 dof: the gnomonic coordinates of the observed bearing in an
+// orthonormal basis E of the plane perpendicular to the predicted bearing b,
+// so h(p) = 0 at the prediction and H = E^T / range on the position (no
+// information along the ray). docs/tracking.md, "Single-view
+// (bearing-only) updates".
+struct BearingInnovation {
+  Eigen::Vector2d residual = Eigen::Vector2d::Zero();                   // rad (tangent)
+  Eigen::Matrix<double, 2, 3> H = Eigen::Matrix<double, 2, 3>::Zero();  // d residual / d position
+  Eigen::Matrix2d S = Eigen::Matrix2d::Identity();                      // H P H^T + E^T C E
+  Eigen::Matrix2d S_inv = Eigen::Matrix2d::Identity();
+  double mahalanobis2 = 0.0;  // chi-square, 2 dof
+  double log_det_S = 0.0;
+  double range_m = 0.0;            // predicted distance from the origin
+  double along_ray_sigma_m = 0.0;  // predicted position sigma along the ray
+  bool valid = false;              // in front of the camera (< 90 deg), S positive definite
+};
+BearingInnovation ComputeBearingInnovation(const KinematicState& predicted,
+                                           const Eigen::Vector3d& origin,
+                                           const Eigen::Vector3d& direction,
+                                           const Eigen::Matrix3d& covariance);
+
+// Extended Kalman update with a bearing (`innovation` from
+// ComputeBearingInnovation on `predicted`).
+KinematicState UpdateState(const KinematicState& predicted, const BearingInnovation& innovation);
+
 }  // namespace skywatch

@@ -91,6 +91,12 @@ void TrackerOptions::Check() const {
           p + "ambiguity_margin must be >= 0");
   Require(std::isfinite(ambiguity_max_hold_s) && ambiguity_max_hold_s >= 0,
           p + "ambiguity_max_hold_s must be >= 0");
+  Require(std::isfinite(bearing_gate_chi2) && bearing_gate_chi2 > 0,
+          p + "bearing_gate_chi2 must be > 0");
+  Require(std::isfinite(bearing_max_along_ray_sigma_m) && bearing_max_along_ray_sigma_m > 0,
+          p + "bearing_max_along_ray_sigma_m must be > 0");
+  Require(std::isfinite(min_bearing_sigma_rad) && min_bearing_sigma_rad >= 0,
+          p + "min_bearing_sigma_rad must be >= 0");
   Require(std::isfinite(init_velocity_sigma_factor) && init_velocity_sigma_factor > 0,
           p + "init_velocity_sigma_factor must be > 0");
   Require(std::isfinite(init_accel_sigma_factor) && init_accel_sigma_factor > 0,
@@ -287,7 +293,8 @@ void Tracker::Associate(const std::vector<int>& track_indices,
 }
 
 std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
-                                        const std::vector<LocalizedPoint>& points) {
+                                        const std::vector<LocalizedPoint>& points,
+                                        const std::vector<BearingObservation>& bearings) {
   if (started_ && time < time_)
     throw std::invalid_argument("Tracker::Update: time " + std::to_string(time) +
                                 " ns is before the previous frame's " + std::to_string(time_));
@@ -325,6 +332,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
                           3.0 * ProcessNoisePositionVariance(options_.motion_model, dt, psd));
     t.assigned_point = -1;
     t.held = false;
+    t.bearing_update = false;
     t.hit_history <<= 1;
   }
 
@@ -343,7 +351,10 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
     Track& t = tracks_[i];
     if (t.assigned_point < 0) {
-      if (t.held) t.support_time = time;
+      if (t.held) {
+        t.support_time = time;
+        t.bearing_ray.setZero();
+      }
       t.score += std::log1p(-options_.detection_probability);
       continue;
     }
@@ -353,7 +364,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     // updates it but is no evidence that it is a target.
     if (!ambiguous[i]) t.score += HitScore(in, points[t.assigned_point].NumViews());
     if (t.status != TrackStatus::kTentative &&
-        NsToSeconds(time - t.update_time) > options_.report_coast_s) {
+        NsToSeconds(time - t.point_time) > options_.report_coast_s) {
       t.before_reacquisition = t.posterior;
       t.before_reacquisition_time = t.update_time;
       t.reacquiring = true;
@@ -364,6 +375,8 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     t.posterior = t.current;
     t.update_time = time;
     t.support_time = time;
+    t.point_time = time;
+    t.bearing_ray.setZero();
     t.hit_history |= 1;
     ++t.num_updates;
     ++stats_.assigned_points;
@@ -381,14 +394,12 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
           continue;
         }
       } else {
-        // An established track keeps its identity; its velocity is held to
-        // the physical limit.
-        t.current.x.segment<3>(3) = dir * cls.max_speed_mps;
-        t.posterior = t.current;
+        HoldSpeedLimit(&t);
       }
     }
     if (!t.has_moved) t.has_moved = Moved(&t, z, R[t.assigned_point]);
   }
+  UpdateWithBearings(bearings);
 
   // New tentative tracks from the points nobody took, unless the point lies
   // in an established track's gate (a duplicate of a tracked target).
@@ -413,6 +424,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     t.current = t.posterior;
     t.update_time = time;
     t.support_time = time;
+    t.point_time = time;
     t.birth_time = time;
     t.hit_history = 1;
     t.num_updates = 1;
@@ -470,6 +482,11 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   for (const Track& t : tracks_) {
     if (t.status != TrackStatus::kConfirmed) continue;
     if (NsToSeconds(time - t.support_time) > options_.report_coast_s) continue;
+    const Eigen::Vector3d& ray = t.bearing_ray;
+    if (ray.squaredNorm() > 0 &&
+        ray.dot(t.current.P.topLeftCorner<3, 3>() * ray) >
+            options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m)
+      continue;  // its range is no longer known (docs/tracking.md)
     reported.push_back(Report(t));
   }
   std::sort(reported.begin(), reported.end(),
@@ -540,7 +557,7 @@ bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<ch
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& c = tracks_[i];
     if (dropped[i] || c.status != TrackStatus::kConfirmed || c.assigned_point >= 0 ||
-        c.update_time >= time_ || NsToSeconds(time_ - c.update_time) > options_.max_coast_s)
+        c.point_time >= time_ || NsToSeconds(time_ - c.update_time) > options_.max_coast_s)
       continue;
     auto distance2 = [&](const KinematicState& predicted) {
       const Eigen::Vector3d d = p - predicted.x.head<3>();
@@ -563,6 +580,9 @@ bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<ch
   best->current = tentative.current;
   best->update_time = tentative.update_time;
   best->support_time = tentative.support_time;
+  best->point_time = tentative.point_time;
+  best->bearing_update = false;
+  best->bearing_ray.setZero();
   best->hit_history = tentative.hit_history;
   best->num_updates += tentative.num_updates;
   best->assigned_point = tentative.assigned_point;
@@ -570,6 +590,138 @@ bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<ch
   best->reacquiring = false;
   ++stats_.tracks_continued;
   return true;
+}
+
+void Tracker::HoldSpeedLimit(Track* t) const {
+  const double max_speed = options_.classes[t->class_index].max_speed_mps;
+  const Eigen::Vector3d v = t->current.x.segment<3>(3);
+  const double speed = v.norm();
+  if (!(speed > max_speed)) return;
+  t->current.x.segment<3>(3) = v * (max_speed / speed);
+  t->posterior = t->current;
+}
+
+void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings) {
+  if (!options_.bearing_updates || bearings.empty()) return;
+  // Confirmed tracks without a point this frame (a held one has its point).
+  std::vector<int> eligible;
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    const Track& t = tracks_[i];
+    if (t.status == TrackStatus::kConfirmed && t.assigned_point < 0 && !t.held)
+      eligible.push_back(i);
+  }
+  if (eligible.empty()) return;
+  const double floor_var = options_.min_bearing_sigma_rad * options_.min_bearing_sigma_rad;
+  const double max_along2 =
+      options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m;
+  const double gate_radius = std::sqrt(options_.bearing_gate_chi2);
+  std::vector<int> cameras;
+  for (const BearingObservation& b : bearings) cameras.push_back(b.camera);
+  std::sort(cameras.begin(), cameras.end());
+  cameras.erase(std::unique(cameras.begin(), cameras.end()), cameras.end());
+  // One camera after the other: a second camera's bearing is gated against
+  // the state the first one updated (sequential EKF).
+  for (int camera : cameras) {
+    std::vector<int> cols;
+    double max_noise_var = floor_var;  // largest candidate variance per axis
+    for (int k = 0; k < static_cast<int>(bearings.size()); ++k) {
+      const BearingObservation& b = bearings[k];
+      if (b.camera != camera || !b.direction.allFinite() || !b.origin.allFinite() ||
+          !b.covariance.allFinite())
+        continue;
+      cols.push_back(k);
+      max_noise_var = std::max(max_noise_var, 0.5 * b.covariance.trace() + floor_var);
+    }
+    if (cols.empty()) continue;
+    const Eigen::Vector3d origin = bearings[cols[0]].origin;  // the camera centre
+    const int rows = static_cast<int>(eligible.size());
+    const int num_cols = static_cast<int>(cols.size());
+    Eigen::MatrixXd cost =
+        Eigen::MatrixXd::Constant(rows, num_cols, std::numeric_limits<double>::infinity());
+    std::vector<BearingInnovation> innovations(static_cast<std::size_t>(rows) * num_cols);
+    // Per track: predicted bearing and angular gate radius (largest sigma).
+    std::vector<Eigen::Vector3d> predicted(rows, Eigen::Vector3d::Zero());
+    std::vector<double> radius(rows, 0.0);
+    for (int r = 0; r < rows; ++r) {
+      const Track& t = tracks_[eligible[r]];
+      const Eigen::Vector3d d = t.current.x.head<3>() - origin;
+      const double range = d.norm();
+      if (!(range > 0.0)) continue;
+      const Eigen::Vector3d ray = d / range;
+      const Eigen::Matrix3d P = t.current.P.topLeftCorner<3, 3>();
+      // The bound: the range is only predicted; past this sigma along the
+      // ray a bearing would hold a track whose position is unknown.
+      if (ray.dot(P * ray) > max_along2) {
+        ++stats_.bearing_range_refusals;
+        continue;
+      }
+      predicted[r] = ray;
+      // trace(P) - ray^T P ray bounds the cross-ray variance from above.
+      const double cross_var = std::max(0.0, P.trace() - ray.dot(P * ray)) / (range * range);
+      radius[r] = gate_radius * std::sqrt(cross_var + max_noise_var);
+      for (int c = 0; c < num_cols; ++c) {
+        const BearingObservation& b = bearings[cols[c]];
+        // Cheap bound first (chord ~ angle for small angles).
+        if ((b.direction - ray).norm() > 1.5 * radius[r]) continue;
+        const BearingInnovation in =
+            ComputeBearingInnovation(t.current, b.origin, b.direction,
+                                     b.covariance + floor_var * Eigen::Matrix3d::Identity());
+        if (!in.valid || in.mahalanobis2 > options_.bearing_gate_chi2) continue;
+        cost(r, c) = in.mahalanobis2 + in.log_det_S;
+        innovations[static_cast<std::size_t>(r) * num_cols + c] = in;
+      }
+    }
+    if (!cost.array().isFinite().any()) continue;
+    // Clusters of tracks whose gates overlap in this camera and of their
+    // gated candidates. A cluster with more tracks than candidates may be
+    // UAVs this camera sees as one blob: a bearing would pull a track onto
+    // the other, so none of them takes one (docs/tracking.md).
+    DisjointSets sets(rows + num_cols);
+    for (int r = 0; r < rows; ++r) {
+      if (radius[r] <= 0.0) continue;
+      for (int c = 0; c < num_cols; ++c)
+        if (std::isfinite(cost(r, c))) sets.Union(r, rows + c);
+      for (int s2 = r + 1; s2 < rows; ++s2)
+        if (radius[s2] > 0.0 && (predicted[r] - predicted[s2]).norm() <= radius[r] + radius[s2])
+          sets.Union(r, s2);
+    }
+    std::vector<int> cluster_tracks(rows + num_cols, 0), cluster_candidates(rows + num_cols, 0);
+    for (int r = 0; r < rows; ++r)
+      if (radius[r] > 0.0) ++cluster_tracks[sets.Find(r)];
+    for (int c = 0; c < num_cols; ++c)
+      if (cost.col(c).array().isFinite().any()) ++cluster_candidates[sets.Find(rows + c)];
+    for (int r = 0; r < rows; ++r) {
+      const int root = sets.Find(r);
+      if (cluster_tracks[root] >= 2 && cluster_candidates[root] < cluster_tracks[root] &&
+          cost.row(r).array().isFinite().any()) {
+        cost.row(r).setConstant(std::numeric_limits<double>::infinity());
+        ++stats_.bearing_ambiguous;
+      }
+    }
+    const AssignmentResult result = SolveAssignment(cost);
+    for (int r = 0; r < rows; ++r) {
+      const int c = result.row_to_col[r];
+      if (c < 0) continue;
+      // Two candidates near one track (or two tracks near one candidate)
+      // that fit about as well: a bearing could swap them, take none. (No
+      // alternative without a second finite entry in the row or column.)
+      const bool rivals = (cost.row(r).array().isFinite().count() > 1) ||
+                          (cost.col(c).array().isFinite().count() > 1);
+      if (rivals && Ambiguous(cost, result, r)) {
+        ++stats_.bearing_ambiguous;
+        continue;
+      }
+      Track& t = tracks_[eligible[r]];
+      t.bearing_ray = predicted[r];
+      t.current = UpdateState(t.current, innovations[static_cast<std::size_t>(r) * num_cols + c]);
+      HoldSpeedLimit(&t);
+      t.posterior = t.current;
+      t.update_time = time_;
+      t.support_time = time_;
+      t.bearing_update = true;
+      ++stats_.bearing_updates;
+    }
+  }
 }
 
 bool Tracker::Moved(Track* t, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const {
@@ -611,7 +763,8 @@ TrackState Tracker::Report(const Track& t) const {
   s.class_index = t.class_index;
   s.frame = frame_;
   s.time = time_;
-  s.last_update_time = t.update_time;
+  s.last_update_time = t.point_time;
+  s.bearing_update = t.bearing_update;
   s.position = t.current.Position();
   s.velocity = t.current.Velocity();
   s.acceleration = t.current.Acceleration();

@@ -111,6 +111,25 @@ struct TrackerOptions {
   double static_min_scatter_ratio = 3.0;
   double static_window_s = 3.0;
 
+  // Single-view (bearing-only) updates (docs/tracking.md, "Single-view
+  // (bearing-only) updates"): a confirmed track that got no point this frame
+  // takes at most one bearing per camera from the candidates no point used,
+  // when it is inside the chi-square gate (2 dof) of the predicted bearing
+  // and one-to-one among the tracks competing for that camera's candidates.
+  // It is updated by an EKF and stays reported, but is not a point (no
+  // confirmation, no new tracks). Bound against clutter keeping a lost
+  // track alive: no bearing is taken once the predicted position sigma
+  // along the camera's ray exceeds bearing_max_along_ray_sigma_m (a bearing
+  // says nothing about the range, which is only predicted), and a track
+  // last supported by a bearing is not reported once its predicted sigma
+  // along that ray exceeds it (its position is no longer known well enough
+  // to report, even within report_coast_s). The candidate's
+  // bearing covariance is floored by min_bearing_sigma_rad per axis.
+  bool bearing_updates = true;
+  double bearing_gate_chi2 = 13.82;  // 99.9 % of chi-square, 2 dof
+  double bearing_max_along_ray_sigma_m = 1.5;
+  double min_bearing_sigma_rad = 5e-4;
+
   // Initial velocity sigma per axis = factor * class max speed.
   double init_velocity_sigma_factor = 0.5;
   // Initial acceleration sigma per axis (CA model) = factor * max accel.
@@ -122,7 +141,7 @@ struct TrackerOptions {
 enum class TrackStatus {
   kTentative,  // not yet confirmed (never reported by Update)
   kConfirmed,  // updated by a point this frame
-  kCoasting,   // confirmed, no point this frame (predicted)
+  kCoasting,   // confirmed, no point this frame (predicted, or updated by bearings)
   kStatic,     // classified as a static ghost (never reported by Update)
 };
 const char* TrackStatusName(TrackStatus status);  // "tentative", ...
@@ -133,7 +152,8 @@ struct TrackState {
   int class_index = 0;
   FrameIndex frame = 0;  // frame of this report
   TimeNs time = 0;
-  TimeNs last_update_time = 0;                         // time of the last point assigned
+  TimeNs last_update_time = 0;  // time of the last point assigned
+  bool bearing_update = false;  // coasting, but updated by single-view bearings this frame
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m, world
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
@@ -163,6 +183,17 @@ struct TrackPrediction {
 // tracker.Predict(set.time)))` before `tracker.Update(...)`.
 std::vector<PredictedTarget> ToPredictedTargets(const std::vector<TrackPrediction>& predictions);
 
+// A 2D candidate that no 3D point used this frame, as a bearing from its
+// camera (world frame): what a single-view update offers the confirmed
+// tracks. Built from the localiser's unused candidates (frame_fusion.h).
+struct BearingObservation {
+  int camera = -1;     // index into Rig::cameras
+  int candidate = -1;  // index into that camera's candidates this frame
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();      // camera centre, m, world
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit, world
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of direction, rad^2 (rank 2)
+};
+
 struct TrackerStats {
   std::int64_t frames = 0;
   std::int64_t points = 0;
@@ -170,11 +201,14 @@ struct TrackerStats {
   std::int64_t assigned_points = 0;
   std::int64_t tracks_started = 0;  // tentative tracks created
   std::int64_t tracks_confirmed = 0;
-  std::int64_t false_targets = 0;         // dropped for violating the speed limit
-  std::int64_t static_ghosts = 0;         // tracks classified static
-  std::int64_t kinematic_rejections = 0;  // gated pairs refused by speed/accel bounds
-  std::int64_t ambiguous_holds = 0;       // updates skipped as ambiguous
-  std::int64_t tracks_continued = 0;      // new tracks handed to a coasting one
+  std::int64_t false_targets = 0;           // dropped for violating the speed limit
+  std::int64_t static_ghosts = 0;           // tracks classified static
+  std::int64_t kinematic_rejections = 0;    // gated pairs refused by speed/accel bounds
+  std::int64_t ambiguous_holds = 0;         // updates skipped as ambiguous
+  std::int64_t tracks_continued = 0;        // new tracks handed to a coasting one
+  std::int64_t bearing_updates = 0;         // single-view updates applied
+  std::int64_t bearing_range_refusals = 0;  // (track, camera) refused: along-ray sigma too large
+  std::int64_t bearing_ambiguous = 0;       // bearings not applied: another assignment as good
 };
 
 class Tracker {
@@ -183,10 +217,13 @@ class Tracker {
   explicit Tracker(TrackerOptions options = {});
 
   // Processes one frame set's points (time must not go backwards: throws
-  // std::invalid_argument). Returns the reported tracks: confirmed ones, and
-  // coasting ones for up to report_coast_s, sorted by id.
+  // std::invalid_argument) and, for the confirmed tracks no point updated,
+  // the single-view `bearings` (options.bearing_updates). Returns the
+  // reported tracks: confirmed ones, and coasting ones for up to
+  // report_coast_s since their last point or bearing, sorted by id.
   std::vector<TrackState> Update(FrameIndex frame, TimeNs time,
-                                 const std::vector<LocalizedPoint>& points);
+                                 const std::vector<LocalizedPoint>& points,
+                                 const std::vector<BearingObservation>& bearings = {});
 
   // Confirmed (and coasting) tracks predicted to `time` (>= the last update
   // time; earlier times return the last estimates). Does not change state.
@@ -214,6 +251,7 @@ class Tracker {
     // though its position is not updated. Reporting while coasting counts
     // from here.
     TimeNs support_time = 0;
+    TimeNs point_time = 0;  // last point assigned (update_time also counts bearings)
     TimeNs birth_time = 0;
     std::uint64_t hit_history = 0;  // bit k: a point k frames ago
     double score = 0.0;             // log-likelihood ratio, target vs false points
@@ -239,7 +277,12 @@ class Tracker {
     // This frame:
     KinematicState current;  // predicted, then updated if a point came
     int assigned_point = -1;
-    bool held = false;                        // held on its prediction by an ambiguity this frame
+    bool held = false;            // held on its prediction by an ambiguity this frame
+    bool bearing_update = false;  // updated by single-view bearings this frame
+    // The camera ray of the last support when it was a bearing (zero after
+    // a point or a hold): reporting stops once the position sigma along it
+    // exceeds bearing_max_along_ray_sigma_m.
+    Eigen::Vector3d bearing_ray = Eigen::Vector3d::Zero();
     double deterministic_position_var = 0.0;  // trace of F P F^T, position block
   };
   // Global assignment of the unused valid points to the tracks listed.
@@ -247,6 +290,12 @@ class Tracker {
                  const std::vector<Eigen::Matrix3d>& point_covariances, bool resolve_ambiguity,
                  std::vector<char>* point_used);
   bool Ambiguous(const Eigen::MatrixXd& cost, const AssignmentResult& best, int row) const;
+  // Single-view updates of the confirmed tracks without a point this frame,
+  // one camera after the other.
+  void UpdateWithBearings(const std::vector<BearingObservation>& bearings);
+  // An established track keeps its identity: its velocity is held to the
+  // class's physical limit.
+  void HoldSpeedLimit(Track* track) const;
   bool KinematicallyReachable(const Track& track, const Eigen::Vector3d& z,
                               const Eigen::Matrix3d& R) const;
   TrackState Report(const Track& track) const;

@@ -16,6 +16,7 @@
 #include "engine/localization/localizer.h"
 #include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
+#include "engine/tracking/frame_fusion.h"
 #include "engine/tracking/tracker.h"
 #include "server/cli/commands.h"
 
@@ -97,19 +98,18 @@ int RunObservations(const TrackOptions& o) {
   const std::vector<FrameCandidates> frames = GroupByFrame(rows, rig, o.observations);
 
   // Association + localisation (aided by the tracks predicted to the set),
-  // then tracking: one frame set at a time, in time order. Confirmed (and
-  // briefly coasting) tracks only.
-  const Localizer localizer(rig, options);
-  Tracker tracker;
+  // then tracking (points, then single-view bearings): one frame set at a
+  // time, in time order. Confirmed (and briefly coasting) tracks only.
+  FusionOptions fusion_options;
+  fusion_options.localizer = options;
+  FrameFusion fusion(rig, fusion_options);
   std::vector<PointRow> point_rows;
   std::vector<TrackRow> track_rows;
   for (const FrameCandidates& set : frames) {
-    const std::vector<LocalizedPoint> points =
-        localizer.Localize(set, ToPredictedTargets(tracker.Predict(set.time)));
+    const std::vector<LocalizedPoint> points = fusion.Localize(set);
     for (const LocalizedPoint& p : points) point_rows.push_back(ToPointRow(p));
     try {
-      for (const TrackState& s : tracker.Update(set.frame, set.time, points))
-        track_rows.push_back(ToTrackRow(s));
+      for (const TrackState& s : fusion.Track(set, points)) track_rows.push_back(ToTrackRow(s));
     } catch (const std::invalid_argument& e) {
       throw InputError(o.observations + ": frame " + std::to_string(set.frame) + ": " + e.what());
     }

@@ -5,6 +5,7 @@
 
 #include "engine/sim/presets.h"
 #include "engine/sim/simulator.h"
+#include "engine/tracking/frame_fusion.h"
 
 namespace skywatch::testing {
 namespace {
@@ -36,18 +37,15 @@ SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t se
   std::vector<sim::FrameTruth> truth;
   const auto rows = sim::GenerateObservations(scenario, seed, &truth);
   const auto frames = GroupByFrame(scenario, truth, rows);
-  const Localizer localizer(scenario.rig, options.localizer);
-  Tracker tracker(options.tracker);
+  FrameFusion fusion(scenario.rig,
+                     FusionOptions{options.localizer, options.tracker, options.track_aided});
 
   SimTrackingResult result;
   std::vector<metrics::MotFrame> mot(frames.size());
   double point_sq = 0.0;
   result.min_separation_m = std::numeric_limits<double>::infinity();
   for (std::size_t f = 0; f < frames.size(); ++f) {
-    const std::vector<PredictedTarget> predicted =
-        options.track_aided ? ToPredictedTargets(tracker.Predict(frames[f].time))
-                            : std::vector<PredictedTarget>{};
-    const auto points = localizer.Localize(frames[f], predicted);
+    const auto points = fusion.Localize(frames[f]);
     for (const LocalizedPoint& p : points) {
       ++result.points;
       const double to_drone = NearestDistance(truth[f].uavs, p.position_in_world);
@@ -58,7 +56,7 @@ SimTrackingResult RunSimTracking(const sim::Scenario& scenario, std::uint64_t se
         ++result.false_points;
       }
     }
-    for (const TrackState& s : tracker.Update(frames[f].frame, frames[f].time, points))
+    for (const TrackState& s : fusion.Track(frames[f], points))
       mot[f].hypotheses.push_back({s.id, s.position});
     for (std::size_t i = 0; i < truth[f].uavs.size(); ++i)
       for (std::size_t j = 0; j < i; ++j)

@@ -1,0 +1,80 @@
+#include "engine/tracking/frame_fusion.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "engine/geometry/epipolar.h"
+
+namespace skywatch {
+
+FrameFusion::FrameFusion(const Rig& rig, const FusionOptions& options)
+    : rig_(rig),
+      localizer_(rig, options.localizer),
+      tracker_(options.tracker),
+      track_aided_(options.track_aided) {}
+
+std::vector<LocalizedPoint> FrameFusion::Localize(const FrameCandidates& candidates) {
+  if (!track_aided_) return localizer_.Localize(candidates);
+  return localizer_.Localize(candidates, ToPredictedTargets(tracker_.Predict(candidates.time)));
+}
+
+std::vector<BearingObservation> FrameFusion::UnusedBearings(
+    const FrameCandidates& candidates, const std::vector<LocalizedPoint>& points) const {
+  std::vector<BearingObservation> out;
+  const int num_cameras = static_cast<int>(rig_.cameras.size());
+  if (static_cast<int>(candidates.pixels.size()) != num_cameras)
+    throw std::invalid_argument("FrameFusion: " + std::to_string(candidates.pixels.size()) +
+                                " candidate lists for " + std::to_string(num_cameras) + " cameras");
+  std::vector<std::vector<char>> used(num_cameras);
+  for (int c = 0; c < num_cameras; ++c) used[c].assign(candidates.pixels[c].size(), 0);
+  for (const LocalizedPoint& p : points)
+    for (const ViewRef& v : p.views)
+      if (v.camera_index >= 0 && v.camera_index < num_cameras && v.candidate_index >= 0 &&
+          v.candidate_index < static_cast<int>(used[v.camera_index].size()))
+        used[v.camera_index][v.candidate_index] = 1;
+  const double sigma_px = localizer_.options().pixel_sigma_px;
+  const int max_per_camera = localizer_.options().max_candidates_per_camera;
+  for (int c = 0; c < num_cameras; ++c) {
+    const RigCamera& cam = rig_.cameras[c];
+    if (!cam.world_from_cam) continue;
+    const int count = std::min<int>(static_cast<int>(candidates.pixels[c].size()), max_per_camera);
+    for (int k = 0; k < count; ++k) {
+      if (used[c][k]) continue;
+      const auto b = cam.camera.CamFromImg(candidates.pixels[c][k]);
+      if (!b) continue;
+      const auto cov = BearingCovariance(cam.camera, *b, sigma_px);
+      if (!cov) continue;
+      const Eigen::Matrix3d& rot = cam.world_from_cam->rotation;
+      BearingObservation o;
+      o.camera = c;
+      o.candidate = k;
+      o.origin = cam.world_from_cam->translation;
+      o.direction = (rot * *b).normalized();
+      o.covariance = rot * *cov * rot.transpose();
+      out.push_back(o);
+    }
+  }
+  return out;
+}
+
+std::vector<TrackState> FrameFusion::Track(const FrameCandidates& candidates,
+                                           const std::vector<LocalizedPoint>& points,
+                                           int* unused_candidates) {
+  // Bearings only matter to confirmed tracks: skip the unprojection when
+  // there is none.
+  std::vector<BearingObservation> bearings;
+  if (tracker_.options().bearing_updates && !tracker_.Predict(candidates.time).empty())
+    bearings = UnusedBearings(candidates, points);
+  if (unused_candidates != nullptr) *unused_candidates = static_cast<int>(bearings.size());
+  return tracker_.Update(candidates.frame, candidates.time, points, bearings);
+}
+
+FusedFrame FrameFusion::Process(const FrameCandidates& candidates) {
+  FusedFrame out;
+  out.points = Localize(candidates);
+  out.tracks = Track(candidates, out.points, &out.unused_candidates);
+  return out;
+}
+
+}  // namespace skywatch
