@@ -71,29 +71,48 @@ KinematicState PredictState(MotionModel model, const KinematicState& state, doub
   return out;
 }
 
+namespace {
+
+// S^-1, the chi-square and ln det S of an innovation (residual, S) of
+// either kind; valid = false when S is not positive definite.
+template <typename In>
+void Finish(In* in) {
+  const double det = in->S.determinant();
+  if (!(det > 0.0) || !std::isfinite(det)) return;
+  in->S_inv = in->S.inverse();
+  in->mahalanobis2 = in->residual.dot(in->S_inv * in->residual);
+  in->log_det_S = std::log(det);
+  in->valid = std::isfinite(in->mahalanobis2) && in->mahalanobis2 >= 0.0;
+}
+
+// Kalman update given P H^T (9 x M), S^-1 and the residual.
+template <int M>
+KinematicState KalmanUpdate(const KinematicState& predicted, const Eigen::Matrix<double, 9, M>& PHt,
+                            const Eigen::Matrix<double, M, M>& S_inv,
+                            const Eigen::Matrix<double, M, 1>& residual) {
+  const Eigen::Matrix<double, 9, M> K = PHt * S_inv;
+  KinematicState out;
+  out.x = predicted.x + K * residual;
+  out.P = predicted.P - K * PHt.transpose();
+  out.P = 0.5 * (out.P + out.P.transpose()).eval();
+  return out;
+}
+
+}  // namespace
+
 Innovation ComputeInnovation(const KinematicState& predicted, const Eigen::Vector3d& z,
                              const Eigen::Matrix3d& R) {
   Innovation in;
   in.residual = z - predicted.x.head<3>();
   in.S = predicted.P.topLeftCorner<3, 3>() + R;
-  const double det = in.S.determinant();
-  if (!(det > 0.0) || !std::isfinite(det)) return in;
-  in.S_inv = in.S.inverse();
-  in.mahalanobis2 = in.residual.dot(in.S_inv * in.residual);
-  in.log_det_S = std::log(det);
-  in.valid = std::isfinite(in.mahalanobis2) && in.mahalanobis2 >= 0.0;
+  Finish(&in);
   return in;
 }
 
 KinematicState UpdateState(const KinematicState& predicted, const Innovation& innovation) {
   // K = P H^T S^-1 with H = [I 0 0]: P H^T is the first three columns of P.
   const Eigen::Matrix<double, 9, 3> PHt = predicted.P.leftCols<3>();
-  const Eigen::Matrix<double, 9, 3> K = PHt * innovation.S_inv;
-  KinematicState out;
-  out.x = predicted.x + K * innovation.residual;
-  out.P = predicted.P - K * PHt.transpose();
-  out.P = 0.5 * (out.P + out.P.transpose()).eval();
-  return out;
+  return KalmanUpdate<3>(predicted, PHt, innovation.S_inv, innovation.residual);
 }
 
 BearingInnovation ComputeBearingInnovation(const KinematicState& predicted,
@@ -119,24 +138,14 @@ BearingInnovation ComputeBearingInnovation(const KinematicState& predicted,
   in.along_ray_sigma_m = std::sqrt(std::max(0.0, b.dot(P * b)));
   in.S = in.H * P * in.H.transpose() + E.transpose() * covariance * E;
   in.S = 0.5 * (in.S + in.S.transpose()).eval();
-  const double det = in.S.determinant();
-  if (!(det > 0.0) || !std::isfinite(det)) return in;
-  in.S_inv = in.S.inverse();
-  in.mahalanobis2 = in.residual.dot(in.S_inv * in.residual);
-  in.log_det_S = std::log(det);
-  in.valid = std::isfinite(in.mahalanobis2) && in.mahalanobis2 >= 0.0;
+  Finish(&in);
   return in;
 }
 
 KinematicState UpdateState(const KinematicState& predicted, const BearingInnovation& innovation) {
   // H_full = [H 0 0]: P H_full^T = P.leftCols<3>() H^T.
   const Eigen::Matrix<double, 9, 2> PHt = predicted.P.leftCols<3>() * innovation.H.transpose();
-  const Eigen::Matrix<double, 9, 2> K = PHt * innovation.S_inv;
-  KinematicState out;
-  out.x = predicted.x + K * innovation.residual;
-  out.P = predicted.P - K * PHt.transpose();
-  out.P = 0.5 * (out.P + out.P.transpose()).eval();
-  return out;
+  return KalmanUpdate<2>(predicted, PHt, innovation.S_inv, innovation.residual);
 }
 
 }  // namespace skywatch
