@@ -71,43 +71,44 @@ void ExpectCrossing(const std::string& name, int num_uavs, const Limits& limits 
     EXPECT_LT(closest[k], 2.0) << "uav" << k + 1 << " and uav" << k + 2 << " do not cross";
 }
 
-// Measured with HEAD (1db8c6e), seed 1: MOTA 0.96, IDF1 0.980, FN 8 of 200
-// (start-up: frames 0-3 of each UAV), 0 FP, 0 IDSW, but tracked RMSE 0.098 m
-// against 0.069 m for the points: for 10 frames around the crossing the two
-// UAVs give one merged blob and point, and uav1's track is drawn towards it
-// (0.2 -> 0.6 m off) before it re-converges.
+// Measured with HEAD's engine (c97da8c, detection start-up from frame 1),
+// seed 1: MOTA 0.97, IDF1 0.985, FN 6 of 200 (start-up: frames 0-2 of each
+// UAV), 0 FP, 0 IDSW, but tracked RMSE 0.096 m against 0.068 m for the
+// points: for frames 47-56 the two UAVs are one blob and one point, and
+// uav1's track is drawn towards it (0.2 -> 0.6 m off) before it re-joins.
 TEST(CrossingVideo, DISABLED_TwoUavsAt30Degrees) { ExpectCrossing("crossing_2x30", 2); }
 TEST(CrossingVideo, TwoUavsAt30DegreesFloor) {
   ExpectCrossing("crossing_2x30", 2, {0.95, 0.95, 0, 0.11});
 }
-// Measured: MOTA 0.96 / 0.955 / 0.96 / 0.96, IDF1 0.980 / 0.977 / 0.980 /
-// 0.980, FN 8-9 of 200 (start-up only), 0 FP, 0 IDSW, tracked RMSE
-// 0.031-0.038 m against 0.051-0.060 m for the points.
+// Measured: MOTA 0.97, IDF1 0.985, FN 6 of 200 (start-up only), 0 FP,
+// 0 IDSW, tracked RMSE 0.031-0.037 m against 0.051-0.059 m for the points.
 TEST(CrossingVideo, TwoUavsAt60Degrees) { ExpectCrossing("crossing_2x60", 2); }
 TEST(CrossingVideo, TwoUavsAt90Degrees) { ExpectCrossing("crossing_2x90", 2); }
 TEST(CrossingVideo, TwoUavsAt120Degrees) { ExpectCrossing("crossing_2x120", 2); }
 TEST(CrossingVideo, TwoUavsAt150Degrees) { ExpectCrossing("crossing_2x150", 2); }
 
-// Measured: MOTA 0.953, IDF1 0.976, FN 13 of 300 (12 start-up, 1 after the
-// crossing), 1 FP, 0 IDSW, but tracked RMSE 0.122 m against 0.091 m: the
-// three blobs merge for frames 48-53 and uav2's track drifts 0.2 -> 1.0 m
-// off on the merged point before the UAVs separate.
+// Measured: MOTA 0.97, IDF1 0.985, FN 9 of 300 (start-up only), 0 FP,
+// 0 IDSW, but tracked RMSE 0.121 m against 0.090 m: the three blobs merge
+// for frames 48-54 and uav2's track drifts 0.2 -> 0.96 m off on the merged
+// point before the UAVs separate.
 TEST(CrossingVideo, DISABLED_ThreeUavsAt60Degrees) { ExpectCrossing("crossing_3x60", 3); }
 TEST(CrossingVideo, ThreeUavsAt60DegreesFloor) {
   ExpectCrossing("crossing_3x60", 3, {0.95, 0.95, 0, 0.135});
 }
 
-// Measured: MOTA 0.9225, IDF1 0.855, FN 21 / FP 9 of 400, 1 IDSW, tracked
-// RMSE 0.128 m against 0.096 m: the four UAVs are one blob in every camera
+// Measured: MOTA 0.9325, IDF1 0.861, FN 17 / FP 9 of 400, 1 IDSW, tracked
+// RMSE 0.122 m against 0.095 m: the four UAVs are one blob in every camera
 // for frames 48-53 (one point); uav1's track follows the merged point off
-// uav1 (9 frames reported > 1 m from it), uav1 is missed for 4 frames and
-// comes back as a new track (the switch).
+// uav1 (reported 9 frames > 1 m from it), uav1 is missed for frames 54-57
+// and comes back as a new track (the switch).
 TEST(CrossingVideo, DISABLED_FourUavsAt45Degrees) { ExpectCrossing("crossing_4x45", 4); }
 TEST(CrossingVideo, FourUavsAt45DegreesFloor) {
-  ExpectCrossing("crossing_4x45", 4, {0.91, 0.84, 1, 0.14});
+  ExpectCrossing("crossing_4x45", 4, {0.925, 0.85, 1, 0.135});
 }
 
-// Five UAVs crossing one point in turn, 0.15 s apart.
+// Five UAVs crossing one point in turn, 0.15 s apart. Measured: MOTA 0.97,
+// IDF1 0.985, FN 15 of 500 (start-up only), 0 FP, 0 IDSW, tracked RMSE
+// 0.046 m against 0.057 m.
 TEST(CrossingVideo, FiveUavsInTurnAt36Degrees) { ExpectCrossing("crossing_5x36_staggered", 5); }
 
 }  // namespace
