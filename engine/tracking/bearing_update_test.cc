@@ -153,7 +153,14 @@ TEST(BearingUpdate, BearingsNeitherStartNorConfirmTracks) {
 Eigen::Vector3d Pair(int k, int f) { return Truth(f) + Eigen::Vector3d(0, 1.2 * k, 0); }
 
 TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
-  for (const bool merged : {false, true}) {
+  // For 10 frames UAV 0 gets no point and camera 0 sees:
+  enum Mode {
+    kBoth,            // both UAVs (UAV 1 no point either): each track takes its own
+    kBlob,            // one blob between them (no points): neither takes it
+    kBlobOtherPoint,  // the blob, UAV 1 located by the other cameras: no bearing
+    kOwnOtherPoint,   // UAV 0 only, UAV 1's point uses camera 0's candidate: a bearing
+  };
+  for (const Mode mode : {kBoth, kBlob, kBlobOtherPoint, kOwnOtherPoint}) {
     Tracker tracker;
     std::mt19937_64 rng(5);
     for (int f = 0; f < 45; ++f)
@@ -164,37 +171,51 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
     ASSERT_EQ(id_of.size(), 2u);
     for (int f = 45; f < 55; ++f) {
       std::vector<BearingObservation> seen;
-      if (merged) {  // one blob between them
-        seen.push_back(Bearing(kCamera, 0.5 * (Pair(0, f) + Pair(1, f)), &rng));
-      } else {  // both, in either order
+      std::vector<LocalizedPoint> points;
+      const Eigen::Vector3d blob = 0.5 * (Pair(0, f) + Pair(1, f));
+      if (mode == kBoth) {
         for (int k : {f % 2, 1 - f % 2}) seen.push_back(Bearing(kCamera, Pair(k, f), &rng));
+      } else if (mode == kOwnOtherPoint) {
+        seen.push_back(Bearing(kCamera, Pair(0, f), &rng));
+      } else {
+        seen.push_back(Bearing(kCamera, blob, &rng));
       }
-      const auto out = tracker.Update(f, FrameTime(f), {}, seen);
-      // Held by their own bearings, or (blob) coasting: reported for
+      if (mode == kBlobOtherPoint || mode == kOwnOtherPoint) {
+        points.push_back(Point(Pair(1, f), &rng));
+        points.back().views = {{1, 0}, {2, 0}};
+        if (mode == kOwnOtherPoint) points.back().views.push_back({0, 1});
+      }
+      const auto out = tracker.Update(f, FrameTime(f), points, seen);
+      // Held by their bearings or points, or coasting: reported for
       // report_coast_s only.
-      ASSERT_EQ(out.size(), merged && f - 44 > 0.5 * kFps ? 0u : 2u) << f;
-      for (int k = 0; k < 2 && !out.empty(); ++k) {
+      const bool coasting = mode == kBlob || mode == kBlobOtherPoint;
+      // (kBlobOtherPoint: UAV 1's point may also hold track 0, in both gates.)
+      const std::size_t after_coast[] = {2, 0, 1, 2};
+      if (mode != kBlobOtherPoint || f - 44 <= 0.5 * kFps) {
+        ASSERT_EQ(out.size(), f - 44 > 0.5 * kFps ? after_coast[mode] : 2u) << mode << " " << f;
+      }
+      for (int k = 0; k < 2; ++k) {
         const TrackState* s = Find(out, id_of[k]);
-        ASSERT_NE(s, nullptr);
+        if (s == nullptr) continue;
         // Each track stays on its own UAV (closer to it than to the other).
-        EXPECT_LT((s->position - Pair(k, f)).norm(), (s->position - Pair(1 - k, f)).norm()) << f;
-        if (!merged) {
-          EXPECT_LT((s->position - Pair(k, f)).norm(), 0.5) << f;
+        EXPECT_LT((s->position - Pair(k, f)).norm(), (s->position - Pair(1 - k, f)).norm())
+            << mode << " " << f;
+        if (!coasting) {
+          EXPECT_LT((s->position - Pair(k, f)).norm(), 0.5) << mode << " " << f;
         }
       }
     }
-    if (merged) {
-      EXPECT_EQ(tracker.stats().bearing_updates, 0);  // nobody takes the blob
-      EXPECT_GT(tracker.stats().bearing_ambiguous, 0);
-    } else {
-      EXPECT_EQ(tracker.stats().bearing_updates, 20);
+    const std::int64_t expected_bearings[] = {20, 0, 0, 10};
+    EXPECT_EQ(tracker.stats().bearing_updates, expected_bearings[mode]) << mode;
+    if (expected_bearings[mode] == 0) {
+      EXPECT_GT(tracker.stats().bearing_ambiguous, 0) << mode;
     }
     // Points again: each UAV's point goes to its own track.
     const auto out =
         tracker.Update(55, FrameTime(55), {Point(Pair(0, 55), &rng), Point(Pair(1, 55), &rng)});
-    ASSERT_EQ(out.size(), 2u);
+    ASSERT_EQ(out.size(), 2u) << mode;
     for (int k = 0; k < 2; ++k)
-      EXPECT_LT((Find(out, id_of[k])->position - Pair(k, 55)).norm(), 0.3);
+      EXPECT_LT((Find(out, id_of[k])->position - Pair(k, 55)).norm(), 0.3) << mode;
   }
 }
 

@@ -97,6 +97,8 @@ void TrackerOptions::Check() const {
           p + "bearing_max_along_ray_sigma_m must be > 0");
   Require(std::isfinite(min_bearing_sigma_rad) && min_bearing_sigma_rad >= 0,
           p + "min_bearing_sigma_rad must be >= 0");
+  Require(std::isfinite(bearing_merge_radius_rad) && bearing_merge_radius_rad >= 0,
+          p + "bearing_merge_radius_rad must be >= 0");
   Require(std::isfinite(init_velocity_sigma_factor) && init_velocity_sigma_factor > 0,
           p + "init_velocity_sigma_factor must be > 0");
   Require(std::isfinite(init_accel_sigma_factor) && init_accel_sigma_factor > 0,
@@ -399,7 +401,7 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
     }
     if (!t.has_moved) t.has_moved = Moved(&t, z, R[t.assigned_point]);
   }
-  UpdateWithBearings(bearings);
+  UpdateWithBearings(bearings, points);
 
   // New tentative tracks from the points nobody took, unless the point lies
   // in an established track's gate (a duplicate of a tracked target).
@@ -601,7 +603,8 @@ void Tracker::HoldSpeedLimit(Track* t) const {
   t->posterior = t->current;
 }
 
-void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings) {
+void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings,
+                                 const std::vector<LocalizedPoint>& points) {
   if (!options_.bearing_updates || bearings.empty()) return;
   // Confirmed tracks without a point this frame (a held one has its point).
   std::vector<int> eligible;
@@ -634,62 +637,83 @@ void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings
     }
     if (cols.empty()) continue;
     const Eigen::Vector3d origin = bearings[cols[0]].origin;  // the camera centre
+    // Every confirmed track this camera may see among its unused candidates:
+    // the eligible ones (rows of the assignment, first), then the ones that
+    // take no bearing but may be hidden in one (merged into a blob with an
+    // eligible track's UAV): held ones, ones whose point has no view in this
+    // camera, and eligible ones past the range bound.
+    std::vector<int> nodes = eligible;
+    for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+      const Track& t = tracks_[i];
+      if (t.status != TrackStatus::kConfirmed || t.assigned_point < 0) continue;
+      const auto& views = points[t.assigned_point].views;
+      if (std::none_of(views.begin(), views.end(),
+                       [camera](const ViewRef& v) { return v.camera_index == camera; }))
+        nodes.push_back(i);
+    }
+    for (int i = 0; i < static_cast<int>(tracks_.size()); ++i)
+      if (tracks_[i].status == TrackStatus::kConfirmed && tracks_[i].held) nodes.push_back(i);
     const int rows = static_cast<int>(eligible.size());
+    const int num_nodes = static_cast<int>(nodes.size());
     const int num_cols = static_cast<int>(cols.size());
     Eigen::MatrixXd cost =
         Eigen::MatrixXd::Constant(rows, num_cols, std::numeric_limits<double>::infinity());
     std::vector<BearingInnovation> innovations(static_cast<std::size_t>(rows) * num_cols);
     // Per track: predicted bearing and angular gate radius (largest sigma).
-    std::vector<Eigen::Vector3d> predicted(rows, Eigen::Vector3d::Zero());
-    std::vector<double> radius(rows, 0.0);
-    for (int r = 0; r < rows; ++r) {
-      const Track& t = tracks_[eligible[r]];
+    std::vector<Eigen::Vector3d> predicted(num_nodes, Eigen::Vector3d::Zero());
+    std::vector<double> radius(num_nodes, 0.0);
+    for (int n = 0; n < num_nodes; ++n) {
+      const Track& t = tracks_[nodes[n]];
       const Eigen::Vector3d d = t.current.x.head<3>() - origin;
       const double range = d.norm();
       if (!(range > 0.0)) continue;
       const Eigen::Vector3d ray = d / range;
       const Eigen::Matrix3d P = t.current.P.topLeftCorner<3, 3>();
+      predicted[n] = ray;
+      // trace(P) - ray^T P ray bounds the cross-ray variance from above.
+      const double cross_var = std::max(0.0, P.trace() - ray.dot(P * ray)) / (range * range);
+      radius[n] = gate_radius * std::sqrt(cross_var + max_noise_var);
+      if (n >= rows) continue;
       // The bound: the range is only predicted; past this sigma along the
       // ray a bearing would hold a track whose position is unknown.
       if (ray.dot(P * ray) > max_along2) {
         ++stats_.bearing_range_refusals;
         continue;
       }
-      predicted[r] = ray;
-      // trace(P) - ray^T P ray bounds the cross-ray variance from above.
-      const double cross_var = std::max(0.0, P.trace() - ray.dot(P * ray)) / (range * range);
-      radius[r] = gate_radius * std::sqrt(cross_var + max_noise_var);
       for (int c = 0; c < num_cols; ++c) {
         const BearingObservation& b = bearings[cols[c]];
         // Cheap bound first (chord ~ angle for small angles).
-        if ((b.direction - ray).norm() > 1.5 * radius[r]) continue;
+        if ((b.direction - ray).norm() > 1.5 * radius[n]) continue;
         const BearingInnovation in =
             ComputeBearingInnovation(t.current, b.origin, b.direction,
                                      b.covariance + floor_var * Eigen::Matrix3d::Identity());
         if (!in.valid || in.mahalanobis2 > options_.bearing_gate_chi2) continue;
-        cost(r, c) = in.mahalanobis2 + in.log_det_S;
-        innovations[static_cast<std::size_t>(r) * num_cols + c] = in;
+        cost(n, c) = in.mahalanobis2 + in.log_det_S;
+        innovations[static_cast<std::size_t>(n) * num_cols + c] = in;
       }
     }
     if (!cost.array().isFinite().any()) continue;
-    // Clusters of tracks whose gates overlap in this camera and of their
-    // gated candidates. A cluster with more tracks than candidates may be
-    // UAVs this camera sees as one blob: a bearing would pull a track onto
-    // the other, so none of them takes one (docs/tracking.md).
-    DisjointSets sets(rows + num_cols);
-    for (int r = 0; r < rows; ++r) {
-      if (radius[r] <= 0.0) continue;
-      for (int c = 0; c < num_cols; ++c)
-        if (std::isfinite(cost(r, c))) sets.Union(r, rows + c);
-      for (int s2 = r + 1; s2 < rows; ++s2)
-        if (radius[s2] > 0.0 && (predicted[r] - predicted[s2]).norm() <= radius[r] + radius[s2])
-          sets.Union(r, s2);
+    // Clusters of tracks whose gates overlap in this camera and of the
+    // candidates gated by the eligible ones. A cluster with fewer candidates
+    // than tracks may be UAVs this camera sees as one blob: a bearing would
+    // pull a track onto the other, so none of them takes one
+    // (docs/tracking.md).
+    DisjointSets sets(num_nodes + num_cols);
+    for (int n = 0; n < num_nodes; ++n) {
+      if (radius[n] <= 0.0) continue;
+      if (n < rows)
+        for (int c = 0; c < num_cols; ++c)
+          if (std::isfinite(cost(n, c))) sets.Union(n, num_nodes + c);
+      for (int m = n + 1; m < num_nodes; ++m)
+        if (radius[m] > 0.0 && (predicted[n] - predicted[m]).norm() <= radius[n] + radius[m])
+          sets.Union(n, m);
     }
-    std::vector<int> cluster_tracks(rows + num_cols, 0), cluster_candidates(rows + num_cols, 0);
-    for (int r = 0; r < rows; ++r)
-      if (radius[r] > 0.0) ++cluster_tracks[sets.Find(r)];
+    std::vector<int> cluster_tracks(num_nodes + num_cols, 0);
+    std::vector<int> cluster_candidates(num_nodes + num_cols, 0);
+    for (int n = 0; n < num_nodes; ++n)
+      if (radius[n] > 0.0) ++cluster_tracks[sets.Find(n)];
     for (int c = 0; c < num_cols; ++c)
-      if (cost.col(c).array().isFinite().any()) ++cluster_candidates[sets.Find(rows + c)];
+      if (cost.col(c).array().isFinite().any()) ++cluster_candidates[sets.Find(num_nodes + c)];
     for (int r = 0; r < rows; ++r) {
       const int root = sets.Find(r);
       if (cluster_tracks[root] >= 2 && cluster_candidates[root] < cluster_tracks[root] &&
@@ -699,9 +723,22 @@ void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings
       }
     }
     const AssignmentResult result = SolveAssignment(cost);
+    // Another track without a candidate of its own here, predicted within
+    // bearing_merge_radius_rad of `direction`: its UAV may be in that blob.
+    auto near_unseen_track = [&](int row, const Eigen::Vector3d& direction) {
+      for (int n = 0; n < num_nodes; ++n) {
+        if (n == row || radius[n] <= 0.0 || (n < rows && result.row_to_col[n] >= 0)) continue;
+        if ((predicted[n] - direction).norm() < options_.bearing_merge_radius_rad) return true;
+      }
+      return false;
+    };
     for (int r = 0; r < rows; ++r) {
       const int c = result.row_to_col[r];
       if (c < 0) continue;
+      if (near_unseen_track(r, bearings[cols[c]].direction)) {
+        ++stats_.bearing_ambiguous;
+        continue;
+      }
       // Two candidates near one track (or two tracks near one candidate)
       // that fit about as well: a bearing could swap them, take none. (No
       // alternative without a second finite entry in the row or column.)

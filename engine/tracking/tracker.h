@@ -129,6 +129,12 @@ struct TrackerOptions {
   double bearing_gate_chi2 = 13.82;  // 99.9 % of chi-square, 2 dof
   double bearing_max_along_ray_sigma_m = 1.5;
   double min_bearing_sigma_rad = 5e-4;
+  // Merged blobs: a bearing is not taken when another confirmed track that
+  // has no candidate of its own in this camera (missed, or merged into this
+  // very blob) is predicted within this angle of the candidate: the centre
+  // of a blob of two UAVs lies anywhere between them (the detector merges
+  // regions a few pixels apart; 40 mrad = 14 px at 360 px/rad).
+  double bearing_merge_radius_rad = 0.04;
 
   // Initial velocity sigma per axis = factor * class max speed.
   double init_velocity_sigma_factor = 0.5;
@@ -291,8 +297,10 @@ class Tracker {
                  std::vector<char>* point_used);
   bool Ambiguous(const Eigen::MatrixXd& cost, const AssignmentResult& best, int row) const;
   // Single-view updates of the confirmed tracks without a point this frame,
-  // one camera after the other.
-  void UpdateWithBearings(const std::vector<BearingObservation>& bearings);
+  // one camera after the other (`points`: this frame's, for the cameras
+  // each assigned point was seen in).
+  void UpdateWithBearings(const std::vector<BearingObservation>& bearings,
+                          const std::vector<LocalizedPoint>& points);
   // An established track keeps its identity: its velocity is held to the
   // class's physical limit.
   void HoldSpeedLimit(Track* track) const;
