@@ -550,12 +550,19 @@ std::vector<char> Tracker::AmbiguousTentativeHits(const std::vector<int>& tentat
 bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped) {
   // A track confirmed near a confirmed one that is coasting is most likely
   // that UAV back after a miss whose point fell outside the coasting
-  // track's gate (e.g. after a clutter point pulled it off): the coasting
-  // track takes the new estimate and keeps its id.
+  // track's gate (e.g. after a clutter point or, at a crossing, the merged
+  // blob of two UAVs pulled it off): the coasting track takes the new
+  // estimate and keeps its id. Candidates: the coasting tracks that could
+  // have flown to it (KinematicallyReachable: maximum speed and
+  // acceleration), or whose gate holds it; the closest (Mahalanobis) wins.
+  // A UAV does not appear in mid-air beside a lost one, so within reach is
+  // enough: with the gate alone, the pulled-off track kept coasting beside
+  // its UAV's new track, reported twice and under a new id
+  // (docs/tracking.md, "Continuation").
   const Eigen::Vector3d p = tentative.current.x.head<3>();
   const Eigen::Matrix3d P = tentative.current.P.topLeftCorner<3, 3>();
   Track* best = nullptr;
-  double best_d2 = options_.gate_chi2;
+  double best_d2 = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& c = tracks_[i];
     if (dropped[i] || c.status != TrackStatus::kConfirmed || c.assigned_point >= 0 ||
@@ -567,12 +574,13 @@ bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<ch
       return d.dot(C.ldlt().solve(d));
     };
     double d2 = distance2(c.current);
-    if (!KinematicallyReachable(c, p, P)) d2 = std::numeric_limits<double>::infinity();
+    const bool reachable = KinematicallyReachable(c, p, P);
+    if (!reachable) d2 = std::numeric_limits<double>::infinity();
     if (c.reacquiring)  // the re-acquiring point may have been a false one
       d2 = std::min(d2, distance2(PredictState(options_.motion_model, c.before_reacquisition,
                                                NsToSeconds(time_ - c.before_reacquisition_time),
                                                NoisePsd(c.class_index))));
-    if (d2 <= best_d2) {
+    if ((reachable || d2 <= options_.gate_chi2) && d2 <= best_d2) {
       best_d2 = d2;
       best = &c;
     }

@@ -315,9 +315,10 @@ class Tracker {
   std::vector<char> AmbiguousTentativeHits(const std::vector<int>& tentative,
                                            const std::vector<LocalizedPoint>& points,
                                            const std::vector<Eigen::Matrix3d>& R) const;
-  // Hands a tentative track about to be confirmed to a compatible coasting
-  // confirmed track (which keeps its id); true if one took it.
-  // (tracks flagged in `dropped` are not candidates).
+  // Hands a tentative track about to be confirmed to the closest coasting
+  // confirmed track that could have flown to it or whose gate holds it
+  // (which keeps its id); true if one took it. (Tracks flagged in `dropped`
+  // are not candidates.)
   bool ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped);
   // Score increment of a point with `views` views and this innovation.
   double HitScore(const Innovation& innovation, int views) const;

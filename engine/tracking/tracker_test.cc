@@ -223,6 +223,46 @@ TEST(Tracker, DroneBackAfterAFalseReacquisitionKeepsItsId) {
   }
 }
 
+TEST(Tracker, TrackPulledOffByAMergedPointKeepsItsIdWhenItsUavReturnsOutsideItsGate) {
+  // The crossing preset from video, seed 3: at the crossing the UAV's only
+  // point is the merged blob of both UAVs, 0.5 m beside it; its track takes
+  // it, coasts with the wrong velocity, and when the UAV's own points return
+  // they are outside its gate (yet well within what the UAV could have
+  // flown). Before, they started a second track: the UAV was reported twice
+  // (the stale track coasting beside it) and under a new id.
+  constexpr double kRate = 20.0;
+  auto time = [](int f) { return SecondsToNs(f / kRate); };
+  const Eigen::Vector3d v(0.0, 12.0, 0.0);
+  auto truth = [&](int f) -> Eigen::Vector3d {
+    return Eigen::Vector3d(5.0, -10.0, 35.0) + v * (f / kRate);
+  };
+  Tracker tracker;
+  TrackId id = -1;
+  for (int f = 0; f < 38; ++f) {
+    const auto out = tracker.Update(f, time(f), {PointWithViews(truth(f), 3)});
+    if (!out.empty()) id = out[0].id;
+  }
+  ASSERT_EQ(id, 1);
+  // Two frames held (both UAVs' blobs merging), then the merged point, then
+  // three frames without a point.
+  for (int f = 38; f < 40; ++f) tracker.Update(f, time(f), {});
+  tracker.Update(40, time(40), {PointWithViews(truth(40) + Eigen::Vector3d(0.5, 0.0, 0.0), 3)});
+  for (int f = 41; f < 44; ++f) tracker.Update(f, time(f), {});
+  std::map<TrackId, int> reports;
+  int doubled = 0;
+  for (int f = 44; f < 80; ++f) {
+    const auto out = tracker.Update(f, time(f), {PointWithViews(truth(f), 3)});
+    if (out.size() > 1) ++doubled;
+    for (const auto& s : out)
+      if ((s.position - truth(f)).norm() < 1.0) ++reports[s.id];
+  }
+  EXPECT_EQ(doubled, 0);
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports.begin()->first, id);
+  EXPECT_GE(reports.begin()->second, 33);
+  EXPECT_EQ(tracker.stats().tracks_continued, 1);
+}
+
 TEST(Tracker, TimeMustNotGoBackwards) {
   Tracker tracker;
   tracker.Update(0, SecondsToNs(1.0), {});
