@@ -42,6 +42,8 @@ void LocalizerOptions::Check() const {
   if (max_candidates_per_camera < 1) fail("max_candidates_per_camera must be >= 1");
   if (!(prediction_gate_probability > 0 && prediction_gate_probability < 1))
     fail("prediction_gate_probability must be in (0, 1)");
+  if (!(merged_blob_radius_rad >= 0 && merged_blob_radius_rad < M_PI))
+    fail("merged_blob_radius_rad must be in [0, pi)");
   try {
     miss_rate.Check();
   } catch (const std::invalid_argument& e) {
@@ -238,6 +240,36 @@ struct Localizer::Impl {
     }
   }
 
+  // Merged blobs: where the bearings of two predictions from camera c are
+  // within merged_blob_radius_rad, the candidate nearest to one of them is
+  // used by no point (marked used, and no longer its nearest) unless the
+  // other has a candidate of its own there: one blob for both UAVs, its
+  // centre between them (and often outside the gate of one). The miss-rate
+  // evidence still counts it as a detection (detected).
+  std::vector<std::vector<int>> detected;
+  void LeaveOutMergedBlobs() {
+    detected = nearest;
+    const double radius = self.options_.merged_blob_radius_rad;
+    if (!predictions || radius <= 0) return;
+    const std::size_t n = predictions->size();
+    for (std::size_t c = 0; c < by_camera.size(); ++c) {
+      const Eigen::Vector3d& center = self.world_from_cam_[c].translation;
+      for (std::size_t p = 0; p < n; ++p) {
+        const int k = detected[p][c];
+        if (k < 0) continue;
+        const Eigen::Vector3d a = (*predictions)[p].position_in_world - center;
+        for (std::size_t q = 0; q < n; ++q) {
+          if (q == p || (detected[q][c] >= 0 && detected[q][c] != k)) continue;
+          const Eigen::Vector3d b = (*predictions)[q].position_in_world - center;
+          if (std::atan2(a.cross(b).norm(), a.dot(b)) > radius) continue;
+          used[k] = 1;
+          nearest[p][c] = -1;
+          if (detected[q][c] == k) nearest[q][c] = -1;
+        }
+      }
+    }
+  }
+
   // Miss-rate evidence: for every prediction that some camera detected (a
   // candidate in its gate; a track whose target is gone is no evidence),
   // each camera that sees the predicted position scores a hit if it has a
@@ -248,16 +280,16 @@ struct Localizer::Impl {
     for (std::size_t p = 0; p < predictions->size(); ++p) {
       const Eigen::Vector3d& x = (*predictions)[p].position_in_world;
       seeing.clear();
-      bool detected = false;
+      bool any = false;
       for (std::size_t c = 0; c < by_camera.size(); ++c) {
         const Rigid3d& pose = self.world_from_cam_[c];
         if (!self.rig_.cameras[c].camera.Sees(pose.rotation.transpose() * (x - pose.translation)))
           continue;
         seeing.push_back(static_cast<int>(c));
-        detected = detected || nearest[p][c] >= 0;
+        any = any || detected[p][c] >= 0;
       }
-      if (!detected) continue;
-      for (int c : seeing) estimator->Observe(c, nearest[p][c] >= 0);
+      if (!any) continue;
+      for (int c : seeing) estimator->Observe(c, detected[p][c] >= 0);
     }
   }
 
@@ -449,6 +481,7 @@ std::vector<LocalizedPoint> Localizer::Localize(
   impl.Unproject(input);
   impl.BuildEdges();
   impl.GatePredictions();
+  impl.LeaveOutMergedBlobs();
   std::vector<Hypothesis> accepted;
   std::vector<Hypothesis> pool = impl.MultiViewHypotheses();
   std::vector<Hypothesis> two_view_seeds;

@@ -74,6 +74,14 @@ struct LocalizerOptions {
   // to the predicted one, with both covariances, is below this quantile; a
   // point is consistent with a prediction below the 3-dof quantile.
   double prediction_gate_probability = 0.999;
+  // Merged blobs (track-aided): a camera's candidate that is the nearest in
+  // the gates of two predictions whose bearings from that camera are within
+  // this angle of each other is most likely both UAVs seen as one blob, its
+  // centre between them; it is left out of every point (the other cameras
+  // locate each UAV) and stays an unused candidate. 0 disables. 40 mrad:
+  // about 13 px of a 1024 px 170-degree fisheye, two small UAVs' blobs and
+  // the detector's merge gap (docs/localization.md, "Merged blobs").
+  double merged_blob_radius_rad = 0.04;
 
   void Check() const;  // throws std::invalid_argument naming the field
 };

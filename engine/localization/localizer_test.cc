@@ -184,6 +184,70 @@ TEST(Localizer, FalseTargetChecksRejectPointsOutsideTheAirspace) {
       EXPECT_TRUE(views.insert({v.camera_index, v.candidate_index}).second);
 }
 
+// Two tracked UAVs 0.5 m apart at 35 m (about 14 mrad from every camera):
+// camera 0 sees them as one blob whose centre is a quarter of the way from
+// the first to the second, cameras 1 and 2 see both. Returns the points.
+std::vector<LocalizedPoint> LocalizeMergedPair(const LocalizerOptions& options,
+                                               std::vector<Eigen::Vector3d>* uavs) {
+  SyntheticRigOptions ro;
+  ro.num_cameras = 3;
+  const Rig rig = MakeFisheyeRig(ro, 3);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const RigCamera& cam : rig.cameras) centre += cam.world_from_cam->translation / 3.0;
+  *uavs = {centre + Eigen::Vector3d(-0.25, 0.0, 35.0), centre + Eigen::Vector3d(0.25, 0.0, 35.0)};
+  FrameCandidates frame;
+  frame.pixels.resize(3);
+  for (int c = 0; c < 3; ++c) {
+    const RigCamera& cam = rig.cameras[c];
+    const Rigid3d cam_from_world = cam.world_from_cam->Inverse();
+    std::vector<Eigen::Vector2d> px;
+    for (const Eigen::Vector3d& x : *uavs) px.push_back(*cam.camera.ImgFromCam(cam_from_world * x));
+    if (c == 0) {
+      frame.pixels[c] = {px[0] + 0.25 * (px[1] - px[0])};
+    } else {
+      frame.pixels[c] = px;
+    }
+  }
+  std::vector<PredictedTarget> predictions;
+  for (const Eigen::Vector3d& x : *uavs) {
+    PredictedTarget t;
+    t.position_in_world = x + Eigen::Vector3d(0.02, -0.02, 0.03);
+    t.covariance = Eigen::Matrix3d::Identity() * 0.1 * 0.1;
+    predictions.push_back(t);
+  }
+  return Localizer(rig, options).Localize(frame, predictions);
+}
+
+TEST(Localizer, AMergedBlobOfTwoPredictedUavsIsLeftOutOfTheirPoints) {
+  std::vector<Eigen::Vector3d> uavs;
+  const auto points = LocalizeMergedPair(LocalizerOptions{}, &uavs);
+  ASSERT_EQ(points.size(), 2u);
+  for (const Eigen::Vector3d& x : uavs) {
+    double nearest = 1e9;
+    for (const LocalizedPoint& p : points)
+      nearest = std::min(nearest, (p.position_in_world - x).norm());
+    EXPECT_LT(nearest, 0.02);
+  }
+  for (const LocalizedPoint& p : points)
+    for (const auto& v : p.views) EXPECT_NE(v.camera_index, 0);
+
+  // Without the rule a point takes the blob and is drawn towards the other UAV.
+  LocalizerOptions off;
+  off.merged_blob_radius_rad = 0.0;
+  double worst = 0.0;
+  bool blob_used = false;
+  for (const LocalizedPoint& p : LocalizeMergedPair(off, &uavs)) {
+    double nearest = 1e9;
+    for (const Eigen::Vector3d& x : uavs)
+      nearest = std::min(nearest, (p.position_in_world - x).norm());
+    worst = std::max(worst, nearest);
+    for (const auto& v : p.views) blob_used = blob_used || v.camera_index == 0;
+  }
+  EXPECT_TRUE(blob_used);
+  EXPECT_GT(worst, 0.05);  // measured 0.136 m
+  std::printf("merged blob in a point: %.3f m off its UAV\n", worst);
+}
+
 TEST(Localizer, OptionsAndInputsAreChecked) {
   LocalizerOptions o;
   o.pixel_sigma_px = 0;

@@ -57,12 +57,18 @@ TEST(SimTracking, ThreeToFiveDronesCrossingOnePoint) {
 // Track-aided association (Localizer::Localize with the tracker's
 // predictions) against the plain localiser on the same candidates, and the
 // track prior of the negative-evidence test (LocalizerOptions::
-// track_prior_odds) against none.
+// track_prior_odds) against none. The observation simulator gives every
+// drone its own candidate, never a merged blob, so the merged-blob rule
+// (LocalizerOptions::merged_blob_radius_rad) can only cost views here (a
+// drone beside a missed neighbour): the association is compared without it,
+// and the defaults (with it) must not make more MOT errors, false tracks or
+// switches.
 TEST(SimTracking, TrackAidedAssociationInCrowdedFrames) {
   std::vector<sim::Scenario> scenarios = {sim::PresetScenario("swarm"), FormationScenario(5, 2.0),
                                           FormationScenario(6, 1.5), FormationScenario(8, 1.2)};
-  enum { kPlain, kAidedNoPrior, kAided, kVariants };
-  const char* names[kVariants] = {" plain", " aided, no track prior", " aided"};
+  enum { kPlain, kAidedNoPrior, kAided, kDefaults, kVariants };
+  const char* names[kVariants] = {" plain", " aided, no track prior", " aided",
+                                  " aided, merged-blob rule (defaults)"};
   for (const sim::Scenario& scenario : scenarios) {
     std::int64_t false_points[kVariants] = {}, errors[kVariants] = {}, switches[kVariants] = {};
     std::int64_t drone_points[kVariants] = {}, false_positives[kVariants] = {};
@@ -71,6 +77,7 @@ TEST(SimTracking, TrackAidedAssociationInCrowdedFrames) {
         SimTrackingOptions o;
         o.track_aided = v != kPlain;
         if (v == kAidedNoPrior) o.localizer.track_prior_odds = 1.0;
+        if (v != kDefaults) o.localizer.merged_blob_radius_rad = 0.0;
         const SimTrackingResult r = RunSimTracking(scenario, seed, o);
         Print(scenario.name + names[v], seed, r);
         false_points[v] += r.false_points;
@@ -107,6 +114,13 @@ TEST(SimTracking, TrackAidedAssociationInCrowdedFrames) {
     EXPECT_LE(false_positives[kAided], false_positives[kAidedNoPrior]) << scenario.name;
     EXPECT_LE(errors[kAided], errors[kAidedNoPrior]) << scenario.name;
     EXPECT_GE(drone_points[kAided], drone_points[kAidedNoPrior]) << scenario.name;
+    // The defaults: views of drones beside a missed neighbour are left out,
+    // and no more than 1 % more MOT errors (measured: the same or 2 more),
+    // no false track and no switch.
+    EXPECT_LE(errors[kDefaults], errors[kPlain]) << scenario.name;
+    EXPECT_LE(100 * errors[kDefaults], 101 * errors[kAided]) << scenario.name;
+    EXPECT_EQ(false_positives[kDefaults], 0) << scenario.name;
+    EXPECT_EQ(switches[kDefaults], 0) << scenario.name;
   }
 }
 
