@@ -6,6 +6,8 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "engine/localization/testing/synthetic_scene.h"
 #include "engine/tracking/frame_fusion.h"
@@ -60,6 +62,29 @@ TrackId Confirm(Tracker* tracker, std::mt19937_64* rng, int frames = 45) {
     if (out.size() == 1) id = out[0].id;
   }
   return id;
+}
+
+TEST(BearingUpdate, OptionsCheckNamesTheWrongField) {
+  auto expect_error = [](TrackerOptions o, const std::string& field) {
+    try {
+      o.Check();
+      FAIL() << "no error for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  TrackerOptions o;
+  o.bearing_gate_chi2 = 0;
+  expect_error(o, "bearing_gate_chi2");
+  o = {};
+  o.bearing_max_along_ray_sigma_m = std::nan("");
+  expect_error(o, "bearing_max_along_ray_sigma_m");
+  o = {};
+  o.min_bearing_sigma_rad = -1;
+  expect_error(o, "min_bearing_sigma_rad");
+  o = {};
+  o.bearing_merge_radius_rad = -0.1;
+  expect_error(o, "bearing_merge_radius_rad");
 }
 
 TEST(BearingUpdate, OneCameraForOneSecondKeepsTheTrackReportedNearTheTruth) {
@@ -217,6 +242,37 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
     for (int k = 0; k < 2; ++k)
       EXPECT_LT((Find(out, id_of[k])->position - Pair(k, 55)).norm(), 0.3) << mode;
   }
+}
+
+// A blob of both UAVs in camera 0 nearer UAV 0 (0.36 m from it, 0.84 m
+// from UAV 1, outside UAV 1's gate) while camera 1 sees each UAV on its
+// own: track 0 must leave camera 0's blob (its centre is not UAV 0's).
+TEST(BearingUpdate, AnOffCentreBlobIsLeftWhenTheOtherUavHasNoCandidateInThatCamera) {
+  Tracker tracker;
+  std::mt19937_64 rng(13);
+  for (int f = 0; f < 45; ++f)
+    tracker.Update(f, FrameTime(f), {Point(Pair(0, f), &rng), Point(Pair(1, f), &rng)});
+  std::map<int, TrackId> id_of;  // UAV -> track id
+  for (const TrackState& s : tracker.AllTracks())
+    id_of[(s.position - Pair(0, 44)).norm() < 0.6 ? 0 : 1] = s.id;
+  ASSERT_EQ(id_of.size(), 2u);
+  const Eigen::Vector3d camera1(20, 0, 0);
+  for (int f = 45; f < 55; ++f) {
+    const Eigen::Vector3d blob = Pair(0, f) + 0.3 * (Pair(1, f) - Pair(0, f));
+    const auto out = tracker.Update(
+        f, FrameTime(f), {},
+        {Bearing(kCamera, blob, &rng), Bearing(camera1, Pair(0, f), &rng, 1e-3, /*camera=*/1),
+         Bearing(camera1, Pair(1, f), &rng, 1e-3, /*camera=*/1)});
+    for (int k = 0; k < 2; ++k) {
+      const TrackState* s = Find(out, id_of[k]);
+      ASSERT_NE(s, nullptr) << f;
+      // Held by camera 1's bearing of its own UAV (measured <= 0.36 m; the
+      // blob pulls track 0 to 0.65 m).
+      EXPECT_LT((s->position - Pair(k, f)).norm(), 0.45) << k << " " << f;
+    }
+  }
+  EXPECT_EQ(tracker.stats().bearing_updates, 20);  // camera 1's, none from the blob
+  EXPECT_GT(tracker.stats().bearing_ambiguous, 0);
 }
 
 // FrameFusion on a fisheye rig: candidates projected through the camera
