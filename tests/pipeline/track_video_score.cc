@@ -47,10 +47,32 @@ TrackVideoScore ScoreTrackVideo(const std::string& name, bool distractors_dont_c
   s.drone_points = static_cast<std::int64_t>(errors.size());
   s.point_rmse_m = metrics::Rmse(errors);
 
+  std::map<FrameIndex, std::vector<Eigen::Vector3d>> points, tracks;
+  for (const auto& p : ReadPoints(d + "/points.csv")) points[p.frame].emplace_back(p.x, p.y, p.z);
+  for (const auto& t : ReadTracks(d + "/tracks.csv")) tracks[t.frame].emplace_back(t.x, t.y, t.z);
+  auto nearest = [](const std::vector<Eigen::Vector3d>& xs, const Eigen::Vector3d& u) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& x : xs) best = std::min(best, (x - u).norm());
+    return best;
+  };
+  std::vector<double> tracked_errors, point_errors;
+  for (const auto& g : truth) {
+    const Eigen::Vector3d u(g.x, g.y, g.z);
+    const double p = nearest(points[g.frame], u), t = nearest(tracks[g.frame], u);
+    if (p >= threshold_m || t >= threshold_m) continue;
+    point_errors.push_back(p);
+    tracked_errors.push_back(t);
+  }
+  s.frames_with_both = static_cast<std::int64_t>(tracked_errors.size());
+  s.tracked_rmse_with_point_m = metrics::Rmse(tracked_errors);
+  s.point_rmse_with_track_m = metrics::Rmse(point_errors);
+
   std::cout << name << " from videos: MOTA " << s.mot.mota << " IDF1 " << s.identity.idf1
             << " IDSW " << s.mot.id_switches << " FN " << s.mot.false_negatives << " FP "
             << s.mot.false_positives << " of " << s.mot.num_truth << ", RMSE " << s.mot.rmse_m
-            << " m (points " << s.point_rmse_m << " m, " << s.drone_points << " on a UAV)\n";
+            << " m (points " << s.point_rmse_m << " m, " << s.drone_points << " on a UAV; on the "
+            << s.frames_with_both << " UAV-frames with both: tracks " << s.tracked_rmse_with_point_m
+            << " m, points " << s.point_rmse_with_track_m << " m)\n";
   return s;
 }
 

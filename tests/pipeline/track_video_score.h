@@ -18,6 +18,14 @@ struct TrackVideoScore {
   // nearest), and their RMSE to it: what the tracker's output improves on.
   std::int64_t drone_points = 0;
   double point_rmse_m = 0.0;
+  // On the UAV-frames that have both a track and a point within the
+  // threshold (each the UAV's nearest): how far each is from the truth. The
+  // fair comparison where tracks also cover frames without a point (coasting,
+  // single-camera bearing updates), whose larger errors the point RMSE does
+  // not contain.
+  std::int64_t frames_with_both = 0;
+  double tracked_rmse_with_point_m = 0.0;
+  double point_rmse_with_track_m = 0.0;
 };
 
 // The fixture's output directory of render `name` (a preset or a scenario

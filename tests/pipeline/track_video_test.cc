@@ -10,10 +10,12 @@
 // output. The detector runs with the per-pixel adaptive radius
 // (`--adaptive-radius`, docs/detection.md: swarm recall 0.72-0.79 per
 // camera, 0.17-0.32 without; the default detector gives the swarm 0.29).
-// Measured (seed 1, deterministic run to run): swarm MOTA 0.949, IDF1 0.974
-// (38 misses of 750, 0 FP, 0 IDSW, RMSE 0.08 m; the first 4 s alone 0.873),
-// crossing 0.9375 / IDF1 0.968 (10 of 160). Issue 6's crossing acceptance
-// (MOTA >= 0.95) is DISABLED_ until met; the floors guard what is reached.
+// Measured (seed 1, deterministic run to run; HEAD of session 6): swarm
+// MOTA 0.968, IDF1 0.984 (24 misses of 750, 0 FP, 0 IDSW), crossing 0.956 /
+// IDF1 0.978 (7 of 160, start-up only; the crossing preset's 10 seeds
+// 0.95-0.9625, 0 IDSW, measured by hand). Issue 6's acceptance from video is
+// asserted on both presets (and on the crossing scenarios,
+// crossing_video_test.cc).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +34,7 @@ namespace {
 struct Score {
   metrics::ClearMotResult mot;
   metrics::IdentityResult idm;
+  testing::TrackVideoScore full;
 };
 
 // The fixture's output directory of `preset` (render_track_video.cmake).
@@ -41,7 +44,7 @@ std::string Dir(const std::string& preset) { return testing::TrackVideoDir(prese
 // "don't care" when `distractors_dont_care`.
 Score ScorePreset(const std::string& preset, bool distractors_dont_care) {
   const testing::TrackVideoScore s = testing::ScoreTrackVideo(preset, distractors_dont_care);
-  return {s.mot, s.identity};
+  return {s.mot, s.identity, s};
 }
 
 metrics::ClearMotResult SwarmMot() { return ScorePreset("swarm", false).mot; }
@@ -65,13 +68,21 @@ TEST(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
   const Score s = ScorePreset("swarm", false);
   const auto& mot = s.mot;
   ASSERT_GT(mot.num_hypotheses, 0);
-  // On the first 4 s: the adaptive radius finds the faint drones the fixed
-  // R=20 misses (MOTA 0.18 -> 0.74), the per-camera miss-rate estimate and
-  // the track prior keep two-view points (0.74 -> 0.84), the start-up
-  // bootstrap reports first-frame drones from frame 2 (0.84 -> 0.873); the
-  // whole 10 s preset gives 0.949. A floor against regressions.
-  EXPECT_GE(mot.mota, 0.93);
+  // Issue 6's acceptance on the swarm from video. On the first 4 s: the
+  // adaptive radius finds the faint drones the fixed R=20 misses (MOTA 0.18
+  // -> 0.74), the per-camera miss-rate estimate and the track prior keep
+  // two-view points (0.74 -> 0.84), the start-up bootstrap reports
+  // first-frame drones from frame 2 (0.84 -> 0.873); on the whole 10 s
+  // preset: 0.949, then 0.957 with the first frame's objects as the
+  // temporal filter's first hits (frame 1), 0.968 with single-camera
+  // bearing updates (uav4 over moving clouds, seen by one camera).
+  EXPECT_GE(mot.mota, 0.95);
   EXPECT_GE(s.idm.idf1, 0.95);
+  // Tracked positions closer to the truth than the localised points, on
+  // the UAV-frames with both (measured 0.055 vs 0.068 m; over all tracked
+  // frames 0.093 m, with the frames held by one camera's bearing, 0.3 m).
+  ASSERT_GT(s.full.frames_with_both, 600);
+  EXPECT_LT(s.full.tracked_rmse_with_point_m, s.full.point_rmse_with_track_m);
   // What is reported is real: few false tracks, close to the truth, no
   // identity switch.
   EXPECT_LE(mot.false_positives, mot.num_hypotheses / 10);
@@ -96,17 +107,20 @@ TEST(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
   EXPECT_LE(tracks.back().frame, gt.back().frame);
 }
 
-// Issue 6's acceptance from rendered video (MOTA and IDF1 >= 0.95): IDF1 is
-// met, MOTA not yet (10-12 misses of 160: the start-up frames and the
-// frames after the crossing, docs/detection.md "Miss budget").
-TEST(TrackVideo, DISABLED_CrossingPresetMotaAtLeast95Percent) {
-  EXPECT_GE(Crossing().mot.mota, 0.95);
+// Issue 6's acceptance from rendered video (MOTA and IDF1 >= 0.95): 0.956
+// since the detector's start-up (first frame's objects as first hits, the
+// tracklet's two-point velocity): 7 misses of 160, start-up only.
+TEST(TrackVideo, CrossingPresetMotaAtLeast95Percent) {
+  const Score s = Crossing();
+  EXPECT_GE(s.mot.mota, 0.95);
+  EXPECT_GE(s.idm.idf1, 0.95);
+  EXPECT_LT(s.full.tracked_rmse_with_point_m, s.full.point_rmse_with_track_m);
+  EXPECT_LT(s.mot.rmse_m, s.full.point_rmse_m);
 }
 
 TEST(TrackVideo, CrossingPresetBothUavsTrackedThroughTheCrossing) {
   const Score s = Crossing();
   ASSERT_GT(s.mot.num_hypotheses, 0);
-  EXPECT_GE(s.mot.mota, 0.90);
   EXPECT_GE(s.idm.idf1, 0.95);
   // The bird and the static light make no track, no identity swaps at the
   // crossing.
