@@ -64,29 +64,6 @@ TrackId Confirm(Tracker* tracker, std::mt19937_64* rng, int frames = 45) {
   return id;
 }
 
-TEST(BearingUpdate, OptionsCheckNamesTheWrongField) {
-  auto expect_error = [](TrackerOptions o, const std::string& field) {
-    try {
-      o.Check();
-      FAIL() << "no error for " << field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
-  };
-  TrackerOptions o;
-  o.bearing_gate_chi2 = 0;
-  expect_error(o, "bearing_gate_chi2");
-  o = {};
-  o.bearing_max_along_ray_sigma_m = std::nan("");
-  expect_error(o, "bearing_max_along_ray_sigma_m");
-  o = {};
-  o.min_bearing_sigma_rad = -1;
-  expect_error(o, "min_bearing_sigma_rad");
-  o = {};
-  o.bearing_merge_radius_rad = -0.1;
-  expect_error(o, "bearing_merge_radius_rad");
-}
-
 TEST(BearingUpdate, OneCameraForOneSecondKeepsTheTrackReportedNearTheTruth) {
   for (const bool bearings : {true, false}) {
     TrackerOptions options;
@@ -177,6 +154,16 @@ TEST(BearingUpdate, BearingsNeitherStartNorConfirmTracks) {
 // Two UAVs 1.2 m apart (about 30 mrad at 40 m) flying side by side.
 Eigen::Vector3d Pair(int k, int f) { return Truth(f) + Eigen::Vector3d(0, 1.2 * k, 0); }
 
+// Confirms both UAVs of the pair from 45 frames of points; UAV -> track id.
+std::map<int, TrackId> ConfirmPair(Tracker* tracker, std::mt19937_64* rng) {
+  for (int f = 0; f < 45; ++f)
+    tracker->Update(f, FrameTime(f), {Point(Pair(0, f), rng), Point(Pair(1, f), rng)});
+  std::map<int, TrackId> id_of;
+  for (const TrackState& s : tracker->AllTracks())
+    id_of[(s.position - Pair(0, 44)).norm() < 0.6 ? 0 : 1] = s.id;
+  return id_of;
+}
+
 TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
   // For 10 frames UAV 0 gets no point and camera 0 sees:
   enum Mode {
@@ -188,11 +175,7 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
   for (const Mode mode : {kBoth, kBlob, kBlobOtherPoint, kOwnOtherPoint}) {
     Tracker tracker;
     std::mt19937_64 rng(5);
-    for (int f = 0; f < 45; ++f)
-      tracker.Update(f, FrameTime(f), {Point(Pair(0, f), &rng), Point(Pair(1, f), &rng)});
-    std::map<int, TrackId> id_of;  // UAV -> track id
-    for (const TrackState& s : tracker.AllTracks())
-      id_of[(s.position - Pair(0, 44)).norm() < 0.6 ? 0 : 1] = s.id;
+    const std::map<int, TrackId> id_of = ConfirmPair(&tracker, &rng);
     ASSERT_EQ(id_of.size(), 2u);
     for (int f = 45; f < 55; ++f) {
       std::vector<BearingObservation> seen;
@@ -220,7 +203,7 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
         ASSERT_EQ(out.size(), f - 44 > 0.5 * kFps ? after_coast[mode] : 2u) << mode << " " << f;
       }
       for (int k = 0; k < 2; ++k) {
-        const TrackState* s = Find(out, id_of[k]);
+        const TrackState* s = Find(out, id_of.at(k));
         if (s == nullptr) continue;
         // Each track stays on its own UAV (closer to it than to the other).
         EXPECT_LT((s->position - Pair(k, f)).norm(), (s->position - Pair(1 - k, f)).norm())
@@ -240,7 +223,7 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
         tracker.Update(55, FrameTime(55), {Point(Pair(0, 55), &rng), Point(Pair(1, 55), &rng)});
     ASSERT_EQ(out.size(), 2u) << mode;
     for (int k = 0; k < 2; ++k)
-      EXPECT_LT((Find(out, id_of[k])->position - Pair(k, 55)).norm(), 0.3) << mode;
+      EXPECT_LT((Find(out, id_of.at(k))->position - Pair(k, 55)).norm(), 0.3) << mode;
   }
 }
 
@@ -250,11 +233,7 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
 TEST(BearingUpdate, AnOffCentreBlobIsLeftWhenTheOtherUavHasNoCandidateInThatCamera) {
   Tracker tracker;
   std::mt19937_64 rng(13);
-  for (int f = 0; f < 45; ++f)
-    tracker.Update(f, FrameTime(f), {Point(Pair(0, f), &rng), Point(Pair(1, f), &rng)});
-  std::map<int, TrackId> id_of;  // UAV -> track id
-  for (const TrackState& s : tracker.AllTracks())
-    id_of[(s.position - Pair(0, 44)).norm() < 0.6 ? 0 : 1] = s.id;
+  const std::map<int, TrackId> id_of = ConfirmPair(&tracker, &rng);
   ASSERT_EQ(id_of.size(), 2u);
   const Eigen::Vector3d camera1(20, 0, 0);
   for (int f = 45; f < 55; ++f) {
@@ -264,7 +243,7 @@ TEST(BearingUpdate, AnOffCentreBlobIsLeftWhenTheOtherUavHasNoCandidateInThatCame
         {Bearing(kCamera, blob, &rng), Bearing(camera1, Pair(0, f), &rng, 1e-3, /*camera=*/1),
          Bearing(camera1, Pair(1, f), &rng, 1e-3, /*camera=*/1)});
     for (int k = 0; k < 2; ++k) {
-      const TrackState* s = Find(out, id_of[k]);
+      const TrackState* s = Find(out, id_of.at(k));
       ASSERT_NE(s, nullptr) << f;
       // Held by camera 1's bearing of its own UAV (measured <= 0.36 m; the
       // blob pulls track 0 to 0.65 m).

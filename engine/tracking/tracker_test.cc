@@ -57,6 +57,18 @@ TEST(TrackerOptions, CheckNamesTheWrongField) {
   o = {};
   o.static_window_s = std::numeric_limits<double>::quiet_NaN();
   expect_error(o, "static_window_s");
+  o = {};
+  o.bearing_gate_chi2 = 0;
+  expect_error(o, "bearing_gate_chi2");
+  o = {};
+  o.bearing_max_along_ray_sigma_m = std::nan("");
+  expect_error(o, "bearing_max_along_ray_sigma_m");
+  o = {};
+  o.min_bearing_sigma_rad = -1;
+  expect_error(o, "min_bearing_sigma_rad");
+  o = {};
+  o.bearing_merge_radius_rad = -0.1;
+  expect_error(o, "bearing_merge_radius_rad");
   EXPECT_THROW(Tracker{o}, std::invalid_argument);
 }
 
