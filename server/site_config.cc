@@ -258,6 +258,18 @@ SiteCalibrationSettings ParseCalibration(sim::StrictObject& site, const SiteConf
   return c;
 }
 
+// "detector": {"adaptive_radius": true} (optional).
+SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& config) {
+  SiteDetectorSettings d;
+  if (!site.Has("detector")) return d;
+  sim::StrictObject o = site.Object("detector");
+  if (config.source == SiteSource::kDemo)
+    site.Fail("detector", "the demo source simulates its detections: give none");
+  d.adaptive_radius = o.Bool("adaptive_radius", false);
+  o.Done();
+  return d;
+}
+
 }  // namespace
 
 const char* SiteSourceName(SiteSource source) {
@@ -314,6 +326,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   }
   if (site.Has("alerts")) config.rules = ParseAlertRules(site.Get("alerts"), "alerts", source);
   config.calibration = ParseCalibration(site, config, source, base_dir);
+  config.detector = ParseDetector(site, config);
   site.Done();
   return config;
 }

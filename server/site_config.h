@@ -58,6 +58,14 @@ struct SiteCalibrationSettings {
   int target_correspondences = 400;  // "enough spots" from here on
 };
 
+// The optional "detector" section: detector options of every camera of a
+// video or Aravis site (docs/server.md "Detector").
+struct SiteDetectorSettings {
+  // Per-pixel background radius, for small faint targets on a calm sky
+  // (docs/detection.md; what `track --video --adaptive-radius` does).
+  bool adaptive_radius = false;
+};
+
 struct SiteConfig {
   std::string name = "demo";
   SiteSource source = SiteSource::kDemo;
@@ -81,6 +89,7 @@ struct SiteConfig {
   std::vector<alerts::Zone> zones;
   alerts::AlertRules rules;
   SiteCalibrationSettings calibration;
+  SiteDetectorSettings detector;
 };
 
 SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,

@@ -141,6 +141,12 @@ PipelineOptions SitePipelineOptions(const SiteConfig& site) {
   return o;
 }
 
+DetectorOptions SiteDetectorOptions(const SiteConfig& site) {
+  DetectorOptions o;
+  o.vibe.adaptive_radius = site.detector.adaptive_radius;
+  return o;
+}
+
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
   if (site.source == SiteSource::kDemo) return;
   const Rig rig = ParseRig(site.rig_json, config + ": rig");
@@ -166,7 +172,8 @@ class SiteEngine : public RunningEngine {
       : bus_(bus),
         rig_(ParseRig(site.rig_json, "site rig")),
         images_(static_cast<int>(rig_.cameras.size()), site.images_rate_hz),
-        publisher_(bus, rig_) {
+        publisher_(bus, rig_),
+        detector_options_(SiteDetectorOptions(site)) {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
     options.pipeline = SitePipelineOptions(site);
@@ -197,7 +204,7 @@ class SiteEngine : public RunningEngine {
   // Camera c's detection stage: the production detector, and a display
   // image now and then (on this camera's own thread).
   DetectFunction CameraStage(int c) {
-    auto detector = std::make_shared<Detector>();
+    auto detector = std::make_shared<Detector>(detector_options_);
     const RigCamera& cam = rig_.cameras[static_cast<std::size_t>(c)];
     return [this, detector, &cam, c](const Frame& f) {
       if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
@@ -217,6 +224,7 @@ class SiteEngine : public RunningEngine {
   display::CameraImageOptions image_options_;
   display::RateLimiter images_;
   display::ResultPublisher publisher_;
+  DetectorOptions detector_options_;  // every camera's (before pipeline_: its stages use it)
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::unique_ptr<SoftwareTriggerClock> trigger_;
   std::unique_ptr<HealthPublisher> health_;

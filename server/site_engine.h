@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "engine/camera/rig.h"
+#include "engine/detection/detector.h"
 #include "engine/events/events.h"
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/pipeline.h"
@@ -39,6 +40,8 @@ std::unique_ptr<FrameSource> SiteInput(const SiteConfig& site, const Rig& rig, s
 // The pipeline's policies for the site's source: live or offline replay
 // for videos; live, with the config's synchronisation, for cameras.
 PipelineOptions SitePipelineOptions(const SiteConfig& site);
+// Every camera's detector options (the config's "detector" section).
+DetectorOptions SiteDetectorOptions(const SiteConfig& site);
 
 std::unique_ptr<RunningEngine> StartSiteEngine(events::EventBus& bus, const SiteConfig& site);
 

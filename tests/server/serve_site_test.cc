@@ -11,6 +11,8 @@
 #include <thread>
 
 #include "db/store.h"
+#include "server/site_config.h"
+#include "server/site_engine.h"
 #include "tests/server/serve_process.h"
 #include "tests/server/server_fixture.h"
 
@@ -158,6 +160,14 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}, "fps": -1},
            "rig": "rig.json"})",
        "source.fps"},
+      {R"({"source": {"type": "demo"}, "detector": {"adaptive_radius": true}})",
+       "detector: the demo source simulates its detections"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
+           "detector": {"adaptive_radius": "yes"}, "rig": "rig.json"})",
+       "detector.adaptive_radius"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
+           "detector": {"radius": 8}, "rig": "rig.json"})",
+       "detector.radius: unknown key"},
       // Aravis camera settings (docs/server.md "Aravis camera settings").
       {R"({"source": {"type": "aravis", "cameras": {"cam1": "Fake_1"}, "exposure_us": -5},
            "rig": "rig.json"})",
@@ -232,6 +242,25 @@ DbState ReadDb(const std::string& path) {
   });
   sqlite3_close(db);
   return state;
+}
+
+// The "detector" section reaches every camera's detector options.
+TEST(ServeSite, DetectorSectionSetsEveryCamerasDetector) {
+  const auto dir = FreshDir("serve_site_detector");
+  Write(dir / "rig.json", R"({"version": 1, "cameras": [
+    {"id": "cam1", "model": "pinhole", "width": 640, "height": 480,
+     "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240},
+     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})");
+  Write(dir / "cam1.mp4", "a file");
+  auto parse = [&](const std::string& extra) {
+    return ParseSiteConfig(R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},)" +
+                               extra + R"( "rig": "rig.json"})",
+                           "site.json", dir.string());
+  };
+  EXPECT_FALSE(SiteDetectorOptions(parse("")).vibe.adaptive_radius);
+  EXPECT_TRUE(
+      SiteDetectorOptions(parse(R"("detector": {"adaptive_radius": true},)")).vibe.adaptive_radius);
+  EXPECT_FALSE(SiteDetectorOptions(parse(R"("detector": {},)")).vibe.adaptive_radius);
 }
 
 TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
