@@ -9,11 +9,12 @@
 #   alerts      - protected zones and alert rules on live tracks
 #   sim         - scenario simulator (rendering and observation modes)
 #   detection   - background model and candidate extraction
+#   classification - per-camera tracklet features and target classes (drone, bird, aircraft)
 #   calibration - intrinsics, lamp spots, extrinsic self-calibration
 #   pipeline    - real-time stages, frame sources, events
 #   display     - camera images and candidates for the console (JPEG, throttled)
 #   guidance    - recovery (landing) guidance and MAVLink
-foreach(module core camera io geometry localization tracking alerts sim detection calibration pipeline display guidance)
+foreach(module core camera io geometry localization tracking alerts sim detection classification calibration pipeline display guidance)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

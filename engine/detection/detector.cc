@@ -179,6 +179,8 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
     std::vector<TrackedPoint> points;
     for (const Candidate& c : measured) points.push_back({c.x, c.y, std::max(c.w, c.h)});
     confirmed = temporal_.Update(points);
+    const std::vector<int>& ids = temporal_.ids();
+    for (std::size_t i = 0; i < measured.size(); ++i) measured[i].tracklet = ids[i];
   }
   std::vector<Candidate> out;
   if (frames_since_init_ <= options_.warmup_frames) return out;

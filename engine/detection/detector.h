@@ -22,6 +22,10 @@ struct Candidate {
   double w = 0, h = 0;  // bounding box of the foreground pixels
   int area = 0;         // foreground pixels
   double score = 0;     // local contrast: signal / local background noise
+  // Id of the candidate's per-camera tracklet in the temporal filter: stable
+  // over frames within one Detector, never reused; -1 without the temporal
+  // filter. Not part of the observation row (engine/classification reads it).
+  int tracklet = -1;
 };
 
 // A candidate of camera `camera` at frame `frame` (time t, seconds) as a row

@@ -64,6 +64,7 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
       std::max(std::min(2, options_.confirm_hits),
                (options_.confirm_hits * frames_seen_ + options_.window - 1) / options_.window);
   std::vector<bool> confirmed(points.size(), false);
+  ids_.assign(points.size(), -1);
   constexpr double kAlpha = 0.6, kBeta = 0.2, kResidualRate = 0.3;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     const int j = track_of_point[i];
@@ -90,6 +91,7 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     t.hit_bits |= 1u;
     t.misses = 0;
     ++t.hits;
+    ids_[i] = t.id;
     confirmed[i] =
         PopCount(t.hit_bits) >= needed_hits && std::sqrt(t.residual2) <= options_.max_incoherence;
   }
@@ -111,6 +113,8 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     t.x = points[i].x;
     t.y = points[i].y;
     t.size = points[i].size;
+    t.id = next_id_++;
+    ids_[i] = t.id;
     kept.push_back(t);
     confirmed[i] = needed_hits <= 1;
   }

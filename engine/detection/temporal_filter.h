@@ -37,6 +37,10 @@ class TemporalFilter {
   // Associates this frame's points; returns for each point whether it is
   // confirmed (persistent and coherent).
   std::vector<bool> Update(const std::vector<TrackedPoint>& points);
+  // The tracklet id of each point of the last Update (same order): stable
+  // while the tracklet lives, never reused within one filter (a Reset starts
+  // new tracklets with new ids). Read by engine/classification.
+  const std::vector<int>& ids() const { return ids_; }
   void Reset() {
     tracklets_.clear();
     frames_seen_ = 0;
@@ -50,10 +54,13 @@ class TemporalFilter {
     int misses = 0;
     int hits = 1;
     double residual2 = 0;  // running mean of squared normalised residuals
+    int id = 0;
   };
   TemporalOptions options_;
   std::vector<Tracklet> tracklets_;
   int frames_seen_ = 0;  // Update calls since the start or Reset, up to window
+  int next_id_ = 0;      // not reset: ids stay unique over the filter's life
+  std::vector<int> ids_;
 };
 
 }  // namespace skywatch

@@ -1,0 +1,238 @@
+#include "engine/classification/classifier.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+
+namespace skywatch {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  const std::string dir = std::string(SKYWATCH_TEST_TMP) + "/classification";
+  std::filesystem::create_directories(dir);
+  return dir + "/" + name;
+}
+
+// Samples from a known logistic model in two features: P(class k | x) is
+// softmax(a_k . x + b_k), so the fitted model's probabilities must match the
+// empirical class frequencies (calibration) on fresh samples.
+ClassProbabilities TrueProbabilities(double x0, double x1) {
+  const double z[kNumModelClasses] = {1.5 * x0, -1.0 * x0 + 0.8 * x1, -1.2 * x1, 0.3};
+  double m = -1e9, s = 0;
+  for (double v : z) m = std::max(m, v);
+  ClassProbabilities p{};
+  for (int k = 0; k < kNumModelClasses; ++k) s += (p[k] = std::exp(z[k] - m));
+  for (double& v : p) v /= s;
+  return p;
+}
+
+std::vector<TrainingSample> Draw(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<TrainingSample> out;
+  for (int i = 0; i < n; ++i) {
+    TrainingSample s;
+    s.x.fill(0.0);
+    s.x[0] = g(rng);
+    s.x[1] = g(rng);
+    s.x[2] = g(rng);  // irrelevant
+    const ClassProbabilities p = TrueProbabilities(s.x[0], s.x[1]);
+    double r = u(rng), c = 0;
+    s.label = kNumModelClasses - 1;
+    for (int k = 0; k < kNumModelClasses; ++k) {
+      c += p[k];
+      if (r < c) {
+        s.label = k;
+        break;
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(TrainLogistic, IsDeterministicAndCalibrated) {
+  const auto train = Draw(4000, 1);
+  TrainOptions options;
+  options.l2 = 1e-4;
+  const LogisticModel a = TrainLogistic(train, options);
+  const LogisticModel b = TrainLogistic(train, options);
+  for (int k = 0; k < kNumModelClasses; ++k) {
+    for (int d = 0; d <= kNumFeatures; ++d) EXPECT_EQ(a.weights[k][d], b.weights[k][d]);
+  }
+  // Reliability on fresh samples: in bins of predicted drone probability the
+  // observed drone frequency agrees within 0.06.
+  const auto test = Draw(8000, 2);
+  std::array<double, 5> sum_p{}, hits{}, count{};
+  double truth_gap = 0;
+  for (const TrainingSample& s : test) {
+    const ClassProbabilities lp = a.LogProbabilities(s.x);
+    const double p = std::exp(lp[kModelDrone]);
+    const int bin = std::min(4, static_cast<int>(p * 5));
+    sum_p[bin] += p;
+    hits[bin] += s.label == kModelDrone ? 1 : 0;
+    count[bin] += 1;
+    truth_gap += std::abs(p - TrueProbabilities(s.x[0], s.x[1])[kModelDrone]) / test.size();
+  }
+  for (int bin = 0; bin < 5; ++bin) {
+    if (count[bin] < 200) continue;
+    EXPECT_NEAR(hits[bin] / count[bin], sum_p[bin] / count[bin], 0.06) << bin;
+  }
+  // And close to the true model's probability on average.
+  EXPECT_LT(truth_gap, 0.03);
+}
+
+TEST(TrainLogistic, RejectsEmptyInput) {
+  EXPECT_THROW(TrainLogistic({}, TrainOptions{}), std::invalid_argument);
+}
+
+TEST(TrackletEvidence, SettlesOnTheMeanLogProbabilityAndIsUniformWithout) {
+  TrackletEvidence e;
+  const ClassProbabilities none = e.Probabilities(1.0);
+  for (double p : none) EXPECT_DOUBLE_EQ(p, 0.25);
+  const ClassProbabilities lp = {std::log(0.7), std::log(0.1), std::log(0.1), std::log(0.1)};
+  const ClassProbabilities other = {std::log(0.1), std::log(0.7), std::log(0.1), std::log(0.1)};
+  // One contrary frame among many moves the settled value only a little.
+  e.Add(other);
+  for (int i = 0; i < 29; ++i) e.Add(lp);
+  const ClassProbabilities p = e.Probabilities(1.0);
+  EXPECT_GT(p[kModelDrone], 0.6);
+  EXPECT_LT(p[kModelBird], 0.15);
+  // A higher temperature flattens.
+  EXPECT_LT(e.Probabilities(2.0)[kModelDrone], p[kModelDrone]);
+  double s = 0;
+  for (double v : p) s += v;
+  EXPECT_NEAR(s, 1.0, 1e-12);
+}
+
+TEST(Decide, UnknownWithShortOrWeakEvidence) {
+  ClassifierOptions o;
+  const ClassProbabilities strong = {0.9, 0.05, 0.03, 0.02};
+  Classification c = Decide(strong, o.min_evidence_frames, o);
+  EXPECT_EQ(c.target_class, TargetClass::kDrone);
+  EXPECT_DOUBLE_EQ(c.score, 0.9);
+  c = Decide(strong, o.min_evidence_frames - 1, o);
+  EXPECT_EQ(c.target_class, TargetClass::kUnknown);
+  EXPECT_NEAR(c.score, 0.1, 1e-12);
+  const ClassProbabilities weak = {0.4, 0.3, 0.2, 0.1};
+  EXPECT_EQ(Decide(weak, 100, o).target_class, TargetClass::kUnknown);
+  const ClassProbabilities clutter = {0.1, 0.1, 0.1, 0.7};
+  c = Decide(clutter, 100, o);
+  EXPECT_EQ(c.target_class, TargetClass::kUnknown);
+  EXPECT_NEAR(c.score, 0.9, 1e-12);
+  EXPECT_STREQ(TargetClassName(Decide({0.1, 0.1, 0.75, 0.05}, 100, o).target_class), "aircraft");
+}
+
+ClassifierModel SmallModel() {
+  ClassifierModel m;
+  m.description = "test";
+  for (int mi = 0; mi < 2; ++mi) {
+    m.modality[mi] = TrainLogistic(Draw(500, 3 + mi), TrainOptions{});
+    m.modality[mi].temperature = 1.5 + mi;
+  }
+  return m;
+}
+
+TEST(ModelFile, SaveLoadSaveIsByteIdentical) {
+  const std::string a = TempPath("model_a.yml"), b = TempPath("model_b.yml");
+  const ClassifierModel m = SmallModel();
+  SaveClassifier(m, a);
+  const ClassifierModel loaded = LoadClassifier(a);
+  SaveClassifier(loaded, b);
+  EXPECT_EQ(ReadWholeFile(a), ReadWholeFile(b));
+  for (int mi = 0; mi < 2; ++mi) {
+    EXPECT_TRUE(loaded.modality[mi].trained);
+    EXPECT_EQ(loaded.modality[mi].temperature, m.modality[mi].temperature);
+    for (int k = 0; k < kNumModelClasses; ++k) {
+      for (int d = 0; d <= kNumFeatures; ++d) {
+        EXPECT_EQ(loaded.modality[mi].weights[k][d], m.modality[mi].weights[k][d]);
+      }
+    }
+  }
+  EXPECT_EQ(loaded.features.window_frames, m.features.window_frames);
+}
+
+void ExpectInputErrorNaming(const std::string& path) {
+  try {
+    LoadClassifier(path);
+    FAIL() << "no error for " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(ModelFile, MissingOrCorruptIsAnInputErrorNamingTheFile) {
+  ExpectInputErrorNaming(TempPath("does_not_exist.yml"));
+  const std::string garbage = TempPath("garbage.yml");
+  WriteFileAtomically(garbage, [](std::ostream& out) { out << "{{{ not yaml ::: [\n\x01\x02"; });
+  ExpectInputErrorNaming(garbage);
+  const std::string empty = TempPath("empty.yml");
+  WriteFileAtomically(empty, [](std::ostream&) {});
+  ExpectInputErrorNaming(empty);
+  // A real model cut in half.
+  const std::string full = TempPath("full.yml"), cut = TempPath("cut.yml");
+  SaveClassifier(SmallModel(), full);
+  const std::string text = ReadWholeFile(full);
+  WriteFileAtomically(cut, [&](std::ostream& out) { out << text.substr(0, text.size() / 2); });
+  ExpectInputErrorNaming(cut);
+  // Another YAML file.
+  const std::string other = TempPath("other.yml");
+  WriteFileAtomically(other,
+                      [](std::ostream& out) { out << "%YAML:1.0\n---\nformat: something-else\n"; });
+  ExpectInputErrorNaming(other);
+}
+
+TEST(FrameHasColour, GreyStoredAsBgrIsNotColour) {
+  cv::Mat grey(64, 64, CV_8UC3, cv::Scalar(90, 90, 90));
+  EXPECT_FALSE(FrameHasColour(grey));
+  cv::Mat sky(64, 64, CV_8UC3, cv::Scalar(200, 150, 100));
+  EXPECT_TRUE(FrameHasColour(sky));
+  EXPECT_FALSE(FrameHasColour(cv::Mat(64, 64, CV_8UC1, cv::Scalar(3))));
+}
+
+TEST(CameraClassifier, SameInputSameOutputAndUnknownUntilEvidence) {
+  const ClassifierModel m = SmallModel();
+  ClassifierOptions o;
+  o.modality = ClassifierOptions::ModalityChoice::kThermal;
+  CameraClassifier a(m, o), b(m, o);
+  cv::Mat frame(100, 100, CV_8UC1, cv::Scalar(30));
+  for (int f = 0; f < 40; ++f) {
+    Candidate c;
+    c.x = 20 + f;
+    c.y = 50;
+    c.w = c.h = 5;
+    c.area = 15;
+    c.score = 8;
+    c.tracklet = 3;
+    cv::circle(frame, cv::Point(static_cast<int>(c.x), 50), 2, cv::Scalar(200), -1);
+    const auto ra = a.Process(frame, {c});
+    const auto rb = b.Process(frame, {c});
+    ASSERT_EQ(ra.size(), 1u);
+    EXPECT_EQ(ra[0].tracklet, 3);
+    EXPECT_EQ(ra[0].target_class, rb[0].target_class);
+    EXPECT_EQ(ra[0].score, rb[0].score);
+    // Features from min_observations, a named class only after
+    // min_evidence_frames frames with features.
+    const int with_features = std::max(0, f + 2 - m.features.min_observations);
+    EXPECT_EQ(ra[0].evidence_frames, with_features);
+    if (with_features < o.min_evidence_frames) {
+      EXPECT_EQ(ra[0].target_class, TargetClass::kUnknown);
+    }
+    frame.setTo(cv::Scalar(30));
+  }
+  EXPECT_EQ(a.modality(), Modality::kThermal);
+}
+
+}  // namespace
+}  // namespace skywatch

@@ -1,0 +1,73 @@
+// The committed model (engine/classification/models/halmstad.yml), loaded as
+// at run time and run through the online path (default Detector +
+// CameraClassifier) on the two shared Halmstad dev clips, which are not in
+// its training data: the numbers docs/classification.md reports. Skipped
+// when ../shared/data is absent.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "engine/classification/classifier.h"
+#include "engine/classification/labelled_clips.h"
+
+namespace skywatch {
+namespace {
+
+const std::string kDevDir = std::string(SKYWATCH_SHARED_DIR) + "/data/real/detection/halmstad/";
+constexpr long kFirstScoredFrame = 30;  // the 31st frame
+
+struct Expected {
+  const char* clip;
+  Modality modality;
+  // docs/classification.md "Held-out dev clips": measured values, asserted
+  // as floors a little below them (the goal is 0.95 for both).
+  double min_drone_recall;
+  double min_drone_precision;
+};
+
+class HalmstadDev : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(HalmstadDev, CommittedModelScoresTheDevClipAsDocumented) {
+  const Expected e = GetParam();
+  const std::string video = kDevDir + e.clip + ".mp4";
+  if (!std::filesystem::exists(video)) GTEST_SKIP() << "shared data absent: " << video;
+  const ClassifierModel model = LoadClassifier(SKYWATCH_CLASSIFIER_MODEL);
+  ClipRecord clip;
+  Modality modality;
+  const auto calls = ClassifyClip(e.clip, video, kDevDir + e.clip + ".csv", model,
+                                  DetectorOptions{}, ClassifierOptions{}, &clip, &modality);
+  EXPECT_EQ(modality, e.modality);
+  const ClipScore s = ScoreClip(clip, calls, kFirstScoredFrame);
+  const double recall = static_cast<double>(s.called_drone[kModelDrone]) / s.boxes[kModelDrone];
+  const double detected = static_cast<double>(s.boxes[kModelDrone] - s.confusion[kModelDrone][4]) /
+                          s.boxes[kModelDrone];
+  std::cout << e.clip << ": detection recall " << detected << ", drone recall " << recall
+            << ", precision of drone calls " << s.DronePrecision() << ", drone calls off objects "
+            << s.clutter_calls[0] << "\n";
+  EXPECT_GE(detected, 0.95);
+  EXPECT_GE(recall, e.min_drone_recall);
+  EXPECT_GE(s.DronePrecision(), e.min_drone_precision);
+  // Every call is a valid probability, and the tracklet ids are the detector's.
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_GE(calls[i].score, 0.0);
+    EXPECT_LE(calls[i].score, 1.0);
+    EXPECT_EQ(calls[i].tracklet, clip.rows[i].candidate.tracklet);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Committed, HalmstadDev,
+    ::testing::Values(Expected{"V_DRONE_106", Modality::kVisible, 0.30, 0.95},
+                      Expected{"IR_DRONE_145", Modality::kThermal, 0.50, 0.95}),
+    [](const ::testing::TestParamInfo<Expected>& info) { return std::string(info.param.clip); });
+
+TEST(CommittedModel, LoadsAndHasBothModalities) {
+  const ClassifierModel model = LoadClassifier(SKYWATCH_CLASSIFIER_MODEL);
+  EXPECT_TRUE(model.modality[0].trained);
+  EXPECT_TRUE(model.modality[1].trained);
+  EXPECT_LT(std::filesystem::file_size(SKYWATCH_CLASSIFIER_MODEL), 1u << 20);
+}
+
+}  // namespace
+}  // namespace skywatch
