@@ -5,6 +5,8 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc videoio)
 skywatch_library(classification
   SOURCES features.cc classifier.cc labelled_clips.cc
   DEPS skywatch::detection skywatch::core opencv_core opencv_imgproc opencv_videoio)
+set_source_files_properties(classifier.cc PROPERTIES COMPILE_DEFINITIONS
+  "SKYWATCH_DEFAULT_CLASSIFIER_MODEL=\"${CMAKE_CURRENT_SOURCE_DIR}/models/halmstad.yml\"")
 
 # The training command (deploy/train-classifier.sh builds and runs it).
 add_executable(skywatch_train_classifier train_classifier_main.cc)
@@ -15,8 +17,6 @@ target_link_libraries(skywatch_train_classifier PRIVATE skywatch::classification
 skywatch_test(classification_test
   SOURCES features_test.cc classifier_test.cc halmstad_model_test.cc
   DEPS skywatch::classification)
-target_compile_definitions(classification_test PRIVATE
-  SKYWATCH_CLASSIFIER_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/models/halmstad.yml")
 
 skywatch_benchmark(classification_benchmark
   SOURCES classification_benchmark.cc

@@ -74,6 +74,8 @@ double ReadReal(const cv::FileNode& node, const char* key, const std::string& wh
 
 }  // namespace
 
+const char* DefaultClassifierModelPath() { return SKYWATCH_DEFAULT_CLASSIFIER_MODEL; }
+
 const char* TargetClassName(TargetClass c) {
   switch (c) {
     case TargetClass::kDrone:

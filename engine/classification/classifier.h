@@ -55,6 +55,11 @@ struct ClassifierModel {
   std::string description;                // provenance (training command, data)
 };
 
+// The committed model of this source tree
+// (engine/classification/models/halmstad.yml, absolute path fixed at build
+// time); a deployment passes its own path to LoadClassifier.
+const char* DefaultClassifierModelPath();
+
 // Reads a model written by SaveClassifier (OpenCV FileStorage YAML/JSON).
 // Throws InputError naming `path` when it is missing, unreadable, corrupt or
 // incomplete.

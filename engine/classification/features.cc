@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -32,25 +33,51 @@ std::vector<double> Detrend(const std::vector<double>& s) {
   return out;
 }
 
+// Hann window and DFT twiddles of length n (per thread, computed once per n).
+struct SpectrumTables {
+  std::vector<double> hann, cos, sin;  // cos/sin[k * n + i] of 2 pi k i / n, k <= n / 2
+  double window_ms = 0;
+};
+
+const SpectrumTables& TablesFor(int n) {
+  thread_local std::map<int, SpectrumTables> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  SpectrumTables t;
+  t.hann.resize(n);
+  for (int i = 0; i < n; ++i) {
+    t.hann[i] = 0.5 - 0.5 * std::cos(2 * kPi * i / (n - 1));
+    t.window_ms += t.hann[i] * t.hann[i] / n;
+  }
+  const int bins = n / 2 + 1;
+  t.cos.resize(static_cast<std::size_t>(bins) * n);
+  t.sin.resize(static_cast<std::size_t>(bins) * n);
+  for (int k = 0; k < bins; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * static_cast<double>((static_cast<long>(k) * i) % n) / n;
+      t.cos[static_cast<std::size_t>(k) * n + i] = std::cos(a);
+      t.sin[static_cast<std::size_t>(k) * n + i] = std::sin(a);
+    }
+  }
+  return cache.emplace(n, std::move(t)).first->second;
+}
+
 // One-sided power spectrum of the detrended, Hann-windowed series (bins
 // 0..n/2) and the window's mean square.
 std::vector<double> PowerSpectrum(const std::vector<double>& series, double* window_ms) {
   const int n = static_cast<int>(series.size());
+  const SpectrumTables& t = TablesFor(n);
   std::vector<double> d = Detrend(series);
-  double wms = 0;
-  for (int i = 0; i < n; ++i) {
-    const double w = 0.5 - 0.5 * std::cos(2 * kPi * i / (n - 1));
-    d[i] *= w;
-    wms += w * w;
-  }
-  *window_ms = wms / n;
+  for (int i = 0; i < n; ++i) d[i] *= t.hann[i];
+  *window_ms = t.window_ms;
   std::vector<double> power(n / 2 + 1, 0.0);
   for (int k = 0; k <= n / 2; ++k) {
+    const double* c = &t.cos[static_cast<std::size_t>(k) * n];
+    const double* sn = &t.sin[static_cast<std::size_t>(k) * n];
     double re = 0, im = 0;
     for (int i = 0; i < n; ++i) {
-      const double a = 2 * kPi * k * i / n;
-      re += d[i] * std::cos(a);
-      im -= d[i] * std::sin(a);
+      re += d[i] * c[i];
+      im -= d[i] * sn[i];
     }
     // One-sided: interior bins count twice.
     const bool interior = k > 0 && !(n % 2 == 0 && k == n / 2);
@@ -105,6 +132,7 @@ const std::array<const char*, kNumFeatures>& FeatureNames() {
                                                               "curvature",
                                                               "straightness",
                                                               "jitter",
+                                                              "speed_cv",
                                                               "entered_from_edge"};
   return names;
 }
@@ -358,6 +386,15 @@ bool TrackletHistory::Features(const FeatureOptions& options, FeatureVector* out
       return e / len;
     };
     v[kJitter] = std::sqrt(residual(xs) + residual(ys)) / mean_size;
+  }
+  {
+    // Speed over 5-frame chords (centred), its variation.
+    std::vector<double> speeds;
+    for (int t = 0; t + 5 < len; ++t) {
+      speeds.push_back(std::hypot(xs[t + 5] - xs[t], ys[t + 5] - ys[t]) * fps / 5.0);
+    }
+    v[kSpeedCv] =
+        speeds.size() >= 2 ? StdDev(speeds) / (Mean(speeds) + fps * 0.05 * mean_size) : 0.0;
   }
   v[kEnteredFromEdge] = entered_from_edge_ ? 1.0 : 0.0;
   return true;

@@ -73,6 +73,7 @@ enum Feature : int {
   kCurvature,         // log(1 + size * curvature)
   kStraightness,      // net displacement / path length (3-frame smoothed)
   kJitter,            // RMS residual of a quadratic path fit / size
+  kSpeedCv,           // std / mean of the 5-frame chord speed (accelerating, hovering)
   kEnteredFromEdge,   // 1: first seen at the image border
   kNumFeatures
 };

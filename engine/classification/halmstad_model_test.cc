@@ -32,7 +32,7 @@ TEST_P(HalmstadDev, CommittedModelScoresTheDevClipAsDocumented) {
   const Expected e = GetParam();
   const std::string video = kDevDir + e.clip + ".mp4";
   if (!std::filesystem::exists(video)) GTEST_SKIP() << "shared data absent: " << video;
-  const ClassifierModel model = LoadClassifier(SKYWATCH_CLASSIFIER_MODEL);
+  const ClassifierModel model = LoadClassifier(DefaultClassifierModelPath());
   ClipRecord clip;
   Modality modality;
   const auto calls = ClassifyClip(e.clip, video, kDevDir + e.clip + ".csv", model,
@@ -58,15 +58,15 @@ TEST_P(HalmstadDev, CommittedModelScoresTheDevClipAsDocumented) {
 
 INSTANTIATE_TEST_SUITE_P(
     Committed, HalmstadDev,
-    ::testing::Values(Expected{"V_DRONE_106", Modality::kVisible, 0.30, 0.95},
-                      Expected{"IR_DRONE_145", Modality::kThermal, 0.50, 0.95}),
+    ::testing::Values(Expected{"V_DRONE_106", Modality::kVisible, 0.38, 0.95},
+                      Expected{"IR_DRONE_145", Modality::kThermal, 0.48, 0.95}),
     [](const ::testing::TestParamInfo<Expected>& info) { return std::string(info.param.clip); });
 
 TEST(CommittedModel, LoadsAndHasBothModalities) {
-  const ClassifierModel model = LoadClassifier(SKYWATCH_CLASSIFIER_MODEL);
+  const ClassifierModel model = LoadClassifier(DefaultClassifierModelPath());
   EXPECT_TRUE(model.modality[0].trained);
   EXPECT_TRUE(model.modality[1].trained);
-  EXPECT_LT(std::filesystem::file_size(SKYWATCH_CLASSIFIER_MODEL), 1u << 20);
+  EXPECT_LT(std::filesystem::file_size(DefaultClassifierModelPath()), 1u << 20);
 }
 
 }  // namespace

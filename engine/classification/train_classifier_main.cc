@@ -35,10 +35,14 @@ namespace {
 struct Args {
   std::string data, out, report, dev;
   double l2 = TrainOptions{}.l2;
-  std::vector<std::string> drop;  // features left out (set to 0)
-  std::string dump;               // per-row features as CSV (analysis)
-  bool sweep = false;             // print a summary per (l2, feature set) and stop
-  long first_frame = 30;          // the 31st frame: the detector's start-up is left out
+  // Features left out per modality (visible, thermal); the defaults are the
+  // documented configuration (docs/classification.md "Decisions").
+  std::array<std::vector<std::string>, 2> drop = {std::vector<std::string>{},
+                                                  std::vector<std::string>{}};
+  int window = FeatureOptions{}.window_frames;
+  std::string dump;       // per-row features as CSV (analysis)
+  bool sweep = false;     // print a summary per (l2, feature set) and stop
+  long first_frame = 30;  // the 31st frame: the detector's start-up is left out
 };
 
 Args Parse(int argc, char** argv) {
@@ -59,10 +63,16 @@ Args Parse(int argc, char** argv) {
       a.dev = value();
     } else if (k == "--l2") {
       a.l2 = std::stod(value());
-    } else if (k == "--drop") {
+    } else if (k == "--drop-visible" || k == "--drop-thermal") {
+      auto& list = a.drop[k == "--drop-visible" ? 0 : 1];
+      list.clear();
       std::stringstream ss(value());
       std::string name;
-      while (std::getline(ss, name, ',')) a.drop.push_back(name);
+      while (std::getline(ss, name, ',')) {
+        if (!name.empty()) list.push_back(name);
+      }
+    } else if (k == "--window") {
+      a.window = std::stoi(value());
     } else if (k == "--dump") {
       a.dump = value();
     } else if (k == "--sweep") {
@@ -104,6 +114,18 @@ std::vector<ClipEntry> ReadIndex(const std::string& dir) {
   return out;
 }
 
+using Dropped = std::array<std::vector<int>, 2>;  // feature indices per modality
+
+// The shared weights of features a modality leaves out are zero in its model
+// (it was trained with them constant, so this is exactly what it learnt).
+void ZeroDropped(const Dropped& dropped, std::vector<LogisticModel>* models) {
+  for (int mi = 0; mi < 2; ++mi) {
+    for (int j : dropped[mi]) {
+      for (auto& w : (*models)[mi].weights) w[1 + j] = 0;
+    }
+  }
+}
+
 // Training rows: with features, from first_frame on, every third frame
 // (consecutive windows overlap by 29 of 30 frames; a third of them keeps the
 // training time of the 43 folds at about a minute).
@@ -115,7 +137,7 @@ bool Sampled(const CandidateRow& r, long first_frame) {
 // modality every class (drone, bird, aircraft, clutter) weighs the same in
 // total, and within a class every clip the same.
 std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips, long first_frame,
-                                    const std::vector<int>& dropped) {
+                                    const Dropped& dropped) {
   std::map<std::pair<int, int>, long> rows_of;  // (clip, class) -> rows
   for (int c = 0; c < static_cast<int>(clips.size()); ++c) {
     for (const CandidateRow& r : clips[c]->rows) {
@@ -132,7 +154,7 @@ std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips,
       if (!Sampled(r, first_frame)) continue;
       TrainingSample s;
       s.x = r.x;
-      for (int j : dropped) s.x[j] = 0;  // constant: the feature gets no weight
+      for (int j : dropped[group]) s.x[j] = 0;  // constant: no weight from this modality
       s.label = r.label;
       s.group = group;
       s.weight = 1.0 / (static_cast<double>(rows_of[{c, r.label}]) * clips_of[{group, r.label}]);
@@ -212,7 +234,7 @@ struct CrossValidation {
 // weights, per-modality standardisation and biases); the temperature per
 // modality.
 CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all, const TrainOptions& train,
-                              const std::vector<int>& dropped, const ClassifierOptions& options,
+                              const Dropped& dropped, const ClassifierOptions& options,
                               long first_frame, std::array<double, 2>* temperature,
                               std::array<double, 2>* nll) {
   CrossValidation cv;
@@ -222,7 +244,8 @@ CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all, const T
     for (std::size_t c = 0; c < all.size(); ++c) {
       if (c != held) rest.push_back(all[c]);
     }
-    const auto fold = TrainLogisticGroups(Samples(rest, first_frame, dropped), 2, train);
+    auto fold = TrainLogisticGroups(Samples(rest, first_frame, dropped), 2, train);
+    ZeroDropped(dropped, &fold);
     cv.oof[held] = ScoreRows(*all[held], fold[static_cast<int>(all[held]->modality)]);
   }
   // Calibration: per modality the temperature of the settled probabilities
@@ -254,16 +277,21 @@ int Run(const Args& args) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ClipEntry> index = ReadIndex(args.data);
   const DetectorOptions detector;  // the default detector (docs/classification.md)
-  const FeatureOptions features;
-  const ClassifierOptions options;
+  FeatureOptions features;
+  features.window_frames = args.window;
+  ClassifierOptions options;
   TrainOptions train;
   train.l2 = args.l2;
-  std::vector<int> dropped;
-  for (const std::string& name : args.drop) {
-    const auto& names = FeatureNames();
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw InputError("--drop: no feature " + name);
-    dropped.push_back(static_cast<int>(it - names.begin()));
+  Dropped dropped;
+  for (int mi = 0; mi < 2; ++mi) {
+    for (const std::string& name : args.drop[mi]) {
+      const auto& names = FeatureNames();
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end())
+        throw InputError("--drop-" + std::string(ModalityName(static_cast<Modality>(mi))) +
+                         ": no feature " + name);
+      dropped[mi].push_back(static_cast<int>(it - names.begin()));
+    }
   }
   std::vector<ClipRecord> clips;
   for (const ClipEntry& e : index) {
@@ -320,28 +348,13 @@ int Run(const Args& args) {
     return out.str();
   };
   if (args.sweep) {
-    const std::vector<std::vector<std::string>> sets = {
-        {},
-        {"log_size", "log_area", "log_speed", "log_score"},
-        {"entered_from_edge"},
-    };
-    for (const auto& set : sets) {
-      std::vector<int> drop;
-      std::string label;
-      for (const std::string& name : set) {
-        drop.push_back(
-            static_cast<int>(std::find(FeatureNames().begin(), FeatureNames().end(), name) -
-                             FeatureNames().begin()));
-        label += name + ",";
-      }
-      for (double l2 : {1e-3, 3e-2}) {
-        TrainOptions t = train;
-        t.l2 = l2;
-        std::array<double, 2> temp{}, nll{};
-        const CrossValidation cv =
-            CrossValidate(all, t, drop, options, args.first_frame, &temp, &nll);
-        std::cout << "drop [" << label << "] l2 " << l2 << summary(cv, temp, nll) << std::endl;
-      }
+    // The decision threshold on the cross-validated outputs (no retraining).
+    std::array<double, 2> temp{}, nll{};
+    const CrossValidation cv =
+        CrossValidate(all, train, dropped, options, args.first_frame, &temp, &nll);
+    for (double p : {0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.7}) {
+      options.min_class_probability = p;
+      std::cout << "min_class_probability " << p << summary(cv, temp, nll) << std::endl;
     }
     return 0;
   }
@@ -359,6 +372,12 @@ int Run(const Args& args) {
   const CrossValidation cv =
       CrossValidate(all, train, dropped, options, args.first_frame, &temperature, &nll);
   std::cerr << "cross-validated:" << summary(cv, temperature, nll) << "\n";
+  for (int mi = 0; mi < 2; ++mi) {
+    report << "\nFeatures left out of the " << ModalityName(static_cast<Modality>(mi)) << " model:";
+    for (const std::string& name : args.drop[mi]) report << " " << name;
+    if (args.drop[mi].empty()) report << " none";
+    report << ".\n";
+  }
   for (int mi = 0; mi < 2; ++mi) {
     const Modality modality = static_cast<Modality>(mi);
     ClipScore total;
@@ -393,7 +412,8 @@ int Run(const Args& args) {
                total);
     report << per_clip.str();
   }
-  const auto final_models = TrainLogisticGroups(Samples(all, args.first_frame, dropped), 2, train);
+  auto final_models = TrainLogisticGroups(Samples(all, args.first_frame, dropped), 2, train);
+  ZeroDropped(dropped, &final_models);
   for (int mi = 0; mi < 2; ++mi) {
     model.modality[mi] = final_models[mi];
     model.modality[mi].temperature = temperature[mi];
