@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "engine/io/json_text.h"
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
 #include "server/camera_image_api.h"
@@ -41,6 +42,8 @@ std::map<std::string, std::string> ParseQuery(const std::string& query) {
     const auto decoded_key = DecodeUrlPath(key);
     const auto decoded = DecodeUrlPath(value);
     if (!decoded_key || !decoded) throw InputError("query: malformed escape in '" + pair + "'");
+    RequireUtf8(*decoded_key, "query parameter name");
+    RequireUtf8(*decoded, "query parameter '" + *decoded_key + "'");
     values[*decoded_key] = *decoded;
   }
   return values;
@@ -77,13 +80,7 @@ std::string BearerToken(const Request& request) {
   return value.substr(prefix.size());
 }
 
-json ParseBody(const Request& request) {
-  try {
-    return json::parse(request.body());
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
-    throw InputError(std::string("request body: invalid JSON: ") + e.what());
-  }
-}
+json ParseBody(const Request& request) { return ParseJson(request.body(), "request body"); }
 
 // Prometheus label values: backslash, quote and newline escaped.
 std::string Label(const std::string& value) {
@@ -107,7 +104,7 @@ Response ErrorResponse(http::status status, const std::string& message, unsigned
   response.set(http::field::content_type, "application/json");
   response.set(http::field::server, "skywatch");
   response.keep_alive(keep_alive);
-  response.body() = json{{"error", message}}.dump();
+  response.body() = DumpJson(json{{"error", message}});
   response.prepare_payload();
   return response;
 }
@@ -179,7 +176,7 @@ Response Api::Json(const Request& request, http::status status, const json& body
   response.set(http::field::server, "skywatch");
   response.set(http::field::cache_control, "no-store");
   response.keep_alive(request.keep_alive());
-  response.body() = body.dump();
+  response.body() = DumpJson(body);
   response.prepare_payload();
   return response;
 }
@@ -249,6 +246,17 @@ Response Api::Dispatch(const Request& request) {
   }
   const auto q = target.find('?');
   const std::string path = target.substr(0, q);
+  const auto decoded_path = DecodeUrlPath(path);
+  if (!decoded_path) {
+    return ErrorResponse(http::status::bad_request, "malformed path", request.version(),
+                         request.keep_alive());
+  }
+  if (!IsValidUtf8(*decoded_path)) {
+    return ErrorResponse(http::status::bad_request,
+                         "request path: not valid UTF-8 (byte " +
+                             std::to_string(FirstInvalidUtf8(*decoded_path)) + ")",
+                         request.version(), request.keep_alive());
+  }
   const std::string prefix = kApiPrefix;
   if (path.compare(0, prefix.size() + 1, prefix + "/") != 0 && path != prefix) {
     // The console's static files: no token (spec).
@@ -491,7 +499,7 @@ Response Api::PostZone(Call& call) {
   }
   const double now = WallNow();
   const json body = ZoneJson(zone);
-  store_.PutZone({zone.id, body.dump(), call.who.name, now});
+  store_.PutZone({zone.id, DumpJson(body), call.who.name, now});
   store_.Audit(call.who.name, "zone.create", "zone " + zone.id, now);
   ZonesChanged();
   return Json(call.request, http::status::created, body);
@@ -510,7 +518,7 @@ Response Api::PutZone(Call& call) {
   for (const auto& stored : store_.Zones()) existed = existed || stored.id == id;
   const double now = WallNow();
   const json canonical = ZoneJson(zone);
-  store_.PutZone({zone.id, canonical.dump(), call.who.name, now});
+  store_.PutZone({zone.id, DumpJson(canonical), call.who.name, now});
   store_.Audit(call.who.name, existed ? "zone.replace" : "zone.create", "zone " + zone.id, now);
   ZonesChanged();
   return Json(call.request, existed ? http::status::ok : http::status::created, canonical);

@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "engine/io/json_text.h"
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
 #include "server/calibration_boards.h"
@@ -28,12 +29,7 @@ struct Refusal : std::runtime_error {
 };
 
 json Body(const std::string& text) {
-  json body;
-  try {
-    body = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(std::string("request body: invalid JSON: ") + e.what());
-  }
+  const json body = ParseJson(text, "request body");
   if (!body.is_object()) throw InputError("request body: expected a JSON object");
   return body;
 }
@@ -144,7 +140,7 @@ std::vector<CalibrationApi::Route> CalibrationApi::Routes() {
         const json body = Body(text);
         std::optional<Rig> intrinsics;
         if (body.contains("intrinsics") && !body["intrinsics"].is_null())
-          intrinsics = ParseRig(body["intrinsics"].dump(), "intrinsics");
+          intrinsics = ParseRig(DumpJson(body["intrinsics"]), "intrinsics");
         Session().SetCameras(ParseCameras(body), intrinsics, ParseIntrinsicsFrom(body));
         return Reply{Status::ok, Session().State()};
       });
@@ -209,7 +205,7 @@ std::vector<CalibrationApi::Route> CalibrationApi::Routes() {
         const std::string rig_json = s.RigToSave();
         const double now = WallNow();
         const auto id = store_.AddRigVersion(rig_json, who.name + " (calibration wizard)", now);
-        store_.AddCalibrationReport({0, now, "extrinsics", s.Review().dump()});
+        store_.AddCalibrationReport({0, now, "extrinsics", DumpJson(s.Review())});
         store_.Audit(who.name, "calibration.save", "layout version " + std::to_string(id), now);
         s.Saved(id);
         return Reply{Status::ok, {{"version", id}, {"active", true}}};

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/io/json_text.h"
 #include "engine/calibration/synthetic_boards.h"
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
@@ -162,7 +163,7 @@ BoardSet BoardSetFromState(const json& j) {
   const json& r = j.at("result");
   if (!r.is_null()) {
     IntrinsicResult result;
-    result.camera = ParseRig(r.at("camera").dump(), "chessboard result").cameras.at(0).camera;
+    result.camera = ParseRig(DumpJson(r.at("camera")), "chessboard result").cameras.at(0).camera;
     result.rms_px = value(r.at("rms_px"));
     result.first_stage_rms_px = value(r.at("first_stage_rms_px"));
     for (const json& im : r.at("images"))

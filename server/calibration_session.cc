@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/io/json_text.h"
 #include "engine/camera/camera_models.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
@@ -653,7 +654,7 @@ void CalibrationSession::Persist() {
                       {"solved_rig", solved_rig_json_ ? json(*solved_rig_json_) : json(nullptr)},
                       {"review", review_},
                       {"saved_version", saved_version_ ? json(*saved_version_) : json(nullptr)}};
-  WriteFileAtomically(options_.state_path, [&](std::ostream& os) { os << state.dump(); });
+  WriteFileAtomically(options_.state_path, [&](std::ostream& os) { os << DumpJson(state); });
 }
 
 void CalibrationSession::Load() {
@@ -663,7 +664,7 @@ void CalibrationSession::Load() {
   text << in.rdbuf();
   try {
     const json state = json::parse(text.str());
-    const Rig intrinsics = ParseRig(state.at("intrinsics").dump(), options_.state_path);
+    const Rig intrinsics = ParseRig(DumpJson(state.at("intrinsics")), options_.state_path);
     for (const auto& id : state.at("cameras")) {
       if (intrinsics.IndexOf(id.get<std::string>()) < 0)
         throw InputError("camera " + id.get<std::string>() + " is not in the intrinsics");

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/json_text.h"
+
 namespace skywatch::server {
 
 namespace http = boost::beast::http;
@@ -43,7 +45,7 @@ http::response<http::string_body> CameraImageResponse(
       response.set(http::field::content_type, "application/json");
       response.set(http::field::server, "skywatch");
       response.keep_alive(request.keep_alive());
-      response.body() = nlohmann::json{{"error", "no such camera: " + camera}}.dump();
+      response.body() = DumpJson(nlohmann::json{{"error", "no such camera: " + camera}});
       response.prepare_payload();
       return response;
     }

@@ -3,6 +3,7 @@
 #include <boost/asio/post.hpp>
 #include <iostream>
 
+#include "engine/io/json_text.h"
 #include "server/event_json.h"
 #include "server/recovery_api.h"
 
@@ -19,7 +20,7 @@ template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
 std::shared_ptr<const std::string> Message(const json& j) {
-  return std::make_shared<const std::string>(j.dump());
+  return std::make_shared<const std::string>(DumpJson(j));
 }
 }  // namespace
 

@@ -4,6 +4,7 @@
 
 #include "engine/core/error.h"
 #include "engine/guidance/recovery_controller.h"
+#include "engine/io/json_text.h"
 
 namespace skywatch::server {
 
@@ -72,12 +73,7 @@ RecoveryApi::Reply RecoveryApi::Refused(const std::string& action, const std::st
 }
 
 RecoveryApi::Reply RecoveryApi::Arm(const std::string& body, const Principal& who) {
-  json request;
-  try {
-    request = json::parse(body);
-  } catch (const json::exception& e) {
-    throw InputError(std::string("request body: invalid JSON: ") + e.what());
-  }
+  const json request = ParseJson(body, "request body");
   if (!request.is_object()) throw InputError("request body: expected an object {\"track_id\": N}");
   for (const auto& [key, value] : request.items()) {
     if (key != "track_id") throw InputError("request body: unknown field '" + key + "'");

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "db/store.h"
+#include "engine/io/json_text.h"
 #include "engine/alerts/alert_monitor.h"
 #include "engine/core/error.h"
 #include "engine/events/events.h"
@@ -42,7 +43,7 @@ int RunServe(const ServeOptions& options) {
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   for (const auto& zone : site.zones) {
-    store->PutZone({zone.id, ZoneJson(zone).dump(), "site config", now});
+    store->PutZone({zone.id, DumpJson(ZoneJson(zone)), "site config", now});
   }
   alerts::AlertMonitor alert_monitor(bus, site.rules, StoredZones(*store));
   server_options.api.zones_changed = [&alert_monitor](std::vector<alerts::Zone> zones) {

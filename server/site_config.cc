@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/io/json_text.h"
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
 #include "engine/sim/strict_json.h"
@@ -24,6 +25,7 @@ std::string ReadText(const fs::path& path, const std::string& what) {
   if (!in) throw InputError(what + ": cannot read " + path.string());
   std::ostringstream text;
   text << in.rdbuf();
+  RequireUtf8(text.str(), what + ": " + path.string());
   return text.str();
 }
 
@@ -45,7 +47,7 @@ std::string RigText(sim::StrictObject& site, const std::string& source,
     text = ReadText(file, source + ": " + path);
     rig_source = file.string();
   } else if (rig.is_object()) {
-    text = rig.dump();
+    text = DumpJson(rig);
     rig_source = source + ": " + path;
   } else {
     sim::FailAt(source, path, "expected a rig.json path or a rig object");

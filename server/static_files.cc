@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "engine/io/json_text.h"
+
 namespace skywatch::server {
 
 namespace fs = std::filesystem;
@@ -14,7 +16,7 @@ namespace {
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
 
 StaticFile Error(int status, const std::string& message) {
-  return {status, "application/json", nlohmann::json{{"error", message}}.dump()};
+  return {status, "application/json", DumpJson(nlohmann::json{{"error", message}})};
 }
 
 int HexValue(char c) {

@@ -6,6 +6,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/io/json_text.h"
 
 namespace skywatch {
 namespace {
@@ -137,12 +138,7 @@ RigCamera ParseCamera(const JsonReader& r, const json& c, const std::string& pat
 }  // namespace
 
 Rig ParseRig(const std::string& text, const std::string& source) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
-    throw InputError(source + ": invalid JSON: " + e.what());
-  }
+  json doc = ParseJson(text, source);
   JsonReader r(source);
   r.Object(doc, "");
   Rig rig;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/core/error.h"
+#include "engine/io/json_text.h"
 
 namespace skywatch::sim {
 namespace {
@@ -83,6 +84,7 @@ double NumberAt(const json& v, const std::string& path, const std::string& sourc
 }
 
 json ParseJsonWithPaths(const std::string& text, const std::string& source) {
+  RequireUtf8(text, source);
   try {
     return json::parse(text);
   } catch (const json::exception&) {  // parse_error, or out_of_range for 1e999

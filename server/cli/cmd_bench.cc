@@ -13,6 +13,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/io/json_text.h"
 #include "engine/core/error.h"
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/pipeline/surveillance_pipeline.h"
@@ -50,7 +51,7 @@ sim::Scenario BenchScenario(const BenchOptions& o) {
     cameras.push_back(cam);
   }
   preset["rig"]["cameras"] = cameras;
-  return sim::ScenarioFromJson(preset.dump(), "bench scenario");
+  return sim::ScenarioFromJson(DumpJson(preset), "bench scenario");
 }
 
 // CPU seconds of the whole process so far (every thread): the load-independent
@@ -146,7 +147,7 @@ int RunBench(const BenchOptions& o) {
   }
   getloadavg(load, 3);
   result["load_average_after"] = {load[0], load[1], load[2]};
-  std::cout << result.dump(2) << "\n";
+  std::cout << DumpJson(result, 2) << "\n";
   return kExitOk;
 }
 

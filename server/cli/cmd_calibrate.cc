@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "engine/io/json_text.h"
 #include "engine/calibration/extrinsic_calibration.h"
 #include "engine/calibration/intrinsic_calibration.h"
 #include "engine/calibration/lamp_spots.h"
@@ -66,9 +67,9 @@ int RunExtrinsics(const std::string& rig_path, const std::string& obs_path,
   }
   WriteRig(out, result.rig);
   if (!report_path.empty()) {
-    WriteFileAtomically(report_path, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+    WriteFileAtomically(report_path, [&](std::ostream& os) { os << DumpJson(report, 2) << "\n"; });
   }
-  std::cout << report.dump(2) << "\n";
+  std::cout << DumpJson(report, 2) << "\n";
   return kExitOk;
 }
 
@@ -154,7 +155,7 @@ int RunIntrinsics(const std::string& dir, const std::string& board_arg, double s
                        {"k", {p[4], p[5], p[6], p[7]}},
                        {"k2nd", p[8]},
                        {"images", images}};
-  std::cout << report.dump(2) << "\n";
+  std::cout << DumpJson(report, 2) << "\n";
   return kExitOk;
 }
 

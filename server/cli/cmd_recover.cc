@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "engine/io/json_text.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/guidance/mavlink.h"
@@ -139,7 +140,7 @@ int RunRecover(const RecoverOptions& o) {
       {"pad_diameter_m", topt.pad_diameter_m},
       {"details", trials}};
   if (streamer) report["mavlink_frames_sent"] = streamer->sent();
-  const std::string text = report.dump(2) + "\n";
+  const std::string text = DumpJson(report, 2) + "\n";
   WriteFileAtomically(o.out, [&](std::ostream& os) { os << text; });
   std::cout << "landed on the pad " << on_pad << "/" << o.trials << ", median error "
             << Percentile(landed_errors, 0.5) << " m, p95 " << Percentile(landed_errors, 0.95)

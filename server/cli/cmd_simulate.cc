@@ -1,6 +1,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/io/json_text.h"
 #include "engine/core/error.h"
 #include "engine/sim/presets.h"
 #include "engine/sim/sim_output.h"
@@ -45,7 +46,7 @@ void AddSimulateCommand(CLI::App& app, Action* run) {
       const sim::Scenario scenario =
           o->scenario.empty() ? sim::PresetScenario(o->preset) : sim::ReadScenario(o->scenario);
       const auto summary = sim::RunSimulation(scenario, o->seed, o->out, o->observations_only);
-      std::cout << nlohmann::json({{"frames", summary.frames}, {"files", summary.files}}).dump()
+      std::cout << DumpJson(nlohmann::json({{"frames", summary.frames}, {"files", summary.files}}))
                 << "\n";
       return kExitOk;
     };

@@ -395,6 +395,11 @@ TEST(CalibrationApi, SolveRefusesACameraWithoutSpotsAndTooFewSpots) {
   };
   WizardServer s(std::move(site), "");
   using http::verb;
+  // Invalid UTF-8 in a body is a 400 naming it (it once took serve down).
+  const auto bad = s.client->Request(verb::put, "/api/v1/calibration/cameras", s.op,
+                                     "{\"cameras\": [\"cam\xff\"]}");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(s.Error(bad), "request body: not valid UTF-8 (byte 17)");
   ASSERT_EQ(s.Call(verb::put, "/cameras", kCameras).status, 200);
   ASSERT_EQ(s.Call(verb::put, "/baselines", kBaselines).status, 200);
   ASSERT_EQ(s.Call(verb::post, "/flight").status, 202);
