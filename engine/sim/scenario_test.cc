@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/sim/preset_files.h"
 #include "engine/sim/presets.h"
 
 namespace skywatch::sim {
@@ -56,6 +57,26 @@ TEST(Scenario, EveryPresetParsesAndRoundTripsThroughItsJson) {
   EXPECT_TRUE(PresetScenario("calibration-flight").uavs[0].lamp.has_value());
   EXPECT_EQ(PresetScenario("weather").precipitation.kind, Precipitation::kRain);
   EXPECT_THROW(PresetJson("nope"), InputError);
+}
+
+TEST(Scenario, PresetsAreEmbeddedDataFilesWithTheirIncludesResolved) {
+  // Every preset is a file; the parts ("lens/...", "rig/...") are not presets.
+  std::vector<std::string> presets, parts;
+  for (const PresetFile& f : PresetFiles())
+    (f.name.find('/') == std::string::npos ? presets : parts).push_back(f.name);
+  EXPECT_EQ(presets, PresetNames());
+  EXPECT_FALSE(parts.empty());
+  json lens;
+  for (const PresetFile& f : PresetFiles())
+    if (f.name == "lens/kb160-1024") lens = json::parse(f.text);
+  ASSERT_TRUE(lens.contains("intrinsics"));
+  for (const std::string& n : PresetNames()) {
+    const std::string& text = PresetJson(n);
+    EXPECT_EQ(text.find("@include"), std::string::npos) << n;
+    // Every camera carries the shared lens, spliced in where the include stood.
+    for (const json& c : json::parse(text)["rig"]["cameras"])
+      for (const auto& [key, value] : lens.items()) EXPECT_EQ(c.at(key), value) << n;
+  }
 }
 
 TEST(Scenario, UnknownKeysAreRejectedWithTheirPath) {

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Hashes everything `skywatch simulate` writes for every built-in preset, to
+# show that a change to the simulator or its presets changes no output byte
+# (issue 23: presets as data files; issue 18: new fields are opt-in).
+#
+#   tests/sim/preset_outputs.sh SKYWATCH --write REF   record the hashes
+#   tests/sim/preset_outputs.sh SKYWATCH --check REF   compare (exit 1 on a difference)
+#
+# Per preset P (from `simulate --list-presets`):
+#   P print   preset.json   sha256 of `simulate --print-preset P` (the exact text)
+#   P obs     <file>        `simulate --preset P --seed 1 --out DIR --observations-only`, every file
+#   P render  <file>        a rendered run of the preset's first 6 frames: the printed preset with
+#                           duration_s = 6 / frame_rate, `simulate --scenario ... --seed 1`
+#                           (videos, rig.json, gt*.csv)
+# plus `list presets.txt` (the --list-presets output). --check verifies every
+# line of REF; a preset that REF does not know is listed as unchecked.
+set -euo pipefail
+if [[ $# -ne 3 || ( "$2" != --write && "$2" != --check ) ]]; then
+  echo "usage: $0 SKYWATCH --write|--check REF" >&2
+  exit 2
+fi
+bin=$(realpath "$1")
+mode=$2
+ref=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+out="$work/hashes"
+: >"$out"
+
+hash_dir() {  # preset, run kind, folder
+  local f
+  for f in $(cd "$3" && ls); do
+    echo "$1 $2 $f $(sha256sum "$3/$f" | cut -d' ' -f1)" >>"$out"
+  done
+}
+
+"$bin" simulate --list-presets >"$work/list.txt"
+echo "- list presets.txt $(sha256sum "$work/list.txt" | cut -d' ' -f1)" >>"$out"
+for p in $(cut -f1 "$work/list.txt"); do
+  "$bin" simulate --print-preset "$p" >"$work/$p.json"
+  echo "$p print preset.json $(sha256sum "$work/$p.json" | cut -d' ' -f1)" >>"$out"
+  (cd "$work" && "$bin" simulate --preset "$p" --seed 1 --out "obs-$p" --observations-only \
+    >"summary-obs-$p.txt")
+  hash_dir "$p" obs "$work/obs-$p"
+  python3 - "$work/$p.json" "$work/short-$p.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["duration_s"] = 6 / s.get("frame_rate", 25)
+json.dump(s, open(sys.argv[2], "w"), indent=2)
+PY
+  (cd "$work" && "$bin" simulate --scenario "short-$p.json" --seed 1 --out "render-$p" \
+    >"summary-render-$p.txt")
+  hash_dir "$p" render "$work/render-$p"
+done
+
+if [[ "$mode" == --write ]]; then
+  cp "$out" "$ref"
+  echo "wrote $(wc -l <"$ref") hashes to $ref"
+  exit 0
+fi
+status=0
+while read -r p kind file sum; do
+  got=$(awk -v p="$p" -v k="$kind" -v f="$file" '$1==p && $2==k && $3==f {print $4}' "$out")
+  if [[ "$got" != "$sum" ]]; then
+    echo "DIFFERS: $p $kind $file (reference $sum, now ${got:-missing})"
+    status=1
+  fi
+done <"$ref"
+while read -r p kind file sum; do
+  if ! awk -v p="$p" -v k="$kind" -v f="$file" '$1==p && $2==k && $3==f {found=1} END {exit !found}' "$ref"; then
+    echo "unchecked (not in the reference): $p $kind $file"
+  fi
+done <"$out"
+[[ $status -eq 0 ]] && echo "all $(wc -l <"$ref") reference hashes match"
+exit $status
