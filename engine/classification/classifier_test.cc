@@ -91,6 +91,37 @@ TEST(TrainLogistic, IsDeterministicAndCalibrated) {
   EXPECT_LT(truth_gap, 0.03);
 }
 
+TEST(TrainLogisticGroups, SharesWeightsButStandardisesAndBiasesEachGroup) {
+  // Group 1 is group 0's data with feature 0 scaled by 3 and shifted by 10
+  // (another sensor): per-group standardisation makes them the same problem,
+  // so both groups' models give the same probabilities on matching inputs.
+  std::vector<TrainingSample> samples = Draw(3000, 7);
+  const std::size_t n = samples.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    TrainingSample s = samples[i];
+    s.x[0] = 3 * s.x[0] + 10;
+    s.group = 1;
+    samples.push_back(s);
+  }
+  const auto models = TrainLogisticGroups(samples, 2, TrainOptions{});
+  ASSERT_EQ(models.size(), 2u);
+  for (int k = 0; k < kNumModelClasses; ++k) {
+    for (int d = 1; d <= kNumFeatures; ++d)
+      EXPECT_EQ(models[0].weights[k][d], models[1].weights[k][d]);
+  }
+  EXPECT_NEAR(models[1].mean[0], 3 * models[0].mean[0] + 10, 1e-9);
+  FeatureVector a{}, b{};
+  a[0] = 0.7;
+  a[1] = -0.4;
+  b = a;
+  b[0] = 3 * a[0] + 10;
+  const ClassProbabilities pa = models[0].LogProbabilities(a), pb = models[1].LogProbabilities(b);
+  for (int k = 0; k < kNumModelClasses; ++k) EXPECT_NEAR(pa[k], pb[k], 1e-6);
+  // A group without samples is refused.
+  std::vector<TrainingSample> only0(samples.begin(), samples.begin() + static_cast<long>(n));
+  EXPECT_THROW(TrainLogisticGroups(only0, 2, TrainOptions{}), std::invalid_argument);
+}
+
 TEST(TrainLogistic, RejectsEmptyInput) {
   EXPECT_THROW(TrainLogistic({}, TrainOptions{}), std::invalid_argument);
 }

@@ -62,6 +62,36 @@ INSTANTIATE_TEST_SUITE_P(
                       Expected{"IR_DRONE_145", Modality::kThermal, 0.48, 0.95}),
     [](const ::testing::TestParamInfo<Expected>& info) { return std::string(info.param.clip); });
 
+// The training command scores clips offline (RecordClip + ScoreRows +
+// ReplayClassifications); the live pipeline runs CameraClassifier. Both must
+// give the same calls, or the cross-validated numbers would not describe
+// the online classifier.
+TEST(CommittedModel, OfflineReplayEqualsTheOnlinePath) {
+  const std::string clip_name = "IR_DRONE_145";
+  const std::string video = kDevDir + clip_name + ".mp4";
+  if (!std::filesystem::exists(video)) GTEST_SKIP() << "shared data absent: " << video;
+  const ClassifierModel model = LoadClassifier(DefaultClassifierModelPath());
+  const std::string labels = kDevDir + clip_name + ".csv";
+  ClipRecord online;
+  const auto calls = ClassifyClip(clip_name, video, labels, model, DetectorOptions{},
+                                  ClassifierOptions{}, &online);
+  const ClipRecord offline =
+      RecordClip(clip_name, video, labels, Modality::kThermal, DetectorOptions{}, model.features);
+  const LogisticModel& lm = model.modality[static_cast<int>(Modality::kThermal)];
+  const auto replay =
+      ReplayClassifications(offline, ScoreRows(offline, lm), lm.temperature, ClassifierOptions{});
+  ASSERT_EQ(replay.size(), calls.size());
+  ASSERT_GT(calls.size(), 500u);
+  int drones = 0;
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(offline.rows[i].candidate.tracklet, online.rows[i].candidate.tracklet);
+    EXPECT_EQ(replay[i].target_class, calls[i].target_class) << i;
+    EXPECT_DOUBLE_EQ(replay[i].score, calls[i].score) << i;
+    drones += calls[i].target_class == TargetClass::kDrone ? 1 : 0;
+  }
+  EXPECT_GT(drones, 0);
+}
+
 TEST(CommittedModel, LoadsAndHasBothModalities) {
   const ClassifierModel model = LoadClassifier(DefaultClassifierModelPath());
   EXPECT_TRUE(model.modality[0].trained);
