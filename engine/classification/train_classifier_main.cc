@@ -147,9 +147,23 @@ std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips,
   std::map<std::pair<int, int>, int> clips_of;  // (modality, class) -> clips
   for (const auto& [key, n] : rows_of)
     ++clips_of[{static_cast<int>(clips[key.first]->modality), key.second}];
+  // Clutter (candidates on no labelled object) weighs at most what the
+  // drones weigh, and less when it is rarer than them: it is a catch-all
+  // whose rate is the detector's, not a class of target (thermal: a few dozen
+  // rows from two clips would otherwise weigh as much as all the drones).
+  std::array<long, 2> drone_rows{}, clutter_rows{};
+  for (const auto& [key, n] : rows_of) {
+    const int g = static_cast<int>(clips[key.first]->modality);
+    if (key.second == kModelDrone) drone_rows[g] += n;
+    if (key.second == kModelClutter) clutter_rows[g] += n;
+  }
   std::vector<TrainingSample> out;
   for (int c = 0; c < static_cast<int>(clips.size()); ++c) {
     const int group = static_cast<int>(clips[c]->modality);
+    const double clutter_weight =
+        drone_rows[group] > 0
+            ? std::min(1.0, static_cast<double>(clutter_rows[group]) / drone_rows[group])
+            : 1.0;
     for (const CandidateRow& r : clips[c]->rows) {
       if (!Sampled(r, first_frame)) continue;
       TrainingSample s;
@@ -158,6 +172,7 @@ std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips,
       s.label = r.label;
       s.group = group;
       s.weight = 1.0 / (static_cast<double>(rows_of[{c, r.label}]) * clips_of[{group, r.label}]);
+      if (r.label == kModelClutter) s.weight *= clutter_weight;
       out.push_back(s);
     }
   }
