@@ -8,14 +8,25 @@
 #   A GoogleTest executable registered with ctest (gtest_discover_tests).
 # skywatch_benchmark(NAME SOURCES ... DEPS ...)
 #   A Google Benchmark executable (not run by ctest).
+# skywatch_fuzzer(NAME SOURCES ... DEPS ...)
+#   A libFuzzer target `fuzz_<NAME>` (SKYWATCH_FUZZ=ON, clang), seeds in
+#   fuzz/corpus/<NAME>/; run by deploy/fuzz.sh.
 
 set(SKYWATCH_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-declarations)
 if(SKYWATCH_WERROR)
   list(APPEND SKYWATCH_WARNINGS -Werror)
 endif()
-if(SKYWATCH_SANITIZE)
+if(SKYWATCH_SANITIZE OR SKYWATCH_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SKYWATCH_FUZZ)
+  # Coverage instrumentation everywhere; only fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(SKYWATCH_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 set(SKYWATCH_SOURCE_ROOT ${CMAKE_SOURCE_DIR})
@@ -58,4 +69,12 @@ function(skywatch_benchmark NAME)
   target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
   target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+endfunction()
+
+function(skywatch_fuzzer NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(fuzz_${NAME} ${ARG_SOURCES})
+  target_include_directories(fuzz_${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
+  target_link_libraries(fuzz_${NAME} PRIVATE ${ARG_DEPS})
+  target_link_options(fuzz_${NAME} PRIVATE -fsanitize=fuzzer)
 endfunction()

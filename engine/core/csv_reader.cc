@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "engine/core/error.h"
+#include "engine/core/utf8.h"
 
 namespace skywatch {
 namespace {
@@ -46,7 +47,7 @@ void CsvReader::ReadHeader(const std::vector<std::string>& required_columns) {
     line.clear();
   }
   if (Trim(line).empty()) Fail("empty file, expected a header line");
-  if (line.find('"') != std::string::npos) Fail("quoted fields are not supported");
+  CheckLine(line);
   header_ = SplitCsvLine(line);
   for (std::size_t i = 0; i < header_.size(); ++i) {
     if (header_[i].empty()) Fail("empty column name in header");
@@ -58,6 +59,13 @@ void CsvReader::ReadHeader(const std::vector<std::string>& required_columns) {
   }
 }
 
+void CsvReader::CheckLine(const std::string& line) const {
+  if (line.find('"') != std::string::npos) Fail("quoted fields are not supported");
+  const std::size_t bad = FirstInvalidUtf8(line);
+  if (bad != std::string::npos)
+    Fail("not valid UTF-8 (byte " + std::to_string(bad) + " of the line)");
+}
+
 bool CsvReader::HasColumn(const std::string& name) const { return index_.count(name) > 0; }
 
 bool CsvReader::Next() {
@@ -65,7 +73,7 @@ bool CsvReader::Next() {
   while (std::getline(in_, line)) {
     ++line_;
     if (Trim(line).empty()) continue;
-    if (line.find('"') != std::string::npos) Fail("quoted fields are not supported");
+    CheckLine(line);
     fields_ = SplitCsvLine(line);
     if (fields_.size() != header_.size()) {
       Fail("expected " + std::to_string(header_.size()) + " fields, found " +

@@ -35,6 +35,8 @@ class CsvReader {
   [[noreturn]] void Fail(const std::string& what) const;
 
  private:
+  // Quotes and ill-formed UTF-8 are refused on every line.
+  void CheckLine(const std::string& line) const;
   std::size_t Index(const std::string& column) const;
 
   std::istream& in_;

@@ -46,6 +46,8 @@ TEST(CsvReader, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(ErrorOf("a,b\n1,2x\n", "b"), "f.csv:2: column 'b': '2x' is not a number");
   EXPECT_EQ(ErrorOf("a,b\n1,\n", "b"), "f.csv:2: column 'b': empty value");
   EXPECT_EQ(ErrorOf("a,a\n", "a"), "f.csv:1: duplicate column 'a' in header");
+  EXPECT_EQ(ErrorOf("a,b\n1,ca\xffm\n", "a"), "f.csv:2: not valid UTF-8 (byte 4 of the line)");
+  EXPECT_EQ(ErrorOf("a,\xc3\n", "a"), "f.csv:1: not valid UTF-8 (byte 2 of the line)");
 }
 
 TEST(CsvReader, IntegerRange) {

@@ -14,15 +14,21 @@ namespace {
 constexpr std::int64_t kMaxFrame = std::int64_t{1} << 40;
 
 template <typename Row, typename ParseRow>
-std::vector<Row> ReadCsv(const std::string& path, const std::vector<std::string>& columns,
-                         ParseRow parse) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
-  CsvReader reader(in, path);
+std::vector<Row> ReadCsv(std::istream& in, const std::string& source,
+                         const std::vector<std::string>& columns, ParseRow parse) {
+  CsvReader reader(in, source);
   reader.ReadHeader(columns);
   std::vector<Row> rows;
   while (reader.Next()) rows.push_back(parse(reader));
   return rows;
+}
+
+template <typename Row>
+std::vector<Row> ReadCsvFile(const std::string& path,
+                             std::vector<Row> (*read)(std::istream&, const std::string&)) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  return read(in, path);
 }
 
 // printf into a std::string (the writers' only formatting primitive).
@@ -40,7 +46,14 @@ void WriteText(const std::string& path, const std::string& text) {
 }  // namespace
 
 std::vector<Observation2d> ReadObservations(const std::string& path, const Rig* rig) {
-  return ReadCsv<Observation2d>(path, {"frame", "t", "camera", "x", "y"},
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  return ReadObservations(in, path, rig);
+}
+
+std::vector<Observation2d> ReadObservations(std::istream& in, const std::string& source,
+                                            const Rig* rig) {
+  return ReadCsv<Observation2d>(in, source, {"frame", "t", "camera", "x", "y"},
                                 [rig](const CsvReader& r) {
                                   Observation2d o;
                                   o.frame = r.Integer("frame", 0, kMaxFrame);
@@ -91,7 +104,11 @@ void WriteTracks(const std::string& path, const std::vector<TrackRow>& rows) {
 }
 
 std::vector<TrackRow> ReadTracks(const std::string& path) {
-  return ReadCsv<TrackRow>(path, {"frame", "t", "track_id", "x", "y", "z", "vx", "vy", "vz"},
+  return ReadCsvFile<TrackRow>(path, ReadTracks);
+}
+
+std::vector<TrackRow> ReadTracks(std::istream& in, const std::string& source) {
+  return ReadCsv<TrackRow>(in, source, {"frame", "t", "track_id", "x", "y", "z", "vx", "vy", "vz"},
                            [](const CsvReader& r) {
                              return TrackRow{r.Integer("frame", 0, kMaxFrame),
                                              r.Finite("t"),
@@ -115,7 +132,11 @@ void WritePoints(const std::string& path, const std::vector<PointRow>& rows) {
 }
 
 std::vector<PointRow> ReadPoints(const std::string& path) {
-  return ReadCsv<PointRow>(path, {"frame", "t", "x", "y", "z", "n_views", "reproj_rms_px"},
+  return ReadCsvFile<PointRow>(path, ReadPoints);
+}
+
+std::vector<PointRow> ReadPoints(std::istream& in, const std::string& source) {
+  return ReadCsv<PointRow>(in, source, {"frame", "t", "x", "y", "z", "n_views", "reproj_rms_px"},
                            [](const CsvReader& r) {
                              return PointRow{r.Integer("frame", 0, kMaxFrame),
                                              r.Finite("t"),
@@ -137,14 +158,19 @@ void WriteGroundTruth(const std::string& path, const std::vector<GtRow>& rows) {
 }
 
 std::vector<GtRow> ReadGroundTruth(const std::string& path) {
-  return ReadCsv<GtRow>(path, {"frame", "t", "uav_id", "x", "y", "z"}, [](const CsvReader& r) {
-    return GtRow{r.Integer("frame", 0, kMaxFrame),
-                 r.Finite("t"),
-                 r.Text("uav_id"),
-                 r.Finite("x"),
-                 r.Finite("y"),
-                 r.Finite("z")};
-  });
+  return ReadCsvFile<GtRow>(path, ReadGroundTruth);
+}
+
+std::vector<GtRow> ReadGroundTruth(std::istream& in, const std::string& source) {
+  return ReadCsv<GtRow>(in, source, {"frame", "t", "uav_id", "x", "y", "z"},
+                        [](const CsvReader& r) {
+                          return GtRow{r.Integer("frame", 0, kMaxFrame),
+                                       r.Finite("t"),
+                                       r.Text("uav_id"),
+                                       r.Finite("x"),
+                                       r.Finite("y"),
+                                       r.Finite("z")};
+                        });
 }
 
 }  // namespace skywatch

@@ -1,6 +1,7 @@
 #pragma once
 // The spec's CSV files: observations/spots/detections, tracks, points, gt.
 // Readers are strict (errors name file, line, column); writers are atomic.
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -12,16 +13,22 @@ namespace skywatch {
 // Reads observations.csv / spots.csv. With a rig, an unknown camera id is an
 // error naming the line. Rows are returned in file order.
 std::vector<Observation2d> ReadObservations(const std::string& path, const Rig* rig = nullptr);
+// Every reader also reads a stream; `source` names it in errors.
+std::vector<Observation2d> ReadObservations(std::istream& in, const std::string& source,
+                                            const Rig* rig = nullptr);
 // Writes frame,t,camera,x,y and, if any row has them, w,h and score.
 void WriteObservations(const std::string& path, const std::vector<Observation2d>& rows);
 
 void WriteTracks(const std::string& path, const std::vector<TrackRow>& rows);
 std::vector<TrackRow> ReadTracks(const std::string& path);
+std::vector<TrackRow> ReadTracks(std::istream& in, const std::string& source);
 
 void WritePoints(const std::string& path, const std::vector<PointRow>& rows);
 std::vector<PointRow> ReadPoints(const std::string& path);
+std::vector<PointRow> ReadPoints(std::istream& in, const std::string& source);
 
 void WriteGroundTruth(const std::string& path, const std::vector<GtRow>& rows);
 std::vector<GtRow> ReadGroundTruth(const std::string& path);
+std::vector<GtRow> ReadGroundTruth(std::istream& in, const std::string& source);
 
 }  // namespace skywatch

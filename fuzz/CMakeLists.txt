@@ -1,0 +1,9 @@
+# libFuzzer targets (docs/reliability.md "Fuzzing"). Each reads one kind of
+# foreign input and must only ever accept it or raise InputError: any other
+# exception, crash, leak or undefined behaviour is a finding. Seeds in
+# corpus/<name>/; `deploy/fuzz.sh NAME SECONDS` runs one, `deploy/fuzz.sh all
+# SECONDS` each in turn.
+skywatch_fuzzer(rig SOURCES rig_fuzzer.cc DEPS skywatch::io)
+skywatch_fuzzer(csv SOURCES csv_fuzzer.cc DEPS skywatch::io)
+skywatch_fuzzer(scenario SOURCES scenario_fuzzer.cc DEPS skywatch::sim)
+skywatch_fuzzer(mavlink SOURCES mavlink_fuzzer.cc DEPS skywatch::guidance)
