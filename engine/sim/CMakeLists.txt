@@ -2,7 +2,7 @@
 # "Presets"), embedded into the library as string literals at build time.
 # SIM_PRESETS is the PresetNames() order; SIM_PRESET_PARTS are "@include"
 # targets shared by presets.
-set(SIM_PRESETS demo crossing swarm calibration-flight weather)
+set(SIM_PRESETS demo crossing swarm calibration-flight weather mixed)
 set(SIM_PRESET_PARTS lens/kb160-1024 rig/crossing)
 set(SIM_PRESET_FILES ${SIM_PRESETS} ${SIM_PRESET_PARTS})
 set(SIM_PRESET_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake)
@@ -24,7 +24,7 @@ skywatch_library(sim
           world.cc splat.cc renderer.cc simulator.cc sim_output.cc
   DEPS skywatch::camera skywatch::io skywatch::core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 skywatch_test(sim_test
-  SOURCES scenario_test.cc splat_test.cc simulator_test.cc
+  SOURCES scenario_test.cc splat_test.cc simulator_test.cc distractors_test.cc
   DEPS skywatch::sim)
 skywatch_benchmark(sim_render_benchmark
   SOURCES render_benchmark.cc

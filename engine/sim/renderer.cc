@@ -1,6 +1,7 @@
 #include "engine/sim/renderer.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -72,6 +73,19 @@ Eigen::Matrix2d AtLeast(const Eigen::Matrix2d& cov, double min_sigma) {
 }
 
 }  // namespace
+
+double WingOpening(const BirdSpec& b, std::size_t index, double t) {
+  double tau = t;
+  if (b.glide.glide_s > 0) {
+    const double cycle = b.glide.flap_s + b.glide.glide_s;
+    tau = std::fmod(t - b.glide.offset_s, cycle);
+    if (tau < 0) tau += cycle;
+    if (tau >= b.glide.flap_s) return 1;                // gliding: wings held spread
+    return std::abs(std::cos(M_PI * b.flap_hz * tau));  // each flapping phase starts spread
+  }
+  return std::abs(
+      std::cos(M_PI * b.flap_hz * tau + b.flap_phase.value_or(static_cast<double>(index))));
+}
 
 CameraRenderer::CameraRenderer(const Scenario& scenario, int camera_index, std::uint64_t seed)
     : scenario_(&scenario),
@@ -295,13 +309,7 @@ std::vector<Splat> CameraRenderer::UavSplats(std::size_t index, const ObjectStat
         {e * (0.5 * d) + up * (0.03 * d), Moments(e, 0.27 * d, n, 0.27 * d, up, 0.005 * d), alpha});
   }
   // Motion blur: sub-samples over the exposure, about one per pixel moved.
-  int samples = 1;
-  if (sensor.motion_blur) {
-    const auto a = ProjectToCamera(*camera_, s.position - s.velocity * (0.5 * sensor.exposure_s));
-    const auto b = ProjectToCamera(*camera_, s.position + s.velocity * (0.5 * sensor.exposure_s));
-    if (a.projects && b.projects)
-      samples = std::clamp(static_cast<int>(std::ceil((b.pixel - a.pixel).norm() / 0.75)), 1, 8);
-  }
+  const int samples = BlurSamples(s);
   for (int i = 0; i < samples; ++i) {
     const double tau = sensor.exposure_s * ((i + 0.5) / samples - 0.5);
     const Eigen::Vector3d p = s.position + s.velocity * (samples > 1 ? tau : 0.0);
@@ -316,38 +324,125 @@ std::vector<Splat> CameraRenderer::UavSplats(std::size_t index, const ObjectStat
   return out;
 }
 
-void CameraRenderer::AddObjectSplats(double t, const std::vector<ObjectState>& uavs,
-                                     const std::vector<ObjectState>& birds,
+int CameraRenderer::BlurSamples(const ObjectState& s) const {
+  const SensorSpec& sensor = scenario_->sensor;
+  if (!sensor.motion_blur) return 1;
+  const auto a = ProjectToCamera(*camera_, s.position - s.velocity * (0.5 * sensor.exposure_s));
+  const auto b = ProjectToCamera(*camera_, s.position + s.velocity * (0.5 * sensor.exposure_s));
+  if (!a.projects || !b.projects) return 1;
+  return std::clamp(static_cast<int>(std::ceil((b.pixel - a.pixel).norm() / 0.75)), 1, 8);
+}
+
+void CameraRenderer::AddBirdSplats(double t, double gain, const std::vector<ObjectState>& birds,
+                                   std::vector<Splat>* splats) const {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (std::size_t i = 0; i < birds.size(); ++i) {
+    const BirdSpec& b = scenario_->birds[i];
+    const ObjectState& s = birds[i];
+    const double span = b.wingspan_m;
+    const double open = WingOpening(b, i, t);
+    const double flap = 0.35 + 0.65 * open;
+    // Edge-on wings are thinner and show less of their dark underside.
+    const double wing_alpha = 1 - b.wingbeat_brightness * (1 - open);
+    const Eigen::Vector3d fwd(std::cos(s.yaw), std::sin(s.yaw), 0), left(-fwd.y(), fwd.x(), 0);
+    const double half = 0.25 * span * flap;
+    struct Part {
+      Eigen::Vector3d centre;
+      Eigen::Matrix3d moments;
+      double alpha;
+    };
+    const Part parts[3] = {
+        {s.position, Moments(fwd, 0.2 * span, left, 0.05 * span, up, 0.05 * span), 1},
+        {s.position + left * half, Moments(left, half, fwd, 0.07 * span, up, 0.01 * span),
+         wing_alpha},
+        {s.position - left * half, Moments(left, half, fwd, 0.07 * span, up, 0.01 * span),
+         wing_alpha}};
+    for (const Part& part : parts) {
+      Splat sp;
+      if (!ProjectFootprint(part.centre, part.moments, &sp)) continue;
+      ToChannels(b.colour_rgb, gain, sp.colour);
+      sp.alpha = part.alpha;
+      splats->push_back(ResolveSmallSplat(sp, scenario_->sensor.psf_sigma_px));
+    }
+  }
+}
+
+void CameraRenderer::AddInsectSplats(double gain, const std::vector<ObjectState>& insects,
+                                     std::vector<Splat>* splats) const {
+  const SensorSpec& sensor = scenario_->sensor;
+  const Camera& cam = camera_->camera;
+  // A lens focused far away blurs what is close: blur circle ~ aperture /
+  // distance (a 1 mm aperture), as a Gaussian of a quarter of its diameter.
+  constexpr double kAperture_m = 0.001;
+  for (std::size_t i = 0; i < insects.size(); ++i) {
+    const InsectSpec& in = scenario_->insects[i];
+    if (&scenario_->rig.cameras[in.camera_index] != camera_) continue;
+    const ObjectState& s = insects[i];
+    const double dist = (s.position - camera_->world_from_cam->translation).norm();
+    const double defocus = 0.25 * kAperture_m / std::max(dist, 0.01) / cam.PixelAngle();
+    const Eigen::Vector3d fwd = s.velocity.norm() > 1e-6 ? Eigen::Vector3d(s.velocity.normalized())
+                                                         : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d side = fwd.unitOrthogonal(), normal = fwd.cross(side);
+    const double len = in.size_m;
+    double colour[3];
+    ToChannels(in.colour_rgb, gain, colour);
+    const int samples = BlurSamples(s);
+    for (int k = 0; k < samples; ++k) {
+      const double tau = sensor.exposure_s * ((k + 0.5) / samples - 0.5);
+      const Eigen::Vector3d p = s.position + s.velocity * (samples > 1 ? tau : 0.0);
+      // The body, and the blur of the beating wings (hundreds of Hz: a
+      // translucent disc at any exposure).
+      const std::pair<Eigen::Matrix3d, double> parts[2] = {
+          {Moments(fwd, 0.5 * len, side, 0.2 * len, normal, 0.2 * len), 1.0},
+          {Moments(side, 0.7 * len, fwd, 0.4 * len, normal, 0.02 * len), 0.4}};
+      for (const auto& part : parts) {
+        Splat sp;
+        if (!ProjectFootprint(p, part.first, &sp)) continue;
+        sp.cov += defocus * defocus * Eigen::Matrix2d::Identity();
+        std::copy(colour, colour + 3, sp.colour);
+        sp.alpha = part.second / samples;
+        splats->push_back(ResolveSmallSplat(sp, sensor.psf_sigma_px));
+      }
+    }
+  }
+}
+
+void CameraRenderer::AddAircraftSplats(double gain, const std::vector<ObjectState>& aircraft,
+                                       std::vector<Splat>* splats) const {
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (std::size_t i = 0; i < aircraft.size(); ++i) {
+    const AircraftSpec& a = scenario_->aircraft[i];
+    const ObjectState& s = aircraft[i];
+    const Eigen::Vector3d fwd(std::cos(s.yaw), std::sin(s.yaw), 0), left(-fwd.y(), fwd.x(), 0);
+    const double l = a.length_m, w = a.wingspan_m;
+    // Fuselage, wings (a little forward of the middle) and tailplane.
+    const std::pair<Eigen::Vector3d, Eigen::Matrix3d> parts[3] = {
+        {s.position, Moments(fwd, 0.5 * l, left, 0.06 * l, up, 0.06 * l)},
+        {s.position + fwd * (0.05 * l), Moments(left, 0.5 * w, fwd, 0.09 * w, up, 0.01 * w)},
+        {s.position - fwd * (0.43 * l), Moments(left, 0.17 * w, fwd, 0.05 * w, up, 0.01 * w)}};
+    for (const auto& part : parts) {
+      Splat sp;
+      if (!ProjectFootprint(part.first, part.second, &sp)) continue;
+      ToChannels(a.colour_rgb, gain, sp.colour);
+      splats->push_back(ResolveSmallSplat(sp, scenario_->sensor.psf_sigma_px));
+    }
+  }
+}
+
+void CameraRenderer::AddObjectSplats(double t, const AirspaceState& objects,
                                      std::vector<Splat>* splats) const {
   const double gain = Gain(t);
-  for (std::size_t i = 0; i < uavs.size(); ++i) {
-    for (Splat& sp : UavSplats(i, uavs[i], t)) {
+  for (std::size_t i = 0; i < objects.uavs.size(); ++i) {
+    for (Splat& sp : UavSplats(i, objects.uavs[i], t)) {
       if (sp.blend == SplatBlend::kOver)
         for (double& c : sp.colour) c *= gain;
       splats->push_back(sp);
     }
   }
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   if (scenario_->mode == Mode::kVisible) {
-    for (std::size_t i = 0; i < birds.size(); ++i) {
-      const BirdSpec& b = scenario_->birds[i];
-      const ObjectState& s = birds[i];
-      const double span = b.wingspan_m;
-      const double flap =
-          0.35 + 0.65 * std::abs(std::cos(M_PI * b.flap_hz * t + static_cast<double>(i)));
-      const Eigen::Vector3d fwd(std::cos(s.yaw), std::sin(s.yaw), 0), left(-fwd.y(), fwd.x(), 0);
-      const double half = 0.25 * span * flap;
-      const std::pair<Eigen::Vector3d, Eigen::Matrix3d> parts[3] = {
-          {s.position, Moments(fwd, 0.2 * span, left, 0.05 * span, up, 0.05 * span)},
-          {s.position + left * half, Moments(left, half, fwd, 0.07 * span, up, 0.01 * span)},
-          {s.position - left * half, Moments(left, half, fwd, 0.07 * span, up, 0.01 * span)}};
-      for (const auto& part : parts) {
-        Splat sp;
-        if (!ProjectFootprint(part.first, part.second, &sp)) continue;
-        ToChannels(b.colour_rgb, gain, sp.colour);
-        splats->push_back(ResolveSmallSplat(sp, scenario_->sensor.psf_sigma_px));
-      }
-    }
+    AddBirdSplats(t, gain, objects.birds, splats);
+    AddInsectSplats(gain, objects.insects, splats);
+    AddAircraftSplats(gain, objects.aircraft, splats);
   }
   for (const LightSpec& l : scenario_->lights) {
     if (l.blink_hz > 0 && std::fmod(t * l.blink_hz, 1.0) >= 0.5) continue;
@@ -394,13 +489,12 @@ void CameraRenderer::DrawPrecipitation(double, cv::Mat* image) {
   }
 }
 
-void CameraRenderer::Render(double t, const std::vector<ObjectState>& uavs,
-                            const std::vector<ObjectState>& birds, cv::Mat* image) {
+void CameraRenderer::Render(double t, const AirspaceState& objects, cv::Mat* image) {
   if (update_stride_ > 0 && frame_ > 0)
     UpdateBackgroundRows(t, static_cast<int>(frame_ % update_stride_), update_stride_);
   background_.copyTo(*image);
   std::vector<Splat> splats;
-  AddObjectSplats(t, uavs, birds, &splats);
+  AddObjectSplats(t, objects, &splats);
   for (const Splat& sp : splats) DrawSplat(sp, image);
   DrawPrecipitation(t, image);
   if (scenario_->sensor.noise_sigma > 0) {

@@ -15,13 +15,18 @@
 
 namespace skywatch::sim {
 
+// How far a bird's wings are open at time t: 1 spread (and while gliding),
+// 0 edge-on (up or down); |cos(pi flap_hz t + phase)| while flapping, so
+// the span and brightness it modulates beat at flap_hz. `index` is the
+// bird's place in Scenario::birds (the default phase).
+double WingOpening(const BirdSpec& bird, std::size_t index, double t);
+
 class CameraRenderer {
  public:
   CameraRenderer(const Scenario& scenario, int camera_index, std::uint64_t seed);
   // Renders the frame at time t (non-decreasing between calls) into `image`
   // (8-bit, 1 or 3 channels as the scenario's sensor says).
-  void Render(double t, const std::vector<ObjectState>& uavs, const std::vector<ObjectState>& birds,
-              cv::Mat* image);
+  void Render(double t, const AirspaceState& objects, cv::Mat* image);
 
   // The splats of one UAV as this camera sees it (exposed for tests).
   std::vector<Splat> UavSplats(std::size_t uav_index, const ObjectState& state, double t) const;
@@ -34,8 +39,16 @@ class CameraRenderer {
   bool ProjectFootprint(const Eigen::Vector3d& centre, const Eigen::Matrix3d& moments,
                         Splat* splat) const;
   void ToChannels(const Eigen::Vector3d& rgb, double gain, double* out) const;
-  void AddObjectSplats(double t, const std::vector<ObjectState>& uavs,
-                       const std::vector<ObjectState>& birds, std::vector<Splat>* splats) const;
+  void AddObjectSplats(double t, const AirspaceState& objects, std::vector<Splat>* splats) const;
+  void AddBirdSplats(double t, double gain, const std::vector<ObjectState>& birds,
+                     std::vector<Splat>* splats) const;
+  void AddInsectSplats(double gain, const std::vector<ObjectState>& insects,
+                       std::vector<Splat>* splats) const;
+  void AddAircraftSplats(double gain, const std::vector<ObjectState>& aircraft,
+                         std::vector<Splat>* splats) const;
+  // Number of motion-blur sub-samples for an object moving at `velocity`:
+  // about one per pixel moved during the exposure, 1 to 8.
+  int BlurSamples(const ObjectState& s) const;
   void DrawPrecipitation(double t, cv::Mat* image);
 
   const Scenario* scenario_;

@@ -77,8 +77,15 @@ PathSpec ParsePath(StrictObject o) {
     p.half_extent = o.Vec3("half_extent", Eigen::Vector3d(40, 40, 10));
     if ((p.half_extent.array() < 0).any()) o.Fail("half_extent", "must be non-negative");
     p.speed_mps = o.Number("speed_mps", 8, 0.1, 60);
+  } else if (type == "orbit") {
+    p.type = PathType::kOrbit;
+    p.center = o.Vec3("center");
+    p.radius_m = o.Number("radius_m", p.radius_m, 0.5, 1e4);
+    p.speed_mps = o.Number("speed_mps", 8, 0.1, 60);
+    p.clockwise = o.Bool("clockwise", p.clockwise);
+    p.start_deg = o.Number("start_deg", p.start_deg, -360, 360);
   } else {
-    o.Fail("type", "unknown path type '" + type + "' (waypoints, hover, lawnmower, random)");
+    o.Fail("type", "unknown path type '" + type + "' (waypoints, hover, lawnmower, random, orbit)");
   }
   o.Done();
   return p;
@@ -112,18 +119,124 @@ UavSpec ParseUav(StrictObject o) {
   return u;
 }
 
-BirdSpec ParseBird(StrictObject o) {
-  BirdSpec b;
+// A bird entry of the file: one bird, or a flock of `flock_count`.
+struct ParsedBird {
+  std::string id;
+  BirdSpec bird;
+  int flock_count = 0;
+  double flock_spacing_m = 2;
+  std::string path;  // JSON path, for errors after expansion
+};
+
+ParsedBird ParseBird(StrictObject o) {
+  ParsedBird p;
+  p.path = o.path();
+  BirdSpec& b = p.bird;
   b.id = o.String("id");
   CheckId(o, "id", b.id);
+  p.id = b.id;
   b.wingspan_m = o.Number("wingspan_m", b.wingspan_m, 0.05, 3);
   b.colour_rgb = o.Colour("colour", b.colour_rgb);
   b.flap_hz = o.Number("flap_hz", b.flap_hz, 0, 30);
   b.max_speed_mps = o.Number("max_speed_mps", b.max_speed_mps, 0.1, 40);
   b.max_accel_mps2 = o.Number("max_accel_mps2", b.max_accel_mps2, 0.1, 50);
   b.path = ParsePath(o.Object("path"));
+  if (o.Has("flap_phase_deg")) b.flap_phase = o.Number("flap_phase_deg", 0, -360, 360) * M_PI / 180;
+  b.wingbeat_brightness = o.Number("wingbeat_brightness", b.wingbeat_brightness, 0, 1);
+  if (o.Has("glide")) {
+    StrictObject g = o.Object("glide");
+    b.glide.flap_s = g.Number("flap_s", b.glide.flap_s, 0.05, 3600);
+    b.glide.glide_s = g.Number("glide_s", 2, 0.05, 3600);
+    b.glide.offset_s = g.Number("offset_s", 0, -3600, 3600);
+    g.Done();
+  }
+  if (o.Has("flock")) {
+    StrictObject f = o.Object("flock");
+    p.flock_count = f.Int("count", 0, 2, 50);
+    if (!f.Has("count")) f.Fail("", "missing required key 'count'");
+    p.flock_spacing_m = f.Number("spacing_m", p.flock_spacing_m, 0.1, 100);
+    b.wander_m = f.Number("wander_m", 0.5, 0, 50);
+    f.Done();
+  }
   o.Done();
-  return b;
+  return p;
+}
+
+// Flocks become their members: "<id>-1" flies the path, the others follow
+// it in a loose V (row r = (k + 1) / 2 back, alternating sides), each with
+// its own wing-beat frequency (within +-8 %) and phase, gliding a little
+// out of step.
+std::vector<BirdSpec> ExpandFlocks(const std::vector<ParsedBird>& parsed,
+                                   const std::string& source) {
+  std::vector<BirdSpec> out;
+  std::set<std::string> ids;
+  for (const ParsedBird& p : parsed) {
+    const int n = std::max(1, p.flock_count);
+    const int leader = static_cast<int>(out.size());
+    for (int k = 0; k < n; ++k) {
+      BirdSpec b = p.bird;
+      if (p.flock_count > 0) {
+        b.id = p.id + "-" + std::to_string(k + 1);
+        if (k > 0) {
+          const int row = (k + 1) / 2;
+          const double side = (k % 2) ? 1.0 : -1.0;
+          const double s = p.flock_spacing_m;
+          b.follows = leader;
+          b.formation_m = Eigen::Vector3d(-0.7 * row * s, side * row * s, 0.15 * s * (k % 3 - 1));
+          b.flap_hz = p.bird.flap_hz * (1 + 0.08 * std::sin(2.4 * k + 0.5));
+          b.flap_phase = p.bird.flap_phase.value_or(leader) + 1.7 * k;
+          b.glide.offset_s += 0.2 * k;
+        } else {
+          b.wander_m = 0;
+        }
+      }
+      if (!ids.insert(b.id).second)
+        FailAt(source, p.path + ".id", "duplicate id '" + b.id + "' (flocks expanded)");
+      out.push_back(b);
+    }
+  }
+  return out;
+}
+
+InsectSpec ParseInsect(StrictObject o, const Rig& rig) {
+  InsectSpec in;
+  in.id = o.String("id");
+  CheckId(o, "id", in.id);
+  in.camera = o.String("camera");
+  in.camera_index = rig.IndexOf(in.camera);
+  if (in.camera_index < 0) o.Fail("camera", "no camera '" + in.camera + "' in rig");
+  in.size_m = o.Number("size_m", in.size_m, 0.002, 0.2);
+  in.colour_rgb = o.Colour("colour", in.colour_rgb);
+  if (o.Has("distance_m")) {
+    const auto d = o.Numbers("distance_m", 2, 2);
+    if (!(d[0] >= 0.05 && d[0] < d[1] && d[1] <= 20))
+      o.Fail("distance_m", "expected [min, max] with 0.05 <= min < max <= 20");
+    in.min_distance_m = d[0];
+    in.max_distance_m = d[1];
+  }
+  in.cone_deg = o.Number("cone_deg", in.cone_deg, 1, 85);
+  const auto fov = rig.cameras[in.camera_index].camera.fov_deg();
+  if (fov && in.cone_deg > 0.5 * *fov) o.Fail("cone_deg", "wider than the camera's field of view");
+  in.speed_mps = o.Number("speed_mps", in.speed_mps, 0.01, 20);
+  in.turn_s = o.Number("turn_s", in.turn_s, 0.01, 10);
+  o.Done();
+  return in;
+}
+
+AircraftSpec ParseAircraft(StrictObject o) {
+  AircraftSpec a;
+  a.id = o.String("id");
+  CheckId(o, "id", a.id);
+  a.position = o.Vec3("position");
+  if (a.position.z() < 50) o.Fail("position", "an aircraft flies at least 50 m up");
+  a.heading_deg = o.Number("heading_deg", a.heading_deg, -360, 360);
+  a.speed_mps = o.Number("speed_mps", a.speed_mps, 1, 400);
+  a.climb_mps = o.Number("climb_mps", a.climb_mps, -50, 50);
+  a.length_m = o.Number("length_m", a.length_m, 1, 100);
+  a.wingspan_m = o.Number("wingspan_m", a.wingspan_m, 1, 100);
+  a.colour_rgb = o.Colour("colour", a.colour_rgb);
+  o.Done();
+  return a;
 }
 
 LightSpec ParseLight(StrictObject o) {
@@ -259,6 +372,8 @@ void ParseObservations(StrictObject o, Scenario* s) {
   ob.miss_probability = o.Number("miss_probability", ob.miss_probability, 0, 1);
   ob.clutter_per_frame = o.Number("clutter_per_frame", ob.clutter_per_frame, 0, 1000);
   ob.birds = o.Bool("birds", ob.birds);
+  ob.insects = o.Bool("insects", ob.insects);
+  ob.aircraft = o.Bool("aircraft", ob.aircraft);
   if (o.Has("false_targets")) {
     const json& a = o.Array("false_targets");
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -353,7 +468,10 @@ Scenario ScenarioFromJson(const std::string& text, const std::string& source) {
     r.Done();
   }
   s.uavs = ParseList<UavSpec>(o, "uavs", ParseUav);
-  s.birds = ParseList<BirdSpec>(o, "birds", ParseBird);
+  s.birds = ExpandFlocks(ParseList<ParsedBird>(o, "birds", ParseBird), source);
+  s.insects =
+      ParseList<InsectSpec>(o, "insects", [&](StrictObject i) { return ParseInsect(i, s.rig); });
+  s.aircraft = ParseList<AircraftSpec>(o, "aircraft", ParseAircraft);
   s.lights = ParseList<LightSpec>(o, "lights", ParseLight);
   if (o.Has("weather")) ParseWeather(o.Object("weather"), &s);
   if (o.Has("observations")) ParseObservations(o.Object("observations"), &s);

@@ -13,7 +13,7 @@
 
 namespace skywatch::sim {
 
-enum class PathType { kWaypoints, kHover, kLawnmower, kRandom };
+enum class PathType { kWaypoints, kHover, kLawnmower, kRandom, kOrbit };
 
 struct PathSpec {
   PathType type = PathType::kHover;
@@ -27,6 +27,11 @@ struct PathSpec {
   // Random: targets drawn uniformly in center +- half_extent.
   Eigen::Vector3d center = Eigen::Vector3d(0, 0, 40);
   Eigen::Vector3d half_extent = Eigen::Vector3d(40, 40, 10);
+  // Orbit: circles `center` (also used by random) at radius_m, starting at
+  // compass bearing start_deg from the centre.
+  double radius_m = 20;
+  bool clockwise = false;
+  double start_deg = 0;
 };
 
 // A near-infrared lamp under a UAV (calibration flights, mode "nir").
@@ -49,6 +54,15 @@ struct UavSpec {
   std::optional<LampSpec> lamp;
 };
 
+// Flapping and gliding: the bird flaps for flap_s, glides (wings held
+// spread) for glide_s, and again; offset_s shifts the cycle. glide_s = 0:
+// always flapping (the default).
+struct GlideSpec {
+  double flap_s = 1;
+  double glide_s = 0;
+  double offset_s = 0;
+};
+
 struct BirdSpec {
   std::string id;
   double wingspan_m = 0.5;
@@ -57,6 +71,46 @@ struct BirdSpec {
   double max_speed_mps = 15;
   double max_accel_mps2 = 8;
   PathSpec path;
+  // Wing-beat phase (radians); unset: the bird's index in the list.
+  std::optional<double> flap_phase;
+  // 0..1: how much the wings' opacity drops when they are edge-on (up or
+  // down) against spread, so the blob's brightness beats with the wings.
+  double wingbeat_brightness = 0;
+  GlideSpec glide;
+  // Flock member ("flock" in the file is expanded when parsed into members
+  // "<id>-1" .. "<id>-n"; member 1 flies the path): index of the bird this one
+  // follows in Scenario::birds, its place in the leader's frame (forward,
+  // left, up, metres) and the amplitude of its slow wander about it.
+  int follows = -1;
+  Eigen::Vector3d formation_m = Eigen::Vector3d::Zero();
+  double wander_m = 0;
+};
+
+// An insect flying close to one camera's lens: large and fast in that
+// camera's image, erratic; at the other cameras (metres away) it is below a
+// pixel, and they do not draw or report it.
+struct InsectSpec {
+  std::string id;
+  CameraId camera;
+  int camera_index = 0;
+  double size_m = 0.015;  // body length; the wing blur is about as wide
+  Eigen::Vector3d colour_rgb = Eigen::Vector3d(25, 22, 20);
+  double min_distance_m = 0.3, max_distance_m = 1.2;  // from the lens
+  double cone_deg = 45;                               // largest angle from the optical axis
+  double speed_mps = 1.5;                             // RMS speed
+  double turn_s = 0.15;                               // time constant of its changes of velocity
+};
+
+// An aircraft: a straight line, high and fast (small angular speed).
+struct AircraftSpec {
+  std::string id;
+  Eigen::Vector3d position = Eigen::Vector3d(0, 0, 3000);  // at t = 0; z is the altitude
+  double heading_deg = 0;                                  // clockwise from north
+  double speed_mps = 70;
+  double climb_mps = 0;
+  double length_m = 38;
+  double wingspan_m = 36;
+  Eigen::Vector3d colour_rgb = Eigen::Vector3d(90, 90, 100);
 };
 
 struct LightSpec {
@@ -124,6 +178,8 @@ struct ObservationSpec {
   double miss_probability = 0.02;
   double clutter_per_frame = 0.2;  // per camera, Poisson, uniform in the image circle
   bool birds = true;               // birds are seen by the cameras that see them
+  bool insects = true;             // insects by their camera
+  bool aircraft = true;            // aircraft by the cameras that see them
   std::vector<FalseTargetSpec> false_targets;
 };
 
@@ -139,6 +195,8 @@ struct Scenario {
   Rig rig;  // every camera has a pose
   std::vector<UavSpec> uavs;
   std::vector<BirdSpec> birds;
+  std::vector<InsectSpec> insects;
+  std::vector<AircraftSpec> aircraft;
   std::vector<LightSpec> lights;
   SkySpec sky;
   CloudSpec clouds;

@@ -34,7 +34,7 @@ std::string ErrorOf(const json& doc) {
 
 TEST(Scenario, EveryPresetParsesAndRoundTripsThroughItsJson) {
   const auto names = PresetNames();
-  ASSERT_EQ(names.size(), 5u);
+  ASSERT_EQ(names.size(), 6u);
   for (const std::string& n : names) {
     const Scenario s = PresetScenario(n);
     EXPECT_EQ(s.name, n);
@@ -56,6 +56,8 @@ TEST(Scenario, EveryPresetParsesAndRoundTripsThroughItsJson) {
   EXPECT_EQ(PresetScenario("calibration-flight").mode, Mode::kNir);
   EXPECT_TRUE(PresetScenario("calibration-flight").uavs[0].lamp.has_value());
   EXPECT_EQ(PresetScenario("weather").precipitation.kind, Precipitation::kRain);
+  EXPECT_EQ(PresetScenario("mixed").rig.cameras.size(),
+            PresetScenario("crossing").rig.cameras.size());
   EXPECT_THROW(PresetJson("nope"), InputError);
 }
 

@@ -95,13 +95,18 @@ void WriteDistractorTruth(const std::string& path, const std::vector<FrameTruth>
     o << "frame,t,id,kind,x,y,z\n";
     char buf[256];
     for (const FrameTruth& f : truth) {
-      for (const ObjectTruth& b : f.birds) {
-        const Eigen::Vector3d& p = b.state.position;
-        std::snprintf(buf, sizeof buf, "%lld,%.6f,%s,bird,%.6f,%.6f,%.6f\n",
-                      static_cast<long long>(f.frame), f.t, b.state.id.c_str(), p.x(), p.y(),
-                      p.z());
-        o << buf;
-      }
+      auto rows = [&](const std::vector<ObjectTruth>& objects, const char* kind) {
+        for (const ObjectTruth& b : objects) {
+          const Eigen::Vector3d& p = b.state.position;
+          std::snprintf(buf, sizeof buf, "%lld,%.6f,%s,%s,%.6f,%.6f,%.6f\n",
+                        static_cast<long long>(f.frame), f.t, b.state.id.c_str(), kind, p.x(),
+                        p.y(), p.z());
+          o << buf;
+        }
+      };
+      rows(f.birds, "bird");
+      rows(f.insects, "insect");
+      rows(f.aircraft, "aircraft");
     }
   });
 }

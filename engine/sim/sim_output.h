@@ -30,7 +30,8 @@ struct SimulationSummary {
 void WriteGroundTruth2d(const std::string& path, const Rig& rig,
                         const std::vector<FrameTruth>& truth);
 
-// Truth of the distractors (birds), one row per object per frame.
+// Truth of the distractors, one row per object per frame: birds, insects,
+// aircraft (`kind` bird, insect, aircraft).
 void WriteDistractorTruth(const std::string& path, const std::vector<FrameTruth>& truth);
 
 // Throws InputError when the folder cannot be created or a file written.

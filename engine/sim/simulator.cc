@@ -31,11 +31,10 @@ FrameTruth Simulator::Render(std::vector<cv::Mat>* images) {
           std::make_unique<CameraRenderer>(*scenario_, static_cast<int>(i), seed_));
   }
   FrameTruth truth = Advance();
-  const auto uavs = world_->Uavs();
-  const auto birds = world_->Birds();
+  const AirspaceState objects = world_->State();
   images->resize(renderers_.size());
   for (std::size_t i = 0; i < renderers_.size(); ++i)
-    renderers_[i]->Render(truth.t, uavs, birds, &(*images)[i]);
+    renderers_[i]->Render(truth.t, objects, &(*images)[i]);
   return truth;
 }
 
@@ -92,6 +91,15 @@ std::vector<Observation2d> ObservationsForFrame(const Scenario& s, const FrameTr
     if (spec.birds && s.mode == Mode::kVisible) {
       for (std::size_t i = 0; i < truth.birds.size(); ++i)
         observe(truth.birds[i], s.birds[i].wingspan_m);
+    }
+    if (spec.insects && s.mode == Mode::kVisible) {
+      for (std::size_t i = 0; i < truth.insects.size(); ++i)
+        if (s.insects[i].camera_index == static_cast<int>(c))
+          observe(truth.insects[i], 1.4 * s.insects[i].size_m);  // the wing blur's span
+    }
+    if (spec.aircraft && s.mode == Mode::kVisible) {
+      for (std::size_t i = 0; i < truth.aircraft.size(); ++i)
+        observe(truth.aircraft[i], s.aircraft[i].wingspan_m);
     }
     for (const FalseTargetSpec& f : spec.false_targets) {
       if (f.camera != rc.id || !rng->Bernoulli(f.probability)) continue;

@@ -17,6 +17,21 @@ constexpr double kVelocityTau = 0.6;
 constexpr double kGustTau = 2.0;
 constexpr double kGustSigma = 0.25;
 constexpr double kHoverTau = 4.0;
+constexpr double kOrbitTau = 1.0;   // radial and height corrections on an orbit
+constexpr double kWanderTau = 3.0;  // flock members' drift about their place
+
+// Horizontal unit vector of the tangent of an orbit at `radial`.
+Eigen::Vector3d OrbitTangent(const Eigen::Vector3d& radial, bool clockwise) {
+  return clockwise ? Eigen::Vector3d(radial.y(), -radial.x(), 0)
+                   : Eigen::Vector3d(-radial.y(), radial.x(), 0);
+}
+
+// Horizontal unit vector from an orbit's centre to p (east when at it).
+Eigen::Vector3d OrbitRadial(const Eigen::Vector3d& p, const Eigen::Vector3d& centre) {
+  Eigen::Vector3d r = p - centre;
+  r.z() = 0;
+  return r.norm() > 1e-9 ? Eigen::Vector3d(r.normalized()) : Eigen::Vector3d::UnitX();
+}
 
 }  // namespace
 
@@ -40,6 +55,14 @@ Mover::Mover(const PathSpec& path, double max_speed, double max_accel, Rng rng)
       target_ = path_.points.size() > 1 ? 1 : 0;
       finished_ = path_.points.size() == 1;
       break;
+    case PathType::kOrbit: {
+      const double a = path_.start_deg * M_PI / 180;
+      const Eigen::Vector3d radial(std::sin(a), std::cos(a), 0);
+      position_ = path_.center + path_.radius_m * radial;
+      velocity_ = OrbitTangent(radial, path_.clockwise) * cruise;
+      yaw_ = std::atan2(velocity_.y(), velocity_.x());
+      return;
+    }
   }
   // Start in flight: already at cruise speed towards the first target.
   const Eigen::Vector3d to = Target() - position_;
@@ -53,6 +76,8 @@ Eigen::Vector3d Mover::Target() const {
       return path_.position + hover_offset_;
     case PathType::kRandom:
       return random_target_;
+    case PathType::kOrbit:
+      return path_.center;
     default:
       return path_.points[target_];
   }
@@ -87,6 +112,18 @@ void Mover::Step(double dt) {
     const double hk = path_.drift_m * std::sqrt(1 - hd * hd);
     for (int k = 0; k < 3; ++k) hover_offset_[k] = hover_offset_[k] * hd + hk * rng_.Normal();
     desired = ClampNorm((Target() - position_) / 1.5, std::min(2.0, max_speed_));
+  } else if (path_.type == PathType::kOrbit) {
+    // Along the circle, pulled back onto it and to its height.
+    const Eigen::Vector3d radial = OrbitRadial(position_, path_.center);
+    Eigen::Vector3d rel = position_ - path_.center;
+    rel.z() = 0;
+    // Feed-forward of the centripetal acceleration v^2 / r through the
+    // velocity loop, so that the bird holds the radius instead of settling
+    // outside it.
+    const double inward = cruise * cruise / path_.radius_m * kVelocityTau;
+    desired = OrbitTangent(radial, path_.clockwise) * cruise +
+              radial * ((path_.radius_m - rel.norm()) / kOrbitTau - inward) +
+              Eigen::Vector3d::UnitZ() * ((path_.center.z() - position_.z()) / kOrbitTau);
   } else {
     Eigen::Vector3d to = Target() - position_;
     const double speed = velocity_.norm();
@@ -107,6 +144,37 @@ void Mover::Step(double dt) {
   velocity_ = ClampNorm(velocity_ + accel * dt, max_speed_);
   position_ += velocity_ * dt;
   if (velocity_.head<2>().norm() > 0.5) yaw_ = std::atan2(velocity_.y(), velocity_.x());
+}
+
+InsectMover::InsectMover(const InsectSpec& spec, const Rigid3d& world_from_cam, Rng rng)
+    : spec_(spec), world_from_cam_(world_from_cam), rng_(rng) {
+  // Start somewhere inside the region, flying in a random direction.
+  const double cone = spec_.cone_deg * M_PI / 180;
+  const double a = rng_.Uniform(0, 2 * M_PI), b = cone * std::sqrt(rng_.Uniform());
+  const double d = rng_.Uniform(spec_.min_distance_m, spec_.max_distance_m);
+  position_ =
+      d * Eigen::Vector3d(std::sin(b) * std::cos(a), std::sin(b) * std::sin(a), std::cos(b));
+  for (int k = 0; k < 3; ++k) velocity_[k] = spec_.speed_mps / std::sqrt(3.0) * rng_.Normal();
+}
+
+bool InsectMover::Inside(const Eigen::Vector3d& p) const {
+  const double d = p.norm();
+  return d >= spec_.min_distance_m && d <= spec_.max_distance_m &&
+         p.z() >= d * std::cos(spec_.cone_deg * M_PI / 180);
+}
+
+void InsectMover::Step(double dt) {
+  const double decay = std::exp(-dt / spec_.turn_s);
+  const double kick = spec_.speed_mps / std::sqrt(3.0) * std::sqrt(1 - decay * decay);
+  for (int k = 0; k < 3; ++k) velocity_[k] = velocity_[k] * decay + kick * rng_.Normal();
+  if (!Inside(position_)) {
+    // Dart back towards the middle of the region.
+    const Eigen::Vector3d middle =
+        Eigen::Vector3d::UnitZ() * (0.5 * (spec_.min_distance_m + spec_.max_distance_m));
+    const Eigen::Vector3d back = (middle - position_).normalized() * spec_.speed_mps;
+    velocity_ += (back - velocity_) * std::min(1.0, dt / (0.3 * spec_.turn_s));
+  }
+  position_ += velocity_ * dt;
 }
 
 CameraTruth ProjectToCamera(const RigCamera& camera, const Eigen::Vector3d& point_in_world) {
@@ -131,14 +199,47 @@ World::World(const Scenario& scenario, std::uint64_t seed) : scenario_(&scenario
   stream = 2000;
   for (const BirdSpec& b : scenario.birds)
     birds_.emplace_back(b.path, b.max_speed_mps, b.max_accel_mps2, Rng(seed, stream++));
+  stream = 7000;
+  for (std::size_t i = 0; i < scenario.birds.size(); ++i)
+    wander_.push_back({Eigen::Vector3d::Zero(), Rng(seed, stream++)});
+  stream = 6000;
+  for (const InsectSpec& in : scenario.insects)
+    insects_.emplace_back(in, *scenario.rig.cameras[in.camera_index].world_from_cam,
+                          Rng(seed, stream++));
 }
 
 void World::AdvanceTo(double t) {
+  const double decay = std::exp(-dt_ / kWanderTau);
   while (time_ + 0.5 * dt_ < t) {
     for (Mover& m : uavs_) m.Step(dt_);
-    for (Mover& m : birds_) m.Step(dt_);
+    for (std::size_t i = 0; i < birds_.size(); ++i) {
+      const BirdSpec& b = scenario_->birds[i];
+      if (b.follows < 0) birds_[i].Step(dt_);
+      if (b.wander_m <= 0) continue;
+      Wander& w = wander_[i];
+      const double kick = b.wander_m * std::sqrt(1 - decay * decay);
+      for (int k = 0; k < 3; ++k) w.offset[k] = w.offset[k] * decay + kick * w.rng.Normal();
+    }
+    for (InsectMover& m : insects_) m.Step(dt_);
     time_ += dt_;
   }
+}
+
+ObjectState World::BirdState(std::size_t i) const {
+  const BirdSpec& b = scenario_->birds[i];
+  if (b.follows < 0) {
+    const Mover& m = birds_[i];
+    if (b.wander_m <= 0) return {b.id, m.position(), m.velocity(), m.yaw()};
+    return {b.id, m.position() + wander_[i].offset, m.velocity(), m.yaw()};
+  }
+  // A flock member keeps its place in the leader's frame.
+  const Mover& lead = birds_[b.follows];
+  const double yaw = lead.yaw();
+  const Eigen::Vector3d fwd(std::cos(yaw), std::sin(yaw), 0), left(-fwd.y(), fwd.x(), 0);
+  const Eigen::Vector3d& f = b.formation_m;
+  const Eigen::Vector3d p =
+      lead.position() + fwd * f.x() + left * f.y() + Eigen::Vector3d::UnitZ() * f.z();
+  return {b.id, p + wander_[i].offset, lead.velocity(), yaw};
 }
 
 std::vector<ObjectState> World::Uavs() const {
@@ -151,11 +252,30 @@ std::vector<ObjectState> World::Uavs() const {
 
 std::vector<ObjectState> World::Birds() const {
   std::vector<ObjectState> out;
-  for (std::size_t i = 0; i < birds_.size(); ++i)
-    out.push_back(
-        {scenario_->birds[i].id, birds_[i].position(), birds_[i].velocity(), birds_[i].yaw()});
+  for (std::size_t i = 0; i < birds_.size(); ++i) out.push_back(BirdState(i));
   return out;
 }
+
+std::vector<ObjectState> World::Insects() const {
+  std::vector<ObjectState> out;
+  for (std::size_t i = 0; i < insects_.size(); ++i) {
+    const Eigen::Vector3d v = insects_[i].velocity();
+    out.push_back({scenario_->insects[i].id, insects_[i].position(), v, std::atan2(v.y(), v.x())});
+  }
+  return out;
+}
+
+std::vector<ObjectState> World::Aircraft() const {
+  std::vector<ObjectState> out;
+  for (const AircraftSpec& a : scenario_->aircraft) {
+    const double h = a.heading_deg * M_PI / 180;
+    const Eigen::Vector3d v(a.speed_mps * std::sin(h), a.speed_mps * std::cos(h), a.climb_mps);
+    out.push_back({a.id, a.position + v * time_, v, std::atan2(v.y(), v.x())});
+  }
+  return out;
+}
+
+AirspaceState World::State() const { return {Uavs(), Birds(), Insects(), Aircraft()}; }
 
 FrameTruth World::Truth(FrameIndex frame, double t) const {
   FrameTruth truth;
@@ -172,6 +292,8 @@ FrameTruth World::Truth(FrameIndex frame, double t) const {
   };
   project(Uavs(), &truth.uavs);
   project(Birds(), &truth.birds);
+  project(Insects(), &truth.insects);
+  project(Aircraft(), &truth.aircraft);
   return truth;
 }
 

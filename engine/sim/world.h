@@ -41,6 +41,25 @@ class Mover {
   double yaw_ = 0;
 };
 
+// An insect near one lens: an Ornstein-Uhlenbeck velocity (RMS speed_mps,
+// time constant turn_s) in that camera's frame, steered back when it leaves
+// the region between min and max distance inside the cone about the axis.
+class InsectMover {
+ public:
+  InsectMover(const InsectSpec& spec, const Rigid3d& world_from_cam, Rng rng);
+  void Step(double dt);
+  Eigen::Vector3d position() const { return world_from_cam_ * position_; }
+  Eigen::Vector3d velocity() const { return world_from_cam_.rotation * velocity_; }
+
+ private:
+  bool Inside(const Eigen::Vector3d& p) const;
+
+  InsectSpec spec_;
+  Rigid3d world_from_cam_;
+  Rng rng_;
+  Eigen::Vector3d position_, velocity_;  // camera frame
+};
+
 // One object's state at a frame.
 struct ObjectState {
   std::string id;
@@ -64,8 +83,17 @@ struct ObjectTruth {
 struct FrameTruth {
   FrameIndex frame = 0;
   double t = 0;
-  std::vector<ObjectTruth> uavs;   // scenario order (these go to gt.csv)
-  std::vector<ObjectTruth> birds;  // distractors, not in gt.csv
+  std::vector<ObjectTruth> uavs;  // scenario order (these go to gt.csv)
+  // Distractors (gt_distractors.csv, not gt.csv), scenario order. An
+  // insect's `cameras` are geometric; only its own camera draws it.
+  std::vector<ObjectTruth> birds;
+  std::vector<ObjectTruth> insects;
+  std::vector<ObjectTruth> aircraft;
+};
+
+// Every moving object's state at one time: what a renderer draws.
+struct AirspaceState {
+  std::vector<ObjectState> uavs, birds, insects, aircraft;
 };
 
 CameraTruth ProjectToCamera(const RigCamera& camera, const Eigen::Vector3d& point_in_world);
@@ -77,12 +105,24 @@ class World {
   void AdvanceTo(double t);
   std::vector<ObjectState> Uavs() const;
   std::vector<ObjectState> Birds() const;
+  std::vector<ObjectState> Insects() const;
+  std::vector<ObjectState> Aircraft() const;
+  AirspaceState State() const;
   // Ground truth (states and per-camera projections) at the current time.
   FrameTruth Truth(FrameIndex frame, double t) const;
 
  private:
   const Scenario* scenario_;
-  std::vector<Mover> uavs_, birds_;
+  // Slow drift of a flock member about its place (zero for other birds).
+  struct Wander {
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    Rng rng;
+  };
+  ObjectState BirdState(std::size_t i) const;
+
+  std::vector<Mover> uavs_, birds_;  // a flock member's mover is not stepped
+  std::vector<Wander> wander_;       // per bird
+  std::vector<InsectMover> insects_;
   double time_ = 0;
   double dt_ = 0.01;
 };

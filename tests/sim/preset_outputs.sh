@@ -7,13 +7,14 @@
 #   tests/sim/preset_outputs.sh SKYWATCH --check REF   compare (exit 1 on a difference)
 #
 # Per preset P (from `simulate --list-presets`):
+#   P list    line          sha256 of P's line of `simulate --list-presets` (name, description)
 #   P print   preset.json   sha256 of `simulate --print-preset P` (the exact text)
 #   P obs     <file>        `simulate --preset P --seed 1 --out DIR --observations-only`, every file
 #   P render  <file>        a rendered run of the preset's first 6 frames: the printed preset with
 #                           duration_s = 6 / frame_rate, `simulate --scenario ... --seed 1`
 #                           (videos, rig.json, gt*.csv)
-# plus `list presets.txt` (the --list-presets output). --check verifies every
-# line of REF; a preset that REF does not know is listed as unchecked.
+# --check verifies every line of REF; a preset that REF does not know is
+# listed as unchecked.
 set -euo pipefail
 if [[ $# -ne 3 || ( "$2" != --write && "$2" != --check ) ]]; then
   echo "usage: $0 SKYWATCH --write|--check REF" >&2
@@ -35,8 +36,8 @@ hash_dir() {  # preset, run kind, folder
 }
 
 "$bin" simulate --list-presets >"$work/list.txt"
-echo "- list presets.txt $(sha256sum "$work/list.txt" | cut -d' ' -f1)" >>"$out"
 for p in $(cut -f1 "$work/list.txt"); do
+  echo "$p list line $(grep "^$p	" "$work/list.txt" | sha256sum | cut -d' ' -f1)" >>"$out"
   "$bin" simulate --print-preset "$p" >"$work/$p.json"
   echo "$p print preset.json $(sha256sum "$work/$p.json" | cut -d' ' -f1)" >>"$out"
   (cd "$work" && "$bin" simulate --preset "$p" --seed 1 --out "obs-$p" --observations-only \
