@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "engine/calibration/spot_coverage.h"
 #include "engine/core/error.h"
 #include "engine/geometry/essential_matrix.h"
 #include "engine/geometry/ransac.h"
@@ -408,20 +409,17 @@ void BundleAdjust(Problem& p, const ExtrinsicOptions& o, int ref, int scale_cam,
   }
 }
 
-}  // namespace
+// Reports a stage and the fraction of the whole run done to
+// options.progress, if set. Shares of the run: bearings 5 %, pairwise links
+// 45 %, bundle adjustment rounds 45 %, scale and report 5 %.
+void ReportProgress(const ExtrinsicOptions& options, const char* stage, double fraction) {
+  if (options.progress) options.progress(stage, std::clamp(fraction, 0.0, 1.0));
+}
 
-ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observation2d>& obs,
-                                    const std::vector<MeasuredBaseline>& baselines,
-                                    const ExtrinsicOptions& options) {
-  options.Check();
-  // Share of the run: bearings 5 %, pairwise links 45 %, bundle adjustment
-  // rounds 45 %, scale and report 5 %.
-  auto progress = [&](const char* stage, double fraction) {
-    if (options.progress) options.progress(stage, std::clamp(fraction, 0.0, 1.0));
-  };
-  progress("bearings", 0.0);
-  const int n_cams = static_cast<int>(rig.cameras.size());
-  if (n_cams < 2) throw InputError("rig: self-calibration needs at least two cameras");
+// Throws InputError for fewer than two cameras or a baseline that names an
+// unknown camera, one camera twice or a non-positive distance.
+void CheckInput(const Rig& rig, const std::vector<MeasuredBaseline>& baselines) {
+  if (rig.cameras.size() < 2) throw InputError("rig: self-calibration needs at least two cameras");
   for (const MeasuredBaseline& b : baselines) {
     if (rig.IndexOf(b.a) < 0 || rig.IndexOf(b.b) < 0)
       throw InputError("baseline " + b.a + ":" + b.b + ": unknown camera id");
@@ -429,22 +427,24 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
     if (!(b.distance_m > 0) || !std::isfinite(b.distance_m))
       throw InputError("baseline " + b.a + ":" + b.b + ": distance must be positive");
   }
+}
 
+// Step 1, bearings: every spot through its camera's intrinsics (spots
+// outside the model's valid region or field of view dropped), grouped by
+// frame in frame order; counts each camera's spots in `reports`. Throws
+// InputError for a spot of an unknown camera.
+Problem CollectBearings(const Rig& rig, const std::vector<Observation2d>& obs,
+                        std::vector<CameraCalibrationReport>* reports) {
+  const int n_cams = static_cast<int>(rig.cameras.size());
   Problem p;
   p.rig = &rig;
   p.num_cams = n_cams;
   for (const RigCamera& rc : rig.cameras) p.sigma.push_back(rc.camera.PixelAngle());
-  ExtrinsicResult result;
-  result.rig = rig;
-  result.rig.world_from_reference.reset();  // a new reference frame
-  result.cameras.resize(n_cams);
-  for (int c = 0; c < n_cams; ++c) result.cameras[c].id = rig.cameras[c].id;
-
   std::map<FrameIndex, int> frame_index;
   for (const Observation2d& o : obs) {
     const int c = rig.IndexOf(o.camera);
     if (c < 0) throw InputError("spots: unknown camera id '" + o.camera + "'");
-    ++result.cameras[c].num_spots;
+    ++(*reports)[c].num_spots;
     const auto bearing = rig.cameras[c].camera.CamFromImg(Eigen::Vector2d(o.x, o.y));
     if (!bearing) continue;
     if (Camera::FieldAngle(*bearing) > rig.cameras[c].camera.MaxFieldAngle()) continue;
@@ -462,23 +462,30 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
   std::sort(p.frames.begin(), p.frames.end(),
             [](const FrameSpots& a, const FrameSpots& b) { return a.frame < b.frame; });
   for (FrameSpots& f : p.frames) f.chosen.assign(n_cams, -1);
-
   p.registered.assign(n_cams, false);
   p.cam_from_world.assign(n_cams, Rigid3d());
-  const int ref = 0;
-  p.registered[ref] = true;
-  result.cameras[ref].status = "reference";
-  Calibrator cal(&p, options);
+  return p;
+}
+
+// Step 2, pairwise relative poses: registers the cameras one by one, each
+// through the calibrated camera it shares most single-spot frames with
+// (essential matrix + RANSAC, Calibrator::Link; the first link fixes the
+// unit of length, later ones take their scale from the triangulated lamp),
+// re-classifying the spots after each link and bundle-adjusting from the
+// third camera on. Sets each camera's status, linked_to and ransac_inliers.
+// Returns the first linked camera (the scale gauge), or -1 if none could be.
+int LinkCameras(Problem& p, Calibrator& cal, const ExtrinsicOptions& options, int ref,
+                std::vector<CameraCalibrationReport>* reports) {
+  const int n_cams = p.num_cams;
+  const Rig& rig = *p.rig;
   std::vector<bool> failed(n_cams, false);
   auto link_progress = [&] {
     int done = 0;
     for (int c = 0; c < n_cams; ++c) done += p.registered[c] || failed[c];
-    progress("pairwise", 0.05 + 0.45 * (done - 1) / (n_cams - 1));
+    ReportProgress(options, "pairwise", 0.05 + 0.45 * (done - 1) / (n_cams - 1));
   };
   link_progress();
   int scale_cam = -1;
-  // Register cameras one by one, each through the calibrated camera it
-  // shares most spots with.
   while (true) {
     int best_c = -1, best_j = -1, best_n = 0;
     const bool first = scale_cam < 0;
@@ -495,7 +502,7 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
       }
     }
     if (best_c < 0 || best_n < options.min_common_frames) break;
-    CameraCalibrationReport& rep = result.cameras[best_c];
+    CameraCalibrationReport& rep = (*reports)[best_c];
     rep.linked_to = rig.cameras[best_j].id;
     const std::string why = cal.Link(best_j, best_c, first, &rep.ransac_inliers);
     if (!why.empty()) {
@@ -519,63 +526,74 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
   }
   for (int c = 0; c < n_cams; ++c) {
     if (!p.registered[c] && !failed[c]) {
-      result.cameras[c].status = "too few spots shared with a calibrated camera (needs " +
-                                 std::to_string(options.min_common_frames) + ")";
+      (*reports)[c].status = "too few spots shared with a calibrated camera (needs " +
+                             std::to_string(options.min_common_frames) + ")";
     }
   }
-  if (scale_cam < 0) {
-    result.cameras[ref].status = "reference (no other camera could be calibrated)";
-    for (int c = 0; c < n_cams; ++c) result.rig.cameras[c].world_from_cam.reset();
-    result.rig.cameras[ref].world_from_cam = Rigid3d();
-    for (const MeasuredBaseline& b : baselines)
-      result.baselines.push_back({b.a, b.b, b.distance_m});
-    progress("done", 1.0);
-    return result;
-  }
+  return scale_cam;
+}
 
+// Steps 3 and 4, triangulation and bundle adjustment: options.ba_rounds
+// rounds of bundle adjustment, each but the last followed by a new
+// classification (triangulation) of every frame's spots. With
+// refine_intrinsics the last round also fits the intrinsics, which replace
+// those of `result_rig`'s calibrated cameras and give the spots new
+// bearings.
+void RefineByBundleAdjustment(Problem& p, Calibrator& cal, const ExtrinsicOptions& options, int ref,
+                              int scale_cam, Rig* result_rig) {
+  const Rig& rig = *p.rig;
+  const int n_cams = p.num_cams;
   std::vector<std::vector<double>> intrinsics(n_cams);
   for (int c = 0; c < n_cams; ++c) intrinsics[c] = rig.cameras[c].camera.params();
   for (int round = 0; round < options.ba_rounds; ++round) {
     const bool last = round + 1 == options.ba_rounds;
     const bool intr = options.refine_intrinsics && last;
-    progress("bundle_adjustment", 0.5 + 0.45 * round / options.ba_rounds);
+    ReportProgress(options, "bundle_adjustment", 0.5 + 0.45 * round / options.ba_rounds);
     BundleAdjust(p, options, ref, scale_cam, intr, &intrinsics);
     if (intr) {
       // New intrinsics -> new bearings and pixel angles.
       for (int c = 0; c < n_cams; ++c) {
         if (!p.registered[c]) continue;
         const RigCamera& rc = rig.cameras[c];
-        result.rig.cameras[c].camera =
+        result_rig->cameras[c].camera =
             Camera(rc.camera.model(), rc.camera.width(), rc.camera.height(), intrinsics[c],
                    rc.camera.fov_deg());
       }
       for (Spot& s : p.spots) {
-        if (const auto b = result.rig.cameras[s.cam].camera.CamFromImg(s.pixel)) s.bearing = *b;
+        if (const auto b = result_rig->cameras[s.cam].camera.CamFromImg(s.pixel)) s.bearing = *b;
       }
     }
     if (!last) cal.ClassifyAll();
   }
+}
 
-  progress("scale", 0.95);
-  // Metric scale: least squares over the baselines between calibrated cameras.
-  auto centre = [&](int c) {
-    const Rigid3d& T = p.cam_from_world[c];
-    return Eigen::Vector3d(-(T.rotation.transpose() * T.translation));
-  };
+Eigen::Vector3d CameraCentre(const Rigid3d& cam_from_world) {
+  return Eigen::Vector3d(-(cam_from_world.rotation.transpose() * cam_from_world.translation));
+}
+
+// Step 5, metric scale: the least-squares factor s = sum(d_cal d_meas) /
+// sum(d_cal^2) over the baselines between calibrated cameras, applied to
+// every translation and lamp point; then each baseline's calibrated length
+// and their RMS error. Without such a baseline the scale stays 1 and
+// metric_scale false.
+void ApplyMetricScale(Problem& p, const std::vector<MeasuredBaseline>& baselines,
+                      ExtrinsicResult* result) {
+  const Rig& rig = *p.rig;
   double num = 0, den = 0;
   for (const MeasuredBaseline& b : baselines) {
     const int a = rig.IndexOf(b.a), bb = rig.IndexOf(b.b);
     if (!p.registered[a] || !p.registered[bb]) continue;
-    const double d = (centre(a) - centre(bb)).norm();
+    const double d =
+        (CameraCentre(p.cam_from_world[a]) - CameraCentre(p.cam_from_world[bb])).norm();
     num += d * b.distance_m;
     den += d * d;
   }
   double scale = 1.0;
   if (den > 0) {
     scale = num / den;
-    result.metric_scale = true;
+    result->metric_scale = true;
   }
-  for (int c = 0; c < n_cams; ++c) p.cam_from_world[c].translation *= scale;
+  for (int c = 0; c < p.num_cams; ++c) p.cam_from_world[c].translation *= scale;
   for (FrameSpots& f : p.frames) f.point *= scale;
 
   double sq = 0;
@@ -584,15 +602,34 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
     BaselineReport br{b.a, b.b, b.distance_m, kNoValue};
     const int a = rig.IndexOf(b.a), bb = rig.IndexOf(b.b);
     if (p.registered[a] && p.registered[bb]) {
-      br.calibrated_m = (centre(a) - centre(bb)).norm();
+      br.calibrated_m =
+          (CameraCentre(p.cam_from_world[a]) - CameraCentre(p.cam_from_world[bb])).norm();
       sq += (br.calibrated_m - b.distance_m) * (br.calibrated_m - b.distance_m);
       ++nb;
     }
-    result.baselines.push_back(br);
+    result->baselines.push_back(br);
   }
-  if (nb > 0) result.scale_rms_m = std::sqrt(sq / nb);
+  if (nb > 0) result->scale_rms_m = std::sqrt(sq / nb);
+}
 
-  // Report and output rig.
+// Fraction of the in-view cells of a grid x grid split of the image
+// (CellsInView) that hold an inlier.
+double Coverage(const Camera& cam, const std::vector<char>& covered, int grid) {
+  const std::vector<char> in_view = CellsInView(cam, grid);
+  int valid = 0, hit = 0;
+  for (std::size_t i = 0; i < in_view.size(); ++i) {
+    if (!in_view[i]) continue;
+    ++valid;
+    hit += covered[i];
+  }
+  return valid > 0 ? static_cast<double>(hit) / valid : 0.0;
+}
+
+// The report and the output rig: the lamp points, per camera the inliers,
+// outliers, reprojection RMS (pixels, through the model) and coverage, and
+// the calibrated cameras' poses (the others' removed).
+void FillReport(const Problem& p, const ExtrinsicOptions& options, ExtrinsicResult* result) {
+  const int n_cams = p.num_cams;
   const int G = options.coverage_grid;
   std::vector<std::vector<char>> covered(n_cams, std::vector<char>(G * G, 0));
   std::vector<double> sq_err(n_cams, 0.0);
@@ -603,43 +640,70 @@ ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observatio
       const int s = f.chosen[c];
       if (s < 0) continue;
       ++lp.n_views;
-      const RigCamera& rc = result.rig.cameras[c];
-      ++result.cameras[c].inliers;
+      const RigCamera& rc = result->rig.cameras[c];
+      ++result->cameras[c].inliers;
       const auto uv = rc.camera.ImgFromCam(p.cam_from_world[c] * f.point);
       const Eigen::Vector2d& px = p.spots[s].pixel;
       if (uv) sq_err[c] += (*uv - px).squaredNorm();
-      const int gx = std::clamp(static_cast<int>((px.x() + 0.5) * G / rc.camera.width()), 0, G - 1);
-      const int gy =
-          std::clamp(static_cast<int>((px.y() + 0.5) * G / rc.camera.height()), 0, G - 1);
-      covered[c][gy * G + gx] = 1;
+      covered[c][CoverageCell(px.y(), rc.camera.height(), G) * G +
+                 CoverageCell(px.x(), rc.camera.width(), G)] = 1;
     }
-    result.points.push_back(lp);
+    result->points.push_back(lp);
   }
   for (int c = 0; c < n_cams; ++c) {
-    CameraCalibrationReport& rep = result.cameras[c];
+    CameraCalibrationReport& rep = result->cameras[c];
     rep.outliers = rep.num_spots - rep.inliers;
     if (!p.registered[c]) {
-      result.rig.cameras[c].world_from_cam.reset();
+      result->rig.cameras[c].world_from_cam.reset();
       continue;
     }
     rep.calibrated = true;
     if (rep.inliers > 0) rep.reproj_rms_px = std::sqrt(sq_err[c] / rep.inliers);
-    result.rig.cameras[c].world_from_cam = p.cam_from_world[c].Inverse();
-    const Camera& cam = result.rig.cameras[c].camera;
-    int valid = 0, hit = 0;
-    for (int gy = 0; gy < G; ++gy) {
-      for (int gx = 0; gx < G; ++gx) {
-        const Eigen::Vector2d centre_px((gx + 0.5) * cam.width() / G - 0.5,
-                                        (gy + 0.5) * cam.height() / G - 0.5);
-        const auto b = cam.CamFromImg(centre_px);
-        if (!b || Camera::FieldAngle(*b) > cam.MaxFieldAngle()) continue;
-        ++valid;
-        hit += covered[c][gy * G + gx];
-      }
-    }
-    rep.coverage = valid > 0 ? static_cast<double>(hit) / valid : 0.0;
+    result->rig.cameras[c].world_from_cam = p.cam_from_world[c].Inverse();
+    rep.coverage = Coverage(result->rig.cameras[c].camera, covered[c], G);
   }
-  progress("done", 1.0);
+}
+
+// The result when no camera but the reference could be linked: the
+// reference alone, at the identity, and the baselines uncalibrated.
+void ReferenceOnly(const std::vector<MeasuredBaseline>& baselines, int ref,
+                   ExtrinsicResult* result) {
+  result->cameras[ref].status = "reference (no other camera could be calibrated)";
+  for (RigCamera& rc : result->rig.cameras) rc.world_from_cam.reset();
+  result->rig.cameras[ref].world_from_cam = Rigid3d();
+  for (const MeasuredBaseline& b : baselines) result->baselines.push_back({b.a, b.b, b.distance_m});
+}
+
+}  // namespace
+
+ExtrinsicResult CalibrateExtrinsics(const Rig& rig, const std::vector<Observation2d>& obs,
+                                    const std::vector<MeasuredBaseline>& baselines,
+                                    const ExtrinsicOptions& options) {
+  options.Check();
+  ReportProgress(options, "bearings", 0.0);
+  CheckInput(rig, baselines);
+  ExtrinsicResult result;
+  result.rig = rig;
+  result.rig.world_from_reference.reset();  // a new reference frame
+  result.cameras.resize(rig.cameras.size());
+  for (std::size_t c = 0; c < rig.cameras.size(); ++c) result.cameras[c].id = rig.cameras[c].id;
+
+  Problem p = CollectBearings(rig, obs, &result.cameras);
+  const int ref = 0;  // the rig's first camera, at the identity
+  p.registered[ref] = true;
+  result.cameras[ref].status = "reference";
+  Calibrator cal(&p, options);
+  const int scale_cam = LinkCameras(p, cal, options, ref, &result.cameras);
+  if (scale_cam < 0) {
+    ReferenceOnly(baselines, ref, &result);
+    ReportProgress(options, "done", 1.0);
+    return result;
+  }
+  RefineByBundleAdjustment(p, cal, options, ref, scale_cam, &result.rig);
+  ReportProgress(options, "scale", 0.95);
+  ApplyMetricScale(p, baselines, &result);
+  FillReport(p, options, &result);
+  ReportProgress(options, "done", 1.0);
   return result;
 }
 

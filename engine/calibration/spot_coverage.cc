@@ -20,11 +20,25 @@ const std::vector<std::string>& CoverageRegionNames() {
   return names;
 }
 
-namespace {
-
-int Cell(double px, int size, int grid) {
+int CoverageCell(double px, int size, int grid) {
   return std::clamp(static_cast<int>((px + 0.5) * grid / size), 0, grid - 1);
 }
+
+std::vector<char> CellsInView(const Camera& cam, int grid) {
+  std::vector<char> in_view(grid * grid, 0);
+  for (int gy = 0; gy < grid; ++gy) {
+    for (int gx = 0; gx < grid; ++gx) {
+      const Eigen::Vector2d centre((gx + 0.5) * cam.width() / grid - 0.5,
+                                   (gy + 0.5) * cam.height() / grid - 0.5);
+      const auto ray = cam.CamFromImg(centre);
+      if (!ray || Camera::FieldAngle(*ray) > cam.MaxFieldAngle()) continue;
+      in_view[gy * grid + gx] = 1;
+    }
+  }
+  return in_view;
+}
+
+namespace {
 
 // 3x3 region of a grid cell (by its centre).
 int Region(int g, int grid) { return std::clamp((2 * g + 1) * 3 / (2 * grid), 0, 2); }
@@ -37,20 +51,17 @@ CameraCoverage CoverCamera(const RigCamera& rc, const std::vector<const Observat
   cov.grid = grid;
   cov.spots = static_cast<int>(spots.size());
   cov.cells.assign(grid * grid, 0);
-  cov.in_view.assign(grid * grid, 0);
+  cov.in_view = CellsInView(cam, grid);
   for (const Observation2d* s : spots)
-    ++cov.cells[Cell(s->y, cam.height(), grid) * grid + Cell(s->x, cam.width(), grid)];
+    ++cov.cells[CoverageCell(s->y, cam.height(), grid) * grid +
+                CoverageCell(s->x, cam.width(), grid)];
   int valid = 0, hit = 0;
   std::vector<int> region_valid(9, 0), region_hit(9, 0);
   for (int gy = 0; gy < grid; ++gy) {
     for (int gx = 0; gx < grid; ++gx) {
-      const Eigen::Vector2d centre((gx + 0.5) * cam.width() / grid - 0.5,
-                                   (gy + 0.5) * cam.height() / grid - 0.5);
-      const auto ray = cam.CamFromImg(centre);
-      if (!ray || Camera::FieldAngle(*ray) > cam.MaxFieldAngle()) continue;
       const int i = gy * grid + gx;
+      if (!cov.in_view[i]) continue;
       const int r = Region(gy, grid) * 3 + Region(gx, grid);
-      cov.in_view[i] = 1;
       ++valid;
       ++region_valid[r];
       if (cov.cells[i] > 0) {

@@ -41,6 +41,14 @@ struct SpotCoverage {
 // The nine 3x3 regions' names, row-major from the top left.
 const std::vector<std::string>& CoverageRegionNames();
 
+// The grid cell (column or row) of a pixel coordinate `px` on an image side
+// of `size` pixels split into `grid` cells.
+int CoverageCell(double px, int size, int grid);
+// Per cell of a grid x grid split of the camera's image (row-major, row 0 at
+// the top): 1 if the cell's centre is inside the model's field of view. Also
+// the extrinsic calibration's coverage figure.
+std::vector<char> CellsInView(const Camera& camera, int grid);
+
 // Spots naming a camera that is not in `rig` are ignored.
 SpotCoverage AssessSpotCoverage(const Rig& rig, const std::vector<Observation2d>& spots,
                                 const SpotCoverageOptions& options = {});

@@ -2,7 +2,8 @@
 # and the global assignment of engine/geometry; frame_fusion.cc runs the
 # localiser and the tracker of one frame set.
 skywatch_library(tracking
-  SOURCES motion_model.cc tracker.cc track_projection.cc frame_fusion.cc
+  SOURCES motion_model.cc tracker.cc tracker_options.cc tracker_association.cc tracker_bearings.cc
+          tracker_life_cycle.cc track_projection.cc frame_fusion.cc
   DEPS skywatch::localization skywatch::geometry skywatch::camera skywatch::core Eigen3::Eigen)
 
 # Synthetic point streams: test and benchmark support only.

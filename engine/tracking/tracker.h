@@ -11,6 +11,12 @@
 // and, before associating the next frame, `tracker.Predict(next_time)` gives
 // the predicted confirmed tracks to project into the cameras
 // (track_projection.h).
+//
+// Files: tracker.cc (a frame's steps in order, the point updates, the
+// queries), tracker_options.cc (the options' checks), tracker_association.cc
+// (gating, clusters, the Hungarian assignment, ambiguity holds),
+// tracker_bearings.cc (single-view updates), tracker_life_cycle.cc (track
+// start, score, static ghosts, confirmation, continuation, deletion).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -291,30 +297,97 @@ class Tracker {
     Eigen::Vector3d bearing_ray = Eigen::Vector3d::Zero();
     double deterministic_position_var = 0.0;  // trace of F P F^T, position block
   };
+  // Working sets of two steps, defined in their files.
+  struct GatedPair;       // tracker_association.cc
+  struct CameraBearings;  // tracker_bearings.cc
+
+  // One frame, the steps of Update in order (tracker.cc unless named):
+  // 1. the frame's time and counts;
+  void BeginFrame(FrameIndex frame, TimeNs time, const std::vector<LocalizedPoint>& points);
+  // 2. point covariances: symmetrised, floored by min_point_sigma_m, checked
+  //    positive definite (a point that fails is flagged in `used`: never
+  //    assigned, never seeds a track);
+  std::vector<Eigen::Matrix3d> PointCovariances(const std::vector<LocalizedPoint>& points,
+                                                std::vector<char>* used);
+  // 3. every track predicted to the frame time, its per-frame flags cleared;
+  void PredictTracks();
+  // 4. association, established tracks first (tracker_association.cc);
+  // 5. Kalman updates with the assigned points and the motion constraints
+  //    (a tentative track faster than its class is flagged in `drop`);
+  void UpdateWithPoints(const std::vector<LocalizedPoint>& points,
+                        const std::vector<Eigen::Matrix3d>& R, const std::vector<char>& ambiguous,
+                        std::vector<char>* drop);
+  // 6. single-view updates (tracker_bearings.cc);
+  // 7. new tentative tracks, 8. the life cycle (tracker_life_cycle.cc);
+  // 9. the dropped tracks removed, the confirmed ones reported.
+  void RemoveDropped(const std::vector<char>& drop);
+  std::vector<TrackState> ReportedTracks() const;
+
+  // Association (tracker_association.cc).
   // Global assignment of the unused valid points to the tracks listed.
   void Associate(const std::vector<int>& track_indices, const std::vector<LocalizedPoint>& points,
                  const std::vector<Eigen::Matrix3d>& point_covariances, bool resolve_ambiguity,
                  std::vector<char>* point_used);
+  // The (track, point) pairs inside the chi-square gate and the kinematic
+  // bounds, with their cost d^2 + ln det S.
+  std::vector<GatedPair> GatePairs(const std::vector<int>& track_indices,
+                                   const std::vector<LocalizedPoint>& points,
+                                   const std::vector<Eigen::Matrix3d>& point_covariances,
+                                   const std::vector<char>& point_used);
+  // One cluster of two or more linked pairs (`members`: indices into
+  // `pairs`): its assignment, with the ambiguity holds when asked for.
+  void AssignCluster(const std::vector<GatedPair>& pairs, const std::vector<int>& members,
+                     const std::vector<int>& track_indices, const std::vector<int>& tracks_gating,
+                     bool resolve_ambiguity, std::vector<char>* point_used);
   bool Ambiguous(const Eigen::MatrixXd& cost, const AssignmentResult& best, int row) const;
-  // Single-view updates of the confirmed tracks without a point this frame,
-  // one camera after the other (`points`: this frame's, for the cameras
-  // each assigned point was seen in).
-  void UpdateWithBearings(const std::vector<BearingObservation>& bearings,
-                          const std::vector<LocalizedPoint>& points);
-  // An established track keeps its identity: its velocity is held to the
-  // class's physical limit.
-  void HoldSpeedLimit(Track* track) const;
   bool KinematicallyReachable(const Track& track, const Eigen::Vector3d& z,
                               const Eigen::Matrix3d& R) const;
-  TrackState Report(const Track& track) const;
-  // Static-ghost test for a track that has not moved yet, with its point z.
-  bool Moved(Track* track, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
-  double NoisePsd(int class_index) const;
   // Per track: true for a tentative track whose point this frame was not
   // the only one in its gate or is in another tentative track's gate.
   std::vector<char> AmbiguousTentativeHits(const std::vector<int>& tentative,
                                            const std::vector<LocalizedPoint>& points,
                                            const std::vector<Eigen::Matrix3d>& R) const;
+
+  // Point updates (tracker.cc).
+  // A frame without a point for `track` (a hold still supports it).
+  void MissPoint(Track* track) const;
+  // Updates `track` with its point; false if that makes a tentative track a
+  // false target (faster than its class can fly).
+  bool UpdateWithPoint(Track* track, const LocalizedPoint& point, const Eigen::Matrix3d& R,
+                       bool ambiguous_hit);
+  // An established track keeps its identity: its velocity is held to the
+  // class's physical limit.
+  void HoldSpeedLimit(Track* track) const;
+
+  // Single-view updates of the confirmed tracks without a point this frame,
+  // one camera after the other (`points`: this frame's, for the cameras
+  // each assigned point was seen in). tracker_bearings.cc.
+  void UpdateWithBearings(const std::vector<BearingObservation>& bearings,
+                          const std::vector<LocalizedPoint>& points);
+  std::vector<int> BearingEligibleTracks() const;
+  // This camera's usable bearings; false if it has none.
+  bool CollectCameraBearings(int camera, const std::vector<BearingObservation>& bearings,
+                             CameraBearings* cb) const;
+  void ListBearingTracks(const std::vector<int>& eligible,
+                         const std::vector<LocalizedPoint>& points, CameraBearings* cb) const;
+  // Predicted bearings and gate radii of every listed track, and the gated
+  // (eligible track, bearing) costs; false if no pair is gated.
+  bool GateBearings(const std::vector<BearingObservation>& bearings, CameraBearings* cb);
+  // No bearing for the tracks of a cluster with fewer candidates than tracks.
+  void RefuseBearingsOfMergedClusters(CameraBearings* cb);
+  void ApplyBearings(const std::vector<BearingObservation>& bearings,
+                     const std::vector<int>& eligible, const CameraBearings& cb);
+
+  // Life cycle (tracker_life_cycle.cc).
+  // Tentative tracks from the points nobody took, unless in an established
+  // track's gate.
+  void StartTentativeTracks(const std::vector<LocalizedPoint>& points,
+                            const std::vector<Eigen::Matrix3d>& R, const std::vector<char>& used,
+                            const std::vector<int>& established, std::vector<char>* drop);
+  // Confirmation, static ghosts, deletion (flags in `drop`).
+  void AdvanceLifeCycle(std::vector<char>* drop);
+  // Static-ghost test for a track that has not moved yet, with its point z.
+  bool Moved(Track* track, const Eigen::Vector3d& z, const Eigen::Matrix3d& R) const;
   // Hands a tentative track about to be confirmed to the closest coasting
   // confirmed track that could have flown to it or whose gate holds it
   // (which keeps its id); true if one took it. (Tracks flagged in `dropped`
@@ -326,6 +399,9 @@ class Tracker {
   // of a point say against a false point (part of HitScore, and the score
   // a new track starts with).
   double ExtraViewScore(int views) const;
+
+  TrackState Report(const Track& track) const;
+  double NoisePsd(int class_index) const;
 
   TrackerOptions options_;
   TrackerStats stats_;

@@ -1,0 +1,232 @@
+// Single-view (bearing-only) updates of the confirmed tracks that got no
+// point this frame, one camera after the other (docs/tracking.md,
+// "Single-view (bearing-only) updates"): per camera, the usable bearings,
+// the tracks it may see, the gate, the merged-blob refusals, then a
+// one-to-one assignment and the EKF updates.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "engine/geometry/assignment.h"
+#include "engine/tracking/disjoint_sets.h"
+#include "engine/tracking/tracker.h"
+
+namespace skywatch {
+
+// One camera's assignment problem.
+struct Tracker::CameraBearings {
+  int camera = -1;
+  std::vector<int> cols;       // indices into the bearings: this camera's usable ones
+  double max_noise_var = 0.0;  // largest candidate variance per axis (floored)
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // the camera centre
+  // Every confirmed track this camera may see among its unused candidates:
+  // the eligible ones (rows of the assignment, first), then the ones that
+  // take no bearing but may be hidden in one (merged into a blob with an
+  // eligible track's UAV): held ones, ones whose point has no view in this
+  // camera, and eligible ones past the range bound.
+  std::vector<int> nodes;
+  int rows = 0;
+  Eigen::MatrixXd cost;  // rows x cols: d^2 + ln det S, infinite outside the gate
+  std::vector<BearingInnovation> innovations;  // row-major, rows x cols
+  // Per node: predicted bearing and angular gate radius (largest sigma; 0
+  // for a track at the camera centre).
+  std::vector<Eigen::Vector3d> predicted;
+  std::vector<double> radius;
+};
+
+void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings,
+                                 const std::vector<LocalizedPoint>& points) {
+  if (!options_.bearing_updates || bearings.empty()) return;
+  const std::vector<int> eligible = BearingEligibleTracks();
+  if (eligible.empty()) return;
+  std::vector<int> cameras;
+  for (const BearingObservation& b : bearings) cameras.push_back(b.camera);
+  std::sort(cameras.begin(), cameras.end());
+  cameras.erase(std::unique(cameras.begin(), cameras.end()), cameras.end());
+  // One camera after the other: a second camera's bearing is gated against
+  // the state the first one updated (sequential EKF).
+  for (int camera : cameras) {
+    CameraBearings cb;
+    if (!CollectCameraBearings(camera, bearings, &cb)) continue;
+    ListBearingTracks(eligible, points, &cb);
+    if (!GateBearings(bearings, &cb)) continue;
+    RefuseBearingsOfMergedClusters(&cb);
+    ApplyBearings(bearings, eligible, cb);
+  }
+}
+
+std::vector<int> Tracker::BearingEligibleTracks() const {
+  // Confirmed tracks without a point this frame (a held one has its point).
+  std::vector<int> eligible;
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    const Track& t = tracks_[i];
+    if (t.status == TrackStatus::kConfirmed && t.assigned_point < 0 && !t.held)
+      eligible.push_back(i);
+  }
+  return eligible;
+}
+
+bool Tracker::CollectCameraBearings(int camera, const std::vector<BearingObservation>& bearings,
+                                    CameraBearings* cb) const {
+  const double floor_var = options_.min_bearing_sigma_rad * options_.min_bearing_sigma_rad;
+  cb->camera = camera;
+  cb->max_noise_var = floor_var;
+  for (int k = 0; k < static_cast<int>(bearings.size()); ++k) {
+    const BearingObservation& b = bearings[k];
+    if (b.camera != camera || !b.direction.allFinite() || !b.origin.allFinite() ||
+        !b.covariance.allFinite())
+      continue;
+    cb->cols.push_back(k);
+    cb->max_noise_var = std::max(cb->max_noise_var, 0.5 * b.covariance.trace() + floor_var);
+  }
+  if (cb->cols.empty()) return false;
+  cb->origin = bearings[cb->cols[0]].origin;
+  return true;
+}
+
+void Tracker::ListBearingTracks(const std::vector<int>& eligible,
+                                const std::vector<LocalizedPoint>& points,
+                                CameraBearings* cb) const {
+  const int camera = cb->camera;
+  cb->nodes = eligible;
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i) {
+    const Track& t = tracks_[i];
+    if (t.status != TrackStatus::kConfirmed || t.assigned_point < 0) continue;
+    const auto& views = points[t.assigned_point].views;
+    if (std::none_of(views.begin(), views.end(),
+                     [camera](const ViewRef& v) { return v.camera_index == camera; }))
+      cb->nodes.push_back(i);
+  }
+  for (int i = 0; i < static_cast<int>(tracks_.size()); ++i)
+    if (tracks_[i].status == TrackStatus::kConfirmed && tracks_[i].held) cb->nodes.push_back(i);
+  cb->rows = static_cast<int>(eligible.size());
+}
+
+bool Tracker::GateBearings(const std::vector<BearingObservation>& bearings, CameraBearings* cb) {
+  const double floor_var = options_.min_bearing_sigma_rad * options_.min_bearing_sigma_rad;
+  const double max_along2 =
+      options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m;
+  const double gate_radius = std::sqrt(options_.bearing_gate_chi2);
+  const int rows = cb->rows;
+  const int num_nodes = static_cast<int>(cb->nodes.size());
+  const int num_cols = static_cast<int>(cb->cols.size());
+  cb->cost = Eigen::MatrixXd::Constant(rows, num_cols, std::numeric_limits<double>::infinity());
+  cb->innovations.assign(static_cast<std::size_t>(rows) * num_cols, BearingInnovation());
+  cb->predicted.assign(num_nodes, Eigen::Vector3d::Zero());
+  cb->radius.assign(num_nodes, 0.0);
+  for (int n = 0; n < num_nodes; ++n) {
+    const Track& t = tracks_[cb->nodes[n]];
+    const Eigen::Vector3d d = t.current.x.head<3>() - cb->origin;
+    const double range = d.norm();
+    if (!(range > 0.0)) continue;
+    const Eigen::Vector3d ray = d / range;
+    const Eigen::Matrix3d P = t.current.P.topLeftCorner<3, 3>();
+    cb->predicted[n] = ray;
+    // trace(P) - ray^T P ray bounds the cross-ray variance from above.
+    const double cross_var = std::max(0.0, P.trace() - ray.dot(P * ray)) / (range * range);
+    cb->radius[n] = gate_radius * std::sqrt(cross_var + cb->max_noise_var);
+    if (n >= rows) continue;
+    // The bound: the range is only predicted; past this sigma along the
+    // ray a bearing would hold a track whose position is unknown.
+    if (ray.dot(P * ray) > max_along2) {
+      ++stats_.bearing_range_refusals;
+      continue;
+    }
+    for (int c = 0; c < num_cols; ++c) {
+      const BearingObservation& b = bearings[cb->cols[c]];
+      // Cheap bound first (chord ~ angle for small angles).
+      if ((b.direction - ray).norm() > 1.5 * cb->radius[n]) continue;
+      const BearingInnovation in = ComputeBearingInnovation(
+          t.current, b.origin, b.direction, b.covariance + floor_var * Eigen::Matrix3d::Identity());
+      if (!in.valid || in.mahalanobis2 > options_.bearing_gate_chi2) continue;
+      cb->cost(n, c) = in.mahalanobis2 + in.log_det_S;
+      cb->innovations[static_cast<std::size_t>(n) * num_cols + c] = in;
+    }
+  }
+  return cb->cost.array().isFinite().any();
+}
+
+void Tracker::RefuseBearingsOfMergedClusters(CameraBearings* cb) {
+  // Clusters of tracks whose gates overlap in this camera and of the
+  // candidates gated by the eligible ones. A cluster with fewer candidates
+  // than tracks may be UAVs this camera sees as one blob: a bearing would
+  // pull a track onto the other, so none of them takes one
+  // (docs/tracking.md).
+  const int rows = cb->rows;
+  const int num_nodes = static_cast<int>(cb->nodes.size());
+  const int num_cols = static_cast<int>(cb->cols.size());
+  Eigen::MatrixXd& cost = cb->cost;
+  DisjointSets sets(num_nodes + num_cols);
+  for (int n = 0; n < num_nodes; ++n) {
+    if (cb->radius[n] <= 0.0) continue;
+    if (n < rows)
+      for (int c = 0; c < num_cols; ++c)
+        if (std::isfinite(cost(n, c))) sets.Union(n, num_nodes + c);
+    for (int m = n + 1; m < num_nodes; ++m)
+      if (cb->radius[m] > 0.0 &&
+          (cb->predicted[n] - cb->predicted[m]).norm() <= cb->radius[n] + cb->radius[m])
+        sets.Union(n, m);
+  }
+  std::vector<int> cluster_tracks(num_nodes + num_cols, 0);
+  std::vector<int> cluster_candidates(num_nodes + num_cols, 0);
+  for (int n = 0; n < num_nodes; ++n)
+    if (cb->radius[n] > 0.0) ++cluster_tracks[sets.Find(n)];
+  for (int c = 0; c < num_cols; ++c)
+    if (cost.col(c).array().isFinite().any()) ++cluster_candidates[sets.Find(num_nodes + c)];
+  for (int r = 0; r < rows; ++r) {
+    const int root = sets.Find(r);
+    if (cluster_tracks[root] >= 2 && cluster_candidates[root] < cluster_tracks[root] &&
+        cost.row(r).array().isFinite().any()) {
+      cost.row(r).setConstant(std::numeric_limits<double>::infinity());
+      ++stats_.bearing_ambiguous;
+    }
+  }
+}
+
+void Tracker::ApplyBearings(const std::vector<BearingObservation>& bearings,
+                            const std::vector<int>& eligible, const CameraBearings& cb) {
+  const int rows = cb.rows;
+  const int num_nodes = static_cast<int>(cb.nodes.size());
+  const int num_cols = static_cast<int>(cb.cols.size());
+  const Eigen::MatrixXd& cost = cb.cost;
+  const AssignmentResult result = SolveAssignment(cost);
+  // Another track without a candidate of its own here, predicted within
+  // bearing_merge_radius_rad of `direction`: its UAV may be in that blob.
+  auto near_unseen_track = [&](int row, const Eigen::Vector3d& direction) {
+    for (int n = 0; n < num_nodes; ++n) {
+      if (n == row || cb.radius[n] <= 0.0 || (n < rows && result.row_to_col[n] >= 0)) continue;
+      if ((cb.predicted[n] - direction).norm() < options_.bearing_merge_radius_rad) return true;
+    }
+    return false;
+  };
+  for (int r = 0; r < rows; ++r) {
+    const int c = result.row_to_col[r];
+    if (c < 0) continue;
+    if (near_unseen_track(r, bearings[cb.cols[c]].direction)) {
+      ++stats_.bearing_ambiguous;
+      continue;
+    }
+    // Two candidates near one track (or two tracks near one candidate)
+    // that fit about as well: a bearing could swap them, take none. (No
+    // alternative without a second finite entry in the row or column.)
+    const bool rivals = (cost.row(r).array().isFinite().count() > 1) ||
+                        (cost.col(c).array().isFinite().count() > 1);
+    if (rivals && Ambiguous(cost, result, r)) {
+      ++stats_.bearing_ambiguous;
+      continue;
+    }
+    Track& t = tracks_[eligible[r]];
+    t.bearing_ray = cb.predicted[r];
+    t.current = UpdateState(t.current, cb.innovations[static_cast<std::size_t>(r) * num_cols + c]);
+    HoldSpeedLimit(&t);
+    t.posterior = t.current;
+    t.update_time = time_;
+    t.support_time = time_;
+    t.bearing_update = true;
+    ++stats_.bearing_updates;
+  }
+}
+
+}  // namespace skywatch
