@@ -81,6 +81,38 @@ TEST(Scenario, PresetsAreEmbeddedDataFilesWithTheirIncludesResolved) {
   }
 }
 
+TEST(Scenario, DistractorFieldsAreValidatedWithTheirPath) {
+  json d = SmallScenario();
+  d["insects"] = {{{"id", "fly"}, {"camera", "c9"}}};
+  EXPECT_EQ(ErrorOf(d), "s.json: insects[0].camera: no camera 'c9' in rig");
+  d["insects"][0]["camera"] = "c1";
+  EXPECT_EQ(ErrorOf(d), "");
+  d["insects"][0]["distance_m"] = {1.0, 0.5};
+  EXPECT_NE(ErrorOf(d).find("s.json: insects[0].distance_m: expected [min, max]"),
+            std::string::npos);
+  d = SmallScenario();
+  d["aircraft"] = {{{"id", "jet"}, {"position", {0, 0, 20}}}};
+  EXPECT_EQ(ErrorOf(d), "s.json: aircraft[0].position: an aircraft flies at least 50 m up");
+  d = SmallScenario();
+  d["birds"] = {{{"id", "b"},
+                 {"path", {{"type", "orbit"}, {"center", {0, 0, 30}}}},
+                 {"flock", {{"count", 1}}}}};
+  EXPECT_NE(ErrorOf(d).find("s.json: birds[0].flock.count:"), std::string::npos);
+  d["birds"][0]["flock"] = {{"count", 3}, {"spcing_m", 2}};
+  EXPECT_EQ(ErrorOf(d), "s.json: birds[0].flock.spcing_m: unknown key");
+  // A flock's members are named <id>-k: one that clashes with another bird is an error.
+  d["birds"][0]["flock"] = {{"count", 3}};
+  d["birds"].push_back({{"id", "b-2"}, {"path", {{"type", "hover"}, {"position", {0, 0, 9}}}}});
+  EXPECT_EQ(ErrorOf(d), "s.json: birds[1].id: duplicate id 'b-2' (flocks expanded)");
+  d["birds"].erase(1);
+  const Scenario s = ScenarioFromJson(d.dump(), "s.json");
+  ASSERT_EQ(s.birds.size(), 3u);
+  EXPECT_EQ(s.birds[0].id, "b-1");
+  EXPECT_EQ(s.birds[0].follows, -1);
+  EXPECT_EQ(s.birds[2].follows, 0);
+  EXPECT_EQ(s.birds[0].path.type, PathType::kOrbit);
+}
+
 TEST(Scenario, UnknownKeysAreRejectedWithTheirPath) {
   json d = SmallScenario();
   EXPECT_EQ(ErrorOf(d), "");
