@@ -31,11 +31,13 @@ void BM_RenderCrossing(benchmark::State& s) { RenderPreset(s, "crossing"); }
 void BM_RenderSwarm(benchmark::State& s) { RenderPreset(s, "swarm"); }
 void BM_RenderCalibrationFlight(benchmark::State& s) { RenderPreset(s, "calibration-flight"); }
 void BM_RenderWeather(benchmark::State& s) { RenderPreset(s, "weather"); }
+void BM_RenderMixed(benchmark::State& s) { RenderPreset(s, "mixed"); }
 BENCHMARK(BM_RenderDemo)->Unit(benchmark::kMillisecond)->MinTime(3);
 BENCHMARK(BM_RenderCrossing)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_RenderSwarm)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_RenderCalibrationFlight)->Unit(benchmark::kMillisecond)->MinTime(2);
 BENCHMARK(BM_RenderWeather)->Unit(benchmark::kMillisecond)->MinTime(2);
+BENCHMARK(BM_RenderMixed)->Unit(benchmark::kMillisecond)->MinTime(2);
 
 // Observation mode: whole demo scenario (30 s) without images.
 void BM_ObservationsDemo(benchmark::State& state) {
