@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "engine/io/json_text.h"
 #include "engine/calibration/extrinsic_calibration.h"
 #include "engine/calibration/intrinsic_calibration.h"
 #include "engine/calibration/lamp_spots.h"
@@ -17,10 +16,11 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/io/csv_io.h"
+#include "engine/io/json_text.h"
 #include "engine/io/rig_io.h"
 #include "engine/pipeline/file_sources.h"
-#include "server/calibration_report.h"
 #include "server/cli/commands.h"
+#include "server/wizard/calibration_report.h"
 
 namespace skywatch::cli {
 namespace {

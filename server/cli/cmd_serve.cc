@@ -1,5 +1,5 @@
+#include "server/app/serve.h"
 #include "server/cli/commands.h"
-#include "server/serve.h"
 
 namespace skywatch::cli {
 

@@ -2,7 +2,7 @@
 //
 // A small Node HTTP + WebSocket server that speaks the same API as
 // `skywatch serve` (../../shared/spec/interfaces.md "HTTP API", the envelopes
-// of server/hub.cc) with canned, simulated data: a four-camera rig, two zones,
+// of server/http/hub.cc) with canned, simulated data: a four-camera rig, two zones,
 // three drones flying scripted paths, health every second and alerts. It
 // serves the built console (web/dist) so the console's behaviour can be tested
 // end to end while the real demo engine does not publish tracks yet.

@@ -23,7 +23,7 @@ import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywa
 const { check, failures, run } = makeChecks();
 
 // The simulator's truth for the demo flight: same preset, same shortening
-// as server/demo_calibration.h.
+// as server/app/demo_calibration.h.
 function truthRig(bin, tmp) {
   const preset = JSON.parse(execFileSync(bin, ["simulate", "--print-preset", "calibration-flight"], { encoding: "utf8" }));
   preset.frame_rate = 2;

@@ -14,10 +14,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/io/rig_io.h"
-#include "server/calibration_boards.h"
-#include "server/calibration_session.h"
-#include "server/demo_calibration.h"
-#include "server/http_server.h"
+#include "server/app/demo_calibration.h"
+#include "server/http/http_server.h"
+#include "server/wizard/calibration_api.h"
+#include "server/wizard/calibration_boards.h"
+#include "server/wizard/calibration_session.h"
 #include "tests/server/layout_truth.h"
 #include "tests/server/openapi_spec.h"
 #include "tests/server/server_fixture.h"
@@ -45,8 +46,10 @@ struct WizardServer {
     ServerOptions server_options;
     server_options.address = "127.0.0.1";
     server_options.port = 0;
+    calibration = std::make_unique<CalibrationApi>(*store);
+    calibration->SetSession(session.get());
+    server_options.api.routes = calibration->Routes();
     server = std::make_unique<Server>(server_options, *store, bus, std::nullopt);
-    server->api().calibration().SetSession(session.get());
     server->Start();
     viewer = server->auth().CreateToken(Role::kViewer, "viewer", 1.0).first;
     op = server->auth().CreateToken(Role::kOperator, "operator", 1.0).first;
@@ -55,6 +58,7 @@ struct WizardServer {
   ~WizardServer() {
     client.reset();
     server.reset();
+    calibration.reset();
     session.reset();
     store.reset();
   }
@@ -79,6 +83,7 @@ struct WizardServer {
   std::unique_ptr<db::Store> store;
   events::EventBus bus;
   std::unique_ptr<CalibrationSession> session;
+  std::unique_ptr<CalibrationApi> calibration;
   std::unique_ptr<Server> server;
   std::unique_ptr<HttpClient> client;
   std::string viewer, op;

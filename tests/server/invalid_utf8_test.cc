@@ -8,8 +8,8 @@
 #include <regex>
 
 #include "engine/io/json_text.h"
-#include "server/calibration_session.h"
-#include "server/demo_calibration.h"
+#include "server/app/demo_calibration.h"
+#include "server/wizard/calibration_session.h"
 #include "tests/server/server_fixture.h"
 
 namespace skywatch::server::testing {
@@ -32,7 +32,7 @@ TEST(InvalidUtf8, InABodyOfEveryRouteIsA4xx) {
   // The wizard mounted, so that its routes parse their bodies (without one
   // they answer 503 before reading them).
   CalibrationSession wizard(DemoCalibrationSite(), s.bus, {});
-  s.server->api().calibration().SetSession(&wizard);
+  s.calibration->SetSession(&wizard);
   HttpClient client(s.port());
   const std::vector<std::string> bodies = {
       "{\"name\": \"x\xff\"}",             // inside a string

@@ -10,8 +10,8 @@
 #include <iostream>
 
 #include "engine/guidance/recovery_controller.h"
-#include "server/demo_engine.h"
-#include "server/demo_recovery.h"
+#include "server/app/demo_engine.h"
+#include "server/app/demo_recovery.h"
 #include "tests/server/server_fixture.h"
 
 namespace skywatch::server::testing {
@@ -96,8 +96,7 @@ TEST(RecoveryApi, RolesBadInputAndTheAuditLog) {
   // Bad bodies are 400 naming the problem.
   for (const std::string body :
        {"", "{", "[]", R"({"track_id": "7"})", R"({"track_id": 0})", R"({"track_id": 1.5})",
-        R"({"track": 7})", R"({"track_id": 7, "force": true})",
-        "{\"track_id\": \"\xff\"}"}) {
+        R"({"track": 7})", R"({"track_id": 7, "force": true})", "{\"track_id\": \"\xff\"}"}) {
     const auto bad = client.Request(verb::post, "/api/v1/recovery/arm", s.op, body);
     EXPECT_EQ(bad.status, 400) << body;
     EXPECT_EQ(bad.Json()["error"].get<std::string>().rfind("request body", 0), 0u) << body;

@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "db/store.h"
-#include "server/site_config.h"
-#include "server/site_engine.h"
+#include "server/app/site_config.h"
+#include "server/app/site_engine.h"
 #include "tests/server/serve_process.h"
 #include "tests/server/server_fixture.h"
 

@@ -1,6 +1,7 @@
 #pragma once
 // A real server on 127.0.0.1 (ephemeral port) over an in-memory store, with
-// one token per role.
+// one token per role and the calibration wizard's routes mounted as serve
+// mounts them (without a session: they answer 503 until a test sets one).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +10,8 @@
 
 #include "db/store.h"
 #include "engine/events/events.h"
-#include "server/http_server.h"
+#include "server/http/http_server.h"
+#include "server/wizard/calibration_api.h"
 #include "tests/server/test_client.h"
 
 namespace skywatch::server::testing {
@@ -23,6 +25,8 @@ struct TestServer {
     store_options.path = db_path;
     store_options.flush_interval_s = 0.05;
     store = db::OpenSqliteStore(store_options);
+    calibration = std::make_unique<CalibrationApi>(*store);
+    options.api.routes = calibration->Routes();
     server = std::make_unique<Server>(options, *store, bus, std::move(env_token));
     server->Start();
     viewer = server->auth().CreateToken(Role::kViewer, "test viewer", 1.0).first;
@@ -31,6 +35,7 @@ struct TestServer {
   }
   ~TestServer() {
     server.reset();
+    calibration.reset();
     store.reset();
   }
   unsigned short port() const { return server->port(); }
@@ -45,6 +50,7 @@ struct TestServer {
 
   std::unique_ptr<db::Store> store;
   events::EventBus bus;
+  std::unique_ptr<CalibrationApi> calibration;  // the wizard's routes
   std::unique_ptr<Server> server;
   std::string viewer, op, admin;
 };

@@ -8,8 +8,8 @@
 
 #include "engine/core/error.h"
 #include "engine/io/rig_io.h"
-#include "server/site_config.h"
-#include "server/site_engine.h"
+#include "server/app/site_config.h"
+#include "server/app/site_engine.h"
 
 namespace skywatch::server {
 namespace {
@@ -36,8 +36,7 @@ struct Reported {
 };
 
 Reported OpenOnTheFake(const SiteConfig& site, std::size_t c) {
-  const Rig rig = ParseRig(site.rig_json, "rig");
-  AravisOptions o = SiteAravisOptions(site, rig, c);
+  AravisOptions o = SiteAravisOptions(site, site.rig, c);
   o.on_open = nullptr;  // no stderr line in the test
   AravisSource source(o);
   source.Open();

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/alerts/alert_monitor.h"
-#include "server/zone_json.h"
+#include "server/http/zone_json.h"
 #include "tests/server/server_fixture.h"
 
 namespace skywatch::server::testing {

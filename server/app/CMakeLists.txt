@@ -1,0 +1,8 @@
+# The application: a site assembled from an engine, a store and a server
+# (`skywatch serve`): the site config, the demo and configured sites' engines
+# and calibration flights, the layout a site runs on.
+skywatch_library(app
+  SOURCES demo_calibration.cc demo_engine.cc demo_recovery.cc health_publisher.cc serve.cc
+          site_calibration.cc site_config.cc site_engine.cc site_layout.cc
+  DEPS skywatch::wizard skywatch::http skywatch::surveillance skywatch::display skywatch::guidance
+       skywatch::alerts skywatch::sim skywatch::pipeline skywatch::io skywatch::db Boost::headers)

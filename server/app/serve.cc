@@ -1,0 +1,158 @@
+#include "server/app/serve.h"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+
+#include "db/store.h"
+#include "engine/alerts/alert_monitor.h"
+#include "engine/core/error.h"
+#include "engine/events/events.h"
+#include "engine/io/json_text.h"
+#include "server/app/demo_calibration.h"
+#include "server/app/demo_engine.h"
+#include "server/app/site_calibration.h"
+#include "server/app/site_config.h"
+#include "server/app/site_engine.h"
+#include "server/app/site_layout.h"
+#include "server/http/http_server.h"
+#include "server/http/zone_json.h"
+#include "server/wizard/calibration_api.h"
+
+namespace skywatch::server {
+
+namespace net = boost::asio;
+
+int RunServe(const ServeOptions& options) {
+  const SiteConfig site =
+      options.config.empty() ? DemoSiteConfig() : ReadSiteConfig(options.config);
+  CheckSiteInputs(site, options.config);  // bad videos exit 2 before the database opens
+  ServerOptions server_options;
+  ParseListenAddress(options.listen, "--listen", &server_options);
+  server_options.web_root = options.web;
+
+  db::SqliteStoreOptions store_options;
+  store_options.path = options.db;
+  auto store = db::OpenSqliteStore(store_options);
+  events::EventBus bus;
+
+  // Zones: the site's are (re)written at every start, zones added through the
+  // API stay; the alert rules run on the bus from before the engine starts.
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  for (const auto& zone : site.zones) {
+    store->PutZone({zone.id, DumpJson(ZoneJson(zone)), "site config", now});
+  }
+  alerts::AlertMonitor alert_monitor(bus, site.rules, StoredZones(*store));
+  server_options.api.zones_changed = [&alert_monitor](std::vector<alerts::Zone> zones) {
+    alert_monitor.SetZones(std::move(zones));
+  };
+
+  const char* env_token = std::getenv("SKYWATCH_ADMIN_TOKEN");
+  std::optional<std::string> admin_token;
+  if (env_token != nullptr && env_token[0] != '\0') admin_token = std::string(env_token);
+  const bool demo = site.source == SiteSource::kDemo;
+  // The layout the engine runs on is the active one (the console draws it):
+  // the demo's rig, or for a configured site its config's rig unless a
+  // layout saved in the wizard has replaced it (server/app/site_layout.h).
+  std::optional<SiteLayout> layout;
+  if (demo) {
+    if (!store->ActiveRig()) store->AddRigVersion(DemoRigJson(), "demo site", now);
+  } else {
+    layout = ChooseSiteLayout(*store, site, now);
+  }
+  const SiteConfig running = demo ? site : SiteOnLayout(site, layout->rig);
+  // The browser calibration wizard (demo site: the simulated calibration
+  // flight; a configured site: its recordings, server/app/site_calibration.h);
+  // its state lives next to the database, so the wizard resumes.
+  CalibrationSessionOptions calibration_options;
+  if (options.db != ":memory:") calibration_options.state_path = options.db + ".calibration.json";
+  auto calibration = std::make_unique<CalibrationSession>(
+      demo ? DemoCalibrationSite() : SiteCalibration(running), bus, calibration_options);
+  CalibrationApi calibration_api(*store);  // mounted into the server's routes
+  calibration_api.SetSession(calibration.get());
+  server_options.api.routes = calibration_api.Routes();
+  Server server(server_options, *store, bus, admin_token);
+
+  const std::string token_file =
+      !options.token_file.empty() ? options.token_file
+                                  : (options.db == ":memory:" ? std::string("skywatch.admin-token")
+                                                              : options.db + ".admin-token");
+  if (admin_token) {
+    std::cerr << "skywatch serve: admin token from SKYWATCH_ADMIN_TOKEN\n";
+  } else if (const auto written = server.auth().EnsureAdminToken(token_file, now)) {
+    std::cerr << "skywatch serve: created an admin token, written to " << *written << "\n";
+  }
+
+  // Signals are caught from before the port opens: a SIGINT during start-up
+  // still stops cleanly.
+  net::io_context main_ioc;
+  net::signal_set signals(main_ioc, SIGINT, SIGTERM);
+  server.Start();
+  std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
+            << server.port() << " (database " << options.db << ")\n";
+  // A site whose layout has a camera without a pose is not calibrated yet:
+  // no surveillance engine, only the wizard (its saved layout is what the
+  // engine runs on from the next start).
+  const std::string unposed = demo ? "" : CameraWithoutPose(running.rig);
+  std::unique_ptr<RunningEngine> engine;
+  if (demo) {
+    engine = StartDemoEngine(bus, options.demo_speed);
+  } else if (unposed.empty()) {
+    engine = StartSiteEngine(bus, running);
+  }
+  server.api().recovery().SetController(engine ? engine->recovery() : nullptr);
+  const std::string name = options.config.empty() ? std::string("demo site") : "site " + site.name;
+  if (layout) std::cerr << "skywatch serve: " << name << " layout: " << layout->note << "\n";
+  if (!engine) {
+    std::cerr << "skywatch serve: " << name << " not calibrated (camera " << unposed
+              << " has no pose): no surveillance engine, calibrate it in the browser's wizard "
+                 "and restart serve; "
+              << alert_monitor.Zones().size() << " zones watched\n";
+  } else {
+    std::cerr << "skywatch serve: " << name << " running ("
+              << (demo ? "demo source: simulated cameras and detections, real association, "
+                         "localisation and tracking"
+                       : std::string(SiteSourceName(site.source)) +
+                             " source: detection, association, localisation and tracking")
+              << "), " << alert_monitor.Zones().size() << " zones watched\n";
+  }
+
+  // Retention once a minute, on the rig clock of the newest live data (track
+  // times are rig-clock seconds, not wall-clock).
+  net::steady_timer retention(main_ioc);
+  db::RetentionPolicy policy;
+  std::function<void()> schedule_retention = [&] {
+    retention.expires_after(std::chrono::minutes(1));
+    retention.async_wait([&](boost::system::error_code ec) {
+      if (ec) return;
+      const auto tracks = server.hub().LiveTracks();
+      if (!tracks.empty()) {
+        try {
+          store->ApplyRetention(policy, tracks.front().value("t", 0.0));
+        } catch (const std::exception& e) {
+          std::cerr << "skywatch serve: retention failed: " << e.what() << "\n";
+        }
+      }
+      schedule_retention();
+    });
+  };
+  schedule_retention();
+  signals.async_wait([&](boost::system::error_code, int signal) {
+    std::cerr << "skywatch serve: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ", stopping\n";
+    retention.cancel();
+  });
+  main_ioc.run();
+
+  server.api().recovery().SetController(nullptr);
+  engine.reset();  // the engine first: nothing is published after this
+  server.Stop();
+  store->Flush();
+  std::cerr << "skywatch serve: stopped\n";
+  return 0;
+}
+
+}  // namespace skywatch::server

@@ -1,0 +1,345 @@
+#include "server/app/site_config.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "engine/core/error.h"
+#include "engine/io/json_text.h"
+#include "engine/io/rig_io.h"
+#include "engine/sim/strict_json.h"
+#include "server/http/zone_json.h"
+
+namespace skywatch::server {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string ReadText(const fs::path& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(what + ": cannot read " + path.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  RequireUtf8(text.str(), what + ": " + path.string());
+  return text.str();
+}
+
+fs::path Resolve(const std::string& path, const std::string& base_dir) {
+  const fs::path p(path);
+  return p.is_absolute() || base_dir.empty() ? p : fs::path(base_dir) / p;
+}
+
+// "rig": a path to rig.json or the rig object itself, parsed by the engine's
+// rig parser either way.
+Rig SiteRig(sim::StrictObject& site, const std::string& source, const std::string& base_dir) {
+  const json& rig = site.Get("rig");
+  const std::string path = site.ChildPath("rig");
+  if (rig.is_string()) {
+    const fs::path file = Resolve(rig.get<std::string>(), base_dir);
+    return ParseRig(ReadText(file, source + ": " + path), file.string());
+  }
+  if (!rig.is_object()) sim::FailAt(source, path, "expected a rig.json path or a rig object");
+  return ParseRig(DumpJson(rig), source + ": " + path);  // throws InputError naming the problem
+}
+
+SiteSource ParseSourceType(sim::StrictObject& o) {
+  const std::string type = o.String("type");
+  if (type == "demo") return SiteSource::kDemo;
+  if (type == "video") return SiteSource::kVideo;
+  if (type == "aravis") return SiteSource::kAravis;
+  o.Fail("type", "expected \"demo\", \"video\" or \"aravis\", found \"" + type + "\"");
+}
+
+// {"cam1": ..., ...}: one entry per rig camera, in rig order (the values
+// unchecked, with their JSON paths).
+struct CameraEntry {
+  CameraId camera;
+  const json* value;
+  std::string path;
+};
+
+std::vector<CameraEntry> PerCamera(sim::StrictObject& o, const std::string& key, const Rig& rig,
+                                   const std::string& source) {
+  const json& map = o.Get(key);
+  const std::string path = o.ChildPath(key);
+  if (!map.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": ..., ...}");
+  std::vector<CameraEntry> out;
+  for (const auto& camera : rig.cameras) {
+    if (!map.contains(camera.id)) sim::FailAt(source, path, "no entry for camera " + camera.id);
+    out.push_back({camera.id, &map.at(camera.id), path + "." + camera.id});
+  }
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (rig.IndexOf(it.key()) < 0) {
+      sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+    }
+  }
+  return out;
+}
+
+std::string Short(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+std::string Joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// pixel_format, exposure_us, gain_db of `o` over `defaults`.
+AravisCameraSettings CameraSettings(sim::StrictObject& o, AravisCameraSettings s) {
+  if (o.Has("pixel_format")) {
+    s.pixel_format = o.String("pixel_format");
+    const auto& formats = AravisPixelFormats();
+    if (std::find(formats.begin(), formats.end(), s.pixel_format) == formats.end())
+      o.Fail("pixel_format", "\"" + s.pixel_format + "\" is not one of " + Joined(formats));
+  }
+  if (o.Has("exposure_us")) s.exposure_us = o.Number("exposure_us", 0, 1, 1e7);
+  if (o.Has("gain_db")) s.gain_db = o.Number("gain_db", 0, -100, 100);
+  return s;
+}
+
+// "trigger": "free_run" | "software" | {"mode": ..., "source": "Line1",
+// "activation": "RisingEdge"} (source and activation: hardware only).
+void ParseTrigger(sim::StrictObject& src, AravisSiteSettings& a) {
+  if (!src.Has("trigger")) return;
+  const json& t = src.Get("trigger");
+  const std::string path = src.ChildPath("trigger");
+  const auto mode_of = [&](const std::string& mode, const std::string& at) {
+    if (mode == "free_run") return TriggerMode::kFreeRun;
+    if (mode == "software") return TriggerMode::kSoftware;
+    if (mode == "hardware") return TriggerMode::kHardware;
+    sim::FailAt(src.source(), at,
+                "expected \"free_run\", \"software\" or \"hardware\", found \"" + mode + "\"");
+  };
+  if (t.is_string()) {
+    a.trigger = mode_of(t.get<std::string>(), path);
+    return;
+  }
+  if (!t.is_object()) sim::FailAt(src.source(), path, "expected a mode string or an object");
+  sim::StrictObject o = src.Object("trigger");
+  a.trigger = mode_of(o.String("mode"), o.ChildPath("mode"));
+  if (a.trigger == TriggerMode::kHardware) {
+    a.trigger_source = o.String("source", a.trigger_source);
+    if (a.trigger_source.empty()) o.Fail("source", "must not be empty");
+    if (o.Has("activation")) {
+      static const std::vector<std::string> kActivations = {"RisingEdge", "FallingEdge", "AnyEdge",
+                                                            "LevelHigh", "LevelLow"};
+      a.trigger_activation = o.String("activation");
+      if (std::find(kActivations.begin(), kActivations.end(), *a.trigger_activation) ==
+          kActivations.end())
+        o.Fail("activation",
+               "\"" + *a.trigger_activation + "\" is not one of " + Joined(kActivations));
+    }
+  }
+  for (const char* key : {"source", "activation"}) {
+    if (a.trigger != TriggerMode::kHardware && o.Has(key))
+      o.Fail(key, "only for the hardware trigger");
+  }
+  o.Done();
+}
+
+// "sync": {"mode": "frame_id" | "timestamp", "tolerance_ms", "max_wait_ms"}.
+void ParseSync(sim::StrictObject& src, double fps, AravisSiteSettings& a) {
+  a.sync = a.trigger == TriggerMode::kFreeRun ? SyncMode::kTimestamp : SyncMode::kFrameId;
+  if (!src.Has("sync")) return;
+  sim::StrictObject o = src.Object("sync");
+  if (o.Has("mode")) {
+    const std::string mode = o.String("mode");
+    if (mode == "frame_id") {
+      a.sync = SyncMode::kFrameId;
+    } else if (mode == "timestamp") {
+      a.sync = SyncMode::kTimestamp;
+    } else {
+      o.Fail("mode", "expected \"frame_id\" or \"timestamp\", found \"" + mode + "\"");
+    }
+  }
+  if (a.sync == SyncMode::kFrameId && a.trigger == TriggerMode::kFreeRun) {
+    o.Fail("mode",
+           "frame_id needs a shared trigger (source.trigger software or hardware): free-running "
+           "cameras count their frames independently");
+  }
+  if (a.sync == SyncMode::kTimestamp && o.Has("tolerance_ms")) {
+    const double ms = o.Number("tolerance_ms", 5, 0.01, 1000);
+    if (fps > 0 && ms >= 500 / fps)
+      o.Fail("tolerance_ms", "must be below half the frame period (" + Short(500 / fps) +
+                                 " ms at " + Short(fps) + " fps)");
+    a.sync_tolerance = static_cast<TimeNs>(ms * 1e6);
+  }
+  if (a.sync == SyncMode::kFrameId && o.Has("tolerance_ms"))
+    o.Fail("tolerance_ms", "only for sync by timestamp (frame_id sets are exact)");
+  if (o.Has("max_wait_ms"))
+    a.sync_max_wait = static_cast<TimeNs>(o.Number("max_wait_ms", 100, 1, 10000) * 1e6);
+  o.Done();
+}
+
+// The "aravis" source: device per camera (a string, or an object with
+// "device" and that camera's settings), the shared settings, trigger, sync.
+void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& config) {
+  config.fps = src.Number("fps", 0, 0, 1000);
+  config.aravis_fake = src.Bool("fake_interface", false);
+  AravisSiteSettings& a = config.aravis;
+  const AravisCameraSettings shared = CameraSettings(src, {});
+  ParseTrigger(src, a);
+  if (a.trigger == TriggerMode::kSoftware && config.fps <= 0)
+    src.Fail("fps", "the software trigger needs the rate to fire it at (fps > 0)");
+  if (a.trigger == TriggerMode::kHardware && src.Has("fps"))
+    src.Fail("fps", "the hardware trigger line sets the frame rate: give no fps");
+  ParseSync(src, config.fps, a);
+  for (const CameraEntry& e : PerCamera(src, "cameras", config.rig, source)) {
+    if (e.value->is_string()) {
+      config.inputs.emplace_back(e.camera, e.value->get<std::string>());
+      a.cameras.push_back(shared);
+      continue;
+    }
+    if (!e.value->is_object())
+      sim::FailAt(source, e.path, "expected a device id or {\"device\": ..., settings}");
+    sim::StrictObject camera(*e.value, e.path, &source);
+    config.inputs.emplace_back(e.camera, camera.String("device"));
+    a.cameras.push_back(CameraSettings(camera, shared));
+    camera.Done();
+  }
+}
+
+// A video file or image folder named at `path` of `source`, resolved.
+std::string ExistingRecording(const std::string& value, const std::string& base_dir,
+                              const std::string& source, const std::string& path) {
+  const fs::path file = Resolve(value, base_dir);
+  if (!fs::is_regular_file(file) && !fs::is_directory(file))
+    sim::FailAt(source, path, "no such file or folder " + file.string());
+  return file.string();
+}
+
+// "calibration": {"flights": {"cam1": "flight/cam1.avi", ...}, "fps": 25,
+// "target_correspondences": 400} (all optional; flights for any cameras).
+SiteCalibrationSettings ParseCalibration(sim::StrictObject& site, const SiteConfig& config,
+                                         const std::string& source, const std::string& base_dir) {
+  SiteCalibrationSettings c;
+  if (!site.Has("calibration")) return c;
+  sim::StrictObject o = site.Object("calibration");
+  if (config.source == SiteSource::kDemo)
+    site.Fail("calibration", "the demo source flies the simulated calibration flight: give none");
+  if (o.Has("flights")) {
+    const json& flights = o.Get("flights");
+    const std::string path = o.ChildPath("flights");
+    if (!flights.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": path, ...}");
+    const Rig& rig = config.rig;
+    for (auto it = flights.begin(); it != flights.end(); ++it) {
+      if (rig.IndexOf(it.key()) < 0)
+        sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+    }
+    for (const auto& camera : rig.cameras) {  // rig order
+      if (!flights.contains(camera.id)) continue;
+      const json& value = flights.at(camera.id);
+      const std::string at = path + "." + camera.id;
+      if (!value.is_string()) sim::FailAt(source, at, "expected a video or image folder path");
+      c.flights.emplace_back(camera.id,
+                             ExistingRecording(value.get<std::string>(), base_dir, source, at));
+    }
+  }
+  c.fps = o.Number("fps", 0, 0, 1000);
+  c.target_correspondences = o.Int("target_correspondences", 400, 30, 1000000);
+  o.Done();
+  return c;
+}
+
+// "detector": {"adaptive_radius": true} (optional).
+SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& config) {
+  SiteDetectorSettings d;
+  if (!site.Has("detector")) return d;
+  sim::StrictObject o = site.Object("detector");
+  if (config.source == SiteSource::kDemo)
+    site.Fail("detector", "the demo source simulates its detections: give none");
+  d.adaptive_radius = o.Bool("adaptive_radius", false);
+  o.Done();
+  return d;
+}
+
+}  // namespace
+
+const char* SiteSourceName(SiteSource source) {
+  switch (source) {
+    case SiteSource::kDemo:
+      return "demo";
+    case SiteSource::kVideo:
+      return "video";
+    case SiteSource::kAravis:
+      return "aravis";
+  }
+  return "?";
+}
+
+SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
+                           const std::string& base_dir) {
+  const json doc = sim::ParseJsonWithPaths(text, source);
+  sim::StrictObject site(doc, "", &source);
+  SiteConfig config;
+  if (site.Has("version")) site.Int("version", 1, 1, 1);  // the only version so far
+  config.name = site.String("name", "site");
+  sim::StrictObject src = site.Object("source");
+  config.source = ParseSourceType(src);
+  if (config.source == SiteSource::kDemo) {
+    if (site.Has("rig")) {
+      site.Fail("rig", "the demo source simulates its own cameras: give no rig");
+    }
+  } else {
+    config.rig = SiteRig(site, source, base_dir);
+  }
+  if (config.source == SiteSource::kVideo) {
+    for (const CameraEntry& e : PerCamera(src, "videos", config.rig, source)) {
+      if (!e.value->is_string()) sim::FailAt(source, e.path, "expected a string");
+      config.inputs.emplace_back(e.camera, e.value->get<std::string>());
+    }
+    for (auto& [camera, video] : config.inputs)
+      video = ExistingRecording(video, base_dir, source, src.ChildPath("videos") + "." + camera);
+    config.realtime = src.Bool("realtime", true);
+    config.fps = src.Number("fps", 0, 0, 1000);
+  } else if (config.source == SiteSource::kAravis) {
+    ParseAravis(src, source, config);
+  }
+  if (src.Has("images_rate_hz")) config.images_rate_hz = src.Number("images_rate_hz", 2, 0, 30);
+  src.Done();
+  if (site.Has("zones")) {
+    const json& zones = site.Array("zones");
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < zones.size(); ++i) {
+      const std::string path = sim::IndexPath("zones", i);
+      alerts::Zone zone = ParseZone(zones[i], path, source);
+      if (!ids.insert(zone.id).second) sim::FailAt(source, path + ".id", "duplicate zone id");
+      config.zones.push_back(std::move(zone));
+    }
+  }
+  if (site.Has("alerts")) config.rules = ParseAlertRules(site.Get("alerts"), "alerts", source);
+  config.calibration = ParseCalibration(site, config, source, base_dir);
+  config.detector = ParseDetector(site, config);
+  site.Done();
+  return config;
+}
+
+SiteConfig ReadSiteConfig(const std::string& path) {
+  const std::string text = ReadText(path, "--config");
+  return ParseSiteConfig(text, path, fs::path(path).parent_path().string());
+}
+
+SiteConfig DemoSiteConfig() {
+  SiteConfig config;
+  config.name = "demo";
+  config.source = SiteSource::kDemo;
+  // On the demo preset's paths (`skywatch simulate --print-preset demo`):
+  // uav1's first leg, (-30,-20,40) -> (40,-15,45) at 8 m/s, crosses "tower"
+  // about 3 s after the start; uav2 wanders around (8, 8, 30) +- 35 m, mostly
+  // inside "inner-field" (loiter), and uav3's lawnmower at 70 m crosses both.
+  config.zones.push_back({"tower", alerts::CylinderShape{{5, -17.5}, 8}, 0, 80});
+  config.zones.push_back(
+      {"inner-field", alerts::PrismShape{{{-15, -5}, {30, -5}, {30, 30}, {-15, 30}}}, 0, 60});
+  return config;
+}
+
+}  // namespace skywatch::server

@@ -1,0 +1,106 @@
+#pragma once
+// The site configuration of `skywatch serve --config site.json`
+// (docs/server.md "Site configuration"): where the frames come from, the
+// camera layout, the protected zones and the alert rules' parameters.
+// Strict: unknown keys, wrong types, missing files and bad zones are an
+// InputError naming the file and the JSON path.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/alerts/zone.h"
+#include "engine/alerts/zone_alerter.h"
+#include "engine/camera/rig.h"
+#include "engine/core/types.h"
+#include "engine/pipeline/aravis_source.h"
+#include "engine/pipeline/synchronizer.h"
+
+namespace skywatch::server {
+
+enum class SiteSource {
+  kDemo,    // the built-in demo site: simulated cameras and detections
+  kVideo,   // recorded videos, one per camera
+  kAravis,  // GigE Vision / USB3 Vision cameras through Aravis
+};
+const char* SiteSourceName(SiteSource source);
+
+// One Aravis camera's image settings: the source's, or the camera's own
+// where its entry is an object (docs/server.md "Aravis camera settings").
+struct AravisCameraSettings {
+  std::string pixel_format = "Mono8";
+  std::optional<double> exposure_us;
+  std::optional<double> gain_db;
+};
+
+// The "aravis" source's acquisition: settings per camera (rig order, like
+// SiteConfig::inputs), the array's trigger and how frames become sets.
+struct AravisSiteSettings {
+  std::vector<AravisCameraSettings> cameras;
+  TriggerMode trigger = TriggerMode::kFreeRun;
+  std::string trigger_source = "Line1";  // kHardware
+  std::optional<std::string> trigger_activation;
+  // Default: by timestamp (host reception time) for free-running cameras,
+  // by frame id for a triggered array (every camera counts the same triggers).
+  SyncMode sync = SyncMode::kTimestamp;
+  TimeNs sync_tolerance = 5'000'000;  // kTimestamp
+  TimeNs sync_max_wait = 100'000'000;
+};
+
+// The optional "calibration" section: where the browser wizard's lamp
+// flight comes from (docs/calibration.md "Wizard", site configs).
+struct SiteCalibrationSettings {
+  // Per camera (rig order, any subset): a recording of the flight (video or
+  // image folder, resolved against the config's folder). A camera not named
+  // flies on its own video (video sites); Aravis cameras need one (no live
+  // flight yet, server/app/site_calibration.h).
+  std::vector<std::pair<CameraId, std::string>> flights;
+  double fps = 0;  // image-folder flights' rate (25 by default), override of the videos'
+  int target_correspondences = 400;  // "enough spots" from here on
+};
+
+// The optional "detector" section: detector options of every camera of a
+// video or Aravis site (docs/server.md "Detector").
+struct SiteDetectorSettings {
+  // Per-pixel background radius, for small faint targets on a calm sky
+  // (docs/detection.md; what `track --video --adaptive-radius` does).
+  bool adaptive_radius = false;
+};
+
+struct SiteConfig {
+  std::string name = "demo";
+  SiteSource source = SiteSource::kDemo;
+  // The camera layout, parsed once when the config is read (the engine's rig
+  // parser); no cameras for the demo (the simulator has its own rig).
+  Rig rig;
+  // Per camera of the rig, in rig order: a video path (kVideo, resolved
+  // against the config's folder) or an Aravis device id (kAravis).
+  std::vector<std::pair<CameraId, std::string>> inputs;
+  // kVideo: replay at the recordings' rate with live policies (true), or
+  // every frame as fast as possible (false: offline policies). An input may
+  // be a folder of images (frame id = position in name order).
+  bool realtime = true;
+  // kVideo: frames per second of image folders (and override of the
+  // videos' own rate); kAravis: the cameras' free-run frame rate, or the
+  // rate serve fires software triggers at. 0 = the files' own (25 for a
+  // folder) / the cameras' setting.
+  double fps = 0;
+  bool aravis_fake = false;   // kAravis: enable Aravis's in-process "Fake" interface (tests, demos)
+  AravisSiteSettings aravis;  // kAravis
+  // Camera images for the console (engine/display): per camera, per second.
+  double images_rate_hz = 2;
+  std::vector<alerts::Zone> zones;
+  alerts::AlertRules rules;
+  SiteCalibrationSettings calibration;
+  SiteDetectorSettings detector;
+};
+
+SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
+                           const std::string& base_dir);
+SiteConfig ReadSiteConfig(const std::string& path);
+
+// What `serve` runs without --config: the demo source, two zones on the
+// demo drones' paths, default rules.
+SiteConfig DemoSiteConfig();
+
+}  // namespace skywatch::server

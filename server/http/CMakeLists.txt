@@ -1,0 +1,12 @@
+# The HTTP/WebSocket core (docs/server.md): the REST routes, tokens, the hub
+# that turns engine events into stream messages, the Beast sessions and the
+# console's static files. It hears the engine only through engine/events,
+# commands the recovery controller through its C++ interface, persists
+# through db/, and knows no site and no wizard: other parts mount their routes
+# (ApiOptions::routes, server/http/api.h). engine/sim only for its strict JSON
+# reader (zone bodies and files).
+skywatch_library(http
+  SOURCES api.cc auth.cc camera_image_api.cc event_json.cc http_server.cc hub.cc recovery_api.cc
+          static_files.cc zone_json.cc
+  DEPS skywatch::db skywatch::guidance skywatch::alerts skywatch::sim skywatch::io Boost::headers
+       nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,0 +1,107 @@
+#include "server/http/zone_json.h"
+
+#include <iostream>
+#include <stdexcept>
+
+#include "engine/core/error.h"
+#include "engine/sim/strict_json.h"
+
+namespace skywatch::server {
+
+using nlohmann::json;
+
+namespace {
+
+bool ValidId(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (char c : id) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+alerts::Point2 Xy(const json& v, const std::string& path, const std::string& source) {
+  if (!v.is_array() || v.size() != 2) sim::FailAt(source, path, "expected [x, y]");
+  return {sim::NumberAt(v[0], sim::IndexPath(path, 0), source),
+          sim::NumberAt(v[1], sim::IndexPath(path, 1), source)};
+}
+
+}  // namespace
+
+alerts::Zone ParseZone(const json& value, const std::string& path, const std::string& source) {
+  sim::StrictObject o(value, path, &source);
+  alerts::Zone zone;
+  zone.id = o.String("id");
+  if (!ValidId(zone.id)) {
+    o.Fail("id", "expected 1 to 64 characters of A-Z a-z 0-9 _ - .");
+  }
+  const std::string type = o.String("type");
+  if (type == "cylinder") {
+    alerts::CylinderShape c;
+    c.center = Xy(o.Get("center"), o.ChildPath("center"), source);
+    c.radius = o.Number("radius");
+    zone.shape = c;
+  } else if (type == "prism") {
+    alerts::PrismShape p;
+    const json& polygon = o.Array("polygon");
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      p.polygon.push_back(Xy(polygon[i], sim::IndexPath(o.ChildPath("polygon"), i), source));
+    }
+    zone.shape = std::move(p);
+  } else {
+    o.Fail("type", "expected \"cylinder\" or \"prism\", found \"" + type + "\"");
+  }
+  zone.z_min = o.Number("z_min");
+  zone.z_max = o.Number("z_max");
+  o.Done();
+  try {
+    zone.Check();
+  } catch (const std::invalid_argument& e) {  // "zone 'x': ..." names it already
+    throw InputError(source + ": " + (path.empty() ? "" : path + ": ") + e.what());
+  }
+  return zone;
+}
+
+json ZoneJson(const alerts::Zone& zone) {
+  json j = {{"id", zone.id}};
+  if (const auto* c = std::get_if<alerts::CylinderShape>(&zone.shape)) {
+    j["type"] = "cylinder";
+    j["center"] = c->center;
+    j["radius"] = c->radius;
+  } else {
+    j["type"] = "prism";
+    j["polygon"] = std::get<alerts::PrismShape>(zone.shape).polygon;
+  }
+  j["z_min"] = zone.z_min;
+  j["z_max"] = zone.z_max;
+  return j;
+}
+
+alerts::AlertRules ParseAlertRules(const json& value, const std::string& path,
+                                   const std::string& source) {
+  sim::StrictObject o(value, path, &source);
+  alerts::AlertRules rules;
+  constexpr double kDay = 86400;
+  rules.predict_horizon_s = o.Number("predict_horizon_s", rules.predict_horizon_s, 0, 3600);
+  rules.min_speed_mps = o.Number("min_speed_mps", rules.min_speed_mps, 0, 1000);
+  rules.loiter_s = o.Number("loiter_s", rules.loiter_s, 0, kDay);
+  rules.rearm_s = o.Number("rearm_s", rules.rearm_s, 0, 3600);
+  o.Done();
+  return rules;
+}
+
+std::vector<alerts::Zone> StoredZones(db::Store& store) {
+  std::vector<alerts::Zone> zones;
+  for (const auto& record : store.Zones()) {
+    try {
+      zones.push_back(ParseZone(json::parse(record.json), "", "stored zone " + record.id));
+    } catch (const std::exception& e) {
+      std::cerr << "skywatch serve: skipping a stored zone: " << e.what() << "\n";
+    }
+  }
+  return zones;
+}
+
+}  // namespace skywatch::server
