@@ -13,8 +13,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "engine/io/json_text.h"
 #include "engine/core/error.h"
+#include "engine/io/json_text.h"
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/presets.h"

@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "engine/io/json_text.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/guidance/mavlink.h"
 #include "engine/guidance/mavlink_udp.h"
 #include "engine/guidance/recovery_sim.h"
+#include "engine/io/json_text.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {

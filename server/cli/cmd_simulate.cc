@@ -1,8 +1,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "engine/io/json_text.h"
 #include "engine/core/error.h"
+#include "engine/io/json_text.h"
 #include "engine/sim/presets.h"
 #include "engine/sim/sim_output.h"
 #include "server/cli/commands.h"
