@@ -76,20 +76,6 @@ double ReadReal(const cv::FileNode& node, const char* key, const std::string& wh
 
 const char* DefaultClassifierModelPath() { return SKYWATCH_DEFAULT_CLASSIFIER_MODEL; }
 
-const char* TargetClassName(TargetClass c) {
-  switch (c) {
-    case TargetClass::kDrone:
-      return "drone";
-    case TargetClass::kBird:
-      return "bird";
-    case TargetClass::kAircraft:
-      return "aircraft";
-    case TargetClass::kUnknown:
-      break;
-  }
-  return "unknown";
-}
-
 const char* ModalityName(Modality m) { return m == Modality::kThermal ? "thermal" : "visible"; }
 
 ClassProbabilities LogisticModel::LogProbabilities(const FeatureVector& x) const {

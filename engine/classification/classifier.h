@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "engine/classification/features.h"
+#include "engine/core/target_class.h"
 #include "engine/detection/detector.h"
 
 namespace skywatch {
 
-// The spec's classes ("Target classes").
-enum class TargetClass { kDrone = 0, kBird = 1, kAircraft = 2, kUnknown = 3 };
-const char* TargetClassName(TargetClass c);  // "drone", "bird", "aircraft", "unknown"
+// The spec's classes ("Target classes"): TargetClass and TargetClassName
+// live in engine/core/target_class.h (rows and tracks of every module carry
+// them).
 
 // The model's classes: the three named ones and clutter (detector candidates
 // on no labelled object). Clutter is reported as `unknown`.

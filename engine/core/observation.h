@@ -1,9 +1,11 @@
 #pragma once
 // Rows of the spec's CSV files as plain values (../shared/spec/interfaces.md).
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
 
+#include "engine/core/target_class.h"
 #include "engine/core/types.h"
 
 namespace skywatch {
@@ -18,7 +20,17 @@ struct Observation2d {
   double x = 0.0, y = 0.0;            // raw pixels
   double w = kNoValue, h = kNoValue;  // optional bounding box
   double score = kNoValue;
+  // The candidate's per-camera class (docs/classification.md), set by the
+  // classifier of the per-camera detect stage; class_score NaN = not
+  // classified (then no writer prints a class column).
+  TargetClass target_class = TargetClass::kUnknown;
+  double class_score = kNoValue;  // probability of target_class, in [0, 1]
+  int tracklet = -1;              // per-camera tracklet id (stable within one camera), -1: none
+  // Settled probabilities of the tracklet, indexed by TargetClass (unknown =
+  // the model's clutter), for fusion across cameras; NaN when not classified.
+  std::array<double, kNumTargetClasses> class_probabilities{kNoValue, kNoValue, kNoValue, kNoValue};
   bool HasBox() const { return std::isfinite(w) && std::isfinite(h); }
+  bool HasClass() const { return std::isfinite(class_score); }
 };
 
 // tracks.csv

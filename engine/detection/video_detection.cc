@@ -44,9 +44,8 @@ cv::Mat ReadMask(const std::string& path) {
   return mask;
 }
 
-std::vector<Observation2d> DetectVideo(const std::string& video_path, const CameraId& camera,
-                                       const cv::Mat& mask, const DetectorOptions& options,
-                                       VideoDetectionStats* stats) {
+void ForEachVideoFrame(const std::string& video_path, const cv::Mat& mask,
+                       const VideoFrameFunction& on_frame, VideoDetectionStats* stats) {
   RequireReadable(video_path, "video");
   cv::VideoCapture capture;
   try {
@@ -60,10 +59,7 @@ std::vector<Observation2d> DetectVideo(const std::string& video_path, const Came
   const long known_frames = std::isfinite(reported_frames) && reported_frames > 0
                                 ? static_cast<long>(reported_frames)
                                 : -1;
-  Detector detector(options);
-  if (!mask.empty()) detector.SetMask(mask);
   VideoDetectionStats local;
-  std::vector<Observation2d> rows;
   cv::Mat frame;
   cv::Size frame_size;
   int failures = 0;
@@ -97,12 +93,31 @@ std::vector<Observation2d> DetectVideo(const std::string& video_path, const Came
     ++local.frames_decoded;
     const double t =
         fps > 0 ? static_cast<double>(index) / fps : capture.get(cv::CAP_PROP_POS_MSEC) * 1e-3;
-    for (const Candidate& c : detector.Process(frame))
-      rows.push_back(ToObservation(c, index, t, camera));
+    on_frame(frame, index, t);
   }
   if (local.frames_decoded == 0) {
     throw InputError(video_path + ": no decodable frame (corrupt or empty video)");
   }
+  if (stats) {
+    stats->frames_decoded = local.frames_decoded;
+    stats->frames_skipped = local.frames_skipped;
+  }
+}
+
+std::vector<Observation2d> DetectVideo(const std::string& video_path, const CameraId& camera,
+                                       const cv::Mat& mask, const DetectorOptions& options,
+                                       VideoDetectionStats* stats) {
+  Detector detector(options);
+  if (!mask.empty()) detector.SetMask(mask);
+  std::vector<Observation2d> rows;
+  VideoDetectionStats local;
+  ForEachVideoFrame(
+      video_path, mask,
+      [&](const cv::Mat& frame, FrameIndex index, double t) {
+        for (const Candidate& c : detector.Process(frame))
+          rows.push_back(ToObservation(c, index, t, camera));
+      },
+      &local);
   local.detector = detector.stats();
   if (stats) *stats = local;
   return rows;

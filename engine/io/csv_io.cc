@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/csv_reader.h"
@@ -43,6 +44,19 @@ void WriteText(const std::string& path, const std::string& text) {
   WriteFileAtomically(path, [&](std::ostream& o) { o << text; });
 }
 
+// The class columns of a detections row (spec "Target classes"): class,
+// class_score and tracklet.
+void ReadClass(const CsvReader& r, Observation2d* o) {
+  if (!r.HasColumn("class_score") || !r.HasColumn("tracklet"))
+    r.Fail("column 'class' needs 'class_score' and 'tracklet'");
+  o->tracklet = static_cast<int>(r.Integer("tracklet", -1, std::numeric_limits<int>::max()));
+  const std::string& name = r.Text("class");
+  if (!ParseTargetClass(name, &o->target_class))
+    r.Fail("class '" + name + "' is not one of drone, bird, aircraft, unknown");
+  o->class_score = r.Finite("class_score");
+  if (o->class_score < 0 || o->class_score > 1) r.Fail("class_score outside [0, 1]");
+}
+
 }  // namespace
 
 std::vector<Observation2d> ReadObservations(const std::string& path, const Rig* rig) {
@@ -71,24 +85,33 @@ std::vector<Observation2d> ReadObservations(std::istream& in, const std::string&
                                     if (o.w < 0 || o.h < 0) r.Fail("negative box size");
                                   }
                                   if (r.HasColumn("score")) o.score = r.Finite("score");
+                                  if (r.HasColumn("class")) ReadClass(r, &o);
                                   return o;
                                 });
 }
 
 void WriteObservations(const std::string& path, const std::vector<Observation2d>& rows) {
-  bool box = false, score = false;
+  bool box = false, score = false, classified = false;
   for (const auto& o : rows) {
     box |= o.HasBox();
     score |= std::isfinite(o.score);
+    classified |= o.HasClass();
   }
   std::string s = "frame,t,camera,x,y";
   if (box) s += ",w,h";
   if (score) s += ",score";
+  if (classified) s += ",class,class_score,tracklet";
   s += "\n";
   for (const auto& o : rows) {
     Append(s, "%" PRId64 ",%.6f,%s,%.4f,%.4f", o.frame, o.t, o.camera.c_str(), o.x, o.y);
     if (box) Append(s, ",%.2f,%.2f", o.HasBox() ? o.w : 0.0, o.HasBox() ? o.h : 0.0);
     if (score) Append(s, ",%.4f", std::isfinite(o.score) ? o.score : 0.0);
+    if (classified) {
+      // A row without a class among classified ones (no producer makes
+      // such a mix) is written as unknown with score 0.
+      Append(s, ",%s,%.4f,%d", o.HasClass() ? TargetClassName(o.target_class) : "unknown",
+             o.HasClass() ? o.class_score : 0.0, o.tracklet);
+    }
     s += "\n";
   }
   WriteText(path, s);

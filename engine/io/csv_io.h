@@ -16,7 +16,11 @@ std::vector<Observation2d> ReadObservations(const std::string& path, const Rig* 
 // Every reader also reads a stream; `source` names it in errors.
 std::vector<Observation2d> ReadObservations(std::istream& in, const std::string& source,
                                             const Rig* rig = nullptr);
-// Writes frame,t,camera,x,y and, if any row has them, w,h and score.
+// Writes frame,t,camera,x,y and, if any row has them, w,h and score, then,
+// if any row has a class (Observation2d::HasClass: detections of `detect`),
+// class,class_score,tracklet (a row without a class among them is written
+// unknown with score 0). ReadObservations reads the class columns when
+// present (class one of the four words, class_score in [0, 1], tracklet >= -1).
 void WriteObservations(const std::string& path, const std::vector<Observation2d>& rows);
 
 void WriteTracks(const std::string& path, const std::vector<TrackRow>& rows);

@@ -21,12 +21,13 @@ skywatch_benchmark(pipeline_benchmark
   SOURCES pipeline_benchmark.cc
   DEPS skywatch::pipeline)
 
-# The surveillance pipeline: the real detection, localisation and tracking
+# The surveillance pipeline: the real detection (+ classification: the
+# per-camera detect stage, camera_detect_stage.h), localisation and tracking
 # stages composed on the machinery above (surveillance_pipeline.h).
 skywatch_library(surveillance
-  SOURCES surveillance_pipeline.cc simulated_cameras.cc
-  DEPS skywatch::pipeline skywatch::detection skywatch::localization skywatch::tracking
-       skywatch::sim)
+  SOURCES camera_detect_stage.cc surveillance_pipeline.cc simulated_cameras.cc
+  DEPS skywatch::pipeline skywatch::detection skywatch::classification skywatch::localization
+       skywatch::tracking skywatch::sim)
 skywatch_test(surveillance_pipeline_test
   SOURCES surveillance_pipeline_test.cc
   DEPS skywatch::surveillance)

@@ -63,7 +63,9 @@ CameraDetections ToObservations(FrameIndex frame, TimeNs time, const CameraId& c
 SurveillancePipeline::SurveillancePipeline(const Rig& rig,
                                            std::vector<std::unique_ptr<FrameSource>> sources,
                                            SurveillanceOptions options, Sink sink)
-    : rig_(rig), fusion_(rig, FusionOptions{options.localizer, options.tracker}) {
+    : rig_(rig),
+      fusion_(rig, FusionOptions{options.localizer, options.tracker}),
+      before_detect_(options.before_detect) {
   if (sources.size() != rig_.cameras.size())
     throw std::invalid_argument("SurveillancePipeline: " + std::to_string(sources.size()) +
                                 " sources for " + std::to_string(rig_.cameras.size()) + " cameras");
@@ -77,16 +79,20 @@ SurveillancePipeline::SurveillancePipeline(const Rig& rig,
                                     camera_ids_[c]);
       continue;
     }
-    auto detector = std::make_shared<Detector>(options.detector);
-    if (c < static_cast<int>(options.masks.size()) && !options.masks[c].empty())
-      detector->SetMask(options.masks[c]);
-    detect_.push_back([detector](const Frame& f) { return detector->Process(f.image); });
+    CameraDetectStageOptions stage;
+    stage.detector = options.detector;
+    if (c < static_cast<int>(options.masks.size())) stage.mask = options.masks[c];
+    stage.classifier = options.classifier;
+    stage.classifier_options = options.classifier_options;
+    stages_.push_back(std::make_unique<CameraDetectStage>(camera_ids_[c], stage));
   }
 
   PipelineStages<CameraDetections, SurveillanceResult> stages;
   stages.detect = [this](const Frame& f) {
     try {
+      if (before_detect_) before_detect_(f.camera, f);
       // frame/t are the set's, filled in by Fuse().
+      if (!stages_.empty()) return stages_[f.camera]->Process(f.image, 0, 0.0);
       return ToObservations(0, 0, camera_ids_[f.camera], detect_[f.camera](f));
     } catch (const std::exception& e) {
       NoteError("detect[" + camera_ids_[f.camera] + "]", e);

@@ -2,13 +2,14 @@
 // The surveillance pipeline: the real stages plugged into Pipeline<D, R>
 // (docs/pipeline.md, "The surveillance pipeline"):
 //
-//   frames --sync--> detect[c] (one Detector per camera, its own thread)
+//   frames --sync--> detect[c] (CameraDetectStage: Detector + classifier per
+//                    camera, its own thread)
 //          --> fuse: MakeFrameCandidates -> FrameFusion (Localizer -> Tracker)
 //          --> sink: the caller's function gets a SurveillanceResult
 //              (per-camera detections, 3D points, the TrackUpdate event)
 //
-// Used by `skywatch track --video`, `skywatch bench` and the demo site of
-// `skywatch serve`. Detection can be replaced per camera (the demo's
+// Used by `skywatch track --video`, `skywatch bench`, the demo site and the
+// site engine of `skywatch serve`. Detection can be replaced per camera (the demo's
 // observation mode plugs the simulator's candidates in here), everything
 // after it is always the production code.
 #include <functional>
@@ -23,6 +24,7 @@
 #include "engine/events/events.h"
 #include "engine/localization/localized_point.h"
 #include "engine/localization/localizer.h"
+#include "engine/pipeline/camera_detect_stage.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/tracking/frame_fusion.h"
 #include "engine/tracking/tracker.h"
@@ -38,13 +40,24 @@ using DetectFunction = std::function<std::vector<Candidate>(const Frame&)>;
 // Makes camera c's detection stage; called once per camera at construction.
 using DetectorFactory = std::function<DetectFunction(int camera)>;
 
+// Called on camera c's worker with each frame before its detect stage (a
+// frame-size check, a display image); may throw to reject the frame.
+using FrameHook = std::function<void(int camera, const Frame&)>;
+
 struct SurveillanceOptions {
   PipelineOptions pipeline = PipelineOptions::Offline();
   DetectorOptions detector;
   std::vector<cv::Mat> masks;  // per camera in rig order (empty Mat or none: no mask)
+  // The per-camera classifier's model (CameraDetectStage); null: the rows
+  // carry no class.
+  std::shared_ptr<const ClassifierModel> classifier;
+  ClassifierOptions classifier_options;
+  FrameHook before_detect;  // optional
   LocalizerOptions localizer;
   TrackerOptions tracker;
-  // Empty: a Detector(detector) per camera with masks[c].
+  // Empty: the per-camera detect stage (engine/pipeline/camera_detect_stage.h:
+  // Detector(detector) with masks[c], then the classifier when set). Set:
+  // these candidates instead (the demo's simulated cameras), no class.
   DetectorFactory detectors;
 };
 
@@ -101,8 +114,10 @@ class SurveillancePipeline {
 
   Rig rig_;
   std::vector<CameraId> camera_ids_;
-  FrameFusion fusion_;  // fusion thread only
-  std::vector<DetectFunction> detect_;
+  FrameFusion fusion_;                                      // fusion thread only
+  std::vector<DetectFunction> detect_;                      // options.detectors
+  std::vector<std::unique_ptr<CameraDetectStage>> stages_;  // or the detect stage
+  FrameHook before_detect_;
   TimingRecorder localize_timing_, track_timing_;
   mutable std::mutex error_mutex_;
   std::string first_error_;

@@ -148,6 +148,7 @@ DetectorOptions SiteDetectorOptions(const SiteConfig& site) {
 
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
   if (site.source == SiteSource::kDemo) return;
+  LoadClassifierModel();  // a missing or corrupt model: exit 2 naming it, before serving
   if (site.source != SiteSource::kVideo) return;
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   auto sources = Sources(site, site.rig);
@@ -175,7 +176,12 @@ class SiteEngine : public RunningEngine {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
     options.pipeline = SitePipelineOptions(site);
-    options.detectors = [this](int c) { return CameraStage(c); };
+    // The per-camera detect stage (detector + classifier, the same as
+    // `skywatch detect` and `track --video`); a missing or corrupt model is
+    // an InputError naming it, before any camera starts.
+    options.detector = detector_options_;
+    options.classifier = LoadClassifierModel();
+    options.before_detect = [this](int c, const Frame& f) { BeforeDetect(c, f); };
     std::vector<AravisSource*> cameras;
     try {
       pipeline_ =
@@ -199,22 +205,18 @@ class SiteEngine : public RunningEngine {
   }
 
  private:
-  // Camera c's detection stage: the production detector, and a display
-  // image now and then (on this camera's own thread).
-  DetectFunction CameraStage(int c) {
-    auto detector = std::make_shared<Detector>(detector_options_);
+  // Before camera c's detect stage (on this camera's own thread): the frame
+  // size check, and a display image now and then.
+  void BeforeDetect(int c, const Frame& f) {
     const RigCamera& cam = rig_.cameras[static_cast<std::size_t>(c)];
-    return [this, detector, &cam, c](const Frame& f) {
-      if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
-        throw InputError("camera '" + cam.id + "': frames are " + std::to_string(f.image.cols) +
-                         "x" + std::to_string(f.image.rows) + ", the rig says " +
-                         std::to_string(cam.camera.width()) + "x" +
-                         std::to_string(cam.camera.height()));
-      if (images_.Due(c))
-        bus_.Publish(display::EncodeCameraImage(cam.id, f.image, NsToSeconds(f.time), f.frame_id,
-                                                image_options_));
-      return detector->Process(f.image);
-    };
+    if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
+      throw InputError("camera '" + cam.id + "': frames are " + std::to_string(f.image.cols) + "x" +
+                       std::to_string(f.image.rows) + ", the rig says " +
+                       std::to_string(cam.camera.width()) + "x" +
+                       std::to_string(cam.camera.height()));
+    if (images_.Due(c))
+      bus_.Publish(display::EncodeCameraImage(cam.id, f.image, NsToSeconds(f.time), f.frame_id,
+                                              image_options_));
   }
 
   events::EventBus& bus_;

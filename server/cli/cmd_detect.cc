@@ -6,17 +6,20 @@
 #include "engine/core/error.h"
 #include "engine/detection/video_detection.h"
 #include "engine/io/csv_io.h"
+#include "engine/pipeline/camera_detect_stage.h"
 #include "server/cli/commands.h"
 
 namespace skywatch::cli {
 
 void AddDetectCommand(CLI::App& app, Action* run) {
   auto* cmd = app.add_subcommand(
-      "detect", "Detection only: background model, morphology, region merging, candidates");
+      "detect",
+      "Detection: background model, morphology, region merging, candidates, and the "
+      "per-camera class of each candidate's tracklet (drone, bird, aircraft, unknown)");
   struct Opts {
     std::vector<std::string> videos, masks;
-    std::string out;
-    bool adaptive_radius = false;
+    std::string out, classifier_model;
+    bool adaptive_radius = false, no_classify = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--video", o->videos, "ID=FILE, one per camera")->required();
@@ -25,6 +28,11 @@ void AddDetectCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--adaptive-radius", o->adaptive_radius,
                 "Per-pixel background radius, for small faint targets on a calm sky (more false "
                 "candidates on cluttered skies; docs/detection.md)");
+  cmd->add_option("--classifier-model", o->classifier_model,
+                  "Per-camera classifier model (default: the committed model, "
+                  "docs/classification.md)");
+  cmd->add_flag("--no-classify", o->no_classify,
+                "Detector only: no class,class_score,tracklet columns");
   cmd->callback([run, o] {
     *run = [o] {
       const auto videos = ParseIdPairs(o->videos, "--video");
@@ -40,17 +48,28 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       // opens a file, -8 is AV_LOG_QUIET (a value the user set is kept).
       cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
       setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-      DetectorOptions detector_options;
-      detector_options.vibe.adaptive_radius = o->adaptive_radius;
+      if (o->no_classify && !o->classifier_model.empty())
+        throw InputError("--classifier-model and --no-classify exclude each other");
+      CameraDetectStageOptions stage;
+      stage.detector.vibe.adaptive_radius = o->adaptive_radius;
+      // The model first: a bad one fails before any video is decoded.
+      if (!o->no_classify) stage.classifier = LoadClassifierModel(o->classifier_model);
       std::vector<Observation2d> rows;
       for (const auto& [id, file] : videos) {
         const auto mask_it = masks.find(id);
-        const cv::Mat mask = mask_it == masks.end() ? cv::Mat() : ReadMask(mask_it->second);
+        stage.mask = mask_it == masks.end() ? cv::Mat() : ReadMask(mask_it->second);
         VideoDetectionStats stats;
-        auto camera_rows = DetectVideo(file, id, mask, detector_options, &stats);
+        auto camera_rows = DetectVideo(file, id, stage, &stats);
         std::cout << id << ": " << stats.frames_decoded << " frames, " << stats.frames_skipped
                   << " skipped (decode errors), " << camera_rows.size() << " candidates, "
-                  << stats.detector.reinitializations << " model re-initialisations\n";
+                  << stats.detector.reinitializations << " model re-initialisations";
+        if (stage.classifier) {
+          long drone = 0;
+          for (const Observation2d& r : camera_rows)
+            drone += r.target_class == TargetClass::kDrone ? 1 : 0;
+          std::cout << ", " << drone << " called drone";
+        }
+        std::cout << "\n";
         rows.insert(rows.end(), camera_rows.begin(), camera_rows.end());
       }
       std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {

@@ -14,6 +14,7 @@
 #include "engine/io/rig_io.h"
 #include "engine/localization/frame_candidates.h"
 #include "engine/localization/localizer.h"
+#include "engine/pipeline/camera_detect_stage.h"
 #include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/tracking/frame_fusion.h"
@@ -32,6 +33,8 @@ struct TrackOptions {
   double max_range_m = std::numeric_limits<double>::infinity();
   double miss_probability = 0.1;
   bool adaptive_radius = false;  // detector: per-pixel ViBe radius (docs/detection.md)
+  std::string classifier_model;  // video mode: "" = the committed model
+  bool no_classify = false;
 };
 
 LocalizerOptions MakeLocalizerOptions(const TrackOptions& o) {
@@ -123,6 +126,8 @@ int RunObservations(const TrackOptions& o) {
 // The full pipeline on recorded videos (one per rig camera): every frame is
 // processed (offline policies), frame sets by index in the file.
 int RunVideos(const TrackOptions& o) {
+  if (o.no_classify && !o.classifier_model.empty())
+    throw InputError("--classifier-model and --no-classify exclude each other");
   const Rig rig = ReadCalibratedRig(o.rig);
   const auto videos = ParseIdPairs(o.videos, "--video");
   for (const auto& [id, file] : videos) {
@@ -146,20 +151,18 @@ int RunVideos(const TrackOptions& o) {
   }
   SurveillanceOptions options;
   options.localizer = MakeLocalizerOptions(o);
+  // The per-camera detect stage (detector, then classifier: the class
+  // columns of --detections-out).
+  options.detector.vibe.adaptive_radius = o.adaptive_radius;
+  if (!o.no_classify) options.classifier = LoadClassifierModel(o.classifier_model);
   // Frames of the wrong size would give pixels of another camera model.
-  DetectorOptions detector_options;
-  detector_options.vibe.adaptive_radius = o.adaptive_radius;
-  options.detectors = [&rig, detector_options](int c) -> DetectFunction {
-    auto detector = std::make_shared<Detector>(detector_options);
-    const RigCamera& cam = rig.cameras[c];
-    return [detector, &cam](const Frame& f) {
-      if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
-        throw InputError("camera '" + cam.id + "': video frames are " +
-                         std::to_string(f.image.cols) + "x" + std::to_string(f.image.rows) +
-                         ", the rig says " + std::to_string(cam.camera.width()) + "x" +
-                         std::to_string(cam.camera.height()));
-      return detector->Process(f.image);
-    };
+  options.before_detect = [&rig](int c, const Frame& f) {
+    const RigCamera& cam = rig.cameras[static_cast<std::size_t>(c)];
+    if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
+      throw InputError("camera '" + cam.id + "': video frames are " + std::to_string(f.image.cols) +
+                       "x" + std::to_string(f.image.rows) + ", the rig says " +
+                       std::to_string(cam.camera.width()) + "x" +
+                       std::to_string(cam.camera.height()));
   };
   std::vector<TrackRow> track_rows;
   std::vector<PointRow> point_rows;
@@ -201,6 +204,11 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--adaptive-radius", o->adaptive_radius,
                 "Video mode: per-pixel background radius, for small faint targets on a calm sky "
                 "(more false candidates on cluttered skies; docs/detection.md)");
+  cmd->add_option("--classifier-model", o->classifier_model,
+                  "Video mode: per-camera classifier model (default: the committed model; "
+                  "docs/classification.md)");
+  cmd->add_flag("--no-classify", o->no_classify,
+                "Video mode: detector only (no class columns in --detections-out)");
   cmd->add_option("--pixel-sigma", o->pixel_sigma_px,
                   "Standard deviation of a candidate's position, pixels (default 0.5)");
   cmd->add_option(

@@ -6,10 +6,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <random>
+#include <set>
 
 #include "engine/io/csv_io.h"
 #include "tests/testing/run_command.h"
@@ -75,11 +77,18 @@ TEST_F(DetectCli, WritesObservationsWithBoxesAtTheTargetPositions) {
   std::ifstream in(out);
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "frame,t,camera,x,y,w,h,score");
+  // The per-camera class of each candidate's tracklet ends the row (spec,
+  // "Target classes").
+  EXPECT_EQ(header, "frame,t,camera,x,y,w,h,score,class,class_score,tracklet");
   const auto rows = ReadObservations(out);
   int a_rows = 0, b_rows = 0;
   FrameIndex last_frame = 0;
+  std::map<CameraId, std::set<int>> tracklets;
   for (const auto& o : rows) {
+    ASSERT_TRUE(o.HasClass()) << o.frame;
+    EXPECT_GE(o.class_score, 0.0);
+    EXPECT_LE(o.class_score, 1.0);
+    tracklets[o.camera].insert(o.tracklet);
     EXPECT_GE(o.frame, last_frame);  // sorted by frame
     last_frame = o.frame;
     (o.camera == "camA" ? a_rows : b_rows)++;
@@ -103,6 +112,12 @@ TEST_F(DetectCli, WritesObservationsWithBoxesAtTheTargetPositions) {
   EXPECT_LE(a_rows, 40);
   EXPECT_GE(b_rows, 30 - 6);
   EXPECT_LE(b_rows, 30);
+  // One disc a video: one tracklet a camera over all its frames.
+  ASSERT_EQ(tracklets.size(), 2u);
+  for (const auto& [camera, ids] : tracklets) {
+    EXPECT_EQ(ids.size(), 1u) << camera;
+    EXPECT_GE(*ids.begin(), 0) << camera;
+  }
 }
 
 TEST_F(DetectCli, DamagedFramesMidStreamAreSkippedNotFatal) {

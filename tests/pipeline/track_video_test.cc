@@ -19,11 +19,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 
+#include "engine/core/csv_reader.h"
 #include "engine/io/csv_io.h"
 #include "tests/pipeline/track_video_score.h"
 #include "tests/testing/run_command.h"
@@ -130,6 +133,73 @@ TEST(TrackVideo, CrossingPresetBothUavsTrackedThroughTheCrossing) {
   std::set<std::string> cameras;
   for (const auto& o : ReadObservations(Dir("crossing") + "/det.csv")) cameras.insert(o.camera);
   EXPECT_EQ(cameras.size(), 3u);
+}
+
+// The per-camera detect stage classifies every candidate (the committed
+// model): det.csv ends with class,class_score,tracklet, and the tracklet
+// ids follow the UAVs (gt_2d.csv: a row within 6 px of exactly one UAV's
+// true position is on it). Measured: uav1 keeps one tracklet a camera over
+// all 80 frames; uav2's candidate merges with uav1's at the crossing
+// (frames 44-46, uav1's tracklet) and comes out of it with a new id
+// (frames 49-79), so a UAV has its tracklet before and after a crossing.
+TEST(TrackVideo, CrossingPresetDetectionsCarryTheClassOfTheirTracklet) {
+  const std::string d = Dir("crossing");
+  std::ifstream det_file(d + "/det.csv");
+  std::string header;
+  std::getline(det_file, header);
+  EXPECT_EQ(header, "frame,t,camera,x,y,w,h,score,class,class_score,tracklet");
+  const auto det = ReadObservations(d + "/det.csv");
+  ASSERT_FALSE(det.empty());
+  for (const auto& o : det) {
+    ASSERT_TRUE(o.HasClass());
+    EXPECT_GE(o.class_score, 0.0);
+    EXPECT_LE(o.class_score, 1.0);
+    EXPECT_GE(o.tracklet, 0);
+  }
+  // The UAVs each row is on.
+  std::vector<std::set<std::string>> on(det.size());
+  std::map<std::pair<FrameIndex, std::string>, std::vector<std::size_t>> by_view;
+  for (std::size_t i = 0; i < det.size(); ++i) by_view[{det[i].frame, det[i].camera}].push_back(i);
+  std::ifstream gt_file(d + "/sim/gt_2d.csv");
+  CsvReader gt(gt_file, d + "/sim/gt_2d.csv");
+  gt.ReadHeader({"frame", "uav_id", "camera", "x", "y", "visible"});
+  while (gt.Next()) {
+    if (gt.Integer("visible") == 0) continue;
+    const auto it = by_view.find({gt.Integer("frame"), gt.Text("camera")});
+    if (it == by_view.end()) continue;
+    for (const std::size_t i : it->second) {
+      if (std::hypot(det[i].x - gt.Finite("x"), det[i].y - gt.Finite("y")) <= 6.0)
+        on[i].insert(gt.Text("uav_id"));
+    }
+  }
+  // (uav, camera) -> tracklet -> rows; (camera, tracklet) -> UAVs.
+  std::map<std::pair<std::string, std::string>, std::map<int, int>> tracklets;
+  std::map<std::pair<std::string, int>, std::set<std::string>> owners;
+  for (std::size_t i = 0; i < det.size(); ++i) {
+    if (on[i].size() != 1) continue;
+    ++tracklets[{*on[i].begin(), det[i].camera}][det[i].tracklet];
+    owners[{det[i].camera, det[i].tracklet}].insert(*on[i].begin());
+  }
+  EXPECT_EQ(tracklets.size(), 6u);  // two UAVs, three cameras
+  for (const auto& [key, ids] : tracklets) {
+    std::vector<int> counts;
+    int total = 0;
+    for (const auto& [id, n] : ids) {
+      counts.push_back(n);
+      total += n;
+    }
+    std::sort(counts.rbegin(), counts.rend());
+    const int two = counts[0] + (counts.size() > 1 ? counts[1] : 0);
+    std::cout << key.first << " in " << key.second << ": " << total << " rows, " << ids.size()
+              << " tracklets, the largest " << counts[0] << ", the two largest " << two << "\n";
+    EXPECT_GE(two, 0.95 * total) << key.first << " in " << key.second;
+    if (key.first == "uav1") {
+      EXPECT_GE(counts[0], 0.95 * total) << key.second;
+    }
+  }
+  // A tracklet never jumps from one UAV to the other.
+  for (const auto& [key, uavs] : owners)
+    EXPECT_EQ(uavs.size(), 1u) << key.first << " tracklet " << key.second;
 }
 
 TEST(TrackVideo, BadInputExitsTwoWithOneLine) {

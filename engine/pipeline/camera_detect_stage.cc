@@ -1,0 +1,67 @@
+#include "engine/pipeline/camera_detect_stage.h"
+
+#include <utility>
+
+namespace skywatch {
+
+std::shared_ptr<const ClassifierModel> LoadClassifierModel(const std::string& path) {
+  return std::make_shared<const ClassifierModel>(
+      LoadClassifier(path.empty() ? std::string(DefaultClassifierModelPath()) : path));
+}
+
+// The model's class indices are TargetClass's, clutter in unknown's place.
+static_assert(kNumModelClasses == kNumTargetClasses);
+static_assert(kModelDrone == static_cast<int>(TargetClass::kDrone) &&
+              kModelBird == static_cast<int>(TargetClass::kBird) &&
+              kModelAircraft == static_cast<int>(TargetClass::kAircraft) &&
+              kModelClutter == static_cast<int>(TargetClass::kUnknown));
+
+void SetClass(const Classification& c, Observation2d* row) {
+  row->target_class = c.target_class;
+  row->class_score = c.score;
+  row->tracklet = c.tracklet;
+  for (int k = 0; k < kNumTargetClasses; ++k)
+    row->class_probabilities[static_cast<std::size_t>(k)] = c.probabilities[k];
+}
+
+CameraDetectStage::CameraDetectStage(CameraId camera, const CameraDetectStageOptions& options)
+    : camera_(std::move(camera)), detector_(options.detector) {
+  if (!options.mask.empty()) detector_.SetMask(options.mask);
+  if (options.classifier)
+    classifier_ =
+        std::make_unique<CameraClassifier>(*options.classifier, options.classifier_options);
+}
+
+std::vector<Observation2d> CameraDetectStage::Process(const cv::Mat& frame, FrameIndex index,
+                                                      double t) {
+  const std::vector<Candidate> candidates = detector_.Process(frame);
+  std::vector<Observation2d> rows;
+  rows.reserve(candidates.size());
+  for (const Candidate& c : candidates) rows.push_back(ToObservation(c, index, t, camera_));
+  if (classifier_) {
+    // Every frame, with or without candidates: the classifier counts frames
+    // to forget tracklets.
+    const std::vector<Classification> classes = classifier_->Process(frame, candidates);
+    for (std::size_t i = 0; i < rows.size(); ++i) SetClass(classes[i], &rows[i]);
+  }
+  return rows;
+}
+
+std::vector<Observation2d> DetectVideo(const std::string& video_path, const CameraId& camera,
+                                       const CameraDetectStageOptions& options,
+                                       VideoDetectionStats* stats) {
+  CameraDetectStage stage(camera, options);
+  std::vector<Observation2d> rows;
+  VideoDetectionStats local;
+  ForEachVideoFrame(
+      video_path, options.mask,
+      [&](const cv::Mat& frame, FrameIndex index, double t) {
+        for (Observation2d& row : stage.Process(frame, index, t)) rows.push_back(std::move(row));
+      },
+      &local);
+  local.detector = stage.detector_stats();
+  if (stats) *stats = local;
+  return rows;
+}
+
+}  // namespace skywatch
