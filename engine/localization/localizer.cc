@@ -80,14 +80,14 @@ struct Localizer::Impl {
 
   explicit Impl(const Localizer& s) : self(s) {}
 
-  const Camera& CameraOf(int id) const { return self.rig_.cameras[candidates[id].camera].camera; }
+  const Camera& CameraOf(int id) const { return self.rig_->cameras[candidates[id].camera].camera; }
   const Rigid3d& PoseOf(int id) const { return self.world_from_cam_[candidates[id].camera]; }
 
   void Unproject(const FrameCandidates& input) {
     const LocalizerOptions& o = self.options_;
     by_camera.assign(input.pixels.size(), {});
     for (std::size_t c = 0; c < input.pixels.size(); ++c) {
-      const Camera& camera = self.rig_.cameras[c].camera;
+      const Camera& camera = self.rig_->cameras[c].camera;
       const Rigid3d& pose = self.world_from_cam_[c];
       const int count =
           std::min<int>(static_cast<int>(input.pixels[c].size()), o.max_candidates_per_camera);
@@ -283,7 +283,7 @@ struct Localizer::Impl {
       bool any = false;
       for (std::size_t c = 0; c < by_camera.size(); ++c) {
         const Rigid3d& pose = self.world_from_cam_[c];
-        if (!self.rig_.cameras[c].camera.Sees(pose.rotation.transpose() * (x - pose.translation)))
+        if (!self.rig_->cameras[c].camera.Sees(pose.rotation.transpose() * (x - pose.translation)))
           continue;
         seeing.push_back(static_cast<int>(c));
         any = any || detected[p][c] >= 0;
@@ -387,7 +387,7 @@ struct Localizer::Impl {
       const Rigid3d& pose = self.world_from_cam_[c];
       const Eigen::Vector3d ray =
           pose.rotation.transpose() * (h.point.position_in_world - pose.translation);
-      if (self.rig_.cameras[c].camera.Sees(ray))
+      if (self.rig_->cameras[c].camera.Sees(ray))
         likelihood *= self.miss_rate_.MissProbability(static_cast<int>(c));
     }
     const double prior_odds = h.predicted ? o.track_prior_odds : 1.0;
@@ -449,20 +449,24 @@ struct Localizer::Impl {
 };
 
 Localizer::Localizer(const Rig& rig, const LocalizerOptions& options)
-    : rig_(rig), options_(options) {
+    : Localizer(std::make_shared<const Rig>(rig), options) {}
+
+Localizer::Localizer(std::shared_ptr<const Rig> rig, const LocalizerOptions& options)
+    : rig_(std::move(rig)), options_(options) {
+  if (!rig_) throw std::invalid_argument("Localizer: no rig");
   options_.Check();
-  for (const RigCamera& cam : rig_.cameras) {
+  for (const RigCamera& cam : rig_->cameras) {
     if (!cam.world_from_cam)
       throw std::invalid_argument("Localizer: camera '" + cam.id + "' has no pose");
     world_from_cam_.push_back(*cam.world_from_cam);
   }
   pair_gate_chi2_ = ChiSquareQuantile(options_.pair_gate_probability, 1);
-  point_gate_chi2_.assign(rig_.cameras.size() + 1, 0.0);
-  for (std::size_t n = 2; n <= rig_.cameras.size(); ++n)
+  point_gate_chi2_.assign(rig_->cameras.size() + 1, 0.0);
+  for (std::size_t n = 2; n <= rig_->cameras.size(); ++n)
     point_gate_chi2_[n] = ChiSquareQuantile(options_.point_gate_probability, 2 * n - 3);
   prediction_bearing_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 2);
   prediction_point_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 3);
-  miss_rate_ = MissRateEstimator(static_cast<int>(rig_.cameras.size()), options_.miss_probability,
+  miss_rate_ = MissRateEstimator(static_cast<int>(rig_->cameras.size()), options_.miss_probability,
                                  options_.miss_rate);
 }
 
@@ -472,9 +476,9 @@ std::vector<LocalizedPoint> Localizer::Localize(const FrameCandidates& input) co
 
 std::vector<LocalizedPoint> Localizer::Localize(
     const FrameCandidates& input, const std::vector<PredictedTarget>& predictions) const {
-  if (input.pixels.size() != rig_.cameras.size())
+  if (input.pixels.size() != rig_->cameras.size())
     throw std::invalid_argument("Localizer::Localize: " + std::to_string(input.pixels.size()) +
-                                " candidate lists for " + std::to_string(rig_.cameras.size()) +
+                                " candidate lists for " + std::to_string(rig_->cameras.size()) +
                                 " cameras");
   Impl impl(*this);
   if (!predictions.empty()) impl.predictions = &predictions;

@@ -14,6 +14,7 @@
 //     std::vector<LocalizedPoint> points = localizer.Localize(frame, t, candidates);
 #include <Eigen/Core>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "engine/camera/rig.h"
@@ -96,6 +97,9 @@ struct FrameCandidates {
 class Localizer {
  public:
   // Throws std::invalid_argument if a camera has no pose or options are bad.
+  // The rig is shared, never changed (FrameFusion and SurveillancePipeline
+  // hand the same one down); the `const Rig&` form keeps a copy.
+  Localizer(std::shared_ptr<const Rig> rig, const LocalizerOptions& options = LocalizerOptions());
   Localizer(const Rig& rig, const LocalizerOptions& options = LocalizerOptions());
 
   // pixels.size() must equal the number of cameras (std::invalid_argument).
@@ -117,7 +121,7 @@ class Localizer {
 
  private:
   struct Impl;
-  Rig rig_;
+  std::shared_ptr<const Rig> rig_;  // never null
   LocalizerOptions options_;
   std::vector<Rigid3d> world_from_cam_;
   double pair_gate_chi2_ = 0.0;

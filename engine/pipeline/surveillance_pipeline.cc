@@ -63,15 +63,22 @@ CameraDetections ToObservations(FrameIndex frame, TimeNs time, const CameraId& c
 SurveillancePipeline::SurveillancePipeline(const Rig& rig,
                                            std::vector<std::unique_ptr<FrameSource>> sources,
                                            SurveillanceOptions options, Sink sink)
-    : rig_(rig),
-      fusion_(rig, FusionOptions{options.localizer, options.tracker}),
+    : SurveillancePipeline(std::make_shared<const Rig>(rig), std::move(sources), std::move(options),
+                           std::move(sink)) {}
+
+SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
+                                           std::vector<std::unique_ptr<FrameSource>> sources,
+                                           SurveillanceOptions options, Sink sink)
+    : rig_(std::move(rig)),
+      fusion_(rig_, FusionOptions{options.localizer, options.tracker}),  // null: it throws
       before_detect_(options.before_detect) {
-  if (sources.size() != rig_.cameras.size())
+  if (sources.size() != rig_->cameras.size())
     throw std::invalid_argument("SurveillancePipeline: " + std::to_string(sources.size()) +
-                                " sources for " + std::to_string(rig_.cameras.size()) + " cameras");
+                                " sources for " + std::to_string(rig_->cameras.size()) +
+                                " cameras");
   if (!sink) throw std::invalid_argument("SurveillancePipeline: no sink");
-  for (const RigCamera& cam : rig_.cameras) camera_ids_.push_back(cam.id);
-  for (int c = 0; c < static_cast<int>(rig_.cameras.size()); ++c) {
+  for (const RigCamera& cam : rig_->cameras) camera_ids_.push_back(cam.id);
+  for (int c = 0; c < static_cast<int>(rig_->cameras.size()); ++c) {
     if (options.detectors) {
       detect_.push_back(options.detectors(c));
       if (!detect_.back())
@@ -139,7 +146,7 @@ SurveillanceResult SurveillancePipeline::Fuse(const DetectedSet<CameraDetections
   // Track-aided association (the confirmed tracks predicted to this set),
   // then points and single-view bearings to the tracker.
   const FrameCandidates candidates =
-      MakeFrameCandidates(result.frame, result.time, rig_, result.detections, "detections");
+      MakeFrameCandidates(result.frame, result.time, *rig_, result.detections, "detections");
   result.points = fusion_.Localize(candidates);
   const TimeNs t1 = SteadyNowNs();
   result.tracks = fusion_.Track(candidates, result.points);

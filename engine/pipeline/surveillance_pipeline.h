@@ -85,7 +85,12 @@ class SurveillancePipeline {
   using Sink = std::function<void(SurveillanceResult&)>;  // on the sink thread, set order
 
   // `sources[c]` delivers rig camera c. Throws std::invalid_argument when the
-  // rig lacks a pose, the counts differ or an option is bad.
+  // rig lacks a pose (or is null), the counts differ or an option is bad.
+  // The rig is shared with the fusion stage and its localiser, never
+  // changed; the `const Rig&` form makes the shared copy.
+  SurveillancePipeline(std::shared_ptr<const Rig> rig,
+                       std::vector<std::unique_ptr<FrameSource>> sources,
+                       SurveillanceOptions options, Sink sink);
   SurveillancePipeline(const Rig& rig, std::vector<std::unique_ptr<FrameSource>> sources,
                        SurveillanceOptions options, Sink sink);
   ~SurveillancePipeline();
@@ -105,14 +110,15 @@ class SurveillancePipeline {
   // machinery only counts them, offline callers turn this into an error.
   std::string FirstStageError() const;
 
-  const Rig& rig() const { return rig_; }
+  const Rig& rig() const { return *rig_; }
   const std::vector<CameraId>& camera_ids() const { return camera_ids_; }
 
  private:
   SurveillanceResult Fuse(const DetectedSet<CameraDetections>& set);
   void NoteError(const std::string& stage, const std::exception& e);
 
-  Rig rig_;
+  // One immutable rig, shared with the fusion stage and its localiser.
+  std::shared_ptr<const Rig> rig_;
   std::vector<CameraId> camera_ids_;
   FrameFusion fusion_;                                      // fusion thread only
   std::vector<DetectFunction> detect_;                      // options.detectors

@@ -9,8 +9,11 @@
 namespace skywatch {
 
 FrameFusion::FrameFusion(const Rig& rig, const FusionOptions& options)
-    : rig_(rig),
-      localizer_(rig, options.localizer),
+    : FrameFusion(std::make_shared<const Rig>(rig), options) {}
+
+FrameFusion::FrameFusion(std::shared_ptr<const Rig> rig, const FusionOptions& options)
+    : rig_(std::move(rig)),
+      localizer_(rig_, options.localizer),  // null: the localiser throws
       tracker_(options.tracker),
       track_aided_(options.track_aided) {}
 
@@ -22,7 +25,7 @@ std::vector<LocalizedPoint> FrameFusion::Localize(const FrameCandidates& candida
 std::vector<BearingObservation> FrameFusion::UnusedBearings(
     const FrameCandidates& candidates, const std::vector<LocalizedPoint>& points) const {
   std::vector<BearingObservation> out;
-  const int num_cameras = static_cast<int>(rig_.cameras.size());
+  const int num_cameras = static_cast<int>(rig_->cameras.size());
   if (static_cast<int>(candidates.pixels.size()) != num_cameras)
     throw std::invalid_argument("FrameFusion: " + std::to_string(candidates.pixels.size()) +
                                 " candidate lists for " + std::to_string(num_cameras) + " cameras");
@@ -36,7 +39,7 @@ std::vector<BearingObservation> FrameFusion::UnusedBearings(
   const double sigma_px = localizer_.options().pixel_sigma_px;
   const int max_per_camera = localizer_.options().max_candidates_per_camera;
   for (int c = 0; c < num_cameras; ++c) {
-    const RigCamera& cam = rig_.cameras[c];
+    const RigCamera& cam = rig_->cameras[c];
     if (!cam.world_from_cam) continue;
     const int count = std::min<int>(static_cast<int>(candidates.pixels[c].size()), max_per_camera);
     for (int k = 0; k < count; ++k) {

@@ -14,6 +14,7 @@
 //
 // Like Localizer and Tracker, one FrameFusion serves one stream on one
 // thread.
+#include <memory>
 #include <vector>
 
 #include "engine/camera/rig.h"
@@ -39,7 +40,10 @@ struct FusedFrame {
 
 class FrameFusion {
  public:
-  // Throws std::invalid_argument like Localizer and Tracker.
+  // Throws std::invalid_argument like Localizer and Tracker. The rig is
+  // shared with the localiser (one immutable copy); the `const Rig&` form
+  // makes it.
+  FrameFusion(std::shared_ptr<const Rig> rig, const FusionOptions& options);
   FrameFusion(const Rig& rig, const FusionOptions& options);
 
   // Localize() then Track() (kept apart for callers that time the stages).
@@ -64,7 +68,7 @@ class FrameFusion {
   Tracker& tracker() { return tracker_; }  // e.g. SetTrackClass
 
  private:
-  Rig rig_;
+  std::shared_ptr<const Rig> rig_;  // never null; the localiser's
   Localizer localizer_;
   Tracker tracker_;
   bool track_aided_ = true;

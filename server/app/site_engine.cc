@@ -169,9 +169,9 @@ class SiteEngine : public RunningEngine {
  public:
   SiteEngine(events::EventBus& bus, const SiteConfig& site)
       : bus_(bus),
-        rig_(site.rig),
-        images_(static_cast<int>(rig_.cameras.size()), site.images_rate_hz),
-        publisher_(bus, rig_),
+        rig_(std::make_shared<const Rig>(site.rig)),
+        images_(static_cast<int>(rig_->cameras.size()), site.images_rate_hz),
+        publisher_(bus, *rig_),
         detector_options_(SiteDetectorOptions(site)) {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
@@ -185,7 +185,7 @@ class SiteEngine : public RunningEngine {
     std::vector<AravisSource*> cameras;
     try {
       pipeline_ =
-          std::make_unique<SurveillancePipeline>(rig_, Sources(site, rig_, &cameras), options,
+          std::make_unique<SurveillancePipeline>(rig_, Sources(site, *rig_, &cameras), options,
                                                  [this](SurveillanceResult& r) { publisher_(r); });
     } catch (const std::invalid_argument& e) {
       throw InputError(std::string("serve: ") + e.what());
@@ -208,7 +208,7 @@ class SiteEngine : public RunningEngine {
   // Before camera c's detect stage (on this camera's own thread): the frame
   // size check, and a display image now and then.
   void BeforeDetect(int c, const Frame& f) {
-    const RigCamera& cam = rig_.cameras[static_cast<std::size_t>(c)];
+    const RigCamera& cam = rig_->cameras[static_cast<std::size_t>(c)];
     if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
       throw InputError("camera '" + cam.id + "': frames are " + std::to_string(f.image.cols) + "x" +
                        std::to_string(f.image.rows) + ", the rig says " +
@@ -220,7 +220,7 @@ class SiteEngine : public RunningEngine {
   }
 
   events::EventBus& bus_;
-  Rig rig_;
+  std::shared_ptr<const Rig> rig_;  // the pipeline's too: one immutable copy
   display::CameraImageOptions image_options_;
   display::RateLimiter images_;
   display::ResultPublisher publisher_;
