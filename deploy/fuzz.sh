@@ -25,7 +25,7 @@ for t in $TARGETS; do
   fi
 done
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
     -DSKYWATCH_FUZZ=ON -DSKYWATCH_BUILD_TESTS=OFF -DSKYWATCH_BUILD_BENCHMARKS=OFF >/dev/null
 fi
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target $(for t in $TARGETS; do echo "fuzz_$t"; done)

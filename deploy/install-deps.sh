@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config clang-format clang libfuzzer-14-dev
+  build-essential cmake ninja-build pkg-config clang-format clang libfuzzer-14-dev
   libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev libboost-dev
   nlohmann-json3-dev libsqlite3-dev libaravis-dev libusb-1.0-0-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev

@@ -4,6 +4,9 @@
 # The web console's tests (Vitest, type check, Vite build, the Chromium e2e
 # test against a real `skywatch serve`) are ctest tests too (tests/e2e/):
 # SKYWATCH_WEB_TESTS=ON makes a missing Node/npm/Chromium a failure, not a skip.
+# Then each libFuzzer target for a short run (docs/reliability.md);
+# SKYWATCH_FUZZ_SECONDS=0 skips it (a quick local run). The sanitizer jobs
+# (deploy/sanitize.sh asan|tsan) are not in CI yet: see docs/reliability.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
@@ -13,4 +16,10 @@ BUILD_DIR=${BUILD_DIR:-build/ci}
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYWATCH_WERROR=ON \
   -DSKYWATCH_WEB_TESTS=ON >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)"
+echo "test.sh: built at ${SECONDS} s"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)"
+echo "test.sh: tests passed at ${SECONDS} s"
+if [ "${SKYWATCH_FUZZ_SECONDS:-15}" != 0 ]; then
+  ./deploy/fuzz.sh all "${SKYWATCH_FUZZ_SECONDS:-15}"
+  echo "test.sh: fuzz targets passed at ${SECONDS} s"
+fi
