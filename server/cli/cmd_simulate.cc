@@ -19,9 +19,11 @@ void AddSimulateCommand(CLI::App& app, Action* run) {
   };
   auto o = std::make_shared<Opts>();
   auto* scenario = cmd->add_option("--scenario", o->scenario, "Scenario JSON file");
-  auto* preset =
-      cmd->add_option("--preset", o->preset,
-                      "Built-in scenario: demo, crossing, swarm, calibration-flight, weather");
+  std::string preset_names;
+  for (const auto& name : sim::PresetNames()) {
+    preset_names += (preset_names.empty() ? "" : ", ") + name;
+  }
+  auto* preset = cmd->add_option("--preset", o->preset, "Built-in scenario: " + preset_names);
   scenario->excludes(preset);
   cmd->add_option("--seed", o->seed, "Random seed (same seed, same bytes)")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder");
