@@ -24,24 +24,13 @@
 #       unlinked (--min-common-spots 100000: no camera but the reference calibrated).
 # --check verifies every line of REF; an output that REF does not know is listed as unchecked.
 set -euo pipefail
-if [[ $# -ne 3 || ( "$2" != --write && "$2" != --check ) ]]; then
-  echo "usage: $0 SKYWATCH --write|--check REF" >&2
-  exit 2
-fi
-bin=$(realpath "$1")
-mode=$2
-ref=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-out="$work/hashes"
-: >"$out"
+source "$(dirname "$0")/../testing/output_hashes.sh"
+hashes_begin "$@"
 
 hash_files() {  # preset, run kind, folder, files...
   local p=$1 kind=$2 dir=$3 f
   shift 3
-  for f in "$@"; do
-    echo "$p $kind $f $(sha256sum "$dir/$f" | cut -d' ' -f1)" >>"$out"
-  done
+  for f in "$@"; do hash_file "$p" "$kind" "$dir" "$f"; done
 }
 
 "$bin" simulate --list-presets >"$work/list.txt"
@@ -79,22 +68,4 @@ calibrate refine --refine-intrinsics
 calibrate seed3 --seed 3 --inlier-threshold-px 2
 calibrate unlinked --min-common-spots 100000
 
-if [[ "$mode" == --write ]]; then
-  cp "$out" "$ref"
-  echo "wrote $(wc -l <"$ref") hashes to $ref"
-  exit 0
-fi
-# Every line of REF must hold now; a line REF does not know (a new preset) is
-# listed as unchecked. A differing input means the simulator changed, not the
-# code under test: record REF again on the code before the change.
-awk 'NR == FNR { now[$1 " " $2 " " $3] = $4; next }
-     { key = $1 " " $2 " " $3; seen[key] = 1
-       got = key in now ? now[key] : "missing"
-       if (got != $4) {
-         print "DIFFERS: " key " (reference " $4 ", now " got ")"
-         bad = 1; if ($2 == "input") input = 1
-       } }
-     END { for (key in now) if (!(key in seen)) print "unchecked (not in the reference): " key
-           if (input) print "an input differs: the simulator changed (tests/sim/preset_outputs.sh)"
-           if (!bad) print "all " FNR " reference hashes match"
-           exit bad }' "$out" "$ref"
+hashes_finish

@@ -16,23 +16,12 @@
 # --check verifies every line of REF; a preset that REF does not know is
 # listed as unchecked.
 set -euo pipefail
-if [[ $# -ne 3 || ( "$2" != --write && "$2" != --check ) ]]; then
-  echo "usage: $0 SKYWATCH --write|--check REF" >&2
-  exit 2
-fi
-bin=$(realpath "$1")
-mode=$2
-ref=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-out="$work/hashes"
-: >"$out"
+source "$(dirname "$0")/../testing/output_hashes.sh"
+hashes_begin "$@"
 
 hash_dir() {  # preset, run kind, folder
   local f
-  for f in $(cd "$3" && ls); do
-    echo "$1 $2 $f $(sha256sum "$3/$f" | cut -d' ' -f1)" >>"$out"
-  done
+  for f in $(cd "$3" && ls); do hash_file "$1" "$2" "$3" "$f"; done
 }
 
 "$bin" simulate --list-presets >"$work/list.txt"
@@ -54,23 +43,4 @@ PY
   hash_dir "$p" render "$work/render-$p"
 done
 
-if [[ "$mode" == --write ]]; then
-  cp "$out" "$ref"
-  echo "wrote $(wc -l <"$ref") hashes to $ref"
-  exit 0
-fi
-status=0
-while read -r p kind file sum; do
-  got=$(awk -v p="$p" -v k="$kind" -v f="$file" '$1==p && $2==k && $3==f {print $4}' "$out")
-  if [[ "$got" != "$sum" ]]; then
-    echo "DIFFERS: $p $kind $file (reference $sum, now ${got:-missing})"
-    status=1
-  fi
-done <"$ref"
-while read -r p kind file sum; do
-  if ! awk -v p="$p" -v k="$kind" -v f="$file" '$1==p && $2==k && $3==f {found=1} END {exit !found}' "$ref"; then
-    echo "unchecked (not in the reference): $p $kind $file"
-  fi
-done <"$out"
-[[ $status -eq 0 ]] && echo "all $(wc -l <"$ref") reference hashes match"
-exit $status
+hashes_finish
