@@ -106,7 +106,7 @@ export class ApiClient {
 
 // The WebSocket address of the stream. Browsers cannot set an Authorization
 // header on a WebSocket: the server accepts `?access_token=` on this route
-// only (server/api.h, Api::AuthorizeStream).
+// only (server/http/api.h, Api::AuthorizeStream).
 export function streamUrl(loc: { protocol: string; host: string }, token: string): string {
   const scheme = loc.protocol === "https:" ? "wss" : "ws";
   return `${scheme}://${loc.host}${API_BASE}/stream?access_token=${encodeURIComponent(token)}`;

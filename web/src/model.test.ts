@@ -1,7 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { parseAlertList, parseEnvelope, parseTrackList } from "./model";
 
-// Messages exactly as server/hub.cc and server/event_json.cc build them.
+// Messages exactly as server/http/hub.cc and server/http/event_json.cc build them.
 const tracksMsg = JSON.stringify({
   type: "tracks",
   t: 12.5,

@@ -3,7 +3,7 @@
 // understand (an unknown or malformed envelope is reported, not fatal).
 //
 // Shapes follow ../shared/spec/interfaces.md ("HTTP API") and the server's
-// server/event_json.cc / server/hub.cc.
+// server/http/event_json.cc / server/http/hub.cc.
 import { parseZones, type Zone } from "./zones";
 import { parseRecovery, type RecoveryStatus } from "./recovery_model";
 
