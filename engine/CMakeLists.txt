@@ -14,7 +14,8 @@
 #   pipeline    - real-time stages, frame sources, events
 #   display     - camera images and candidates for the console (JPEG, throttled)
 #   guidance    - recovery (landing) guidance and MAVLink
-foreach(module core camera io geometry localization tracking alerts sim detection classification calibration pipeline display guidance)
+#   planning    - coverage and accuracy of a layout, where to add a camera
+foreach(module core camera io geometry localization tracking alerts sim detection classification calibration pipeline display guidance planning)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -8,6 +8,10 @@ skywatch_test(cli_test
   SOURCES cli/cli_test.cc cli/reader_fuzz_test.cc
   DEPS skywatch_testing skywatch::io)
 add_dependencies(cli_test skywatch)
+skywatch_test(plan_cli_test
+  SOURCES cli/plan_cli_test.cc
+  DEPS skywatch_testing skywatch::io skywatch::sim)
+add_dependencies(plan_cli_test skywatch)
 add_subdirectory(detection)
 add_subdirectory(server)
 add_subdirectory(metrics)

@@ -11,7 +11,8 @@ add_executable(skywatch
   cmd_detect.cc
   cmd_calibrate.cc
   cmd_recover.cc
-  cmd_bench.cc)
+  cmd_bench.cc
+  cmd_plan.cc)
 target_compile_options(skywatch PRIVATE ${SKYWATCH_WARNINGS})
 target_include_directories(skywatch PRIVATE ${SKYWATCH_SOURCE_ROOT})
 target_link_libraries(skywatch PRIVATE CLI11::CLI11 skywatch::app skywatch::wizard skywatch::io)

@@ -1,6 +1,8 @@
 #include "server/cli/cli_common.h"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "engine/core/error.h"
 
@@ -23,6 +25,26 @@ std::map<std::string, std::string> ParseIdPairs(const std::vector<std::string>& 
       throw InputError(flag + " " + v + ": camera id '" + v.substr(0, eq) + "' given twice");
     }
   }
+  return out;
+}
+
+std::vector<double> ParseNumberList(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(value))
+      throw InputError(flag + ": '" + item + "' is not a finite number");
+    out.push_back(value);
+  }
+  if (out.empty() || text.back() == ',') throw InputError(flag + ": expected numbers A,B,...");
   return out;
 }
 

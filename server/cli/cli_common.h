@@ -25,4 +25,8 @@ int NotImplemented(const std::string& command, const std::string& where);
 std::map<std::string, std::string> ParseIdPairs(const std::vector<std::string>& values,
                                                 const std::string& flag);
 
+// Parses "A,B,..." (finite numbers, at least one); throws InputError naming
+// the flag and the item that is not a number.
+std::vector<double> ParseNumberList(const std::string& text, const std::string& flag);
+
 }  // namespace skywatch::cli

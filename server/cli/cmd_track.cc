@@ -44,21 +44,7 @@ LocalizerOptions MakeLocalizerOptions(const TrackOptions& o) {
   options.max_range_m = o.max_range_m;
   options.miss_probability = o.miss_probability;
   if (!o.airspace.empty()) {
-    std::vector<double> v;
-    std::stringstream ss(o.airspace);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      std::size_t used = 0;
-      double value = 0;
-      try {
-        value = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != item.size() || !std::isfinite(value))
-        throw InputError("--airspace: '" + item + "' is not a finite number");
-      v.push_back(value);
-    }
+    const std::vector<double> v = ParseNumberList(o.airspace, "--airspace");
     if (v.size() != 6) throw InputError("--airspace: expected xmin,ymin,zmin,xmax,ymax,zmax");
     options.airspace_min = Eigen::Vector3d(v[0], v[1], v[2]);
     options.airspace_max = Eigen::Vector3d(v[3], v[4], v[5]);

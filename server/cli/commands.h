@@ -11,5 +11,6 @@ void AddDetectCommand(CLI::App& app, Action* run);
 void AddCalibrateCommand(CLI::App& app, Action* run);
 void AddRecoverCommand(CLI::App& app, Action* run);
 void AddBenchCommand(CLI::App& app, Action* run);
+void AddPlanCommand(CLI::App& app, Action* run);
 
 }  // namespace skywatch::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   AddCalibrateCommand(app, &run);
   AddRecoverCommand(app, &run);
   AddBenchCommand(app, &run);
+  AddPlanCommand(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
