@@ -167,6 +167,53 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
+  /plan:
+    post:
+      summary: The coverage and accuracy plan of a proposed layout (docs/planning.md), the JSON of `skywatch plan` without the maps. Nothing is stored and the active rig is not changed. Options are read strictly (unknown keys are 400); grid defaults to 50 and is at most 200, at most 8 altitudes; the one-more-camera suggestion only with "suggest" true.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [rig]
+              properties:
+                rig:
+                  $ref: "#/components/schemas/Rig"
+                options:
+                  type: object
+                  properties:
+                    pixel_sigma_px:
+                      type: number
+                    altitudes_m:
+                      type: array
+                      items:
+                        type: number
+                    extent_m:
+                      type: number
+                    grid:
+                      type: integer
+                    drone_size_m:
+                      type: number
+                    min_pixels:
+                      type: number
+                    suggest:
+                      type: boolean
+                    area:
+                      type: array
+                      items:
+                        type: number
+      responses:
+        "200":
+          description: The plan
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Plan"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
   /rig/versions:
     get:
       summary: Every stored rig version, oldest first.
@@ -1255,6 +1302,81 @@ components:
                     track_id:
                       type: integer
                       description: The confirmed track that point was assigned to (absent when none)
+    Plan:
+      type: object
+      description: plan.json (docs/planning.md); grids are n rows (south to north) of n cells (west to east), null where blind
+      required: [version, pixel_sigma_px, target, grid, cameras, summary, altitudes, suggestion]
+      properties:
+        version:
+          type: integer
+        pixel_sigma_px:
+          type: number
+        target:
+          type: object
+          required: [size_m, min_pixels]
+        grid:
+          type: object
+          required: [n, extent_m, step_m, x_min, y_min]
+          properties:
+            n:
+              type: integer
+            extent_m:
+              type: number
+            step_m:
+              type: number
+            x_min:
+              type: number
+            y_min:
+              type: number
+        cameras:
+          type: array
+          items:
+            type: object
+            required: [id, position, detection_range_m]
+            properties:
+              id:
+                type: string
+              position:
+                type: array
+                items:
+                  type: number
+        summary:
+          type: object
+          required: [bound_rms_stats, blind_fraction]
+        altitudes:
+          type: array
+          items:
+            type: object
+            required: [altitude_m, blind_fraction, covered_fraction, bound_rms_stats, bound_worst_axis_stats, views, detectable_views, bound_rms_m, bound_worst_axis_m]
+            properties:
+              altitude_m:
+                type: number
+              blind_fraction:
+                type: number
+              views:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: integer
+              bound_rms_m:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    nullable: true
+              bound_worst_axis_m:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    nullable: true
+        suggestion:
+          type: object
+          nullable: true
+          required: [position, tilt_deg, tilt_azimuth_deg, R_wc, median_bound_rms_m_before, median_bound_rms_m_after]
     Rig:
       type: object
       description: The rig file format of the spec

@@ -7,10 +7,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
 #include "engine/core/error.h"
+#include "engine/localization/frame_candidates.h"
 #include "engine/localization/localizer.h"
 #include "engine/sim/presets.h"
 #include "engine/sim/simulator.h"
@@ -157,6 +159,50 @@ TEST(Coverage, ViewsAndBlindZonesMatchTheSimulator) {
   EXPECT_GT(partial, 50) << "and be seen by some cameras only";
   std::printf("%d UAV positions, %d blind, %d seen by some cameras only\n", samples, blind_sim,
               partial);
+}
+
+// The simulator's demo preset in observation mode (its 0.3 px noise, its
+// clutter and bird, no misses: the bound assumes every camera that sees a
+// UAV reports it) through the localiser, frame by frame: the 3D errors of
+// the points at the UAVs agree with the bound at the true positions.
+TEST(Coverage, SimulatorPerFrameErrorsAgreeWithTheBound) {
+  sim::Scenario scenario = sim::PresetScenario("demo");
+  scenario.observations.miss_probability = 0;
+  std::vector<sim::FrameTruth> truth;
+  const auto rows = sim::GenerateObservations(scenario, 5, &truth);
+  const double sigma = scenario.observations.noise_sigma_px;
+  LocalizerOptions options;
+  options.pixel_sigma_px = sigma;
+  const Localizer localizer(scenario.rig, options);
+  const auto cameras = PlannedCameras(scenario.rig);
+  std::map<FrameIndex, const sim::FrameTruth*> truth_of;
+  for (const auto& t : truth) truth_of[t.frame] = &t;
+  double sum_error2 = 0, sum_bound2 = 0;
+  int matched = 0, uav_frames = 0;
+  for (const FrameCandidates& frame : GroupByFrame(rows, scenario.rig, "demo")) {
+    const sim::FrameTruth& t = *truth_of.at(frame.frame);
+    const auto points = localizer.Localize(frame);
+    for (const sim::ObjectTruth& uav : t.uavs) {
+      const PointCoverage coverage = CoverageAt(cameras, uav.state.position, sigma);
+      if (!coverage.bound) continue;
+      ++uav_frames;
+      // The point at this UAV: within 5 bound RMS (0.02-0.2 m here; the
+      // UAVs are metres apart).
+      for (const LocalizedPoint& p : points) {
+        const double error2 = (p.position_in_world - uav.state.position).squaredNorm();
+        if (error2 > std::pow(5 * coverage.bound->rms_m, 2)) continue;
+        sum_error2 += error2;
+        sum_bound2 += std::pow(coverage.bound->rms_m, 2);
+        ++matched;
+        break;
+      }
+    }
+  }
+  const double ratio = std::sqrt(sum_error2 / sum_bound2);
+  std::printf("demo preset: %d of %d UAV frames located, RMS error / bound %.3f\n", matched,
+              uav_frames, ratio);
+  EXPECT_GT(matched, 0.95 * uav_frames);
+  EXPECT_NEAR(ratio, 1.0, 0.1);
 }
 
 }  // namespace

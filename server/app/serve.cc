@@ -19,6 +19,7 @@
 #include "server/app/site_engine.h"
 #include "server/app/site_layout.h"
 #include "server/http/http_server.h"
+#include "server/http/plan_api.h"
 #include "server/http/zone_json.h"
 #include "server/wizard/calibration_api.h"
 
@@ -75,6 +76,7 @@ int RunServe(const ServeOptions& options) {
   CalibrationApi calibration_api(*store);  // mounted into the server's routes
   calibration_api.SetSession(calibration.get());
   server_options.api.routes = calibration_api.Routes();
+  for (JsonRoute& route : PlanRoutes()) server_options.api.routes.push_back(std::move(route));
   Server server(server_options, *store, bus, admin_token);
 
   const std::string token_file =

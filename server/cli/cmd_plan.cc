@@ -30,8 +30,8 @@ std::string MapPath(const std::string& out, double altitude) {
   return (p.parent_path() / (p.stem().string() + name)).string();
 }
 
-http::PlanRequest MakeRequest(const PlanCliOptions& o) {
-  http::PlanRequest r;
+server::PlanRequest MakeRequest(const PlanCliOptions& o) {
+  server::PlanRequest r;
   r.plan.pixel_sigma_px = o.pixel_sigma_px;
   r.plan.altitudes_m = ParseNumberList(o.altitudes, "--altitudes");
   r.plan.extent_m = o.extent_m;
@@ -56,16 +56,16 @@ http::PlanRequest MakeRequest(const PlanCliOptions& o) {
 }
 
 int RunPlan(const PlanCliOptions& o) {
-  const http::PlanRequest request = MakeRequest(o);
+  const server::PlanRequest request = MakeRequest(o);
   const Rig rig = ReadRig(o.rig);
   if (rig.cameras.empty()) throw InputError(o.rig + ": the rig has no camera");
-  http::RigPlan plan;
+  server::RigPlan plan;
   try {
-    plan = http::PlanRig(rig, request);
+    plan = server::PlanRig(rig, request);
   } catch (const InputError& e) {
     throw InputError(o.rig + ": " + e.what());
   }
-  nlohmann::json doc = http::PlanToJson(rig, plan);
+  nlohmann::json doc = server::PlanToJson(rig, plan);
   planning::MapMarks marks;
   for (const auto& c : plan.cameras) marks.cameras.push_back(c.world_from_cam.translation);
   if (plan.suggestion) marks.suggested = plan.suggestion->position;

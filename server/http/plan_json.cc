@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-namespace skywatch::http {
+namespace skywatch::server {
 namespace {
 
 using nlohmann::json;
@@ -126,4 +126,4 @@ json PlanToJson(const Rig& rig, const RigPlan& rig_plan) {
       {"suggestion", rig_plan.suggestion ? SuggestionJson(*rig_plan.suggestion) : json(nullptr)}};
 }
 
-}  // namespace skywatch::http
+}  // namespace skywatch::server

@@ -6,7 +6,7 @@
 #include "engine/camera/rig.h"
 #include "engine/planning/suggestion.h"
 
-namespace skywatch::http {
+namespace skywatch::server {
 
 struct PlanRequest {
   planning::PlanOptions plan;
@@ -24,4 +24,4 @@ struct RigPlan {
 RigPlan PlanRig(const Rig& rig, const PlanRequest& request);
 nlohmann::json PlanToJson(const Rig& rig, const RigPlan& plan);
 
-}  // namespace skywatch::http
+}  // namespace skywatch::server

@@ -13,7 +13,9 @@
 // confirmed tracks are listed within 15 s of logging in; every camera panel
 // draws its camera's image (real server only); an alert can be
 // acknowledged (the button, then the server's GET /alerts agrees); history
-// playback loads stored points; no console errors and no uncaught page errors.
+// playback loads stored points; the plan view's coverage layer appears and
+// follows the altitude (real server only); no console errors and no uncaught
+// page errors.
 // Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
 import crypto from "node:crypto";
 import fs from "node:fs";
@@ -242,6 +244,25 @@ async function main() {
     }
     await page.click("#view-plan");
     await page.waitForTimeout(1000);
+    if (!o.fake) {
+      // The coverage layer (POST /plan of the active rig): appears, then
+      // follows the altitude chosen.
+      const note = async (want) => {
+        try {
+          await page.waitForFunction((w) => document.querySelector("#coverage-note")?.textContent?.includes(w), want, { timeout: 10000 });
+        } catch {
+          // reported by the check below
+        }
+        return (await page.textContent("#coverage-note")) ?? "";
+      };
+      await page.selectOption("#coverage-alt", "50");
+      const at50 = await note("at 50 m: median");
+      await page.selectOption("#coverage-alt", "100");
+      const at100 = await note("at 100 m: median");
+      check("the coverage layer appears and follows the altitude", at50.includes("at 50 m: median") && at100.includes("at 100 m: median"), `${at50} | ${at100}`);
+      await page.screenshot({ path: path.join(o.artifacts, "console-coverage.png") });
+      await page.selectOption("#coverage-alt", "");
+    }
     const shot = path.join(o.artifacts, "console.png");
     await page.screenshot({ path: shot });
     console.log(`screenshot: ${shot}`);

@@ -101,6 +101,16 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   const std::string kPrism =
       R"({"id": "pad", "type": "prism", "polygon": [[0, 0], [10, 0], [10, 10]], "z_min": 0,
           "z_max": 30})";
+  // Two posed pinholes 10 m apart looking up: covered cells and blind ones.
+  const std::string kPlan =
+      R"({"rig": {"version": 1, "cameras": [
+          {"id": "a", "model": "pinhole", "width": 640, "height": 480,
+           "intrinsics": {"fx": 300, "fy": 300, "cx": 320, "cy": 240},
+           "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}},
+          {"id": "b", "model": "pinhole", "width": 640, "height": 480,
+           "intrinsics": {"fx": 300, "fy": 300, "cx": 320, "cy": 240},
+           "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [10,0,0]}}]},
+          "options": {"grid": 6, "altitudes_m": [20, 60], "extent_m": 100, "suggest": true}})";
   struct Call {
     std::string method, doc_path, target, token, body;
   };
@@ -128,6 +138,9 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"put", "/rig", "/rig", a, std::string(20 << 10, ' ')},
       {"get", "/rig", "/rig", v, ""},
       {"get", "/rig", "/rig", "", ""},
+      {"post", "/plan", "/plan", v, kPlan},
+      {"post", "/plan", "/plan", v, R"({"rig": )" + rig + R"(, "options": {"grid": 0}})"},
+      {"post", "/plan", "/plan", "", kPlan},
       {"get", "/rig/versions", "/rig/versions", v, ""},
       {"get", "/rig/versions", "/rig/versions", "", ""},
       {"get", "/stream", "/stream", v, ""},

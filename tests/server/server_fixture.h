@@ -1,7 +1,8 @@
 #pragma once
 // A real server on 127.0.0.1 (ephemeral port) over an in-memory store, with
-// one token per role and the calibration wizard's routes mounted as serve
-// mounts them (without a session: they answer 503 until a test sets one).
+// one token per role and the calibration wizard's and the plan's routes
+// mounted as serve mounts them (the wizard's without a session: they answer
+// 503 until a test sets one).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "db/store.h"
 #include "engine/events/events.h"
 #include "server/http/http_server.h"
+#include "server/http/plan_api.h"
 #include "server/wizard/calibration_api.h"
 #include "tests/server/test_client.h"
 
@@ -27,6 +29,7 @@ struct TestServer {
     store = db::OpenSqliteStore(store_options);
     calibration = std::make_unique<CalibrationApi>(*store);
     options.api.routes = calibration->Routes();
+    for (JsonRoute& route : PlanRoutes()) options.api.routes.push_back(std::move(route));
     server = std::make_unique<Server>(options, *store, bus, std::move(env_token));
     server->Start();
     viewer = server->auth().CreateToken(Role::kViewer, "test viewer", 1.0).first;

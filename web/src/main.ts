@@ -1,6 +1,7 @@
 // The operator console: login, the live stream and REST calls, and the views.
 import "./style.css";
 import { ApiClient, loadToken, saveToken, streamUrl } from "./api";
+import { parseCoverage, type CoverageSlice } from "./coverage";
 import { covarianceEllipsoid, parseRig, type RigCamera } from "./geometry";
 import { buildRecording, historyPath, parseRangeInput, recordingAt, type Recording } from "./history";
 import { parseAlert, parseAlertList, type Envelope, parseHealth, parseTrackList, type Alert, type Health, type Track, type TracksFrame, type Vec3 } from "./model";
@@ -44,6 +45,9 @@ class Console {
   private api = new ApiClient(() => this.token);
   private stream: Stream;
   private cameras: RigCamera[] = [];
+  private rigDoc: unknown = null; // the active rig as GET /rig answered it
+  private coverage: CoverageSlice | null = null; // the plan view's coverage layer
+  private coverageRequest = 0; // only the newest answer is drawn
   private zones: Zone[] = [];
   private live: TracksFrame | null = null;
   private liveAt = 0;
@@ -170,6 +174,8 @@ class Console {
     }
     const rig = parseRig(r.data);
     this.cameras = rig.cameras;
+    this.rigDoc = r.data;
+    void this.loadCoverage();
     if (rig.warnings.length) this.message(rig.warnings.join("; "));
     this.cameraPanels.setCameras(rig.cameras);
     // zones carried in the rig document, if any (docs/console.md)
@@ -357,6 +363,31 @@ class Console {
     }
   }
 
+  // The coverage layer at the chosen altitude: POST /plan of the active rig
+  // (docs/console.md "Coverage layer").
+  private async loadCoverage(): Promise<void> {
+    const value = $<HTMLSelectElement>("coverage-alt").value;
+    const request = ++this.coverageRequest;
+    const note = $("coverage-note");
+    if (value === "" || this.rigDoc === null) {
+      this.coverage = null;
+      note.textContent = "";
+      this.dirty = true;
+      return;
+    }
+    note.textContent = `coverage at ${value} m: computing`;
+    const r = await this.api.post("/plan", { rig: this.rigDoc, options: { altitudes_m: [Number(value)], grid: 60 } });
+    if (request !== this.coverageRequest) return;
+    this.coverage = r.ok ? parseCoverage(r.data) : null;
+    if (!r.ok) this.message(`coverage: ${r.error}`);
+    const c = this.coverage;
+    note.textContent = !c
+      ? "coverage: unavailable"
+      : `coverage at ${c.altitude} m: median bound ${c.median === null ? "-" : c.median.toPrecision(2)} m, blind ${(100 * c.blindFraction).toFixed(0)} %`;
+    if (this.coverage && this.viewKind !== "plan") this.setView("plan");
+    this.dirty = true;
+  }
+
   private setView(kind: "3d" | "plan", remember = false): void {
     if (kind === "3d" && !this.has3d) kind = "plan";
     this.viewKind = kind;
@@ -414,7 +445,15 @@ class Console {
     tracks.sort((a, b) => a.id - b.id);
     const alerted = new Set<number>();
     for (const a of this.alerts.values()) if (!a.acknowledged) alerted.add(a.track_id);
-    const data: SceneData = { cameras: this.cameras, zones: this.zones, tracks, trails, selected: this.selected, alertedTracks: alerted };
+    const data: SceneData = {
+      cameras: this.cameras,
+      zones: this.zones,
+      tracks,
+      trails,
+      selected: this.selected,
+      alertedTracks: alerted,
+      coverage: this.coverage,
+    };
     try {
       this.view?.update(data);
     } catch (e) {
@@ -556,6 +595,7 @@ class Console {
     $("view-3d").addEventListener("click", () => this.setView("3d", true));
     $("view-plan").addEventListener("click", () => this.setView("plan", true));
     $("view-fit").addEventListener("click", () => this.view?.fit());
+    $("coverage-alt").addEventListener("change", () => void this.loadCoverage());
     $("alert-list").addEventListener("click", (e) => {
       const btn = (e.target as HTMLElement).closest<HTMLElement>("button[data-ack]");
       if (btn) void this.acknowledge(Number(btn.dataset.ack));

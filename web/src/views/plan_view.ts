@@ -1,6 +1,9 @@
 // Plan view (top-down, x east / y north, 2D canvas): cameras with their
 // optical axes, zones, tracks with trails, the 2-sigma horizontal uncertainty
-// ellipse and the velocity vector. Works without WebGL.
+// ellipse and the velocity vector; under them, when asked, the coverage
+// layer (the bound on the position error at one altitude, docs/console.md).
+// Works without WebGL.
+import { coverageImage, logFraction, rampColor, type CoverageSlice } from "../coverage";
 import { opticalAxis, planEllipse } from "../geometry";
 import { trackColor } from "./colors";
 import { sceneBounds, type SceneData, type SceneView } from "./scene_data";
@@ -15,6 +18,7 @@ export class PlanView implements SceneView {
   private resizeObserver: ResizeObserver;
   private userMoved = false; // after a pan or zoom the view stops following
   private drag: { x: number; y: number; cx: number; cy: number } | null = null;
+  private coverageCanvas: { slice: CoverageSlice; canvas: HTMLCanvasElement } | null = null;
 
   constructor(private host: HTMLElement) {
     this.canvas = document.createElement("canvas");
@@ -109,6 +113,7 @@ export class PlanView implements SceneView {
     this.drawGrid(ctx, w, h);
     const d = this.data;
     if (!d) return;
+    if (d.coverage) this.drawCoverage(ctx, d.coverage, h);
 
     for (const z of d.zones) {
       ctx.beginPath();
@@ -234,6 +239,42 @@ export class PlanView implements SceneView {
       ctx.font = "bold 12px sans-serif";
       ctx.fillText(`T${t.id}  ${t.position[2].toFixed(0)} m`, px + 9, py - 8);
     }
+  }
+
+  // The slice as an n x n image stretched over its square (cells stay
+  // sharp), and its colour bar with the median and blind fraction.
+  private drawCoverage(ctx: CanvasRenderingContext2D, s: CoverageSlice, h: number): void {
+    if (this.coverageCanvas?.slice !== s) {
+      const canvas = document.createElement("canvas");
+      canvas.width = s.n;
+      canvas.height = s.n;
+      const c = canvas.getContext("2d");
+      if (!c) return;
+      c.putImageData(new ImageData(coverageImage(s), s.n, s.n), 0, 0);
+      this.coverageCanvas = { slice: s, canvas };
+    }
+    const side = s.n * s.step;
+    const [x0, y0] = this.toPx(s.xMin, s.yMin + side);
+    ctx.imageSmoothingEnabled = false;
+    ctx.drawImage(this.coverageCanvas.canvas, x0, y0, side * this.scale, side * this.scale);
+    ctx.imageSmoothingEnabled = true;
+    const barW = 12;
+    const barH = Math.min(160, h - 80);
+    const bx = 10;
+    const by = 30;
+    for (let y = 0; y < barH; ++y) {
+      const [r, g, b] = rampColor(1 - y / (barH - 1));
+      ctx.fillStyle = `rgb(${r}, ${g}, ${b})`;
+      ctx.fillRect(bx, by + y, barW, 1);
+    }
+    ctx.font = "10px sans-serif";
+    ctx.fillStyle = "#cfe8ff";
+    for (const v of [s.hi, Math.sqrt(s.lo * s.hi), s.lo]) {
+      const y = by + (1 - logFraction(v, s.lo, s.hi)) * (barH - 1);
+      ctx.fillText(`${v.toPrecision(2)} m`, bx + barW + 4, y + 3);
+    }
+    const median = s.median === null ? "" : `, median ${s.median.toPrecision(2)} m`;
+    ctx.fillText(`error bound at ${s.altitude} m${median}, blind ${(100 * s.blindFraction).toFixed(0)} % (grey)`, bx, by - 8);
   }
 
   private drawGrid(ctx: CanvasRenderingContext2D, w: number, h: number): void {

@@ -1,5 +1,6 @@
 // What the 3D and plan views draw: one snapshot, live or from playback.
 import type { RigCamera } from "../geometry";
+import type { CoverageSlice } from "../coverage";
 import type { Track, Vec3 } from "../model";
 import type { Zone } from "../zones";
 
@@ -11,6 +12,7 @@ export interface SceneData {
   selected: number | null;
   alertedTracks: Set<number>; // tracks with an unacknowledged alert
   points?: Vec3[]; // a static point cloud (the calibration wizard's triangulated lamp spots)
+  coverage?: CoverageSlice | null; // the plan view's coverage layer (POST /plan of the layout)
 }
 
 export interface SceneView {
