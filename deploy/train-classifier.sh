@@ -9,6 +9,9 @@
 # REPORT_OUT default build/classifier/report.md (cross-validated confusion per modality)
 # The held-out dev clips V_DRONE_106 / IR_DRONE_145 of
 # ../shared/data/real/detection/halmstad are scored too when present.
+# Simulator renders (rendered in process, labelled from their truth) are
+# trained on and held out as SKYWATCH_CLASSIFIER_SIM says (default below;
+# set it to "" for the real clips alone).
 # Deterministic: the same data give a byte-identical model (docs/classification.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +24,12 @@ dev=$root/../shared/data/real/detection/halmstad
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSKYWATCH_BUILD_TESTS=OFF -DSKYWATCH_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$build" -j2 --target skywatch_train_classifier
-args=(--data "$data" --out "$model" --report "$report")
+# The committed model's renders: trained on seeds 1-3 of mixed, 1 of the
+# others; seeds 4-5 of mixed and 2 of the others held out (report only).
+default_sim="--sim mixed:1,2,3 --sim swarm:1 --sim crossing:1 --sim weather:1 --sim-weight 0.25"
+default_sim+=" --sim-test mixed:4,5 --sim-test swarm:2 --sim-test crossing:2 --sim-test weather:2"
+read -r -a sim <<<"${SKYWATCH_CLASSIFIER_SIM-$default_sim}"
+args=(--data "$data" --out "$model" --report "$report" "${sim[@]}")
 if [[ -f "$dev/V_DRONE_106.mp4" ]]; then args+=(--dev "$dev"); fi
 "$build/engine/classification/skywatch_train_classifier" "${args[@]}"
 echo "model: $model"

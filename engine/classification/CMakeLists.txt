@@ -3,8 +3,8 @@
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc videoio)
 
 skywatch_library(classification
-  SOURCES features.cc classifier.cc labelled_clips.cc
-  DEPS skywatch::detection skywatch::core opencv_core opencv_imgproc opencv_videoio)
+  SOURCES features.cc classifier.cc labelled_clips.cc simulated_clips.cc
+  DEPS skywatch::detection skywatch::sim skywatch::core opencv_core opencv_imgproc opencv_videoio)
 set_source_files_properties(classifier.cc PROPERTIES COMPILE_DEFINITIONS
   "SKYWATCH_DEFAULT_CLASSIFIER_MODEL=\"${CMAKE_CURRENT_SOURCE_DIR}/models/halmstad.yml\"")
 
@@ -15,7 +15,7 @@ target_include_directories(skywatch_train_classifier PRIVATE ${SKYWATCH_SOURCE_R
 target_link_libraries(skywatch_train_classifier PRIVATE skywatch::classification)
 
 skywatch_test(classification_test
-  SOURCES features_test.cc classifier_test.cc halmstad_model_test.cc
+  SOURCES features_test.cc classifier_test.cc halmstad_model_test.cc simulated_clips_test.cc
   DEPS skywatch::classification)
 
 skywatch_benchmark(classification_benchmark

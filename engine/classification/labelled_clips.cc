@@ -119,6 +119,23 @@ std::vector<Classification> ClassifyClip(const std::string& name, const std::str
   return calls;
 }
 
+ClipRecorder::ClipRecorder(ClipRecord* clip, const DetectorOptions& detector,
+                           const FeatureOptions& features)
+    : clip_(clip), detector_(detector), tracker_(features) {}
+
+void ClipRecorder::Process(const cv::Mat& frame) {
+  const long index = clip_->frames;
+  const std::vector<Candidate> candidates = detector_.Process(frame);
+  tracker_.Process(frame, candidates, &has_, &x_);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    CandidateRow row = MakeRow(index, candidates[i], *clip_);
+    row.has_features = has_[i] != 0;
+    if (row.has_features) row.x = x_[i];
+    clip_->rows.push_back(row);
+  }
+  clip_->frames = index + 1;
+}
+
 ClipRecord RecordClip(const std::string& name, const std::string& video,
                       const std::string& labels_csv, Modality modality,
                       const DetectorOptions& detector_options,
@@ -128,22 +145,9 @@ ClipRecord RecordClip(const std::string& name, const std::string& video,
   clip.modality = modality;
   clip.boxes = ReadBoxLabels(labels_csv);
   cv::VideoCapture capture = OpenVideo(video);
-  Detector detector(detector_options);
-  TrackletFeatureTracker tracker(feature_options);
-  std::vector<char> has;
-  std::vector<FeatureVector> x;
+  ClipRecorder recorder(&clip, detector_options, feature_options);
   cv::Mat frame;
-  for (long index = 0; ReadFrame(capture, &frame); ++index) {
-    const std::vector<Candidate> candidates = detector.Process(frame);
-    tracker.Process(frame, candidates, &has, &x);
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      CandidateRow row = MakeRow(index, candidates[i], clip);
-      row.has_features = has[i] != 0;
-      if (row.has_features) row.x = x[i];
-      clip.rows.push_back(row);
-    }
-    clip.frames = index + 1;
-  }
+  while (ReadFrame(capture, &frame)) recorder.Process(frame);
   if (clip.frames == 0) throw InputError(video + ": no decodable frame");
   return clip;
 }

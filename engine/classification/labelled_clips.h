@@ -47,6 +47,22 @@ struct ClipRecord {
   std::vector<CandidateRow> rows;  // in frame order, candidates in detector order
 };
 
+// Runs Detector(detector) and TrackletFeatureTracker(features) on one
+// camera's frames, appending the rows of each frame to `clip` (labelled
+// from clip->boxes of that frame; the frame index is clip->frames).
+class ClipRecorder {
+ public:
+  ClipRecorder(ClipRecord* clip, const DetectorOptions& detector, const FeatureOptions& features);
+  void Process(const cv::Mat& frame);
+
+ private:
+  ClipRecord* clip_;
+  Detector detector_;
+  TrackletFeatureTracker tracker_;
+  std::vector<char> has_;
+  std::vector<FeatureVector> x_;
+};
+
 // Decodes `video`, runs Detector(detector) and TrackletFeatureTracker(features)
 // on every frame. InputError naming the file when it cannot be read.
 ClipRecord RecordClip(const std::string& name, const std::string& video,

@@ -17,14 +17,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "engine/classification/classifier.h"
 #include "engine/classification/labelled_clips.h"
+#include "engine/classification/simulated_clips.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/csv_reader.h"
 #include "engine/core/error.h"
@@ -43,7 +46,28 @@ struct Args {
   std::string dump;       // per-row features as CSV (analysis)
   bool sweep = false;     // print a summary per (l2, feature set) and stop
   long first_frame = 30;  // the 31st frame: the detector's start-up is left out
+  // Simulator renders (preset, seed): trained on, and held out (scored only).
+  std::vector<std::pair<std::string, std::uint64_t>> sim, sim_test;
+  // Share of each class's weight (per modality) that the simulator's clips
+  // take when both sources have that class; the Halmstad clips take the rest.
+  double sim_weight = 0.5;
+  bool adaptive_radius = false;  // experiment: the detector's sensitive mode
 };
+
+// "PRESET:SEED,SEED,..." -> one (preset, seed) per seed.
+void ParseSimList(const std::string& key, const std::string& text,
+                  std::vector<std::pair<std::string, std::uint64_t>>* out) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0)
+    throw InputError(key + ": expected PRESET:SEED,SEED,... (got '" + text + "')");
+  std::stringstream ss(text.substr(colon + 1));
+  std::string seed;
+  while (std::getline(ss, seed, ',')) {
+    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(key + ": bad seed '" + seed + "' in '" + text + "'");
+    out->emplace_back(text.substr(0, colon), std::stoull(seed));
+  }
+}
 
 Args Parse(int argc, char** argv) {
   Args a;
@@ -77,11 +101,19 @@ Args Parse(int argc, char** argv) {
       a.dump = value();
     } else if (k == "--sweep") {
       a.sweep = true;
+    } else if (k == "--sim" || k == "--sim-test") {
+      ParseSimList(k, value(), k == "--sim" ? &a.sim : &a.sim_test);
+    } else if (k == "--sim-weight") {
+      a.sim_weight = std::stod(value());
+      if (!(a.sim_weight >= 0 && a.sim_weight <= 1)) throw InputError("--sim-weight: in [0, 1]");
+    } else if (k == "--adaptive-radius") {
+      a.adaptive_radius = true;
     } else if (k == "--first-frame") {
       a.first_frame = std::stol(value());
     } else if (k == "--help" || k == "-h") {
       std::cout << "skywatch_train_classifier --data DIR [--out model.yml] [--report report.md]"
-                   " [--dev DIR] [--first-frame 30]\n";
+                   " [--dev DIR] [--first-frame 30] [--sim PRESET:SEEDS]... [--sim-test"
+                   " PRESET:SEEDS]... [--sim-weight 0.5]\n";
       std::exit(0);
     } else {
       throw InputError("unknown argument " + k);
@@ -133,20 +165,34 @@ bool Sampled(const CandidateRow& r, long first_frame) {
   return r.has_features && r.frame >= first_frame && r.frame % 3 == 0;
 }
 
+// Where the training clips come from: the clips of the simulator's renders
+// (the others are the labelled real clips).
+using SimulatedSet = std::set<const ClipRecord*>;
+
 // Class-balanced samples of the given clips, grouped by modality: in each
 // modality every class (drone, bird, aircraft, clutter) weighs the same in
-// total, and within a class every clip the same.
+// total; within a class the simulator's clips take `sim_weight` of it when
+// the real clips have that class too, and within a source every clip weighs
+// the same.
 std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips, long first_frame,
-                                    const Dropped& dropped) {
+                                    const Dropped& dropped, const SimulatedSet& simulated,
+                                    double sim_weight) {
   std::map<std::pair<int, int>, long> rows_of;  // (clip, class) -> rows
   for (int c = 0; c < static_cast<int>(clips.size()); ++c) {
     for (const CandidateRow& r : clips[c]->rows) {
       if (Sampled(r, first_frame)) ++rows_of[{c, r.label}];
     }
   }
-  std::map<std::pair<int, int>, int> clips_of;  // (modality, class) -> clips
+  auto is_sim = [&](int c) { return simulated.count(clips[c]) ? 1 : 0; };
+  std::map<std::array<int, 3>, int> clips_of;  // (modality, class, source) -> clips
   for (const auto& [key, n] : rows_of)
-    ++clips_of[{static_cast<int>(clips[key.first]->modality), key.second}];
+    ++clips_of[{static_cast<int>(clips[key.first]->modality), key.second, is_sim(key.first)}];
+  // The share of a (modality, class) that one source's clips take.
+  auto source_share = [&](int group, int label, int sim) {
+    const bool both = clips_of.count({group, label, 0}) && clips_of.count({group, label, 1});
+    if (!both) return 1.0;
+    return sim ? sim_weight : 1.0 - sim_weight;
+  };
   // Clutter (candidates on no labelled object) weighs at most what the
   // drones weigh, and less when it is rarer than them: it is a catch-all
   // whose rate is the detector's, not a class of target (thermal: a few dozen
@@ -171,7 +217,9 @@ std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips,
       for (int j : dropped[group]) s.x[j] = 0;  // constant: no weight from this modality
       s.label = r.label;
       s.group = group;
-      s.weight = 1.0 / (static_cast<double>(rows_of[{c, r.label}]) * clips_of[{group, r.label}]);
+      s.weight =
+          source_share(group, r.label, is_sim(c)) /
+          (static_cast<double>(rows_of[{c, r.label}]) * clips_of[{group, r.label, is_sim(c)}]);
       if (r.label == kModelClutter) s.weight *= clutter_weight;
       out.push_back(s);
     }
@@ -202,6 +250,12 @@ double BalancedNll(const std::vector<const ClipRecord*>& clips,
     }
   }
   return classes ? total / classes : 0;
+}
+
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 std::string Fraction(long a, long b) {
@@ -245,10 +299,16 @@ struct CrossValidation {
   std::vector<RowLogProbabilities> oof;  // per clip of the list
 };
 
-// Leave-one-clip-out over all clips (both modalities pooled: shared
-// weights, per-modality standardisation and biases); the temperature per
-// modality.
-CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all, const TrainOptions& train,
+using MakeSamples =
+    std::function<std::vector<TrainingSample>(const std::vector<const ClipRecord*>&)>;
+
+// Leave-one-clip-out over all clips of `all` (both modalities pooled: shared
+// weights, per-modality standardisation and biases), `always` (the
+// simulator's training renders) in every fold's training; the temperature
+// per modality from the out-of-fold outputs of `all`.
+CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all,
+                              const std::vector<const ClipRecord*>& always,
+                              const MakeSamples& samples, const TrainOptions& train,
                               const Dropped& dropped, const ClassifierOptions& options,
                               long first_frame, std::array<double, 2>* temperature,
                               std::array<double, 2>* nll) {
@@ -259,7 +319,8 @@ CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all, const T
     for (std::size_t c = 0; c < all.size(); ++c) {
       if (c != held) rest.push_back(all[c]);
     }
-    auto fold = TrainLogisticGroups(Samples(rest, first_frame, dropped), 2, train);
+    rest.insert(rest.end(), always.begin(), always.end());
+    auto fold = TrainLogisticGroups(samples(rest), 2, train);
     ZeroDropped(dropped, &fold);
     cv.oof[held] = ScoreRows(*all[held], fold[static_cast<int>(all[held]->modality)]);
   }
@@ -291,7 +352,8 @@ CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all, const T
 int Run(const Args& args) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ClipEntry> index = ReadIndex(args.data);
-  const DetectorOptions detector;  // the default detector (docs/classification.md)
+  DetectorOptions detector;  // the default detector (docs/classification.md)
+  detector.vibe.adaptive_radius = args.adaptive_radius || detector.vibe.adaptive_radius;
   FeatureOptions features;
   features.window_frames = args.window;
   ClassifierOptions options;
@@ -317,12 +379,35 @@ int Run(const Args& args) {
   }
   std::vector<const ClipRecord*> all;
   for (const ClipRecord& c : clips) all.push_back(&c);
+  // The simulator's renders, every camera a clip: trained on, held out.
+  auto render = [&](const std::vector<std::pair<std::string, std::uint64_t>>& list) {
+    std::vector<SimulatedClip> out;
+    for (const auto& [preset, seed] : list) {
+      for (SimulatedClip& c : RecordSimulation(preset, seed, detector, features)) {
+        std::cerr << c.record.name << " (" << ModalityName(c.record.modality)
+                  << "): " << c.record.frames << " frames, " << c.record.rows.size()
+                  << " candidates\n";
+        out.push_back(std::move(c));
+      }
+    }
+    return out;
+  };
+  const std::vector<SimulatedClip> sim_train = render(args.sim);
+  const std::vector<SimulatedClip> sim_test = render(args.sim_test);
+  std::vector<const ClipRecord*> sim_all;
+  for (const SimulatedClip& c : sim_train) sim_all.push_back(&c.record);
+  const SimulatedSet simulated(sim_all.begin(), sim_all.end());
+  const MakeSamples samples = [&](const std::vector<const ClipRecord*>& list) {
+    return Samples(list, args.first_frame, dropped, simulated, args.sim_weight);
+  };
   if (!args.dump.empty()) {
     WriteFileAtomically(args.dump, [&](std::ostream& out) {
       out << "clip,modality,frame,tracklet,label,x,y,w,h,area,score";
       for (const char* name : FeatureNames()) out << "," << name;
       out << "\n";
-      for (const ClipRecord* c : all) {
+      std::vector<const ClipRecord*> listed = all;
+      listed.insert(listed.end(), sim_all.begin(), sim_all.end());
+      for (const ClipRecord* c : listed) {
         for (const CandidateRow& r : c->rows) {
           if (!r.has_features) continue;
           out << c->name << "," << ModalityName(c->modality) << "," << r.frame << ","
@@ -365,8 +450,8 @@ int Run(const Args& args) {
   if (args.sweep) {
     // The decision threshold on the cross-validated outputs (no retraining).
     std::array<double, 2> temp{}, nll{};
-    const CrossValidation cv =
-        CrossValidate(all, train, dropped, options, args.first_frame, &temp, &nll);
+    const CrossValidation cv = CrossValidate(all, sim_all, samples, train, dropped, options,
+                                             args.first_frame, &temp, &nll);
     for (double p : {0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.7}) {
       options.min_class_probability = p;
       std::cout << "min_class_probability " << p << summary(cv, temp, nll) << std::endl;
@@ -375,17 +460,32 @@ int Run(const Args& args) {
   }
   std::ostringstream report;
   report << "# Classifier training report\n\nData: " << index.size()
-         << " clips; detector DetectorOptions{} (defaults); scored from frame " << args.first_frame
+         << " clips; detector DetectorOptions{} (defaults"
+         << (args.adaptive_radius ? ", adaptive radius on" : "") << "); scored from frame "
+         << args.first_frame
          << " (0-based); leave-one-clip-out over all clips (modalities pooled: shared weights, "
             "per-modality standardisation, biases and temperature).\n";
+  if (!args.sim.empty()) {
+    report << "\nSimulator renders in every fold's training (each camera a clip; mono renders "
+              "train the thermal weights, colour ones the visible, as kAuto picks them at run "
+              "time), taking "
+           << Number(args.sim_weight) << " of each class's weight where both sources have it:";
+    for (const auto& [preset, seed] : args.sim) report << " " << preset << ":" << seed;
+    report << ".\n";
+  }
   ClassifierModel model;
   model.features = features;
-  model.description =
-      "skywatch_train_classifier on " + std::to_string(index.size()) +
-      " Halmstad class clips (index.csv), default detector, leave-one-clip-out calibrated";
+  std::string renders;
+  for (const auto& [preset, seed] : args.sim) renders += " " + preset + ":" + std::to_string(seed);
+  model.description = "skywatch_train_classifier on " + std::to_string(index.size()) +
+                      " Halmstad class clips (index.csv)" +
+                      (renders.empty() ? std::string()
+                                       : " and the simulator's renders" + renders +
+                                             " (sim weight " + Number(args.sim_weight) + ")") +
+                      ", default detector, leave-one-clip-out calibrated";
   std::array<double, 2> temperature{}, nll{};
-  const CrossValidation cv =
-      CrossValidate(all, train, dropped, options, args.first_frame, &temperature, &nll);
+  const CrossValidation cv = CrossValidate(all, sim_all, samples, train, dropped, options,
+                                           args.first_frame, &temperature, &nll);
   std::cerr << "cross-validated:" << summary(cv, temperature, nll) << "\n";
   for (int mi = 0; mi < 2; ++mi) {
     report << "\nFeatures left out of the " << ModalityName(static_cast<Modality>(mi)) << " model:";
@@ -427,13 +527,62 @@ int Run(const Args& args) {
                total);
     report << per_clip.str();
   }
-  auto final_models = TrainLogisticGroups(Samples(all, args.first_frame, dropped), 2, train);
+  std::vector<const ClipRecord*> everything = all;
+  everything.insert(everything.end(), sim_all.begin(), sim_all.end());
+  auto final_models = TrainLogisticGroups(samples(everything), 2, train);
   ZeroDropped(dropped, &final_models);
   for (int mi = 0; mi < 2; ++mi) {
     model.modality[mi] = final_models[mi];
     model.modality[mi].temperature = temperature[mi];
   }
   if (!args.out.empty()) SaveClassifier(model, args.out);
+  if (!sim_test.empty()) {
+    // Held-out renders scored by the final model (the offline replay equals
+    // the online CameraClassifier: halmstad_model_test.cc).
+    std::map<std::string, std::array<SimulatedScore, 2>> by_preset;
+    std::array<SimulatedScore, 2> total;
+    for (const SimulatedClip& c : sim_test) {
+      const int mi = static_cast<int>(c.record.modality);
+      const LogisticModel& m = model.modality[mi];
+      const SimulatedScore s = ScoreSimulated(
+          c, ReplayClassifications(c.record, ScoreRows(c.record, m), m.temperature, options),
+          args.first_frame, options.min_evidence_frames);
+      by_preset[c.record.name.substr(0, c.record.name.find("-s"))][mi].Add(s);
+      total[mi].Add(s);
+    }
+    report << "\n## Simulator, held-out renders (";
+    for (std::size_t i = 0; i < args.sim_test.size(); ++i)
+      report << (i ? ", " : "") << args.sim_test[i].first << " seed " << args.sim_test[i].second;
+    report << "), final model\n";
+    auto table = [&](const std::string& title, const SimulatedScore& s) {
+      if (s.frames == 0) return;
+      report << "\n### " << title << "\n\n"
+             << "| kind | candidates | drone | bird | aircraft | unknown | of which unsettled | "
+                "object-frames seen | detected | called drone |\n"
+             << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      for (int k = 0; k < kNumSimKinds; ++k) {
+        const long n = s.calls[k][0] + s.calls[k][1] + s.calls[k][2] + s.calls[k][3];
+        if (n == 0 && s.seen[k] == 0) continue;
+        report << "| " << SimKindName(k) << " | " << n;
+        for (int c = 0; c < 4; ++c) report << " | " << s.calls[k][c];
+        report << " | " << s.unsettled[k];
+        if (k == kSimNone) {
+          report << " | - | - | - |\n";
+        } else {
+          report << " | " << s.seen[k] << " | " << Fraction(s.detected[k], s.seen[k]) << " | "
+                 << Fraction(s.called_drone[k], s.seen[k]) << " |\n";
+        }
+      }
+    };
+    for (const auto& [preset, scores] : by_preset) {
+      for (int mi = 0; mi < 2; ++mi)
+        table(preset + " (" + ModalityName(static_cast<Modality>(mi)) + " weights)", scores[mi]);
+    }
+    for (int mi = 0; mi < 2; ++mi)
+      table(std::string("all held-out renders (") + ModalityName(static_cast<Modality>(mi)) +
+                " weights)",
+            total[mi]);
+  }
   if (!args.dev.empty()) {
     // The online path with the model as saved (re-read: what run time loads).
     const ClassifierModel loaded = args.out.empty() ? model : LoadClassifier(args.out);
