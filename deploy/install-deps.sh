@@ -8,6 +8,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev libboost-dev
   nlohmann-json3-dev libsqlite3-dev libaravis-dev libusb-1.0-0-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev
+  libgeographiclib-dev protobuf-compiler libprotobuf-dev tshark
 )
 
 missing=()
@@ -26,6 +27,8 @@ echo "install-deps: installing ${missing[*]}"
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
+# tshark (the C2 tests' ASTERIX decoder) asks whether non-root users may capture: no.
+echo "wireshark-common wireshark-common/install-setuid boolean false" | $SUDO debconf-set-selections
 $SUDO apt-get update -o DPkg::Lock::Timeout=600 -qq
 $SUDO apt-get install -y -qq --no-install-recommends -o DPkg::Lock::Timeout=600 "${missing[@]}"
 echo "install-deps: done"

@@ -3,6 +3,8 @@
 #   core        - ids, time, errors, CSV reading, atomic file output
 #   camera      - camera models (pixel <-> bearing), camera poses, the rig
 #   io          - the spec's file formats (rig.json, observation/track CSVs)
+#   geo         - the site frame and WGS84 (GeographicLib)
+#   c2          - C2 encoders: Cursor on Target, SAPIENT, ASTERIX CAT062 (pure functions of tracks)
 #   geometry    - bearings, triangulation, epipolar errors, RANSAC, assignment
 #   localization- cross-camera association and 3D localisation
 #   tracking    - multi-target 3D tracking
@@ -15,7 +17,7 @@
 #   display     - camera images and candidates for the console (JPEG, throttled)
 #   guidance    - recovery (landing) guidance and MAVLink
 #   planning    - coverage and accuracy of a layout, where to add a camera
-foreach(module core camera io geometry localization tracking alerts sim detection classification calibration pipeline display guidance planning)
+foreach(module core camera io geo c2 geometry localization tracking alerts sim detection classification calibration pipeline display guidance planning)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -8,6 +8,7 @@
 
 #include "engine/camera/camera.h"
 #include "engine/camera/rigid.h"
+#include "engine/core/geodetic.h"
 #include "engine/core/types.h"
 
 namespace skywatch {
@@ -24,6 +25,9 @@ struct Rig {
   int version = 1;
   std::vector<RigCamera> cameras;
   std::optional<Sim3d> world_from_reference;
+  // The WGS84 origin of the site frame, which is East-North-Up there (spec
+  // "Geo-referencing"): `site.lat_deg/lon_deg/alt_m`; absent: no geo output.
+  std::optional<GeodeticPoint> site;
   std::string extra_json;  // unknown top-level fields, as JSON
 
   // Index of a camera by id, or -1.

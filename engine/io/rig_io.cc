@@ -75,6 +75,13 @@ Eigen::Matrix3d RotationFrom(const JsonReader& r, const json& v, const std::stri
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
+std::string FormatNumber(double v) {
+  std::string s = std::to_string(v);
+  s.erase(s.find_last_not_of('0') + 1);
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
 json RotationTo(const Eigen::Matrix3d& R) {
   json a = json::array();
   for (int i = 0; i < 9; ++i) a.push_back(R(i / 3, i % 3));
@@ -135,6 +142,30 @@ RigCamera ParseCamera(const JsonReader& r, const json& c, const std::string& pat
   return rc;
 }
 
+// `site`: the geodetic origin when the object names any of its three keys
+// (then all three are required); other keys of `site` (e.g. a name) are the
+// rig's unknown fields, kept on rewrite.
+std::optional<GeodeticPoint> ParseSite(const JsonReader& r, const json& s) {
+  const std::string path = "site";
+  r.Object(s, path);
+  if (!s.contains("lat_deg") && !s.contains("lon_deg") && !s.contains("alt_m")) return std::nullopt;
+  struct Field {
+    const char* key;
+    double min, max;
+  };
+  const Field fields[] = {{"lat_deg", -90, 90}, {"lon_deg", -180, 180}, {"alt_m", -12000, 100000}};
+  double v[3];
+  for (int i = 0; i < 3; ++i) {
+    const std::string fpath = path + "." + fields[i].key;
+    v[i] = r.Number(r.Member(s, path, fields[i].key), fpath);
+    if (v[i] < fields[i].min || v[i] > fields[i].max) {
+      r.Fail(fpath, "out of range (must be in [" + FormatNumber(fields[i].min) + ", " +
+                        FormatNumber(fields[i].max) + "])");
+    }
+  }
+  return GeodeticPoint{v[0], v[1], v[2]};
+}
+
 }  // namespace
 
 Rig ParseRig(const std::string& text, const std::string& source) {
@@ -169,6 +200,7 @@ Rig ParseRig(const std::string& text, const std::string& source) {
     sim.translation = Eigen::Vector3d(t[0], t[1], t[2]);
     rig.world_from_reference = sim;
   }
+  if (doc.contains("site")) rig.site = ParseSite(r, doc["site"]);
   rig.extra_json = doc.dump();
   return rig;
 }
@@ -232,6 +264,15 @@ std::string RigToJson(const Rig& rig) {
         {"t", {s.translation.x(), s.translation.y(), s.translation.z()}}};
   } else {
     doc.erase("world_from_reference");
+  }
+  if (rig.site) {
+    json site = doc.contains("site") && doc["site"].is_object() ? doc["site"] : json::object();
+    site["lat_deg"] = rig.site->lat_deg;
+    site["lon_deg"] = rig.site->lon_deg;
+    site["alt_m"] = rig.site->alt_m;
+    doc["site"] = site;
+  } else if (doc.contains("site") && doc["site"].is_object()) {
+    for (const char* k : {"lat_deg", "lon_deg", "alt_m"}) doc["site"].erase(k);
   }
   return doc.dump(2) + "\n";
 }

@@ -97,5 +97,53 @@ TEST(RigIo, ErrorsNameTheJsonPath) {
   EXPECT_EQ(ErrorOf("{\"cameras\": [").rfind("r.json: invalid JSON", 0), 0u);
 }
 
+TEST(RigIo, SiteOriginRoundTripsAndKeepsTheSiteName) {
+  nlohmann::json doc = nlohmann::json::parse(kRig);
+  EXPECT_FALSE(ParseRig(doc.dump(), "r.json").site.has_value());  // a name only: no origin
+  doc["site"]["lat_deg"] = 51.1789;
+  doc["site"]["lon_deg"] = -1.8262;
+  doc["site"]["alt_m"] = 100.25;
+  const Rig rig = ParseRig(doc.dump(), "r.json");
+  ASSERT_TRUE(rig.site.has_value());
+  EXPECT_DOUBLE_EQ(rig.site->lat_deg, 51.1789);
+  EXPECT_DOUBLE_EQ(rig.site->lon_deg, -1.8262);
+  EXPECT_DOUBLE_EQ(rig.site->alt_m, 100.25);
+  const auto out = nlohmann::json::parse(RigToJson(rig));
+  EXPECT_EQ(out["site"]["name"], "test field");
+  EXPECT_DOUBLE_EQ(out["site"]["lat_deg"].get<double>(), 51.1789);
+  const Rig again = ParseRig(out.dump(), "again");
+  ASSERT_TRUE(again.site.has_value());
+  EXPECT_DOUBLE_EQ(again.site->lon_deg, -1.8262);
+  EXPECT_DOUBLE_EQ(again.site->alt_m, 100.25);
+  // Removing the origin in code removes it from the file, the name stays.
+  Rig without = again;
+  without.site.reset();
+  const auto out2 = nlohmann::json::parse(RigToJson(without));
+  EXPECT_FALSE(out2["site"].contains("lat_deg"));
+  EXPECT_EQ(out2["site"]["name"], "test field");
+}
+
+TEST(RigIo, SiteOriginErrorsNameTheField) {
+  nlohmann::json doc = nlohmann::json::parse(kRig);
+  doc["site"] = {{"lat_deg", 51.0}, {"lon_deg", -1.0}, {"alt_m", 100.0}};
+  auto with = [&](auto edit) {
+    nlohmann::json d = doc;
+    edit(d);
+    return ErrorOf(d.dump());
+  };
+  EXPECT_EQ(ErrorOf(doc.dump()), "no error");
+  EXPECT_EQ(with([](auto& d) { d["site"]["lat_deg"] = 90.5; }),
+            "r.json: site.lat_deg: out of range (must be in [-90, 90])");
+  EXPECT_EQ(with([](auto& d) { d["site"]["lon_deg"] = -181; }),
+            "r.json: site.lon_deg: out of range (must be in [-180, 180])");
+  EXPECT_EQ(with([](auto& d) { d["site"]["alt_m"] = 2e5; }),
+            "r.json: site.alt_m: out of range (must be in [-12000, 100000])");
+  EXPECT_EQ(with([](auto& d) { d["site"].erase("alt_m"); }),
+            "r.json: site: missing required field 'alt_m'");
+  EXPECT_EQ(with([](auto& d) { d["site"]["lat_deg"] = "51"; }),
+            "r.json: site.lat_deg: expected a number, found string");
+  EXPECT_EQ(with([](auto& d) { d["site"] = 5; }), "r.json: site: expected an object, found number");
+}
+
 }  // namespace
 }  // namespace skywatch

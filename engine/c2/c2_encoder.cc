@@ -1,0 +1,93 @@
+#include "engine/c2/c2_encoder.h"
+
+#include <algorithm>
+#include <map>
+
+namespace skywatch::c2 {
+
+const char* C2FormatName(C2Format format) {
+  switch (format) {
+    case C2Format::kCot:
+      return "cot";
+    case C2Format::kSapient:
+      return "sapient";
+    case C2Format::kAsterix:
+      break;
+  }
+  return "asterix";
+}
+
+std::optional<C2Format> ParseC2Format(const std::string& name) {
+  for (C2Format f : {C2Format::kCot, C2Format::kSapient, C2Format::kAsterix})
+    if (name == C2FormatName(f)) return f;
+  return std::nullopt;
+}
+
+namespace {
+
+const C2Options& Checked(C2Format format, const C2Options& o) {
+  switch (format) {
+    case C2Format::kCot:
+      o.cot.Check();
+      break;
+    case C2Format::kSapient:
+      o.sapient.Check();
+      break;
+    case C2Format::kAsterix:
+      o.asterix.Check();
+      break;
+  }
+  return o;
+}
+
+}  // namespace
+
+C2Encoder::C2Encoder(C2Format format, C2Options options, const GeodeticPoint& site, UtcNs epoch)
+    : format_(format),
+      options_(Checked(format, options)),
+      site_(site),
+      epoch_(epoch),
+      asterix_(options_.asterix) {}
+
+std::vector<std::string> C2Encoder::Encode(const C2Frame& frame) {
+  const UtcNs time = UtcAt(epoch_, frame.t);
+  std::vector<std::string> out;
+  switch (format_) {
+    case C2Format::kCot:
+      for (const C2Track& t : frame.tracks)
+        out.push_back(EncodeCotEvent(options_.cot, site_, time, t));
+      break;
+    case C2Format::kSapient:
+      for (const C2Track& t : frame.tracks)
+        out.push_back(FrameSapientMessage(
+            EncodeSapientDetection(options_.sapient, site_, time, frame.frame, t)));
+      break;
+    case C2Format::kAsterix:
+      if (!frame.tracks.empty()) out.push_back(asterix_.EncodeBlock(site_, time, frame.tracks));
+      break;
+  }
+  return out;
+}
+
+std::string C2Encoder::ForFile(const std::string& message) const {
+  return format_ == C2Format::kCot ? message + "\n" : message;
+}
+
+std::vector<C2Frame> FramesFromTrackRows(const std::vector<TrackRow>& rows) {
+  std::map<FrameIndex, std::size_t> index;
+  std::vector<C2Frame> frames;
+  for (const TrackRow& r : rows) {
+    auto [it, inserted] = index.emplace(r.frame, frames.size());
+    if (inserted) frames.push_back(C2Frame{r.frame, r.t, {}});
+    C2Track t;
+    t.id = r.track_id;
+    t.position = {r.x, r.y, r.z};
+    t.velocity = {r.vx, r.vy, r.vz};
+    frames[it->second].tracks.push_back(t);
+  }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const C2Frame& a, const C2Frame& b) { return a.frame < b.frame; });
+  return frames;
+}
+
+}  // namespace skywatch::c2

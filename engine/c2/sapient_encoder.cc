@@ -1,0 +1,105 @@
+#include "engine/c2/sapient_encoder.h"
+
+#include <stdexcept>
+
+#include "engine/c2/sapient_v2.pb.h"
+#include "engine/c2/ulid.h"
+#include "engine/geo/geo_track.h"
+
+namespace skywatch::c2 {
+namespace {
+
+namespace pb = sapient_msg::bsi_flex_335_v2_0;
+
+std::uint64_t UnixMs(UtcNs t) { return t > 0 ? static_cast<std::uint64_t>(t / 1000000) : 0; }
+
+// Our classes in the standard's taxonomy (Dstl's test harness; docs/c2.md).
+void AddClassification(const C2Track& track, pb::DetectionReport* report) {
+  if (!track.target_class) return;
+  auto* c = report->add_classification();
+  const bool scored = std::isfinite(track.class_score);
+  switch (*track.target_class) {
+    case TargetClass::kDrone: {
+      c->set_type("Air Vehicle");
+      auto* sub = c->add_sub_class();
+      sub->set_type("UAV Rotary Wing");
+      sub->set_level(1);
+      if (scored) sub->set_confidence(static_cast<float>(track.class_score));
+      break;
+    }
+    case TargetClass::kAircraft:
+      c->set_type("Air Vehicle");
+      break;
+    case TargetClass::kBird:
+      c->set_type("Animal");
+      break;
+    case TargetClass::kUnknown:
+      c->set_type("Unknown");
+      break;
+  }
+  if (scored) c->set_confidence(static_cast<float>(track.class_score));
+}
+
+}  // namespace
+
+void SapientOptions::Check() const {
+  if (!IsLowerCaseUuidV4(node_id))
+    throw std::invalid_argument("node_id: must be a lower-case version-4 UUID, e.g. " +
+                                UuidV4FromSeed("example"));
+}
+
+std::string SapientObjectId(const SapientOptions& o, TrackId track) {
+  const std::string key = o.node_id + "/track/" + std::to_string(track);
+  return MakeUlid(UnixMs(o.session_start), HashIdentity(key, 11), HashIdentity(key, 12));
+}
+
+std::string SapientReportId(const SapientOptions& o, UtcNs time, FrameIndex frame, TrackId track) {
+  const std::string key = o.node_id + "/" + std::to_string(o.session_start) + "/frame/" +
+                          std::to_string(frame) + "/track/" + std::to_string(track);
+  return MakeUlid(UnixMs(time), HashIdentity(key, 21), HashIdentity(key, 22));
+}
+
+std::string EncodeSapientDetection(const SapientOptions& o, const geo::SiteFrame& site, UtcNs time,
+                                   FrameIndex frame, const C2Track& track) {
+  const geo::GeoTrackState g =
+      geo::ToGeoTrackState(site, track.position, track.velocity, track.covariance);
+  pb::SapientMessage m;
+  const std::int64_t seconds = time >= 0 ? time / 1000000000 : -((-time + 999999999) / 1000000000);
+  m.mutable_timestamp()->set_seconds(seconds);
+  m.mutable_timestamp()->set_nanos(static_cast<std::int32_t>(time - seconds * 1000000000));
+  m.set_node_id(o.node_id);
+  pb::DetectionReport* r = m.mutable_detection_report();
+  r->set_report_id(SapientReportId(o, time, frame, track.id));
+  r->set_object_id(SapientObjectId(o, track.id));
+  pb::Location* l = r->mutable_location();
+  l->set_x(g.position.lon_deg);
+  l->set_y(g.position.lat_deg);
+  l->set_z(g.position.alt_m);
+  if (g.covariance_enu) {
+    // Errors in the coordinates' own units: degrees for x/y, metres for z.
+    const geo::MetresPerDegree mpd = geo::MetresPerDegreeAt(g.position);
+    const Eigen::Matrix3d& c = *g.covariance_enu;
+    l->set_x_error(std::sqrt(std::max(0.0, c(0, 0))) / mpd.lon);
+    l->set_y_error(std::sqrt(std::max(0.0, c(1, 1))) / mpd.lat);
+    l->set_z_error(std::sqrt(std::max(0.0, c(2, 2))));
+  }
+  l->set_coordinate_system(pb::LOCATION_COORDINATE_SYSTEM_LAT_LNG_DEG_M);
+  l->set_datum(pb::LOCATION_DATUM_WGS84_E);
+  AddClassification(track, r);
+  pb::ENUVelocity* v = r->mutable_enu_velocity();
+  v->set_east_rate(g.velocity_enu.x());
+  v->set_north_rate(g.velocity_enu.y());
+  v->set_up_rate(g.velocity_enu.z());
+  return m.SerializeAsString();
+}
+
+std::string FrameSapientMessage(const std::string& message) {
+  const auto n = static_cast<std::uint32_t>(message.size());
+  std::string out;
+  out.reserve(4 + message.size());
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((n >> (8 * i)) & 0xFF));
+  out += message;
+  return out;
+}
+
+}  // namespace skywatch::c2
