@@ -45,6 +45,21 @@ void BM_EncodeFiftyTracksAllOutputs(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeFiftyTracksAllOutputs)->Unit(benchmark::kMicrosecond);
 
+// One format alone: 0 CoT, 1 SAPIENT, 2 ASTERIX.
+void BM_EncodeFiftyTracks(benchmark::State& state) {
+  C2Options o;
+  o.sapient.node_id = "3f2c6a1e-8b7d-4c2a-9e10-5b6f7a8c9d01";
+  const auto format = static_cast<C2Format>(state.range(0));
+  C2Encoder e(format, o, {51.1789, -1.8262, 100.0}, *ParseUtcIso8601("2026-06-01T12:00:00Z"));
+  C2Frame f = FiftyTracks();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(e.Encode(f));
+    ++f.frame;
+  }
+  state.SetLabel(C2FormatName(format));
+}
+BENCHMARK(BM_EncodeFiftyTracks)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace skywatch::c2
 

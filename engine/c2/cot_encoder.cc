@@ -1,8 +1,7 @@
 #include "engine/c2/cot_encoder.h"
 
-#include <cinttypes>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "engine/geo/geo_track.h"
@@ -12,6 +11,15 @@ namespace {
 
 // Receivers read "9999999.0" as "unknown" (node-cot's README example).
 constexpr double kUnknownError = 9999999.0;
+
+// Fixed-point text of a finite number (std::to_chars: several times faster
+// than printf, and locale-free); "0" for anything else.
+void AppendFixed(std::string& out, double v, int decimals) {
+  char buf[64];
+  if (!std::isfinite(v)) v = 0;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  out.append(buf, r.ec == std::errc() ? r.ptr : buf);
+}
 
 bool ValidUidPrefix(const std::string& p) {
   if (p.empty() || p.size() > 64) return false;
@@ -47,29 +55,38 @@ std::string EncodeCotEvent(const CotOptions& o, const geo::SiteFrame& site, UtcN
   const double ce = g.covariance_enu ? geo::CircularErrorM(*g.covariance_enu) : kUnknownError;
   const double le = g.covariance_enu ? geo::VerticalErrorM(*g.covariance_enu) : kUnknownError;
   const std::string now = FormatUtcIso8601Ms(time);
-  const std::string stale = FormatUtcIso8601Ms(UtcAt(time, o.stale_s));
   const std::string id = std::to_string(track.id);
-  std::string remarks = "skywatch camera-array track " + id;
+  std::string x;
+  x.reserve(640);
+  x += "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\"?><event version=\"2.0\" uid=\"";
+  x += o.uid_prefix + "-track-" + id + "\" type=\"" + CotType(o, track) + "\" how=\"m-f\" time=\"";
+  x += now + "\" start=\"" + now + "\" stale=\"" + FormatUtcIso8601Ms(UtcAt(time, o.stale_s));
+  x += "\"><point lat=\"";
+  AppendFixed(x, g.position.lat_deg, 9);
+  x += "\" lon=\"";
+  AppendFixed(x, g.position.lon_deg, 9);
+  x += "\" hae=\"";
+  AppendFixed(x, g.position.alt_m, 3);
+  x += "\" ce=\"";
+  AppendFixed(x, ce, 2);
+  x += "\" le=\"";
+  AppendFixed(x, le, 2);
+  x += "\"/><detail><track course=\"";
+  AppendFixed(x, geo::CourseDeg(g.velocity_enu), 2);
+  x += "\" speed=\"";
+  AppendFixed(x, geo::GroundSpeed(g.velocity_enu), 3);
+  x += "\"/><contact callsign=\"" + o.uid_prefix + "-" + id +
+       "\"/><remarks>skywatch camera-array track ";
+  x += id;
   if (track.target_class) {
-    char score[32] = "";
-    if (std::isfinite(track.class_score))
-      std::snprintf(score, sizeof score, " p=%.2f", track.class_score);
-    remarks += std::string("; class ") + TargetClassName(*track.target_class) + score;
+    x += std::string("; class ") + TargetClassName(*track.target_class);
+    if (std::isfinite(track.class_score)) {
+      x += " p=";
+      AppendFixed(x, track.class_score, 2);
+    }
   }
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"yes\"?>"
-                "<event version=\"2.0\" uid=\"%s-track-%s\" type=\"%s\" how=\"m-f\" time=\"%s\" "
-                "start=\"%s\" stale=\"%s\">"
-                "<point lat=\"%.9f\" lon=\"%.9f\" hae=\"%.3f\" ce=\"%.2f\" le=\"%.2f\"/>"
-                "<detail><track course=\"%.2f\" speed=\"%.3f\"/><contact callsign=\"%s-%s\"/>"
-                "<remarks>%s</remarks></detail></event>",
-                o.uid_prefix.c_str(), id.c_str(), CotType(o, track).c_str(), now.c_str(),
-                now.c_str(), stale.c_str(), g.position.lat_deg, g.position.lon_deg,
-                g.position.alt_m, ce, le, geo::CourseDeg(g.velocity_enu),
-                geo::GroundSpeed(g.velocity_enu), o.uid_prefix.c_str(), id.c_str(),
-                remarks.c_str());
-  return buf;
+  x += "</remarks></detail></event>";
+  return x;
 }
 
 }  // namespace skywatch::c2

@@ -10,8 +10,8 @@ GeoTrackState ToGeoTrackState(const SiteFrame& site, const Eigen::Vector3d& posi
                               const Eigen::Vector3d& velocity_in_site,
                               const std::optional<Eigen::Matrix3d>& covariance_in_site) {
   GeoTrackState s;
-  s.position = site.ToGeodetic(position_in_site);
-  const Eigen::Matrix3d site_from_enu = site.SiteFromEnuAt(position_in_site);
+  Eigen::Matrix3d site_from_enu;
+  s.position = site.ToGeodetic(position_in_site, &site_from_enu);
   s.velocity_enu = site_from_enu.transpose() * velocity_in_site;
   if (covariance_in_site) {
     const Eigen::Matrix3d c = site_from_enu.transpose() * *covariance_in_site * site_from_enu;

@@ -31,12 +31,18 @@ Eigen::Vector3d SiteFrame::ToSite(const GeodeticPoint& g) const {
   return p;
 }
 
-Eigen::Matrix3d SiteFrame::SiteFromEnuAt(const Eigen::Vector3d& p) const {
+GeodeticPoint SiteFrame::ToGeodetic(const Eigen::Vector3d& p,
+                                    Eigen::Matrix3d* site_from_enu) const {
   std::vector<double> m(9);
-  double lat = 0, lon = 0, h = 0;
-  local_.Reverse(p.x(), p.y(), p.z(), lat, lon, h, m);  // v_site = M v_enu (row-major)
+  GeodeticPoint g;
+  local_.Reverse(p.x(), p.y(), p.z(), g.lat_deg, g.lon_deg, g.alt_m, m);  // v_site = M v_enu
+  for (int i = 0; i < 9; ++i) (*site_from_enu)(i / 3, i % 3) = m[i];      // (row-major)
+  return g;
+}
+
+Eigen::Matrix3d SiteFrame::SiteFromEnuAt(const Eigen::Vector3d& p) const {
   Eigen::Matrix3d r;
-  for (int i = 0; i < 9; ++i) r(i / 3, i % 3) = m[i];
+  ToGeodetic(p, &r);
   return r;
 }
 

@@ -20,6 +20,9 @@ class SiteFrame {
   const GeodeticPoint& origin() const { return origin_; }
 
   GeodeticPoint ToGeodetic(const Eigen::Vector3d& point_in_site) const;
+  // Both at once (one conversion): the position and SiteFromEnuAt of it.
+  GeodeticPoint ToGeodetic(const Eigen::Vector3d& point_in_site,
+                           Eigen::Matrix3d* site_from_enu) const;
   Eigen::Vector3d ToSite(const GeodeticPoint& point) const;
   // R such that v_site = R * v_enu_at_point, for a vector at `point_in_site`
   // given in the East-North-Up frame of that point; R^T the other way.

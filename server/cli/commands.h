@@ -12,5 +12,6 @@ void AddCalibrateCommand(CLI::App& app, Action* run);
 void AddRecoverCommand(CLI::App& app, Action* run);
 void AddBenchCommand(CLI::App& app, Action* run);
 void AddPlanCommand(CLI::App& app, Action* run);
+void AddExportCommand(CLI::App& app, Action* run);
 
 }  // namespace skywatch::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   AddRecoverCommand(app, &run);
   AddBenchCommand(app, &run);
   AddPlanCommand(app, &run);
+  AddExportCommand(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

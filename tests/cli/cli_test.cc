@@ -19,7 +19,8 @@ int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), 
 TEST(Cli, HelpListsEverySubcommand) {
   const auto r = RunSkywatch({"--help"});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* c : {"serve", "simulate", "track", "detect", "calibrate", "recover", "bench"}) {
+  for (const char* c :
+       {"serve", "simulate", "track", "detect", "calibrate", "recover", "bench", "export"}) {
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
   }
 }
@@ -34,7 +35,8 @@ TEST(Cli, EverySubcommandHasHelp) {
                                      {"calibrate", "spots"},
                                      {"calibrate", "extrinsics"},
                                      {"recover"},
-                                     {"bench"}}) {
+                                     {"bench"},
+                                     {"export"}}) {
     c.push_back("--help");
     const auto r = RunSkywatch(c);
     EXPECT_EQ(r.exit_code, 0) << c[0];
