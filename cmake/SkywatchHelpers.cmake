@@ -20,6 +20,11 @@ if(SKYWATCH_SANITIZE OR SKYWATCH_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if((SKYWATCH_SANITIZE OR SKYWATCH_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC's manual warns that -fsanitize builds give spurious -Wmaybe-uninitialized
+  # (GCC 12 does, inside <regex>'s std::function); the plain build keeps it.
+  list(APPEND SKYWATCH_WARNINGS -Wno-maybe-uninitialized)
+endif()
 if(SKYWATCH_FUZZ)
   # Coverage instrumentation everywhere; only fuzz targets link libFuzzer's main.
   add_compile_options(-fsanitize=fuzzer-no-link)

@@ -25,8 +25,7 @@ std::string ReadText(const fs::path& path, const std::string& what) {
   if (!in) throw InputError(what + ": cannot read " + path.string());
   std::ostringstream text;
   text << in.rdbuf();
-  RequireUtf8(text.str(), what + ": " + path.string());
-  return text.str();
+  return text.str();  // its parser checks UTF-8 and names the file
 }
 
 fs::path Resolve(const std::string& path, const std::string& base_dir) {

@@ -275,12 +275,9 @@ Response Api::Dispatch(const Request& request) {
     if (request.method() == http::verb::head) response.body().clear();
     return response;
   }
-  const auto decoded = DecodeUrlPath(path.substr(prefix.size()));
-  if (!decoded) {
-    return ErrorResponse(http::status::bad_request, "malformed path", request.version(),
-                         request.keep_alive());
-  }
-  const auto segments = Split(decoded->empty() ? "" : decoded->substr(1), '/');
+  // The prefix is plain ASCII, so the decoded path starts with it too.
+  const std::string rest = decoded_path->substr(prefix.size());
+  const auto segments = Split(rest.empty() ? "" : rest.substr(1), '/');
   bool path_matched = false;
   for (const auto& route : routes_) {
     if (route.segments.size() != segments.size()) continue;
