@@ -40,6 +40,10 @@ struct TrackRow {
   TrackId track_id = 0;
   double x = 0, y = 0, z = 0;
   double vx = 0, vy = 0, vz = 0;
+  // The track's class and its probability (spec "Target classes"; a file
+  // without the columns reads as unknown, 1: no class evidence).
+  TargetClass target_class = TargetClass::kUnknown;
+  double class_score = 1.0;
 };
 
 // points.csv

@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/core/target_class.h"
 #include "engine/core/types.h"
 #include "engine/events/recovery_status.h"
 
@@ -28,6 +29,10 @@ struct TrackState {
   std::array<double, 3> velocity{};    // metres per second
   std::array<double, 9> covariance{};  // position covariance, row-major, m^2
   std::string state;                   // e.g. "confirmed", "coasting"
+  // Spec "Target classes": the track's class and its probability (unknown
+  // with 1 when the track has no class evidence, e.g. no classifier).
+  TargetClass target_class = TargetClass::kUnknown;
+  double class_score = 1.0;
 };
 
 // Every frame set: the complete list of live tracks (not a delta).

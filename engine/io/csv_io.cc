@@ -44,17 +44,24 @@ void WriteText(const std::string& path, const std::string& text) {
   WriteFileAtomically(path, [&](std::ostream& o) { o << text; });
 }
 
-// The class columns of a detections row (spec "Target classes"): class,
-// class_score and tracklet.
+// The class columns (spec "Target classes"): class and class_score, both
+// or neither.
+void ReadClass(const CsvReader& r, TargetClass* target_class, double* class_score) {
+  if (!r.HasColumn("class") || !r.HasColumn("class_score"))
+    r.Fail("columns 'class' and 'class_score' come together");
+  const std::string& name = r.Text("class");
+  if (!ParseTargetClass(name, target_class))
+    r.Fail("class '" + name + "' is not one of drone, bird, aircraft, unknown");
+  *class_score = r.Finite("class_score");
+  if (*class_score < 0 || *class_score > 1) r.Fail("class_score outside [0, 1]");
+}
+
+// A detections row's: class, class_score and tracklet.
 void ReadClass(const CsvReader& r, Observation2d* o) {
   if (!r.HasColumn("class_score") || !r.HasColumn("tracklet"))
     r.Fail("column 'class' needs 'class_score' and 'tracklet'");
   o->tracklet = static_cast<int>(r.Integer("tracklet", -1, std::numeric_limits<int>::max()));
-  const std::string& name = r.Text("class");
-  if (!ParseTargetClass(name, &o->target_class))
-    r.Fail("class '" + name + "' is not one of drone, bird, aircraft, unknown");
-  o->class_score = r.Finite("class_score");
-  if (o->class_score < 0 || o->class_score > 1) r.Fail("class_score outside [0, 1]");
+  ReadClass(r, &o->target_class, &o->class_score);
 }
 
 }  // namespace
@@ -118,10 +125,11 @@ void WriteObservations(const std::string& path, const std::vector<Observation2d>
 }
 
 void WriteTracks(const std::string& path, const std::vector<TrackRow>& rows) {
-  std::string s = "frame,t,track_id,x,y,z,vx,vy,vz\n";
+  std::string s = "frame,t,track_id,x,y,z,vx,vy,vz,class,class_score\n";
   for (const auto& r : rows) {
-    Append(s, "%" PRId64 ",%.6f,%" PRId64 ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", r.frame, r.t,
-           r.track_id, r.x, r.y, r.z, r.vx, r.vy, r.vz);
+    Append(s, "%" PRId64 ",%.6f,%" PRId64 ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.4f\n", r.frame, r.t,
+           r.track_id, r.x, r.y, r.z, r.vx, r.vy, r.vz, TargetClassName(r.target_class),
+           r.class_score);
   }
   WriteText(path, s);
 }
@@ -133,15 +141,18 @@ std::vector<TrackRow> ReadTracks(const std::string& path) {
 std::vector<TrackRow> ReadTracks(std::istream& in, const std::string& source) {
   return ReadCsv<TrackRow>(in, source, {"frame", "t", "track_id", "x", "y", "z", "vx", "vy", "vz"},
                            [](const CsvReader& r) {
-                             return TrackRow{r.Integer("frame", 0, kMaxFrame),
-                                             r.Finite("t"),
-                                             r.Integer("track_id"),
-                                             r.Finite("x"),
-                                             r.Finite("y"),
-                                             r.Finite("z"),
-                                             r.Finite("vx"),
-                                             r.Finite("vy"),
-                                             r.Finite("vz")};
+                             TrackRow row{r.Integer("frame", 0, kMaxFrame),
+                                          r.Finite("t"),
+                                          r.Integer("track_id"),
+                                          r.Finite("x"),
+                                          r.Finite("y"),
+                                          r.Finite("z"),
+                                          r.Finite("vx"),
+                                          r.Finite("vy"),
+                                          r.Finite("vz")};
+                             if (r.HasColumn("class") || r.HasColumn("class_score"))
+                               ReadClass(r, &row.target_class, &row.class_score);
+                             return row;
                            });
 }
 

@@ -23,6 +23,9 @@ std::vector<Observation2d> ReadObservations(std::istream& in, const std::string&
 // present (class one of the four words, class_score in [0, 1], tracklet >= -1).
 void WriteObservations(const std::string& path, const std::vector<Observation2d>& rows);
 
+// tracks.csv: frame,t,track_id,x,y,z,vx,vy,vz,class,class_score. The
+// reader also takes files without the class columns (older outputs): their
+// rows are unknown with score 1.
 void WriteTracks(const std::string& path, const std::vector<TrackRow>& rows);
 std::vector<TrackRow> ReadTracks(const std::string& path);
 std::vector<TrackRow> ReadTracks(std::istream& in, const std::string& source);

@@ -90,5 +90,51 @@ TEST_F(CsvIo, TracksPointsAndGroundTruthRoundTrip) {
             "frame,t,uav_id,x,y,z\n0,0.000000,uav1,1.000000,2.000000,30.000000\n");
 }
 
+TEST_F(CsvIo, TracksCarryTheirClass) {
+  const std::string t = (dir_ / "tracks.csv").string();
+  TrackRow drone{1, 0.04, 7, 1, 2, 3, 0.1, 0.2, 0.3};
+  drone.target_class = TargetClass::kDrone;
+  drone.class_score = 0.8125;
+  TrackRow bird{1, 0.04, 8, 4, 5, 6, 0, 0, 0};
+  bird.target_class = TargetClass::kBird;
+  bird.class_score = 0.25;
+  WriteTracks(t, {drone, bird});
+  EXPECT_EQ(ReadWholeFile(t),
+            "frame,t,track_id,x,y,z,vx,vy,vz,class,class_score\n"
+            "1,0.040000,7,1.000000,2.000000,3.000000,0.100000,0.200000,0.300000,drone,0.8125\n"
+            "1,0.040000,8,4.000000,5.000000,6.000000,0.000000,0.000000,0.000000,bird,0.2500\n");
+  const auto rows = ReadTracks(t);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].target_class, TargetClass::kDrone);
+  EXPECT_DOUBLE_EQ(rows[0].class_score, 0.8125);
+  EXPECT_EQ(rows[1].target_class, TargetClass::kBird);
+  EXPECT_DOUBLE_EQ(rows[1].class_score, 0.25);
+  EXPECT_DOUBLE_EQ(rows[1].z, 6.0);
+}
+
+TEST_F(CsvIo, OldTracksWithoutClassReadAsUnknown) {
+  const std::string t =
+      Write("old_tracks.csv", "frame,t,track_id,x,y,z,vx,vy,vz\n3,0.1,2,1,2,3,4,5,6\n");
+  const auto rows = ReadTracks(t);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].track_id, 2);
+  EXPECT_EQ(rows[0].target_class, TargetClass::kUnknown);
+  EXPECT_EQ(rows[0].class_score, 1.0);
+  const std::string head = "frame,t,track_id,x,y,z,vx,vy,vz";
+  for (const auto& [text, expected] : std::vector<std::pair<std::string, std::string>>{
+           {head + ",class\n0,0,1,0,0,0,0,0,0,drone\n", "come together"},
+           {head + ",class_score\n0,0,1,0,0,0,0,0,0,0.5\n", "come together"},
+           {head + ",class,class_score\n0,0,1,0,0,0,0,0,0,plane,0.5\n", "'plane'"},
+           {head + ",class,class_score\n0,0,1,0,0,0,0,0,0,bird,1.5\n", "outside [0, 1]"}}) {
+    try {
+      ReadTracks(Write("bad_tracks.csv", text));
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad_tracks.csv:2: "), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace skywatch

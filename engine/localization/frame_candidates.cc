@@ -14,6 +14,7 @@ void Add(const Observation2d& row, const Rig& rig, const std::string& source,
   const int c = rig.IndexOf(row.camera);
   if (c < 0) throw InputError(source + ": unknown camera '" + row.camera + "'");
   set->pixels[c].emplace_back(row.x, row.y);
+  set->rows[c].push_back(row);
 }
 
 }  // namespace
@@ -25,6 +26,7 @@ FrameCandidates MakeFrameCandidates(FrameIndex frame, TimeNs time, const Rig& ri
   set.frame = frame;
   set.time = time;
   set.pixels.assign(rig.cameras.size(), {});
+  set.rows.assign(rig.cameras.size(), {});
   for (const Observation2d& row : rows) Add(row, rig, source, &set);
   return set;
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "engine/camera/rig.h"
+#include "engine/core/observation.h"
 #include "engine/localization/localized_point.h"
 #include "engine/localization/miss_rate_estimator.h"
 #include "engine/localization/predicted_target.h"
@@ -88,10 +89,15 @@ struct LocalizerOptions {
 };
 
 // Candidates of one frame set: pixels[c] are camera c's (index in the rig).
+// rows[c][k], when present (MakeFrameCandidates fills it; empty for callers
+// that only have pixels), is the row pixels[c][k] came from: its box and
+// per-camera class, which the localiser ignores and the tracker's class
+// fusion reads (engine/tracking/track_class.h).
 struct FrameCandidates {
   FrameIndex frame = 0;
   TimeNs time = 0;
   std::vector<std::vector<Eigen::Vector2d>> pixels;
+  std::vector<std::vector<Observation2d>> rows;
 };
 
 class Localizer {

@@ -46,6 +46,8 @@ events::TrackUpdate ToTrackUpdate(FrameIndex frame, TimeNs time,
       for (int j = 0; j < 3; ++j) e.covariance[3 * i + j] = s.position_covariance(i, j);
     }
     e.state = TrackStatusName(s.status);
+    e.target_class = s.target_class;
+    e.class_score = s.class_score;
     update.tracks.push_back(std::move(e));
   }
   return update;
@@ -70,7 +72,8 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
                                            std::vector<std::unique_ptr<FrameSource>> sources,
                                            SurveillanceOptions options, Sink sink)
     : rig_(std::move(rig)),
-      fusion_(rig_, FusionOptions{options.localizer, options.tracker}),  // null: it throws
+      fusion_(rig_, FusionOptions{options.localizer, options.tracker, true,
+                                  options.track_class}),  // null: it throws
       before_detect_(options.before_detect) {
   if (sources.size() != rig_->cameras.size())
     throw std::invalid_argument("SurveillancePipeline: " + std::to_string(sources.size()) +

@@ -55,6 +55,7 @@ struct SurveillanceOptions {
   FrameHook before_detect;  // optional
   LocalizerOptions localizer;
   TrackerOptions tracker;
+  TrackClassOptions track_class{};  // the tracks' class fusion (track_class.h)
   // Empty: the per-camera detect stage (engine/pipeline/camera_detect_stage.h:
   // Detector(detector) with masks[c], then the classifier when set). Set:
   // these candidates instead (the demo's simulated cameras), no class.

@@ -3,7 +3,7 @@
 # localiser and the tracker of one frame set.
 skywatch_library(tracking
   SOURCES motion_model.cc tracker.cc tracker_options.cc tracker_association.cc tracker_bearings.cc
-          tracker_life_cycle.cc track_projection.cc frame_fusion.cc
+          tracker_life_cycle.cc track_projection.cc track_class.cc frame_fusion.cc
   DEPS skywatch::localization skywatch::geometry skywatch::camera skywatch::core Eigen3::Eigen)
 
 # Synthetic point streams: test and benchmark support only.
@@ -14,6 +14,7 @@ target_link_libraries(skywatch_tracking_synthetic PUBLIC skywatch::core Eigen3::
 
 skywatch_test(tracking_test
   SOURCES motion_model_test.cc tracker_test.cc track_projection_test.cc bearing_update_test.cc
+          track_class_test.cc
   DEPS skywatch::tracking skywatch_tracking_synthetic skywatch::localization_testing)
 skywatch_test(tracking_scenario_test
   SOURCES tracking_scenario_test.cc

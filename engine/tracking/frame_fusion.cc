@@ -15,6 +15,7 @@ FrameFusion::FrameFusion(std::shared_ptr<const Rig> rig, const FusionOptions& op
     : rig_(std::move(rig)),
       localizer_(rig_, options.localizer),  // null: the localiser throws
       tracker_(options.tracker),
+      track_class_(rig_, options.track_class),
       track_aided_(options.track_aided) {}
 
 std::vector<LocalizedPoint> FrameFusion::Localize(const FrameCandidates& candidates) {
@@ -70,7 +71,10 @@ std::vector<TrackState> FrameFusion::Track(const FrameCandidates& candidates,
   if (tracker_.options().bearing_updates && !tracker_.Predict(candidates.time).empty())
     bearings = UnusedBearings(candidates, points);
   if (unused_candidates != nullptr) *unused_candidates = static_cast<int>(bearings.size());
-  return tracker_.Update(candidates.frame, candidates.time, points, bearings);
+  std::vector<TrackState> tracks =
+      tracker_.Update(candidates.frame, candidates.time, points, bearings);
+  track_class_.Update(candidates, points, &tracks);
+  return tracks;
 }
 
 FusedFrame FrameFusion::Process(const FrameCandidates& candidates) {

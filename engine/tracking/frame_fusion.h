@@ -8,6 +8,8 @@
 //   -> Tracker::Update(points, unused candidates as bearings)
 //      (point updates, then single-view bearing updates of the confirmed
 //       tracks no point updated; docs/tracking.md)
+//   -> TrackClassFusion::Update (each reported track's class, from its
+//      candidates' per-camera classes and its 3D evidence)
 //
 //   FrameFusion fusion(rig, options);
 //   for each frame set: FusedFrame out = fusion.Process(candidates);
@@ -20,6 +22,7 @@
 #include "engine/camera/rig.h"
 #include "engine/localization/localized_point.h"
 #include "engine/localization/localizer.h"
+#include "engine/tracking/track_class.h"
 #include "engine/tracking/tracker.h"
 
 namespace skywatch {
@@ -30,6 +33,8 @@ struct FusionOptions {
   // Localize with the confirmed tracks' predictions (track-aided
   // association, docs/tracking.md); false: candidates alone.
   bool track_aided = true;
+  // The class of each reported track (track_class.h).
+  TrackClassOptions track_class{};
 };
 
 struct FusedFrame {
@@ -50,7 +55,8 @@ class FrameFusion {
   FusedFrame Process(const FrameCandidates& candidates);
   std::vector<LocalizedPoint> Localize(const FrameCandidates& candidates);
   // Tracker update with `points` (from Localize on these candidates) and
-  // the candidates none of them used, as bearings. Throws
+  // the candidates none of them used, as bearings, then the tracks' class
+  // fusion (TrackState::target_class, class_score). Throws
   // std::invalid_argument when time goes backwards (Tracker::Update).
   std::vector<TrackState> Track(const FrameCandidates& candidates,
                                 const std::vector<LocalizedPoint>& points,
@@ -66,11 +72,13 @@ class FrameFusion {
   const Localizer& localizer() const { return localizer_; }
   const Tracker& tracker() const { return tracker_; }
   Tracker& tracker() { return tracker_; }  // e.g. SetTrackClass
+  const TrackClassFusion& track_class() const { return track_class_; }
 
  private:
   std::shared_ptr<const Rig> rig_;  // never null; the localiser's
   Localizer localizer_;
   Tracker tracker_;
+  TrackClassFusion track_class_;
   bool track_aided_ = true;
 };
 

@@ -39,6 +39,8 @@ TrackRow ToTrackRow(const TrackState& s) {
   row.vx = s.velocity.x();
   row.vy = s.velocity.y();
   row.vz = s.velocity.z();
+  row.target_class = s.target_class;
+  row.class_score = s.class_score;
   return row;
 }
 
@@ -119,6 +121,7 @@ void Tracker::PredictTracks() {
     t.assigned_point = -1;
     t.held = false;
     t.bearing_update = false;
+    t.bearing_views.clear();
     t.hit_history <<= 1;
   }
 }
@@ -243,6 +246,7 @@ TrackState Tracker::Report(const Track& t) const {
   s.num_updates = t.num_updates;
   s.score = t.score;
   s.assigned_point = t.assigned_point;
+  s.bearing_views = t.bearing_views;
   return s;
 }
 

@@ -174,6 +174,16 @@ struct TrackState {
   int num_updates = 0;
   double score = 0.0;       // confirmation score (log-likelihood ratio)
   int assigned_point = -1;  // index into this frame's points, or -1
+  // The candidates of this frame's single-view updates (camera, candidate),
+  // empty unless bearing_update.
+  std::vector<ViewRef> bearing_views;
+  // The target class (spec "Target classes") from the class fusion of
+  // FrameFusion (track_class.h): drone, bird, aircraft or unknown, and the
+  // probability of that class (for unknown: 1 - the largest named class's;
+  // 1 when the track has had no per-camera class evidence). The Tracker
+  // itself leaves them at unknown, 1.
+  TargetClass target_class = TargetClass::kUnknown;
+  double class_score = 1.0;
 };
 
 // tracks.csv row of a reported state.
@@ -291,6 +301,8 @@ class Tracker {
     int assigned_point = -1;
     bool held = false;            // held on its prediction by an ambiguity this frame
     bool bearing_update = false;  // updated by single-view bearings this frame
+    // The candidates of those bearings.
+    std::vector<ViewRef> bearing_views;
     // The camera ray of the last support when it was a bearing (zero after
     // a point or a hold): reporting stops once the position sigma along it
     // exceeds bearing_max_along_ray_sigma_m.

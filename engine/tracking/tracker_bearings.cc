@@ -225,6 +225,7 @@ void Tracker::ApplyBearings(const std::vector<BearingObservation>& bearings,
     t.update_time = time_;
     t.support_time = time_;
     t.bearing_update = true;
+    t.bearing_views.push_back({bearings[cb.cols[c]].camera, bearings[cb.cols[c]].candidate});
     ++stats_.bearing_updates;
   }
 }

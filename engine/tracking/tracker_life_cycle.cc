@@ -189,6 +189,7 @@ bool Tracker::ContinueCoastingTrack(const Track& tentative, const std::vector<ch
   best->support_time = tentative.support_time;
   best->point_time = tentative.point_time;
   best->bearing_update = false;
+  best->bearing_views.clear();
   best->bearing_ray.setZero();
   best->hit_history = tentative.hit_history;
   best->num_updates += tentative.num_updates;
