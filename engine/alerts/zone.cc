@@ -107,6 +107,11 @@ void Zone::Check() const {
   if (!Finite(z_min) || !Finite(z_max) || z_min >= z_max) {
     throw std::invalid_argument(where + "z_min must be below z_max (both finite)");
   }
+  try {
+    class_rule.Check();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + e.what());
+  }
   if (const auto* c = std::get_if<CylinderShape>(&shape)) {
     if (!Finite(c->center[0]) || !Finite(c->center[1])) {
       throw std::invalid_argument(where + "center must be finite");

@@ -9,6 +9,8 @@
 #include <variant>
 #include <vector>
 
+#include "engine/alerts/class_rule.h"
+
 namespace skywatch::alerts {
 
 using Point3 = std::array<double, 3>;
@@ -29,9 +31,12 @@ struct Zone {
   std::variant<PrismShape, CylinderShape> shape;
   double z_min = 0;  // metres, world z (up); the band is inclusive
   double z_max = 0;
+  // The tracks it alerts on, by class (default: drone, and unknown with a
+  // score of at least 0.5).
+  ClassRule class_rule{};
   // Throws std::invalid_argument naming the bad field: empty id, a polygon of
   // fewer than 3 vertices, zero area or self-intersecting, a radius <= 0,
-  // z_min >= z_max, a non-finite number.
+  // z_min >= z_max, a non-finite number, a bad class rule.
   void Check() const;
 };
 

@@ -69,7 +69,13 @@ events::Alert ZoneAlerter::Make(const events::TrackState& track, const Zone& zon
   alert.kind = kind;
   alert.track_id = track.id;
   alert.zone = zone.id;
-  alert.message = "track " + std::to_string(track.id) + " " + message;
+  // A named class is said ("track 7 (drone 0.91) entered zone A"); an
+  // unknown track's message is as before classes existed.
+  std::string who = "track " + std::to_string(track.id);
+  if (track.target_class != TargetClass::kUnknown)
+    who += std::string(" (") + TargetClassName(track.target_class) +
+           Format(" %.2f)", track.class_score);
+  alert.message = who + " " + message;
   return alert;
 }
 
@@ -120,7 +126,15 @@ std::vector<events::Alert> ZoneAlerter::Update(const events::TrackUpdate& update
   for (const auto& track : update.tracks) {
     live.insert(track.id);
     for (std::size_t z = 0; z < zones_.size(); ++z) {
-      Evaluate(track, z, states_[{track.id, zones_[z].id}], out);
+      // A track of a class the zone does not alert on is not looked at; it
+      // counts as outside, so a drone called a bird for less than rearm_s
+      // and a drone again is one stay, and after longer a new one.
+      const std::pair<TrackId, std::string> key{track.id, zones_[z].id};
+      if (!zones_[z].class_rule.Alerts(track.target_class, track.class_score)) {
+        if (const auto it = states_.find(key); it != states_.end()) it->second.inside = false;
+        continue;
+      }
+      Evaluate(track, z, states_[key], out);
     }
   }
   for (auto it = states_.begin(); it != states_.end();) {

@@ -1,5 +1,6 @@
 #include "server/http/zone_json.h"
 
+#include <algorithm>
 #include <iostream>
 #include <stdexcept>
 
@@ -26,6 +27,24 @@ alerts::Point2 Xy(const json& v, const std::string& path, const std::string& sou
   if (!v.is_array() || v.size() != 2) sim::FailAt(source, path, "expected [x, y]");
   return {sim::NumberAt(v[0], sim::IndexPath(path, 0), source),
           sim::NumberAt(v[1], sim::IndexPath(path, 1), source)};
+}
+
+// "classes": a non-empty array of distinct class words.
+std::vector<TargetClass> Classes(sim::StrictObject& o) {
+  const json& list = o.Array("classes");
+  if (list.empty()) o.Fail("classes", "expected at least one of drone, bird, aircraft, unknown");
+  std::vector<TargetClass> classes;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = sim::IndexPath(o.ChildPath("classes"), i);
+    TargetClass c = TargetClass::kUnknown;
+    if (!list[i].is_string() || !ParseTargetClass(list[i].get<std::string>(), &c))
+      sim::FailAt(o.source(), path,
+                  "expected one of \"drone\", \"bird\", \"aircraft\", \"unknown\"");
+    if (std::find(classes.begin(), classes.end(), c) != classes.end())
+      sim::FailAt(o.source(), path, std::string("\"") + TargetClassName(c) + "\" given twice");
+    classes.push_back(c);
+  }
+  return classes;
 }
 
 }  // namespace
@@ -55,6 +74,9 @@ alerts::Zone ParseZone(const json& value, const std::string& path, const std::st
   }
   zone.z_min = o.Number("z_min");
   zone.z_max = o.Number("z_max");
+  if (o.Has("classes")) zone.class_rule.classes = Classes(o);
+  zone.class_rule.unknown_min_score =
+      o.Number("unknown_min_score", zone.class_rule.unknown_min_score, 0, 1);
   o.Done();
   try {
     zone.Check();
@@ -76,6 +98,10 @@ json ZoneJson(const alerts::Zone& zone) {
   }
   j["z_min"] = zone.z_min;
   j["z_max"] = zone.z_max;
+  json classes = json::array();
+  for (TargetClass c : zone.class_rule.classes) classes.push_back(TargetClassName(c));
+  j["classes"] = std::move(classes);
+  j["unknown_min_score"] = zone.class_rule.unknown_min_score;
   return j;
 }
 

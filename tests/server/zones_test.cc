@@ -4,6 +4,9 @@
 // acknowledgement; zone edits reach the rules and the stream.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+
 #include "engine/alerts/alert_monitor.h"
 #include "server/http/zone_json.h"
 #include "tests/server/server_fixture.h"
@@ -42,18 +45,27 @@ struct AlertingServer {
 
 // Track 7 along y = 0 at 40 m, x = -30 + 5 t, 10 Hz: inside the tower
 // (|x| <= 10) from frame 40 (t = 4 s).
-void PublishCrossing(events::EventBus& bus, int from, int to) {
+// With `classes`, one such track per class (ids 7, 8, ...), each with
+// class_score 0.9; without, track 7 unclassified (unknown, 1).
+void PublishCrossing(events::EventBus& bus, int from, int to,
+                     const std::vector<TargetClass>& classes = {}) {
   for (int f = from; f < to; ++f) {
     events::TrackUpdate u;
     u.frame = f;
     u.t = f * 0.1;
-    events::TrackState s;
-    s.id = 7;
-    s.t = u.t;
-    s.position = {-30 + 5 * u.t, 0, 40};
-    s.velocity = {5, 0, 0};
-    s.state = "confirmed";
-    u.tracks.push_back(s);
+    for (std::size_t k = 0; k < std::max<std::size_t>(1, classes.size()); ++k) {
+      events::TrackState s;
+      s.id = 7 + static_cast<TrackId>(k);
+      s.t = u.t;
+      s.position = {-30 + 5 * u.t, 0, 40};
+      s.velocity = {5, 0, 0};
+      s.state = "confirmed";
+      if (!classes.empty()) {
+        s.target_class = classes[k];
+        s.class_score = 0.9;
+      }
+      u.tracks.push_back(s);
+    }
     bus.Publish(u);
   }
 }
@@ -121,6 +133,18 @@ TEST(Zones, BadZonesAre400NamingThePath) {
       {R"({"id": "a b", "type": "cylinder", "center": [0, 0], "radius": 1, "z_min": 0,
            "z_max": 1})",
        "id: expected 1 to 64"},
+      {R"({"id": "x", "type": "cylinder", "center": [0, 0], "radius": 1, "z_min": 0,
+           "z_max": 1, "classes": ["drone", "plane"]})",
+       "classes[1]: expected one of"},
+      {R"({"id": "x", "type": "cylinder", "center": [0, 0], "radius": 1, "z_min": 0,
+           "z_max": 1, "classes": []})",
+       "classes: expected at least one"},
+      {R"({"id": "x", "type": "cylinder", "center": [0, 0], "radius": 1, "z_min": 0,
+           "z_max": 1, "classes": ["bird", "bird"]})",
+       "classes[1]: \"bird\" given twice"},
+      {R"({"id": "x", "type": "cylinder", "center": [0, 0], "radius": 1, "z_min": 0,
+           "z_max": 1, "unknown_min_score": 1.5})",
+       "unknown_min_score"},
       {R"([1, 2])", "expected an object"},
       {R"({"id": )", "invalid JSON"},
   };
@@ -187,6 +211,45 @@ TEST(Zones, ACrossingTrackRaisesStoredStreamedAcknowledgeableAlerts) {
   EXPECT_EQ((*again)["id"], streamed[1]["id"]);
   EXPECT_EQ((*again)["acknowledged"], true);
   EXPECT_EQ((*again)["acknowledged_by"], "token 2 (test operator)");
+}
+
+// Alert rules by class through the API: the default zone alerts on the
+// drone and the unknown track, never on the bird or the aircraft; a zone
+// given "classes": ["bird"] alerts on the bird alone. GET answers the rule.
+TEST(Zones, AlertsByClassNeverOnBirdsByDefault) {
+  alerts::AlertRules rules;
+  rules.predict_horizon_s = 0;
+  rules.loiter_s = 0;
+  AlertingServer a(rules);
+  TestServer& s = *a.s;
+  HttpClient client(s.port());
+  ASSERT_EQ(client.Request(verb::post, "/api/v1/zones", s.admin, kTower).status, 201);
+  const auto bird_zone = client.Request(
+      verb::post, "/api/v1/zones", s.admin,
+      R"({"id": "lake", "type": "cylinder", "center": [0, 0], "radius": 10, "z_min": 20,
+          "z_max": 60, "classes": ["bird"], "unknown_min_score": 0.8})");
+  ASSERT_EQ(bird_zone.status, 201) << bird_zone.body;
+  EXPECT_EQ(bird_zone.Json()["classes"], json::array({"bird"}));
+  EXPECT_EQ(bird_zone.Json()["unknown_min_score"], 0.8);
+  const auto listed = client.Get("/api/v1/zones", s.viewer).Json();
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[1]["id"], "tower");
+  EXPECT_EQ(listed[1]["classes"], json::array({"drone", "unknown"}));
+  EXPECT_EQ(listed[1]["unknown_min_score"], 0.5);
+
+  // Tracks 7..10: drone, bird, aircraft, unknown.
+  PublishCrossing(
+      s.bus, 0, 60,
+      {TargetClass::kDrone, TargetClass::kBird, TargetClass::kAircraft, TargetClass::kUnknown});
+  ASSERT_TRUE(WaitFor([&] { return a.monitor().alerts_raised() == 3; }));
+  s.store->Flush();
+  std::map<std::string, std::vector<int>> by_zone;
+  ASSERT_TRUE(WaitFor([&] { return client.Get("/api/v1/alerts", s.viewer).Json().size() == 3; }));
+  for (const auto& alert : client.Get("/api/v1/alerts", s.viewer).Json())
+    by_zone[alert["zone"]].push_back(alert["track_id"].get<int>());
+  std::sort(by_zone["tower"].begin(), by_zone["tower"].end());
+  EXPECT_EQ(by_zone["tower"], (std::vector<int>{7, 10}));
+  EXPECT_EQ(by_zone["lake"], (std::vector<int>{8}));
 }
 
 TEST(Zones, EditsReachTheRulesAndTheStream) {
