@@ -75,6 +75,12 @@ CREATE TABLE audit_log (
   action TEXT NOT NULL,
   detail TEXT NOT NULL);
 )sql",
+    // 2: the track's class at each point (issue 18); older points are
+    // unknown with score 1, as a track without class evidence.
+    R"sql(
+ALTER TABLE track_points ADD COLUMN class TEXT NOT NULL DEFAULT 'unknown';
+ALTER TABLE track_points ADD COLUMN class_score REAL NOT NULL DEFAULT 1;
+)sql",
 };
 
 [[noreturn]] void Fail(sqlite3* db, const std::string& what) {
@@ -228,7 +234,8 @@ class SqliteStore final : public Store {
                                             std::size_t limit) override {
     std::lock_guard<std::mutex> lock(db_mutex_);
     Statement q(db_,
-                "SELECT track_id, t, x, y, z, vx, vy, vz, covariance, state FROM track_points "
+                "SELECT track_id, t, x, y, z, vx, vy, vz, covariance, state, class, class_score "
+                "FROM track_points "
                 "WHERE t >= ?1 AND t <= ?2 AND (?3 IS NULL OR track_id = ?3) "
                 "ORDER BY t, track_id LIMIT ?4");
     q.Bind(1, from).Bind(2, to).Bind(4, static_cast<std::int64_t>(limit));
@@ -250,6 +257,8 @@ class SqliteStore final : public Store {
         std::memcpy(p.covariance.data(), blob, sizeof(p.covariance));
       }
       p.state = q.Text(9);
+      if (!ParseTargetClass(q.Text(10), &p.target_class)) p.target_class = TargetClass::kUnknown;
+      p.class_score = q.Double(11);
       points.push_back(std::move(p));
     }
     return points;
@@ -619,9 +628,10 @@ class SqliteStore final : public Store {
     try {
       std::lock_guard<std::mutex> lock(db_mutex_);
       Transaction tx(db_);
-      Statement insert(db_,
-                       "INSERT INTO track_points(track_id, t, x, y, z, vx, vy, vz, covariance, "
-                       "state) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10)");
+      Statement insert(
+          db_,
+          "INSERT INTO track_points(track_id, t, x, y, z, vx, vy, vz, covariance, "
+          "state, class, class_score) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12)");
       Statement track(db_,
                       "INSERT INTO tracks(id, first_t, last_t) VALUES (?1, ?2, ?2) "
                       "ON CONFLICT(id) DO UPDATE SET first_t = min(first_t, excluded.first_t), "
@@ -633,6 +643,8 @@ class SqliteStore final : public Store {
           for (int i = 0; i < 3; ++i) insert.Bind(6 + i, p.velocity[i]);
           insert.BindBlob(9, p.covariance.data(), static_cast<int>(sizeof(p.covariance)))
               .Bind(10, p.state)
+              .Bind(11, std::string(TargetClassName(p.target_class)))
+              .Bind(12, p.class_score)
               .Run();
           insert.Reset();
           track.Bind(1, static_cast<std::int64_t>(p.track_id)).Bind(2, p.t).Run();

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/target_class.h"
 #include "engine/core/types.h"
 
 namespace skywatch::db {
@@ -30,6 +31,10 @@ struct TrackPointRecord {
   std::array<double, 3> velocity{};
   std::array<double, 9> covariance{};
   std::string state;
+  // The track's class then (spec "Target classes"); points stored before
+  // the class existed (schema 1) read as unknown, 1.
+  TargetClass target_class = TargetClass::kUnknown;
+  double class_score = 1.0;
 };
 
 struct RigVersion {

@@ -37,6 +37,9 @@ TrackPointRecord Point(TrackId id, double t) {
   p.velocity = {1, 2, 0};
   for (int i = 0; i < 9; ++i) p.covariance[i] = i % 4 == 0 ? 0.25 * (id + 1) : 0.01 * i;
   p.state = "confirmed";
+  // Classes vary with the id and time: drone, bird, aircraft, unknown.
+  p.target_class = static_cast<TargetClass>((id + static_cast<int>(t * 10)) % kNumTargetClasses);
+  p.class_score = 0.5 + 0.001 * static_cast<int>(t * 10) / 10.0;
   return p;
 }
 
@@ -89,6 +92,42 @@ TEST(Store, RefusesANewerSchema) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("999"), std::string::npos) << e.what();
   }
+}
+
+// A database of schema 1 (before track classes): migrated on open, its
+// points read as unknown with score 1, new points keep their class.
+TEST(Store, SchemaOneTrackPointsReadAsUnknown) {
+  const fs::path file = FreshDir("schema1") / "sky.db";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  const char* schema1 = R"sql(
+CREATE TABLE schema_version (version INTEGER NOT NULL, applied_at REAL NOT NULL DEFAULT 0);
+INSERT INTO schema_version(version) VALUES (1);
+CREATE TABLE tracks (id INTEGER PRIMARY KEY, first_t REAL NOT NULL, last_t REAL NOT NULL);
+CREATE TABLE track_points (track_id INTEGER NOT NULL, t REAL NOT NULL,
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  vx REAL NOT NULL, vy REAL NOT NULL, vz REAL NOT NULL,
+  covariance BLOB NOT NULL, state TEXT NOT NULL);
+INSERT INTO tracks VALUES (3, 1.5, 1.5);
+INSERT INTO track_points VALUES (3, 1.5, 1, 2, 30, 4, 0, 0, x'', 'confirmed');
+)sql";
+  ASSERT_EQ(sqlite3_exec(db, schema1, nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  auto store = OpenSqliteStore({file.string()});
+  EXPECT_EQ(store->SchemaVersion(), LatestSchemaVersion());
+  TrackPointRecord drone = Point(4, 2.0);
+  drone.target_class = TargetClass::kDrone;
+  drone.class_score = 0.875;
+  store->AppendTrackPoints({drone});
+  store->Flush();
+  const auto points = store->TrackPoints(0, 10, std::nullopt, 10);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].track_id, 3);
+  EXPECT_EQ(points[0].position[2], 30.0);
+  EXPECT_EQ(points[0].target_class, TargetClass::kUnknown);
+  EXPECT_EQ(points[0].class_score, 1.0);
+  EXPECT_EQ(points[1].target_class, TargetClass::kDrone);
+  EXPECT_EQ(points[1].class_score, 0.875);
 }
 
 TEST(Store, NotADatabaseIsInputError) {
@@ -188,6 +227,8 @@ TEST(Store, TrackPointsRoundTripAndFilter) {
     EXPECT_EQ(p.position, Point(2, p.t).position);
     EXPECT_EQ(p.covariance, Point(2, p.t).covariance);
     EXPECT_EQ(p.state, "confirmed");
+    EXPECT_EQ(p.target_class, Point(2, p.t).target_class);
+    EXPECT_DOUBLE_EQ(p.class_score, Point(2, p.t).class_score);
   }
   EXPECT_EQ(store->TrackPoints(0, 1000, std::nullopt, 7).size(), 7u);
   const auto stats = store->Stats();

@@ -1126,7 +1126,8 @@ components:
         type: number
     Track:
       type: object
-      required: [id, t, position, velocity, covariance, state]
+      description: A track (GET /tracks, the tracks message) or a stored track point (GET /tracks/history); points stored before classes existed read as unknown, 1
+      required: [id, t, position, velocity, covariance, state, class, class_score]
       properties:
         id:
           type: integer
@@ -1146,6 +1147,13 @@ components:
             type: number
         state:
           type: string
+        class:
+          type: string
+          enum: [drone, bird, aircraft, unknown]
+          description: The track's class, fused over its cameras and frames with 3D evidence (docs/tracking.md "Track class")
+        class_score:
+          type: number
+          description: Probability of that class in [0, 1]; for unknown 1 - the most likely named class's probability, 1 when the track has no class evidence (no classifier)
     Tracks:
       type: object
       description: WebSocket message of type tracks, one per frame set
@@ -1426,6 +1434,16 @@ components:
           type: number
         z_max:
           type: number
+        classes:
+          type: array
+          description: The classes of the tracks this zone alerts on (default [drone, unknown]); docs/alerts.md "Classes"
+          minItems: 1
+          items:
+            type: string
+            enum: [drone, bird, aircraft, unknown]
+        unknown_min_score:
+          type: number
+          description: An unknown track alerts only with a class_score of at least this (default 0.5, every unknown track)
     CylinderZone:
       type: object
       required: [id, type, center, radius, z_min, z_max]
@@ -1447,6 +1465,16 @@ components:
           type: number
         z_max:
           type: number
+        classes:
+          type: array
+          description: The classes of the tracks this zone alerts on (default [drone, unknown]); docs/alerts.md "Classes"
+          minItems: 1
+          items:
+            type: string
+            enum: [drone, bird, aircraft, unknown]
+        unknown_min_score:
+          type: number
+          description: An unknown track alerts only with a class_score of at least this (default 0.5, every unknown track)
     Zones:
       type: object
       description: WebSocket message of type zones, sent to every client after a zone is created, replaced or deleted

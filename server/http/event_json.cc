@@ -10,13 +10,20 @@ json TrackJson(const events::TrackState& track) {
           {"position", track.position},
           {"velocity", track.velocity},
           {"covariance", track.covariance},
-          {"state", track.state}};
+          {"state", track.state},
+          {"class", TargetClassName(track.target_class)},
+          {"class_score", track.class_score}};
 }
 
 json TrackPointJson(const db::TrackPointRecord& point) {
-  return {{"id", point.track_id},           {"t", point.t},
-          {"position", point.position},     {"velocity", point.velocity},
-          {"covariance", point.covariance}, {"state", point.state}};
+  return {{"id", point.track_id},
+          {"t", point.t},
+          {"position", point.position},
+          {"velocity", point.velocity},
+          {"covariance", point.covariance},
+          {"state", point.state},
+          {"class", TargetClassName(point.target_class)},
+          {"class_score", point.class_score}};
 }
 
 json CameraHealthJson(const events::CameraHealth& camera) {
@@ -76,6 +83,8 @@ db::TrackPointRecord ToTrackPoint(const events::TrackState& track) {
   p.velocity = track.velocity;
   p.covariance = track.covariance;
   p.state = track.state;
+  p.target_class = track.target_class;
+  p.class_score = track.class_score;
   return p;
 }
 

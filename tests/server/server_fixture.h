@@ -70,6 +70,9 @@ inline events::TrackUpdate MakeTracks(int frame, int n_tracks) {
     track.velocity = {1.0, 0.0, -0.5};
     for (int k = 0; k < 9; ++k) track.covariance[k] = k % 4 == 0 ? 0.5 : 0.0;
     track.state = "confirmed";
+    // Track i + 1: drone 0.6, bird 0.7, aircraft 0.8, unknown 0.9, drone ...
+    track.target_class = static_cast<TargetClass>(i % kNumTargetClasses);
+    track.class_score = 0.6 + 0.1 * (i % kNumTargetClasses);
     update.tracks.push_back(track);
   }
   return update;

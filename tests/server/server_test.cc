@@ -183,13 +183,21 @@ TEST(ServerHttp, LiveTracksAndHistory) {
   EXPECT_EQ(live[2]["position"], (nlohmann::json{70.0, 5.0, 52.0}));
   EXPECT_EQ(live[2]["covariance"].size(), 9u);
   EXPECT_EQ(live[2]["state"], "confirmed");
+  EXPECT_EQ(live[0]["class"], "drone");
+  EXPECT_DOUBLE_EQ(live[0]["class_score"].get<double>(), 0.6);
+  EXPECT_EQ(live[2]["class"], "aircraft");
+  EXPECT_DOUBLE_EQ(live[2]["class_score"].get<double>(), 0.8);
   s.store->Flush();
   // Every frame went to the store, even those the live view coalesced.
   const auto all = client.Get("/api/v1/tracks/history?from=0&to=10", s.viewer).Json();
   EXPECT_EQ(all.size(), 150u);
   const auto one = client.Get("/api/v1/tracks/history?from=0.4&to=0.8&id=2", s.viewer).Json();
   ASSERT_EQ(one.size(), 11u);  // frames 10..20
-  for (const auto& p : one) EXPECT_EQ(p["id"], 2);
+  for (const auto& p : one) {
+    EXPECT_EQ(p["id"], 2);
+    EXPECT_EQ(p["class"], "bird");  // stored with the point
+    EXPECT_DOUBLE_EQ(p["class_score"].get<double>(), 0.7);
+  }
   EXPECT_EQ(client.Get("/api/v1/tracks/history?from=0&to=10&limit=5", s.viewer).Json().size(), 5u);
   for (const std::string bad :
        {"", "?from=1", "?to=1", "?from=x&to=1", "?from=2&to=1", "?from=0&to=1&id=abc",

@@ -37,6 +37,8 @@ TEST(ServerStream, SnapshotOnConnectThenUpdates) {
   EXPECT_EQ(snapshot["tracks"]["frame"], 7);
   EXPECT_EQ(snapshot["tracks"]["tracks"].size(), 2u);
   EXPECT_EQ(snapshot["tracks"]["tracks"][1]["id"], 2);
+  EXPECT_EQ(snapshot["tracks"]["tracks"][1]["class"], "bird");
+  EXPECT_DOUBLE_EQ(snapshot["tracks"]["tracks"][1]["class_score"].get<double>(), 0.7);
   EXPECT_EQ(snapshot["alert"]["zone"], "tower");
   EXPECT_EQ(snapshot["alert"]["acknowledged"], false);
   EXPECT_EQ(snapshot["health"]["status"], "ok");
