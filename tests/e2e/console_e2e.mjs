@@ -127,6 +127,29 @@ async function main() {
       const selected = await selectedRow.count();
       check("clicking a track row selects it", selected === 1, `track ${id}`);
     }
+    if (nTracks > 0) {
+      // Classes (docs/console.md "Classes"): every row names one; unticking
+      // the classes the shown tracks have hides them all, ticking restores.
+      const classes = await page.$$eval("#track-list tbody tr", (rows) => rows.map((r) => r.getAttribute("data-class")));
+      const known = classes.every((c) => ["drone", "bird", "aircraft", "unknown"].includes(c ?? ""));
+      check("every track row has a class", known && classes.length > 0, classes.join(","));
+      const present = [...new Set(classes)];
+      for (const c of present) await page.uncheck(`#class-filter input[data-class="${c}"]`);
+      const hidden = await page
+        .waitForFunction(
+          (cs) => ![...document.querySelectorAll("#track-list tbody tr")].some((r) => cs.includes(r.getAttribute("data-class") ?? "")),
+          present,
+          { timeout: 3000 },
+        )
+        .then(() => true)
+        .catch(() => false);
+      for (const c of present) await page.check(`#class-filter input[data-class="${c}"]`);
+      const back = await page
+        .waitForFunction(() => document.querySelectorAll("#track-list tbody tr").length > 0, null, { timeout: 3000 })
+        .then(() => true)
+        .catch(() => false);
+      check("the class filter hides and restores tracks", hidden && back, `classes ${present.join(",")}`);
+    }
     const connState = await page.getAttribute("#conn-state", "data-state");
     check("WebSocket live", connState === "live", `state ${connState}`);
 

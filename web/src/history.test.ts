@@ -2,7 +2,7 @@ import { describe, expect, it } from "vitest";
 import { buildRecording, historyPath, parseRangeInput, recordingAt } from "./history";
 import type { Track } from "./model";
 
-const pt = (id: number, t: number): Track => ({ id, t, position: [t, id, 0], velocity: [0, 0, 0], covariance: [], state: "confirmed" });
+const pt = (id: number, t: number): Track => ({ id, t, position: [t, id, 0], velocity: [0, 0, 0], covariance: [], state: "confirmed", class: "unknown", class_score: 1 });
 
 describe("history queries", () => {
   it("builds GET /tracks/history?from=&to=[&id=]", () => {

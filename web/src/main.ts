@@ -9,6 +9,7 @@ import { Stream, type StreamState } from "./stream";
 import { TrailBuffer } from "./trails";
 import { parseZones, type Zone } from "./zones";
 import { CameraPanels } from "./views/camera_panels";
+import { CLASS_STYLE, ClassFilter, classLabel, TARGET_CLASSES } from "./track_class";
 import { trackColor } from "./views/colors";
 import { esc, HealthView } from "./views/health_view";
 import { PlanView } from "./views/plan_view";
@@ -441,7 +442,13 @@ class Console {
     }
     if (!this.dirty) return;
     this.dirty = false;
-    const { tracks, trails, t } = this.currentTracks();
+    const current = this.currentTracks();
+    const { t } = current;
+    const tracks = this.classFilter.apply(current.tracks);
+    // No trail for a live track the filter hides (ended tracks keep theirs).
+    const shown = new Set(tracks.map((tr) => tr.id));
+    const hidden = new Set(current.tracks.filter((tr) => !shown.has(tr.id)).map((tr) => tr.id));
+    const trails = hidden.size === 0 ? current.trails : new Map([...current.trails].filter(([id]) => !hidden.has(id)));
     tracks.sort((a, b) => a.id - b.id);
     const alerted = new Set<number>();
     for (const a of this.alerts.values()) if (!a.acknowledged) alerted.add(a.track_id);
@@ -460,7 +467,7 @@ class Console {
       console.warn("skywatch console: view update failed:", e);
     }
     this.cameraPanels.setTracks(tracks, this.mode === "live");
-    this.renderTrackList(tracks, alerted);
+    this.renderTrackList(tracks, alerted, current.tracks.length);
     this.recoveryView.setPicked(this.selected, this.mode === "live" && tracks.some((tr) => tr.id === this.selected));
     const stale = this.mode === "live" && this.live && Date.now() - this.liveAt > 3000;
     $("clock").textContent = t === null ? "t = –" : `t = ${t.toFixed(2)} s${stale ? " (no frames)" : ""}`;
@@ -470,7 +477,29 @@ class Console {
   // times a second; replacing the rows would swallow clicks).
   private trackRows = new Map<number, { tr: HTMLTableRowElement; cells: HTMLTableCellElement[] }>();
 
-  private renderTrackList(tracks: Track[], alerted: Set<number>): void {
+  // Tracks of the classes ticked in the tracks panel's header are shown.
+  private classFilter = new ClassFilter();
+
+  private buildClassFilter(): void {
+    const box = $("class-filter");
+    for (const c of TARGET_CLASSES) {
+      const label = document.createElement("label");
+      label.className = "class-toggle";
+      label.style.color = CLASS_STYLE[c].color;
+      const input = document.createElement("input");
+      input.type = "checkbox";
+      input.checked = true;
+      input.dataset.class = c;
+      input.addEventListener("change", () => {
+        this.classFilter.set(c, input.checked);
+        this.dirty = true;
+      });
+      label.append(input, `${CLASS_STYLE[c].glyph} ${c}`);
+      box.appendChild(label);
+    }
+  }
+
+  private renderTrackList(tracks: Track[], alerted: Set<number>, total: number): void {
     const body = $("track-list").querySelector("tbody");
     if (!body) return;
     const seen = new Set<number>();
@@ -481,12 +510,17 @@ class Console {
       if (!row) {
         const tr = document.createElement("tr");
         tr.dataset.trackId = String(t.id);
-        const cells = Array.from({ length: 7 }, () => tr.appendChild(document.createElement("td")));
+        const cells = Array.from({ length: 8 }, () => tr.appendChild(document.createElement("td")));
         cells[0].innerHTML = `<span class="swatch" style="background:${trackColor(t.id)}"></span>T${t.id}`;
         row = { tr, cells };
         this.trackRows.set(t.id, row);
       }
       const e = covarianceEllipsoid(t.covariance, 1);
+      const label = `${CLASS_STYLE[t.class].glyph} ${classLabel(t)}`;
+      if (row.cells[1].textContent !== label) {
+        row.cells[1].textContent = label;
+        row.cells[1].style.color = CLASS_STYLE[t.class].color;
+      }
       const text = [
         t.state,
         t.position[0].toFixed(1),
@@ -496,9 +530,10 @@ class Console {
         e ? e.radii[0].toFixed(2) : "–",
       ];
       text.forEach((v, i) => {
-        if (row.cells[i + 1].textContent !== v) row.cells[i + 1].textContent = v;
+        if (row.cells[i + 2].textContent !== v) row.cells[i + 2].textContent = v;
       });
       row.tr.dataset.state = t.state;
+      row.tr.dataset.class = t.class;
       row.tr.classList.toggle("selected", this.selected === t.id);
       row.tr.classList.toggle("alerted", alerted.has(t.id));
       if (row.tr !== before) body.insertBefore(row.tr, before);
@@ -510,7 +545,7 @@ class Console {
       this.trackRows.delete(id);
     }
     $("track-empty").hidden = tracks.length > 0;
-    $("track-count").textContent = String(tracks.length);
+    $("track-count").textContent = tracks.length === total ? String(total) : `${tracks.length} of ${total}`;
   }
 
   private renderAlerts(): void {
@@ -574,6 +609,7 @@ class Console {
   }
 
   private bindUi(): void {
+    this.buildClassFilter();
     $("login-form").addEventListener("submit", (e) => {
       e.preventDefault();
       const token = $<HTMLInputElement>("token-input").value.trim();

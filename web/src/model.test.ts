@@ -8,7 +8,7 @@ const tracksMsg = JSON.stringify({
   frame: 250,
   seq: 7,
   tracks: [
-    { id: 3, t: 12.5, position: [1, 2, 30], velocity: [0.5, 0, -0.1], covariance: [1, 0, 0, 0, 2, 0, 0, 0, 3], state: "confirmed" },
+    { id: 3, t: 12.5, position: [1, 2, 30], velocity: [0.5, 0, -0.1], covariance: [1, 0, 0, 0, 2, 0, 0, 0, 3], state: "confirmed", class: "drone", class_score: 0.875 },
     { id: 4, t: 12.5, position: [-5, 8, 41], velocity: [0, 0, 0], covariance: [1, 0, 0, 0, 1, 0, 0, 0, 1], state: "coasting" },
   ],
 });
@@ -24,6 +24,11 @@ describe("parseEnvelope", () => {
     expect(e.data.tracks[0].position).toEqual([1, 2, 30]);
     expect(e.data.tracks[0].covariance[8]).toBe(3);
     expect(e.data.tracks[1].state).toBe("coasting");
+    expect(e.data.tracks[0].class).toBe("drone");
+    expect(e.data.tracks[0].class_score).toBe(0.875);
+    // A track object without the class fields (an older server): unknown, 1.
+    expect(e.data.tracks[1].class).toBe("unknown");
+    expect(e.data.tracks[1].class_score).toBe(1);
   });
 
   it("parses an alert with and without acknowledgement", () => {

@@ -6,6 +6,7 @@
 // server/http/event_json.cc / server/http/hub.cc.
 import { parseZones, type Zone } from "./zones";
 import { parseRecovery, type RecoveryStatus } from "./recovery_model";
+import { parseTargetClass, type TargetClass } from "./track_class";
 
 export type Vec3 = [number, number, number];
 
@@ -16,6 +17,8 @@ export interface Track {
   velocity: Vec3;
   covariance: number[]; // 9 numbers, row-major, m^2 (position covariance)
   state: string;
+  class: TargetClass; // "unknown" when the server sends none (older servers)
+  class_score: number; // probability of that class; 1 for unknown without evidence
 }
 
 export interface TracksFrame {
@@ -137,7 +140,17 @@ export function parseTrack(v: Json): Track {
   if (Array.isArray(v.covariance) && v.covariance.length === 9) {
     covariance = v.covariance.map((x) => num(x, 0));
   }
-  return { id, t: num(v.t, 0), position, velocity, covariance, state: str(v.state, "confirmed") };
+  const score = num(v.class_score, 1);
+  return {
+    id,
+    t: num(v.t, 0),
+    position,
+    velocity,
+    covariance,
+    state: str(v.state, "confirmed"),
+    class: parseTargetClass(v.class),
+    class_score: Math.min(1, Math.max(0, score)),
+  };
 }
 
 export function parseTracksFrame(v: Obj): TracksFrame {

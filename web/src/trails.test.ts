@@ -2,7 +2,7 @@ import { describe, expect, it } from "vitest";
 import type { Track } from "./model";
 import { TrailBuffer } from "./trails";
 
-const tr = (id: number, t: number, x: number): Track => ({ id, t, position: [x, 0, 10], velocity: [1, 0, 0], covariance: [], state: "confirmed" });
+const tr = (id: number, t: number, x: number): Track => ({ id, t, position: [x, 0, 10], velocity: [1, 0, 0], covariance: [], state: "confirmed", class: "unknown", class_score: 1 });
 
 describe("TrailBuffer", () => {
   it("keeps each track's positions in time order", () => {

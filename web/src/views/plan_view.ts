@@ -5,6 +5,7 @@
 // Works without WebGL.
 import { coverageImage, logFraction, rampColor, type CoverageSlice } from "../coverage";
 import { opticalAxis, planEllipse } from "../geometry";
+import { CLASS_STYLE, classLabel, classMarkerPath } from "../track_class";
 import { trackColor } from "./colors";
 import { sceneBounds, type SceneData, type SceneView } from "./scene_data";
 
@@ -224,10 +225,13 @@ export class PlanView implements SceneView {
         ctx.fill();
       }
       const alerted = d.alertedTracks.has(t.id);
-      ctx.beginPath();
-      ctx.arc(px, py, d.selected === t.id ? 7 : 5, 0, Math.PI * 2);
+      // The marker's shape and outline say the class, its fill the track.
+      classMarkerPath(ctx, t.class, px, py, d.selected === t.id ? 7 : 5);
       ctx.fillStyle = color;
       ctx.fill();
+      ctx.strokeStyle = CLASS_STYLE[t.class].color;
+      ctx.lineWidth = 1.5;
+      ctx.stroke();
       if (alerted || d.selected === t.id) {
         ctx.strokeStyle = alerted ? "#ff4d4d" : "#ffffff";
         ctx.lineWidth = 2;
@@ -237,7 +241,7 @@ export class PlanView implements SceneView {
       }
       ctx.fillStyle = "#ffffff";
       ctx.font = "bold 12px sans-serif";
-      ctx.fillText(`T${t.id}  ${t.position[2].toFixed(0)} m`, px + 9, py - 8);
+      ctx.fillText(`T${t.id} ${classLabel(t)}  ${t.position[2].toFixed(0)} m`, px + 9, py - 8);
     }
   }
 
