@@ -51,7 +51,15 @@ TEST(SurveillancePipeline, DemoPresetTracksEveryUavNearTheTruth) {
     EXPECT_EQ(r.frame, static_cast<FrameIndex>(k));
     EXPECT_EQ(r.time, SecondsToNs(k / scenario.frame_rate));
     EXPECT_EQ(r.update.frame, r.frame);
-    EXPECT_EQ(r.update.tracks.size(), r.tracks.size());
+    ASSERT_EQ(r.update.tracks.size(), r.tracks.size());
+    for (std::size_t i = 0; i < r.tracks.size(); ++i) {
+      // Simulated candidates carry no class: every track is unknown, 1 (docs/tracking.md
+      // "Track class"), in the event as in the tracker's report.
+      EXPECT_EQ(r.tracks[i].target_class, TargetClass::kUnknown);
+      EXPECT_EQ(r.tracks[i].class_score, 1.0);
+      EXPECT_EQ(r.update.tracks[i].target_class, r.tracks[i].target_class);
+      EXPECT_EQ(r.update.tracks[i].class_score, r.tracks[i].class_score);
+    }
     for (const auto& t : r.update.tracks) {
       if (t.state == "confirmed") {
         EXPECT_LT(NearestObject(truth, t.position), 1.0) << "frame " << k;
