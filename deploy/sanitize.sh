@@ -15,7 +15,7 @@ if [ $# -ne 1 ] || { [ "$1" != asan ] && [ "$1" != tsan ]; }; then
   exit 2
 fi
 KIND=$1
-BUILD_DIR=${SANITIZE_BUILD_DIR:-build/$KIND}
+BUILD_DIR=$(realpath -m "${SANITIZE_BUILD_DIR:-build/$KIND}")  # absolute: each test runs in its own folder
 SUPP="$PWD/deploy/sanitizers"
 if [ "$KIND" = asan ]; then
   OPTION=-DSKYWATCH_SANITIZE=ON
