@@ -74,6 +74,21 @@ void BM_Detector(benchmark::State& state) {
 }
 BENCHMARK(BM_Detector)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
+// The first frame of a camera: a new Detector's Process (the background
+// model's initialisation, its start-up bootstrap and the temporal filter's
+// first observations). range(0) = 1: adaptive radius.
+void BM_DetectorStart(benchmark::State& state) {
+  const auto& frames = Frames();
+  DetectorOptions options;
+  options.vibe.adaptive_radius = state.range(0) != 0;
+  for (auto _ : state) {
+    Detector detector(options);
+    benchmark::DoNotOptimize(detector.Process(frames[0]));
+  }
+  SetCounters(state);
+}
+BENCHMARK(BM_DetectorStart)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
 void BM_VibeModel(benchmark::State& state) {
   const auto& frames = Frames();
   Vibe vibe;

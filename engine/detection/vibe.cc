@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -48,6 +49,82 @@ float ShorthWidth(const std::uint8_t* sorted, int n, int h) {
   int width = 255;
   for (int i = 0; i + h - 1 < n; ++i) width = std::min(width, sorted[i + h - 1] - sorted[i]);
   return static_cast<float>(width);
+}
+
+// The xorshift64 stream of Initialize's neighbour offsets: each state gives
+// 8 bytes, lowest first, each byte an offset ((byte * 3) >> 8) - 1 in
+// {-1, 0, 1}; the stream runs on across rows and planes.
+class NeighbourOffsets {
+ public:
+  explicit NeighbourOffsets(std::uint64_t state) : state_(state) {}
+  // The next 2n offsets of the stream: dx[i], dy[i] for pixel i.
+  void Draw(int n, std::int8_t* dx, std::int8_t* dy) {
+    bytes_.resize(2 * static_cast<std::size_t>(n));
+    std::uint8_t* out = bytes_.data();
+    const std::size_t total = bytes_.size();
+    std::size_t i = 0;
+    while (i < total && left_ > 0) {
+      out[i++] = static_cast<std::uint8_t>(bits_);
+      bits_ >>= 8;
+      --left_;
+    }
+    for (; i + 8 <= total; i += 8) {
+      const std::uint64_t b = Next();
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+      std::memcpy(out + i, &b, 8);  // lowest byte first
+#else
+      for (int j = 0; j < 8; ++j) out[i + j] = static_cast<std::uint8_t>(b >> (8 * j));
+#endif
+    }
+    if (i < total) {
+      bits_ = Next();
+      left_ = 8;
+      while (i < total) {
+        out[i++] = static_cast<std::uint8_t>(bits_);
+        bits_ >>= 8;
+        --left_;
+      }
+    }
+    for (int p = 0; p < n; ++p) {
+      dx[p] = static_cast<std::int8_t>(((out[2 * p] * 3) >> 8) - 1);
+      dy[p] = static_cast<std::int8_t>(((out[2 * p + 1] * 3) >> 8) - 1);
+    }
+  }
+
+ private:
+  std::uint64_t Next() {
+    state_ ^= state_ << 13;
+    state_ ^= state_ >> 7;
+    state_ ^= state_ << 17;
+    return state_;
+  }
+  std::uint64_t state_;
+  std::uint64_t bits_ = 0;
+  int left_ = 0;
+  std::vector<std::uint8_t> bytes_;
+};
+
+// out[x] = rows[dy[x] + 1][clamp(x + dx[x], 0, w - 1)] for one-byte pixels:
+// the 3x3 neighbour picked by Initialize's offsets, as byte selects the
+// compiler vectorises (all nine candidates are loaded, then selected).
+void PickNeighbours(const std::uint8_t* const rows[3], const std::int8_t* __restrict dx,
+                    const std::int8_t* __restrict dy, int w, std::uint8_t* __restrict out) {
+  auto scalar = [&](int x) { return rows[dy[x] + 1][std::clamp(x + dx[x], 0, w - 1)]; };
+  out[0] = scalar(0);
+  out[w - 1] = scalar(w - 1);
+  const std::uint8_t* __restrict up = rows[0];
+  const std::uint8_t* __restrict mid = rows[1];
+  const std::uint8_t* __restrict down = rows[2];
+  for (int x = 1; x < w - 1; ++x) {
+    const std::int8_t ox = dx[x], oy = dy[x];
+    const std::uint8_t u0 = up[x - 1], u1 = up[x], u2 = up[x + 1];
+    const std::uint8_t m0 = mid[x - 1], m1 = mid[x], m2 = mid[x + 1];
+    const std::uint8_t d0 = down[x - 1], d1 = down[x], d2 = down[x + 1];
+    const std::uint8_t u = ox < 0 ? u0 : (ox > 0 ? u2 : u1);
+    const std::uint8_t m = ox < 0 ? m0 : (ox > 0 ? m2 : m1);
+    const std::uint8_t d = ox < 0 ? d0 : (ox > 0 ? d2 : d1);
+    out[x] = oy < 0 ? u : (oy > 0 ? d : m);
+  }
 }
 
 }  // namespace
@@ -124,7 +201,8 @@ void Vibe::Initialize(const cv::Mat& frame) {
   height_ = frame.rows;
   channels_ = frame.channels();
   plane_size_ = static_cast<std::size_t>(width_) * height_;
-  samples_.assign(plane_size_ * options_.num_samples * channels_, 0);
+  // Every sample is written below: no need to clear them first.
+  samples_.resize(plane_size_ * options_.num_samples * channels_);
   fg_run_.assign(plane_size_, 0);
   run_rows_.assign(height_, 0);
   row_count_.assign(width_, 0);
@@ -141,37 +219,76 @@ void Vibe::Initialize(const cv::Mat& frame) {
   const cv::Mat source = Bootstrap(frame);
   // Random 3x3 neighbours from a xorshift generator, 8 bits an offset
   // ((byte * 3) >> 8 is in {0, 1, 2}): a re-initialisation on a global change
-  // must take milliseconds, not the ~0.5 s of a std distribution per draw.
-  std::uint64_t state = 0x9e3779b97f4a7c15ull ^ options_.seed;
-  std::uint64_t bits = 0;
-  int bits_left = 0;
-  auto offset = [&]() {
-    if (bits_left == 0) {
-      state ^= state << 13;
-      state ^= state >> 7;
-      state ^= state << 17;
-      bits = state;
-      bits_left = 8;
+  // (and a camera's first frame) must take milliseconds, not the ~0.5 s of a
+  // std distribution per draw. A row's offsets are drawn at once (x, then y
+  // of each pixel, in the stream's order), then the samples are picked from
+  // the three source rows by byte selects that the compiler vectorises.
+  NeighbourOffsets offsets(0x9e3779b97f4a7c15ull ^ options_.seed);
+  const int w = width_, h = height_, ch = channels_;
+  row_dx_.resize(static_cast<std::size_t>(w));
+  row_dy_.resize(static_cast<std::size_t>(w));
+  // Rows with a bootstrapped pixel in their 3x3 neighbourhood.
+  std::vector<std::uint8_t> boot_near(static_cast<std::size_t>(h), 0);
+  if (!boot_mask_.empty()) {
+    for (int y = 0; y < h; ++y) {
+      if (cv::countNonZero(boot_mask_.row(y)) == 0) continue;
+      for (int d = -1; d <= 1; ++d) boot_near[std::clamp(y + d, 0, h - 1)] = 1;
     }
-    const int o = static_cast<int>(((bits & 0xff) * 3) >> 8) - 1;
-    bits >>= 8;
-    --bits_left;
-    return o;
-  };
+  }
   for (int k = 0; k < options_.num_samples; ++k) {
-    for (int y = 0; y < height_; ++y) {
-      const int row = y * width_;
-      for (int x = 0; x < width_; ++x) {
+    for (int y = 0; y < h; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * w;
+      if (k == 0) {
         // Sample 0 is the pixel itself so a clean first frame is a clean model.
-        const int sx = k == 0 ? x : std::clamp(x + offset(), 0, width_ - 1);
-        const int sy = k == 0 ? y : std::clamp(y + offset(), 0, height_ - 1);
-        // A pixel beside a bootstrapped one takes its own value for that
-        // sample: neither the object's value nor the median of a texture.
-        const bool own = !boot_mask_.empty() && boot_mask_.at<std::uint8_t>(sy, sx) &&
-                         !boot_mask_.at<std::uint8_t>(y, x);
-        const std::uint8_t* src = own ? frame.ptr<std::uint8_t>(y) + x * channels_
-                                      : source.ptr<std::uint8_t>(sy) + sx * channels_;
-        for (int c = 0; c < channels_; ++c) Plane(k, c)[row + x] = src[c];
+        const std::uint8_t* src = source.ptr<std::uint8_t>(y);
+        for (int c = 0; c < ch; ++c) {
+          std::uint8_t* __restrict out = Plane(0, c) + row;
+          for (int x = 0; x < w; ++x) out[x] = src[x * ch + c];
+        }
+        continue;
+      }
+      offsets.Draw(w, row_dx_.data(), row_dy_.data());
+      const std::int8_t* __restrict dx = row_dx_.data();
+      const std::int8_t* __restrict dy = row_dy_.data();
+      const std::uint8_t* rows[3] = {source.ptr<std::uint8_t>(std::max(y - 1, 0)),
+                                     source.ptr<std::uint8_t>(y),
+                                     source.ptr<std::uint8_t>(std::min(y + 1, h - 1))};
+      auto pick = [&](int x, int c) {
+        const int sx = std::clamp(x + dx[x], 0, w - 1);
+        return rows[dy[x] + 1][sx * ch + c];
+      };
+      if (ch == 1) {
+        PickNeighbours(rows, dx, dy, w, Plane(k, 0) + row);
+      } else {
+        for (int c = 0; c < ch; ++c) {
+          std::uint8_t* __restrict out = Plane(k, c) + row;
+          for (int x = 0; x < w; ++x) out[x] = pick(x, c);
+        }
+      }
+      if (!boot_near[y]) continue;
+      // A pixel beside a bootstrapped one takes its own value for that
+      // sample: neither the object's value nor the median of a texture.
+      const std::uint8_t* boot_rows[3] = {boot_mask_.ptr<std::uint8_t>(std::max(y - 1, 0)),
+                                          boot_mask_.ptr<std::uint8_t>(y),
+                                          boot_mask_.ptr<std::uint8_t>(std::min(y + 1, h - 1))};
+      std::uint8_t* __restrict boot_picked = row_count_.data();  // scratch
+      PickNeighbours(boot_rows, dx, dy, w, boot_picked);
+      const std::uint8_t* __restrict boot_here = boot_rows[1];
+      const std::uint8_t* __restrict f = frame.ptr<std::uint8_t>(y);
+      if (ch == 1) {
+        std::uint8_t* __restrict out = Plane(k, 0) + row;
+        for (int x = 0; x < w; ++x) {
+          // Masks are 0/1: own = 0xff where the picked neighbour is
+          // bootstrapped and the pixel itself is not (a blend, vectorised).
+          const std::uint8_t own =
+              static_cast<std::uint8_t>(0 - (boot_picked[x] & (boot_here[x] ^ 1)));
+          out[x] = static_cast<std::uint8_t>((f[x] & own) | (out[x] & ~own));
+        }
+      } else {
+        for (int x = 0; x < w; ++x) {
+          if (!boot_picked[x] || boot_here[x]) continue;
+          for (int c = 0; c < ch; ++c) Plane(k, c)[row + x] = f[x * ch + c];
+        }
       }
     }
   }

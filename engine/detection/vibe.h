@@ -158,10 +158,11 @@ class Vibe {
   cv::Mat foreground_;
   std::vector<RowSpan> spans_;  // of foreground_ (empty vector: not yet written)
   long foreground_count_ = 0;
-  std::vector<cv::Mat> split_;           // colour input split into planes
-  std::vector<std::uint8_t> row_count_;  // per-row match counters
-  std::vector<std::uint16_t> row_dist_;  // per-row colour distance
-  std::vector<std::uint8_t> radius_;     // per-pixel matching radius
+  std::vector<cv::Mat> split_;                // colour input split into planes
+  std::vector<std::uint8_t> row_count_;       // per-row match counters
+  std::vector<std::int8_t> row_dx_, row_dy_;  // Initialize: a row's neighbour offsets
+  std::vector<std::uint16_t> row_dist_;       // per-row colour distance
+  std::vector<std::uint8_t> radius_;          // per-pixel matching radius
   // Radius refresh: per-row scratch, the sorting network of N samples.
   std::vector<float> row_sigma_;
   std::vector<std::uint8_t> row_shorth_, sort_rows_;

@@ -1,5 +1,6 @@
 #include "engine/pipeline/camera_detect_stage.h"
 
+#include <chrono>
 #include <utility>
 
 namespace skywatch {
@@ -25,15 +26,41 @@ void SetClass(const Classification& c, Observation2d* row) {
 }
 
 CameraDetectStage::CameraDetectStage(CameraId camera, const CameraDetectStageOptions& options)
-    : camera_(std::move(camera)), detector_(options.detector) {
+    : camera_(std::move(camera)),
+      detector_(options.detector),
+      background_start_(options.background_start) {
   if (!options.mask.empty()) detector_.SetMask(options.mask);
   if (options.classifier)
     classifier_ =
         std::make_unique<CameraClassifier>(*options.classifier, options.classifier_options);
 }
 
+CameraDetectStage::~CameraDetectStage() {
+  if (starting_.valid()) starting_.wait();
+}
+
 std::vector<Observation2d> CameraDetectStage::Process(const cv::Mat& frame, FrameIndex index,
                                                       double t) {
+  if (starting_.valid()) {
+    if (starting_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+      ++skipped_at_start_;
+      return {};
+    }
+    starting_.get();  // rethrows the start's error
+  } else if (background_start_ && !started_) {
+    started_ = true;
+    // The frame's pixels are shared, not copied; the first frame yields no
+    // rows (Detector::Process initialises the model on it).
+    starting_ =
+        std::async(std::launch::async, [this, frame, index, t] { ProcessNow(frame, index, t); });
+    return {};
+  }
+  started_ = true;
+  return ProcessNow(frame, index, t);
+}
+
+std::vector<Observation2d> CameraDetectStage::ProcessNow(const cv::Mat& frame, FrameIndex index,
+                                                         double t) {
   const std::vector<Candidate> candidates = detector_.Process(frame);
   std::vector<Observation2d> rows;
   rows.reserve(candidates.size());

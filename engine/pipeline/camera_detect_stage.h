@@ -6,6 +6,7 @@
 // pipeline and the site engine of `serve` (docs/detection.md "Classes").
 // It lives here because classification comes after detection in the
 // library order and both come before the pipeline.
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,13 @@ struct CameraDetectStageOptions {
   // classification, the rows carry no class (byte-identical detector rows).
   std::shared_ptr<const ClassifierModel> classifier;
   ClassifierOptions classifier_options;
+  // Live cameras: the first frame (the background model's initialisation,
+  // some 10x a frame's detection) is processed on a thread of its own, and
+  // the frames that come meanwhile yield no rows and do not reach the model
+  // (counted in frames_skipped_at_start), so the set stream keeps its rate
+  // at start-up (issue 24). Off (recorded footage): every frame is processed
+  // in order, the rows are the same whatever the machine's speed.
+  bool background_start = false;
 };
 
 // LoadClassifier(path), "" = DefaultClassifierModelPath(). InputError naming
@@ -37,17 +45,25 @@ void SetClass(const Classification& c, Observation2d* row);
 class CameraDetectStage {
  public:
   CameraDetectStage(CameraId camera, const CameraDetectStageOptions& options);
+  ~CameraDetectStage();  // waits for a background start
   // One frame (the Detector's formats) -> its candidates as rows of frame
   // `index`, time t, with the class fields when classifying.
   std::vector<Observation2d> Process(const cv::Mat& frame, FrameIndex index, double t);
   const DetectorStats& detector_stats() const { return detector_.stats(); }
   bool classifies() const { return classifier_ != nullptr; }
+  long frames_skipped_at_start() const { return skipped_at_start_; }
   const CameraId& camera() const { return camera_; }
 
  private:
+  std::vector<Observation2d> ProcessNow(const cv::Mat& frame, FrameIndex index, double t);
+
   CameraId camera_;
   Detector detector_;
   std::unique_ptr<CameraClassifier> classifier_;
+  bool background_start_ = false;
+  bool started_ = false;
+  std::future<void> starting_;  // the background start, while it runs
+  long skipped_at_start_ = 0;
 };
 
 // The stage on every frame of a recorded video (ForEachVideoFrame's rules

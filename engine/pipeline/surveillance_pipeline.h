@@ -52,6 +52,10 @@ struct SurveillanceOptions {
   // carry no class.
   std::shared_ptr<const ClassifierModel> classifier;
   ClassifierOptions classifier_options;
+  // CameraDetectStageOptions::background_start for every camera: live
+  // cameras (PipelineOptions::Live), so the model's initialisation on the
+  // first frame does not stall the set stream.
+  bool background_start = false;
   FrameHook before_detect;  // optional
   LocalizerOptions localizer;
   TrackerOptions tracker;

@@ -176,6 +176,9 @@ class SiteEngine : public RunningEngine {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
     options.pipeline = SitePipelineOptions(site);
+    // Live cameras (and real-time video): the first frame's model
+    // initialisation runs beside the set stream (issue 24).
+    options.background_start = site.source != SiteSource::kVideo || site.realtime;
     // The per-camera detect stage (detector + classifier, the same as
     // `skywatch detect` and `track --video`); a missing or corrupt model is
     // an InputError naming it, before any camera starts.

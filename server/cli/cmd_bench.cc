@@ -95,6 +95,7 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
   SurveillanceOptions options;
   options.pipeline =
       realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
+  options.background_start = realtime;
   std::int64_t tracks = 0;
   SurveillancePipeline pipeline(
       rig, frames.Sources(o.frames, realtime ? o.rate_hz : 0), options,
