@@ -39,6 +39,11 @@ class RenderedCameras {
   // Every camera, on one SharedTrigger at rate_hz (0 = as fast as asked).
   std::vector<std::unique_ptr<FrameSource>> Sources(std::int64_t frames, double rate_hz) const;
   int num_sets() const { return static_cast<int>(images_->size()); }
+  // Bytes of the pixels of one rendered frame.
+  std::size_t FrameBytes(int set, int camera) const {
+    const cv::Mat& m = (*images_).at(set).at(camera);
+    return m.total() * m.elemSize();
+  }
   double frame_rate() const { return frame_rate_; }
   // Index of the rendered set replayed as frame k.
   int SetForFrame(std::int64_t k) const;

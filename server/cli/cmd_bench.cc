@@ -8,8 +8,10 @@
 // Prints one JSON object (docs/pipeline.md, "Measured").
 #include <stdlib.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -26,26 +28,32 @@ namespace {
 using nlohmann::json;
 
 struct BenchOptions {
-  int cameras = 4, size = 1024, frames = 300;
+  int cameras = 4, frames = 300;
+  std::string size = "1024";  // N (N x N) or WxH
+  int width = 1024, height = 1024;
   int rendered = 48;  // frame sets rendered ahead and replayed back and forth
   double rate_hz = 30;
   std::uint64_t seed = 1;
 };
 
 // The swarm preset with `cameras` cameras (the preset's four, repeated 40 m
-// further east for more) of size x size pixels (intrinsics scaled).
+// further east for more) of width x height pixels (focal lengths scaled with
+// the height, so the fisheye's circle fits the shorter side as on a 5 MP
+// 2448x2048 sensor; principal point scaled with each side).
 sim::Scenario BenchScenario(const BenchOptions& o) {
   json preset = json::parse(sim::PresetJson("swarm"));
   const json base = preset["rig"]["cameras"];
   json cameras = json::array();
-  const double scale = o.size / base[0]["width"].get<double>();
+  const double sx = o.width / base[0]["width"].get<double>();
+  const double sy = o.height / base[0]["height"].get<double>();
   for (int i = 0; i < o.cameras; ++i) {
     json cam = base[i % base.size()];
     cam["id"] = "cam" + std::to_string(i + 1);
-    cam["width"] = o.size;
-    cam["height"] = o.size;
-    for (const char* key : {"fx", "fy", "cx", "cy"})
-      cam["intrinsics"][key] = cam["intrinsics"][key].get<double>() * scale;
+    cam["width"] = o.width;
+    cam["height"] = o.height;
+    for (const char* key : {"fx", "fy", "cy"})
+      cam["intrinsics"][key] = cam["intrinsics"][key].get<double>() * sy;
+    cam["intrinsics"]["cx"] = cam["intrinsics"]["cx"].get<double>() * sx;
     cam["mount"]["position"][0] =
         cam["mount"]["position"][0].get<double>() + 40.0 * static_cast<double>(i / base.size());
     cameras.push_back(cam);
@@ -61,6 +69,38 @@ double ProcessCpuSeconds() {
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Resident set of the process now, bytes (Linux /proc/self/statm; 0
+// elsewhere).
+double ResidentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0;
+  return pages_resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+// Peak resident set of the process so far, bytes.
+double PeakResidentBytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1024.0 * static_cast<double>(u.ru_maxrss);
+}
+
+// "1024" -> 1024 x 1024, "2448x2048" -> 2448 x 2048; InputError otherwise.
+void ParseSize(BenchOptions* o) {
+  const std::string& s = o->size;
+  const auto x = s.find('x');
+  std::size_t used_w = 0, used_h = 0;
+  try {
+    o->width = std::stoi(s.substr(0, x), &used_w);
+    o->height = x == std::string::npos ? o->width : std::stoi(s.substr(x + 1), &used_h);
+  } catch (const std::exception&) {
+    throw InputError("--size: expected N or WxH, got '" + s + "'");
+  }
+  if (used_w != (x == std::string::npos ? s.size() : x) ||
+      (x != std::string::npos && used_h != s.size() - x - 1))
+    throw InputError("--size: expected N or WxH, got '" + s + "'");
 }
 
 json Ms(const TimingSummary& t) {
@@ -97,9 +137,17 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
       realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
   options.background_start = realtime;
   std::int64_t tracks = 0;
-  SurveillancePipeline pipeline(
-      rig, frames.Sources(o.frames, realtime ? o.rate_hz : 0), options,
-      [&](SurveillanceResult& r) { tracks += static_cast<std::int64_t>(r.update.tracks.size()); });
+  // Resident memory while the pipeline runs (sampled every 8 sets in the
+  // sink), against the process before it was built: the cameras' detection
+  // state, the frames in flight and the queues, not the rendered input.
+  const double rss_before = ResidentBytes();
+  double rss_max = rss_before;
+  std::int64_t sets = 0;
+  SurveillancePipeline pipeline(rig, frames.Sources(o.frames, realtime ? o.rate_hz : 0), options,
+                                [&](SurveillanceResult& r) {
+                                  tracks += static_cast<std::int64_t>(r.update.tracks.size());
+                                  if (sets++ % 8 == 0) rss_max = std::max(rss_max, ResidentBytes());
+                                });
   const TimeNs t0 = SteadyNowNs();
   const double cpu0 = ProcessCpuSeconds();
   pipeline.Start();
@@ -113,12 +161,19 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
   out["cpu_s"] = cpu_s;
   out["cpu_ms_per_set"] = 1e3 * cpu_s / std::max<std::int64_t>(1, pipeline.Stats().frame_sets);
   if (realtime) out["rate_hz"] = o.rate_hz;
+  rss_max = std::max(rss_max, ResidentBytes());
+  const double mb = 1.0 / (1024.0 * 1024.0);
+  out["memory"] = {{"resident_before_mb", rss_before * mb},
+                   {"resident_max_mb", rss_max * mb},
+                   {"per_camera_mb", (rss_max - rss_before) * mb / o.cameras}};
   return out;
 }
 
-int RunBench(const BenchOptions& o) {
+int RunBench(BenchOptions o) {
   if (o.cameras < 1 || o.cameras > 16) throw InputError("--cameras: must be 1..16");
-  if (o.size < 64 || o.size > 4096) throw InputError("--size: must be 64..4096 pixels");
+  ParseSize(&o);
+  if (o.width < 64 || o.width > 8192 || o.height < 64 || o.height > 8192)
+    throw InputError("--size: each side must be 64..8192 pixels");
   if (o.frames < 1) throw InputError("--frames: must be >= 1");
   if (o.rendered < 1) throw InputError("--rendered: must be >= 1");
   if (!(o.rate_hz >= 0)) throw InputError("--rate: must be >= 0");
@@ -129,7 +184,10 @@ int RunBench(const BenchOptions& o) {
 
   double load[3] = {0, 0, 0};
   json result = {{"cameras", o.cameras},
-                 {"size", o.size},
+                 // N for N x N (as before --size took WxH), else "WxH"
+                 {"size", o.width == o.height ? json(o.width) : json(o.size)},
+                 {"width", o.width},
+                 {"height", o.height},
                  {"frames", o.frames},
                  {"rendered_sets", frames.num_sets()},
                  {"render_s", render_s}};
@@ -148,6 +206,15 @@ int RunBench(const BenchOptions& o) {
   }
   getloadavg(load, 3);
   result["load_average_after"] = {load[0], load[1], load[2]};
+  const double mb = 1.0 / (1024.0 * 1024.0);
+  // The rendered input (replayed by the sources) is the bench's, not a
+  // camera's: a real camera's frames are its driver's buffers.
+  double rendered = 0;
+  for (int s = 0; s < frames.num_sets(); ++s)
+    for (int c = 0; c < o.cameras; ++c) rendered += static_cast<double>(frames.FrameBytes(s, c));
+  result["memory"] = {{"peak_resident_mb", PeakResidentBytes() * mb},
+                      {"resident_mb", ResidentBytes() * mb},
+                      {"rendered_input_mb", rendered * mb}};
   std::cout << DumpJson(result, 2) << "\n";
   return kExitOk;
 }
@@ -159,7 +226,8 @@ void AddBenchCommand(CLI::App& app, Action* run) {
       "bench", "Measure the pipeline on synthetic frames (prints one JSON object)");
   auto o = std::make_shared<BenchOptions>();
   cmd->add_option("--cameras", o->cameras, "Number of cameras")->capture_default_str();
-  cmd->add_option("--size", o->size, "Frame width and height in pixels")->capture_default_str();
+  cmd->add_option("--size", o->size, "Frame size in pixels: N (N x N) or WxH, e.g. 2448x2048")
+      ->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frame sets to process per run")->capture_default_str();
   cmd->add_option("--rate", o->rate_hz,
                   "Frame rate of the real-time run, Hz (0: throughput run only)")

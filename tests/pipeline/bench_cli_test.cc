@@ -53,11 +53,33 @@ TEST(BenchCli, PrintsOneJsonObjectWithStagesRatesAndLatency) {
   EXPECT_GT(j["latency_p99_ms"].get<double>(), 0.0);
   EXPECT_GE(rt["latency_ms"]["p99_ms"].get<double>(), rt["latency_ms"]["mean_ms"].get<double>());
   EXPECT_GE(j["drops"].get<int>(), 0);
+  // Memory: the rendered input is 3 cameras x 8 sets of 256 x 256 mono
+  // frames; while the pipeline runs, each camera holds at least its ViBe
+  // model's 20 samples a pixel.
+  EXPECT_DOUBLE_EQ(j["memory"]["rendered_input_mb"].get<double>(), 3 * 8 * 256 * 256 / 1048576.0);
+  EXPECT_GE(j["memory"]["peak_resident_mb"].get<double>(),
+            t["memory"]["resident_max_mb"].get<double>() - 1e-9);
+  EXPECT_GT(t["memory"]["per_camera_mb"].get<double>(), 20 * 256 * 256 / 1048576.0);
+}
+
+TEST(BenchCli, TakesWidthByHeight) {
+  const auto r = testing::RunSkywatch({"bench", "--cameras", "1", "--size", "320x256", "--frames",
+                                       "4", "--rendered", "2", "--rate", "0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["size"], "320x256");
+  EXPECT_EQ(j["width"], 320);
+  EXPECT_EQ(j["height"], 256);
+  EXPECT_EQ(j["throughput"]["frame_sets"], 4);
+  EXPECT_DOUBLE_EQ(j["memory"]["rendered_input_mb"].get<double>(), 2 * 320 * 256 / 1048576.0);
 }
 
 TEST(BenchCli, BadValuesExitTwo) {
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"bench", "--cameras", "0"}, {"bench", "--size", "8"}, {"bench", "--frames", "0"}}) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"bench", "--cameras", "0"},
+                                                                {"bench", "--size", "8"},
+                                                                {"bench", "--frames", "0"},
+                                                                {"bench", "--size", "640x"},
+                                                                {"bench", "--size", "64x64x2"}}) {
     const auto r = testing::RunSkywatch(args);
     EXPECT_EQ(r.exit_code, 2) << args[1];
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
