@@ -127,6 +127,89 @@ void PickNeighbours(const std::uint8_t* const rows[3], const std::int8_t* __rest
   }
 }
 
+// Runtime dispatch (GCC's function multi-versioning, an ifunc resolved at
+// load time): the byte loops below get an AVX2 and an AVX-512BW clone on
+// x86-64 besides the baseline SSE2 one, chosen by the CPU the program runs
+// on; the results are the same bytes (integer arithmetic only).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define SKYWATCH_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#else
+#define SKYWATCH_SIMD_CLONES
+#endif
+
+struct SegmentRowArgs {
+  int n, channels, min_matches, w;
+  std::uint8_t* count;  // w bytes of scratch
+  std::uint16_t* dist;  // w of scratch (colour)
+};
+
+// One row of Vibe::Segment: N passes of byte arithmetic over the columns
+// still undecided. Every few planes the row is checked: when every pixel has
+// #min matches the row is background (typical of sky rows after two or three
+// planes); otherwise the columns at both ends that are decided are dropped,
+// so a row crossed by a drone only keeps working around the drone. Writes the
+// row's mask (clearing what the previous frame wrote outside the new span),
+// adds its foreground pixels to *count_out and returns the span.
+SKYWATCH_SIMD_CLONES
+RowSpan SegmentRow(const SegmentRowArgs& a, const std::uint8_t* const f[3],
+                   const std::uint8_t* const* planes, const std::uint8_t* __restrict radius,
+                   RowSpan previous, std::uint8_t* __restrict out, long* count_out) {
+  const int n = a.n, w = a.w, min_matches_i = a.min_matches;
+  const std::uint8_t min_matches = static_cast<std::uint8_t>(min_matches_i);
+  std::uint8_t* __restrict count = a.count;
+  int lo = 0, hi = w;
+  bool done = false;
+  std::fill(count, count + w, std::uint8_t{0});
+  for (int k = 0; k < n && !done; ++k) {
+    if (a.channels == 1) {
+      const std::uint8_t* __restrict fr = f[0];
+      const std::uint8_t* __restrict s = planes[k];
+      for (int x = lo; x < hi; ++x) {
+        const std::uint8_t d =
+            static_cast<std::uint8_t>(std::max(fr[x], s[x]) - std::min(fr[x], s[x]));
+        count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius[x] ? 1 : 0));
+      }
+    } else {
+      std::uint16_t* __restrict dist = a.dist;
+      std::fill(dist + lo, dist + hi, std::uint16_t{0});
+      for (int c = 0; c < 3; ++c) {
+        const std::uint8_t* __restrict fr = f[c];
+        const std::uint8_t* __restrict s = planes[k * 3 + c];
+        for (int x = lo; x < hi; ++x) {
+          dist[x] =
+              static_cast<std::uint16_t>(dist[x] + std::max(fr[x], s[x]) - std::min(fr[x], s[x]));
+        }
+      }
+      for (int x = lo; x < hi; ++x) {
+        const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * radius[x]);
+        count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
+      }
+    }
+    if (k + 1 >= min_matches_i && ((k + 1 - min_matches_i) % 3 == 0)) {
+      std::uint8_t lowest = 255;
+      for (int x = lo; x < hi; ++x) lowest = std::min(lowest, count[x]);
+      if (lowest >= min_matches) {
+        done = true;
+      } else {
+        while (count[lo] >= min_matches) ++lo;
+        while (count[hi - 1] >= min_matches) --hi;
+      }
+    }
+  }
+  if (done) lo = hi = 0;
+  // Clear what the previous frame wrote outside this frame's span.
+  ClearColumns(out, previous.begin, std::min(previous.end, lo));
+  ClearColumns(out, std::max(previous.begin, hi), previous.end);
+  int fg = 0;
+  for (int x = lo; x < hi; ++x) {
+    const std::uint8_t v = count[x] < min_matches ? 255 : 0;
+    out[x] = v;
+    fg += v & 1;
+  }
+  *count_out += fg;
+  return RowSpan{lo, hi};
+}
+
 }  // namespace
 
 void VibeOptions::Check() const {
@@ -511,75 +594,26 @@ void Vibe::Apply(const cv::Mat& frame) {
   refresh_row_ = end < height_ ? end : 0;
 }
 
-// Each row: N passes of byte arithmetic over the columns still undecided.
-// Every few planes the row is checked: when every pixel has #min matches the
-// row is background (typical of sky rows after two or three planes);
-// otherwise the columns at both ends that are decided are dropped, so a row
-// crossed by a drone only keeps working around the drone.
+// Row by row (SegmentRow).
 void Vibe::Segment(const cv::Mat& frame) {
   const int n = options_.num_samples;
-  const int min_matches_i = options_.min_matches;
-  const std::uint8_t min_matches = static_cast<std::uint8_t>(min_matches_i);
   const int w = width_;
-  std::uint8_t* __restrict count = row_count_.data();
   if (channels_ == 3) cv::split(frame, split_);
   foreground_count_ = 0;
+  row_planes_.resize(static_cast<std::size_t>(n) * channels_);
+  const SegmentRowArgs args{n, channels_,         options_.min_matches,
+                            w, row_count_.data(), row_dist_.data()};
   for (int y = 0; y < height_; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * w;
-    const std::uint8_t* __restrict radius = radius_.data() + row;
-    int lo = 0, hi = w;
-    bool done = false;
-    std::fill(count, count + w, std::uint8_t{0});
-    for (int k = 0; k < n && !done; ++k) {
-      if (channels_ == 1) {
-        const std::uint8_t* __restrict f = frame.ptr<std::uint8_t>(y);
-        const std::uint8_t* __restrict s = Plane(k, 0) + row;
-        for (int x = lo; x < hi; ++x) {
-          const std::uint8_t d =
-              static_cast<std::uint8_t>(std::max(f[x], s[x]) - std::min(f[x], s[x]));
-          count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius[x] ? 1 : 0));
-        }
-      } else {
-        std::uint16_t* __restrict dist = row_dist_.data();
-        std::fill(dist + lo, dist + hi, std::uint16_t{0});
-        for (int c = 0; c < 3; ++c) {
-          const std::uint8_t* __restrict f = split_[c].ptr<std::uint8_t>(y);
-          const std::uint8_t* __restrict s = Plane(k, c) + row;
-          for (int x = lo; x < hi; ++x) {
-            dist[x] =
-                static_cast<std::uint16_t>(dist[x] + std::max(f[x], s[x]) - std::min(f[x], s[x]));
-          }
-        }
-        for (int x = lo; x < hi; ++x) {
-          const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * radius[x]);
-          count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
-        }
-      }
-      if (k + 1 >= min_matches_i && ((k + 1 - min_matches_i) % 3 == 0)) {
-        std::uint8_t lowest = 255;
-        for (int x = lo; x < hi; ++x) lowest = std::min(lowest, count[x]);
-        if (lowest >= min_matches) {
-          done = true;
-        } else {
-          while (count[lo] >= min_matches) ++lo;
-          while (count[hi - 1] >= min_matches) --hi;
-        }
-      }
-    }
-    if (done) lo = hi = 0;
-    // Clear what the previous frame wrote outside this frame's span.
-    std::uint8_t* __restrict out = foreground_.ptr<std::uint8_t>(y);
+    for (int k = 0; k < n; ++k)
+      for (int c = 0; c < channels_; ++c) row_planes_[k * channels_ + c] = Plane(k, c) + row;
+    const std::uint8_t* f[3] = {};
+    for (int c = 0; c < channels_; ++c)
+      f[c] = channels_ == 1 ? frame.ptr<std::uint8_t>(y) : split_[c].ptr<std::uint8_t>(y);
     const RowSpan previous = spans_[y];
-    ClearColumns(out, previous.begin, std::min(previous.end, lo));
-    ClearColumns(out, std::max(previous.begin, hi), previous.end);
-    int fg = 0;
-    for (int x = lo; x < hi; ++x) {
-      const std::uint8_t v = count[x] < min_matches ? 255 : 0;
-      out[x] = v;
-      fg += v & 1;
-    }
-    spans_[y] = RowSpan{lo, hi};
-    foreground_count_ += fg;
+    const RowSpan now = SegmentRow(args, f, row_planes_.data(), radius_.data() + row, previous,
+                                   foreground_.ptr<std::uint8_t>(y), &foreground_count_);
+    spans_[y] = now;
   }
 }
 

@@ -12,7 +12,9 @@
 //
 // Layout for speed: the samples are N planes of the image (plane k holds
 // sample k of every pixel), so the classification is N passes of byte
-// arithmetic over a row that the compiler vectorises (no intrinsics). Most
+// arithmetic over a row that the compiler vectorises (no intrinsics; on
+// x86-64 Linux with GCC the row function has AVX2 and AVX-512 clones chosen
+// at load time, the baseline build stays SSE2). Most
 // sky rows match #min samples after the first few planes, and the row loop
 // stops early once every pixel of the row has enough matches. Random numbers
 // come from precomputed tables as in the authors' reference code.
@@ -158,11 +160,12 @@ class Vibe {
   cv::Mat foreground_;
   std::vector<RowSpan> spans_;  // of foreground_ (empty vector: not yet written)
   long foreground_count_ = 0;
-  std::vector<cv::Mat> split_;                // colour input split into planes
-  std::vector<std::uint8_t> row_count_;       // per-row match counters
-  std::vector<std::int8_t> row_dx_, row_dy_;  // Initialize: a row's neighbour offsets
-  std::vector<std::uint16_t> row_dist_;       // per-row colour distance
-  std::vector<std::uint8_t> radius_;          // per-pixel matching radius
+  std::vector<cv::Mat> split_;                   // colour input split into planes
+  std::vector<std::uint8_t> row_count_;          // per-row match counters
+  std::vector<std::int8_t> row_dx_, row_dy_;     // Initialize: a row's neighbour offsets
+  std::vector<const std::uint8_t*> row_planes_;  // Segment: a row's samples, plane by plane
+  std::vector<std::uint16_t> row_dist_;          // per-row colour distance
+  std::vector<std::uint8_t> radius_;             // per-pixel matching radius
   // Radius refresh: per-row scratch, the sorting network of N samples.
   std::vector<float> row_sigma_;
   std::vector<std::uint8_t> row_shorth_, sort_rows_;
