@@ -1,6 +1,7 @@
 // CameraDetectStage::background_start (issue 24): the first frame's model
-// initialisation runs beside the stream; afterwards the stage gives exactly
-// the rows of a stage that saw the same frames without the skipped ones.
+// initialisation runs beside the stream, frames offered meanwhile are
+// refused (no rows); afterwards the stage gives exactly the rows of a
+// synchronous stage.
 #include "engine/pipeline/camera_detect_stage.h"
 
 #include <gtest/gtest.h>
@@ -26,32 +27,33 @@ std::vector<cv::Mat> SwarmFrames(int n) {
 }
 
 TEST(CameraDetectStage, BackgroundStartSkipsOnlyTheFramesOfTheStart) {
-  const std::vector<cv::Mat> frames = SwarmFrames(60);
+  const std::vector<cv::Mat> frames = SwarmFrames(40);
   CameraDetectStageOptions options;
   options.background_start = true;
   CameraDetectStage live("cam1", options);
-  std::vector<std::vector<Observation2d>> live_rows;
-  for (int i = 0; i < static_cast<int>(frames.size()); ++i) {
-    // A 50 Hz camera: the start (some 50 ms of CPU) takes a few frames.
+  EXPECT_TRUE(live.Process(frames[0], 0, 0.0).empty());  // starts the model
+  // A 50 Hz camera offers frame 1 until the stage takes it: every refusal
+  // (the start is still running) is a skipped frame without rows. At least
+  // the first is refused: the start takes some 50 ms of CPU.
+  std::vector<Observation2d> first;
+  for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    live_rows.push_back(live.Process(frames[i], i, i / 30.0));
+    const long before = live.frames_skipped_at_start();
+    first = live.Process(frames[1], 1, 1 / 30.0);
+    if (live.frames_skipped_at_start() == before) break;
+    ASSERT_TRUE(first.empty());
+    ASSERT_LT(before, 3000) << "the start did not end within a minute";
   }
-  const long skipped = live.frames_skipped_at_start();
-  // Frame 0 started the model, the frames that came while it ran are
-  // skipped (the next one at least: it came 20 ms later); up to 1 s of a
-  // loaded machine leaves 10 frames to compare.
-  ASSERT_GE(skipped, 1);
-  ASSERT_LT(skipped, 50);
+  EXPECT_GE(live.frames_skipped_at_start(), 1);
+  std::vector<std::vector<Observation2d>> live_rows = {{}, first};
+  for (int i = 2; i < static_cast<int>(frames.size()); ++i)
+    live_rows.push_back(live.Process(frames[i], i, i / 30.0));
+  // The same frames in order, synchronously: the same rows from frame 1 on.
   options.background_start = false;
   CameraDetectStage offline("cam1", options);
-  std::vector<Observation2d> expected = offline.Process(frames[0], 0, 0.0);
-  EXPECT_TRUE(expected.empty());
+  EXPECT_TRUE(offline.Process(frames[0], 0, 0.0).empty());
   long compared_rows = 0;
   for (int i = 1; i < static_cast<int>(frames.size()); ++i) {
-    if (i <= skipped) {
-      EXPECT_TRUE(live_rows[i].empty()) << "frame " << i;
-      continue;
-    }
     const std::vector<Observation2d> rows = offline.Process(frames[i], i, i / 30.0);
     ASSERT_EQ(rows.size(), live_rows[i].size()) << "frame " << i;
     for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -62,7 +64,7 @@ TEST(CameraDetectStage, BackgroundStartSkipsOnlyTheFramesOfTheStart) {
     }
   }
   // The swarm's UAVs are detected once the stage runs.
-  EXPECT_GT(compared_rows, 5);
+  EXPECT_GT(compared_rows, 20);
   EXPECT_EQ(offline.frames_skipped_at_start(), 0);
 }
 
