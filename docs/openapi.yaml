@@ -1259,6 +1259,38 @@ components:
               type: integer
             disk_free_bytes:
               type: integer
+        c2:
+          type: array
+          description: only when the site config has a "c2" section (docs/c2.md "Live outputs")
+          items:
+            type: object
+            required: [kind, transport, address, connected, frames, sent, lost, dropped_frames, last_error]
+            properties:
+              kind:
+                type: string
+                enum: [cot, asterix]
+              transport:
+                type: string
+                enum: [udp, tcp]
+              address:
+                type: string
+              connected:
+                type: boolean
+                description: tcp: a connection is up; udp: the socket is open
+              frames:
+                type: integer
+                description: frame sets encoded
+              sent:
+                type: integer
+                description: messages sent (CoT events, CAT062 blocks)
+              lost:
+                type: integer
+                description: messages that could not be sent (receiver down, send timeout)
+              dropped_frames:
+                type: integer
+                description: frame sets dropped from the output's full queue (the engine never waits)
+              last_error:
+                type: string
     Calibration:
       type: object
       required: [t, stage, progress, message]

@@ -12,6 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/events/events.h"
 #include "engine/io/json_text.h"
+#include "server/app/c2_outputs.h"
 #include "server/app/demo_calibration.h"
 #include "server/app/demo_engine.h"
 #include "server/app/site_calibration.h"
@@ -89,6 +90,19 @@ int RunServe(const ServeOptions& options) {
     std::cerr << "skywatch serve: created an admin token, written to " << *written << "\n";
   }
 
+  // The live C2 outputs hear the bus from before the engine starts; /health
+  // shows each one's state (docs/c2.md "Live outputs").
+  std::unique_ptr<C2Outputs> c2_outputs;
+  if (!site.c2.outputs.empty()) {
+    c2_outputs = std::make_unique<C2Outputs>(bus, *site.c2.site, site.c2);
+    C2Outputs* outputs = c2_outputs.get();
+    server.hub().AddHealthSection("c2", [outputs] { return C2StateJson(outputs->State()); });
+    for (const C2OutputSettings& o : site.c2.outputs) {
+      std::cerr << "skywatch serve: C2 output " << c2::C2FormatName(o.format) << " over "
+                << C2TransportName(o.transport) << " to " << o.address << "\n";
+    }
+  }
+
   // Signals are caught from before the port opens: a SIGINT during start-up
   // still stops cleanly.
   net::io_context main_ioc;
@@ -152,6 +166,7 @@ int RunServe(const ServeOptions& options) {
   server.api().recovery().SetController(nullptr);
   engine.reset();  // the engine first: nothing is published after this
   server.Stop();
+  c2_outputs.reset();  // after the server: /health asks it until then
   store->Flush();
   std::cerr << "skywatch serve: stopped\n";
   return 0;

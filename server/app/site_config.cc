@@ -318,6 +318,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   if (site.Has("alerts")) config.rules = ParseAlertRules(site.Get("alerts"), "alerts", source);
   config.calibration = ParseCalibration(site, config, source, base_dir);
   config.detector = ParseDetector(site, config);
+  config.c2 = ParseC2Settings(site, config.rig.site, config.source == SiteSource::kDemo);
   site.Done();
   return config;
 }

@@ -15,6 +15,7 @@
 #include "engine/core/types.h"
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/synchronizer.h"
+#include "server/app/c2_config.h"
 
 namespace skywatch::server {
 
@@ -93,6 +94,8 @@ struct SiteConfig {
   alerts::AlertRules rules;
   SiteCalibrationSettings calibration;
   SiteDetectorSettings detector;
+  // Live C2 outputs (docs/c2.md "Live outputs"); none without a "c2" section.
+  C2Settings c2;
 };
 
 SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,

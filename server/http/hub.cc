@@ -278,6 +278,11 @@ std::optional<events::HealthUpdate> Hub::EngineHealth() {
   return engine_health_;
 }
 
+void Hub::AddHealthSection(std::string key, std::function<json()> section) {
+  std::lock_guard<std::mutex> lock(sections_mutex_);
+  health_sections_.emplace_back(std::move(key), std::move(section));
+}
+
 json Hub::Health() {
   std::optional<events::HealthUpdate> engine;
   double age_s = 0;
@@ -326,6 +331,12 @@ json Hub::Health() {
   }
   if (!warnings.empty()) health["status"] = "warning";
   health["warnings"] = std::move(warnings);
+  std::vector<std::pair<std::string, std::function<json()>>> sections;
+  {
+    std::lock_guard<std::mutex> lock(sections_mutex_);
+    sections = health_sections_;
+  }
+  for (const auto& [key, section] : sections) health[key] = section();
   health["clients"] = ClientCount();
   return health;
 }

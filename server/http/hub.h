@@ -13,6 +13,7 @@
 #include <boost/asio/strand.hpp>
 #include <chrono>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -63,6 +64,10 @@ class Hub : public std::enable_shared_from_this<Hub> {
   nlohmann::json LiveTracks();  // GET /tracks
   std::size_t LiveTrackCount();
   nlohmann::json Health();  // GET /health
+  // Adds `key` to every health answer, its value from `section` (called on
+  // the asking thread, outside the hub's locks; it must be quick). For the
+  // parts of a site the hub does not know, e.g. the C2 outputs.
+  void AddHealthSection(std::string key, std::function<nlohmann::json()> section);
   std::optional<events::HealthUpdate> EngineHealth();
   // The newest CameraImage of a camera (GET /cameras/{id}/image).
   std::optional<events::CameraImage> LatestImage(const std::string& camera);
@@ -114,6 +119,8 @@ class Hub : public std::enable_shared_from_this<Hub> {
   std::shared_ptr<const std::string> last_recovery_message_;
   std::optional<events::HealthUpdate> engine_health_;
   std::chrono::steady_clock::time_point engine_health_at_;
+  std::mutex sections_mutex_;
+  std::vector<std::pair<std::string, std::function<nlohmann::json()>>> health_sections_;
   std::int64_t tracks_seq_ = 0;
 };
 

@@ -50,3 +50,10 @@ add_dependencies(serve_calibration_test skywatch)
 skywatch_test(site_layout_test
   SOURCES site_layout_test.cc
   DEPS skywatch::app)
+
+# The live C2 outputs of serve on the demo site, to receivers on 127.0.0.1
+# (docs/c2.md "Live outputs").
+skywatch_test(c2_live_test
+  SOURCES c2_live_test.cc
+  DEPS skywatch_server_testing skywatch_testing)
+add_dependencies(c2_live_test skywatch)

@@ -1,0 +1,60 @@
+#pragma once
+// The live C2 outputs of `serve` (docs/c2.md "Live outputs"): each output
+// hears the TrackUpdates on the bus, keeps at most `queue_frames` frame sets
+// (the oldest is dropped and counted when full: the engine is never made to
+// wait) and encodes and sends them on its own thread with the same
+// encoder as `skywatch export`. The rig clock is tied to UTC at the first
+// update (epoch = the system clock then, minus its t).
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/c2/c2_encoder.h"
+#include "engine/core/geodetic.h"
+#include "engine/events/events.h"
+#include "server/app/c2_config.h"
+#include "server/app/c2_link.h"
+
+namespace skywatch::server {
+
+// One output's counters as /health shows them.
+struct C2OutputState {
+  std::string kind, transport, address;
+  bool connected = false;
+  std::int64_t frames = 0;          // frame sets encoded
+  std::int64_t sent = 0;            // messages sent
+  std::int64_t lost = 0;            // messages that could not be sent (receiver down)
+  std::int64_t dropped_frames = 0;  // frame sets dropped from a full queue
+  std::string last_error;
+};
+nlohmann::json C2StateJson(const std::vector<C2OutputState>& states);
+
+class C2Outputs {
+ public:
+  C2Outputs(events::EventBus& bus, const GeodeticPoint& site, const C2Settings& settings);
+  ~C2Outputs();  // unsubscribes, then stops every output's thread
+  C2Outputs(const C2Outputs&) = delete;
+  C2Outputs& operator=(const C2Outputs&) = delete;
+
+  std::vector<C2OutputState> State() const;
+
+ private:
+  struct Output;
+  void OnTracks(const events::TrackUpdate& update);
+
+  GeodeticPoint site_;
+  std::size_t queue_frames_;
+  std::vector<std::unique_ptr<Output>> outputs_;
+  std::mutex epoch_mutex_;
+  std::optional<c2::UtcNs> epoch_;
+  std::unique_ptr<events::ScopedSubscription> subscription_;  // last: first to go
+};
+
+}  // namespace skywatch::server
