@@ -388,7 +388,7 @@ Server::Server(ServerOptions options, db::Store& store, events::EventBus& bus,
     : options_(std::move(options)),
       store_(store),
       bus_(bus),
-      ioc_(std::make_unique<net::io_context>(options_.threads)) {
+      ioc_(std::make_unique<IoContext>(options_.threads)) {
   options_.Check();
   auth_ = std::make_unique<Auth>(store_, std::move(env_admin_token));
   hub_ = std::make_shared<Hub>(*ioc_, store_, metrics_, options_.hub);
@@ -398,9 +398,16 @@ Server::Server(ServerOptions options, db::Store& store, events::EventBus& bus,
 
 Server::~Server() {
   Stop();
-  // Sessions die with the io_context, while everything they refer to lives.
+  // Teardown order: the sessions (owned by pending handlers) die first, while
+  // the Api, Hub and Metrics they refer to live; then the Hub, whose strand
+  // must unlink from the io_context's strand service while that service
+  // still exists; the io_context last. Resetting the io_context first freed
+  // the strand service before the Hub's strand (ASan: heap-use-after-free).
   listener_.reset();
   health_timer_.reset();
+  ioc_->shutdown();
+  api_.reset();
+  hub_.reset();
   ioc_.reset();
 }
 

@@ -76,7 +76,17 @@ class Server {
   db::Store& store_;
   events::EventBus& bus_;
   Metrics metrics_;
-  std::unique_ptr<boost::asio::io_context> ioc_;
+  // An io_context whose services can be shut down (pending handlers, and the
+  // sessions they own, destroyed) before the objects that hold its executors
+  // (the Hub's strand) and are referred to by the sessions (Api) go, while the
+  // services themselves still exist: the teardown ~Server needs.
+  class IoContext : public boost::asio::io_context {
+   public:
+    using boost::asio::execution_context::shutdown;
+    using boost::asio::io_context::io_context;
+  };
+
+  std::unique_ptr<IoContext> ioc_;
   std::unique_ptr<Auth> auth_;
   std::shared_ptr<Hub> hub_;
   std::unique_ptr<Api> api_;
