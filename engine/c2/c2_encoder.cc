@@ -83,6 +83,8 @@ std::vector<C2Frame> FramesFromTrackRows(const std::vector<TrackRow>& rows) {
     t.id = r.track_id;
     t.position = {r.x, r.y, r.z};
     t.velocity = {r.vx, r.vy, r.vz};
+    t.target_class = r.target_class;
+    t.class_score = r.class_score;
     frames[it->second].tracks.push_back(t);
   }
   std::stable_sort(frames.begin(), frames.end(),

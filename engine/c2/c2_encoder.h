@@ -53,7 +53,9 @@ class C2Encoder {
 };
 
 // tracks.csv rows grouped into frame sets, in the order of their frames
-// (rows of one frame in file order); no covariance (tracks.csv has none).
+// (rows of one frame in file order) with each row's class and score (a row
+// of a file without class columns reads unknown, 1); no covariance
+// (tracks.csv has none).
 std::vector<C2Frame> FramesFromTrackRows(const std::vector<TrackRow>& rows);
 
 }  // namespace skywatch::c2

@@ -186,12 +186,18 @@ TEST(C2Encoder, TrackRowsBecomeFrameSets) {
   rows[3].frame = 4;
   rows[3].track_id = 4;
   rows[3].x = 7;
+  rows[3].target_class = TargetClass::kBird;
+  rows[3].class_score = 0.625;
   const auto frames = FramesFromTrackRows(rows);
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_EQ(frames[0].frame, 4);
   ASSERT_EQ(frames[0].tracks.size(), 2u);
   EXPECT_EQ(frames[0].tracks[1].id, 4);
   EXPECT_EQ(frames[0].tracks[1].position.x(), 7);
+  EXPECT_EQ(frames[0].tracks[1].target_class, TargetClass::kBird);
+  EXPECT_EQ(frames[0].tracks[1].class_score, 0.625);
+  EXPECT_EQ(frames[0].tracks[0].target_class, TargetClass::kUnknown);  // the row's default
+  EXPECT_EQ(frames[0].tracks[0].class_score, 1.0);
   EXPECT_EQ(frames[1].tracks[0].id, 1);
   EXPECT_EQ(frames[1].tracks[1].id, 3);
 }

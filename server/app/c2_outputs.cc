@@ -49,6 +49,8 @@ c2::C2Frame ToC2Frame(const events::TrackUpdate& u) {
     Eigen::Matrix3d c;
     for (int i = 0; i < 9; ++i) c(i / 3, i % 3) = s.covariance[i];
     t.covariance = c;
+    t.target_class = s.target_class;
+    t.class_score = s.class_score;
     f.tracks.push_back(std::move(t));
   }
   return f;

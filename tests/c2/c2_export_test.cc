@@ -21,6 +21,7 @@
 
 #include "engine/c2/utc_time.h"
 #include "engine/core/observation.h"
+#include "engine/core/target_class.h"
 #include "engine/geo/site_frame.h"
 #include "engine/io/csv_io.h"
 #include "tests/testing/run_command.h"
@@ -127,12 +128,15 @@ class C2Export : public ::testing::Test {
     std::vector<TrackRow> rows;
     for (int f = 0; f < 6; ++f) {
       const double t = 3.0 + 0.04 * f;
-      auto add = [&](TrackId id, double x, double y, double z, double vx, double vy, double vz) {
-        rows.push_back(TrackRow{f, t, id, x + vx * t, y + vy * t, z + vz * t, vx, vy, vz});
+      auto add = [&](TrackId id, double x, double y, double z, double vx, double vy, double vz,
+                     TargetClass c, double score) {
+        rows.push_back(
+            TrackRow{f, t, id, x + vx * t, y + vy * t, z + vz * t, vx, vy, vz, c, score});
       };
-      add(1, 12.25, -7.5, 35.0, 4.0, 3.0, 0.5);
-      add(2, 1234.567, -2345.678, 87.125, -12.0, 0.0, -1.25);
-      if (f >= 2) add(7, -4800.0, 4900.0, 950.0, 0.0, 25.0, 0.0);
+      // Each track with its class: a drone, a bird, one without class evidence.
+      add(1, 12.25, -7.5, 35.0, 4.0, 3.0, 0.5, TargetClass::kDrone, 0.82 + 0.01 * f);
+      add(2, 1234.567, -2345.678, 87.125, -12.0, 0.0, -1.25, TargetClass::kBird, 0.7);
+      if (f >= 2) add(7, -4800.0, 4900.0, 950.0, 0.0, 25.0, 0.0, TargetClass::kUnknown, 1.0);
     }
     tracks_ = dir_ + "/tracks.csv";
     WriteTracks(tracks_, rows);
@@ -197,7 +201,15 @@ TEST_F(C2Export, CotDecodedByNodeCotAgreesWithTheTracks) {
     const TrackRow& row = Row(i++);
     EXPECT_EQ(e["uid"], "skywatch-track-" + std::to_string(row.track_id));
     uids.insert(e["uid"].get<std::string>());
-    EXPECT_EQ(e["type"], "a-h-A");  // no class in this tracks.csv
+    // The class: a drone is a rotary-wing UAV (MIL-STD-2525 A-M-H-Q), every
+    // class and its probability in the remarks.
+    EXPECT_EQ(e["type"], row.target_class == TargetClass::kDrone ? "a-h-A-M-H-Q" : "a-h-A");
+    char p[16];
+    std::snprintf(p, sizeof p, "%.2f", row.class_score);
+    EXPECT_NE(e["remarks"].get<std::string>().find(std::string("class ") +
+                                                   TargetClassName(row.target_class) + " p=" + p),
+              std::string::npos)
+        << line;
     EXPECT_EQ(e["how"], "m-f");
     EXPECT_NEAR(e["time_ms"].get<double>(), (Epoch() + row.t) * 1000, 1.0);
     EXPECT_EQ(e["start_ms"], e["time_ms"]);
@@ -273,6 +285,17 @@ TEST_F(C2Export, SapientDecodedByProtobufjsWithTheOfficialProtos) {
         {loc["y"].get<double>(), loc["x"].get<double>(), loc["z"].get<double>()});  // x is lon
     worst = std::max(worst, Distance(back, row));
     EXPECT_LT(Distance(back, row), 0.01) << line;
+    // The class in the standard's taxonomy, with its probability.
+    ASSERT_EQ(dr["classification"].size(), 1u) << line;
+    const json& c = dr["classification"][0];
+    const char* type = row.target_class == TargetClass::kDrone  ? "Air Vehicle"
+                       : row.target_class == TargetClass::kBird ? "Animal"
+                                                                : "Unknown";
+    EXPECT_EQ(c["type"], type);
+    EXPECT_NEAR(c["confidence"].get<double>(), row.class_score, 1e-6);
+    if (row.target_class == TargetClass::kDrone) {
+      EXPECT_EQ(c["sub_class"][0]["type"], "UAV Rotary Wing");
+    }
     const json& v = dr["enu_velocity"];
     const Eigen::Vector3d expected = VelocityAtTarget(row, loc["y"], loc["x"]);
     EXPECT_NEAR(v.value("east_rate", 0.0), expected.x(), 1e-6);

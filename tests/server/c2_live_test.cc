@@ -123,6 +123,9 @@ TEST(C2Live, DemoFeedsCotUdpAsterixUdpAndATcpReceiverThatRestarts) {
   for (const std::string& d : cot) {
     EXPECT_EQ(d.rfind("<?xml", 0), 0u);
     EXPECT_NE(d.find("type=\"a-h-A"), std::string::npos);
+    // The track's class from the TrackUpdate: the demo's candidates are not
+    // classified, so every track is unknown with score 1.
+    EXPECT_NE(d.find("; class unknown p=1.00</remarks>"), std::string::npos) << d;
     EXPECT_EQ(d.size() - d.rfind("</event>"), 8u) << "one whole event a datagram";
   }
   const auto blocks = Datagrams(asterix_udp, 2000);
