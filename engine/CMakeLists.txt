@@ -15,9 +15,10 @@
 #   calibration - intrinsics, lamp spots, extrinsic self-calibration
 #   pipeline    - real-time stages, frame sources, events
 #   display     - camera images and candidates for the console (JPEG, throttled)
+#   evidence    - frame ring buffers, snapshots and clips of alerts (events::Evidence)
 #   guidance    - recovery (landing) guidance and MAVLink
 #   planning    - coverage and accuracy of a layout, where to add a camera
-foreach(module core camera io geo c2 geometry localization tracking alerts sim detection classification calibration pipeline display guidance planning)
+foreach(module core camera io geo c2 geometry localization tracking alerts sim detection classification calibration pipeline display evidence guidance planning)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -115,8 +115,34 @@ struct CameraImage {
   std::shared_ptr<const std::string> jpeg;  // shared: never copied on the way to clients
 };
 
+// What the cameras saw of an alert's track (engine/evidence): per camera
+// that saw it, a snapshot with the target boxed, a crop of the target at the
+// resolution the camera's ring buffer kept, and a clip from pre_s before to
+// post_s after the alert. Published once per capture, seconds after the alert
+// (when the post-roll is in); the store groups it into the track's incident.
+struct EvidenceMedia {
+  CameraId camera;
+  std::string kind;          // "snapshot", "crop", "clip"
+  std::string content_type;  // "image/jpeg", "video/webm"
+  std::string extension;     // "jpg", "webm"
+  double t = 0;              // the frame's rig time (clip: its first frame)
+  double duration_s = 0;     // clip only
+  int frames = 1;
+  int width = 0, height = 0;
+  std::array<double, 4> box{};  // the target in this medium's pixels: x, y, w, h
+  std::shared_ptr<const std::string> bytes;
+};
+struct Evidence {
+  double t = 0;  // the alert's time
+  TrackId track_id = 0;
+  std::int64_t alert_id = 0;  // the engine's alert id
+  std::string alert_kind;
+  std::string zone;
+  std::vector<EvidenceMedia> media;
+};
+
 using Event = std::variant<TrackUpdate, HealthUpdate, Alert, CalibrationProgress, CandidateUpdate,
-                           CameraImage, RecoveryStatus>;
+                           CameraImage, RecoveryStatus, Evidence>;
 
 // Thread-safe publish/subscribe of Events. Publish() calls every handler
 // synchronously on the publisher's thread, outside the bus's lock, so a
