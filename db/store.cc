@@ -5,13 +5,19 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <future>
 #include <mutex>
+#include <set>
 #include <thread>
 
+#include "db/media_files.h"
+#include "db/sha256.h"
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 
 namespace skywatch::db {
@@ -81,7 +87,55 @@ CREATE TABLE audit_log (
 ALTER TABLE track_points ADD COLUMN class TEXT NOT NULL DEFAULT 'unknown';
 ALTER TABLE track_points ADD COLUMN class_score REAL NOT NULL DEFAULT 1;
 )sql",
+    // 3: incidents and their media (issue 25, docs/evidence.md); the alerts
+    // stored before are grouped one incident per track.
+    R"sql(
+CREATE TABLE incidents (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  track_id INTEGER NOT NULL,
+  first_t REAL NOT NULL,
+  last_t REAL NOT NULL,
+  created_at REAL NOT NULL,
+  acknowledged_by TEXT,
+  acknowledged_at REAL,
+  notes TEXT NOT NULL DEFAULT '',
+  exported_at REAL);
+CREATE INDEX incidents_track ON incidents(track_id, last_t);
+CREATE TABLE media (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  incident_id INTEGER NOT NULL,
+  camera TEXT NOT NULL,
+  kind TEXT NOT NULL,
+  content_type TEXT NOT NULL,
+  file TEXT NOT NULL UNIQUE,
+  bytes INTEGER NOT NULL,
+  sha256 TEXT NOT NULL,
+  t REAL NOT NULL,
+  duration_s REAL NOT NULL,
+  frames INTEGER NOT NULL,
+  width INTEGER NOT NULL,
+  height INTEGER NOT NULL,
+  box TEXT NOT NULL,
+  created_at REAL NOT NULL);
+CREATE INDEX media_incident ON media(incident_id);
+ALTER TABLE alerts ADD COLUMN incident_id INTEGER;
+INSERT INTO incidents(track_id, first_t, last_t, created_at)
+  SELECT track_id, MIN(t), MAX(t), 0 FROM alerts GROUP BY track_id ORDER BY MIN(id);
+UPDATE alerts SET incident_id = (SELECT id FROM incidents WHERE incidents.track_id = alerts.track_id);
+)sql",
 };
+
+// "x,y,w,h" <-> the box.
+std::string BoxText(const std::array<double, 4>& b) {
+  char text[128];
+  std::snprintf(text, sizeof(text), "%.3f,%.3f,%.3f,%.3f", b[0], b[1], b[2], b[3]);
+  return text;
+}
+std::array<double, 4> ParseBox(const std::string& text) {
+  std::array<double, 4> b{};
+  std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf", &b[0], &b[1], &b[2], &b[3]);
+  return b;
+}
 
 [[noreturn]] void Fail(sqlite3* db, const std::string& what) {
   throw std::runtime_error("sqlite: " + what + ": " + (db ? sqlite3_errmsg(db) : "no database"));
@@ -196,7 +250,19 @@ class SqliteStore final : public Store {
       sqlite3_close(db_);
       throw InputError(options_.path + ": " + e.what());
     }
+    if (options_.media_dir.empty() && options_.path != ":memory:")
+      options_.media_dir = options_.path + ".media";
+    if (!options_.media_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options_.media_dir, ec);
+      if (ec) {
+        sqlite3_close(db_);
+        throw InputError(options_.media_dir +
+                         ": cannot create the media directory: " + ec.message());
+      }
+    }
     writer_ = std::thread([this] { WriterLoop(); });
+    if (!options_.media_dir.empty()) ReconcileMedia();
   }
 
   ~SqliteStore() override {
@@ -315,12 +381,16 @@ class SqliteStore final : public Store {
   std::int64_t AddAlert(const AlertRecord& alert) override {
     std::int64_t id = 0;
     Write([&](sqlite3* db) {
-      Statement(db, "INSERT INTO alerts(t, kind, track_id, zone, message) VALUES (?1,?2,?3,?4,?5)")
+      const std::int64_t incident = IncidentFor(db, alert.track_id, alert.t, WallNow());
+      Statement(db,
+                "INSERT INTO alerts(t, kind, track_id, zone, message, incident_id) "
+                "VALUES (?1,?2,?3,?4,?5,?6)")
           .Bind(1, alert.t)
           .Bind(2, alert.kind)
           .Bind(3, static_cast<std::int64_t>(alert.track_id))
           .Bind(4, alert.zone)
           .Bind(5, alert.message)
+          .Bind(6, incident)
           .Run();
       id = sqlite3_last_insert_rowid(db);
     });
@@ -459,6 +529,254 @@ class SqliteStore final : public Store {
     return entries;
   }
 
+  // ---- incidents and media -------------------------------------------------
+  MediaRecord AddMedia(TrackId track_id, double t, const NewMedia& media, double at) override {
+    if (options_.media_dir.empty())
+      throw std::runtime_error("store: no media directory (an in-memory database without one)");
+    MediaRecord record = media.meta;
+    record.bytes = static_cast<std::int64_t>(media.data.size());
+    record.sha256 = Sha256Hex(media.data);
+    record.created_at = at;
+    std::string written;  // removed again when the row is not committed
+    try {
+      Write([&](sqlite3* db) {
+        record.incident_id = IncidentFor(db, track_id, t, at);
+        record.file =
+            MediaFileName(record.incident_id, record.camera, record.kind, media.extension);
+        written = MediaPathOf(record.file);
+        // The file first (temporary name, fsync, rename), then its row: a
+        // crash in between leaves a file without a row, which the startup
+        // check removes; never a row without a file.
+        WriteFileAtomically(written, [&](std::ostream& out) {
+          out.write(media.data.data(), static_cast<std::streamsize>(media.data.size()));
+        });
+        Statement(db,
+                  "INSERT INTO media(incident_id, camera, kind, content_type, file, bytes, sha256, "
+                  "t, duration_s, frames, width, height, box, created_at) "
+                  "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14)")
+            .Bind(1, record.incident_id)
+            .Bind(2, record.camera)
+            .Bind(3, record.kind)
+            .Bind(4, record.content_type)
+            .Bind(5, record.file)
+            .Bind(6, record.bytes)
+            .Bind(7, record.sha256)
+            .Bind(8, record.t)
+            .Bind(9, record.duration_s)
+            .Bind(10, record.frames)
+            .Bind(11, record.width)
+            .Bind(12, record.height)
+            .Bind(13, BoxText(record.box))
+            .Bind(14, at)
+            .Run();
+        record.id = sqlite3_last_insert_rowid(db);
+      });
+    } catch (...) {
+      if (!written.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(written, ec);
+      }
+      throw;
+    }
+    return record;
+  }
+
+  std::vector<IncidentRecord> Incidents(const IncidentFilter& filter) override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_, (std::string(kIncidentSelect) +
+                      "WHERE (?1 IS NULL OR i.track_id = ?1) AND (?2 IS NULL OR i.last_t >= ?2) "
+                      "AND (?3 IS NULL OR i.first_t <= ?3) "
+                      "AND (?4 IS NULL OR (i.acknowledged_by IS NOT NULL) = ?4) "
+                      "ORDER BY i.last_t DESC, i.id DESC LIMIT ?5")
+                         .c_str());
+    if (filter.track_id) q.Bind(1, static_cast<std::int64_t>(*filter.track_id));
+    if (filter.from) q.Bind(2, *filter.from);
+    if (filter.to) q.Bind(3, *filter.to);
+    if (filter.acknowledged) q.Bind(4, *filter.acknowledged ? 1 : 0);
+    q.Bind(5, static_cast<std::int64_t>(filter.limit));
+    std::vector<IncidentRecord> out;
+    while (q.Step()) out.push_back(ReadIncident(q));
+    return out;
+  }
+
+  std::optional<IncidentRecord> GetIncident(std::int64_t id) override {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    Statement q(db_, (std::string(kIncidentSelect) + "WHERE i.id = ?1").c_str());
+    q.Bind(1, id);
+    if (!q.Step()) return std::nullopt;
+    return ReadIncident(q);
+  }
+
+  std::vector<AlertRecord> IncidentAlerts(std::int64_t id) override {
+    return QueryAlerts("WHERE incident_id = ?1", id, 100000, true);
+  }
+
+  std::vector<MediaRecord> IncidentMedia(std::int64_t id) override {
+    return QueryMedia("WHERE incident_id = ?1 ORDER BY camera, kind, id", id);
+  }
+
+  std::optional<MediaRecord> GetMedia(std::int64_t id) override {
+    auto media = QueryMedia("WHERE id = ?1", id);
+    if (media.empty()) return std::nullopt;
+    return media.front();
+  }
+
+  std::string MediaPath(const MediaRecord& media) override {
+    if (options_.media_dir.empty() || !IsPlainFileName(media.file))
+      throw std::runtime_error("store: medium " + std::to_string(media.id) + " has no valid file");
+    return MediaPathOf(media.file);
+  }
+
+  AckResult AcknowledgeIncident(std::int64_t id, const std::string& by, double at) override {
+    AckResult result = AckResult::kNotFound;
+    Write([&](sqlite3* db) {
+      Statement q(db, "SELECT acknowledged_by IS NOT NULL FROM incidents WHERE id = ?1");
+      q.Bind(1, id);
+      if (!q.Step()) return;
+      if (q.Int(0) != 0) {
+        result = AckResult::kAlreadyAcknowledged;
+        return;
+      }
+      Statement(db, "UPDATE incidents SET acknowledged_by = ?2, acknowledged_at = ?3 WHERE id = ?1")
+          .Bind(1, id)
+          .Bind(2, by)
+          .Bind(3, at)
+          .Run();
+      result = AckResult::kAcknowledged;
+    });
+    return result;
+  }
+
+  bool SetIncidentNotes(std::int64_t id, const std::string& notes) override {
+    bool done = false;
+    Write([&](sqlite3* db) {
+      Statement(db, "UPDATE incidents SET notes = ?2 WHERE id = ?1")
+          .Bind(1, id)
+          .Bind(2, notes)
+          .Run();
+      done = sqlite3_changes(db) > 0;
+    });
+    return done;
+  }
+
+  bool MarkIncidentExported(std::int64_t id, double at) override {
+    bool done = false;
+    Write([&](sqlite3* db) {
+      Statement(db, "UPDATE incidents SET exported_at = ?2 WHERE id = ?1")
+          .Bind(1, id)
+          .Bind(2, at)
+          .Run();
+      done = sqlite3_changes(db) > 0;
+    });
+    return done;
+  }
+
+  bool DeleteIncident(std::int64_t id) override {
+    bool deleted = false;
+    std::vector<std::string> files;
+    Write([&](sqlite3* db) {
+      files = MediaFiles(db, "WHERE incident_id = ?1", id);
+      Statement(db, "DELETE FROM media WHERE incident_id = ?1").Bind(1, id).Run();
+      Statement(db, "UPDATE alerts SET incident_id = NULL WHERE incident_id = ?1")
+          .Bind(1, id)
+          .Run();
+      Statement(db, "DELETE FROM incidents WHERE id = ?1").Bind(1, id).Run();
+      deleted = sqlite3_changes(db) > 0;
+    });
+    RemoveFiles(files);  // after the commit: a crash leaves orphans, never missing files
+    return deleted;
+  }
+
+  MediaRetentionResult ApplyMediaRetention(const MediaRetentionPolicy& policy,
+                                           double now) override {
+    policy.Check();
+    MediaRetentionResult result;
+    std::vector<std::string> files;
+    Write([&](sqlite3* db) {
+      std::vector<std::int64_t> doomed;
+      {
+        Statement q(db, "SELECT id, bytes FROM media WHERE created_at < ?1");
+        q.Bind(1, now - policy.max_age_s);
+        while (q.Step()) {
+          doomed.push_back(q.Int(0));
+          result.freed_bytes += q.Int(1);
+        }
+      }
+      std::int64_t total = 0;
+      {
+        Statement q(db, "SELECT COALESCE(SUM(bytes), 0) FROM media");
+        if (q.Step()) total = q.Int(0) - result.freed_bytes;
+      }
+      if (total > policy.max_bytes) {
+        // Oldest first, skipping the protected: acknowledged, not exported since.
+        Statement q(db,
+                    "SELECT m.id, m.bytes FROM media m JOIN incidents i ON i.id = m.incident_id "
+                    "WHERE m.created_at >= ?1 AND NOT (i.acknowledged_by IS NOT NULL AND "
+                    "(i.exported_at IS NULL OR i.exported_at < i.acknowledged_at)) "
+                    "ORDER BY m.created_at, m.id");
+        q.Bind(1, now - policy.max_age_s);
+        while (total > policy.max_bytes && q.Step()) {
+          doomed.push_back(q.Int(0));
+          total -= q.Int(1);
+          result.freed_bytes += q.Int(1);
+        }
+      }
+      Statement file(db, "SELECT file FROM media WHERE id = ?1");
+      Statement drop(db, "DELETE FROM media WHERE id = ?1");
+      for (std::int64_t id : doomed) {
+        file.Bind(1, id);
+        if (file.Step()) files.push_back(file.Text(0));
+        file.Reset();
+        drop.Bind(1, id).Run();
+        drop.Reset();
+      }
+      result.deleted_media = static_cast<std::int64_t>(doomed.size());
+      // An incident whose last medium went, and that is past the age limit.
+      Statement(db,
+                "UPDATE alerts SET incident_id = NULL WHERE incident_id IN (SELECT id FROM "
+                "incidents WHERE created_at < ?1 AND id NOT IN (SELECT incident_id FROM media))")
+          .Bind(1, now - policy.max_age_s)
+          .Run();
+      Statement(db,
+                "DELETE FROM incidents WHERE created_at < ?1 AND "
+                "id NOT IN (SELECT incident_id FROM media)")
+          .Bind(1, now - policy.max_age_s)
+          .Run();
+      result.deleted_incidents = sqlite3_changes(db);
+    });
+    RemoveFiles(files);
+    return result;
+  }
+
+  MediaReconcileResult ReconcileMedia() override {
+    MediaReconcileResult result;
+    if (options_.media_dir.empty()) return result;
+    std::vector<std::string> orphans;
+    Write([&](sqlite3* db) {
+      std::set<std::string> known;
+      std::vector<std::int64_t> missing;
+      Statement q(db, "SELECT id, file FROM media");
+      while (q.Step()) {
+        known.insert(q.Text(1));
+        std::error_code ec;
+        if (!IsPlainFileName(q.Text(1)) ||
+            !std::filesystem::is_regular_file(MediaPathOf(q.Text(1)), ec))
+          missing.push_back(q.Int(0));
+      }
+      Statement drop(db, "DELETE FROM media WHERE id = ?1");
+      for (std::int64_t id : missing) {
+        drop.Bind(1, id).Run();
+        drop.Reset();
+      }
+      result.missing_files = static_cast<std::int64_t>(missing.size());
+      for (const std::string& name : ListFiles(options_.media_dir))
+        if (known.count(name) == 0) orphans.push_back(name);
+      result.orphan_files = static_cast<std::int64_t>(orphans.size());
+    });
+    RemoveFiles(orphans);
+    return result;
+  }
+
   // ---- retention -----------------------------------------------------------
   RetentionResult ApplyRetention(const RetentionPolicy& policy, double now) override {
     policy.Check();
@@ -505,6 +823,11 @@ class SqliteStore final : public Store {
             static_cast<std::int64_t>(fs.f_bavail) * static_cast<std::int64_t>(fs.f_frsize);
       }
     }
+    Statement media(db_, "SELECT COUNT(*), COALESCE(SUM(bytes), 0) FROM media");
+    if (media.Step()) {
+      stats.media_count = media.Int(0);
+      stats.media_bytes = media.Int(1);
+    }
     return stats;
   }
 
@@ -514,6 +837,115 @@ class SqliteStore final : public Store {
   }
 
  private:
+  static constexpr const char* kIncidentSelect =
+      "SELECT i.id, i.track_id, i.first_t, i.last_t, i.created_at, "
+      "(SELECT COUNT(*) FROM alerts a WHERE a.incident_id = i.id), "
+      "(SELECT COUNT(*) FROM media m WHERE m.incident_id = i.id), "
+      "(SELECT COALESCE(SUM(bytes), 0) FROM media m WHERE m.incident_id = i.id), "
+      "i.acknowledged_by, i.acknowledged_at, i.notes, i.exported_at FROM incidents i ";
+
+  static IncidentRecord ReadIncident(const Statement& q) {
+    IncidentRecord r;
+    r.id = q.Int(0);
+    r.track_id = q.Int(1);
+    r.first_t = q.Double(2);
+    r.last_t = q.Double(3);
+    r.created_at = q.Double(4);
+    r.alert_count = q.Int(5);
+    r.media_count = q.Int(6);
+    r.media_bytes = q.Int(7);
+    if (!q.IsNull(8)) {
+      r.acknowledged_by = q.Text(8);
+      r.acknowledged_at = q.Double(9);
+    }
+    r.notes = q.Text(10);
+    if (!q.IsNull(11)) r.exported_at = q.Double(11);
+    return r;
+  }
+
+  // The track's incident around rig time t (within the gap), else a new
+  // one; its time span grows to cover t. On the writer thread.
+  std::int64_t IncidentFor(sqlite3* db, TrackId track_id, double t, double at) {
+    Statement q(db,
+                "SELECT id FROM incidents WHERE track_id = ?1 AND ?2 >= first_t - ?3 "
+                "AND ?2 <= last_t + ?3 ORDER BY id DESC LIMIT 1");
+    q.Bind(1, static_cast<std::int64_t>(track_id)).Bind(2, t).Bind(3, options_.incident_gap_s);
+    if (q.Step()) {
+      const std::int64_t id = q.Int(0);
+      Statement(db,
+                "UPDATE incidents SET first_t = min(first_t, ?2), last_t = max(last_t, ?2) "
+                "WHERE id = ?1")
+          .Bind(1, id)
+          .Bind(2, t)
+          .Run();
+      return id;
+    }
+    Statement(db,
+              "INSERT INTO incidents(track_id, first_t, last_t, created_at) VALUES (?1,?2,?2,?3)")
+        .Bind(1, static_cast<std::int64_t>(track_id))
+        .Bind(2, t)
+        .Bind(3, at)
+        .Run();
+    return sqlite3_last_insert_rowid(db);
+  }
+
+  std::vector<MediaRecord> QueryMedia(const std::string& where, std::int64_t arg) {
+    std::lock_guard<std::mutex> lock(db_mutex_);
+    const std::string sql =
+        "SELECT id, incident_id, camera, kind, content_type, file, bytes, sha256, t, duration_s, "
+        "frames, width, height, box, created_at FROM media " +
+        where;
+    Statement q(db_, sql.c_str());
+    q.Bind(1, arg);
+    std::vector<MediaRecord> out;
+    while (q.Step()) {
+      MediaRecord m;
+      m.id = q.Int(0);
+      m.incident_id = q.Int(1);
+      m.camera = q.Text(2);
+      m.kind = q.Text(3);
+      m.content_type = q.Text(4);
+      m.file = q.Text(5);
+      m.bytes = q.Int(6);
+      m.sha256 = q.Text(7);
+      m.t = q.Double(8);
+      m.duration_s = q.Double(9);
+      m.frames = static_cast<int>(q.Int(10));
+      m.width = static_cast<int>(q.Int(11));
+      m.height = static_cast<int>(q.Int(12));
+      m.box = ParseBox(q.Text(13));
+      m.created_at = q.Double(14);
+      out.push_back(std::move(m));
+    }
+    return out;
+  }
+
+  static std::vector<std::string> MediaFiles(sqlite3* db, const std::string& where,
+                                             std::int64_t arg) {
+    Statement q(db, ("SELECT file FROM media " + where).c_str());
+    q.Bind(1, arg);
+    std::vector<std::string> files;
+    while (q.Step()) files.push_back(q.Text(0));
+    return files;
+  }
+
+  std::string MediaPathOf(const std::string& name) const {
+    return (std::filesystem::path(options_.media_dir) / name).string();
+  }
+
+  void RemoveFiles(const std::vector<std::string>& names) const {
+    for (const std::string& name : names) {
+      if (!IsPlainFileName(name)) continue;
+      std::error_code ec;
+      std::filesystem::remove(MediaPathOf(name), ec);
+    }
+  }
+
+  static double WallNow() {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  }
+
   using Task = std::function<void(sqlite3*)>;
   struct PendingTask {
     Task task;
@@ -555,12 +987,12 @@ class SqliteStore final : public Store {
   }
 
   std::vector<AlertRecord> QueryAlerts(const std::string& where, std::int64_t arg,
-                                       std::size_t limit) {
+                                       std::size_t limit, bool ascending = false) {
     std::lock_guard<std::mutex> lock(db_mutex_);
     const std::string sql =
-        "SELECT id, t, kind, track_id, zone, message, acknowledged_by, acknowledged_at "
-        "FROM alerts " +
-        where + " ORDER BY id DESC LIMIT ?2";
+        "SELECT id, t, kind, track_id, zone, message, acknowledged_by, acknowledged_at, "
+        "incident_id FROM alerts " +
+        where + (ascending ? " ORDER BY id" : " ORDER BY id DESC") + " LIMIT ?2";
     Statement q(db_, sql.c_str());
     q.Bind(1, arg).Bind(2, static_cast<std::int64_t>(limit));
     std::vector<AlertRecord> alerts;
@@ -576,6 +1008,7 @@ class SqliteStore final : public Store {
         a.acknowledged_by = q.Text(6);
         a.acknowledged_at = q.Double(7);
       }
+      if (!q.IsNull(8)) a.incident_id = q.Int(8);
       alerts.push_back(std::move(a));
     }
     return alerts;
@@ -710,6 +1143,13 @@ void SqliteStoreOptions::Check() const {
   if (!(flush_interval_s > 0))
     throw std::invalid_argument("SqliteStoreOptions.flush_interval_s must be > 0");
   if (max_batch == 0) throw std::invalid_argument("SqliteStoreOptions.max_batch must be > 0");
+  if (!(incident_gap_s >= 0))
+    throw std::invalid_argument("SqliteStoreOptions.incident_gap_s must be >= 0");
+}
+
+void MediaRetentionPolicy::Check() const {
+  if (!(max_age_s > 0)) throw std::invalid_argument("MediaRetentionPolicy.max_age_s must be > 0");
+  if (max_bytes < 0) throw std::invalid_argument("MediaRetentionPolicy.max_bytes must be >= 0");
 }
 
 std::unique_ptr<Store> OpenSqliteStore(const SqliteStoreOptions& options) {

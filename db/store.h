@@ -61,6 +61,80 @@ struct AlertRecord {
   std::string message;
   std::optional<std::string> acknowledged_by;
   double acknowledged_at = 0;
+  std::int64_t incident_id = 0;  // the incident the store grouped it into
+};
+
+// The alerts of one track close in time (issue 25, docs/evidence.md), with
+// the media the engine captured and the operator's acknowledgement and notes.
+struct IncidentRecord {
+  std::int64_t id = 0;
+  TrackId track_id = 0;
+  double first_t = 0, last_t = 0;  // rig seconds: its first and last alert or medium
+  double created_at = 0;           // wall clock
+  std::int64_t alert_count = 0;
+  std::int64_t media_count = 0;
+  std::int64_t media_bytes = 0;
+  std::optional<std::string> acknowledged_by;
+  double acknowledged_at = 0;
+  std::string notes;
+  std::optional<double> exported_at;  // wall clock of the last export
+};
+
+// One stored file of an incident: a snapshot, crop or clip of one camera.
+struct MediaRecord {
+  std::int64_t id = 0;
+  std::int64_t incident_id = 0;
+  std::string camera;
+  std::string kind;  // "snapshot", "crop", "clip"
+  std::string content_type;
+  std::string file;  // the name inside the media directory (never a path)
+  std::int64_t bytes = 0;
+  std::string sha256;  // hex of the file's bytes
+  double t = 0;        // rig seconds
+  double duration_s = 0;
+  int frames = 1;
+  int width = 0, height = 0;
+  std::array<double, 4> box{};  // x, y, w, h in the medium's pixels
+  double created_at = 0;
+};
+
+// A medium to store: its metadata (id, incident_id, file, bytes, sha256 and
+// created_at are the store's) and its bytes.
+struct NewMedia {
+  MediaRecord meta;
+  std::string extension;  // "jpg", "webm": [a-z0-9]{1,8}
+  std::string data;
+};
+
+struct IncidentFilter {
+  std::optional<TrackId> track_id;
+  std::optional<double> from, to;  // rig seconds: incidents overlapping [from, to]
+  std::optional<bool> acknowledged;
+  std::size_t limit = 100;
+};
+
+// Media older than max_age_s (wall clock) are deleted, their incident with
+// them once it has none; then, while the media exceed max_bytes, the oldest
+// media of unprotected incidents. An acknowledged incident not exported since
+// is protected from the size cap (never from age).
+struct MediaRetentionPolicy {
+  double max_age_s = 30 * 24 * 3600.0;
+  std::int64_t max_bytes = std::int64_t{20} << 30;
+  void Check() const;
+};
+
+struct MediaRetentionResult {
+  std::int64_t deleted_media = 0;
+  std::int64_t deleted_incidents = 0;
+  std::int64_t freed_bytes = 0;
+};
+
+// What the startup check found: files without a row (a crash between the
+// file's rename and the row's commit, or a temporary file) and rows without
+// a file (removed by hand); both are removed.
+struct MediaReconcileResult {
+  std::int64_t orphan_files = 0;
+  std::int64_t missing_files = 0;
 };
 
 enum class AckResult { kAcknowledged, kAlreadyAcknowledged, kNotFound };
@@ -111,6 +185,8 @@ struct StoreStats {
   std::int64_t batches = 0;           // point transactions committed
   std::int64_t db_bytes = 0;          // size of the main database
   std::int64_t disk_free_bytes = -1;  // free space where the file lives (-1: in memory)
+  std::int64_t media_bytes = 0;       // incidents' media files
+  std::int64_t media_count = 0;
 };
 
 class Store {
@@ -157,6 +233,28 @@ class Store {
                      double at) = 0;
   virtual std::vector<AuditEntry> AuditLog(std::size_t limit) = 0;  // newest first
 
+  // ---- incidents and their media (docs/evidence.md) ----------------------
+  // Stores `media`'s file (temporary file, fsync, rename) and then its row,
+  // in the incident of `track_id` at rig time t (the track's incident whose
+  // times are within the incident gap of t, else a new one). Returns the
+  // stored record. std::runtime_error without a media directory.
+  virtual MediaRecord AddMedia(TrackId track_id, double t, const NewMedia& media, double at) = 0;
+  virtual std::vector<IncidentRecord> Incidents(const IncidentFilter& filter) = 0;  // newest first
+  virtual std::optional<IncidentRecord> GetIncident(std::int64_t id) = 0;
+  virtual std::vector<AlertRecord> IncidentAlerts(std::int64_t id) = 0;  // oldest first
+  virtual std::vector<MediaRecord> IncidentMedia(std::int64_t id) = 0;   // by camera, kind
+  virtual std::optional<MediaRecord> GetMedia(std::int64_t id) = 0;
+  // The medium's file: the media directory + its name.
+  virtual std::string MediaPath(const MediaRecord& media) = 0;
+  virtual AckResult AcknowledgeIncident(std::int64_t id, const std::string& by, double at) = 0;
+  virtual bool SetIncidentNotes(std::int64_t id, const std::string& notes) = 0;
+  virtual bool MarkIncidentExported(std::int64_t id, double at) = 0;
+  // The incident, its media rows and files; its alerts stay (without incident).
+  virtual bool DeleteIncident(std::int64_t id) = 0;
+  virtual MediaRetentionResult ApplyMediaRetention(const MediaRetentionPolicy& policy,
+                                                   double now) = 0;
+  virtual MediaReconcileResult ReconcileMedia() = 0;  // also run at open
+
   virtual RetentionResult ApplyRetention(const RetentionPolicy& policy, double now) = 0;
   virtual StoreStats Stats() = 0;
   virtual int SchemaVersion() = 0;
@@ -167,6 +265,10 @@ struct SqliteStoreOptions {
   double flush_interval_s = 0.2;  // longest a queued point waits
   std::size_t max_batch = 20000;  // points per transaction at most
   std::size_t max_queued_points = 2000000;
+  // The incidents' media files; "" = "<path>.media" for a file database,
+  // none for ":memory:" (AddMedia throws).
+  std::string media_dir = "";
+  double incident_gap_s = 300;  // alerts of a track further apart start a new incident
   void Check() const;
 };
 

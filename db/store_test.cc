@@ -110,11 +110,23 @@ CREATE TABLE track_points (track_id INTEGER NOT NULL, t REAL NOT NULL,
   covariance BLOB NOT NULL, state TEXT NOT NULL);
 INSERT INTO tracks VALUES (3, 1.5, 1.5);
 INSERT INTO track_points VALUES (3, 1.5, 1, 2, 30, 4, 0, 0, x'', 'confirmed');
+CREATE TABLE alerts (id INTEGER PRIMARY KEY AUTOINCREMENT, t REAL NOT NULL, kind TEXT NOT NULL,
+  track_id INTEGER NOT NULL, zone TEXT NOT NULL, message TEXT NOT NULL, acknowledged_by TEXT,
+  acknowledged_at REAL);
+INSERT INTO alerts(t, kind, track_id, zone, message) VALUES (1.5, 'zone_entry', 3, 'z', 'in');
+INSERT INTO alerts(t, kind, track_id, zone, message) VALUES (9.5, 'loiter', 3, 'z', 'still');
 )sql";
   ASSERT_EQ(sqlite3_exec(db, schema1, nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(db);
   auto store = OpenSqliteStore({file.string()});
   EXPECT_EQ(store->SchemaVersion(), LatestSchemaVersion());
+  // Migration 3 grouped the alerts stored before into one incident per track.
+  const auto incidents = store->Incidents({});
+  ASSERT_EQ(incidents.size(), 1u);
+  EXPECT_EQ(incidents[0].track_id, 3);
+  EXPECT_EQ(incidents[0].alert_count, 2);
+  EXPECT_DOUBLE_EQ(incidents[0].first_t, 1.5);
+  EXPECT_DOUBLE_EQ(incidents[0].last_t, 9.5);
   TrackPointRecord drone = Point(4, 2.0);
   drone.target_class = TargetClass::kDrone;
   drone.class_score = 0.875;
