@@ -1075,6 +1075,198 @@ paths:
           $ref: "#/components/responses/Unauthorized"
         "404":
           $ref: "#/components/responses/NotFound"
+  /incidents:
+    get:
+      summary: "Incidents, newest first (docs/evidence.md): the alerts of one track close in time, with the media the engine captured. Filters: track (id), from and to (rig s, incidents overlapping), acknowledged (true/false), limit (1..10000, default 100). Extension of the spec."
+      parameters:
+        - name: track
+          in: query
+          required: false
+          schema:
+            type: integer
+        - name: from
+          in: query
+          required: false
+          schema:
+            type: number
+        - name: to
+          in: query
+          required: false
+          schema:
+            type: number
+        - name: acknowledged
+          in: query
+          required: false
+          schema:
+            type: boolean
+        - name: limit
+          in: query
+          required: false
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The incidents; thumbnail is the URL of the first snapshot when there is one
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: "#/components/schemas/Incident"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+  /incidents/{id}:
+    get:
+      summary: One incident with its alerts, media, the track's stored path (10 s either side) and its class history.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The incident
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/IncidentDetails"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+    delete:
+      summary: Delete an incident and its media files (admin); its alerts stay.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: Deleted
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [deleted]
+                properties:
+                  deleted:
+                    type: integer
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /incidents/{id}/media/{media_id}:
+    get:
+      summary: "A medium's bytes (Content-Type image/jpeg for snapshots and crops, video/webm for clips; ETag the SHA-256). A single Range (bytes=a-b, a-, -n) gives 206 with Content-Range, an unsatisfiable one 416. Only media of this incident, by id. Also accepts ?access_token= (for <img> and <video>)."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+        - name: media_id
+          in: path
+          required: true
+          schema:
+            type: integer
+        - name: Range
+          in: header
+          required: false
+          schema:
+            type: string
+      responses:
+        "200":
+          description: The whole medium (Accept-Ranges bytes)
+        "206":
+          description: The requested range
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
+        "416":
+          description: Range not satisfiable (Content-Range bytes */size)
+  /incidents/{id}/export:
+    get:
+      summary: "The incident as one POSIX tar for hand-over (operator or admin): incident-<id>/incident.json (the details of GET /incidents/{id}, exported_by, exported_at, each medium's file relative to it) and incident-<id>/media/*. Marks the incident exported, which ends an acknowledged incident's protection from the size cap."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The archive
+          content:
+            application/x-tar:
+              schema:
+                type: string
+                format: binary
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
+  /incidents/{id}/ack:
+    post:
+      summary: Acknowledge an incident (operator or admin); an acknowledged incident's media are kept over the size cap until it is exported.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The acknowledged incident
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Incident"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
+        "409":
+          description: Already acknowledged
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+  /incidents/{id}/notes:
+    put:
+      summary: "Replace the operator's notes (operator or admin). Body {\"notes\": \"...\"}, at most 20000 bytes."
+      parameters:
+        - name: id
+          in: path
+          required: true
+          schema:
+            type: integer
+      responses:
+        "200":
+          description: The incident
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Incident"
+        "400":
+          $ref: "#/components/responses/BadRequest"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "403":
+          $ref: "#/components/responses/Forbidden"
+        "404":
+          $ref: "#/components/responses/NotFound"
 components:
   securitySchemes:
     bearer:
@@ -1173,6 +1365,129 @@ components:
           type: array
           items:
             $ref: "#/components/schemas/Track"
+    Incident:
+      type: object
+      description: The alerts of one track close in time (docs/evidence.md)
+      required: [id, track_id, first_t, last_t, created_at, alert_count, media_count, media_bytes, acknowledged, notes, exported]
+      properties:
+        id:
+          type: integer
+        track_id:
+          type: integer
+        first_t:
+          type: number
+        last_t:
+          type: number
+        created_at:
+          type: number
+        alert_count:
+          type: integer
+        media_count:
+          type: integer
+        media_bytes:
+          type: integer
+        acknowledged:
+          type: boolean
+        acknowledged_by:
+          type: string
+        acknowledged_at:
+          type: number
+        notes:
+          type: string
+        exported:
+          type: boolean
+        exported_at:
+          type: number
+        thumbnail:
+          type: string
+    Media:
+      type: object
+      required: [id, camera, kind, content_type, bytes, sha256, t, duration_s, frames, width, height, box, file, url]
+      properties:
+        id:
+          type: integer
+        camera:
+          type: string
+        kind:
+          type: string
+          description: snapshot (the frame nearest the alert, target boxed), crop (the target at the ring buffer's resolution) or clip (WebM/VP8, pre_s before to post_s after)
+        content_type:
+          type: string
+        bytes:
+          type: integer
+        sha256:
+          type: string
+        t:
+          type: number
+        duration_s:
+          type: number
+        frames:
+          type: integer
+        width:
+          type: integer
+        height:
+          type: integer
+        box:
+          type: array
+          description: the target in the medium's pixels, x y w h
+          items:
+            type: number
+        file:
+          type: string
+        url:
+          type: string
+    IncidentDetails:
+      type: object
+      required: [id, track_id, first_t, last_t, alert_count, media_count, acknowledged, notes, exported, alerts, media, path, class_history]
+      properties:
+        id:
+          type: integer
+        track_id:
+          type: integer
+        first_t:
+          type: number
+        last_t:
+          type: number
+        alert_count:
+          type: integer
+        media_count:
+          type: integer
+        acknowledged:
+          type: boolean
+        notes:
+          type: string
+        exported:
+          type: boolean
+        alerts:
+          type: array
+          items:
+            $ref: "#/components/schemas/Alert"
+        media:
+          type: array
+          items:
+            $ref: "#/components/schemas/Media"
+        path:
+          type: array
+          items:
+            type: object
+            required: [t, position]
+            properties:
+              t:
+                type: number
+              position:
+                $ref: "#/components/schemas/Vector3"
+        class_history:
+          type: array
+          items:
+            type: object
+            required: [t, class, class_score]
+            properties:
+              t:
+                type: number
+              class:
+                type: string
+              class_score:
+                type: number
     Alert:
       type: object
       required: [id, t, kind, track_id, zone, message, acknowledged]

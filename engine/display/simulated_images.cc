@@ -20,8 +20,11 @@ sim::Scenario DisplayScenario(const sim::Scenario& scenario, int max_side) {
 
 SimulatedImageFeed::SimulatedImageFeed(events::EventBus& bus, const sim::Scenario& scenario,
                                        std::uint64_t seed, std::function<double()> current_t,
-                                       CameraImageOptions options)
-    : bus_(bus), current_t_(std::move(current_t)), options_(options) {
+                                       CameraImageOptions options, FrameCallback on_frame)
+    : bus_(bus),
+      current_t_(std::move(current_t)),
+      options_(options),
+      on_frame_(std::move(on_frame)) {
   options_.Check();
   for (const RigCamera& cam : scenario.rig.cameras) {
     camera_ids_.push_back(cam.id);
@@ -47,6 +50,9 @@ void SimulatedImageFeed::Run(sim::Scenario scenario, std::uint64_t seed, const S
         for (std::size_t c = 0; c < images.size() && c < camera_ids_.size(); ++c) {
           bus_.Publish(EncodeCameraImage(camera_ids_[c], images[c], t, k, options_,
                                          source_sizes_[c].first, source_sizes_[c].second));
+          if (on_frame_)
+            on_frame_(static_cast<int>(c), t, k, images[c], source_sizes_[c].first,
+                      source_sizes_[c].second);
         }
       }
     } catch (const std::exception& e) {

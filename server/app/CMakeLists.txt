@@ -4,5 +4,6 @@
 skywatch_library(app
   SOURCES c2_config.cc c2_link.cc c2_outputs.cc demo_calibration.cc demo_engine.cc demo_recovery.cc health_publisher.cc serve.cc
           site_calibration.cc site_config.cc site_engine.cc site_layout.cc
-  DEPS skywatch::wizard skywatch::http skywatch::surveillance skywatch::display skywatch::guidance
-       skywatch::alerts skywatch::sim skywatch::pipeline skywatch::io skywatch::c2 skywatch::db Boost::headers)
+  DEPS skywatch::wizard skywatch::http skywatch::surveillance skywatch::display skywatch::evidence
+       skywatch::guidance skywatch::alerts skywatch::sim skywatch::pipeline skywatch::io skywatch::c2
+       skywatch::db Boost::headers)

@@ -12,6 +12,7 @@
 
 #include "engine/display/candidate_views.h"
 #include "engine/display/simulated_images.h"
+#include "engine/evidence/evidence_recorder.h"
 #include "engine/io/rig_io.h"
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/pipeline/surveillance_pipeline.h"
@@ -41,15 +42,28 @@ class DemoEngine : public RunningEngine {
           bus_.Publish(std::move(r.update));
         });
     pipeline_->Start();
+    // The evidence of alerts (engine/evidence): the demo has no full-size
+    // frames, so its ring buffers keep the console's renders (every one).
+    evidence::EvidenceOptions evidence_options;
+    evidence_options.ring.fps = 0;
+    evidence_options.min_box_px = 32;
+    std::vector<CameraId> ids;
+    for (const RigCamera& cam : simulated_.rig().cameras) ids.push_back(cam.id);
+    evidence_ = std::make_unique<evidence::EvidenceRecorder>(bus_, ids, evidence_options);
     // The console's camera images: the scenario rendered small, 2 Hz.
-    images_ = std::make_unique<display::SimulatedImageFeed>(bus_, scenario, 1,
-                                                            [this] { return last_t_.load(); });
+    display::CameraImageOptions image_options;
+    images_ = std::make_unique<display::SimulatedImageFeed>(
+        bus_, scenario, 1, [this] { return last_t_.load(); }, image_options,
+        [this](int c, double t, FrameIndex k, const cv::Mat& image, int w, int h) {
+          evidence_->AddFrame(c, t, k, image, w, h);
+        });
     health_ = std::make_unique<HealthPublisher>(
         bus_, [this] { return pipeline_->Health(last_t_.load()); }, "demo engine health");
   }
   ~DemoEngine() override {
     health_.reset();
     images_.reset();
+    evidence_.reset();
     pipeline_->Stop();
   }
   guidance::RecoveryController* recovery() override { return &recovery_->controller(); }
@@ -60,6 +74,7 @@ class DemoEngine : public RunningEngine {
   std::unique_ptr<DemoRecovery> recovery_;  // the cooperative drone, seen by simulated_
   display::ResultPublisher candidates_;
   std::unique_ptr<SurveillancePipeline> pipeline_;
+  std::unique_ptr<evidence::EvidenceRecorder> evidence_;
   std::unique_ptr<display::SimulatedImageFeed> images_;
   std::atomic<double> last_t_{0};
   std::unique_ptr<HealthPublisher> health_;

@@ -145,6 +145,15 @@ int RunServe(const ServeOptions& options) {
     retention.expires_after(std::chrono::minutes(1));
     retention.async_wait([&](boost::system::error_code ec) {
       if (ec) return;
+      // Evidence media: by wall-clock age and total size (docs/evidence.md).
+      try {
+        const double wall =
+            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                .count();
+        store->ApplyMediaRetention(db::MediaRetentionPolicy{}, wall);
+      } catch (const std::exception& e) {
+        std::cerr << "skywatch serve: media retention failed: " << e.what() << "\n";
+      }
       const auto tracks = server.hub().LiveTracks();
       if (!tracks.empty()) {
         try {

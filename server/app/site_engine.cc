@@ -13,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/display/camera_images.h"
 #include "engine/display/candidate_views.h"
+#include "engine/evidence/evidence_recorder.h"
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
@@ -172,6 +173,7 @@ class SiteEngine : public RunningEngine {
         rig_(std::make_shared<const Rig>(site.rig)),
         images_(static_cast<int>(rig_->cameras.size()), site.images_rate_hz),
         publisher_(bus, *rig_),
+        evidence_(bus, CameraIds(*rig_), evidence::EvidenceOptions{}),
         detector_options_(SiteDetectorOptions(site)) {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
@@ -220,6 +222,13 @@ class SiteEngine : public RunningEngine {
     if (images_.Due(c))
       bus_.Publish(display::EncodeCameraImage(cam.id, f.image, NsToSeconds(f.time), f.frame_id,
                                               image_options_));
+    evidence_.AddFrame(c, NsToSeconds(f.time), f.frame_id, f.image);  // one copy when kept
+  }
+
+  static std::vector<CameraId> CameraIds(const Rig& rig) {
+    std::vector<CameraId> ids;
+    for (const RigCamera& cam : rig.cameras) ids.push_back(cam.id);
+    return ids;
   }
 
   events::EventBus& bus_;
@@ -227,7 +236,8 @@ class SiteEngine : public RunningEngine {
   display::CameraImageOptions image_options_;
   display::RateLimiter images_;
   display::ResultPublisher publisher_;
-  DetectorOptions detector_options_;  // every camera's (before pipeline_: its stages use it)
+  evidence::EvidenceRecorder evidence_;  // alerts' snapshots and clips (engine/evidence)
+  DetectorOptions detector_options_;     // every camera's (before pipeline_: its stages use it)
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::unique_ptr<SoftwareTriggerClock> trigger_;
   std::unique_ptr<HealthPublisher> health_;

@@ -10,6 +10,7 @@
 #include "engine/io/rig_io.h"
 #include "server/http/camera_image_api.h"
 #include "server/http/event_json.h"
+#include "server/http/query.h"
 #include "server/http/zone_json.h"
 
 namespace skywatch::server {
@@ -61,16 +62,6 @@ double ParseNumber(const std::map<std::string, std::string>& query, const std::s
   return value;
 }
 
-std::optional<std::int64_t> ParseId(const std::string& text) {
-  if (text.empty() || text.size() > 18) return std::nullopt;
-  std::int64_t value = 0;
-  for (char c : text) {
-    if (c < '0' || c > '9') return std::nullopt;
-    value = value * 10 + (c - '0');
-  }
-  return value;
-}
-
 std::string BearerToken(const Request& request) {
   const auto it = request.find(http::field::authorization);
   if (it == request.end()) return "";
@@ -117,7 +108,8 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
       metrics_(metrics),
       static_files_(std::move(static_files)),
       options_(options),
-      recovery_(store) {
+      recovery_(store),
+      incidents_(store) {
   using std::placeholders::_1;
   Add("GET", "/health", Role::kNone, std::bind(&Api::GetHealth, this, _1));
   Add("GET", "/tracks", Role::kViewer, std::bind(&Api::GetTracks, this, _1));
@@ -157,10 +149,29 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
   Add("GET", "/cameras/{id}/image", Role::kViewer, [this](Call& call) {
     return CameraImageResponse(call.request, *hub_, store_, metrics_, call.params.at(0));
   });
+  // Incidents (docs/evidence.md). Media also take ?access_token= (an <img>
+  // or <video> cannot send a header).
+  Add("GET", "/incidents", Role::kViewer,
+      [this](Call& c) { return incidents_.List(c.request, c.query); });
+  Add("GET", "/incidents/{id}", Role::kViewer,
+      [this](Call& c) { return incidents_.Get(c.request, c.params.at(0)); });
+  Add(
+      "GET", "/incidents/{id}/media/{media_id}", Role::kViewer,
+      [this](Call& c) { return incidents_.Media(c.request, c.params.at(0), c.params.at(1)); },
+      true);
+  Add("GET", "/incidents/{id}/export", Role::kOperator,
+      [this](Call& c) { return incidents_.Export(c.request, c.params.at(0), c.who); });
+  Add("POST", "/incidents/{id}/ack", Role::kOperator,
+      [this](Call& c) { return incidents_.Acknowledge(c.request, c.params.at(0), c.who); });
+  Add("PUT", "/incidents/{id}/notes", Role::kOperator,
+      [this](Call& c) { return incidents_.PutNotes(c.request, c.params.at(0), c.who); });
+  Add("DELETE", "/incidents/{id}", Role::kAdmin,
+      [this](Call& c) { return incidents_.Delete(c.request, c.params.at(0), c.who); });
 }
 
-void Api::Add(const std::string& method, const std::string& path, Role role, Handler handler) {
-  Route route{{method, path, role}, Split(path.substr(1), '/'), std::move(handler)};
+void Api::Add(const std::string& method, const std::string& path, Role role, Handler handler,
+              bool query_token) {
+  Route route{{method, path, role}, Split(path.substr(1), '/'), std::move(handler), query_token};
   routes_.push_back(std::move(route));
 }
 
@@ -284,7 +295,8 @@ Response Api::Dispatch(const Request& request) {
     std::vector<std::string> params;
     bool match = true;
     for (std::size_t i = 0; i < segments.size() && match; ++i) {
-      if (route.segments[i] == "{id}") {
+      const std::string& want = route.segments[i];
+      if (want.size() > 2 && want.front() == '{' && want.back() == '}') {
         params.push_back(segments[i]);
       } else {
         match = route.segments[i] == segments[i];
@@ -295,7 +307,8 @@ Response Api::Dispatch(const Request& request) {
     if (std::string(request.method_string()) != route.info.method) continue;
     auto query = q == std::string::npos ? std::map<std::string, std::string>()
                                         : ParseQuery(target.substr(q + 1));
-    auto who = Authorize(request, route.info.min_role, "");
+    auto who =
+        Authorize(request, route.info.min_role, route.query_token ? query["access_token"] : "");
     if (auto* denied = std::get_if<Response>(&who)) return std::move(*denied);
     Call call{request, std::move(query), std::move(params), std::get<Principal>(who)};
     return route.handler(call);
@@ -577,6 +590,9 @@ std::string Api::RenderMetrics() {
   counter("skywatch_track_updates_total", "TrackUpdate events received", metrics_.track_updates);
   counter("skywatch_health_updates_total", "HealthUpdate events received", metrics_.health_updates);
   counter("skywatch_alerts_total", "alerts received", metrics_.alerts);
+  counter("skywatch_evidence_media_total", "evidence media stored", metrics_.evidence_media);
+  counter("skywatch_evidence_failures_total", "evidence media the store could not write",
+          metrics_.evidence_failures);
   counter("skywatch_events_coalesced_total", "events replaced before the server sent them",
           metrics_.events_coalesced);
   counter("skywatch_candidate_updates_total", "CandidateUpdate events received",

@@ -16,6 +16,7 @@
 #include "engine/alerts/zone.h"
 #include "server/http/auth.h"
 #include "server/http/hub.h"
+#include "server/http/incident_api.h"
 #include "server/http/json_route.h"
 #include "server/http/metrics.h"
 #include "server/http/recovery_api.h"
@@ -83,9 +84,11 @@ class Api {
     RouteInfo info;
     std::vector<std::string> segments;
     Handler handler;
+    bool query_token = false;  // ?access_token= accepted (media for <img>/<video>)
   };
 
-  void Add(const std::string& method, const std::string& path, Role role, Handler handler);
+  void Add(const std::string& method, const std::string& path, Role role, Handler handler,
+           bool query_token = false);
   Response Dispatch(const Request& request);
   std::variant<Principal, Response> Authorize(const Request& request, Role min_role,
                                               const std::string& query_token);
@@ -119,6 +122,7 @@ class Api {
   ApiOptions options_;
   std::vector<Route> routes_;
   RecoveryApi recovery_;
+  IncidentApi incidents_;
 };
 
 }  // namespace skywatch::server

@@ -28,7 +28,8 @@ Hub::Hub(boost::asio::io_context& ioc, db::Store& store, Metrics& metrics, HubOp
     : store_(store),
       metrics_(metrics),
       options_(options),
-      drain_strand_(boost::asio::make_strand(ioc)) {}
+      drain_strand_(boost::asio::make_strand(ioc)),
+      evidence_strand_(boost::asio::make_strand(ioc)) {}
 
 void Hub::Attach(events::EventBus& bus) {
   Detach();
@@ -85,6 +86,11 @@ void Hub::OnEvent(const events::Event& event) {
                    if (pending_recovery_) ++metrics_.events_coalesced;
                    pending_recovery_ = status;
                  },
+                 [this](const events::Evidence& evidence) {
+                   boost::asio::post(evidence_strand_, [self = shared_from_this(), evidence] {
+                     self->StoreEvidence(evidence);
+                   });
+                 },
                  [this](const events::Alert& alert) {
                    std::lock_guard<std::mutex> lock(pending_mutex_);
                    if (pending_alerts_.size() >= options_.max_pending_alerts) {
@@ -96,6 +102,36 @@ void Hub::OnEvent(const events::Event& event) {
              },
              event);
   ScheduleDrain();
+}
+
+void Hub::StoreEvidence(const events::Evidence& evidence) {
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  for (const events::EvidenceMedia& m : evidence.media) {
+    if (!m.bytes) continue;
+    db::NewMedia media;
+    media.meta.camera = m.camera;
+    media.meta.kind = m.kind;
+    media.meta.content_type = m.content_type;
+    media.meta.t = m.t;
+    media.meta.duration_s = m.duration_s;
+    media.meta.frames = m.frames;
+    media.meta.width = m.width;
+    media.meta.height = m.height;
+    media.meta.box = m.box;
+    media.extension = m.extension;
+    media.data = *m.bytes;
+    try {
+      store_.AddMedia(evidence.track_id, evidence.t, media, now);
+      ++metrics_.evidence_media;
+    } catch (const std::exception& e) {
+      // A full disk loses the evidence, never the tracking; the metric and
+      // the log say so.
+      ++metrics_.evidence_failures;
+      std::cerr << "skywatch serve: storing evidence of track " << evidence.track_id
+                << " failed: " << e.what() << "\n";
+    }
+  }
 }
 
 void Hub::ScheduleDrain() {

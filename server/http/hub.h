@@ -104,6 +104,10 @@ class Hub : public std::enable_shared_from_this<Hub> {
   // io_context has several threads): two drains side by side could broadcast
   // a newer alert or tracks frame before an older one.
   boost::asio::strand<boost::asio::io_context::executor_type> drain_strand_;
+  // Evidence media are written (files, fsync) on a strand of their own, so a
+  // slow disk never holds up the live stream's drains.
+  boost::asio::strand<boost::asio::io_context::executor_type> evidence_strand_;
+  void StoreEvidence(const events::Evidence& evidence);
 
   // Newest image per camera, replaced by the bus handler (the JPEG bytes are
   // shared, never copied).

@@ -20,6 +20,8 @@ struct Metrics {
   std::atomic<std::int64_t> track_updates{0};
   std::atomic<std::int64_t> health_updates{0};
   std::atomic<std::int64_t> alerts{0};
+  std::atomic<std::int64_t> evidence_media{0};     // media of Evidence events stored
+  std::atomic<std::int64_t> evidence_failures{0};  // media the store could not write
   std::atomic<std::int64_t> calibration_updates{0};
   std::atomic<std::int64_t> events_coalesced{0};  // bus events replaced before the hub ran
   std::atomic<std::int64_t> candidate_updates{0};

@@ -79,6 +79,17 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   alert.track_id = 1;
   alert.zone = "z";
   s.bus.Publish(alert);
+  // The engine's evidence of that alert's track: one snapshot (incident 1, medium 1).
+  events::Evidence evidence;
+  evidence.track_id = 1;
+  events::EvidenceMedia snapshot;
+  snapshot.camera = "cam1";
+  snapshot.kind = "snapshot";
+  snapshot.content_type = "image/jpeg";
+  snapshot.extension = "jpg";
+  snapshot.bytes = std::make_shared<const std::string>(std::string(300, 'j'));
+  evidence.media.push_back(snapshot);
+  s.bus.Publish(evidence);
   // An image of a camera ("camx") that the rig PUT below does not have.
   events::CameraImage image;
   image.camera = "camx";
@@ -88,7 +99,8 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   HttpClient client(s.port());
   ASSERT_TRUE(WaitFor([&] {
     return client.Get("/api/v1/alerts", s.viewer).Json().size() == 1 &&
-           client.Get("/api/v1/health").Json()["engine"] == "running";
+           client.Get("/api/v1/health").Json()["engine"] == "running" &&
+           s.store->GetMedia(1).has_value();
   }));
   s.store->Flush();
   const std::string rig =
@@ -196,6 +208,34 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"get", "/recovery", "/recovery", v, ""},
       {"post", "/recovery/abort", "/recovery/abort", v, ""},
       {"post", "/recovery/abort", "/recovery/abort", "", ""},
+      {"get", "/incidents", "/incidents", v, ""},
+      {"get", "/incidents", "/incidents?track=1&from=-5&to=5&acknowledged=false&limit=3", v, ""},
+      {"get", "/incidents", "/incidents?acknowledged=maybe", v, ""},
+      {"get", "/incidents", "/incidents", "", ""},
+      {"get", "/incidents/{id}", "/incidents/1", v, ""},
+      {"get", "/incidents/{id}", "/incidents/99", v, ""},
+      {"get", "/incidents/{id}", "/incidents/1", "", ""},
+      {"get", "/incidents/{id}/media/{media_id}", "/incidents/1/media/1", v, ""},
+      {"get", "/incidents/{id}/media/{media_id}", "/incidents/1/media/1?access_token=" + v, "", ""},
+      {"get", "/incidents/{id}/media/{media_id}", "/incidents/2/media/1", v, ""},
+      {"get", "/incidents/{id}/media/{media_id}", "/incidents/1/media/..", v, ""},
+      {"get", "/incidents/{id}/media/{media_id}", "/incidents/1/media/1", "", ""},
+      {"post", "/incidents/{id}/ack", "/incidents/1/ack", v, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/1/ack", o, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/1/ack", o, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/9/ack", o, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/1/ack", "", ""},
+      {"put", "/incidents/{id}/notes", "/incidents/1/notes", o, R"({"notes": "two rotors"})"},
+      {"put", "/incidents/{id}/notes", "/incidents/1/notes", o, R"({"text": 1})"},
+      {"put", "/incidents/{id}/notes", "/incidents/9/notes", o, R"({"notes": ""})"},
+      {"put", "/incidents/{id}/notes", "/incidents/1/notes", v, R"({"notes": ""})"},
+      {"put", "/incidents/{id}/notes", "/incidents/1/notes", "", R"({"notes": ""})"},
+      {"get", "/incidents/{id}/export", "/incidents/1/export", o, ""},
+      {"get", "/incidents/{id}/export", "/incidents/9/export", o, ""},
+      {"get", "/incidents/{id}/export", "/incidents/1/export", v, ""},
+      {"get", "/incidents/{id}/export", "/incidents/1/export", "", ""},
+      {"delete", "/incidents/{id}", "/incidents/1", o, ""},
+      {"delete", "/incidents/{id}", "/incidents/1", "", ""},
   };
   std::set<std::string> exercised;
   std::set<std::string> statuses_seen;
@@ -237,6 +277,30 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
                       v + "\r\nIf-None-Match: " + etag + "\r\nConnection: close\r\n\r\n");
     EXPECT_EQ(StatusOf(reply), 304) << reply;
     if (StatusOf(reply) == 304) statuses_seen.insert("get /cameras/{id}/image 304");
+  }
+  {
+    // Media ranges (HttpClient sends no Range header): 206 with the bytes, 416.
+    const auto ranged = [&](const std::string& range) {
+      return RawExchange(s.port(),
+                         "GET /api/v1/incidents/1/media/1 HTTP/1.1\r\nHost: x\r\n"
+                         "Authorization: Bearer " +
+                             v + "\r\nRange: " + range + "\r\nConnection: close\r\n\r\n");
+    };
+    const std::string part = ranged("bytes=10-19");
+    EXPECT_EQ(StatusOf(part), 206) << part;
+    EXPECT_NE(part.find("Content-Range: bytes 10-19/300"), std::string::npos) << part;
+    EXPECT_EQ(part.substr(part.size() - 10), std::string(10, 'j'));
+    if (StatusOf(part) == 206) statuses_seen.insert("get /incidents/{id}/media/{media_id} 206");
+    const std::string beyond = ranged("bytes=300-");
+    EXPECT_EQ(StatusOf(beyond), 416) << beyond;
+    EXPECT_NE(beyond.find("Content-Range: bytes */300"), std::string::npos) << beyond;
+    if (StatusOf(beyond) == 416) statuses_seen.insert("get /incidents/{id}/media/{media_id} 416");
+    // Delete (admin) last: then the incident is gone.
+    for (int round = 0; round < 2; ++round) {
+      const auto r = client.Request(http::verb::delete_, "/api/v1/incidents/1", a);
+      EXPECT_EQ(r.status, round == 0 ? 200 : 404);
+      statuses_seen.insert("delete /incidents/{id} " + std::to_string(r.status));
+    }
   }
   {
     // Recovery: arming while guiding (409) and aborting (200) need the phase

@@ -4,6 +4,7 @@
 // mounted as serve mounts them (the wizard's without a session: they answer
 // 503 until a test sets one).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <memory>
@@ -26,6 +27,12 @@ struct TestServer {
     db::SqliteStoreOptions store_options;
     store_options.path = db_path;
     store_options.flush_interval_s = 0.05;
+    if (db_path == ":memory:") {  // the incidents' media in a fresh folder of their own
+      static int count = 0;
+      store_options.media_dir = std::string(SKYWATCH_TEST_TMP) + "/server_media_" +
+                                std::to_string(::getpid()) + "_" + std::to_string(++count);
+      std::filesystem::remove_all(store_options.media_dir);
+    }
     store = db::OpenSqliteStore(store_options);
     calibration = std::make_unique<CalibrationApi>(*store);
     options.api.routes = calibration->Routes();
