@@ -3,10 +3,11 @@
 # a dependency pointing the wrong way fails to link (docs/architecture.md).
 #   http   - the HTTP/WebSocket core: routes, auth, hub, sessions, console files
 #   wizard - the browser calibration wizard's session and routes (mounted into http)
+#   scaleout - edge and fusion nodes over MQTT: messages, client, the fusion inbox
 #   app    - a site assembled: engine + store + server (serve, demo and configured sites)
 #   cli    - the `skywatch` executable, one file per sub-command
 find_package(Boost 1.74 REQUIRED)
-foreach(part http wizard app cli)
+foreach(part http wizard scaleout app cli)
   add_subdirectory(${part})
 endforeach()
 

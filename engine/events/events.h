@@ -56,10 +56,22 @@ struct StageTiming {
   double p99_ms = 0;
 };
 
+// A node of a scaled-out site (docs/scale-out.md): an edge node that
+// captures and detects for some of the site's cameras.
+struct NodeHealth {
+  std::string id;
+  std::string state;           // "online", "lost" (its last will), "offline", "clock", "unknown"
+  double clock_offset_ms = 0;  // estimated: its clock minus the fusion node's
+  std::int64_t messages = 0;   // candidate messages accepted
+  std::int64_t rejected = 0;   // dropped: unparsable, unknown camera, clock beyond tolerance
+  std::vector<CameraId> cameras;
+};
+
 struct HealthUpdate {
   double t = 0;
   std::vector<CameraHealth> cameras;
-  double fps = 0;  // frame sets per second through the whole pipeline
+  std::vector<NodeHealth> nodes;  // empty but for a site whose source is "mqtt"
+  double fps = 0;                 // frame sets per second through the whole pipeline
   std::vector<StageTiming> stages;
 };
 

@@ -89,6 +89,13 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
                                     camera_ids_[c]);
       continue;
     }
+    if (options.observations) {
+      observe_.push_back(options.observations(c));
+      if (!observe_.back())
+        throw std::invalid_argument("SurveillancePipeline: no observations for camera " +
+                                    camera_ids_[c]);
+      continue;
+    }
     CameraDetectStageOptions stage;
     stage.detector = options.detector;
     if (c < static_cast<int>(options.masks.size())) stage.mask = options.masks[c];
@@ -104,6 +111,11 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
       if (before_detect_) before_detect_(f.camera, f);
       // frame/t are the set's, filled in by Fuse().
       if (!stages_.empty()) return stages_[f.camera]->Process(f.image, 0, 0.0);
+      if (!observe_.empty()) {
+        CameraDetections rows = observe_[f.camera](f);
+        for (Observation2d& row : rows) row.camera = camera_ids_[f.camera];
+        return rows;
+      }
       return ToObservations(0, 0, camera_ids_[f.camera], detect_[f.camera](f));
     } catch (const std::exception& e) {
       NoteError("detect[" + camera_ids_[f.camera] + "]", e);

@@ -39,6 +39,11 @@ using CameraDetections = std::vector<Observation2d>;
 using DetectFunction = std::function<std::vector<Candidate>(const Frame&)>;
 // Makes camera c's detection stage; called once per camera at construction.
 using DetectorFactory = std::function<DetectFunction(int camera)>;
+// A detection stage whose rows come ready-made, with their class fields (the
+// candidates an edge node detected and classified, server/scaleout): camera
+// c's rows of the frame (frame and t are filled in by fusion).
+using ObservationFunction = std::function<CameraDetections(const Frame&)>;
+using ObservationFactory = std::function<ObservationFunction(int camera)>;
 
 // Called on camera c's worker with each frame before its detect stage (a
 // frame-size check, a display image); may throw to reject the frame.
@@ -64,6 +69,8 @@ struct SurveillanceOptions {
   // Detector(detector) with masks[c], then the classifier when set). Set:
   // these candidates instead (the demo's simulated cameras), no class.
   DetectorFactory detectors;
+  // Set (and `detectors` empty): these rows instead, classes kept.
+  ObservationFactory observations;
 };
 
 // What one frame set yields, handed to the sink.
@@ -127,6 +134,7 @@ class SurveillancePipeline {
   std::vector<CameraId> camera_ids_;
   FrameFusion fusion_;                                      // fusion thread only
   std::vector<DetectFunction> detect_;                      // options.detectors
+  std::vector<ObservationFunction> observe_;                // or options.observations
   std::vector<std::unique_ptr<CameraDetectStage>> stages_;  // or the detect stage
   FrameHook before_detect_;
   TimingRecorder localize_timing_, track_timing_;

@@ -34,6 +34,15 @@ json CameraHealthJson(const events::CameraHealth& camera) {
           {"last_frame_age_s", camera.last_frame_age_s}};
 }
 
+json NodeHealthJson(const events::NodeHealth& node) {
+  return {{"id", node.id},
+          {"state", node.state},
+          {"clock_offset_ms", node.clock_offset_ms},
+          {"messages", node.messages},
+          {"rejected", node.rejected},
+          {"cameras", node.cameras}};
+}
+
 json StageJson(const events::StageTiming& stage) {
   return {{"stage", stage.stage}, {"mean_ms", stage.mean_ms}, {"p99_ms", stage.p99_ms}};
 }

@@ -11,6 +11,7 @@ namespace skywatch::server {
 nlohmann::json TrackJson(const events::TrackState& track);
 nlohmann::json TrackPointJson(const db::TrackPointRecord& point);
 nlohmann::json CameraHealthJson(const events::CameraHealth& camera);
+nlohmann::json NodeHealthJson(const events::NodeHealth& node);
 nlohmann::json StageJson(const events::StageTiming& stage);
 nlohmann::json AlertJson(const db::AlertRecord& alert);
 nlohmann::json CalibrationJson(const events::CalibrationProgress& progress);

@@ -343,6 +343,11 @@ json Hub::Health() {
   health["cameras"] = std::move(cameras);
   health["fps"] = engine ? engine->fps : 0.0;
   health["stages"] = std::move(stages);
+  if (engine && !engine->nodes.empty()) {  // a scaled-out site (docs/scale-out.md)
+    json nodes = json::array();
+    for (const auto& node : engine->nodes) nodes.push_back(NodeHealthJson(node));
+    health["nodes"] = std::move(nodes);
+  }
   json warnings = json::array();
   try {
     const db::StoreStats stats = store_.Stats();

@@ -1,0 +1,34 @@
+#include "server/scaleout/broker_config.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine/core/error.h"
+
+namespace skywatch::scaleout {
+
+namespace fs = std::filesystem;
+
+BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
+                           const std::string& base_dir) {
+  BrokerSettings b;
+  sim::StrictObject o = parent.Object(key);
+  b.host = o.String("host", b.host);
+  if (b.host.empty()) o.Fail("host", "must not be empty");
+  b.port = o.Int("port", b.port, 1, 65535);
+  b.username = o.String("username", "");
+  b.keepalive_s = o.Int("keepalive_s", b.keepalive_s, 1, 3600);
+  if (o.Has("password_file")) {
+    if (b.username.empty()) o.Fail("password_file", "only with a username");
+    fs::path file(o.String("password_file"));
+    if (!file.is_absolute() && !base_dir.empty()) file = fs::path(base_dir) / file;
+    std::ifstream in(file);
+    if (!in || !std::getline(in, b.password))
+      o.Fail("password_file", "cannot read " + file.string());
+    if (!b.password.empty() && b.password.back() == '\r') b.password.pop_back();
+  }
+  o.Done();
+  return b;
+}
+
+}  // namespace skywatch::scaleout

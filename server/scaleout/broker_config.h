@@ -1,0 +1,18 @@
+#pragma once
+// The "broker" section shared by the edge config and the fusion node's
+// "mqtt" source (docs/scale-out.md "Broker"):
+//   {"host": "127.0.0.1", "port": 1883, "username": "skywatch",
+//    "password_file": "broker.password", "keepalive_s": 5}
+// The password is read from its file (first line), never written in the
+// config. Strict: InputError naming the file and JSON path.
+#include <string>
+
+#include "engine/sim/strict_json.h"
+#include "server/scaleout/mosquitto_client.h"
+
+namespace skywatch::scaleout {
+
+BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
+                           const std::string& base_dir);
+
+}  // namespace skywatch::scaleout

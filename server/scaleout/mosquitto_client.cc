@@ -1,0 +1,99 @@
+#include "server/scaleout/mosquitto_client.h"
+
+#include <mosquitto.h>
+
+#include <iostream>
+#include <mutex>
+#include <stdexcept>
+
+namespace skywatch::scaleout {
+namespace {
+
+void InitLibrary() {
+  static std::once_flag once;
+  std::call_once(once, [] { mosquitto_lib_init(); });  // never cleaned up: process lifetime
+}
+
+void Check(int rc, const std::string& what) {
+  if (rc != MOSQ_ERR_SUCCESS)
+    throw std::runtime_error("mosquitto: " + what + ": " + mosquitto_strerror(rc));
+}
+
+}  // namespace
+
+MosquittoClient::MosquittoClient(MosquittoClientOptions options) : options_(std::move(options)) {
+  InitLibrary();
+  handle_ = mosquitto_new(options_.client_id.c_str(), /*clean_session=*/true, this);
+  if (handle_ == nullptr) throw std::runtime_error("mosquitto: cannot create a client");
+  try {
+    Check(mosquitto_int_option(handle_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311), "protocol");
+    if (!options_.broker.username.empty())
+      Check(mosquitto_username_pw_set(handle_, options_.broker.username.c_str(),
+                                      options_.broker.password.c_str()),
+            "credentials");
+    if (options_.will) {
+      const LastWill& w = *options_.will;
+      Check(mosquitto_will_set(handle_, w.topic.c_str(), static_cast<int>(w.payload.size()),
+                               w.payload.data(), w.qos, w.retain),
+            "last will");
+    }
+    Check(mosquitto_reconnect_delay_set(handle_, 1, 2, false), "reconnect delay");
+    mosquitto_connect_callback_set(handle_, &MosquittoClient::OnConnect);
+    mosquitto_disconnect_callback_set(handle_, &MosquittoClient::OnDisconnect);
+    mosquitto_message_callback_set(handle_, &MosquittoClient::OnMessage);
+    // Asynchronous: a broker that is down now is retried by the loop thread.
+    const int rc = mosquitto_connect_async(handle_, options_.broker.host.c_str(),
+                                           options_.broker.port, options_.broker.keepalive_s);
+    if (rc != MOSQ_ERR_SUCCESS && rc != MOSQ_ERR_ERRNO && rc != MOSQ_ERR_CONN_REFUSED)
+      Check(rc, "connect to " + options_.broker.host + ":" + std::to_string(options_.broker.port));
+    Check(mosquitto_loop_start(handle_), "network thread");
+  } catch (...) {
+    mosquitto_destroy(handle_);
+    throw;
+  }
+}
+
+MosquittoClient::~MosquittoClient() {
+  mosquitto_disconnect(handle_);                  // a clean disconnect: no will
+  mosquitto_loop_stop(handle_, /*force=*/false);  // the thread ends with the disconnect
+  mosquitto_destroy(handle_);
+}
+
+bool MosquittoClient::Publish(const std::string& topic, const std::string& payload, int qos,
+                              bool retain) {
+  return mosquitto_publish(handle_, nullptr, topic.c_str(), static_cast<int>(payload.size()),
+                           payload.data(), qos, retain) == MOSQ_ERR_SUCCESS;
+}
+
+void MosquittoClient::OnConnect(mosquitto* m, void* self, int rc) {
+  auto* client = static_cast<MosquittoClient*>(self);
+  if (rc != 0) {
+    std::cerr << "mqtt: broker " << client->options_.broker.host << ":"
+              << client->options_.broker.port
+              << " refused the connection: " << mosquitto_connack_string(rc) << "\n";
+    return;
+  }
+  for (const auto& [filter, qos] : client->options_.subscriptions)
+    mosquitto_subscribe(m, nullptr, filter.c_str(), qos);
+  client->connected_ = true;
+  ++client->connects_;
+  if (client->options_.on_connect) client->options_.on_connect();
+}
+
+void MosquittoClient::OnDisconnect(mosquitto*, void* self, int) {
+  static_cast<MosquittoClient*>(self)->connected_ = false;
+}
+
+void MosquittoClient::OnMessage(mosquitto*, void* self, const mosquitto_message* message) {
+  auto* client = static_cast<MosquittoClient*>(self);
+  if (!client->options_.on_message || message == nullptr || message->topic == nullptr) return;
+  MqttMessage m;
+  m.topic = message->topic;
+  if (message->payload != nullptr && message->payloadlen > 0)
+    m.payload.assign(static_cast<const char*>(message->payload),
+                     static_cast<std::size_t>(message->payloadlen));
+  m.retained = message->retain;
+  client->options_.on_message(m);
+}
+
+}  // namespace skywatch::scaleout
