@@ -2,8 +2,9 @@
 # (`skywatch serve`): the site config, the demo and configured sites' engines
 # and calibration flights, the layout a site runs on.
 skywatch_library(app
-  SOURCES c2_config.cc c2_link.cc c2_outputs.cc demo_calibration.cc demo_engine.cc demo_recovery.cc health_publisher.cc serve.cc
+  SOURCES c2_config.cc c2_link.cc c2_outputs.cc demo_calibration.cc demo_engine.cc demo_recovery.cc
+          edge_node.cc health_publisher.cc mqtt_site_engine.cc serve.cc
           site_calibration.cc site_config.cc site_engine.cc site_layout.cc
-  DEPS skywatch::wizard skywatch::http skywatch::surveillance skywatch::display skywatch::evidence
-       skywatch::guidance skywatch::alerts skywatch::sim skywatch::pipeline skywatch::io skywatch::c2
-       skywatch::db Boost::headers)
+  DEPS skywatch::scaleout skywatch::wizard skywatch::http skywatch::surveillance skywatch::display
+       skywatch::evidence skywatch::guidance skywatch::alerts skywatch::sim skywatch::pipeline skywatch::io
+       skywatch::c2 skywatch::db Boost::headers)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 #include "engine/io/rig_io.h"
 #include "engine/sim/strict_json.h"
 #include "server/http/zone_json.h"
+#include "server/scaleout/broker_config.h"
 
 namespace skywatch::server {
 
@@ -51,7 +53,8 @@ SiteSource ParseSourceType(sim::StrictObject& o) {
   if (type == "demo") return SiteSource::kDemo;
   if (type == "video") return SiteSource::kVideo;
   if (type == "aravis") return SiteSource::kAravis;
-  o.Fail("type", "expected \"demo\", \"video\" or \"aravis\", found \"" + type + "\"");
+  if (type == "mqtt") return SiteSource::kMqtt;
+  o.Fail("type", "expected \"demo\", \"video\", \"aravis\" or \"mqtt\", found \"" + type + "\"");
 }
 
 // {"cam1": ..., ...}: one entry per rig camera, in rig order (the values
@@ -207,6 +210,74 @@ void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& 
   }
 }
 
+std::string ExistingFile(const std::string& value, const std::string& base_dir,
+                         const std::string& source, const std::string& path) {
+  const fs::path file = Resolve(value, base_dir);
+  if (!fs::is_regular_file(file)) sim::FailAt(source, path, "no such file " + file.string());
+  return file.string();
+}
+
+// The "mqtt" source: {"broker": {...}, "site": "north", "nodes": {"edge1":
+// ["cam1", "cam2"], ...}, "sync": {"tolerance_ms", "max_wait_ms"},
+// "clock_tolerance_ms": 5, "record": "candidates.jsonl"}.
+void ParseMqtt(sim::StrictObject& src, const std::string& source, const std::string& base_dir,
+               SiteConfig& config) {
+  MqttSiteSettings& m = config.mqtt;
+  if (src.Has("replay")) {
+    m.replay = ExistingFile(src.String("replay"), base_dir, source, src.ChildPath("replay"));
+    if (src.Has("broker")) src.Fail("broker", "a replay reads its recording, not the broker");
+  } else {
+    m.broker = scaleout::ParseBroker(src, "broker", base_dir);
+  }
+  m.site = src.String("site");
+  try {
+    scaleout::CheckName(m.site, "site");
+  } catch (const InputError& e) {
+    src.Fail("site", e.what());
+  }
+  const json& nodes = src.Get("nodes");
+  const std::string path = src.ChildPath("nodes");
+  if (!nodes.is_object() || nodes.empty())
+    sim::FailAt(source, path, "expected {\"<node>\": [\"<camera id>\", ...], ...}");
+  std::map<CameraId, std::string> node_of;
+  for (auto it = nodes.begin(); it != nodes.end(); ++it) {
+    const std::string at = path + "." + it.key();
+    try {
+      scaleout::CheckName(it.key(), "node");
+    } catch (const InputError& e) {
+      sim::FailAt(source, at, e.what());
+    }
+    if (!it.value().is_array() || it.value().empty())
+      sim::FailAt(source, at, "expected a non-empty list of camera ids");
+    scaleout::NodeCameras n{it.key(), {}};
+    for (std::size_t i = 0; i < it.value().size(); ++i) {
+      const json& id = it.value()[i];
+      const std::string where = sim::IndexPath(at, i);
+      if (!id.is_string() || config.rig.IndexOf(id.get<std::string>()) < 0)
+        sim::FailAt(source, where, "not a camera of the rig");
+      if (!node_of.emplace(id.get<std::string>(), it.key()).second)
+        sim::FailAt(source, where, "camera already served by node " + node_of[id]);
+      n.cameras.push_back(id.get<std::string>());
+    }
+    m.nodes.push_back(std::move(n));
+  }
+  for (const auto& camera : config.rig.cameras) {
+    if (!node_of.count(camera.id)) sim::FailAt(source, path, "no node serves camera " + camera.id);
+    config.inputs.emplace_back(camera.id, node_of[camera.id]);
+  }
+  if (src.Has("sync")) {
+    sim::StrictObject o = src.Object("sync");
+    if (o.Has("tolerance_ms"))
+      m.sync_tolerance = static_cast<TimeNs>(o.Number("tolerance_ms", 5, 0.01, 1000) * 1e6);
+    if (o.Has("max_wait_ms"))
+      m.sync_max_wait = static_cast<TimeNs>(o.Number("max_wait_ms", 100, 1, 10000) * 1e6);
+    o.Done();
+  }
+  if (src.Has("clock_tolerance_ms"))
+    m.clock_tolerance = static_cast<TimeNs>(src.Number("clock_tolerance_ms", 5, 0.01, 1e6) * 1e6);
+  if (src.Has("record")) m.record = Resolve(src.String("record"), base_dir).string();
+}
+
 // A video file or image folder named at `path` of `source`, resolved.
 std::string ExistingRecording(const std::string& value, const std::string& base_dir,
                               const std::string& source, const std::string& path) {
@@ -256,6 +327,8 @@ SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& co
   sim::StrictObject o = site.Object("detector");
   if (config.source == SiteSource::kDemo)
     site.Fail("detector", "the demo source simulates its detections: give none");
+  if (config.source == SiteSource::kMqtt)
+    site.Fail("detector", "the edge nodes detect: give it in their configs");
   d.adaptive_radius = o.Bool("adaptive_radius", false);
   o.Done();
   return d;
@@ -271,6 +344,8 @@ const char* SiteSourceName(SiteSource source) {
       return "video";
     case SiteSource::kAravis:
       return "aravis";
+    case SiteSource::kMqtt:
+      return "mqtt";
   }
   return "?";
 }
@@ -302,6 +377,8 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     config.fps = src.Number("fps", 0, 0, 1000);
   } else if (config.source == SiteSource::kAravis) {
     ParseAravis(src, source, config);
+  } else if (config.source == SiteSource::kMqtt) {
+    ParseMqtt(src, source, base_dir, config);
   }
   if (src.Has("images_rate_hz")) config.images_rate_hz = src.Number("images_rate_hz", 2, 0, 30);
   src.Done();

@@ -16,6 +16,8 @@
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/synchronizer.h"
 #include "server/app/c2_config.h"
+#include "server/scaleout/candidate_inbox.h"
+#include "server/scaleout/mosquitto_client.h"
 
 namespace skywatch::server {
 
@@ -23,6 +25,7 @@ enum class SiteSource {
   kDemo,    // the built-in demo site: simulated cameras and detections
   kVideo,   // recorded videos, one per camera
   kAravis,  // GigE Vision / USB3 Vision cameras through Aravis
+  kMqtt,    // edge nodes' candidates over an MQTT broker (docs/scale-out.md)
 };
 const char* SiteSourceName(SiteSource source);
 
@@ -68,6 +71,21 @@ struct SiteDetectorSettings {
   bool adaptive_radius = false;
 };
 
+// The "mqtt" source: the fusion node of a scaled-out site
+// (docs/scale-out.md): which broker, which site's topics, which node serves
+// which rig cameras, how frame sets are rebuilt across nodes.
+struct MqttSiteSettings {
+  scaleout::BrokerSettings broker;
+  std::string site;                          // skywatch/v1/<site>/...
+  std::vector<scaleout::NodeCameras> nodes;  // every rig camera in exactly one
+  TimeNs sync_tolerance = 5'000'000;         // one instant's spread of capture stamps
+  TimeNs sync_max_wait = 100'000'000;
+  TimeNs clock_tolerance = 5'000'000;  // a node's estimated clock offset beyond: not fused
+  std::string record;                  // a candidate-stream recording to write ("": none)
+  // A recording to re-run instead of the broker (server/scaleout/candidate_recording.h).
+  std::string replay;
+};
+
 struct SiteConfig {
   std::string name = "demo";
   SiteSource source = SiteSource::kDemo;
@@ -75,7 +93,8 @@ struct SiteConfig {
   // parser); no cameras for the demo (the simulator has its own rig).
   Rig rig;
   // Per camera of the rig, in rig order: a video path (kVideo, resolved
-  // against the config's folder) or an Aravis device id (kAravis).
+  // against the config's folder), an Aravis device id (kAravis) or the
+  // camera's edge node (kMqtt).
   std::vector<std::pair<CameraId, std::string>> inputs;
   // kVideo: replay at the recordings' rate with live policies (true), or
   // every frame as fast as possible (false: offline policies). An input may
@@ -88,6 +107,7 @@ struct SiteConfig {
   double fps = 0;
   bool aravis_fake = false;   // kAravis: enable Aravis's in-process "Fake" interface (tests, demos)
   AravisSiteSettings aravis;  // kAravis
+  MqttSiteSettings mqtt;      // kMqtt (inputs: camera -> its node)
   // Camera images for the console (engine/display): per camera, per second.
   double images_rate_hz = 2;
   std::vector<alerts::Zone> zones;

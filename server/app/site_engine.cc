@@ -19,6 +19,8 @@
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/pipeline/trigger_clock.h"
 #include "server/app/health_publisher.h"
+#include "server/app/mqtt_site_engine.h"
+#include "server/scaleout/candidate_recording.h"
 
 namespace skywatch::server {
 namespace {
@@ -149,6 +151,11 @@ DetectorOptions SiteDetectorOptions(const SiteConfig& site) {
 
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
   if (site.source == SiteSource::kDemo) return;
+  if (site.source == SiteSource::kMqtt) {
+    // The edge nodes detect and classify; a replay's recording must read.
+    if (!site.mqtt.replay.empty()) (void)scaleout::ReadCandidateRecording(site.mqtt.replay);
+    return;
+  }
   LoadClassifierModel();  // a missing or corrupt model: exit 2 naming it, before serving
   if (site.source != SiteSource::kVideo) return;
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
@@ -248,6 +255,7 @@ class SiteEngine : public RunningEngine {
 std::unique_ptr<RunningEngine> StartSiteEngine(events::EventBus& bus, const SiteConfig& site) {
   if (site.source == SiteSource::kDemo)
     throw std::invalid_argument("StartSiteEngine: the demo source is StartDemoEngine's");
+  if (site.source == SiteSource::kMqtt) return StartMqttSiteEngine(bus, site);
   // OpenCV/FFmpeg warnings would break the one-line error contract.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   return std::make_unique<SiteEngine>(bus, site);

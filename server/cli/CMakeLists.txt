@@ -6,6 +6,7 @@ add_executable(skywatch
   main.cc
   cli_common.cc
   cmd_serve.cc
+  cmd_edge.cc
   cmd_simulate.cc
   cmd_track.cc
   cmd_detect.cc

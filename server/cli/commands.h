@@ -5,6 +5,7 @@
 namespace skywatch::cli {
 
 void AddServeCommand(CLI::App& app, Action* run);
+void AddEdgeCommand(CLI::App& app, Action* run);
 void AddSimulateCommand(CLI::App& app, Action* run);
 void AddTrackCommand(CLI::App& app, Action* run);
 void AddDetectCommand(CLI::App& app, Action* run);

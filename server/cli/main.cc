@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "skywatch 0.1.0");
   Action run;
   AddServeCommand(app, &run);
+  AddEdgeCommand(app, &run);
   AddSimulateCommand(app, &run);
   AddTrackCommand(app, &run);
   AddDetectCommand(app, &run);

@@ -17,7 +17,7 @@ BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
   if (b.host.empty()) o.Fail("host", "must not be empty");
   b.port = o.Int("port", b.port, 1, 65535);
   b.username = o.String("username", "");
-  b.keepalive_s = o.Int("keepalive_s", b.keepalive_s, 1, 3600);
+  b.keepalive_s = o.Int("keepalive_s", b.keepalive_s, 5, 3600);  // libmosquitto: >= 5
   if (o.Has("password_file")) {
     if (b.username.empty()) o.Fail("password_file", "only with a username");
     fs::path file(o.String("password_file"));

@@ -20,6 +20,7 @@ TimeNs WallNow() {
 }
 
 constexpr TimeNs kSecond = 1'000'000'000;
+constexpr int kClockSamples = 4;  // messages of a node before its clock is judged
 
 std::string Ms(TimeNs t) {
   char text[32];
@@ -214,7 +215,20 @@ void CandidateInbox::ReceiveCandidates(int node, const std::string& payload,
   n.delays.push_back(now - m.sent);
   while (static_cast<int>(n.delays.size()) > options_.offset_window) n.delays.pop_front();
   n.estimate = *std::min_element(n.delays.begin(), n.delays.end());
-  const bool bad = std::llabs(n.estimate) > options_.clock_tolerance;
+  const bool beyond = std::llabs(n.estimate) > options_.clock_tolerance;
+  // A few messages before a verdict: the first ones after a (re)connect can
+  // be late. Meanwhile a node far beyond the tolerance (10x) is held back,
+  // unwarned; a little beyond is let through.
+  if (static_cast<int>(n.delays.size()) < kClockSamples) {
+    if (std::llabs(n.estimate) <= 10 * options_.clock_tolerance) {
+      Accept(n, node, camera, std::move(m));
+      return;
+    }
+    ++counters_.clock;
+    ++n.rejected;
+    return;
+  }
+  const bool bad = beyond;
   if (bad != n.clock_bad || (bad && now - n.last_clock_warning >= 10 * kSecond)) {
     options_.log(
         "mqtt: node " + name + " clock " + Ms(-n.estimate) + " off the fusion node's (tolerance " +
@@ -231,6 +245,10 @@ void CandidateInbox::ReceiveCandidates(int node, const std::string& payload,
     ++n.rejected;
     return;
   }
+  Accept(n, node, camera, std::move(m));
+}
+
+void CandidateInbox::Accept(Node& n, int, int camera, CandidateMessage m) {
   Camera& cam = cameras_[static_cast<std::size_t>(camera)];
   if (static_cast<int>(cam.queue.size()) >= options_.queue_capacity) {
     cam.queue.pop_front();

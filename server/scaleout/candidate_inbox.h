@@ -106,6 +106,7 @@ class CandidateInbox {
   void Reject(std::int64_t InboxCounters::*counter, int node, const std::string& why, TimeNs now);
   void ReceiveCandidates(int node, const std::string& payload, const std::string& source,
                          TimeNs now);
+  void Accept(Node& n, int node, int camera, CandidateMessage m);
   void ReceiveStatus(int node, const std::string& payload, const std::string& source, TimeNs now);
   bool NodeUp(const Node& n) const;
   std::string NodeState(const Node& n) const;

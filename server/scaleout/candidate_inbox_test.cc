@@ -78,8 +78,12 @@ TEST(CandidateInbox, NodeOneSecondOffIsWarnedAndNotFused) {
   auto b0 = f.inbox->Source(2);
   b0->Open();
   f.Send("na", "a0", 0, 0);
-  f.Send("nb", "b0", 0, 1000 * kMs);  // its clock a second ahead
+  f.Send("nb", "b0", 0, 1000 * kMs);  // its clock a second ahead: held back at once
   EXPECT_EQ(f.inbox->counters().clock, 1);
+  EXPECT_EQ(f.inbox->counters().accepted, 1);
+  EXPECT_TRUE(f.log.empty());  // judged (and warned) after a few messages
+  for (int k = 1; k < 4; ++k) f.Send("nb", "b0", k, 1000 * kMs);
+  EXPECT_EQ(f.inbox->counters().clock, 4);
   EXPECT_EQ(f.inbox->counters().accepted, 1);
   ASSERT_FALSE(f.log.empty());
   EXPECT_NE(f.log.back().find("node nb clock +999.0 ms off"), std::string::npos) << f.log.back();
@@ -96,7 +100,7 @@ TEST(CandidateInbox, NodeOneSecondOffIsWarnedAndNotFused) {
   EXPECT_NEAR(h.nodes[1].clock_offset_ms, 999.0, 1e-6);  // minus the 1 ms transit
   EXPECT_NEAR(h.nodes[0].clock_offset_ms, -1.0, 1e-6);
   // Many more messages: still refused, warned once per 10 s, not per message.
-  for (int k = 1; k < 50; ++k) f.Send("nb", "b0", k, 1000 * kMs);
+  for (int k = 4; k < 50; ++k) f.Send("nb", "b0", k, 1000 * kMs);
   EXPECT_EQ(f.inbox->counters().clock, 50);
   EXPECT_LE(f.log.size(), 2u);
 }

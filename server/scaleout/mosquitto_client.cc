@@ -77,7 +77,7 @@ void MosquittoClient::OnConnect(mosquitto* m, void* self, int rc) {
     mosquitto_subscribe(m, nullptr, filter.c_str(), qos);
   client->connected_ = true;
   ++client->connects_;
-  if (client->options_.on_connect) client->options_.on_connect();
+  if (client->options_.on_connect) client->options_.on_connect(*client);
 }
 
 void MosquittoClient::OnDisconnect(mosquitto*, void* self, int) {

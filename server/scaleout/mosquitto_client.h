@@ -14,6 +14,10 @@ struct mosquitto;
 struct mosquitto_message;
 
 namespace skywatch::scaleout {
+class MosquittoClient;
+}
+
+namespace skywatch::scaleout {
 
 // Where the broker is and who we are to it.
 struct BrokerSettings {
@@ -45,8 +49,9 @@ struct MosquittoClientOptions {
   // On the network thread: every message of the subscriptions.
   std::function<void(const MqttMessage&)> on_message;
   // On the network thread, after every successful (re)connect and the
-  // subscriptions: e.g. publish the retained "online" status.
-  std::function<void()> on_connect;
+  // subscriptions: e.g. publish the retained "online" status (the client is
+  // passed in: it may run before the constructor has returned).
+  std::function<void(MosquittoClient&)> on_connect;
 };
 
 class MosquittoClient {

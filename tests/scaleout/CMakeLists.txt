@@ -1,0 +1,8 @@
+# The scale-out end to end: a loopback mosquitto, `skywatch edge` processes
+# and the fusion node's engine (docs/scale-out.md). Needs /usr/sbin/mosquitto.
+skywatch_test(scaleout_site_test
+  SOURCES scaleout_site_test.cc
+  DEPS skywatch::app skywatch::scaleout skywatch_metrics skywatch::surveillance skywatch::sim)
+if(TARGET scaleout_site_test)
+  add_dependencies(scaleout_site_test skywatch)
+endif()

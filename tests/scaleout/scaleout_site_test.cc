@@ -1,0 +1,334 @@
+// The scale-out end to end (issue 22, docs/scale-out.md): a password-protected
+// mosquitto on 127.0.0.1, three `skywatch edge` processes on the demo
+// preset's four cameras (simulated detections, one wall-clock trigger) and
+// the fusion node's engine in this process; its tracks against a
+// single-process run of the same frames, then one edge killed for 5 s.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "engine/pipeline/simulated_cameras.h"
+#include "engine/pipeline/surveillance_pipeline.h"
+#include "engine/sim/presets.h"
+#include "engine/sim/simulator.h"
+#include "server/app/mqtt_site_engine.h"
+#include "server/scaleout/candidate_recording.h"
+#include "tests/metrics/mot_metrics.h"
+#include "tests/scaleout/child_process.h"
+
+namespace skywatch::scaleout {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ChildProcess;
+
+TimeNs WallNow() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+int FreePort() {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t n = sizeof a;
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
+  ::close(s);
+  return ntohs(a.sin_port);
+}
+
+bool Accepts(int port) {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool ok = ::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(s);
+  return ok;
+}
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+// The broker of the test: its own port, config and password file.
+struct Broker {
+  fs::path dir;
+  int port = FreePort();
+  std::unique_ptr<ChildProcess> process;
+  explicit Broker(const fs::path& d) : dir(d) {
+    Write(dir / "password", "s3cret-edge\n");
+    const std::string passwd = "/usr/bin/mosquitto_passwd -b -c " +
+                               (dir / "mosquitto.passwd").string() +
+                               " skywatch s3cret-edge >/dev/null 2>&1";
+    EXPECT_EQ(std::system(passwd.c_str()), 0);
+    Write(dir / "mosquitto.conf", "listener " + std::to_string(port) +
+                                      " 127.0.0.1\nallow_anonymous false\npassword_file " +
+                                      (dir / "mosquitto.passwd").string() +
+                                      "\npersistence false\nuser root\nlog_dest stderr\n");
+    process = std::make_unique<ChildProcess>(
+        std::vector<std::string>{"/usr/sbin/mosquitto", "-c", (dir / "mosquitto.conf").string()},
+        (dir / "broker.log").string());
+    for (int i = 0; i < 100 && !Accepts(port); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::string BrokerJson() const {
+    return "{\"host\": \"127.0.0.1\", \"port\": " + std::to_string(port) +
+           ", \"username\": \"skywatch\", \"password_file\": \"" + (dir / "password").string() +
+           "\", \"keepalive_s\": 5}";
+  }
+};
+
+struct Collected {
+  std::mutex mutex;
+  std::vector<events::TrackUpdate> tracks;
+  std::vector<TimeNs> latency;  // wall clock at the sink minus capture
+  std::optional<events::HealthUpdate> health;
+
+  std::string CameraState(const std::string& id) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!health) return "";
+    for (const auto& c : health->cameras)
+      if (c.id == id) return c.state;
+    return "";
+  }
+  std::string NodeState(const std::string& id) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!health) return "";
+    for (const auto& n : health->nodes)
+      if (n.id == id) return n.state;
+    return "";
+  }
+};
+
+template <typename F>
+bool WaitUntil(F done, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
+// Frame k's tracks as MOT hypotheses, the truth of the same seed.
+std::vector<metrics::MotFrame> Frames(const sim::Scenario& scenario,
+                                      const std::map<std::int64_t, events::TrackUpdate>& by_frame,
+                                      std::int64_t frames) {
+  sim::Simulator truth(scenario, 1);
+  std::vector<metrics::MotFrame> out;
+  for (std::int64_t k = 0; k < frames; ++k) {
+    const sim::FrameTruth t = truth.Skip();
+    metrics::MotFrame f;
+    for (std::size_t i = 0; i < t.uavs.size(); ++i)
+      f.truth.push_back({static_cast<std::int64_t>(i), t.uavs[i].state.position});
+    for (const auto& b : t.birds) f.dont_care.push_back({0, b.state.position});
+    const auto it = by_frame.find(k);
+    if (it != by_frame.end()) {
+      for (const auto& track : it->second.tracks)
+        f.hypotheses.push_back(
+            {track.id, Eigen::Vector3d(track.position[0], track.position[1], track.position[2])});
+    }
+    // The first frames are the live pipeline's start-up (a set can be
+    // dropped while the first is being fused, the tracks then confirm a
+    // frame later): scored from frame 10 on, the ids over every frame.
+    if (k >= 10) out.push_back(std::move(f));
+  }
+  return out;
+}
+
+TEST(ScaleOutSite, ThreeEdgesAndAFusionNodeTrackAsOneProcessAndSurviveALostNode) {
+  const sim::Scenario scenario = sim::PresetScenario("demo");
+  ASSERT_EQ(scenario.rig.cameras.size(), 4u);
+  const double fps = scenario.frame_rate;
+  const fs::path dir = fs::path(SKYWATCH_TEST_TMP) / ("scaleout-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Broker broker(dir);
+  ASSERT_TRUE(Accepts(broker.port)) << broker.process->Log();
+
+  // The fusion node (this process).
+  server::SiteConfig site;
+  site.name = "scaleout-test";
+  site.source = server::SiteSource::kMqtt;
+  site.rig = scenario.rig;
+  site.mqtt.broker = {"127.0.0.1", broker.port, "skywatch", "s3cret-edge", 5};
+  site.mqtt.site = "t";
+  site.mqtt.nodes = {{"e1", {"cam1", "cam2"}}, {"e2", {"cam3"}}, {"e3", {"cam4"}}};
+  for (const auto& node : site.mqtt.nodes)
+    for (const auto& c : node.cameras) site.inputs.emplace_back(c, node.node);
+  site.mqtt.sync_tolerance = 5'000'000;
+  // Five processes on a loaded 2-core machine: a camera's message may come
+  // late; the set waits for it (the live default is 100 ms).
+  site.mqtt.sync_max_wait = 500'000'000;
+  site.mqtt.record = (dir / "candidates.jsonl").string();
+  events::EventBus bus;
+  Collected got;
+  bus.Subscribe([&](const events::Event& e) {
+    std::lock_guard<std::mutex> lock(got.mutex);
+    if (const auto* t = std::get_if<events::TrackUpdate>(&e)) {
+      got.tracks.push_back(*t);
+      got.latency.push_back(WallNow() - SecondsToNs(t->t));
+    }
+    if (const auto* h = std::get_if<events::HealthUpdate>(&e)) got.health = *h;
+  });
+
+  // The fusion node first: it sees every frame from the first.
+  auto engine = server::StartMqttSiteEngine(bus, site);
+  // Three edges on one wall-clock trigger 2.5 s from now.
+  const TimeNs start = (WallNow() / 1'000'000 + 2500) * 1'000'000;
+  const std::map<std::string, std::string> cameras = {
+      {"e1", "[\"cam1\", \"cam2\"]"}, {"e2", "[\"cam3\"]"}, {"e3", "[\"cam4\"]"}};
+  std::map<std::string, std::unique_ptr<ChildProcess>> edges;
+  const auto start_edge = [&](const std::string& node) {
+    const fs::path config = dir / (node + ".json");
+    Write(config,
+          "{\"node\": \"" + node + "\", \"site\": \"t\", \"broker\": " + broker.BrokerJson() +
+              ", \"source\": {\"type\": \"demo\"}, \"cameras\": " + cameras.at(node) +
+              ", \"clock\": {\"start_unix_ms\": " + std::to_string(start / 1'000'000) + "}}");
+    edges[node] = std::make_unique<ChildProcess>(
+        std::vector<std::string>{SKYWATCH_BINARY, "edge", "--config", config.string()},
+        (dir / (node + ".log")).string());
+  };
+  for (const char* node : {"e1", "e2", "e3"}) start_edge(node);
+
+  // Phase 1: 6 s of every node.
+  const TimeNs kill_at = start + 6'000'000'000;
+  std::this_thread::sleep_for(std::chrono::nanoseconds(kill_at - WallNow()));
+  for (const char* node : {"e1", "e2", "e3"}) EXPECT_EQ(got.NodeState(node), "online") << node;
+  EXPECT_EQ(got.CameraState("cam4"), "ok");
+  edges["e3"]->Kill(SIGKILL);  // no clean stop: the broker's last will tells
+  const TimeNs killed = WallNow();
+  EXPECT_TRUE(WaitUntil([&] { return got.CameraState("cam4") == "lost"; }, 3.0))
+      << got.CameraState("cam4");
+  EXPECT_EQ(got.NodeState("e3"), "lost");
+  EXPECT_EQ(got.CameraState("cam1"), "ok");
+  std::this_thread::sleep_for(std::chrono::nanoseconds(killed + 5'000'000'000 - WallNow()));
+  start_edge("e3");
+  const TimeNs restarted = WallNow();
+  EXPECT_TRUE(WaitUntil([&] { return got.CameraState("cam4") == "ok"; }, 6.0))
+      << got.CameraState("cam4") << "\n"
+      << edges["e3"]->Log();
+  EXPECT_EQ(got.NodeState("e3"), "online");
+  std::cerr << "cam4 back " << static_cast<double>(WallNow() - restarted) * 1e-9
+            << " s after the restart\n";
+  for (auto& [node, edge] : edges) EXPECT_EQ(edge->Kill(SIGTERM), 0) << node << edge->Log();
+  engine.reset();
+  broker.process->Kill(SIGTERM);
+
+  // The fusion node's tracks by trigger tick.
+  std::map<std::int64_t, events::TrackUpdate> fused;
+  std::int64_t outage_updates = 0, split_sets = 0;
+  std::int64_t outage_with_tracks = 0;
+  for (const auto& u : got.tracks) {
+    const std::int64_t k = std::llround((u.t - NsToSeconds(start)) * fps);
+    if (fused.count(k)) ++split_sets;  // one instant in two frame sets
+    fused[k] = u;
+    const TimeNs t = SecondsToNs(u.t);
+    if (t > killed + 1'000'000'000 && t < killed + 5'000'000'000) {
+      ++outage_updates;
+      if (!u.tracks.empty()) ++outage_with_tracks;
+    }
+  }
+  // The others go on: a frame set every tick of the outage, with tracks.
+  EXPECT_GT(outage_updates, 0.9 * 4 * fps);
+  EXPECT_GT(outage_with_tracks, 0.9 * outage_updates);
+
+  // The single-process run of the same frames: the demo's simulated
+  // observations in one SurveillancePipeline, every frame.
+  const std::int64_t frames = static_cast<std::int64_t>(6 * fps) - 2;
+  SimulatedObservations simulated(scenario, 1);
+  SurveillanceOptions options;
+  options.pipeline = PipelineOptions::Offline();
+  options.detectors = simulated.Detectors();
+  std::map<std::int64_t, events::TrackUpdate> single;
+  SurveillancePipeline reference(scenario.rig, simulated.Sources(0, frames), options,
+                                 [&](SurveillanceResult& r) { single[r.frame] = r.update; });
+  reference.Start();
+  reference.Wait();
+  reference.Stop();
+  ASSERT_EQ(static_cast<std::int64_t>(single.size()), frames);
+
+  std::int64_t missing = 0, same_ids = 0;
+  std::set<TrackId> ids_single, ids_fused;
+  for (std::int64_t k = 0; k < frames; ++k) {
+    std::set<TrackId> a, b;
+    for (const auto& t : single[k].tracks) a.insert(t.id);
+    const auto it = fused.find(k);
+    if (it == fused.end()) {
+      std::cerr << "frame " << k << " missing in fusion\n";
+      ++missing;
+      continue;
+    }
+    for (const auto& t : it->second.tracks) b.insert(t.id);
+    ids_single.insert(a.begin(), a.end());
+    ids_fused.insert(b.begin(), b.end());
+    if (a == b) {
+      ++same_ids;
+    } else {
+      std::cerr << "frame " << k << ": " << a.size() << " tracks single, " << b.size()
+                << " fused\n";
+    }
+  }
+  const auto mot_single = metrics::ComputeClearMot(Frames(scenario, single, frames), 2.0);
+  const auto mot_fused = metrics::ComputeClearMot(Frames(scenario, fused, frames), 2.0);
+  std::vector<TimeNs> latency = got.latency;
+  std::sort(latency.begin(), latency.end());
+  const double p99_ms =
+      latency.empty() ? 0 : static_cast<double>(latency[latency.size() * 99 / 100]) * 1e-6;
+  std::cerr << "frames " << frames << ", split sets " << split_sets << ", missing in fusion "
+            << missing << ", same ids " << same_ids << "; MOTA single " << mot_single.mota
+            << " fused " << mot_fused.mota << "; capture-to-track p99 " << p99_ms << " ms\n";
+  EXPECT_GT(mot_single.mota, 0.5);  // a real scenario, tracked
+  EXPECT_NEAR(mot_fused.mota, mot_single.mota, 0.01);
+  EXPECT_EQ(ids_fused, ids_single);
+  // A loaded machine may cost the live pipeline a frame set or the start of
+  // a track a frame later, never a different identity.
+  EXPECT_LE(missing, frames / 50);
+  EXPECT_GE(same_ids, frames - frames / 20);
+  // The recording holds what arrived: every camera's messages of phase 1.
+  EXPECT_GT(ReadCandidateRecording(site.mqtt.record).size(), static_cast<std::size_t>(4 * frames));
+}
+
+TEST(ScaleOutSite, EdgeConfigNamingAnUnknownSourceExitsTwo) {
+  const fs::path dir = fs::path(SKYWATCH_TEST_TMP) / ("scaleout-bad-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Write(dir / "edge.json",
+        "{\"node\": \"e1\", \"site\": \"t\", \"broker\": {\"port\": 1}, \"source\": {\"type\": "
+        "\"firewire\"}}");
+  ChildProcess edge({SKYWATCH_BINARY, "edge", "--config", (dir / "edge.json").string()},
+                    (dir / "edge.log").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  int status = -1;
+  for (int i = 0; i < 200; ++i) {
+    // The process exits at once: reap it through Kill(0) (a no-op signal).
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    if (edge.Log().find('\n') != std::string::npos) {
+      status = edge.Kill(0);
+      break;
+    }
+  }
+  EXPECT_EQ(status, 2) << edge.Log();
+  EXPECT_NE(edge.Log().find("edge.json: source.type: expected \"demo\", \"video\", \"aravis\""),
+            std::string::npos)
+      << edge.Log();
+  EXPECT_NE(edge.Log().find("\"firewire\""), std::string::npos) << edge.Log();
+}
+
+}  // namespace
+}  // namespace skywatch::scaleout
