@@ -220,7 +220,7 @@ void CandidateInbox::ReceiveCandidates(int node, const std::string& payload,
   // be late. Meanwhile a node far beyond the tolerance (10x) is held back,
   // unwarned; a little beyond is let through.
   if (static_cast<int>(n.delays.size()) < kClockSamples) {
-    if (std::llabs(n.estimate) <= 10 * options_.clock_tolerance) {
+    if (std::llabs(n.estimate) / 10 <= options_.clock_tolerance) {  // no overflow of 10x
       Accept(n, node, camera, std::move(m));
       return;
     }

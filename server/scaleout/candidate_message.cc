@@ -37,6 +37,11 @@ void CheckVersion(sim::StrictObject& o) {
     o.Fail("v", "expected version " + std::to_string(kMessageVersion));
 }
 
+// Times are ns since the Unix epoch up to 2^62 (the year 2116): the
+// differences the fusion node takes between two of them (clock offsets,
+// frame-set windows) then never overflow.
+constexpr std::int64_t kMaxTimeNs = std::int64_t{1} << 62;
+
 std::int64_t Integer(sim::StrictObject& o, const std::string& key, std::int64_t lo,
                      std::int64_t hi) {
   const json& v = o.Get(key);
@@ -171,8 +176,8 @@ CandidateMessage DecodeCandidates(const std::string& payload, const std::string&
   m.node = Name(o, "node");
   m.camera = Name(o, "camera");
   m.frame_id = Integer(o, "frame", 0, std::numeric_limits<std::int64_t>::max());
-  m.time = Integer(o, "t_ns", 0, std::numeric_limits<std::int64_t>::max());
-  m.sent = Integer(o, "sent_ns", 0, std::numeric_limits<std::int64_t>::max());
+  m.time = Integer(o, "t_ns", 0, kMaxTimeNs);
+  m.sent = Integer(o, "sent_ns", 0, kMaxTimeNs);
   m.health = Name(o, "health");
   const json& candidates = o.Array("candidates");
   if (candidates.size() > kMaxCandidates)
@@ -215,7 +220,7 @@ NodeStatus DecodeStatus(const std::string& payload, const std::string& source) {
     }
     s.cameras.push_back(id);
   }
-  s.time = Integer(o, "t_ns", 0, std::numeric_limits<std::int64_t>::max());
+  s.time = Integer(o, "t_ns", 0, kMaxTimeNs);
   o.Done();
   return s;
 }

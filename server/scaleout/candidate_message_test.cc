@@ -81,7 +81,9 @@ TEST(CandidateMessage, StrictDecoderRejectsWithInputError) {
            replaced("\"frame\":123456", "\"frame\":1.5"),  // not an integer
            replaced("\"frame\":123456", "\"frame\":18446744073709551615"),
            replaced("\"node\":\"edge-1\"", "\"node\":\"a/b\""),  // a topic separator
-           replaced("\"x\":-2.5", "\"x\":1e999"),                // not finite
+           // beyond 2^62 ns: a difference of two times could overflow
+           replaced("\"sent_ns\":1766000000130000001", "\"sent_ns\":4611686018427387905"),
+           replaced("\"x\":-2.5", "\"x\":1e999"),  // not finite
            replaced("\"class\":\"bird\"", "\"class\":\"plane\""),
            replaced("\"class_score\":0.625", "\"class_score\":1.5"),
            replaced("\"health\":\"ok\"", "\"health\":\"ok\",\"extra\":1"),  // unknown key
