@@ -3,8 +3,6 @@
 // size (oldest unprotected first), the startup check, and kill -9 in the
 // middle of media writes.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -16,6 +14,7 @@
 #include "db/media_files.h"
 #include "db/sha256.h"
 #include "db/store.h"
+#include "db/test_support.h"
 #include "engine/core/atomic_file.h"
 
 namespace skywatch::db {
@@ -23,13 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(SKYWATCH_TEST_TMP) / ("incidents_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& name) { return testing::FreshDir("incidents", name); }
 
 AlertRecord Alert(TrackId track, double t) {
   AlertRecord a;
@@ -216,28 +209,8 @@ TEST(MediaDurability, ChildWriter) {
 
 TEST(MediaDurability, KillDashNine) {
   const fs::path dir = FreshDir("kill9");
-  int out[2];
-  ASSERT_EQ(::pipe(out), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::dup2(out[1], 1);
-    ::setenv("SKYWATCH_MEDIA_CHILD", dir.c_str(), 1);
-    ::execl("/proc/self/exe", "db_test", "--gtest_filter=MediaDurability.ChildWriter",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  std::string seen;
-  char c;
-  while (seen.find("started") == std::string::npos && ::read(out[0], &c, 1) == 1) seen += c;
-  ASSERT_NE(seen.find("started"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  ASSERT_EQ(::kill(child, SIGKILL), 0);
-  int status = 0;
-  ::waitpid(child, &status, 0);
-  ::close(out[0]);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_TRUE(testing::KillChildMidStream("SKYWATCH_MEDIA_CHILD", dir.string(),
+                                          "MediaDurability.ChildWriter", 700));
   const auto before = ListFiles((dir / "sky.db.media").string()).size();
   auto store = Open(dir);
   std::size_t rows = 0;

@@ -408,23 +408,7 @@ class SqliteStore final : public Store {
   }
 
   AckResult AcknowledgeAlert(std::int64_t id, const std::string& by, double at) override {
-    AckResult result = AckResult::kNotFound;
-    Write([&](sqlite3* db) {
-      Statement q(db, "SELECT acknowledged_by IS NOT NULL FROM alerts WHERE id = ?1");
-      q.Bind(1, id);
-      if (!q.Step()) return;
-      if (q.Int(0) != 0) {
-        result = AckResult::kAlreadyAcknowledged;
-        return;
-      }
-      Statement(db, "UPDATE alerts SET acknowledged_by = ?2, acknowledged_at = ?3 WHERE id = ?1")
-          .Bind(1, id)
-          .Bind(2, by)
-          .Bind(3, at)
-          .Run();
-      result = AckResult::kAcknowledged;
-    });
-    return result;
+    return AcknowledgeRow("alerts", id, by, at);
   }
 
   // ---- zones ---------------------------------------------------------------
@@ -628,23 +612,7 @@ class SqliteStore final : public Store {
   }
 
   AckResult AcknowledgeIncident(std::int64_t id, const std::string& by, double at) override {
-    AckResult result = AckResult::kNotFound;
-    Write([&](sqlite3* db) {
-      Statement q(db, "SELECT acknowledged_by IS NOT NULL FROM incidents WHERE id = ?1");
-      q.Bind(1, id);
-      if (!q.Step()) return;
-      if (q.Int(0) != 0) {
-        result = AckResult::kAlreadyAcknowledged;
-        return;
-      }
-      Statement(db, "UPDATE incidents SET acknowledged_by = ?2, acknowledged_at = ?3 WHERE id = ?1")
-          .Bind(1, id)
-          .Bind(2, by)
-          .Bind(3, at)
-          .Run();
-      result = AckResult::kAcknowledged;
-    });
-    return result;
+    return AcknowledgeRow("incidents", id, by, at);
   }
 
   bool SetIncidentNotes(std::int64_t id, const std::string& notes) override {
@@ -837,6 +805,30 @@ class SqliteStore final : public Store {
   }
 
  private:
+  // Marks row `id` of `table` (alerts and incidents both have
+  // acknowledged_by/acknowledged_at) acknowledged; the first acknowledgement
+  // is kept.
+  AckResult AcknowledgeRow(const std::string& table, std::int64_t id, const std::string& by,
+                           double at) {
+    const std::string select =
+        "SELECT acknowledged_by IS NOT NULL FROM " + table + " WHERE id = ?1";
+    const std::string update =
+        "UPDATE " + table + " SET acknowledged_by = ?2, acknowledged_at = ?3 WHERE id = ?1";
+    AckResult result = AckResult::kNotFound;
+    Write([&](sqlite3* db) {
+      Statement q(db, select.c_str());
+      q.Bind(1, id);
+      if (!q.Step()) return;
+      if (q.Int(0) != 0) {
+        result = AckResult::kAlreadyAcknowledged;
+        return;
+      }
+      Statement(db, update.c_str()).Bind(1, id).Bind(2, by).Bind(3, at).Run();
+      result = AckResult::kAcknowledged;
+    });
+    return result;
+  }
+
   static constexpr const char* kIncidentSelect =
       "SELECT i.id, i.track_id, i.first_t, i.last_t, i.created_at, "
       "(SELECT COUNT(*) FROM alerts a WHERE a.incident_id = i.id), "

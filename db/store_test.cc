@@ -1,9 +1,7 @@
 #include "db/store.h"
 
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <sqlite3.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "db/test_support.h"
 #include "engine/core/error.h"
 
 namespace skywatch::db {
@@ -19,13 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(SKYWATCH_TEST_TMP) / ("db_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path FreshDir(const std::string& name) { return testing::FreshDir("db", name); }
 
 std::unique_ptr<Store> Memory() { return OpenSqliteStore({}); }
 
@@ -352,32 +345,10 @@ TEST(StoreDurability, ChildWriter) {
 
 TEST(StoreDurability, KillDashNine) {
   const fs::path file = FreshDir("kill9") / "sky.db";
-  int out[2];
-  ASSERT_EQ(::pipe(out), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::dup2(out[1], 1);
-    ::setenv("SKYWATCH_STORE_CHILD", file.c_str(), 1);
-    ::execl("/proc/self/exe", "db_test", "--gtest_filter=StoreDurability.ChildWriter",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  // Wait for the child's "started" (printed after the store is open).
-  std::string seen;
-  char c;
-  while (seen.find("started") == std::string::npos && ::read(out[0], &c, 1) == 1) seen += c;
-  const auto started = std::chrono::steady_clock::now();
-  ASSERT_NE(seen.find("started"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  const double killed_at =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  ASSERT_EQ(::kill(child, SIGKILL), 0);
-  int status = 0;
-  ::waitpid(child, &status, 0);
-  ::close(out[0]);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto ran = testing::KillChildMidStream("SKYWATCH_STORE_CHILD", file.string(),
+                                               "StoreDurability.ChildWriter", 1500);
+  ASSERT_TRUE(ran.has_value());
+  const double killed_at = *ran;
 
   auto store = OpenSqliteStore({file.string()});
   const auto points = store->TrackPoints(-1, 1e9, std::nullopt, 10000000);

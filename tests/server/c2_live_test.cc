@@ -15,7 +15,9 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include "tests/server/serve_process.h"
 #include "tests/server/test_client.h"
@@ -50,17 +52,25 @@ int PortOf(int fd) {
   return ntohs(a.sin_port);
 }
 
-// Datagrams received within `ms`.
-std::vector<std::string> Datagrams(int fd, int ms) {
-  std::vector<std::string> out;
+// Calls on_bytes with each receive on `fd` for `ms` (a datagram, or a piece
+// of a stream); stops early when the peer closes or on_bytes says so.
+template <typename OnBytes>
+void ReceiveFor(int fd, int ms, OnBytes on_bytes) {
   const auto end = Clock::now() + std::chrono::milliseconds(ms);
   char buf[65536];
   while (Clock::now() < end) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 50) <= 0) continue;
     const auto n = ::recv(fd, buf, sizeof buf, 0);
-    if (n > 0) out.emplace_back(buf, static_cast<std::size_t>(n));
+    if (n <= 0) return;
+    on_bytes(std::string_view(buf, static_cast<std::size_t>(n)));
   }
+}
+
+// Datagrams received within `ms`.
+std::vector<std::string> Datagrams(int fd, int ms) {
+  std::vector<std::string> out;
+  ReceiveFor(fd, ms, [&](std::string_view d) { out.emplace_back(d); });
   return out;
 }
 
@@ -72,15 +82,7 @@ int Accept(int listener, int ms) {
 
 // Reads a stream for `ms`; returns the number of complete CoT events.
 int Events(int fd, int ms, std::string* text) {
-  const auto end = Clock::now() + std::chrono::milliseconds(ms);
-  char buf[65536];
-  while (Clock::now() < end) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 50) <= 0) continue;
-    const auto n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
-    text->append(buf, static_cast<std::size_t>(n));
-  }
+  ReceiveFor(fd, ms, [&](std::string_view piece) { text->append(piece); });
   int events = 0;
   for (std::size_t at = 0; (at = text->find("</event>", at)) != std::string::npos; ++at) ++events;
   return events;
