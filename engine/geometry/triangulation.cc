@@ -166,9 +166,14 @@ std::optional<TriangulatedPoint> RefinePoint(const std::vector<PixelObservation>
   if (!result.covariance.allFinite()) return std::nullopt;
   double sum_sq = 0.0;
   result.residuals_px.reserve(views.size());
-  for (const auto& t : terms) {
+  result.residual_dof.reserve(views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const ViewTerms& t = terms[i];
     result.residuals_px.push_back(t.residual);
     sum_sq += t.residual.squaredNorm();
+    const double leverage = (t.jacobian * result.covariance * t.jacobian.transpose()).trace() /
+                            (views[i].sigma_px * views[i].sigma_px);
+    result.residual_dof.push_back(2.0 - leverage);
   }
   result.reproj_rms_px = std::sqrt(sum_sq / static_cast<double>(views.size()));
   result.chi2 = cost;

@@ -55,6 +55,11 @@ struct TriangulatedPoint {
   // for a correct association.
   double chi2 = 0.0;
   std::vector<Eigen::Vector2d> residuals_px;  // projection - observation
+  // Per view, the degrees of freedom its residual keeps: 2 - tr(H_ii), H the
+  // hat matrix J C J^T / sigma^2 of the view's 2 rows (they add up to
+  // 2n - 3), so E|residual_i|^2 = residual_dof_i sigma_i^2 (the pixel-noise
+  // estimate, engine/localization/pixel_noise_estimator.h).
+  std::vector<double> residual_dof;
   int num_iterations = 0;
 };
 

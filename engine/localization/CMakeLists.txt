@@ -1,5 +1,5 @@
 skywatch_library(localization
-  SOURCES localizer.cc frame_candidates.cc miss_rate_estimator.cc
+  SOURCES localizer.cc frame_candidates.cc miss_rate_estimator.cc pixel_noise_estimator.cc false_candidate_rate.cc
   DEPS skywatch::geometry skywatch::camera)
 # Synthetic scenes for tests and benchmarks (not linked into the product).
 skywatch_library(localization_testing
@@ -7,6 +7,7 @@ skywatch_library(localization_testing
   DEPS skywatch::localization)
 skywatch_test(localization_test
   SOURCES localizer_test.cc frame_candidates_test.cc miss_rate_estimator_test.cc
+          pixel_noise_estimator_test.cc
   DEPS skywatch::localization_testing)
 skywatch_benchmark(localization_benchmark
   SOURCES localizer_benchmark.cc

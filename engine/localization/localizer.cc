@@ -37,6 +37,8 @@ void LocalizerOptions::Check() const {
   if (!(miss_probability >= 0 && miss_probability <= 1)) fail("miss_probability must be in [0, 1]");
   if (!(min_two_view_miss_likelihood >= 0 && min_two_view_miss_likelihood <= 1))
     fail("min_two_view_miss_likelihood must be in [0, 1]");
+  if (!(false_candidate_rate > 0) || !std::isfinite(false_candidate_rate))
+    fail("false_candidate_rate must be positive and finite");
   if (!(track_prior_odds >= 1) || !std::isfinite(track_prior_odds))
     fail("track_prior_odds must be finite and >= 1");
   if (max_candidates_per_camera < 1) fail("max_candidates_per_camera must be >= 1");
@@ -46,6 +48,8 @@ void LocalizerOptions::Check() const {
     fail("merged_blob_radius_rad must be in [0, pi)");
   try {
     miss_rate.Check();
+    pixel_noise.Check();
+    false_candidates.Check();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("LocalizerOptions.") + e.what());
   }
@@ -77,8 +81,11 @@ struct Localizer::Impl {
   Eigen::MatrixXd edge;                     // pairwise epipolar chi2, +inf if gated out
   std::vector<char> used;
   const std::vector<PredictedTarget>* predictions = nullptr;
+  std::vector<double> sigma_px;          // per camera, for this frame set
+  std::vector<double> false_candidates;  // per camera, for this frame set
 
-  explicit Impl(const Localizer& s) : self(s) {}
+  explicit Impl(const Localizer& s)
+      : self(s), sigma_px(s.PixelSigmas()), false_candidates(s.FalseCandidateRates()) {}
 
   const Camera& CameraOf(int id) const { return self.rig_->cameras[candidates[id].camera].camera; }
   const Rigid3d& PoseOf(int id) const { return self.world_from_cam_[candidates[id].camera]; }
@@ -95,7 +102,7 @@ struct Localizer::Impl {
         const Eigen::Vector2d& px = input.pixels[c][k];
         const auto b = camera.CamFromImg(px);
         if (!b) continue;
-        const auto cov = BearingCovariance(camera, *b, o.pixel_sigma_px);
+        const auto cov = BearingCovariance(camera, *b, sigma_px[c]);
         if (!cov) continue;
         Candidate cand;
         cand.camera = static_cast<int>(c);
@@ -134,7 +141,6 @@ struct Localizer::Impl {
   // Triangulates and checks a group of candidates; on a failed residual test
   // the worst view is dropped while >= 3 remain.
   std::optional<Hypothesis> Evaluate(std::vector<int> members) const {
-    const LocalizerOptions& o = self.options_;
     std::vector<Eigen::Vector3d> centers, bearings;
     std::vector<PixelObservation> views;
     while (members.size() >= 2) {
@@ -148,7 +154,7 @@ struct Localizer::Impl {
         v.camera = &CameraOf(id);
         v.world_from_cam = PoseOf(id);
         v.pixel = candidates[id].pixel;
-        v.sigma_px = o.pixel_sigma_px;
+        v.sigma_px = sigma_px[candidates[id].camera];
         views.push_back(v);
       }
       const auto linear = TriangulateBearings(centers, bearings);
@@ -293,6 +299,34 @@ struct Localizer::Impl {
     }
   }
 
+  // False-candidate evidence: per camera, the candidates that no accepted
+  // point used and that are epipolar-consistent with no candidate of another
+  // camera (a merged blob left out counts as used: it is explained). Not
+  // "every unused candidate": the two candidates of a two-view point the
+  // negative-evidence test refused would then raise the rate that refused
+  // them.
+  void ObserveUnexplained(FalseCandidateRateEstimator* estimator) const {
+    std::vector<int> unexplained(by_camera.size(), 0);
+    const int n = static_cast<int>(candidates.size());
+    for (int i = 0; i < n; ++i) {
+      if (used[i]) continue;
+      bool paired = false;
+      for (int j = 0; j < n && !paired; ++j) paired = std::isfinite(edge(i, j));
+      if (!paired) ++unexplained[candidates[i].camera];
+    }
+    estimator->Observe(unexplained);
+  }
+
+  // Pixel-noise evidence: every view of every accepted point, its squared
+  // residual and degrees of freedom.
+  void ObserveResiduals(const std::vector<Hypothesis>& accepted,
+                        PixelNoiseEstimator* estimator) const {
+    for (const Hypothesis& h : accepted)
+      for (std::size_t v = 0; v < h.members.size(); ++v)
+        estimator->Observe(candidates[h.members[v]].camera, h.point.residuals_px[v].squaredNorm(),
+                           h.point.residual_dof[v]);
+  }
+
   // One hypothesis per prediction: in every camera, the nearest candidate in
   // the gate (GatePredictions).
   std::vector<Hypothesis> PredictedHypotheses() const {
@@ -391,7 +425,11 @@ struct Localizer::Impl {
         likelihood *= self.miss_rate_.MissProbability(static_cast<int>(c));
     }
     const double prior_odds = h.predicted ? o.track_prior_odds : 1.0;
-    return prior_odds * likelihood >= o.min_two_view_miss_likelihood;
+    const double f0 = o.false_candidate_rate;
+    const double clutter =
+        std::min(1.0, false_candidates[candidates[h.members[0]].camera] *
+                          false_candidates[candidates[h.members[1]].camera] / (f0 * f0));
+    return prior_odds * likelihood >= o.min_two_view_miss_likelihood * clutter;
   }
 
   // Two-view hypotheses seeded by predictions, lowest chi2 first, on free
@@ -468,6 +506,23 @@ Localizer::Localizer(std::shared_ptr<const Rig> rig, const LocalizerOptions& opt
   prediction_point_chi2_ = ChiSquareQuantile(options_.prediction_gate_probability, 3);
   miss_rate_ = MissRateEstimator(static_cast<int>(rig_->cameras.size()), options_.miss_probability,
                                  options_.miss_rate);
+  false_candidates_ =
+      FalseCandidateRateEstimator(static_cast<int>(rig_->cameras.size()),
+                                  options_.false_candidate_rate, options_.false_candidates);
+  pixel_noise_ = PixelNoiseEstimator(static_cast<int>(rig_->cameras.size()),
+                                     options_.pixel_sigma_px, options_.pixel_noise);
+}
+
+std::vector<double> Localizer::FalseCandidateRates() const {
+  if (!options_.estimate_false_candidate_rate)
+    return std::vector<double>(rig_->cameras.size(), options_.false_candidate_rate);
+  return false_candidates_.Rates();
+}
+
+std::vector<double> Localizer::PixelSigmas() const {
+  if (!options_.estimate_pixel_sigma)
+    return std::vector<double>(rig_->cameras.size(), options_.pixel_sigma_px);
+  return pixel_noise_.SigmasPx();
 }
 
 std::vector<LocalizedPoint> Localizer::Localize(const FrameCandidates& input) const {
@@ -495,6 +550,8 @@ std::vector<LocalizedPoint> Localizer::Localize(
   impl.SelectPredictedTwoView(std::move(two_view_seeds), &accepted);
   impl.SelectTwoView(&accepted);
   if (options_.estimate_miss_probability) impl.ObserveMisses(&miss_rate_);
+  if (options_.estimate_pixel_sigma) impl.ObserveResiduals(accepted, &pixel_noise_);
+  if (options_.estimate_false_candidate_rate) impl.ObserveUnexplained(&false_candidates_);
 
   std::vector<LocalizedPoint> points;
   points.reserve(accepted.size());

@@ -19,15 +19,22 @@
 
 #include "engine/camera/rig.h"
 #include "engine/core/observation.h"
+#include "engine/localization/false_candidate_rate.h"
 #include "engine/localization/localized_point.h"
 #include "engine/localization/miss_rate_estimator.h"
+#include "engine/localization/pixel_noise_estimator.h"
 #include "engine/localization/predicted_target.h"
 
 namespace skywatch {
 
 struct LocalizerOptions {
-  // Standard deviation of a candidate's pixel position, per axis.
+  // Standard deviation of a candidate's pixel position, per axis. With
+  // estimate_pixel_sigma (the default) it is the prior of each camera's
+  // online estimate from the reprojection residuals of the located points
+  // (docs/localization.md, "Per-camera pixel noise"); false: used as given.
   double pixel_sigma_px = 0.5;
+  bool estimate_pixel_sigma = true;
+  PixelNoiseOptions pixel_noise;
   // Pairwise epipolar gate: chi-square (1 dof) quantile of the Sampson-like
   // angular epipolar error.
   double pair_gate_probability = 0.9999;
@@ -68,6 +75,18 @@ struct LocalizerOptions {
   // is the prior. false: miss_probability is used as given.
   bool estimate_miss_probability = true;
   MissRateOptions miss_rate;
+  // False-candidate rate (docs/localization.md): min_two_view_miss_likelihood
+  // holds for cameras with false_candidate_rate false candidates per frame
+  // set (the simulator presets' clutter). A chance two-view coincidence
+  // needs a free candidate in both cameras, so with
+  // estimate_false_candidate_rate the threshold of a pair of cameras is
+  // scaled by min(1, f_a f_b / false_candidate_rate^2), f the cameras'
+  // online estimates of their candidates per frame set that no point
+  // explains: a scene cleaner than that keeps two-view points that the
+  // other cameras missed; a more cluttered one is held to the threshold.
+  double false_candidate_rate = 0.2;
+  bool estimate_false_candidate_rate = true;
+  FalseCandidateRateOptions false_candidates;
   // More candidates than this in one camera: the extra ones (last in the
   // input) are ignored, which bounds the work per frame.
   int max_candidates_per_camera = 64;
@@ -124,6 +143,13 @@ class Localizer {
   // uses now: the online estimate, or miss_probability before any
   // observation (or when estimate_miss_probability is false).
   std::vector<double> MissProbabilities() const { return miss_rate_.MissProbabilities(); }
+  // The pixel sigma per camera (rig order) the next Localize uses: the
+  // online estimate, or pixel_sigma_px before any located point (or when
+  // estimate_pixel_sigma is false).
+  std::vector<double> PixelSigmas() const;
+  // The false-candidate rate per camera (candidates per frame set that no
+  // point explained): the online estimate, or false_candidate_rate.
+  std::vector<double> FalseCandidateRates() const;
 
  private:
   struct Impl;
@@ -134,9 +160,12 @@ class Localizer {
   std::vector<double> point_gate_chi2_;   // by number of views
   double prediction_bearing_chi2_ = 0.0;  // 2 dof
   double prediction_point_chi2_ = 0.0;    // 3 dof
-  // Updated by Localize with predictions: the only state kept across frame
-  // sets (so a Localizer, like a Tracker, serves one stream on one thread).
+  // Updated by Localize (the miss rate only with predictions): the only
+  // state kept across frame sets (so a Localizer, like a Tracker, serves one
+  // stream on one thread).
   mutable MissRateEstimator miss_rate_;
+  mutable PixelNoiseEstimator pixel_noise_;
+  mutable FalseCandidateRateEstimator false_candidates_;
 };
 
 }  // namespace skywatch

@@ -37,7 +37,9 @@ std::vector<BearingObservation> FrameFusion::UnusedBearings(
       if (v.camera_index >= 0 && v.camera_index < num_cameras && v.candidate_index >= 0 &&
           v.candidate_index < static_cast<int>(used[v.camera_index].size()))
         used[v.camera_index][v.candidate_index] = 1;
-  const double sigma_px = localizer_.options().pixel_sigma_px;
+  // The localiser's current per-camera pixel sigmas (its online estimate,
+  // docs/localization.md).
+  const std::vector<double> sigma_px = localizer_.PixelSigmas();
   const int max_per_camera = localizer_.options().max_candidates_per_camera;
   for (int c = 0; c < num_cameras; ++c) {
     const RigCamera& cam = rig_->cameras[c];
@@ -47,7 +49,7 @@ std::vector<BearingObservation> FrameFusion::UnusedBearings(
       if (used[c][k]) continue;
       const auto b = cam.camera.CamFromImg(candidates.pixels[c][k]);
       if (!b) continue;
-      const auto cov = BearingCovariance(cam.camera, *b, sigma_px);
+      const auto cov = BearingCovariance(cam.camera, *b, sigma_px[c]);
       if (!cov) continue;
       const Eigen::Matrix3d& rot = cam.world_from_cam->rotation;
       BearingObservation o;

@@ -63,7 +63,7 @@ class FrameFusion {
                                 int* unused_candidates = nullptr);
 
   // The candidates of `candidates` that no point uses, as world bearings
-  // with their covariance (the localiser's pixel sigma through each
+  // with their covariance (the localiser's per-camera pixel sigma through each
   // camera's model); at most max_candidates_per_camera per camera, as the
   // localiser reads them.
   std::vector<BearingObservation> UnusedBearings(const FrameCandidates& candidates,
