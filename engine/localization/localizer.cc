@@ -509,8 +509,13 @@ Localizer::Localizer(std::shared_ptr<const Rig> rig, const LocalizerOptions& opt
   false_candidates_ =
       FalseCandidateRateEstimator(static_cast<int>(rig_->cameras.size()),
                                   options_.false_candidate_rate, options_.false_candidates);
-  pixel_noise_ = PixelNoiseEstimator(static_cast<int>(rig_->cameras.size()),
-                                     options_.pixel_sigma_px, options_.pixel_noise);
+  PixelNoiseOptions noise = options_.pixel_noise;
+  if (options_.pixel_sigma_is_floor) {
+    noise.min_sigma_px = std::max(noise.min_sigma_px, options_.pixel_sigma_px);
+    noise.max_sigma_px = std::max(noise.max_sigma_px, noise.min_sigma_px);
+  }
+  pixel_noise_ =
+      PixelNoiseEstimator(static_cast<int>(rig_->cameras.size()), options_.pixel_sigma_px, noise);
 }
 
 std::vector<double> Localizer::FalseCandidateRates() const {

@@ -32,8 +32,14 @@ struct LocalizerOptions {
   // estimate_pixel_sigma (the default) it is the prior of each camera's
   // online estimate from the reprojection residuals of the located points
   // (docs/localization.md, "Per-camera pixel noise"); false: used as given.
+  // With pixel_sigma_is_floor (the default) it is also the estimate's least
+  // value (it replaces pixel_noise.min_sigma_px when larger): a noisier
+  // camera's sigma rises, a sharper one's stays at pixel_sigma_px, because
+  // the tracker's constant-velocity process noise is tuned to points of at
+  // least that noise (docs/localization.md, "Floor").
   double pixel_sigma_px = 0.5;
   bool estimate_pixel_sigma = true;
+  bool pixel_sigma_is_floor = true;
   PixelNoiseOptions pixel_noise;
   // Pairwise epipolar gate: chi-square (1 dof) quantile of the Sampson-like
   // angular epipolar error.

@@ -62,8 +62,9 @@ struct NoiseRun {
 };
 
 // Synthetic frames (4 cameras, 10 % misses, 2 clutter candidates per camera)
-// with pixel noise `true_sigma`; the localiser's prior is 0.5 px.
-NoiseRun LocalizeWithNoise(double true_sigma, int frames, bool estimate) {
+// with pixel noise `true_sigma`; the localiser's prior is 0.5 px, its floor
+// too unless `floor` is false.
+NoiseRun LocalizeWithNoise(double true_sigma, int frames, bool estimate, bool floor = true) {
   testing::SyntheticRigOptions rig_options;
   rig_options.num_cameras = 4;
   const Rig rig = testing::MakeFisheyeRig(rig_options, 11);
@@ -71,6 +72,7 @@ NoiseRun LocalizeWithNoise(double true_sigma, int frames, bool estimate) {
   scene.pixel_sigma_px = true_sigma;
   LocalizerOptions options;
   options.estimate_pixel_sigma = estimate;
+  options.pixel_sigma_is_floor = floor;
   Localizer localizer(rig, options);
   std::mt19937_64 rng(5);
   NoiseRun run;
@@ -119,6 +121,20 @@ TEST(LocalizerPixelNoise, ConvergesToTheTrueNoiseAndKeepsTheTargets) {
   for (double s : nominal.sigma) EXPECT_NEAR(s, 0.5, 0.07);
   EXPECT_GT(estimated.true_points, fixed.true_points * 1.2);
   EXPECT_LE(estimated.points - estimated.true_points, 0.02 * estimated.points);
+}
+
+// Sharper cameras than the configured sigma: by default the estimate stays
+// at it (the floor, docs/localization.md); without the floor it finds them.
+TEST(LocalizerPixelNoise, TheConfiguredSigmaIsTheFloorUnlessDisabled) {
+  const NoiseRun floored = LocalizeWithNoise(0.25, 200, true);
+  const NoiseRun free = LocalizeWithNoise(0.25, 200, true, false);
+  std::printf("true 0.25 px, prior 0.5: floored %.2f %.2f %.2f %.2f, free %.2f %.2f %.2f %.2f\n",
+              floored.sigma[0], floored.sigma[1], floored.sigma[2], floored.sigma[3], free.sigma[0],
+              free.sigma[1], free.sigma[2], free.sigma[3]);
+  for (double s : floored.sigma) EXPECT_DOUBLE_EQ(s, 0.5);
+  // High by the prior's share: 20 dof of 0.5 px against ~120 discounted dof
+  // of 0.25 px give sqrt((20 * 0.25 + 120 * 0.0625) / 140) = 0.30 px.
+  for (double s : free.sigma) EXPECT_NEAR(s, 0.28, 0.05);
 }
 
 }  // namespace

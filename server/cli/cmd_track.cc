@@ -196,8 +196,9 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--no-classify", o->no_classify,
                 "Video mode: detector only (no class columns in --detections-out)");
   cmd->add_option("--pixel-sigma", o->pixel_sigma_px,
-                  "Prior standard deviation of a candidate's position, pixels; each camera's is "
-                  "then estimated online from the reprojection residuals (default 0.5)");
+                  "Prior and least standard deviation of a candidate's position, pixels; each "
+                  "camera's is then estimated online from the reprojection residuals, never below "
+                  "this (default 0.5)");
   cmd->add_option(
       "--airspace", o->airspace,
       "Airspace box xmin,ymin,zmin,xmax,ymax,zmax in world metres (default: unbounded)");
