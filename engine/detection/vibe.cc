@@ -137,77 +137,128 @@ void PickNeighbours(const std::uint8_t* const rows[3], const std::int8_t* __rest
 #define SKYWATCH_SIMD_CLONES
 #endif
 
+// Columns a chunk of the segmentation: one AVX-512 vector, two AVX2 ones.
+constexpr int kChunk = 64;
+
 struct SegmentRowArgs {
-  int n, channels, min_matches, w;
-  std::uint8_t* count;  // w bytes of scratch
-  std::uint16_t* dist;  // w of scratch (colour)
+  int n, channels, min_matches, w, stride;  // stride: a multiple of kChunk >= w
+  std::uint8_t* count;                      // stride bytes of scratch
+  std::uint16_t* dist;                      // stride of scratch (colour)
+  std::uint16_t* chunks;                    // stride / kChunk of scratch
 };
 
-// One row of Vibe::Segment: N passes of byte arithmetic over the columns
-// still undecided. Every few planes the row is checked: when every pixel has
-// #min matches the row is background (typical of sky rows after two or three
-// planes); otherwise the columns at both ends that are decided are dropped,
-// so a row crossed by a drone only keeps working around the drone. Writes the
-// row's mask (clearing what the previous frame wrote outside the new span),
-// adds its foreground pixels to *count_out and returns the span.
+// One row of the segmentation: N passes of byte arithmetic over the chunks
+// of kChunk columns still undecided. After each plane from the #min-th on, a
+// chunk whose pixels all have #min matches is dropped (typical of sky after
+// two or three planes), so a row crossed by a drone only keeps working on
+// the chunks around it. `f` are the row's channels and `samples` its model
+// block (plane k, channel c at (k * channels + c) * stride), both padded to
+// stride columns; the padding counts as matched from the start. Writes the
+// row's mask (clearing what the previous frame wrote in `previous`), adds
+// its foreground pixels to *count_out and returns their exact span.
 SKYWATCH_SIMD_CLONES
 RowSpan SegmentRow(const SegmentRowArgs& a, const std::uint8_t* const f[3],
-                   const std::uint8_t* const* planes, const std::uint8_t* __restrict radius,
+                   const std::uint8_t* __restrict samples, const std::uint8_t* __restrict radius,
                    RowSpan previous, std::uint8_t* __restrict out, long* count_out) {
-  const int n = a.n, w = a.w, min_matches_i = a.min_matches;
+  const int n = a.n, w = a.w, stride = a.stride, min_matches_i = a.min_matches;
   const std::uint8_t min_matches = static_cast<std::uint8_t>(min_matches_i);
   std::uint8_t* __restrict count = a.count;
-  int lo = 0, hi = w;
-  bool done = false;
+  std::uint16_t* __restrict chunks = a.chunks;
   std::fill(count, count + w, std::uint8_t{0});
-  for (int k = 0; k < n && !done; ++k) {
+  std::fill(count + w, count + stride, min_matches);
+  int active = stride / kChunk;
+  for (int i = 0; i < active; ++i) chunks[i] = static_cast<std::uint16_t>(i);
+  for (int k = 0; k < n && active > 0; ++k) {
     if (a.channels == 1) {
+      const std::uint8_t* __restrict s = samples + static_cast<std::size_t>(k) * stride;
       const std::uint8_t* __restrict fr = f[0];
-      const std::uint8_t* __restrict s = planes[k];
-      for (int x = lo; x < hi; ++x) {
-        const std::uint8_t d =
-            static_cast<std::uint8_t>(std::max(fr[x], s[x]) - std::min(fr[x], s[x]));
-        count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius[x] ? 1 : 0));
+      for (int i = 0; i < active; ++i) {
+        const int x0 = chunks[i] * kChunk;
+        for (int x = x0; x < x0 + kChunk; ++x) {
+          const std::uint8_t d =
+              static_cast<std::uint8_t>(std::max(fr[x], s[x]) - std::min(fr[x], s[x]));
+          count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius[x] ? 1 : 0));
+        }
       }
     } else {
       std::uint16_t* __restrict dist = a.dist;
-      std::fill(dist + lo, dist + hi, std::uint16_t{0});
-      for (int c = 0; c < 3; ++c) {
-        const std::uint8_t* __restrict fr = f[c];
-        const std::uint8_t* __restrict s = planes[k * 3 + c];
-        for (int x = lo; x < hi; ++x) {
-          dist[x] =
-              static_cast<std::uint16_t>(dist[x] + std::max(fr[x], s[x]) - std::min(fr[x], s[x]));
+      const std::uint8_t* __restrict s0 = samples + static_cast<std::size_t>(3 * k) * stride;
+      const std::uint8_t* __restrict s1 = s0 + stride;
+      const std::uint8_t* __restrict s2 = s1 + stride;
+      const std::uint8_t* __restrict f0 = f[0];
+      const std::uint8_t* __restrict f1 = f[1];
+      const std::uint8_t* __restrict f2 = f[2];
+      for (int i = 0; i < active; ++i) {
+        const int x0 = chunks[i] * kChunk;
+        for (int x = x0; x < x0 + kChunk; ++x) {
+          dist[x] = static_cast<std::uint16_t>(std::max(f0[x], s0[x]) - std::min(f0[x], s0[x]) +
+                                               std::max(f1[x], s1[x]) - std::min(f1[x], s1[x]) +
+                                               std::max(f2[x], s2[x]) - std::min(f2[x], s2[x]));
+        }
+        for (int x = x0; x < x0 + kChunk; ++x) {
+          const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * radius[x]);
+          count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
         }
       }
-      for (int x = lo; x < hi; ++x) {
-        const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * radius[x]);
-        count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
-      }
     }
-    if (k + 1 >= min_matches_i && ((k + 1 - min_matches_i) % 3 == 0)) {
-      std::uint8_t lowest = 255;
-      for (int x = lo; x < hi; ++x) lowest = std::min(lowest, count[x]);
-      if (lowest >= min_matches) {
-        done = true;
-      } else {
-        while (count[lo] >= min_matches) ++lo;
-        while (count[hi - 1] >= min_matches) --hi;
+    if (k + 1 >= min_matches_i) {
+      int kept = 0;
+      for (int i = 0; i < active; ++i) {
+        const int x0 = chunks[i] * kChunk;
+        std::uint8_t lowest = 255;
+        for (int x = x0; x < x0 + kChunk; ++x) lowest = std::min(lowest, count[x]);
+        if (lowest < min_matches) chunks[kept++] = chunks[i];
       }
+      active = kept;
     }
   }
-  if (done) lo = hi = 0;
-  // Clear what the previous frame wrote outside this frame's span.
-  ClearColumns(out, previous.begin, std::min(previous.end, lo));
-  ClearColumns(out, std::max(previous.begin, hi), previous.end);
-  int fg = 0;
-  for (int x = lo; x < hi; ++x) {
-    const std::uint8_t v = count[x] < min_matches ? 255 : 0;
-    out[x] = v;
-    fg += v & 1;
+  // Foreground only in the chunks still undecided (in increasing order).
+  ClearColumns(out, previous.begin, previous.end);
+  int lo = w, hi = 0, fg = 0;
+  for (int i = 0; i < active; ++i) {
+    const int x0 = chunks[i] * kChunk, x1 = std::min(x0 + kChunk, w);
+    int chunk_fg = 0;
+    for (int x = x0; x < x1; ++x) {
+      const std::uint8_t v = count[x] < min_matches ? 255 : 0;
+      out[x] = v;
+      chunk_fg += v & 1;
+    }
+    if (chunk_fg == 0) continue;
+    fg += chunk_fg;
+    int first = x0, last = x1 - 1;
+    while (count[first] >= min_matches) ++first;
+    while (count[last] >= min_matches) --last;
+    lo = std::min(lo, first);
+    hi = last + 1;
   }
   *count_out += fg;
-  return RowSpan{lo, hi};
+  return fg > 0 ? RowSpan{lo, hi} : RowSpan{};
+}
+
+// Sorts the columns of rows[0 .. n) (n rows of w bytes) by the comparators
+// of `network` and sets shorth[x] to the width of the shortest window of h
+// sorted values of column x (min over i of rows[i + h - 1][x] - rows[i][x]).
+SKYWATCH_SIMD_CLONES
+void SortColumnsShorth(std::uint8_t* rows, int w, int n, int h,
+                       const std::vector<std::pair<std::uint8_t, std::uint8_t>>& network,
+                       std::uint8_t* __restrict shorth) {
+  for (const auto& [ia, ib] : network) {
+    std::uint8_t* __restrict a = rows + ia * w;
+    std::uint8_t* __restrict b = rows + ib * w;
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t u = std::min(a[x], b[x]), v = std::max(a[x], b[x]);
+      a[x] = u;
+      b[x] = v;
+    }
+  }
+  std::fill(shorth, shorth + w, std::uint8_t{255});
+  for (int i = 0; i + h - 1 < n; ++i) {
+    const std::uint8_t* __restrict first = rows + i * w;
+    const std::uint8_t* __restrict last = rows + (i + h - 1) * w;
+    for (int x = 0; x < w; ++x) {
+      shorth[x] = std::min(shorth[x], static_cast<std::uint8_t>(last[x] - first[x]));
+    }
+  }
 }
 
 }  // namespace
@@ -283,13 +334,17 @@ void Vibe::Initialize(const cv::Mat& frame) {
   width_ = frame.cols;
   height_ = frame.rows;
   channels_ = frame.channels();
+  stride_ = (width_ + kChunk - 1) / kChunk * kChunk;
   plane_size_ = static_cast<std::size_t>(width_) * height_;
-  // Every sample is written below: no need to clear them first.
-  samples_.resize(plane_size_ * options_.num_samples * channels_);
+  // Every sample is written below (the padding columns too): no need to
+  // clear them first.
+  samples_.resize(static_cast<std::size_t>(stride_) * height_ * options_.num_samples * channels_);
   fg_run_.assign(plane_size_, 0);
   run_rows_.assign(height_, 0);
-  row_count_.assign(width_, 0);
-  row_dist_.assign(width_, 0);
+  row_count_.assign(stride_, 0);
+  row_dist_.assign(stride_, 0);
+  row_chunks_.assign(stride_ / kChunk, 0);
+  row_frame_.assign(static_cast<std::size_t>(stride_) * channels_, 0);
   row_sigma_.assign(width_, 0);
   row_shorth_.assign(width_, 0);
   sort_rows_.assign(static_cast<std::size_t>(width_) * options_.num_samples, 0);
@@ -320,12 +375,12 @@ void Vibe::Initialize(const cv::Mat& frame) {
   }
   for (int k = 0; k < options_.num_samples; ++k) {
     for (int y = 0; y < h; ++y) {
-      const std::size_t row = static_cast<std::size_t>(y) * w;
+      for (int c = 0; c < ch; ++c) ClearColumns(SampleRow(y, k, c), w, stride_);  // padding
       if (k == 0) {
         // Sample 0 is the pixel itself so a clean first frame is a clean model.
         const std::uint8_t* src = source.ptr<std::uint8_t>(y);
         for (int c = 0; c < ch; ++c) {
-          std::uint8_t* __restrict out = Plane(0, c) + row;
+          std::uint8_t* __restrict out = SampleRow(y, 0, c);
           for (int x = 0; x < w; ++x) out[x] = src[x * ch + c];
         }
         continue;
@@ -341,10 +396,10 @@ void Vibe::Initialize(const cv::Mat& frame) {
         return rows[dy[x] + 1][sx * ch + c];
       };
       if (ch == 1) {
-        PickNeighbours(rows, dx, dy, w, Plane(k, 0) + row);
+        PickNeighbours(rows, dx, dy, w, SampleRow(y, k, 0));
       } else {
         for (int c = 0; c < ch; ++c) {
-          std::uint8_t* __restrict out = Plane(k, c) + row;
+          std::uint8_t* __restrict out = SampleRow(y, k, c);
           for (int x = 0; x < w; ++x) out[x] = pick(x, c);
         }
       }
@@ -359,7 +414,7 @@ void Vibe::Initialize(const cv::Mat& frame) {
       const std::uint8_t* __restrict boot_here = boot_rows[1];
       const std::uint8_t* __restrict f = frame.ptr<std::uint8_t>(y);
       if (ch == 1) {
-        std::uint8_t* __restrict out = Plane(k, 0) + row;
+        std::uint8_t* __restrict out = SampleRow(y, k, 0);
         for (int x = 0; x < w; ++x) {
           // Masks are 0/1: own = 0xff where the picked neighbour is
           // bootstrapped and the pixel itself is not (a blend, vectorised).
@@ -370,14 +425,15 @@ void Vibe::Initialize(const cv::Mat& frame) {
       } else {
         for (int x = 0; x < w; ++x) {
           if (!boot_picked[x] || boot_here[x]) continue;
-          for (int c = 0; c < ch; ++c) Plane(k, c)[row + x] = f[x * ch + c];
+          for (int c = 0; c < ch; ++c) SampleRow(y, k, c)[x] = f[x * ch + c];
         }
       }
     }
   }
   initial_objects_ = boot_mask_;
   boot_mask_.release();
-  radius_.assign(plane_size_, static_cast<std::uint8_t>(options_.radius));
+  radius_.assign(static_cast<std::size_t>(stride_) * height_,
+                 static_cast<std::uint8_t>(options_.radius));
   refresh_row_ = 0;
   RefreshRadius(0, height_);
 }
@@ -444,7 +500,7 @@ void Vibe::ApplyBootstrap(const cv::Mat& frame) {
     for (int c = 0; c < channels_; ++c) {
       d += std::abs(static_cast<int>(f[c]) - boot_values_[i * channels_ + c]);
     }
-    const bool unchanged = d <= channels_ * radius_[p];  // since the first frame
+    const bool unchanged = d <= channels_ * Radius(x, y);  // since the first frame
     if (fg[p] && unchanged) {
       fg[p] = 0;
       --foreground_count_;
@@ -460,7 +516,7 @@ void Vibe::ApplyBootstrap(const cv::Mat& frame) {
       const int sy = k == 0 ? y : std::clamp(y + neighbour_dy_[t], 0, h - 1);
       t = (t + 1) % kTableSize;
       const std::uint8_t* src = frame.ptr<std::uint8_t>(sy) + sx * channels_;
-      for (int c = 0; c < channels_; ++c) Plane(k, c)[p] = src[c];
+      for (int c = 0; c < channels_; ++c) SampleRow(y, k, c)[x] = src[c];
     }
   }
   if (last) {
@@ -492,32 +548,15 @@ void Vibe::RefreshRadius(int y0, int y1) {
   float* __restrict total = row_sigma_.data();
   std::uint8_t* __restrict shorth = row_shorth_.data();
   for (int y = y0; y < y1; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * w;
     std::fill(total, total + w, 0.0f);
     for (int c = 0; c < channels_; ++c) {
       for (int s = 0; s < n; ++s) {
-        std::copy(Plane(s, c) + row, Plane(s, c) + row + w, sort_rows_.data() + s * w);
+        std::copy(SampleRow(y, s, c), SampleRow(y, s, c) + w, sort_rows_.data() + s * w);
       }
-      for (const auto& [ia, ib] : network_) {
-        std::uint8_t* __restrict a = sort_rows_.data() + ia * w;
-        std::uint8_t* __restrict b = sort_rows_.data() + ib * w;
-        for (int x = 0; x < w; ++x) {
-          const std::uint8_t u = std::min(a[x], b[x]), v = std::max(a[x], b[x]);
-          a[x] = u;
-          b[x] = v;
-        }
-      }
-      std::fill(shorth, shorth + w, std::uint8_t{255});
-      for (int i = 0; i + h - 1 < n; ++i) {
-        const std::uint8_t* __restrict first = sort_rows_.data() + i * w;
-        const std::uint8_t* __restrict last = sort_rows_.data() + (i + h - 1) * w;
-        for (int x = 0; x < w; ++x) {
-          shorth[x] = std::min(shorth[x], static_cast<std::uint8_t>(last[x] - first[x]));
-        }
-      }
+      SortColumnsShorth(sort_rows_.data(), w, n, h, network_, shorth);
       for (int x = 0; x < w; ++x) total[x] += static_cast<float>(shorth[x]) / width_per_sigma_;
     }
-    std::uint8_t* __restrict r = radius_.data() + row;
+    std::uint8_t* __restrict r = radius_.data() + static_cast<std::size_t>(y) * stride_;
     for (int x = 0; x < w; ++x) {
       // The operations of RadiusFromSigma(NoiseSigma(x, y)), in its order.
       r[x] = static_cast<std::uint8_t>(std::clamp(std::ceil(k * (total[x] / channels)), lo, hi));
@@ -526,24 +565,21 @@ void Vibe::RefreshRadius(int y0, int y1) {
 }
 
 std::vector<std::uint8_t> Vibe::Samples(int x, int y, int c) const {
-  const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
   std::vector<std::uint8_t> v(options_.num_samples);
-  for (int k = 0; k < options_.num_samples; ++k) v[k] = Plane(k, c)[p];
+  for (int k = 0; k < options_.num_samples; ++k) v[k] = SampleRow(y, k, c)[x];
   return v;
 }
 
 float Vibe::BackgroundMean(int x, int y, int c) const {
-  const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
   int sum = 0;
-  for (int k = 0; k < options_.num_samples; ++k) sum += Plane(k, c)[p];
+  for (int k = 0; k < options_.num_samples; ++k) sum += SampleRow(y, k, c)[x];
   return static_cast<float>(sum) / static_cast<float>(options_.num_samples);
 }
 
 float Vibe::BackgroundMedian(int x, int y, int c) const {
-  const std::size_t p = static_cast<std::size_t>(y) * width_ + x;
   const int n = options_.num_samples;
   std::uint8_t v[64];
-  for (int k = 0; k < n; ++k) v[k] = Plane(k, c)[p];
+  for (int k = 0; k < n; ++k) v[k] = SampleRow(y, k, c)[x];
   std::nth_element(v, v + n / 2, v + n);
   if (n % 2) return v[n / 2];
   const std::uint8_t below = *std::max_element(v, v + n / 2);
@@ -566,11 +602,11 @@ void Vibe::Absorb(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat& whic
     const std::uint8_t* m = which.ptr<std::uint8_t>(y);
     for (int x = 0; x < roi.width; ++x) {
       if (!m[x]) continue;
-      const std::size_t p = static_cast<std::size_t>(roi.y + y) * width_ + roi.x + x;
       for (int k = 0; k < options_.num_samples; ++k) {
-        for (int c = 0; c < channels_; ++c) Plane(k, c)[p] = f[x * channels_ + c];
+        for (int c = 0; c < channels_; ++c)
+          SampleRow(roi.y + y, k, c)[roi.x + x] = f[x * channels_ + c];
       }
-      fg_run_[p] = 0;
+      fg_run_[static_cast<std::size_t>(roi.y + y) * width_ + roi.x + x] = 0;
     }
   }
 }
@@ -585,83 +621,86 @@ void Vibe::Apply(const cv::Mat& frame) {
       frame.depth() != CV_8U) {
     throw std::invalid_argument("Vibe::Apply: frame size/type differs from the model");
   }
-  Segment(frame);
-  ApplyBootstrap(frame);
-  Update(frame);
+  foreground_count_ = 0;
+  if (channels_ == 3) cv::split(frame, split_);
+  if (boot_frames_left_ > 0) {
+    // The bootstrap corrects the whole mask before any update.
+    for (int y = 0; y < height_; ++y) SegmentRow(frame, y);
+    ApplyBootstrap(frame);
+    for (int y = 0; y < height_; ++y) UpdateRow(frame, y);
+  } else {
+    // Row y - 1's updates write rows y - 2 .. y, all classified already: the
+    // same result as classifying the whole frame first, while row y's model
+    // is still in the cache.
+    for (int y = 0; y < height_; ++y) {
+      SegmentRow(frame, y);
+      if (y > 0) UpdateRow(frame, y - 1);
+    }
+    UpdateRow(frame, height_ - 1);
+  }
   const int rows = (height_ + options_.radius_refresh_frames - 1) / options_.radius_refresh_frames;
   const int end = std::min(height_, refresh_row_ + rows);
   RefreshRadius(refresh_row_, end);
   refresh_row_ = end < height_ ? end : 0;
 }
 
-// Row by row (SegmentRow).
-void Vibe::Segment(const cv::Mat& frame) {
-  const int n = options_.num_samples;
+void Vibe::SegmentRow(const cv::Mat& frame, int y) {
   const int w = width_;
-  if (channels_ == 3) cv::split(frame, split_);
-  foreground_count_ = 0;
-  row_planes_.resize(static_cast<std::size_t>(n) * channels_);
-  const SegmentRowArgs args{n, channels_,         options_.min_matches,
-                            w, row_count_.data(), row_dist_.data()};
-  for (int y = 0; y < height_; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * w;
-    for (int k = 0; k < n; ++k)
-      for (int c = 0; c < channels_; ++c) row_planes_[k * channels_ + c] = Plane(k, c) + row;
-    const std::uint8_t* f[3] = {};
-    for (int c = 0; c < channels_; ++c)
-      f[c] = channels_ == 1 ? frame.ptr<std::uint8_t>(y) : split_[c].ptr<std::uint8_t>(y);
-    const RowSpan previous = spans_[y];
-    const RowSpan now = SegmentRow(args, f, row_planes_.data(), radius_.data() + row, previous,
-                                   foreground_.ptr<std::uint8_t>(y), &foreground_count_);
-    spans_[y] = now;
+  const SegmentRowArgs args{
+      options_.num_samples, channels_,        options_.min_matches, w, stride_,
+      row_count_.data(),    row_dist_.data(), row_chunks_.data()};
+  const std::uint8_t* f[3] = {};
+  for (int c = 0; c < channels_; ++c) {
+    const std::uint8_t* src =
+        channels_ == 1 ? frame.ptr<std::uint8_t>(y) : split_[c].ptr<std::uint8_t>(y);
+    if (w == stride_) {
+      f[c] = src;  // no padding to add
+    } else {
+      std::uint8_t* padded = row_frame_.data() + static_cast<std::size_t>(c) * stride_;
+      std::copy(src, src + w, padded);
+      f[c] = padded;
+    }
   }
+  spans_[y] = skywatch::SegmentRow(args, f, SampleRow(y, 0, 0),
+                                   radius_.data() + static_cast<std::size_t>(y) * stride_,
+                                   spans_[y], foreground_.ptr<std::uint8_t>(y), &foreground_count_);
 }
 
-void Vibe::Update(const cv::Mat& frame) {
+void Vibe::UpdateRow(const cv::Mat& frame, int y) {
   const int w = width_, h = height_;
   const int absorb = options_.absorb_after_frames;
+  const std::uint8_t* fg_row = foreground_.ptr<std::uint8_t>(y);
+  std::uint8_t* __restrict run = fg_run_.data() + static_cast<std::size_t>(y) * w;
   // Consecutive-foreground counters, only on rows that hold foreground now
   // or a non-zero counter from before.
-  if (absorb > 0) {
-    for (int y = 0; y < h; ++y) {
-      if (spans_[y].empty() && !run_rows_[y]) continue;
-      const std::uint8_t* __restrict fg = foreground_.ptr<std::uint8_t>(y);
-      std::uint8_t* __restrict r = fg_run_.data() + static_cast<std::size_t>(y) * w;
-      for (int x = 0; x < w; ++x) {
-        const std::uint8_t next = static_cast<std::uint8_t>(r[x] + (r[x] < 255 ? 1 : 0));
-        r[x] = fg[x] ? next : 0;
-      }
-      run_rows_[y] = !spans_[y].empty();
+  if (absorb > 0 && (!spans_[y].empty() || run_rows_[y])) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t next = static_cast<std::uint8_t>(run[x] + (run[x] < 255 ? 1 : 0));
+      run[x] = fg_row[x] ? next : 0;
     }
+    run_rows_[y] = !spans_[y].empty();
   }
-  auto updatable = [&](int x, int y, const std::uint8_t* fg_row) {
-    return fg_row[x] == 0 || (absorb > 0 && fg_run_[static_cast<std::size_t>(y) * w + x] >= absorb);
-  };
+  auto updatable = [&](int x) { return fg_row[x] == 0 || (absorb > 0 && run[x] >= absorb); };
   const int c_count = channels_;
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* fg_row = foreground_.ptr<std::uint8_t>(y);
-    const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
-    // Self update: positions along the row drawn with mean gap phi.
-    int t = table_pos_;
+  const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
+  // Self update: positions along the row drawn with mean gap phi.
+  int t = table_pos_;
+  for (int x = jump_[t] - 1; x < w; x += jump_[t]) {
+    t = (t + 1) % kTableSize;
+    if (!updatable(x)) continue;
+    for (int c = 0; c < c_count; ++c) SampleRow(y, sample_idx_[t], c)[x] = f[x * c_count + c];
+  }
+  if (options_.propagate) {
+    // Spatial propagation, an independent draw of positions.
     for (int x = jump_[t] - 1; x < w; x += jump_[t]) {
       t = (t + 1) % kTableSize;
-      if (!updatable(x, y, fg_row)) continue;
-      const std::size_t p = static_cast<std::size_t>(y) * w + x;
-      for (int c = 0; c < c_count; ++c) Plane(sample_idx_[t], c)[p] = f[x * c_count + c];
+      if (!updatable(x)) continue;
+      const int nx = std::clamp(x + neighbour_dx_[t], 0, w - 1);
+      const int ny = std::clamp(y + neighbour_dy_[t], 0, h - 1);
+      for (int c = 0; c < c_count; ++c) SampleRow(ny, sample_idx_[t], c)[nx] = f[x * c_count + c];
     }
-    if (options_.propagate) {
-      // Spatial propagation, an independent draw of positions.
-      for (int x = jump_[t] - 1; x < w; x += jump_[t]) {
-        t = (t + 1) % kTableSize;
-        if (!updatable(x, y, fg_row)) continue;
-        const int nx = std::clamp(x + neighbour_dx_[t], 0, w - 1);
-        const int ny = std::clamp(y + neighbour_dy_[t], 0, h - 1);
-        const std::size_t q = static_cast<std::size_t>(ny) * w + nx;
-        for (int c = 0; c < c_count; ++c) Plane(sample_idx_[t], c)[q] = f[x * c_count + c];
-      }
-    }
-    table_pos_ = (t + 17) % kTableSize;
   }
+  table_pos_ = (t + 17) % kTableSize;
 }
 
 }  // namespace skywatch

@@ -10,14 +10,21 @@
 // with probability 1/phi, one random sample of a random 8-neighbour (spatial
 // propagation, which also erodes ghosts from their borders).
 //
-// Layout for speed: the samples are N planes of the image (plane k holds
-// sample k of every pixel), so the classification is N passes of byte
-// arithmetic over a row that the compiler vectorises (no intrinsics; on
+// Layout for speed: the samples are stored row by row, [y][k][c][x]: a row
+// of the image holds its N samples as N (x channels) rows of bytes, each
+// padded to a multiple of 64 columns, so the classification is N passes of
+// byte arithmetic over a row that the compiler vectorises (no intrinsics; on
 // x86-64 Linux with GCC the row function has AVX2 and AVX-512 clones chosen
-// at load time, the baseline build stays SSE2). Most
-// sky rows match #min samples after the first few planes, and the row loop
-// stops early once every pixel of the row has enough matches. Random numbers
-// come from precomputed tables as in the authors' reference code.
+// at load time, the baseline build stays SSE2), and a row's model is one
+// contiguous block (20 KB at 1024 columns) that the row's updates, its
+// neighbours' propagations and the radius refresh touch. The row is worked
+// in chunks of 64 columns: a chunk is dropped as soon as each of its pixels
+// has #min matches (most sky chunks after two planes), so only the chunks
+// around a target or a noisy pixel read the later planes. Each row is
+// updated right after the next row is classified (the classification of a
+// row sees the model before any update of that frame, as in the paper).
+// Random numbers come from precomputed tables as in the authors' reference
+// code.
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <utility>
@@ -113,7 +120,7 @@ class Vibe {
   // Matching radius of pixel (x, y) in grey levels (per channel): the last
   // refresh's RadiusFromSigma(NoiseSigma(x, y)), or `radius` when the
   // radius is not adaptive.
-  int Radius(int x, int y) const { return radius_[static_cast<std::size_t>(y) * width_ + x]; }
+  int Radius(int x, int y) const { return radius_[static_cast<std::size_t>(y) * stride_ + x]; }
   // Robust noise of pixel (x, y) from its current samples, grey levels: the
   // width of the shortest window that holds radius_window of them (sorted)
   // over that width's mean for unit Gaussian noise (0.94 for half of 20);
@@ -133,8 +140,11 @@ class Vibe {
   const cv::Mat& initial_objects() const { return initial_objects_; }
 
  private:
-  void Segment(const cv::Mat& frame);
-  void Update(const cv::Mat& frame);
+  // Classifies row y (SegmentRow) into foreground_ and spans_[y].
+  void SegmentRow(const cv::Mat& frame, int y);
+  // The consecutive-foreground counters and the conservative updates
+  // (self and propagation) of row y; propagation writes rows y-1 .. y+1.
+  void UpdateRow(const cv::Mat& frame, int y);
   // Recomputes the radius of rows [y0, y1) from their samples.
   void RefreshRadius(int y0, int y1);
   // Initialize's bootstrap (see VibeOptions::bootstrap_window_px): records
@@ -144,28 +154,33 @@ class Vibe {
   // Clears the foreground of bootstrapped pixels that match their first-frame
   // value; absorbs those at the end of the bootstrap.
   void ApplyBootstrap(const cv::Mat& frame);
-  std::uint8_t* Plane(int sample, int channel) {
-    return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
+  // Sample k, channel c of the pixels of row y (stride_ bytes, width_ used).
+  std::uint8_t* SampleRow(int y, int k, int c) {
+    return samples_.data() +
+           ((static_cast<std::size_t>(y) * options_.num_samples + k) * channels_ + c) * stride_;
   }
-  const std::uint8_t* Plane(int sample, int channel) const {
-    return samples_.data() + (static_cast<std::size_t>(sample) * channels_ + channel) * plane_size_;
+  const std::uint8_t* SampleRow(int y, int k, int c) const {
+    return samples_.data() +
+           ((static_cast<std::size_t>(y) * options_.num_samples + k) * channels_ + c) * stride_;
   }
 
   VibeOptions options_;
   int width_ = 0, height_ = 0, channels_ = 0;
+  int stride_ = 0;  // width_ rounded up to whole chunks of 64 columns
   std::size_t plane_size_ = 0;
-  std::vector<std::uint8_t> samples_;   // N * channels planes of width*height
+  std::vector<std::uint8_t> samples_;   // [y][k][c][stride_]
   std::vector<std::uint8_t> fg_run_;    // consecutive foreground frames, saturating
   std::vector<std::uint8_t> run_rows_;  // per row: some fg_run_ value is non-zero
   cv::Mat foreground_;
   std::vector<RowSpan> spans_;  // of foreground_ (empty vector: not yet written)
   long foreground_count_ = 0;
-  std::vector<cv::Mat> split_;                   // colour input split into planes
-  std::vector<std::uint8_t> row_count_;          // per-row match counters
-  std::vector<std::int8_t> row_dx_, row_dy_;     // Initialize: a row's neighbour offsets
-  std::vector<const std::uint8_t*> row_planes_;  // Segment: a row's samples, plane by plane
-  std::vector<std::uint16_t> row_dist_;          // per-row colour distance
-  std::vector<std::uint8_t> radius_;             // per-pixel matching radius
+  std::vector<cv::Mat> split_;                // colour input split into planes
+  std::vector<std::uint8_t> row_count_;       // per-row match counters (stride_)
+  std::vector<std::int8_t> row_dx_, row_dy_;  // Initialize: a row's neighbour offsets
+  std::vector<std::uint8_t> row_frame_;       // Segment: a frame row per channel, padded
+  std::vector<std::uint16_t> row_dist_;       // per-row colour distance (stride_)
+  std::vector<std::uint16_t> row_chunks_;     // Segment: a row's undecided chunks
+  std::vector<std::uint8_t> radius_;          // per-pixel matching radius, [y][stride_]
   // Radius refresh: per-row scratch, the sorting network of N samples.
   std::vector<float> row_sigma_;
   std::vector<std::uint8_t> row_shorth_, sort_rows_;
