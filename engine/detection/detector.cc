@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/core/error.h"
 
@@ -264,7 +265,15 @@ bool Detector::MeasureRegion(const cv::Mat& labels_mat, const Region& r, const M
   long ring_n = 0;
   double member_i = 0, member_b = 0, ring_i = 0;  // frame / model values (mean over channels)
   int area = 0;
+  // The median of the samples, not their mean: stale samples (a ghost's
+  // rim, a slow target's trail) do not pull it. Per row and channel.
+  const int span = x1 - x0 + 1;
+  std::vector<float> medians(static_cast<std::size_t>(channels) * std::max(span, 0));
   for (int y = y0; y <= y1; ++y) {
+    for (int c = 0; c < channels; ++c) {
+      vibe_.BackgroundMedians(y, x0, x1 + 1, c,
+                              medians.data() + static_cast<std::size_t>(c) * span);
+    }
     const std::uint8_t* px = image.ptr<std::uint8_t>(y);
     const int* labels = labels_mat.ptr<int>(y);
     const std::uint8_t* fg = filtered_.ptr<std::uint8_t>(y);
@@ -277,9 +286,7 @@ bool Detector::MeasureRegion(const cv::Mat& labels_mat, const Region& r, const M
       double diff = 0, value = 0, model = 0;
       for (int c = 0; c < channels; ++c) {
         const double v = px[x * channels + c];
-        // The median of the samples, not their mean: stale samples (a
-        // ghost's rim, a slow target's trail) do not pull it.
-        const double b = vibe_.BackgroundMedian(x, y, c);
+        const double b = medians[static_cast<std::size_t>(c) * span + (x - x0)];
         value += v;
         model += b;
         diff += std::abs(v - b);

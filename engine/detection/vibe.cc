@@ -236,12 +236,10 @@ RowSpan SegmentRow(const SegmentRowArgs& a, const std::uint8_t* const f[3],
 }
 
 // Sorts the columns of rows[0 .. n) (n rows of w bytes) by the comparators
-// of `network` and sets shorth[x] to the width of the shortest window of h
-// sorted values of column x (min over i of rows[i + h - 1][x] - rows[i][x]).
+// of `network`.
 SKYWATCH_SIMD_CLONES
-void SortColumnsShorth(std::uint8_t* rows, int w, int n, int h,
-                       const std::vector<std::pair<std::uint8_t, std::uint8_t>>& network,
-                       std::uint8_t* __restrict shorth) {
+void SortColumns(std::uint8_t* rows, int w,
+                 const std::vector<std::pair<std::uint8_t, std::uint8_t>>& network) {
   for (const auto& [ia, ib] : network) {
     std::uint8_t* __restrict a = rows + ia * w;
     std::uint8_t* __restrict b = rows + ib * w;
@@ -251,6 +249,12 @@ void SortColumnsShorth(std::uint8_t* rows, int w, int n, int h,
       b[x] = v;
     }
   }
+}
+
+// From n rows of w column-sorted bytes: shorth[x] = the width of the
+// shortest window of h sorted values of column x.
+SKYWATCH_SIMD_CLONES
+void ColumnShorth(const std::uint8_t* rows, int w, int n, int h, std::uint8_t* __restrict shorth) {
   std::fill(shorth, shorth + w, std::uint8_t{255});
   for (int i = 0; i + h - 1 < n; ++i) {
     const std::uint8_t* __restrict first = rows + i * w;
@@ -553,7 +557,8 @@ void Vibe::RefreshRadius(int y0, int y1) {
       for (int s = 0; s < n; ++s) {
         std::copy(SampleRow(y, s, c), SampleRow(y, s, c) + w, sort_rows_.data() + s * w);
       }
-      SortColumnsShorth(sort_rows_.data(), w, n, h, network_, shorth);
+      SortColumns(sort_rows_.data(), w, network_);
+      ColumnShorth(sort_rows_.data(), w, n, h, shorth);
       for (int x = 0; x < w; ++x) total[x] += static_cast<float>(shorth[x]) / width_per_sigma_;
     }
     std::uint8_t* __restrict r = radius_.data() + static_cast<std::size_t>(y) * stride_;
@@ -584,6 +589,27 @@ float Vibe::BackgroundMedian(int x, int y, int c) const {
   if (n % 2) return v[n / 2];
   const std::uint8_t below = *std::max_element(v, v + n / 2);
   return 0.5f * (static_cast<float>(below) + static_cast<float>(v[n / 2]));
+}
+
+void Vibe::BackgroundMedians(int y, int x0, int x1, int c, float* out) const {
+  const int n = options_.num_samples, used = x1 - x0;
+  if (used <= 0) return;
+  // Whole vectors (the columns past x1 are sorted too, and ignored).
+  const int w = (used + kChunk - 1) / kChunk * kChunk;
+  const int copied = std::min(w, stride_ - x0);
+  std::vector<std::uint8_t> sorted(static_cast<std::size_t>(n) * w, 0);
+  for (int k = 0; k < n; ++k) {
+    const std::uint8_t* s = SampleRow(y, k, c) + x0;
+    std::copy(s, s + copied, sorted.data() + static_cast<std::size_t>(k) * w);
+  }
+  SortColumns(sorted.data(), w, network_);
+  const std::uint8_t* mid = sorted.data() + static_cast<std::size_t>(n / 2) * w;
+  const std::uint8_t* below = mid - w;  // the n/2-th smallest (even n)
+  for (int x = 0; x < used; ++x) {
+    // The operations of BackgroundMedian.
+    out[x] = n % 2 ? static_cast<float>(mid[x])
+                   : 0.5f * (static_cast<float>(below[x]) + static_cast<float>(mid[x]));
+  }
 }
 
 float Vibe::NoiseSigma(int x, int y) const {

@@ -115,6 +115,10 @@ class Vibe {
   // estimate that a minority of stale samples (a ghost's rim, the trail of a
   // slow object) does not pull.
   float BackgroundMedian(int x, int y, int c = 0) const;
+  // BackgroundMedian(x, y, c) of the pixels x0 <= x < x1 of row y, into
+  // out[x - x0]: the same values, for a row at once (a sorting network over
+  // the row's samples, vectorised).
+  void BackgroundMedians(int y, int x0, int x1, int c, float* out) const;
   // The samples of pixel (x, y), channel c (for inspection and tests).
   std::vector<std::uint8_t> Samples(int x, int y, int c = 0) const;
   // Matching radius of pixel (x, y) in grey levels (per channel): the last
