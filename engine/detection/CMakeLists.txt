@@ -14,7 +14,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 skywatch_test(detection_test
-  SOURCES vibe_test.cc regions_test.cc temporal_filter_test.cc detector_test.cc
+  SOURCES vibe_test.cc vibe_reference_test.cc regions_test.cc temporal_filter_test.cc detector_test.cc
   DEPS skywatch::detection)
 
 # Side by side with OpenCV's background subtractors (MOG2, KNN and, when
