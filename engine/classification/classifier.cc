@@ -15,7 +15,10 @@
 namespace skywatch {
 namespace {
 
-constexpr const char* kFormat = "skywatch-classifier-1";
+// Format 2: three modality groups, each with its detector settings. Format 1
+// (visible and thermal only) still loads: its mono-visible group is untrained.
+constexpr const char* kFormat = "skywatch-classifier-2";
+constexpr const char* kFormat1 = "skywatch-classifier-1";
 const std::array<const char*, kNumModelClasses> kModelClassNames = {"drone", "bird", "aircraft",
                                                                     "clutter"};
 
@@ -76,7 +79,56 @@ double ReadReal(const cv::FileNode& node, const char* key, const std::string& wh
 
 const char* DefaultClassifierModelPath() { return SKYWATCH_DEFAULT_CLASSIFIER_MODEL; }
 
-const char* ModalityName(Modality m) { return m == Modality::kThermal ? "thermal" : "visible"; }
+const char* ModalityName(Modality m) {
+  switch (m) {
+    case Modality::kVisible:
+      return "visible";
+    case Modality::kThermal:
+      return "thermal";
+    case Modality::kMonoVisible:
+      return "mono-visible";
+  }
+  return "?";
+}
+
+bool ParseModality(const std::string& text, Modality* out) {
+  for (int m = 0; m < kNumModalities; ++m) {
+    if (text == ModalityName(static_cast<Modality>(m))) {
+      *out = static_cast<Modality>(m);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool ParseModalityChoice(const std::string& text, ClassifierOptions::ModalityChoice* out) {
+  using Choice = ClassifierOptions::ModalityChoice;
+  if (text == "auto") {
+    *out = Choice::kAuto;
+    return true;
+  }
+  Modality m;
+  if (!ParseModality(text, &m)) return false;
+  *out = static_cast<Choice>(static_cast<int>(m) + 1);
+  return true;
+}
+
+const char* ModalityChoiceName(ClassifierOptions::ModalityChoice choice) {
+  if (choice == ClassifierOptions::ModalityChoice::kAuto) return "auto";
+  return ModalityName(static_cast<Modality>(static_cast<int>(choice) - 1));
+}
+
+Modality ResolveModality(ClassifierOptions::ModalityChoice choice, const cv::Mat& first_frame) {
+  if (choice != ClassifierOptions::ModalityChoice::kAuto)
+    return static_cast<Modality>(static_cast<int>(choice) - 1);
+  return FrameHasColour(first_frame) ? Modality::kVisible : Modality::kThermal;
+}
+
+DetectorOptions ModelDetectorOptions(const ClassifierModel& model, Modality modality,
+                                     DetectorOptions base) {
+  if (model.detector[static_cast<int>(modality)].adaptive_radius) base.vibe.adaptive_radius = true;
+  return base;
+}
 
 ClassProbabilities LogisticModel::LogProbabilities(const FeatureVector& x) const {
   ClassProbabilities z{};
@@ -260,11 +312,8 @@ CameraClassifier::CameraClassifier(const ClassifierModel& model, ClassifierOptio
     : model_(model),
       options_((options.Check(), options)),
       features_(model.features, options.forget_after_frames) {
-  if (options_.modality == ClassifierOptions::ModalityChoice::kVisible) {
-    modality_ = Modality::kVisible;
-    modality_set_ = true;
-  } else if (options_.modality == ClassifierOptions::ModalityChoice::kThermal) {
-    modality_ = Modality::kThermal;
+  if (options_.modality != ClassifierOptions::ModalityChoice::kAuto) {
+    modality_ = ResolveModality(options_.modality, cv::Mat());
     modality_set_ = true;
   }
 }
@@ -275,7 +324,7 @@ std::vector<Classification> CameraClassifier::Process(const cv::Mat& frame,
     throw InputError("classifier: expected a non-empty 8-bit frame");
   }
   if (!modality_set_) {
-    modality_ = FrameHasColour(frame) ? Modality::kVisible : Modality::kThermal;
+    modality_ = ResolveModality(options_.modality, frame);
     modality_set_ = true;
   }
   ++frame_;
@@ -323,10 +372,12 @@ void SaveClassifier(const ClassifierModel& model, const std::string& path) {
     for (int j = 0; j < kNumFeatures; ++j) out << (j ? ", " : " ") << FeatureNames()[j];
     out << " ]\n";
     out << "classes: [ drone, bird, aircraft, clutter ]\n";
-    for (int mi = 0; mi < 2; ++mi) {
+    for (int mi = 0; mi < kNumModalities; ++mi) {
       const LogisticModel& m = model.modality[mi];
       out << ModalityName(static_cast<Modality>(mi)) << ":\n";
       out << "   trained: " << (m.trained ? 1 : 0) << "\n";
+      out << "   detector_adaptive_radius: " << (model.detector[mi].adaptive_radius ? 1 : 0)
+          << "\n";
       out << "   temperature: " << Number(m.temperature) << "\n";
       WriteSeq(out, "mean", m.mean.data(), kNumFeatures, "   ");
       WriteSeq(out, "scale", m.scale.data(), kNumFeatures, "   ");
@@ -347,10 +398,14 @@ ClassifierModel LoadClassifier(const std::string& path) {
         text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
     if (!fs.isOpened()) throw InputError(path + ": not a classifier model (unreadable)");
     const cv::FileNode root = fs.root();
-    if (root["format"].empty() || static_cast<std::string>(root["format"]) != kFormat) {
+    const std::string format = root["format"].empty() || !root["format"].isString()
+                                   ? std::string()
+                                   : static_cast<std::string>(root["format"]);
+    if (format != kFormat && format != kFormat1) {
       throw InputError(path + ": not a classifier model (format is not " + std::string(kFormat) +
                        ")");
     }
+    const int groups = format == kFormat1 ? 2 : kNumModalities;
     if (!root["description"].empty())
       model.description = static_cast<std::string>(root["description"]);
     const cv::FileNode f = root["features"];
@@ -380,13 +435,19 @@ ClassifierModel LoadClassifier(const std::string& path) {
     } catch (const std::invalid_argument& e) {
       throw InputError(path + ": " + e.what());
     }
-    for (int mi = 0; mi < 2; ++mi) {
+    for (int mi = 0; mi < groups; ++mi) {
       const char* name = ModalityName(static_cast<Modality>(mi));
       const cv::FileNode n = root[name];
       const std::string where = path + ": " + name;
       if (n.empty() || !n.isMap()) throw InputError(where + " missing");
       LogisticModel& m = model.modality[mi];
       m.trained = ReadReal(n, "trained", where) != 0;
+      if (format == kFormat) {
+        const double adaptive = ReadReal(n, "detector_adaptive_radius", where);
+        if (adaptive != 0 && adaptive != 1)
+          throw InputError(where + ": detector_adaptive_radius must be 0 or 1");
+        model.detector[mi].adaptive_radius = adaptive != 0;
+      }
       m.temperature = ReadReal(n, "temperature", where);
       if (!(m.temperature > 0)) throw InputError(where + ": temperature must be > 0");
       const std::vector<double> mean = ReadSeq(n, "mean", kNumFeatures, where);

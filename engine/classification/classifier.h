@@ -1,8 +1,9 @@
 #pragma once
 // Target classes of per-camera tracklets (docs/classification.md): a
 // multinomial logistic regression on the tracklet features of
-// engine/classification/features.h, one weight set per modality (visible,
-// thermal), evidence accumulated over the tracklet's life as the mean of the
+// engine/classification/features.h, one weight group per modality (visible,
+// thermal, mono-visible: own standardisation, biases and temperature, shared
+// feature weights), evidence accumulated over the tracklet's life as the mean of the
 // per-frame log-probabilities, calibrated by one temperature fitted on
 // cross-validated (by clip) outputs. Deterministic: no random numbers.
 #include <array>
@@ -31,8 +32,15 @@ enum ModelClass : int {
 };
 using ClassProbabilities = std::array<double, kNumModelClasses>;
 
-enum class Modality { kVisible = 0, kThermal = 1 };
-const char* ModalityName(Modality m);  // "visible", "thermal"
+// What a camera sees, which picks the model's weight group: a colour
+// visible camera (the Halmstad visible clips), a thermal camera (the
+// Halmstad IR clips) and a mono visible camera (the array's fisheye cameras,
+// the simulator's renders): a grey visible-light frame is not a thermal one.
+enum class Modality { kVisible = 0, kThermal = 1, kMonoVisible = 2 };
+constexpr int kNumModalities = 3;
+const char* ModalityName(Modality m);  // "visible", "thermal", "mono-visible"
+// "visible", "thermal", "mono-visible" -> the modality; false for another text.
+bool ParseModality(const std::string& text, Modality* out);
 
 struct LogisticModel {
   FeatureVector mean{};   // feature standardisation
@@ -50,11 +58,24 @@ struct LogisticModel {
   ClassProbabilities LogProbabilities(const FeatureVector& x) const;
 };
 
+// The detector settings a modality's training candidates came from; the
+// run time detects that modality's cameras with them (ModelDetectorOptions),
+// so the model sees the candidates it was trained on.
+struct ModalityDetector {
+  bool adaptive_radius = false;  // VibeOptions::adaptive_radius
+};
+
 struct ClassifierModel {
   FeatureOptions features;
-  std::array<LogisticModel, 2> modality;  // indexed by Modality
-  std::string description;                // provenance (training command, data)
+  std::array<LogisticModel, kNumModalities> modality;       // indexed by Modality
+  std::array<ModalityDetector, kNumModalities> detector{};  // indexed by Modality
+  std::string description;                                  // provenance (training command, data)
 };
+
+// `base` with the model's detector settings for `modality` (the adaptive
+// radius on where the model was trained with it; `base`'s own on stays on).
+DetectorOptions ModelDetectorOptions(const ClassifierModel& model, Modality modality,
+                                     DetectorOptions base);
 
 // The committed model of this source tree
 // (engine/classification/models/halmstad.yml, absolute path fixed at build
@@ -112,9 +133,23 @@ struct ClassifierOptions {
   double min_class_probability = 0.5;
   // Tracklets not seen for this many frames are forgotten.
   int forget_after_frames = 15;
-  enum class ModalityChoice { kAuto, kVisible, kThermal } modality = ModalityChoice::kAuto;
+  // The camera's modality; kAuto (the fallback when a camera does not say)
+  // guesses from the first frame: real colour is visible, grey is thermal.
+  // A mono visible camera must say kMonoVisible.
+  enum class ModalityChoice {
+    kAuto,
+    kVisible,
+    kThermal,
+    kMonoVisible
+  } modality = ModalityChoice::kAuto;
   void Check() const;
 };
+// "auto", "visible", "thermal", "mono-visible" -> the choice; false otherwise.
+bool ParseModalityChoice(const std::string& text, ClassifierOptions::ModalityChoice* out);
+const char* ModalityChoiceName(ClassifierOptions::ModalityChoice choice);
+// The modality a camera with `choice` has, given its first frame (kAuto:
+// FrameHasColour ? visible : thermal).
+Modality ResolveModality(ClassifierOptions::ModalityChoice choice, const cv::Mat& first_frame);
 
 struct Classification {
   TargetClass target_class = TargetClass::kUnknown;
@@ -136,7 +171,8 @@ class CameraClassifier {
  public:
   CameraClassifier(const ClassifierModel& model, ClassifierOptions options = {});
   // `frame`: the frame the detector saw (8-bit mono, BGR or BGRA). Returns
-  // one Classification per candidate, same order.
+  // one Classification per candidate, same order. A modality whose group the
+  // model has not trained calls every candidate unknown.
   std::vector<Classification> Process(const cv::Mat& frame,
                                       const std::vector<Candidate>& candidates);
   Modality modality() const { return modality_; }

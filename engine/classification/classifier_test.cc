@@ -166,10 +166,11 @@ TEST(Decide, UnknownWithShortOrWeakEvidence) {
 ClassifierModel SmallModel() {
   ClassifierModel m;
   m.description = "test";
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     m.modality[mi] = TrainLogistic(Draw(500, 3 + mi), TrainOptions{});
     m.modality[mi].temperature = 1.5 + mi;
   }
+  m.detector[static_cast<int>(Modality::kMonoVisible)].adaptive_radius = true;
   return m;
 }
 
@@ -180,7 +181,8 @@ TEST(ModelFile, SaveLoadSaveIsByteIdentical) {
   const ClassifierModel loaded = LoadClassifier(a);
   SaveClassifier(loaded, b);
   EXPECT_EQ(ReadWholeFile(a), ReadWholeFile(b));
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
+    EXPECT_EQ(loaded.detector[mi].adaptive_radius, m.detector[mi].adaptive_radius);
     EXPECT_TRUE(loaded.modality[mi].trained);
     EXPECT_EQ(loaded.modality[mi].temperature, m.modality[mi].temperature);
     for (int k = 0; k < kNumModelClasses; ++k) {
@@ -190,6 +192,80 @@ TEST(ModelFile, SaveLoadSaveIsByteIdentical) {
     }
   }
   EXPECT_EQ(loaded.features.window_frames, m.features.window_frames);
+}
+
+// A model of the first format (visible and thermal groups, no detector
+// settings) still loads: its mono-visible group is untrained, its detectors
+// the defaults, and a mono-visible camera calls nothing.
+TEST(ModelFile, FirstFormatLoadsWithoutAMonoVisibleGroup) {
+  const std::string now = TempPath("model_v2.yml"), old = TempPath("model_v1.yml");
+  SaveClassifier(SmallModel(), now);
+  std::string text = ReadWholeFile(now);
+  text.replace(text.find("skywatch-classifier-2"), 21, "skywatch-classifier-1");
+  text = text.substr(0, text.find("mono-visible:"));
+  for (std::size_t at; (at = text.find("   detector_adaptive_radius: ")) != std::string::npos;)
+    text.erase(at, text.find('\n', at) - at + 1);
+  WriteFileAtomically(old, [&](std::ostream& out) { out << text; });
+  const ClassifierModel loaded = LoadClassifier(old);
+  EXPECT_TRUE(loaded.modality[static_cast<int>(Modality::kVisible)].trained);
+  EXPECT_TRUE(loaded.modality[static_cast<int>(Modality::kThermal)].trained);
+  EXPECT_FALSE(loaded.modality[static_cast<int>(Modality::kMonoVisible)].trained);
+  for (const ModalityDetector& d : loaded.detector) EXPECT_FALSE(d.adaptive_radius);
+  // The second format needs its detector settings.
+  std::string missing = ReadWholeFile(now);
+  const std::size_t at = missing.find("   detector_adaptive_radius: ");
+  missing.erase(at, missing.find('\n', at) - at + 1);
+  const std::string cut = TempPath("model_no_detector.yml");
+  WriteFileAtomically(cut, [&](std::ostream& out) { out << missing; });
+  try {
+    LoadClassifier(cut);
+    FAIL() << "no error without detector_adaptive_radius";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("detector_adaptive_radius"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Modality, NamesParseStrictly) {
+  for (int m = 0; m < kNumModalities; ++m) {
+    Modality back;
+    ASSERT_TRUE(ParseModality(ModalityName(static_cast<Modality>(m)), &back));
+    EXPECT_EQ(static_cast<int>(back), m);
+  }
+  using Choice = ClassifierOptions::ModalityChoice;
+  for (Choice c : {Choice::kAuto, Choice::kVisible, Choice::kThermal, Choice::kMonoVisible}) {
+    Choice back = Choice::kAuto;
+    ASSERT_TRUE(ParseModalityChoice(ModalityChoiceName(c), &back));
+    EXPECT_EQ(back, c);
+  }
+  EXPECT_STREQ(ModalityChoiceName(Choice::kMonoVisible), "mono-visible");
+  Choice c = Choice::kVisible;
+  for (const char* bad : {"", "Visible", "mono", "ir", "auto ", "mono_visible"}) {
+    EXPECT_FALSE(ParseModalityChoice(bad, &c)) << bad;
+  }
+  EXPECT_EQ(c, Choice::kVisible);  // untouched
+  Modality m;
+  EXPECT_FALSE(ParseModality("auto", &m));  // a model group, not a choice
+}
+
+TEST(Modality, ResolvedFromTheChoiceOrTheFirstFrame) {
+  using Choice = ClassifierOptions::ModalityChoice;
+  const cv::Mat grey(32, 32, CV_8UC3, cv::Scalar(90, 90, 90));
+  const cv::Mat sky(32, 32, CV_8UC3, cv::Scalar(200, 150, 100));
+  EXPECT_EQ(ResolveModality(Choice::kAuto, grey), Modality::kThermal);
+  EXPECT_EQ(ResolveModality(Choice::kAuto, sky), Modality::kVisible);
+  EXPECT_EQ(ResolveModality(Choice::kMonoVisible, grey), Modality::kMonoVisible);
+  EXPECT_EQ(ResolveModality(Choice::kThermal, sky), Modality::kThermal);
+  EXPECT_EQ(ResolveModality(Choice::kVisible, grey), Modality::kVisible);
+  ClassifierModel model;
+  model.detector[static_cast<int>(Modality::kMonoVisible)].adaptive_radius = true;
+  EXPECT_TRUE(
+      ModelDetectorOptions(model, Modality::kMonoVisible, DetectorOptions{}).vibe.adaptive_radius);
+  EXPECT_FALSE(
+      ModelDetectorOptions(model, Modality::kThermal, DetectorOptions{}).vibe.adaptive_radius);
+  DetectorOptions on;
+  on.vibe.adaptive_radius = true;  // an explicit on stays on
+  EXPECT_TRUE(ModelDetectorOptions(model, Modality::kThermal, on).vibe.adaptive_radius);
 }
 
 void ExpectInputErrorNaming(const std::string& path) {
@@ -263,6 +339,36 @@ TEST(CameraClassifier, SameInputSameOutputAndUnknownUntilEvidence) {
     frame.setTo(cv::Scalar(30));
   }
   EXPECT_EQ(a.modality(), Modality::kThermal);
+  // Each modality scores with its own group: the same track, different
+  // probabilities; an untrained group calls nothing.
+  ClassifierModel untrained = m;
+  untrained.modality[static_cast<int>(Modality::kMonoVisible)].trained = false;
+  std::array<ClassProbabilities, kNumModalities> last{};
+  for (int mi = 0; mi < kNumModalities; ++mi) {
+    ClassifierOptions om;
+    om.modality = static_cast<ClassifierOptions::ModalityChoice>(mi + 1);
+    CameraClassifier c(m, om), u(untrained, om);
+    for (int f = 0; f < 30; ++f) {
+      Candidate cand;
+      cand.x = 20 + f;
+      cand.y = 50;
+      cand.w = cand.h = 5;
+      cand.area = 15;
+      cand.score = 8;
+      cand.tracklet = 1;
+      cv::circle(frame, cv::Point(static_cast<int>(cand.x), 50), 2, cv::Scalar(200), -1);
+      last[mi] = c.Process(frame, {cand})[0].probabilities;
+      const Classification k = u.Process(frame, {cand})[0];
+      if (mi == static_cast<int>(Modality::kMonoVisible)) {
+        EXPECT_EQ(k.evidence_frames, 0);
+        EXPECT_EQ(k.target_class, TargetClass::kUnknown);
+      }
+      frame.setTo(cv::Scalar(30));
+    }
+    EXPECT_EQ(c.modality(), static_cast<Modality>(mi));
+  }
+  EXPECT_NE(last[0], last[1]);
+  EXPECT_NE(last[1], last[2]);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+#include <optional>
 
 #include "engine/core/csv_reader.h"
 #include "engine/core/error.h"
@@ -100,12 +101,17 @@ std::vector<Classification> ClassifyClip(const std::string& name, const std::str
   clip->name = name;
   clip->boxes = ReadBoxLabels(labels_csv);
   cv::VideoCapture capture = OpenVideo(video);
-  Detector detector(detector_options);
+  // The detector is the model's for the camera's modality (known from the
+  // first frame with kAuto), as CameraDetectStage builds it.
+  std::optional<Detector> detector;
   CameraClassifier classifier(model, options);
   std::vector<Classification> calls;
   cv::Mat frame;
   for (long index = 0; ReadFrame(capture, &frame); ++index) {
-    const std::vector<Candidate> candidates = detector.Process(frame);
+    if (!detector)
+      detector.emplace(
+          ModelDetectorOptions(model, ResolveModality(options.modality, frame), detector_options));
+    const std::vector<Candidate> candidates = detector->Process(frame);
     const std::vector<Classification> c = classifier.Process(frame, candidates);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       clip->rows.push_back(MakeRow(index, candidates[i], *clip));

@@ -100,8 +100,9 @@ struct ClipScore {
 ClipScore ScoreClip(const ClipRecord& clip, const std::vector<Classification>& calls,
                     long first_frame);
 
-// The online path on one clip: Detector(detector) + CameraClassifier(model,
-// options) on every frame, as the live pipeline runs them; fills `clip`
+// The online path on one clip: Detector(ModelDetectorOptions(model, the
+// camera's modality, detector)) + CameraClassifier(model, options) on every
+// frame, as the live pipeline runs them; fills `clip`
 // (rows without features) and returns the calls, one per row.
 std::vector<Classification> ClassifyClip(const std::string& name, const std::string& video,
                                          const std::string& labels_csv,

@@ -45,17 +45,25 @@ std::vector<SimulatedClip> RecordSimulation(const std::string& preset, std::uint
                                             const DetectorOptions& detector,
                                             const FeatureOptions& features,
                                             const SimulationOptions& options) {
+  DetectorsByModality detectors;
+  detectors.fill(detector);
+  return RecordSimulation(preset, seed, detectors, features, options);
+}
+
+std::vector<SimulatedClip> RecordSimulation(const std::string& preset, std::uint64_t seed,
+                                            const DetectorsByModality& detectors,
+                                            const FeatureOptions& features,
+                                            const SimulationOptions& options) {
   sim::Simulator simulator(sim::PresetScenario(preset), seed);
   const sim::Scenario& scenario = simulator.scenario();
   const int cameras = static_cast<int>(scenario.rig.cameras.size());
   const long frames = options.max_frames > 0 ? std::min(options.max_frames, scenario.NumFrames())
                                              : scenario.NumFrames();
   std::vector<SimulatedClip> clips(cameras);
-  std::vector<std::unique_ptr<ClipRecorder>> recorders;
+  std::vector<std::unique_ptr<ClipRecorder>> recorders(cameras);  // from the first frame
   for (int c = 0; c < cameras; ++c) {
     clips[c].record.name = preset + "-s" + std::to_string(seed) + "-" + scenario.rig.cameras[c].id;
     clips[c].frame_rate = scenario.frame_rate;
-    recorders.push_back(std::make_unique<ClipRecorder>(&clips[c].record, detector, features));
   }
   std::vector<cv::Mat> images;
   cv::Mat bgr;
@@ -74,8 +82,11 @@ std::vector<SimulatedClip> RecordSimulation(const std::string& preset, std::uint
           clip.insects[f].push_back(BoxAround(t.pixel, options.gate_px, kModelClutter));
       }
       const cv::Mat& image = images[c];
-      if (f == 0)
-        clip.record.modality = FrameHasColour(image) ? Modality::kVisible : Modality::kThermal;
+      if (!recorders[c]) {
+        clip.record.modality = FrameHasColour(image) ? Modality::kVisible : Modality::kMonoVisible;
+        recorders[c] = std::make_unique<ClipRecorder>(
+            &clip.record, detectors[static_cast<int>(clip.record.modality)], features);
+      }
       // What OpenCV decodes from the lossless video: mono as three equal channels.
       if (image.channels() == 1) {
         cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);

@@ -37,9 +37,19 @@ struct SimulationOptions {
   long max_frames = 0;   // 0: the scenario's NumFrames()
 };
 
-// Renders `preset` with `seed` and records every camera (rig order).
-// Modality: visible when the frames have colour, thermal when grey - the
-// weights the run time's ClassifierOptions::kAuto picks for these frames.
+// Detector options per modality (indexed by Modality).
+using DetectorsByModality = std::array<DetectorOptions, kNumModalities>;
+
+// Renders `preset` with `seed` and records every camera (rig order), each
+// with the detector of its modality. Modality: the simulator's cameras are
+// visible-light cameras, visible when the frames have colour and
+// mono-visible when grey (never thermal: `--modality mono-visible` at run
+// time, docs/classification.md "Modalities").
+std::vector<SimulatedClip> RecordSimulation(const std::string& preset, std::uint64_t seed,
+                                            const DetectorsByModality& detectors,
+                                            const FeatureOptions& features,
+                                            const SimulationOptions& options = {});
+// The same detector for every modality.
 std::vector<SimulatedClip> RecordSimulation(const std::string& preset, std::uint64_t seed,
                                             const DetectorOptions& detector,
                                             const FeatureOptions& features,

@@ -37,7 +37,7 @@ TEST(SimulatedClips, EveryCameraIsAClipLabelledFromTheTruth) {
     const ClipRecord& r = clips[c].record;
     EXPECT_EQ(r.name, "mixed-s1-" + simulator.rig().cameras[c].id);
     EXPECT_EQ(r.frames, kFrames);
-    EXPECT_EQ(r.modality, Modality::kThermal);  // a mono render: kAuto's thermal weights
+    EXPECT_EQ(r.modality, Modality::kMonoVisible);  // a mono render of visible-light cameras
     for (const CandidateRow& row : r.rows) {
       if (row.label != kModelDrone) continue;
       ++drone_rows;
@@ -120,8 +120,10 @@ TEST(SimulatedClips, CommittedModelCallsHeldOutSimulatedDronesDroneAndBirdsNot) 
   SimulationOptions options;
   options.max_frames = 120;
   SimulatedScore total;
-  for (const SimulatedClip& c :
-       RecordSimulation("mixed", 4, DetectorOptions{}, model.features, options)) {
+  DetectorsByModality detectors;  // what the run time detects each modality with
+  for (int mi = 0; mi < kNumModalities; ++mi)
+    detectors[mi] = ModelDetectorOptions(model, static_cast<Modality>(mi), DetectorOptions{});
+  for (const SimulatedClip& c : RecordSimulation("mixed", 4, detectors, model.features, options)) {
     const LogisticModel& m = model.modality[static_cast<int>(c.record.modality)];
     total.Add(ScoreSimulated(
         c, ReplayClassifications(c.record, ScoreRows(c.record, m), m.temperature, {}), 30,

@@ -6,8 +6,11 @@
 //                             [--dev DIR] [--first-frame 30]
 //
 // DIR holds index.csv (clip,modality,...) and <clip>.mp4 / <clip>.csv. The
-// detector runs with its default options (DetectorOptions{}), the features
-// and the classifier with theirs. --dev DIR scores V_DRONE_106 and
+// detector runs with its default options (DetectorOptions{}) or, for the
+// modalities --adaptive-radius names, with the adaptive radius (recorded in
+// the model: the run time detects those cameras with it), the features and
+// the classifier with theirs. The simulator's mono renders train the
+// mono-visible group, its colour renders the visible one. --dev DIR scores V_DRONE_106 and
 // IR_DRONE_145 of DIR with the trained model through the online path
 // (Detector + CameraClassifier). Deterministic: the same data give a
 // byte-identical model. Exit 2 with one line on stderr for bad input.
@@ -38,10 +41,9 @@ namespace {
 struct Args {
   std::string data, out, report, dev;
   double l2 = TrainOptions{}.l2;
-  // Features left out per modality (visible, thermal); the defaults are the
+  // Features left out per modality (Modality order); the defaults are the
   // documented configuration (docs/classification.md "Decisions").
-  std::array<std::vector<std::string>, 2> drop = {std::vector<std::string>{},
-                                                  std::vector<std::string>{}};
+  std::array<std::vector<std::string>, kNumModalities> drop{};
   int window = FeatureOptions{}.window_frames;
   std::string dump;       // per-row features as CSV (analysis)
   bool sweep = false;     // print a summary per (l2, feature set) and stop
@@ -51,8 +53,32 @@ struct Args {
   // Share of each class's weight (per modality) that the simulator's clips
   // take when both sources have that class; the Halmstad clips take the rest.
   double sim_weight = 0.5;
-  bool adaptive_radius = false;  // experiment: the detector's sensitive mode
+  // Weight of a class that only the renders have in a modality (the
+  // mono-visible group), relative to a class of the real clips.
+  double render_only_weight = 1.0;
+  // Per modality: the detector's sensitive mode for that modality's clips
+  // (recorded in the model, ModelDetectorOptions).
+  std::array<bool, kNumModalities> adaptive_radius{};
 };
+
+// "visible,mono-visible" / "all" -> the modalities named.
+std::array<bool, kNumModalities> ParseModalityList(const std::string& key,
+                                                   const std::string& text) {
+  std::array<bool, kNumModalities> out{};
+  if (text == "all") {
+    out.fill(true);
+    return out;
+  }
+  std::stringstream ss(text);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    Modality m;
+    if (!ParseModality(name, &m))
+      throw InputError(key + ": '" + name + "' is not visible, thermal, mono-visible (or all)");
+    out[static_cast<int>(m)] = true;
+  }
+  return out;
+}
 
 // "PRESET:SEED,SEED,..." -> one (preset, seed) per seed.
 void ParseSimList(const std::string& key, const std::string& text,
@@ -87,8 +113,10 @@ Args Parse(int argc, char** argv) {
       a.dev = value();
     } else if (k == "--l2") {
       a.l2 = std::stod(value());
-    } else if (k == "--drop-visible" || k == "--drop-thermal") {
-      auto& list = a.drop[k == "--drop-visible" ? 0 : 1];
+    } else if (k.rfind("--drop-", 0) == 0) {
+      Modality m;
+      if (!ParseModality(k.substr(7), &m)) throw InputError("unknown argument " + k);
+      auto& list = a.drop[static_cast<int>(m)];
       list.clear();
       std::stringstream ss(value());
       std::string name;
@@ -106,14 +134,18 @@ Args Parse(int argc, char** argv) {
     } else if (k == "--sim-weight") {
       a.sim_weight = std::stod(value());
       if (!(a.sim_weight >= 0 && a.sim_weight <= 1)) throw InputError("--sim-weight: in [0, 1]");
+    } else if (k == "--render-only-weight") {
+      a.render_only_weight = std::stod(value());
+      if (!(a.render_only_weight > 0 && a.render_only_weight <= 1))
+        throw InputError("--render-only-weight: in (0, 1]");
     } else if (k == "--adaptive-radius") {
-      a.adaptive_radius = true;
+      a.adaptive_radius = ParseModalityList(k, value());
     } else if (k == "--first-frame") {
       a.first_frame = std::stol(value());
     } else if (k == "--help" || k == "-h") {
       std::cout << "skywatch_train_classifier --data DIR [--out model.yml] [--report report.md]"
                    " [--dev DIR] [--first-frame 30] [--sim PRESET:SEEDS]... [--sim-test"
-                   " PRESET:SEEDS]... [--sim-weight 0.5]\n";
+                   " PRESET:SEEDS]... [--sim-weight 0.5] [--adaptive-radius MODALITY,...|all]\n";
       std::exit(0);
     } else {
       throw InputError("unknown argument " + k);
@@ -137,8 +169,13 @@ std::vector<ClipEntry> ReadIndex(const std::string& dir) {
   std::vector<ClipEntry> out;
   while (csv.Next()) {
     const std::string m = csv.Text("modality");
-    if (m != "V" && m != "IR") csv.Fail("modality must be V or IR");
-    out.push_back({csv.Text("clip"), m == "V" ? Modality::kVisible : Modality::kThermal});
+    Modality modality = Modality::kVisible;
+    if (m == "IR") {
+      modality = Modality::kThermal;
+    } else if (m != "V" && !ParseModality(m, &modality)) {
+      csv.Fail("modality must be V, IR, visible, thermal or mono-visible");
+    }
+    out.push_back({csv.Text("clip"), modality});
   }
   // Sorted by name: the result does not depend on the index's row order.
   std::sort(out.begin(), out.end(),
@@ -146,12 +183,12 @@ std::vector<ClipEntry> ReadIndex(const std::string& dir) {
   return out;
 }
 
-using Dropped = std::array<std::vector<int>, 2>;  // feature indices per modality
+using Dropped = std::array<std::vector<int>, kNumModalities>;  // feature indices per modality
 
 // The shared weights of features a modality leaves out are zero in its model
 // (it was trained with them constant, so this is exactly what it learnt).
 void ZeroDropped(const Dropped& dropped, std::vector<LogisticModel>* models) {
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     for (int j : dropped[mi]) {
       for (auto& w : (*models)[mi].weights) w[1 + j] = 0;
     }
@@ -172,11 +209,12 @@ using SimulatedSet = std::set<const ClipRecord*>;
 // Class-balanced samples of the given clips, grouped by modality: in each
 // modality every class (drone, bird, aircraft, clutter) weighs the same in
 // total; within a class the simulator's clips take `sim_weight` of it when
-// the real clips have that class too, and within a source every clip weighs
-// the same.
+// the real clips have that class too, `render_only_weight` of what a real
+// class weighs when they do not (the mono-visible group: its weight in the
+// shared feature weights), and within a source every clip weighs the same.
 std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips, long first_frame,
                                     const Dropped& dropped, const SimulatedSet& simulated,
-                                    double sim_weight) {
+                                    double sim_weight, double render_only_weight) {
   std::map<std::pair<int, int>, long> rows_of;  // (clip, class) -> rows
   for (int c = 0; c < static_cast<int>(clips.size()); ++c) {
     for (const CandidateRow& r : clips[c]->rows) {
@@ -190,14 +228,14 @@ std::vector<TrainingSample> Samples(const std::vector<const ClipRecord*>& clips,
   // The share of a (modality, class) that one source's clips take.
   auto source_share = [&](int group, int label, int sim) {
     const bool both = clips_of.count({group, label, 0}) && clips_of.count({group, label, 1});
-    if (!both) return 1.0;
+    if (!both) return sim ? render_only_weight : 1.0;
     return sim ? sim_weight : 1.0 - sim_weight;
   };
   // Clutter (candidates on no labelled object) weighs at most what the
   // drones weigh, and less when it is rarer than them: it is a catch-all
   // whose rate is the detector's, not a class of target (thermal: a few dozen
   // rows from two clips would otherwise weigh as much as all the drones).
-  std::array<long, 2> drone_rows{}, clutter_rows{};
+  std::array<long, kNumModalities> drone_rows{}, clutter_rows{};
   for (const auto& [key, n] : rows_of) {
     const int g = static_cast<int>(clips[key.first]->modality);
     if (key.second == kModelDrone) drone_rows[g] += n;
@@ -295,48 +333,80 @@ void PrintScore(std::ostream& out, const std::string& title, const ClipScore& s)
   out << "- precision of the drone calls: " << buf << "\n";
 }
 
+// One model per modality (shared feature weights, per-modality
+// standardisation and biases); a modality without samples stays untrained.
+std::vector<LogisticModel> TrainModalities(std::vector<TrainingSample> samples,
+                                           const TrainOptions& train, const Dropped& dropped) {
+  std::array<int, kNumModalities> index;
+  index.fill(-1);
+  for (const TrainingSample& x : samples) index[x.group] = 0;
+  int groups = 0;
+  for (int& i : index) {
+    if (i == 0) i = groups++;
+  }
+  for (TrainingSample& x : samples) x.group = index[x.group];
+  const std::vector<LogisticModel> trained = TrainLogisticGroups(samples, groups, train);
+  std::vector<LogisticModel> out(kNumModalities);
+  for (int mi = 0; mi < kNumModalities; ++mi) {
+    if (index[mi] >= 0) out[mi] = trained[index[mi]];
+  }
+  ZeroDropped(dropped, &out);
+  return out;
+}
+
 struct CrossValidation {
-  std::vector<RowLogProbabilities> oof;  // per clip of the list
+  // Every held-out clip in unit order (deterministic sums) and its
+  // out-of-fold log-probabilities.
+  std::vector<const ClipRecord*> clips;
+  std::vector<RowLogProbabilities> oof;
+  const RowLogProbabilities& Of(const ClipRecord* c) const {
+    return oof[static_cast<std::size_t>(std::find(clips.begin(), clips.end(), c) - clips.begin())];
+  }
 };
 
 using MakeSamples =
     std::function<std::vector<TrainingSample>(const std::vector<const ClipRecord*>&)>;
+// Clips held out together: one real clip, or the cameras of one render (they
+// see the same objects at the same time).
+using Unit = std::vector<const ClipRecord*>;
 
-// Leave-one-clip-out over all clips of `all` (both modalities pooled: shared
-// weights, per-modality standardisation and biases), `always` (the
-// simulator's training renders) in every fold's training; the temperature
-// per modality from the out-of-fold outputs of `all`.
-CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all,
+// Leave-one-unit-out over `units` (all modalities pooled: shared weights,
+// per-modality standardisation and biases), `always` (the colour renders)
+// in every fold's training; the temperature per modality from the
+// out-of-fold outputs of that modality's held-out clips.
+CrossValidation CrossValidate(const std::vector<Unit>& units,
                               const std::vector<const ClipRecord*>& always,
                               const MakeSamples& samples, const TrainOptions& train,
                               const Dropped& dropped, const ClassifierOptions& options,
-                              long first_frame, std::array<double, 2>* temperature,
-                              std::array<double, 2>* nll) {
+                              long first_frame, std::array<double, kNumModalities>* temperature,
+                              std::array<double, kNumModalities>* nll) {
   CrossValidation cv;
-  cv.oof.resize(all.size());
-  for (std::size_t held = 0; held < all.size(); ++held) {
+  for (std::size_t held = 0; held < units.size(); ++held) {
     std::vector<const ClipRecord*> rest;
-    for (std::size_t c = 0; c < all.size(); ++c) {
-      if (c != held) rest.push_back(all[c]);
+    for (std::size_t u = 0; u < units.size(); ++u) {
+      if (u != held) rest.insert(rest.end(), units[u].begin(), units[u].end());
     }
     rest.insert(rest.end(), always.begin(), always.end());
-    auto fold = TrainLogisticGroups(samples(rest), 2, train);
-    ZeroDropped(dropped, &fold);
-    cv.oof[held] = ScoreRows(*all[held], fold[static_cast<int>(all[held]->modality)]);
+    const auto fold = TrainModalities(samples(rest), train, dropped);
+    for (const ClipRecord* c : units[held]) {
+      cv.clips.push_back(c);
+      cv.oof.push_back(ScoreRows(*c, fold[static_cast<int>(c->modality)]));
+    }
   }
   // Calibration: per modality the temperature of the settled probabilities
   // that minimises the class-balanced NLL of the out-of-fold outputs.
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     std::vector<const ClipRecord*> mine;
     std::vector<RowLogProbabilities> lp;
-    for (std::size_t c = 0; c < all.size(); ++c) {
-      if (static_cast<int>(all[c]->modality) == mi) {
-        mine.push_back(all[c]);
+    for (std::size_t c = 0; c < cv.clips.size(); ++c) {
+      if (static_cast<int>(cv.clips[c]->modality) == mi) {
+        mine.push_back(cv.clips[c]);
         lp.push_back(cv.oof[c]);
       }
     }
     (*nll)[mi] = 1e300;
     (*temperature)[mi] = 1;
+    if (mine.empty()) continue;
     for (int i = 0; i <= 36; ++i) {
       const double t = 0.25 * std::pow(2.0, i / 6.0);  // 0.25 .. 16
       const double v = BalancedNll(mine, lp, t, options, first_frame);
@@ -352,15 +422,19 @@ CrossValidation CrossValidate(const std::vector<const ClipRecord*>& all,
 int Run(const Args& args) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ClipEntry> index = ReadIndex(args.data);
-  DetectorOptions detector;  // the default detector (docs/classification.md)
-  detector.vibe.adaptive_radius = args.adaptive_radius || detector.vibe.adaptive_radius;
+  // Per modality the detector its clips are recorded with: the defaults, the
+  // adaptive radius where --adaptive-radius names the modality. The model
+  // records it (ModelDetectorOptions: the run time's detector for it).
+  DetectorsByModality detectors;
+  for (int mi = 0; mi < kNumModalities; ++mi)
+    detectors[mi].vibe.adaptive_radius = args.adaptive_radius[mi];
   FeatureOptions features;
   features.window_frames = args.window;
   ClassifierOptions options;
   TrainOptions train;
   train.l2 = args.l2;
   Dropped dropped;
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     for (const std::string& name : args.drop[mi]) {
       const auto& names = FeatureNames();
       const auto it = std::find(names.begin(), names.end(), name);
@@ -373,7 +447,8 @@ int Run(const Args& args) {
   std::vector<ClipRecord> clips;
   for (const ClipEntry& e : index) {
     clips.push_back(RecordClip(e.name, args.data + "/" + e.name + ".mp4",
-                               args.data + "/" + e.name + ".csv", e.modality, detector, features));
+                               args.data + "/" + e.name + ".csv", e.modality,
+                               detectors[static_cast<int>(e.modality)], features));
     std::cerr << e.name << ": " << clips.back().frames << " frames, " << clips.back().rows.size()
               << " candidates\n";
   }
@@ -383,7 +458,7 @@ int Run(const Args& args) {
   auto render = [&](const std::vector<std::pair<std::string, std::uint64_t>>& list) {
     std::vector<SimulatedClip> out;
     for (const auto& [preset, seed] : list) {
-      for (SimulatedClip& c : RecordSimulation(preset, seed, detector, features)) {
+      for (SimulatedClip& c : RecordSimulation(preset, seed, detectors, features)) {
         std::cerr << c.record.name << " (" << ModalityName(c.record.modality)
                   << "): " << c.record.frames << " frames, " << c.record.rows.size()
                   << " candidates\n";
@@ -397,8 +472,33 @@ int Run(const Args& args) {
   std::vector<const ClipRecord*> sim_all;
   for (const SimulatedClip& c : sim_train) sim_all.push_back(&c.record);
   const SimulatedSet simulated(sim_all.begin(), sim_all.end());
+  // Held out in turn: every real clip, and the mono renders one render (all
+  // its cameras) at a time; the colour renders are in every fold's training
+  // (the visible group is scored on the real clips).
+  std::vector<Unit> units;
+  for (const ClipRecord* c : all) units.push_back({c});
+  std::vector<const ClipRecord*> always;
+  {
+    std::map<std::string, std::size_t> unit_of;
+    for (const ClipRecord* c : sim_all) {
+      if (c->modality != Modality::kMonoVisible) {
+        always.push_back(c);
+        continue;
+      }
+      const std::string render = c->name.substr(0, c->name.rfind('-'));
+      const auto it = unit_of.find(render);
+      if (it == unit_of.end()) {
+        unit_of[render] = units.size();
+        units.push_back({c});
+      } else {
+        units[it->second].push_back(c);
+      }
+    }
+  }
+
   const MakeSamples samples = [&](const std::vector<const ClipRecord*>& list) {
-    return Samples(list, args.first_frame, dropped, simulated, args.sim_weight);
+    return Samples(list, args.first_frame, dropped, simulated, args.sim_weight,
+                   args.render_only_weight);
   };
   if (!args.dump.empty()) {
     WriteFileAtomically(args.dump, [&](std::ostream& out) {
@@ -421,16 +521,18 @@ int Run(const Args& args) {
     });
   }
   // Summary of one configuration: per modality the three numbers.
-  auto summary = [&](const CrossValidation& cv, const std::array<double, 2>& t,
-                     const std::array<double, 2>& nll) {
+  auto summary = [&](const CrossValidation& cv, const std::array<double, kNumModalities>& t,
+                     const std::array<double, kNumModalities>& nll) {
     std::ostringstream out;
-    for (int mi = 0; mi < 2; ++mi) {
+    for (int mi = 0; mi < kNumModalities; ++mi) {
       ClipScore total;
-      for (std::size_t c = 0; c < all.size(); ++c) {
-        if (static_cast<int>(all[c]->modality) != mi) continue;
-        total.Add(ScoreClip(*all[c], ReplayClassifications(*all[c], cv.oof[c], t[mi], options),
+      for (std::size_t c = 0; c < cv.clips.size(); ++c) {
+        const ClipRecord& clip = *cv.clips[c];
+        if (static_cast<int>(clip.modality) != mi) continue;
+        total.Add(ScoreClip(clip, ReplayClassifications(clip, cv.oof[c], t[mi], options),
                             args.first_frame));
       }
+      if (total.scored_frames == 0) continue;
       const long det = total.boxes[0] - total.confusion[0][4];
       char buf[320];
       std::snprintf(buf, sizeof buf,
@@ -449,8 +551,8 @@ int Run(const Args& args) {
   };
   if (args.sweep) {
     // The decision threshold on the cross-validated outputs (no retraining).
-    std::array<double, 2> temp{}, nll{};
-    const CrossValidation cv = CrossValidate(all, sim_all, samples, train, dropped, options,
+    std::array<double, kNumModalities> temp{}, nll{};
+    const CrossValidation cv = CrossValidate(units, always, samples, train, dropped, options,
                                              args.first_frame, &temp, &nll);
     for (double p : {0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.7}) {
       options.min_class_probability = p;
@@ -459,17 +561,24 @@ int Run(const Args& args) {
     return 0;
   }
   std::ostringstream report;
+  std::string detector_text;
+  for (int mi = 0; mi < kNumModalities; ++mi) {
+    detector_text += std::string(mi ? ", " : "") + ModalityName(static_cast<Modality>(mi)) +
+                     (args.adaptive_radius[mi] ? " adaptive radius" : " defaults");
+  }
   report << "# Classifier training report\n\nData: " << index.size()
-         << " clips; detector DetectorOptions{} (defaults"
-         << (args.adaptive_radius ? ", adaptive radius on" : "") << "); scored from frame "
-         << args.first_frame
-         << " (0-based); leave-one-clip-out over all clips (modalities pooled: shared weights, "
-            "per-modality standardisation, biases and temperature).\n";
+         << " clips; detector DetectorOptions{} per modality (" << detector_text
+         << "); scored from frame " << args.first_frame
+         << " (0-based); leave-one-out over the real clips one at a time and the mono renders "
+            "one render at a time (modalities pooled: shared weights, per-modality "
+            "standardisation, biases and temperature).\n";
   if (!args.sim.empty()) {
-    report << "\nSimulator renders in every fold's training (each camera a clip; mono renders "
-              "train the thermal weights, colour ones the visible, as kAuto picks them at run "
-              "time), taking "
-           << Number(args.sim_weight) << " of each class's weight where both sources have it:";
+    report << "\nSimulator renders (each camera a clip; mono renders train the mono-visible "
+              "group, colour ones the visible group and are in every fold's training), taking "
+           << Number(args.sim_weight)
+           << " of each class's weight where both sources have it, and weighing "
+           << Number(args.render_only_weight)
+           << " of a real class where only they have it (the mono-visible group):";
     for (const auto& [preset, seed] : args.sim) report << " " << preset << ":" << seed;
     report << ".\n";
   }
@@ -477,23 +586,25 @@ int Run(const Args& args) {
   model.features = features;
   std::string renders;
   for (const auto& [preset, seed] : args.sim) renders += " " + preset + ":" + std::to_string(seed);
-  model.description = "skywatch_train_classifier on " + std::to_string(index.size()) +
-                      " Halmstad class clips (index.csv)" +
-                      (renders.empty() ? std::string()
-                                       : " and the simulator's renders" + renders +
-                                             " (sim weight " + Number(args.sim_weight) + ")") +
-                      ", default detector, leave-one-clip-out calibrated";
-  std::array<double, 2> temperature{}, nll{};
-  const CrossValidation cv = CrossValidate(all, sim_all, samples, train, dropped, options,
+  model.description =
+      "skywatch_train_classifier on " + std::to_string(index.size()) +
+      " Halmstad class clips (index.csv)" +
+      (renders.empty()
+           ? std::string()
+           : " and the simulator's renders" + renders + " (sim weight " + Number(args.sim_weight) +
+                 ", render-only weight " + Number(args.render_only_weight) + ")") +
+      ", detector " + detector_text + ", leave-one-clip-out calibrated";
+  std::array<double, kNumModalities> temperature{}, nll{};
+  const CrossValidation cv = CrossValidate(units, always, samples, train, dropped, options,
                                            args.first_frame, &temperature, &nll);
   std::cerr << "cross-validated:" << summary(cv, temperature, nll) << "\n";
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     report << "\nFeatures left out of the " << ModalityName(static_cast<Modality>(mi)) << " model:";
     for (const std::string& name : args.drop[mi]) report << " " << name;
     if (args.drop[mi].empty()) report << " none";
     report << ".\n";
   }
-  for (int mi = 0; mi < 2; ++mi) {
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     const Modality modality = static_cast<Modality>(mi);
     ClipScore total;
     std::ostringstream per_clip;
@@ -501,11 +612,12 @@ int Run(const Args& args) {
                 "objects |\n"
              << "| --- | --- | --- | --- | --- | --- |\n";
     int n = 0;
-    for (std::size_t c = 0; c < all.size(); ++c) {
-      if (all[c]->modality != modality) continue;
+    for (std::size_t c = 0; c < cv.clips.size(); ++c) {
+      const ClipRecord& clip = *cv.clips[c];
+      if (clip.modality != modality) continue;
       ++n;
-      const auto calls = ReplayClassifications(*all[c], cv.oof[c], temperature[mi], options);
-      const ClipScore s = ScoreClip(*all[c], calls, args.first_frame);
+      const auto calls = ReplayClassifications(clip, cv.oof[c], temperature[mi], options);
+      const ClipScore s = ScoreClip(clip, calls, args.first_frame);
       total.Add(s);
       long boxes = 0, detected = 0, own = 0, drone = 0;
       for (int t = 0; t < 3; ++t) {
@@ -514,8 +626,8 @@ int Run(const Args& args) {
         own += s.confusion[t][t];
         drone += s.called_drone[t];
       }
-      per_clip << "| " << all[c]->name << " | " << boxes << " | " << Fraction(detected, boxes)
-               << " | " << Fraction(own, boxes) << " | " << Fraction(drone, boxes) << " | "
+      per_clip << "| " << clip.name << " | " << boxes << " | " << Fraction(detected, boxes) << " | "
+               << Fraction(own, boxes) << " | " << Fraction(drone, boxes) << " | "
                << s.clutter_calls[0] << " |\n";
     }
     char buf[96];
@@ -529,18 +641,18 @@ int Run(const Args& args) {
   }
   std::vector<const ClipRecord*> everything = all;
   everything.insert(everything.end(), sim_all.begin(), sim_all.end());
-  auto final_models = TrainLogisticGroups(samples(everything), 2, train);
-  ZeroDropped(dropped, &final_models);
-  for (int mi = 0; mi < 2; ++mi) {
+  const auto final_models = TrainModalities(samples(everything), train, dropped);
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     model.modality[mi] = final_models[mi];
     model.modality[mi].temperature = temperature[mi];
+    model.detector[mi].adaptive_radius = args.adaptive_radius[mi];
   }
   if (!args.out.empty()) SaveClassifier(model, args.out);
   if (!sim_test.empty()) {
     // Held-out renders scored by the final model (the offline replay equals
     // the online CameraClassifier: halmstad_model_test.cc).
-    std::map<std::string, std::array<SimulatedScore, 2>> by_preset;
-    std::array<SimulatedScore, 2> total;
+    std::map<std::string, std::array<SimulatedScore, kNumModalities>> by_preset;
+    std::array<SimulatedScore, kNumModalities> total;
     for (const SimulatedClip& c : sim_test) {
       const int mi = static_cast<int>(c.record.modality);
       const LogisticModel& m = model.modality[mi];
@@ -575,10 +687,10 @@ int Run(const Args& args) {
       }
     };
     for (const auto& [preset, scores] : by_preset) {
-      for (int mi = 0; mi < 2; ++mi)
+      for (int mi = 0; mi < kNumModalities; ++mi)
         table(preset + " (" + ModalityName(static_cast<Modality>(mi)) + " weights)", scores[mi]);
     }
-    for (int mi = 0; mi < 2; ++mi)
+    for (int mi = 0; mi < kNumModalities; ++mi)
       table(std::string("all held-out renders (") + ModalityName(static_cast<Modality>(mi)) +
                 " weights)",
             total[mi]);
@@ -591,7 +703,7 @@ int Run(const Args& args) {
       Modality m;
       const auto calls =
           ClassifyClip(name, args.dev + "/" + name + ".mp4", args.dev + "/" + name + ".csv", loaded,
-                       detector, options, &clip, &m);
+                       DetectorOptions{}, options, &clip, &m);  // + the model's detector
       PrintScore(report,
                  std::string(name) + " (held out, online path, modality " + ModalityName(m) + ")",
                  ScoreClip(clip, calls, args.first_frame));

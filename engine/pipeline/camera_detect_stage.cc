@@ -27,12 +27,30 @@ void SetClass(const Classification& c, Observation2d* row) {
 
 CameraDetectStage::CameraDetectStage(CameraId camera, const CameraDetectStageOptions& options)
     : camera_(std::move(camera)),
-      detector_(options.detector),
+      detector_options_(options.detector),
+      mask_(options.mask),
+      model_(options.classifier),
+      modality_choice_(options.classifier_options.modality),
       background_start_(options.background_start) {
-  if (!options.mask.empty()) detector_.SetMask(options.mask);
   if (options.classifier)
     classifier_ =
         std::make_unique<CameraClassifier>(*options.classifier, options.classifier_options);
+  // Without a classifier, or with the camera's modality given, the detector
+  // is known now; a kAuto camera's waits for its first frame.
+  if (!model_ || modality_choice_ != ClassifierOptions::ModalityChoice::kAuto) MakeDetector({});
+}
+
+void CameraDetectStage::MakeDetector(const cv::Mat& first_frame) {
+  if (model_)
+    detector_options_ = ModelDetectorOptions(
+        *model_, ResolveModality(modality_choice_, first_frame), detector_options_);
+  detector_.emplace(detector_options_);
+  if (!mask_.empty()) detector_->SetMask(mask_);
+}
+
+const DetectorStats& CameraDetectStage::detector_stats() const {
+  static const DetectorStats kNone{};
+  return detector_ ? detector_->stats() : kNone;
 }
 
 CameraDetectStage::~CameraDetectStage() {
@@ -61,7 +79,8 @@ std::vector<Observation2d> CameraDetectStage::Process(const cv::Mat& frame, Fram
 
 std::vector<Observation2d> CameraDetectStage::ProcessNow(const cv::Mat& frame, FrameIndex index,
                                                          double t) {
-  const std::vector<Candidate> candidates = detector_.Process(frame);
+  if (!detector_) MakeDetector(frame);
+  const std::vector<Candidate> candidates = detector_->Process(frame);
   std::vector<Observation2d> rows;
   rows.reserve(candidates.size());
   for (const Candidate& c : candidates) rows.push_back(ToObservation(c, index, t, camera_));

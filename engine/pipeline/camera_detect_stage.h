@@ -8,6 +8,7 @@
 // library order and both come before the pipeline.
 #include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,12 +20,16 @@
 namespace skywatch {
 
 struct CameraDetectStageOptions {
+  // The detector; with a classifier, the model's settings for the camera's
+  // modality are added (ModelDetectorOptions: the adaptive radius where the
+  // model was trained on it), once the modality is known (kAuto: from the
+  // first frame).
   DetectorOptions detector;
   cv::Mat mask;  // 8-bit, 0 = ignore; empty: none
   // The classifier's model (shared read-only between cameras); null: no
   // classification, the rows carry no class (byte-identical detector rows).
   std::shared_ptr<const ClassifierModel> classifier;
-  ClassifierOptions classifier_options;
+  ClassifierOptions classifier_options;  // .modality: the camera's (kAuto: guessed)
   // Live cameras: the first frame (the background model's initialisation,
   // some 10x a frame's detection) is processed on a thread of its own, and
   // the frames that come meanwhile yield no rows and do not reach the model
@@ -49,17 +54,26 @@ class CameraDetectStage {
   // One frame (the Detector's formats) -> its candidates as rows of frame
   // `index`, time t, with the class fields when classifying.
   std::vector<Observation2d> Process(const cv::Mat& frame, FrameIndex index, double t);
-  const DetectorStats& detector_stats() const { return detector_.stats(); }
+  // The detector's counters (zero before the first frame).
+  const DetectorStats& detector_stats() const;
+  // The detector's options (with the model's for the camera's modality);
+  // before the first frame of a kAuto camera, the options as given.
+  const DetectorOptions& detector_options() const { return detector_options_; }
   bool classifies() const { return classifier_ != nullptr; }
   long frames_skipped_at_start() const { return skipped_at_start_; }
   const CameraId& camera() const { return camera_; }
 
  private:
   std::vector<Observation2d> ProcessNow(const cv::Mat& frame, FrameIndex index, double t);
+  void MakeDetector(const cv::Mat& first_frame);
 
   CameraId camera_;
-  Detector detector_;
+  DetectorOptions detector_options_;
+  cv::Mat mask_;
+  std::optional<Detector> detector_;  // built when the camera's modality is known
   std::unique_ptr<CameraClassifier> classifier_;
+  std::shared_ptr<const ClassifierModel> model_;
+  ClassifierOptions::ModalityChoice modality_choice_ = ClassifierOptions::ModalityChoice::kAuto;
   bool background_start_ = false;
   bool started_ = false;
   std::future<void> starting_;  // the background start, while it runs

@@ -101,6 +101,8 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
     if (c < static_cast<int>(options.masks.size())) stage.mask = options.masks[c];
     stage.classifier = options.classifier;
     stage.classifier_options = options.classifier_options;
+    if (c < static_cast<int>(options.modalities.size()))
+      stage.classifier_options.modality = options.modalities[c];
     stage.background_start = options.background_start;
     stages_.push_back(std::make_unique<CameraDetectStage>(camera_ids_[c], stage));
   }

@@ -57,6 +57,11 @@ struct SurveillanceOptions {
   // carry no class.
   std::shared_ptr<const ClassifierModel> classifier;
   ClassifierOptions classifier_options;
+  // Per camera in rig order, the camera's modality (visible, thermal,
+  // mono-visible; picks the model's weight group and its detector settings);
+  // cameras past the end take classifier_options.modality (kAuto: guessed
+  // from the first frame).
+  std::vector<ClassifierOptions::ModalityChoice> modalities;
   // CameraDetectStageOptions::background_start for every camera: live
   // cameras (PipelineOptions::Live), so the model's initialisation on the
   // first frame does not stall the set stream.

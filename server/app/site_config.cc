@@ -320,9 +320,23 @@ SiteCalibrationSettings ParseCalibration(sim::StrictObject& site, const SiteConf
   return c;
 }
 
-// "detector": {"adaptive_radius": true} (optional).
-SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& config) {
+// A modality name at `path`; InputError naming the path otherwise.
+ClassifierOptions::ModalityChoice ModalityAt(const json& value, const std::string& source,
+                                             const std::string& path) {
+  ClassifierOptions::ModalityChoice choice;
+  if (!value.is_string() || !ParseModalityChoice(value.get<std::string>(), &choice))
+    sim::FailAt(source, path,
+                "expected \"auto\", \"visible\", \"thermal\" or \"mono-visible\", found " +
+                    DumpJson(value));
+  return choice;
+}
+
+// "detector": {"adaptive_radius": true, "modality": "mono-visible" |
+// {"cam1": "thermal", ...}} (optional; cameras not named: auto).
+SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& config,
+                                   const std::string& source) {
   SiteDetectorSettings d;
+  d.modalities.assign(config.rig.cameras.size(), ClassifierOptions::ModalityChoice::kAuto);
   if (!site.Has("detector")) return d;
   sim::StrictObject o = site.Object("detector");
   if (config.source == SiteSource::kDemo)
@@ -330,6 +344,22 @@ SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& co
   if (config.source == SiteSource::kMqtt)
     site.Fail("detector", "the edge nodes detect: give it in their configs");
   d.adaptive_radius = o.Bool("adaptive_radius", false);
+  if (o.Has("modality")) {
+    const json& m = o.Get("modality");
+    const std::string path = o.ChildPath("modality");
+    if (m.is_object()) {
+      for (auto it = m.begin(); it != m.end(); ++it) {
+        if (config.rig.IndexOf(it.key()) < 0)
+          sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+      }
+      for (std::size_t c = 0; c < config.rig.cameras.size(); ++c) {
+        const std::string& id = config.rig.cameras[c].id;
+        if (m.contains(id)) d.modalities[c] = ModalityAt(m.at(id), source, path + "." + id);
+      }
+    } else {
+      d.modalities.assign(config.rig.cameras.size(), ModalityAt(m, source, path));
+    }
+  }
   o.Done();
   return d;
 }
@@ -394,7 +424,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   }
   if (site.Has("alerts")) config.rules = ParseAlertRules(site.Get("alerts"), "alerts", source);
   config.calibration = ParseCalibration(site, config, source, base_dir);
-  config.detector = ParseDetector(site, config);
+  config.detector = ParseDetector(site, config, source);
   config.c2 = ParseC2Settings(site, config.rig.site, config.source == SiteSource::kDemo);
   site.Done();
   return config;

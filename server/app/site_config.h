@@ -12,6 +12,7 @@
 #include "engine/alerts/zone.h"
 #include "engine/alerts/zone_alerter.h"
 #include "engine/camera/rig.h"
+#include "engine/classification/classifier.h"
 #include "engine/core/types.h"
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/synchronizer.h"
@@ -69,6 +70,11 @@ struct SiteDetectorSettings {
   // Per-pixel background radius, for small faint targets on a calm sky
   // (docs/detection.md; what `track --video --adaptive-radius` does).
   bool adaptive_radius = false;
+  // Per camera of the rig (rig order): its modality ("modality": one for
+  // every camera or {"<camera id>": ...}; docs/classification.md
+  // "Modalities"): the classifier's weight group and the model's detector
+  // settings for it. kAuto (the default) guesses from the first frame.
+  std::vector<ClassifierOptions::ModalityChoice> modalities;
 };
 
 // The "mqtt" source: the fusion node of a scaled-out site

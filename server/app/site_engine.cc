@@ -193,6 +193,7 @@ class SiteEngine : public RunningEngine {
     // an InputError naming it, before any camera starts.
     options.detector = detector_options_;
     options.classifier = LoadClassifierModel();
+    options.modalities = site.detector.modalities;
     options.before_detect = [this](int c, const Frame& f) { BeforeDetect(c, f); };
     std::vector<AravisSource*> cameras;
     try {

@@ -6,8 +6,11 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "engine/classification/classifier.h"
 
 namespace skywatch::cli {
 
@@ -28,5 +31,18 @@ std::map<std::string, std::string> ParseIdPairs(const std::vector<std::string>& 
 // Parses "A,B,..." (finite numbers, at least one); throws InputError naming
 // the flag and the item that is not a number.
 std::vector<double> ParseNumberList(const std::string& text, const std::string& flag);
+
+// The cameras' modalities from repeated --modality values: "MODALITY" for
+// every camera, "ID=MODALITY" for one (overrides the former); MODALITY is
+// auto, visible, thermal or mono-visible (docs/classification.md
+// "Modalities"). Throws InputError naming the flag and the value for a bad
+// modality, an ID not in `cameras`, or a camera (or "every camera") given twice.
+struct CameraModalities {
+  ClassifierOptions::ModalityChoice all = ClassifierOptions::ModalityChoice::kAuto;
+  std::map<std::string, ClassifierOptions::ModalityChoice> cameras;
+  ClassifierOptions::ModalityChoice For(const std::string& camera) const;
+};
+CameraModalities ParseModalities(const std::vector<std::string>& values,
+                                 const std::set<std::string>& cameras, const std::string& flag);
 
 }  // namespace skywatch::cli

@@ -17,7 +17,7 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       "Detection: background model, morphology, region merging, candidates, and the "
       "per-camera class of each candidate's tracklet (drone, bird, aircraft, unknown)");
   struct Opts {
-    std::vector<std::string> videos, masks;
+    std::vector<std::string> videos, masks, modalities;
     std::string out, classifier_model;
     bool adaptive_radius = false, no_classify = false;
   };
@@ -33,6 +33,11 @@ void AddDetectCommand(CLI::App& app, Action* run) {
                   "docs/classification.md)");
   cmd->add_flag("--no-classify", o->no_classify,
                 "Detector only: no class,class_score,tracklet columns");
+  cmd->add_option("--modality", o->modalities,
+                  "MODALITY or ID=MODALITY: auto (default: a colour frame is visible, a grey one "
+                  "thermal), visible, thermal or mono-visible (a mono visible-light camera); the "
+                  "classifier's weights and the model's detector settings for it "
+                  "(docs/classification.md)");
   cmd->callback([run, o] {
     *run = [o] {
       const auto videos = ParseIdPairs(o->videos, "--video");
@@ -50,6 +55,11 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
       if (o->no_classify && !o->classifier_model.empty())
         throw InputError("--classifier-model and --no-classify exclude each other");
+      std::set<std::string> ids;
+      for (const auto& [id, file] : videos) ids.insert(id);
+      const CameraModalities modalities = ParseModalities(o->modalities, ids, "--modality");
+      if (o->no_classify && !o->modalities.empty())
+        throw InputError("--modality and --no-classify exclude each other");
       CameraDetectStageOptions stage;
       stage.detector.vibe.adaptive_radius = o->adaptive_radius;
       // The model first: a bad one fails before any video is decoded.
@@ -58,6 +68,7 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       for (const auto& [id, file] : videos) {
         const auto mask_it = masks.find(id);
         stage.mask = mask_it == masks.end() ? cv::Mat() : ReadMask(mask_it->second);
+        stage.classifier_options.modality = modalities.For(id);
         VideoDetectionStats stats;
         auto camera_rows = DetectVideo(file, id, stage, &stats);
         std::cout << id << ": " << stats.frames_decoded << " frames, " << stats.frames_skipped

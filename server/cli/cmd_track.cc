@@ -26,7 +26,7 @@ namespace {
 
 struct TrackOptions {
   std::string rig, observations, out, points_out, detections_out;
-  std::vector<std::string> videos;
+  std::vector<std::string> videos, modalities;
   double pixel_sigma_px = 0.5;
   std::string airspace;  // "xmin,ymin,zmin,xmax,ymax,zmax"
   double ground_z = -std::numeric_limits<double>::infinity();
@@ -114,12 +114,17 @@ int RunObservations(const TrackOptions& o) {
 int RunVideos(const TrackOptions& o) {
   if (o.no_classify && !o.classifier_model.empty())
     throw InputError("--classifier-model and --no-classify exclude each other");
+  if (o.no_classify && !o.modalities.empty())
+    throw InputError("--modality and --no-classify exclude each other");
   const Rig rig = ReadCalibratedRig(o.rig);
   const auto videos = ParseIdPairs(o.videos, "--video");
   for (const auto& [id, file] : videos) {
     if (rig.IndexOf(id) < 0)
       throw InputError("--video " + id + "=" + file + ": camera '" + id + "' is not in " + o.rig);
   }
+  std::set<std::string> ids;
+  for (const RigCamera& cam : rig.cameras) ids.insert(cam.id);
+  const CameraModalities modalities = ParseModalities(o.modalities, ids, "--modality");
   // OpenCV/FFmpeg warnings would break the one-line error contract.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   std::vector<std::unique_ptr<FrameSource>> sources;
@@ -141,6 +146,7 @@ int RunVideos(const TrackOptions& o) {
   // columns of --detections-out).
   options.detector.vibe.adaptive_radius = o.adaptive_radius;
   if (!o.no_classify) options.classifier = LoadClassifierModel(o.classifier_model);
+  for (const RigCamera& cam : rig.cameras) options.modalities.push_back(modalities.For(cam.id));
   // Frames of the wrong size would give pixels of another camera model.
   options.before_detect = [&rig](int c, const Frame& f) {
     const RigCamera& cam = rig.cameras[static_cast<std::size_t>(c)];
@@ -195,6 +201,11 @@ void AddTrackCommand(CLI::App& app, Action* run) {
                   "docs/classification.md)");
   cmd->add_flag("--no-classify", o->no_classify,
                 "Video mode: detector only (no class columns in --detections-out)");
+  cmd->add_option("--modality", o->modalities,
+                  "Video mode: MODALITY or ID=MODALITY: auto (default: a colour frame is visible, "
+                  "a grey one thermal), visible, thermal or mono-visible (a mono visible-light "
+                  "camera); the classifier's weights and the model's detector settings for it "
+                  "(docs/classification.md)");
   cmd->add_option("--pixel-sigma", o->pixel_sigma_px,
                   "Prior and least standard deviation of a candidate's position, pixels; each "
                   "camera's is then estimated online from the reprojection residuals, never below "
@@ -214,6 +225,7 @@ void AddTrackCommand(CLI::App& app, Action* run) {
       if (!o->observations.empty() && !o->videos.empty())
         throw InputError("track: give either --observations or --video, not both");
       if (!o->videos.empty()) return RunVideos(*o);
+      if (!o->modalities.empty()) throw InputError("--modality: only with --video");
       if (o->observations.empty())
         throw InputError("track: --observations (or --video) is required");
       return RunObservations(*o);

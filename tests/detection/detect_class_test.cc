@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -241,6 +242,62 @@ TEST_F(DetectClasses, NoClassifyWritesTheDetectorRowsUnchanged) {
   EXPECT_GT(Lines(plain_text), 500);
   EXPECT_EQ(plain_text, ReadText(library));
   EXPECT_EQ(DropLastFields(ReadText(classified), 3), plain_text);
+}
+
+// --modality picks the camera's weight group (and the model's detector
+// settings for it): the library's online path with the same modality.
+TEST_F(DetectClasses, ModalityFlagPicksTheWeightGroup) {
+  if (!std::filesystem::exists(kIrClip)) GTEST_SKIP() << "shared data absent: " << kIrClip;
+  const std::string out = dir_ + "/det.csv";
+  const auto r = RunSkywatch(
+      {"detect", "--video", "cam1=" + kIrClip, "--modality", "cam1=mono-visible", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<Observation2d> rows = ReadObservations(out);
+  const ClassifierModel model = LoadClassifier(DefaultClassifierModelPath());
+  ClassifierOptions mono;
+  mono.modality = ClassifierOptions::ModalityChoice::kMonoVisible;
+  ClipRecord clip, thermal_clip;
+  const auto calls =
+      ClassifyClip("IR_DRONE_145", kIrClip, kIrLabels, model, DetectorOptions{}, mono, &clip);
+  const auto thermal = ClassifyClip("IR_DRONE_145", kIrClip, kIrLabels, model, DetectorOptions{},
+                                    ClassifierOptions{}, &thermal_clip);
+  ASSERT_EQ(rows.size(), calls.size());
+  ASSERT_GT(rows.size(), 500u);
+  int differ = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].target_class, calls[i].target_class) << i;
+    EXPECT_NEAR(rows[i].class_score, calls[i].score, 0.5e-4) << i;
+    if (i < thermal.size()) differ += std::abs(thermal[i].score - calls[i].score) > 1e-3 ? 1 : 0;
+  }
+  EXPECT_GT(differ, 100);  // another group than kAuto's thermal one
+}
+
+TEST_F(DetectClasses, BadModalityIsExit2NamingIt) {
+  const std::string rig = dir_ + "/rig.json";
+  std::ofstream(rig) << R"({"version": 1, "cameras": [{"id": "cam1", "model": "pinhole",
+    "width": 640, "height": 512, "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 256},
+    "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})";
+  const std::string out = dir_ + "/out.csv";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--modality", "infrared"}, "--modality infrared: 'infrared' is not auto, visible,"},
+      {{"--modality", "cam1=Thermal"}, "--modality cam1=Thermal: 'Thermal' is not"},
+      {{"--modality", "cam9=thermal"}, "--modality cam9=thermal: no camera 'cam9'"},
+      {{"--modality", "cam1=thermal", "--modality", "cam1=visible"}, "given twice"},
+      {{"--modality", "thermal", "--modality", "visible"}, "given twice"},
+      {{"--modality", "thermal", "--no-classify"}, "--modality and --no-classify"},
+  };
+  for (const auto& [flags, says] : cases) {
+    for (const std::string command : {"detect", "track"}) {
+      std::vector<std::string> args = {command, "--video", "cam1=" + kIrClip, "--out", out};
+      if (command == "track") args.insert(args.end(), {"--rig", rig});
+      args.insert(args.end(), flags.begin(), flags.end());
+      const auto r = RunSkywatch(args);
+      EXPECT_EQ(r.exit_code, 2) << command << " " << says << ": " << r.err;
+      EXPECT_EQ(Lines(r.err), 1) << r.err;
+      EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(out));
+    }
+  }
 }
 
 TEST_F(DetectClasses, MissingOrCorruptModelIsExit2WithOneLineNamingIt) {

@@ -168,6 +168,16 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
            "detector": {"radius": 8}, "rig": "rig.json"})",
        "detector.radius: unknown key"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
+           "detector": {"modality": "infrared"}, "rig": "rig.json"})",
+       "detector.modality: expected \"auto\", \"visible\", \"thermal\" or \"mono-visible\", "
+       "found \"infrared\""},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
+           "detector": {"modality": {"cam1": 3}}, "rig": "rig.json"})",
+       "detector.modality.cam1: expected \"auto\""},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
+           "detector": {"modality": {"cam7": "thermal"}}, "rig": "rig.json"})",
+       "detector.modality.cam7: not a camera of the rig"},
       // Aravis camera settings (docs/server.md "Aravis camera settings").
       {R"({"source": {"type": "aravis", "cameras": {"cam1": "Fake_1"}, "exposure_us": -5},
            "rig": "rig.json"})",
@@ -261,6 +271,15 @@ TEST(ServeSite, DetectorSectionSetsEveryCamerasDetector) {
   EXPECT_TRUE(
       SiteDetectorOptions(parse(R"("detector": {"adaptive_radius": true},)")).vibe.adaptive_radius);
   EXPECT_FALSE(SiteDetectorOptions(parse(R"("detector": {},)")).vibe.adaptive_radius);
+  // The cameras' modalities (rig order), auto unless given.
+  using Choice = ClassifierOptions::ModalityChoice;
+  EXPECT_EQ(parse("").detector.modalities, std::vector<Choice>{Choice::kAuto});
+  EXPECT_EQ(parse(R"("detector": {"modality": "mono-visible"},)").detector.modalities,
+            std::vector<Choice>{Choice::kMonoVisible});
+  EXPECT_EQ(parse(R"("detector": {"modality": {"cam1": "thermal"}},)").detector.modalities,
+            std::vector<Choice>{Choice::kThermal});
+  EXPECT_EQ(parse(R"("detector": {"modality": {}},)").detector.modalities,
+            std::vector<Choice>{Choice::kAuto});
 }
 
 TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
