@@ -11,7 +11,8 @@
 # ../shared/data/real/detection/halmstad are scored too when present.
 # Simulator renders (rendered in process, labelled from their truth) are
 # trained on and held out as SKYWATCH_CLASSIFIER_SIM says (default below;
-# set it to "" for the real clips alone).
+# set it to "" for the real clips alone); the mono renders train the
+# mono-visible weight group.
 # Deterministic: the same data give a byte-identical model (docs/classification.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,7 +30,13 @@ cmake --build "$build" -j2 --target skywatch_train_classifier
 default_sim="--sim mixed:1,2,3 --sim swarm:1 --sim crossing:1 --sim weather:1 --sim-weight 0.25"
 default_sim+=" --sim-test mixed:4,5 --sim-test swarm:2 --sim-test crossing:2 --sim-test weather:2"
 read -r -a sim <<<"${SKYWATCH_CLASSIFIER_SIM-$default_sim}"
+# The detector per modality, recorded in the model (the run time detects
+# each modality's cameras with it): the adaptive radius for visible and
+# mono-visible cameras, the fixed radius for thermal (docs/classification.md
+# "Modalities"). SKYWATCH_CLASSIFIER_ADAPTIVE overrides ("" for none).
+read -r -a adaptive <<<"${SKYWATCH_CLASSIFIER_ADAPTIVE-visible,mono-visible}"
 args=(--data "$data" --out "$model" --report "$report" "${sim[@]}")
+if [[ ${#adaptive[@]} -gt 0 ]]; then args+=(--adaptive-radius "${adaptive[@]}"); fi
 if [[ -f "$dev/V_DRONE_106.mp4" ]]; then args+=(--dev "$dev"); fi
 "$build/engine/classification/skywatch_train_classifier" "${args[@]}"
 echo "model: $model"

@@ -1,8 +1,8 @@
 // The committed model (engine/classification/models/halmstad.yml), loaded as
-// at run time and run through the online path (default Detector +
-// CameraClassifier) on the two shared Halmstad dev clips, which are not in
-// its training data: the numbers docs/classification.md reports. Skipped
-// when ../shared/data is absent.
+// at run time and run through the online path (the model's Detector for the
+// clip's modality + CameraClassifier, default options) on the two shared
+// Halmstad dev clips, which are not in its training data: the numbers
+// docs/classification.md reports. Skipped when ../shared/data is absent.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -77,8 +77,9 @@ TEST(CommittedModel, OfflineReplayEqualsTheOnlinePath) {
   ClipRecord online;
   const auto calls = ClassifyClip(clip_name, video, labels, model, DetectorOptions{},
                                   ClassifierOptions{}, &online);
-  const ClipRecord offline =
-      RecordClip(clip_name, video, labels, Modality::kThermal, DetectorOptions{}, model.features);
+  const ClipRecord offline = RecordClip(
+      clip_name, video, labels, Modality::kThermal,
+      ModelDetectorOptions(model, Modality::kThermal, DetectorOptions{}), model.features);
   const LogisticModel& lm = model.modality[static_cast<int>(Modality::kThermal)];
   const auto replay =
       ReplayClassifications(offline, ScoreRows(offline, lm), lm.temperature, ClassifierOptions{});
@@ -94,10 +95,9 @@ TEST(CommittedModel, OfflineReplayEqualsTheOnlinePath) {
   EXPECT_GT(drones, 0);
 }
 
-TEST(CommittedModel, LoadsAndHasBothModalities) {
+TEST(CommittedModel, LoadsAndHasEveryModality) {
   const ClassifierModel model = LoadClassifier(DefaultClassifierModelPath());
-  EXPECT_TRUE(model.modality[0].trained);
-  EXPECT_TRUE(model.modality[1].trained);
+  for (const LogisticModel& m : model.modality) EXPECT_TRUE(m.trained);
   EXPECT_LT(std::filesystem::file_size(DefaultClassifierModelPath()), 1u << 20);
 }
 

@@ -2,7 +2,10 @@
 // (one visible, one thermal), scored against the labelled boxes: a candidate
 // matches a drone when its centre lies inside the box grown by a quarter of
 // its size on each side; frames from the 31st on. Extra fragments on a drone
-// are not false alarms and count once for recall.
+// are not false alarms and count once for recall. `detect`'s defaults detect
+// the visible clip with the adaptive radius (the committed model's detector
+// for visible cameras, docs/detection.md "One sensitive default"): it finds
+// the clip's birds too, which the classifier keeps out of the drone class.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -40,6 +43,10 @@ std::map<FrameIndex, std::vector<Box>> ReadLabels(const std::string& path) {
 
 struct Score {
   long boxes = 0, found = 0, false_alarms = 0;
+  long called_drone = 0, called_drone_on_drone = 0;  // candidates called drone
+  double drone_precision() const {
+    return called_drone ? static_cast<double>(called_drone_on_drone) / called_drone : 0.0;
+  }
   double recall() const { return boxes ? static_cast<double>(found) / boxes : 0.0; }
   double precision() const {
     return found + false_alarms ? static_cast<double>(found) / (found + false_alarms) : 0.0;
@@ -68,6 +75,10 @@ Score ScoreDetections(const std::map<FrameIndex, std::vector<Box>>& labels,
         }
       }
       if (!on_a_drone) ++s.false_alarms;
+      if (d->target_class == TargetClass::kDrone) {
+        ++s.called_drone;
+        s.called_drone_on_drone += on_a_drone ? 1 : 0;
+      }
     }
     s.boxes += static_cast<long>(boxes.size());
     for (bool f : box_found) s.found += f ? 1 : 0;
@@ -75,10 +86,18 @@ Score ScoreDetections(const std::map<FrameIndex, std::vector<Box>>& labels,
   return s;
 }
 
-class RealFootage : public ::testing::TestWithParam<const char*> {};
+struct Clip {
+  const char* name;
+  // Of all candidates, on a drone: measured 0.634 (visible, adaptive radius:
+  // the birds; 0.98 with the fixed radius) and 1.000 (thermal).
+  double min_precision;
+};
+void PrintTo(const Clip& c, std::ostream* os) { *os << c.name; }
+
+class RealFootage : public ::testing::TestWithParam<Clip> {};
 
 TEST_P(RealFootage, DetectFindsTheDronesWithFewFalseAlarms) {
-  const std::string name = GetParam();
+  const std::string name = GetParam().name;
   const std::string video = kDataDir + name + ".mp4";
   ASSERT_TRUE(std::filesystem::exists(video)) << video;
   const auto labels = ReadLabels(kDataDir + name + ".csv");
@@ -111,15 +130,23 @@ TEST_P(RealFootage, DetectFindsTheDronesWithFewFalseAlarms) {
   std::cout << name << ": detector recall " << s.recall() << " precision " << s.precision()
             << " false/frame " << s.false_per_frame(scored_frames) << " | plain ViBe recall "
             << base.recall() << " precision " << base.precision() << " false/frame "
-            << base.false_per_frame(scored_frames) << "\n";
+            << base.false_per_frame(scored_frames) << " | called drone " << s.called_drone
+            << " precision " << s.drone_precision() << "\n";
   EXPECT_GE(s.recall(), 0.95);
-  EXPECT_GE(s.precision(), 0.80);
+  EXPECT_GE(s.precision(), GetParam().min_precision);
+  // The precision is that of the drone calls (measured 1.000 on both).
+  EXPECT_GT(s.called_drone, 100);
+  EXPECT_GE(s.drone_precision(), 0.95);
   // The clutter removal must do real work against the plain model.
   EXPECT_LE(s.false_alarms, base.false_alarms);
   std::filesystem::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Halmstad, RealFootage, ::testing::Values("V_DRONE_106", "IR_DRONE_145"));
+INSTANTIATE_TEST_SUITE_P(Halmstad, RealFootage,
+                         ::testing::Values(Clip{"V_DRONE_106", 0.60}, Clip{"IR_DRONE_145", 0.80}),
+                         [](const ::testing::TestParamInfo<Clip>& info) {
+                           return std::string(info.param.name);
+                         });
 
 }  // namespace
 }  // namespace skywatch

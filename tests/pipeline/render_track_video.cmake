@@ -8,6 +8,9 @@
 #   cmake -DSKYWATCH=path/to/skywatch -DSCENARIO=file.json -DOUT=dir [-DDROP_VIDEOS=ON] -P ...
 # Writes OUT/sim (simulate's output), OUT/tracks.csv, points.csv, det.csv and
 # OUT/track.txt (track's summary line); OUT appears only once complete.
+# The simulator's cameras are mono visible-light cameras: `--modality
+# mono-visible` (the model's weights and detector for them: the adaptive
+# radius, docs/classification.md "Modalities"); no detector option is given.
 # DROP_VIDEOS: the videos (~45 MB a camera and 100 frames) are deleted once
 # tracked, for renders whose tests read only the CSV files.
 cmake_minimum_required(VERSION 3.19)
@@ -43,7 +46,7 @@ foreach(file ${cameras})
   list(APPEND videos --video "${cam}=${tmp}/sim/${file}")
 endforeach()
 run("${SKYWATCH}" track --rig "${tmp}/sim/rig.json" --out "${tmp}/tracks.csv"
-    --points-out "${tmp}/points.csv" --detections-out "${tmp}/det.csv" --adaptive-radius ${videos})
+    --points-out "${tmp}/points.csv" --detections-out "${tmp}/det.csv" --modality mono-visible ${videos})
 file(WRITE "${tmp}/track.txt" "${out}")
 if(DROP_VIDEOS)
   list(TRANSFORM cameras PREPEND "${tmp}/sim/")

@@ -7,9 +7,11 @@
 // tests/tracking does). Rendering and tracking happen once, in the CTest
 // fixture track_video (render_track_video.cmake: each preset at its own
 // length, swarm 10 s ~30-50 s, crossing 4 s ~15 s); the tests read its
-// output. The detector runs with the per-pixel adaptive radius
-// (`--adaptive-radius`, docs/detection.md: swarm recall 0.72-0.79 per
-// camera, 0.17-0.32 without; the default detector gives the swarm 0.29).
+// output. The cameras are given as mono visible (`--modality mono-visible`),
+// whose detector in the committed model is the per-pixel adaptive radius
+// (docs/classification.md "Modalities"; docs/detection.md: swarm recall
+// 0.72-0.79 per camera, 0.17-0.32 without; the fixed radius gives the swarm
+// 0.29).
 // Measured (seed 1, deterministic run to run; HEAD of session 6): swarm
 // MOTA 0.968, IDF1 0.984 (24 misses of 750, 0 FP, 0 IDSW), crossing 0.956 /
 // IDF1 0.978 (7 of 160, start-up only; the crossing preset's 10 seeds
@@ -63,7 +65,7 @@ std::vector<std::string> SwarmVideos() {
 }
 
 // Issue 8's acceptance: `simulate --preset swarm`, then `track --video`
-// (with --adaptive-radius): MOTA >= 0.90.
+// (the mono-visible cameras' detector, the adaptive radius): MOTA >= 0.90.
 TEST(TrackVideo, SwarmPresetMotaAtLeast90Percent) { EXPECT_GE(SwarmMot().mota, 0.90); }
 
 TEST(TrackVideo, SwarmPresetEveryFrameProcessedTracksOnTheUavs) {
