@@ -60,8 +60,8 @@ TEST_P(HalmstadDev, CommittedModelScoresTheDevClipAsDocumented) {
 
 INSTANTIATE_TEST_SUITE_P(
     Committed, HalmstadDev,
-    ::testing::Values(Expected{"V_DRONE_106", Modality::kVisible, 0.52, 0.95},
-                      Expected{"IR_DRONE_145", Modality::kThermal, 0.49, 0.95}),
+    ::testing::Values(Expected{"V_DRONE_106", Modality::kVisible, 0.93, 0.95},
+                      Expected{"IR_DRONE_145", Modality::kThermal, 0.97, 0.95}),
     [](const ::testing::TestParamInfo<Expected>& info) { return std::string(info.param.clip); });
 
 // The training command scores clips offline (RecordClip + ScoreRows +

@@ -137,10 +137,14 @@ TEST(SimulatedClips, CommittedModelCallsHeldOutSimulatedDronesDroneAndBirdsNot) 
   const double bird = share(kSimBird, TargetClass::kDrone);
   std::cout << "mixed seed 4: drone candidates called drone " << drone << ", bird candidates "
             << bird << "\n";
-  // Measured 0.423 and 0.000 (the Halmstad-only model of before: 0.000 and
-  // 0.000, its drones were called bird).
-  EXPECT_GE(drone, 0.38);
-  EXPECT_LE(bird, 0.02);
+  // Measured 0.939 and 0.027 with the mono-visible group and its detector
+  // (the adaptive radius); 0.423 and 0.000 with the renders in the thermal
+  // group and the fixed radius before, 0.000 and 0.000 with the
+  // Halmstad-only model (its drones were called bird). Per track-frame
+  // after the tracker's fusion the birds are 0.000 drone on this render
+  // (docs/classification.md "Simulator, held-out renders").
+  EXPECT_GE(drone, 0.90);
+  EXPECT_LE(bird, 0.04);
 }
 
 }  // namespace
