@@ -223,10 +223,13 @@ EdgeNode::EdgeNode(const EdgeConfig& config) : impl_(std::make_unique<Impl>()) {
     CameraDetectStageOptions stage;
     stage.detector = SiteDetectorOptions(config.cameras);
     stage.classifier = LoadClassifierModel();  // InputError naming a missing model
+    const auto& modalities = config.cameras.detector.modalities;  // rig order
     for (int c : config.camera_index) {
-      sources.push_back(SiteInput(config.cameras, config.rig, static_cast<std::size_t>(c)));
-      d.stages.push_back(std::make_unique<CameraDetectStage>(
-          config.rig.cameras[static_cast<std::size_t>(c)].id, stage));
+      const auto i = static_cast<std::size_t>(c);
+      sources.push_back(SiteInput(config.cameras, config.rig, i));
+      stage.classifier_options.modality =
+          i < modalities.size() ? modalities[i] : ClassifierOptions::ModalityChoice::kAuto;
+      d.stages.push_back(std::make_unique<CameraDetectStage>(config.rig.cameras[i].id, stage));
     }
     options = SitePipelineOptions(config.cameras);
   }
