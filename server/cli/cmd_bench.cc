@@ -212,7 +212,14 @@ int RunBench(BenchOptions o) {
   double rendered = 0;
   for (int s = 0; s < frames.num_sets(); ++s)
     for (int c = 0; c < o.cameras; ++c) rendered += static_cast<double>(frames.FrameBytes(s, c));
-  result["memory"] = {{"peak_resident_mb", PeakResidentBytes() * mb},
+  // The kernel's high-water mark and /proc/self/statm count pages on
+  // separate, lazily synchronised per-thread counters: the peak reported is
+  // at least every resident size the runs sampled.
+  double peak = PeakResidentBytes() * mb;
+  for (const char* run : {"throughput", "realtime"})
+    if (result.contains(run))
+      peak = std::max(peak, result[run]["memory"]["resident_max_mb"].get<double>());
+  result["memory"] = {{"peak_resident_mb", peak},
                       {"resident_mb", ResidentBytes() * mb},
                       {"rendered_input_mb", rendered * mb}};
   std::cout << DumpJson(result, 2) << "\n";
