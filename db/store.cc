@@ -434,12 +434,7 @@ class SqliteStore final : public Store {
   }
 
   bool DeleteZone(const std::string& id) override {
-    bool deleted = false;
-    Write([&](sqlite3* db) {
-      Statement(db, "DELETE FROM zones WHERE id = ?1").Bind(1, id).Run();
-      deleted = sqlite3_changes(db) > 0;
-    });
-    return deleted;
+    return ChangeRow("DELETE FROM zones WHERE id = ?1", id);
   }
 
   // ---- tokens --------------------------------------------------------------
@@ -479,15 +474,8 @@ class SqliteStore final : public Store {
   }
 
   bool RevokeToken(std::int64_t id, double at) override {
-    bool revoked = false;
-    Write([&](sqlite3* db) {
-      Statement(db, "UPDATE tokens SET revoked_at = ?2 WHERE id = ?1 AND revoked_at IS NULL")
-          .Bind(1, id)
-          .Bind(2, at)
-          .Run();
-      revoked = sqlite3_changes(db) > 0;
-    });
-    return revoked;
+    return ChangeRow("UPDATE tokens SET revoked_at = ?2 WHERE id = ?1 AND revoked_at IS NULL", id,
+                     at);
   }
 
   // ---- audit ---------------------------------------------------------------
@@ -616,27 +604,11 @@ class SqliteStore final : public Store {
   }
 
   bool SetIncidentNotes(std::int64_t id, const std::string& notes) override {
-    bool done = false;
-    Write([&](sqlite3* db) {
-      Statement(db, "UPDATE incidents SET notes = ?2 WHERE id = ?1")
-          .Bind(1, id)
-          .Bind(2, notes)
-          .Run();
-      done = sqlite3_changes(db) > 0;
-    });
-    return done;
+    return ChangeRow("UPDATE incidents SET notes = ?2 WHERE id = ?1", id, notes);
   }
 
   bool MarkIncidentExported(std::int64_t id, double at) override {
-    bool done = false;
-    Write([&](sqlite3* db) {
-      Statement(db, "UPDATE incidents SET exported_at = ?2 WHERE id = ?1")
-          .Bind(1, id)
-          .Bind(2, at)
-          .Run();
-      done = sqlite3_changes(db) > 0;
-    });
-    return done;
+    return ChangeRow("UPDATE incidents SET exported_at = ?2 WHERE id = ?1", id, at);
   }
 
   bool DeleteIncident(std::int64_t id) override {
@@ -805,6 +777,22 @@ class SqliteStore final : public Store {
   }
 
  private:
+  // Runs one statement in a write transaction, `key` bound to ?1 and
+  // `values` to ?2, ?3, ...; true if it changed a row.
+  template <typename Key, typename... Values>
+  bool ChangeRow(const char* sql, const Key& key, const Values&... values) {
+    bool changed = false;
+    Write([&](sqlite3* db) {
+      Statement statement(db, sql);
+      statement.Bind(1, key);
+      int i = 2;
+      (statement.Bind(i++, values), ...);
+      statement.Run();
+      changed = sqlite3_changes(db) > 0;
+    });
+    return changed;
+  }
+
   // Marks row `id` of `table` (alerts and incidents both have
   // acknowledged_by/acknowledged_at) acknowledged; the first acknowledgement
   // is kept.
