@@ -7,7 +7,7 @@ skywatch_library(localization_testing
   DEPS skywatch::localization)
 skywatch_test(localization_test
   SOURCES localizer_test.cc frame_candidates_test.cc miss_rate_estimator_test.cc
-          pixel_noise_estimator_test.cc
+          pixel_noise_estimator_test.cc discounted_mean_test.cc
   DEPS skywatch::localization_testing)
 skywatch_benchmark(localization_benchmark
   SOURCES localizer_benchmark.cc

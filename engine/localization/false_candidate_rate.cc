@@ -26,7 +26,7 @@ FalseCandidateRateEstimator::FalseCandidateRateEstimator(int num_cameras, double
     throw std::invalid_argument("FalseCandidateRateEstimator: prior must be finite and >= 0");
   if (num_cameras < 0)
     throw std::invalid_argument("FalseCandidateRateEstimator: negative camera count");
-  count_.assign(num_cameras, 0.0);
+  count_.assign(num_cameras, DiscountedMean());
 }
 
 void FalseCandidateRateEstimator::Observe(const std::vector<int>& unexplained) {
@@ -34,16 +34,14 @@ void FalseCandidateRateEstimator::Observe(const std::vector<int>& unexplained) {
     throw std::invalid_argument(
         "FalseCandidateRateEstimator::Observe: " + std::to_string(unexplained.size()) +
         " counts for " + std::to_string(num_cameras()) + " cameras");
-  frames_ = options_.forgetting * frames_ + 1.0;
   for (int c = 0; c < num_cameras(); ++c)
-    count_[c] = options_.forgetting * count_[c] + std::max(0, unexplained[c]);
+    count_[c].Add(std::max(0, unexplained[c]), 1.0, options_.forgetting);
 }
 
 double FalseCandidateRateEstimator::Rate(int camera) const {
-  if (camera < 0 || camera >= num_cameras() || frames_ <= 0) return prior_;
-  const double w = options_.prior_weight;
-  const double mean = (w * prior_ + count_[camera]) / (w + frames_);
-  return std::clamp(mean, options_.min_rate, options_.max_rate);
+  if (camera < 0 || camera >= num_cameras() || count_[camera].empty()) return prior_;
+  return std::clamp(count_[camera].Mean(prior_, options_.prior_weight), options_.min_rate,
+                    options_.max_rate);
 }
 
 std::vector<double> FalseCandidateRateEstimator::Rates() const {

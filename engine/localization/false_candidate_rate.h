@@ -11,6 +11,8 @@
 // [min_rate, max_rate]; with no frame set yet it is the prior.
 #include <vector>
 
+#include "engine/localization/discounted_mean.h"
+
 namespace skywatch {
 
 struct FalseCandidateRateOptions {
@@ -40,8 +42,7 @@ class FalseCandidateRateEstimator {
  private:
   FalseCandidateRateOptions options_;
   double prior_ = 0.2;
-  double frames_ = 0.0;        // discounted frame sets
-  std::vector<double> count_;  // discounted candidates, per camera
+  std::vector<DiscountedMean> count_;  // per camera: candidates over frame sets
 };
 
 }  // namespace skywatch

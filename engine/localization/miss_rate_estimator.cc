@@ -22,28 +22,24 @@ MissRateEstimator::MissRateEstimator(int num_cameras, double prior, const MissRa
   if (!(prior >= 0 && prior <= 1))
     throw std::invalid_argument("MissRateEstimator: prior must be in [0, 1]");
   if (num_cameras < 0) throw std::invalid_argument("MissRateEstimator: negative camera count");
-  misses_.assign(num_cameras, 0.0);
-  total_.assign(num_cameras, 0.0);
+  miss_.assign(num_cameras, DiscountedMean());
 }
 
 void MissRateEstimator::Observe(int camera, bool hit) {
   if (camera < 0 || camera >= num_cameras())
     throw std::invalid_argument("MissRateEstimator::Observe: camera " + std::to_string(camera) +
                                 " out of range");
-  misses_[camera] = options_.forgetting * misses_[camera] + (hit ? 0.0 : 1.0);
-  total_[camera] = options_.forgetting * total_[camera] + 1.0;
+  miss_[camera].Add(hit ? 0.0 : 1.0, 1.0, options_.forgetting);
 }
 
 double MissRateEstimator::MissProbability(int camera) const {
-  if (camera < 0 || camera >= num_cameras()) return prior_;
-  if (total_[camera] <= 0) return prior_;
-  const double w = options_.prior_weight;
-  const double mean = (w * prior_ + misses_[camera]) / (w + total_[camera]);
-  return std::clamp(mean, options_.min_probability, options_.max_probability);
+  if (camera < 0 || camera >= num_cameras() || miss_[camera].empty()) return prior_;
+  return std::clamp(miss_[camera].Mean(prior_, options_.prior_weight), options_.min_probability,
+                    options_.max_probability);
 }
 
 std::vector<double> MissRateEstimator::MissProbabilities() const {
-  std::vector<double> out(misses_.size());
+  std::vector<double> out(miss_.size());
   for (int c = 0; c < num_cameras(); ++c) out[c] = MissProbability(c);
   return out;
 }

@@ -11,6 +11,8 @@
 // is the prior itself.
 #include <vector>
 
+#include "engine/localization/discounted_mean.h"
+
 namespace skywatch {
 
 struct MissRateOptions {
@@ -34,12 +36,12 @@ class MissRateEstimator {
 
   double MissProbability(int camera) const;
   std::vector<double> MissProbabilities() const;
-  int num_cameras() const { return static_cast<int>(misses_.size()); }
+  int num_cameras() const { return static_cast<int>(miss_.size()); }
 
  private:
   MissRateOptions options_;
   double prior_ = 0.1;
-  std::vector<double> misses_, total_;  // discounted counts per camera
+  std::vector<DiscountedMean> miss_;  // per camera: misses over observations
 };
 
 }  // namespace skywatch

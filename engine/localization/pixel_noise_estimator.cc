@@ -26,8 +26,7 @@ PixelNoiseEstimator::PixelNoiseEstimator(int num_cameras, double prior_sigma_px,
   if (!(prior_sigma_px > 0) || !std::isfinite(prior_sigma_px))
     throw std::invalid_argument("PixelNoiseEstimator: prior sigma must be positive and finite");
   if (num_cameras < 0) throw std::invalid_argument("PixelNoiseEstimator: negative camera count");
-  sum_sq_.assign(num_cameras, 0.0);
-  sum_dof_.assign(num_cameras, 0.0);
+  variance_.assign(num_cameras, DiscountedMean());
 }
 
 void PixelNoiseEstimator::Observe(int camera, double squared_residual_px2, double dof) {
@@ -37,20 +36,17 @@ void PixelNoiseEstimator::Observe(int camera, double squared_residual_px2, doubl
   if (!(dof > 0) || !std::isfinite(dof) || !std::isfinite(squared_residual_px2)) return;
   const double sigma = SigmaPx(camera);
   const double clip = options_.clip_sigmas * options_.clip_sigmas * dof * sigma * sigma;
-  sum_sq_[camera] =
-      options_.forgetting * sum_sq_[camera] + std::clamp(squared_residual_px2, 0.0, clip);
-  sum_dof_[camera] = options_.forgetting * sum_dof_[camera] + dof;
+  variance_[camera].Add(std::clamp(squared_residual_px2, 0.0, clip), dof, options_.forgetting);
 }
 
 double PixelNoiseEstimator::SigmaPx(int camera) const {
-  if (camera < 0 || camera >= num_cameras() || sum_dof_[camera] <= 0) return prior_;
-  const double w = options_.prior_weight;
-  const double variance = (w * prior_ * prior_ + sum_sq_[camera]) / (w + sum_dof_[camera]);
+  if (camera < 0 || camera >= num_cameras() || variance_[camera].empty()) return prior_;
+  const double variance = variance_[camera].Mean(prior_ * prior_, options_.prior_weight);
   return std::clamp(std::sqrt(variance), options_.min_sigma_px, options_.max_sigma_px);
 }
 
 std::vector<double> PixelNoiseEstimator::SigmasPx() const {
-  std::vector<double> out(sum_sq_.size());
+  std::vector<double> out(variance_.size());
   for (int c = 0; c < num_cameras(); ++c) out[c] = SigmaPx(c);
   return out;
 }

@@ -18,6 +18,8 @@
 // to [min_sigma_px, max_sigma_px]; with no observation yet it is the prior.
 #include <vector>
 
+#include "engine/localization/discounted_mean.h"
+
 namespace skywatch {
 
 struct PixelNoiseOptions {
@@ -44,12 +46,12 @@ class PixelNoiseEstimator {
 
   double SigmaPx(int camera) const;
   std::vector<double> SigmasPx() const;
-  int num_cameras() const { return static_cast<int>(sum_sq_.size()); }
+  int num_cameras() const { return static_cast<int>(variance_.size()); }
 
  private:
   PixelNoiseOptions options_;
   double prior_ = 0.5;
-  std::vector<double> sum_sq_, sum_dof_;  // discounted, per camera
+  std::vector<DiscountedMean> variance_;  // per camera: squared residuals over dof
 };
 
 }  // namespace skywatch
