@@ -76,6 +76,21 @@ paths:
           $ref: "#/components/responses/BadRequest"
         "401":
           $ref: "#/components/responses/Unauthorized"
+  /tracks/geojson:
+    get:
+      summary: The live tracks as a GeoJSON FeatureCollection in WGS84 (RFC 7946; docs/c2.md "GeoJSON").
+      description: "One Point feature per live track, coordinates [longitude, latitude, height above the WGS84 ellipsoid] from the site frame's origin (the rig's site, or the demo's c2.site); foreign members t, frame and site (the origin used); 404 when the site has no origin."
+      responses:
+        "200":
+          description: The live tracks
+          content:
+            application/geo+json:
+              schema:
+                $ref: "#/components/schemas/TracksGeoJson"
+        "401":
+          $ref: "#/components/responses/Unauthorized"
+        "404":
+          $ref: "#/components/responses/NotFound"
   /alerts:
     get:
       summary: Alerts, newest first.
@@ -1346,6 +1361,85 @@ components:
         class_score:
           type: number
           description: Probability of that class in [0, 1]; for unknown 1 - the most likely named class's probability, 1 when the track has no class evidence (no classifier)
+    TracksGeoJson:
+      type: object
+      required: [type, t, frame, site, features]
+      properties:
+        type:
+          type: string
+          enum: [FeatureCollection]
+        t:
+          type: number
+          description: Rig clock seconds of the last track update
+        frame:
+          type: integer
+        site:
+          type: object
+          description: The WGS84 origin of the site frame the coordinates were computed from
+          required: [lat_deg, lon_deg, alt_m]
+          properties:
+            lat_deg:
+              type: number
+            lon_deg:
+              type: number
+            alt_m:
+              type: number
+        features:
+          type: array
+          items:
+            type: object
+            required: [type, id, geometry, properties]
+            properties:
+              type:
+                type: string
+                enum: [Feature]
+              id:
+                type: integer
+              geometry:
+                type: object
+                required: [type, coordinates]
+                properties:
+                  type:
+                    type: string
+                    enum: [Point]
+                  coordinates:
+                    type: array
+                    description: Longitude and latitude (degrees), height above the WGS84 ellipsoid (metres)
+                    minItems: 3
+                    maxItems: 3
+                    items:
+                      type: number
+              properties:
+                type: object
+                required: [id, t, state, class, class_score, position_site, velocity_enu, course_deg, speed_mps, horizontal_error_m, vertical_error_m]
+                properties:
+                  id:
+                    type: integer
+                  t:
+                    type: number
+                  state:
+                    type: string
+                  class:
+                    type: string
+                    enum: [drone, bird, aircraft, unknown]
+                  class_score:
+                    type: number
+                  position_site:
+                    $ref: "#/components/schemas/Vector3"
+                  velocity_enu:
+                    $ref: "#/components/schemas/Vector3"
+                  course_deg:
+                    type: number
+                    description: Degrees clockwise from true north at the target
+                  speed_mps:
+                    type: number
+                    description: Ground speed
+                  horizontal_error_m:
+                    type: number
+                    description: 1-sigma, the larger axis of the east-north covariance
+                  vertical_error_m:
+                    type: number
+                    description: 1-sigma
     Tracks:
       type: object
       description: WebSocket message of type tracks, one per frame set

@@ -78,6 +78,9 @@ int RunServe(const ServeOptions& options) {
   calibration_api.SetSession(calibration.get());
   server_options.api.routes = calibration_api.Routes();
   for (JsonRoute& route : PlanRoutes()) server_options.api.routes.push_back(std::move(route));
+  // The tracks' WGS84 origin (GET /tracks/geojson): the running rig's, or the
+  // one the demo's c2 section gives (the same the C2 outputs use).
+  server_options.api.site_origin = site.c2.site ? site.c2.site : running.rig.site;
   Server server(server_options, *store, bus, admin_token);
 
   const std::string token_file =

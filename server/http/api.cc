@@ -10,6 +10,7 @@
 #include "engine/io/rig_io.h"
 #include "server/http/camera_image_api.h"
 #include "server/http/event_json.h"
+#include "server/http/geojson.h"
 #include "server/http/query.h"
 #include "server/http/zone_json.h"
 
@@ -111,9 +112,11 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
       recovery_(store),
       incidents_(store) {
   using std::placeholders::_1;
+  if (options_.site_origin) site_.emplace(*options_.site_origin);
   Add("GET", "/health", Role::kNone, std::bind(&Api::GetHealth, this, _1));
   Add("GET", "/tracks", Role::kViewer, std::bind(&Api::GetTracks, this, _1));
   Add("GET", "/tracks/history", Role::kViewer, std::bind(&Api::GetHistory, this, _1));
+  Add("GET", "/tracks/geojson", Role::kViewer, std::bind(&Api::GetTracksGeoJson, this, _1));
   Add("GET", "/alerts", Role::kViewer, std::bind(&Api::GetAlerts, this, _1));
   Add("POST", "/alerts/{id}/ack", Role::kOperator, std::bind(&Api::AckAlert, this, _1));
   Add("GET", "/rig", Role::kViewer, std::bind(&Api::GetRig, this, _1));
@@ -350,6 +353,18 @@ Response Api::GetHistory(Call& call) {
   json points = json::array();
   for (const auto& p : store_.TrackPoints(from, to, id, limit)) points.push_back(TrackPointJson(p));
   return Json(call.request, http::status::ok, points);
+}
+
+Response Api::GetTracksGeoJson(Call& call) {
+  if (!site_) {
+    return ErrorResponse(http::status::not_found,
+                         "the site has no WGS84 origin (the rig's \"site\", docs/c2.md)",
+                         call.request.version(), call.request.keep_alive());
+  }
+  Response response =
+      Json(call.request, http::status::ok, TracksGeoJson(hub_->LiveTrackUpdate(), *site_));
+  response.set(http::field::content_type, "application/geo+json");
+  return response;
 }
 
 Response Api::GetAlerts(Call& call) {

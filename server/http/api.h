@@ -8,12 +8,15 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "db/store.h"
 #include "engine/alerts/zone.h"
+#include "engine/core/geodetic.h"
+#include "engine/geo/site_frame.h"
 #include "server/http/auth.h"
 #include "server/http/hub.h"
 #include "server/http/incident_api.h"
@@ -46,6 +49,10 @@ struct ApiOptions {
   // server/wizard/calibration_api.h), after the core's zone routes. What a
   // handle captures must outlive the Api.
   std::vector<JsonRoute> routes;
+  // The WGS84 origin of the site frame the engine's tracks are in (the
+  // running rig's `site`, or the demo's c2 site): GET /tracks/geojson
+  // answers 404 without one.
+  std::optional<GeodeticPoint> site_origin;
 };
 
 // A JSON error response {"error": message}.
@@ -97,6 +104,7 @@ class Api {
   Response GetHealth(Call& call);
   Response GetTracks(Call& call);
   Response GetHistory(Call& call);
+  Response GetTracksGeoJson(Call& call);
   Response GetAlerts(Call& call);
   Response AckAlert(Call& call);
   Response GetRig(Call& call);
@@ -120,6 +128,7 @@ class Api {
   Metrics& metrics_;
   StaticFiles static_files_;
   ApiOptions options_;
+  std::optional<geo::SiteFrame> site_;  // from options_.site_origin
   std::vector<Route> routes_;
   RecoveryApi recovery_;
   IncidentApi incidents_;

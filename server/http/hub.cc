@@ -304,6 +304,11 @@ json Hub::LiveTracks() {
   return list;
 }
 
+events::TrackUpdate Hub::LiveTrackUpdate() {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  return live_tracks_;
+}
+
 std::size_t Hub::LiveTrackCount() {
   std::lock_guard<std::mutex> lock(state_mutex_);
   return live_tracks_.tracks.size();

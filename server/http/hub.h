@@ -61,7 +61,8 @@ class Hub : public std::enable_shared_from_this<Hub> {
   void CloseAll();
   std::size_t ClientCount();
 
-  nlohmann::json LiveTracks();  // GET /tracks
+  nlohmann::json LiveTracks();            // GET /tracks
+  events::TrackUpdate LiveTrackUpdate();  // the last update (GET /tracks/geojson)
   std::size_t LiveTrackCount();
   nlohmann::json Health();  // GET /health
   // Adds `key` to every health answer, its value from `section` (called on

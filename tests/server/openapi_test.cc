@@ -60,6 +60,7 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   const Validator validator(spec);
   ServerOptions options;
   options.body_limit = 16 << 10;  // small, so that a 413 needs only a small request
+  options.api.site_origin = GeodeticPoint{51.1789, -1.8262, 100.0};  // for /tracks/geojson
   TestServer s(options);
   // A recovery controller (a simulated vehicle) for the /recovery routes.
   guidance::SimulatedVehicle vehicle({});
@@ -131,6 +132,8 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"get", "/health", "/health", "", ""},
       {"get", "/tracks", "/tracks", v, ""},
       {"get", "/tracks", "/tracks", "", ""},
+      {"get", "/tracks/geojson", "/tracks/geojson", v, ""},
+      {"get", "/tracks/geojson", "/tracks/geojson", "", ""},
       {"get", "/tracks/history", "/tracks/history?from=0&to=100", v, ""},
       {"get", "/tracks/history", "/tracks/history?from=0&to=100&id=2&limit=3", v, ""},
       {"get", "/tracks/history", "/tracks/history?from=x", v, ""},
@@ -301,6 +304,14 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       EXPECT_EQ(r.status, round == 0 ? 200 : 404);
       statuses_seen.insert("delete /incidents/{id} " + std::to_string(r.status));
     }
+  }
+  {
+    // GeoJSON from a server whose site has no WGS84 origin: 404.
+    TestServer no_origin;
+    HttpClient other(no_origin.port());
+    const auto r = other.Get("/api/v1/tracks/geojson", no_origin.viewer);
+    EXPECT_EQ(r.status, 404);
+    statuses_seen.insert("get /tracks/geojson " + std::to_string(r.status));
   }
   {
     // Recovery: arming while guiding (409) and aborting (200) need the phase
