@@ -146,7 +146,11 @@ void Exec(sqlite3* db, const char* sql) {
   if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
     std::string text = message ? message : "unknown error";
     sqlite3_free(message);
-    throw std::runtime_error(std::string("sqlite: ") + text + " in: " + sql);
+    // One line of the statement: an error message stays one line.
+    std::string statement(sql);
+    const std::size_t eol = statement.find('\n');
+    if (eol != std::string::npos) statement = statement.substr(0, eol) + " ...";
+    throw std::runtime_error(std::string("sqlite: ") + text + " in: " + statement);
   }
 }
 
@@ -240,6 +244,7 @@ class SqliteStore final : public Store {
     }
     try {
       sqlite3_busy_timeout(db_, 5000);
+      RefuseForeignDatabase();  // before anything writes to the file
       Exec(db_, "PRAGMA journal_mode=WAL");
       // NORMAL in WAL mode: a committed transaction survives a killed process;
       // only a power loss may lose the last commits.
@@ -935,6 +940,25 @@ class SqliteStore final : public Store {
   int ReadSchemaVersion() {
     Statement q(db_, "SELECT COALESCE(MAX(version), 0) FROM schema_version");
     return q.Step() ? static_cast<int>(q.Int(0)) : 0;
+  }
+
+  // A file with tables but no schema_version is another program's database
+  // (or a wrong --db path): refused as it is, not "migrated" into ours.
+  void RefuseForeignDatabase() {
+    Statement q(db_,
+                "SELECT name FROM sqlite_master WHERE type = 'table' "
+                "AND name NOT LIKE 'sqlite_%' ORDER BY name");
+    std::vector<std::string> tables;
+    while (q.Step()) {
+      if (q.Text(0) == "schema_version") return;
+      tables.push_back(q.Text(0));
+    }
+    if (tables.empty()) return;  // a new, empty database
+    std::string names;
+    for (std::size_t i = 0; i < tables.size() && i < 5; ++i) names += (i ? ", " : "") + tables[i];
+    if (tables.size() > 5) names += ", ...";
+    throw std::runtime_error("not a Skywatch database (tables " + names +
+                             ", no schema_version); refusing to change it");
   }
 
   void Migrate() {

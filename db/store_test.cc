@@ -138,7 +138,52 @@ INSERT INTO alerts(t, kind, track_id, zone, message) VALUES (9.5, 'loiter', 3, '
 TEST(Store, NotADatabaseIsInputError) {
   const fs::path file = FreshDir("garbage") / "sky.db";
   std::ofstream(file) << std::string(5000, 'z');
-  EXPECT_THROW(OpenSqliteStore({file.string()}), InputError);
+  try {
+    OpenSqliteStore({file.string()});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("sky.db"), std::string::npos) << what;
+    EXPECT_NE(what.find("not a database"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;  // one line
+  }
+}
+
+std::string Bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Another program's SQLite database (here with a table named like ours) is
+// refused in one line, and the file is left byte for byte as it was: no
+// journal mode, no schema_version, no migration written into it.
+TEST(Store, ForeignDatabaseIsRefusedAndLeftUnchanged) {
+  const fs::path file = FreshDir("foreign") / "other.db";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE tracks(a, b); CREATE TABLE users(name);", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const std::string before = Bytes(file);
+  try {
+    OpenSqliteStore({file.string()});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("other.db: not a Skywatch database (tables tracks, users"),
+              std::string::npos)
+        << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  EXPECT_EQ(Bytes(file), before);
+  EXPECT_FALSE(fs::exists(file.string() + "-wal"));
+  // An empty SQLite file (created by someone else, no tables) is a new
+  // database: migrated.
+  const fs::path empty = FreshDir("foreign") / "empty.db";
+  ASSERT_EQ(sqlite3_open(empty.c_str(), &db), SQLITE_OK);
+  sqlite3_close(db);
+  EXPECT_EQ(OpenSqliteStore({empty.string()})->SchemaVersion(), LatestSchemaVersion());
 }
 
 TEST(Store, RigVersionsKeepHistoryAndOneActive) {
