@@ -17,7 +17,7 @@ target_compile_definitions(server_test PRIVATE
 # the database file with SQLite directly.
 find_package(SQLite3 REQUIRED)
 skywatch_test(serve_test
-  SOURCES serve_test.cc serve_site_test.cc serve_video_test.cc
+  SOURCES serve_test.cc serve_site_test.cc serve_video_test.cc serve_disk_full_test.cc
   DEPS skywatch_server_testing skywatch_testing skywatch::app SQLite::SQLite3)
 add_dependencies(serve_test skywatch)
 
