@@ -182,6 +182,49 @@ TEST_F(ServeVideo, ConfirmedTracksMatchTheSimulatorsTruthThroughTheApi) {
   EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
 }
 
+// Garbage frames (issue 20 "faults"): one recording cut in the middle (a
+// disk that filled during a copy), one with a byte changed every 997 after
+// the first 5 % (bit rot, a bad transfer: broken JPEGs inside the AVI).
+// serve reads every camera to its end, keeps answering, and stops cleanly.
+TEST_F(ServeVideo, TruncatedAndCorruptedRecordingsAreReadToTheirEnd) {
+  const fs::path& d = *dir_;
+  const auto read = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  std::string cut = read(d / "sim" / "cam2.avi");
+  std::string rotten = read(d / "sim" / "cam3.avi");
+  ASSERT_GT(cut.size(), 100000u);
+  cut.resize(cut.size() / 2);
+  for (std::size_t i = rotten.size() / 20; i < rotten.size(); i += 997)
+    rotten[i] = static_cast<char>(rotten[i] ^ 0x5a);
+  std::ofstream(d / "cut.avi", std::ios::binary) << cut;
+  std::ofstream(d / "rotten.avi", std::ios::binary) << rotten;
+  const std::string db = (d / "garbage.db").string();
+  std::ofstream(d / "garbage.json") << R"({
+    "name": "garbage frames",
+    "source": {"type": "video", "videos": {"cam1": "sim/cam1.avi", "cam2": "cut.avi",
+                                            "cam3": "rotten.avi"}, "realtime": false},
+    "rig": "sim/rig.json"
+  })";
+  ServeProcess serve(
+      {"serve", "--config", (d / "garbage.json").string(), "--db", db, "--listen", "127.0.0.1:0"});
+  const Started s = WaitUntilRunning(serve, db);
+  HttpClient client(s.port);
+  bool ended = false;
+  for (int i = 0; i < 150 && !ended; ++i) {
+    const json h = client.Get("/api/v1/health").Json();
+    ended = h.value("cameras", json::array()).size() == 3;
+    for (const auto& c : h.value("cameras", json::array())) ended = ended && c["state"] == "ended";
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  EXPECT_TRUE(ended) << client.Get("/api/v1/health").body;
+  EXPECT_EQ(client.Get("/api/v1/tracks", s.token).status, 200);
+  EXPECT_EQ(client.Get("/api/v1/tracks/history?from=0&to=100", s.token).status, 200);
+  EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
+  EXPECT_EQ(serve.err.find("terminate called"), std::string::npos) << serve.err;
+}
+
 TEST(ServeAravis, FakeCameraFramesHealthAndImagesFlow) {
   const auto d = FreshDir("serve_aravis");
   const std::string db = (d / "sky.db").string();
