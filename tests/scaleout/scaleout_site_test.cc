@@ -81,6 +81,10 @@ struct Broker {
                                       " 127.0.0.1\nallow_anonymous false\npassword_file " +
                                       (dir / "mosquitto.passwd").string() +
                                       "\npersistence false\nuser root\nlog_dest stderr\n");
+    Start();
+  }
+  // (Re)starts the broker on its port and config; waits until it accepts.
+  void Start() {
     process = std::make_unique<ChildProcess>(
         std::vector<std::string>{"/usr/sbin/mosquitto", "-c", (dir / "mosquitto.conf").string()},
         (dir / "broker.log").string());
@@ -303,6 +307,85 @@ TEST(ScaleOutSite, ThreeEdgesAndAFusionNodeTrackAsOneProcessAndSurviveALostNode)
   EXPECT_GE(same_ids, frames - frames / 20);
   // The recording holds what arrived: every camera's messages of phase 1.
   EXPECT_GT(ReadCandidateRecording(site.mqtt.record).size(), static_cast<std::size_t>(4 * frames));
+}
+
+// The broker dies (SIGKILL: no clean goodbye, no persistence, so the
+// retained node status is gone too) and comes back 3 s later on the same
+// port: every client reconnects by itself, the fusion node subscribes again,
+// the edges republish their status, and the site tracks again.
+TEST(ScaleOutSite, BrokerRestartIsSurvivedByEveryNode) {
+  const sim::Scenario scenario = sim::PresetScenario("demo");
+  const fs::path dir =
+      fs::path(SKYWATCH_TEST_TMP) / ("scaleout-broker-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Broker broker(dir);
+  ASSERT_TRUE(Accepts(broker.port)) << broker.process->Log();
+  server::SiteConfig site;
+  site.name = "broker-restart";
+  site.source = server::SiteSource::kMqtt;
+  site.rig = scenario.rig;
+  site.mqtt.broker = {"127.0.0.1", broker.port, "skywatch", "s3cret-edge", 5};
+  site.mqtt.site = "b";
+  site.mqtt.nodes = {{"n1", {"cam1", "cam2"}}, {"n2", {"cam3", "cam4"}}};
+  for (const auto& node : site.mqtt.nodes)
+    for (const auto& c : node.cameras) site.inputs.emplace_back(c, node.node);
+  site.mqtt.sync_tolerance = 5'000'000;
+  site.mqtt.sync_max_wait = 500'000'000;
+  events::EventBus bus;
+  Collected got;
+  bus.Subscribe([&](const events::Event& e) {
+    std::lock_guard<std::mutex> lock(got.mutex);
+    if (const auto* t = std::get_if<events::TrackUpdate>(&e)) got.tracks.push_back(*t);
+    if (const auto* h = std::get_if<events::HealthUpdate>(&e)) got.health = *h;
+  });
+  auto engine = server::StartMqttSiteEngine(bus, site);
+  const TimeNs start = (WallNow() / 1'000'000 + 2000) * 1'000'000;
+  std::vector<std::unique_ptr<ChildProcess>> edges;
+  for (const auto& [node, cams] : std::vector<std::pair<std::string, std::string>>{
+           {"n1", "[\"cam1\", \"cam2\"]"}, {"n2", "[\"cam3\", \"cam4\"]"}}) {
+    const fs::path config = dir / (node + ".json");
+    Write(config,
+          "{\"node\": \"" + node + "\", \"site\": \"b\", \"broker\": " + broker.BrokerJson() +
+              ", \"source\": {\"type\": \"demo\"}, \"cameras\": " + cams +
+              ", \"clock\": {\"start_unix_ms\": " + std::to_string(start / 1'000'000) + "}}");
+    edges.push_back(std::make_unique<ChildProcess>(
+        std::vector<std::string>{SKYWATCH_BINARY, "edge", "--config", config.string()},
+        (dir / (node + ".log")).string()));
+  }
+  const auto tracked_since = [&](TimeNs since) {
+    std::lock_guard<std::mutex> lock(got.mutex);
+    int n = 0;
+    for (const auto& u : got.tracks) n += SecondsToNs(u.t) > since && !u.tracks.empty();
+    return n;
+  };
+  const auto all_ok = [&] {
+    for (const char* cam : {"cam1", "cam2", "cam3", "cam4"})
+      if (got.CameraState(cam) != "ok") return false;
+    return got.NodeState("n1") == "online" && got.NodeState("n2") == "online";
+  };
+  ASSERT_TRUE(WaitUntil([&] { return all_ok() && tracked_since(start) > 30; }, 15.0))
+      << edges[0]->Log();
+
+  broker.process->Kill(SIGKILL);
+  const TimeNs down = WallNow();
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  broker.Start();
+  ASSERT_TRUE(Accepts(broker.port)) << broker.process->Log();
+  const TimeNs up = WallNow();
+  // Back within a few reconnect periods (libmosquitto retries every 1-2 s):
+  // every camera ok, every node online, tracks on most frame sets.
+  EXPECT_TRUE(WaitUntil([&] { return all_ok() && tracked_since(up) > 2 * 15; }, 12.0))
+      << "cam1 " << got.CameraState("cam1") << ", cam3 " << got.CameraState("cam3") << ", n1 "
+      << got.NodeState("n1") << ", n2 " << got.NodeState("n2") << ", sets with tracks since "
+      << tracked_since(up) << "\n"
+      << edges[0]->Log() << broker.process->Log();
+  std::cerr << "broker down " << static_cast<double>(up - down) * 1e-9
+            << " s; site whole and tracking again " << static_cast<double>(WallNow() - up) * 1e-9
+            << " s after it came back\n";
+  for (auto& edge : edges) EXPECT_EQ(edge->Kill(SIGTERM), 0) << edge->Log();
+  engine.reset();
+  broker.process->Kill(SIGTERM);
 }
 
 TEST(ScaleOutSite, EdgeConfigNamingAnUnknownSourceExitsTwo) {
