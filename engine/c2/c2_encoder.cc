@@ -1,7 +1,11 @@
 #include "engine/c2/c2_encoder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <string>
+
+#include "engine/core/error.h"
 
 namespace skywatch::c2 {
 
@@ -73,10 +77,35 @@ std::string C2Encoder::ForFile(const std::string& message) const {
   return format_ == C2Format::kCot ? message + "\n" : message;
 }
 
+namespace {
+
+// What a camera array's track can be; beyond it a row holds no track the
+// C2 formats can say (time stamps are nanoseconds from the epoch, positions
+// a local East-North-Up frame's), so the export refuses it instead of
+// writing a wrapped date or a meaningless latitude.
+constexpr double kMaxSecondsFromEpoch = 1e9;  // about 31.7 years
+constexpr double kMaxRangeM = 1e6;            // 1000 km from the site origin
+constexpr double kMaxSpeedMps = 1e4;
+
+void CheckRow(const TrackRow& r) {
+  const auto fail = [&](const std::string& what) {
+    throw InputError("tracks: frame " + std::to_string(r.frame) + ", track " +
+                     std::to_string(r.track_id) + ": " + what);
+  };
+  if (!(std::abs(r.t) <= kMaxSecondsFromEpoch))
+    fail("t = " + std::to_string(r.t) + " s is more than 1e9 s from the epoch");
+  if (!(std::hypot(r.x, r.y, r.z) <= kMaxRangeM))
+    fail("position more than 1000 km from the site origin");
+  if (!(std::hypot(r.vx, r.vy, r.vz) <= kMaxSpeedMps)) fail("speed above 10 km/s");
+}
+
+}  // namespace
+
 std::vector<C2Frame> FramesFromTrackRows(const std::vector<TrackRow>& rows) {
   std::map<FrameIndex, std::size_t> index;
   std::vector<C2Frame> frames;
   for (const TrackRow& r : rows) {
+    CheckRow(r);
     auto [it, inserted] = index.emplace(r.frame, frames.size());
     if (inserted) frames.push_back(C2Frame{r.frame, r.t, {}});
     C2Track t;

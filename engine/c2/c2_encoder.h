@@ -55,7 +55,9 @@ class C2Encoder {
 // tracks.csv rows grouped into frame sets, in the order of their frames
 // (rows of one frame in file order) with each row's class and score (a row
 // of a file without class columns reads unknown, 1); no covariance
-// (tracks.csv has none).
+// (tracks.csv has none). A row no camera array can have produced (t more
+// than 1e9 s from the epoch, a position more than 1000 km from the site, a
+// speed above 10 km/s) is InputError naming its frame and track.
 std::vector<C2Frame> FramesFromTrackRows(const std::vector<TrackRow>& rows);
 
 }  // namespace skywatch::c2

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <regex>
 #include <stdexcept>
 
 #include "engine/c2/sapient_v2.pb.h"
+#include "engine/core/error.h"
 
 namespace skywatch::c2 {
 namespace {
@@ -200,6 +202,39 @@ TEST(C2Encoder, TrackRowsBecomeFrameSets) {
   EXPECT_EQ(frames[0].tracks[0].class_score, 1.0);
   EXPECT_EQ(frames[1].tracks[0].id, 1);
   EXPECT_EQ(frames[1].tracks[1].id, 3);
+}
+
+// Rows no camera array produces (found by fuzz_export: t = 1e12 s wrapped
+// the CoT time into 1734, a coordinate of 1e300 m printed as an empty
+// attribute): refused, naming frame and track.
+TEST(C2Encoder, TrackRowsBeyondWhatAnArraySeesAreInputErrors) {
+  const auto refused = [](TrackRow row) -> std::string {
+    try {
+      (void)FramesFromTrackRows({row});
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  TrackRow ok;
+  ok.frame = 3;
+  ok.track_id = 7;
+  ok.t = 1e8;
+  ok.x = 9e5;
+  ok.vx = 9e3;
+  EXPECT_EQ(refused(ok), "");
+  TrackRow late = ok;
+  late.t = 1e12;
+  EXPECT_NE(refused(late).find("frame 3, track 7: t = "), std::string::npos) << refused(late);
+  TrackRow far = ok;
+  far.y = 1e300;
+  EXPECT_NE(refused(far).find("1000 km"), std::string::npos) << refused(far);
+  TrackRow fast = ok;
+  fast.vz = -2e4;
+  EXPECT_NE(refused(fast).find("10 km/s"), std::string::npos) << refused(fast);
+  TrackRow nan = ok;
+  nan.z = std::nan("");
+  EXPECT_NE(refused(nan), "");
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ constexpr double kUnknownError = 9999999.0;
 // Fixed-point text of a finite number (std::to_chars: several times faster
 // than printf, and locale-free); "0" for anything else.
 void AppendFixed(std::string& out, double v, int decimals) {
-  char buf[64];
+  char buf[512];  // any finite double in fixed notation (up to 309 digits + decimals)
   if (!std::isfinite(v)) v = 0;
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
   out.append(buf, r.ec == std::errc() ? r.ptr : buf);
