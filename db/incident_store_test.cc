@@ -160,6 +160,34 @@ TEST(MediaRetention, SizeCapDeletesTheOldestUnprotectedFirst) {
   EXPECT_EQ(ListFiles((dir / "sky.db.media").string()).size(), 1u);
 }
 
+// A free-space floor the disk cannot reach takes every unprotected medium
+// (the disk stays short of it) and keeps the protected; one the disk has
+// takes nothing. Both ends hold whatever else writes to this disk meanwhile.
+TEST(MediaRetention, FreeSpaceFloorDeletesUnprotectedMediaOnly) {
+  const fs::path dir = FreshDir("floor");
+  auto store = Open(dir);
+  std::vector<MediaRecord> media;
+  for (int track = 1; track <= 3; ++track)
+    media.push_back(
+        store->AddMedia(track, track * 1000.0, Medium("cam1", "snapshot", 100), track * 10.0));
+  ASSERT_EQ(store->AcknowledgeIncident(media[1].incident_id, "op", 40), AckResult::kAcknowledged);
+  MediaRetentionPolicy policy;
+  policy.max_age_s = 1000;
+  policy.min_free_bytes = 1;  // any disk has a byte
+  EXPECT_EQ(store->ApplyMediaRetention(policy, 50).deleted_media, 0);
+  const std::int64_t free_now = store->Stats().disk_free_bytes;
+  ASSERT_GT(free_now, 0);
+  policy.min_free_bytes = free_now + (std::int64_t{1} << 50);  // a petabyte more than there is
+  const auto r = store->ApplyMediaRetention(policy, 50);
+  EXPECT_EQ(r.deleted_media, 2);
+  EXPECT_EQ(r.freed_bytes, 200);
+  EXPECT_FALSE(fs::exists(store->MediaPath(media[0])));
+  EXPECT_TRUE(fs::exists(store->MediaPath(media[1])));  // acknowledged, not exported
+  EXPECT_FALSE(fs::exists(store->MediaPath(media[2])));
+  policy.min_free_bytes = -1;
+  EXPECT_THROW(store->ApplyMediaRetention(policy, 50), std::invalid_argument);
+}
+
 TEST(MediaRetention, AgeDeletesEvenProtectedMediaAndEmptiedIncidents) {
   auto store = Open(FreshDir("age"));
   const auto old = store->AddMedia(1, 10, Medium("cam1", "snapshot", 10), 100);

@@ -141,6 +141,14 @@ std::array<double, 4> ParseBox(const std::string& text) {
   throw std::runtime_error("sqlite: " + what + ": " + (db ? sqlite3_errmsg(db) : "no database"));
 }
 
+// Free space for an unprivileged writer on the file system holding `dir`,
+// bytes; -1 when it cannot be told (no directory: an in-memory store).
+std::int64_t FreeBytes(const std::string& dir) {
+  struct statvfs fs {};
+  if (dir.empty() || statvfs(dir.c_str(), &fs) != 0) return -1;
+  return static_cast<std::int64_t>(fs.f_bavail) * static_cast<std::int64_t>(fs.f_frsize);
+}
+
 void Exec(sqlite3* db, const char* sql) {
   char* message = nullptr;
   if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
@@ -652,7 +660,15 @@ class SqliteStore final : public Store {
         Statement q(db, "SELECT COALESCE(SUM(bytes), 0) FROM media");
         if (q.Step()) total = q.Int(0) - result.freed_bytes;
       }
-      if (total > policy.max_bytes) {
+      // What must go beyond the aged: the media above the size cap, or what
+      // the disk lacks to its free-space floor, whichever is more.
+      std::int64_t excess = total - policy.max_bytes;
+      if (policy.min_free_bytes > 0) {
+        const std::int64_t free_bytes = FreeBytes(options_.media_dir);
+        if (free_bytes >= 0)
+          excess = std::max(excess, policy.min_free_bytes - free_bytes - result.freed_bytes);
+      }
+      if (excess > 0) {
         // Oldest first, skipping the protected: acknowledged, not exported since.
         Statement q(db,
                     "SELECT m.id, m.bytes FROM media m JOIN incidents i ON i.id = m.incident_id "
@@ -660,9 +676,9 @@ class SqliteStore final : public Store {
                     "(i.exported_at IS NULL OR i.exported_at < i.acknowledged_at)) "
                     "ORDER BY m.created_at, m.id");
         q.Bind(1, now - policy.max_age_s);
-        while (total > policy.max_bytes && q.Step()) {
+        while (excess > 0 && q.Step()) {
           doomed.push_back(q.Int(0));
-          total -= q.Int(1);
+          excess -= q.Int(1);
           result.freed_bytes += q.Int(1);
         }
       }
@@ -762,11 +778,7 @@ class SqliteStore final : public Store {
       std::string dir = file;
       const auto slash = dir.rfind('/');
       dir = slash == std::string::npos ? "." : dir.substr(0, slash + 1);
-      struct statvfs fs {};
-      if (statvfs(dir.c_str(), &fs) == 0) {
-        stats.disk_free_bytes =
-            static_cast<std::int64_t>(fs.f_bavail) * static_cast<std::int64_t>(fs.f_frsize);
-      }
+      stats.disk_free_bytes = FreeBytes(dir);
     }
     Statement media(db_, "SELECT COUNT(*), COALESCE(SUM(bytes), 0) FROM media");
     if (media.Step()) {
@@ -1154,6 +1166,8 @@ void SqliteStoreOptions::Check() const {
 void MediaRetentionPolicy::Check() const {
   if (!(max_age_s > 0)) throw std::invalid_argument("MediaRetentionPolicy.max_age_s must be > 0");
   if (max_bytes < 0) throw std::invalid_argument("MediaRetentionPolicy.max_bytes must be >= 0");
+  if (min_free_bytes < 0)
+    throw std::invalid_argument("MediaRetentionPolicy.min_free_bytes must be >= 0");
 }
 
 std::unique_ptr<Store> OpenSqliteStore(const SqliteStoreOptions& options) {

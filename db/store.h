@@ -117,9 +117,13 @@ struct IncidentFilter {
 // them once it has none; then, while the media exceed max_bytes, the oldest
 // media of unprotected incidents. An acknowledged incident not exported since
 // is protected from the size cap (never from age).
+// The same goes for `min_free_bytes`: while the disk the media live on has
+// less free space than that, the oldest unprotected media go (evidence is
+// what fills a disk first, and a full disk also stops the track history).
 struct MediaRetentionPolicy {
   double max_age_s = 30 * 24 * 3600.0;
   std::int64_t max_bytes = std::int64_t{20} << 30;
+  std::int64_t min_free_bytes = 0;  // 0: no floor
   void Check() const;
 };
 

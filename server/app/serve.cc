@@ -148,12 +148,16 @@ int RunServe(const ServeOptions& options) {
     retention.expires_after(std::chrono::minutes(1));
     retention.async_wait([&](boost::system::error_code ec) {
       if (ec) return;
-      // Evidence media: by wall-clock age and total size (docs/evidence.md).
+      // Evidence media: by wall-clock age, total size and a free-space floor
+      // (docs/evidence.md "Retention").
       try {
         const double wall =
             std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
                 .count();
-        store->ApplyMediaRetention(db::MediaRetentionPolicy{}, wall);
+        db::MediaRetentionPolicy media_policy;
+        // Evidence gives way before the track history runs out of disk.
+        media_policy.min_free_bytes = std::int64_t{512} << 20;
+        store->ApplyMediaRetention(media_policy, wall);
       } catch (const std::exception& e) {
         std::cerr << "skywatch serve: media retention failed: " << e.what() << "\n";
       }
