@@ -153,7 +153,8 @@ TEST(Birds, WingBeatModulatesBlobAreaAndBrightnessAtEachBirdsFrequency) {
 TEST(Birds, GlidingHoldsTheWingsSpreadBetweenFlappingPhases) {
   const double fps = 50;
   json j = TwoCameras(fps, 4);
-  j["birds"] = {CrossingBird("b1", 1, 6)};
+  // json::array: clang reads `= {one_json}` as a copy of the element, GCC as an array.
+  j["birds"] = json::array({CrossingBird("b1", 1, 6)});
   j["birds"][0]["glide"] = {{"flap_s", 1}, {"glide_s", 1}};
   const auto series = BirdSeries(Parse(j), 200);
   // Frame-to-frame change of the blob's integrated contrast (which sub-pixel

@@ -76,7 +76,8 @@ TEST(Scenario, PresetsAreEmbeddedDataFilesWithTheirIncludesResolved) {
     const std::string& text = PresetJson(n);
     EXPECT_EQ(text.find("@include"), std::string::npos) << n;
     // Every camera carries the shared lens, spliced in where the include stood.
-    for (const json& c : json::parse(text)["rig"]["cameras"])
+    const json preset = json::parse(text);  // named: a range-for over a temporary's member dangles
+    for (const json& c : preset.at("rig").at("cameras"))
       for (const auto& [key, value] : lens.items()) EXPECT_EQ(c.at(key), value) << n;
   }
 }

@@ -259,8 +259,9 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   // The flight's newest frame per camera, for the live view.
   r = s.Call(verb::get, "/flight/images", nullptr, s.viewer);
   ASSERT_EQ(r.status, 200);
-  ASSERT_EQ(r.Json()["cameras"].size(), 4u);
-  for (const auto& im : r.Json()["cameras"]) {
+  const json images = r.Json();  // named: a range-for over a temporary's member dangles
+  ASSERT_EQ(images.at("cameras").size(), 4u);
+  for (const auto& im : images.at("cameras")) {
     const std::string bytes = DecodeBase64(im["data"].get<std::string>());
     const cv::Mat jpeg =
         cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_UNCHANGED);

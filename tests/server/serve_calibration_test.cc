@@ -149,7 +149,8 @@ TEST_F(ServeCalibration, WizardOnAVideoSiteSavesTheSimulatorsLayoutAndTheEngineR
                 std::chrono::seconds(120)));
     r = serve.Call(verb::get, "/review");
     ASSERT_EQ(r.status, 200) << r.body;
-    for (const auto& c : r.Json()["cameras"]) {
+    const json review = r.Json();  // named: a range-for over a temporary's member dangles
+    for (const auto& c : review.at("cameras")) {
       EXPECT_TRUE(c["calibrated"].get<bool>()) << c.dump();
       EXPECT_LT(c["reprojection_rms_px"].get<double>(), 0.1);
     }
