@@ -44,9 +44,10 @@ TEST(OpenApi, EveryRouteIsDocumentedAndEveryDocumentedRouteExists) {
       for (auto& c : upper) c = static_cast<char>(std::toupper(c));
       doc_ops.insert(upper + " " + path);
       const bool open = op.contains("security") && op["security"].empty();
-      const auto route = std::find_if(routes.begin(), routes.end(), [&](const RouteInfo& r) {
-        return r.method == upper && r.path == path;
-      });
+      // C++17 lambdas cannot capture a structured binding (clang refuses it).
+      const auto route = std::find_if(
+          routes.begin(), routes.end(),
+          [&, &path = path](const RouteInfo& r) { return r.method == upper && r.path == path; });
       if (route != routes.end()) {
         EXPECT_EQ(open, route->min_role == Role::kNone) << upper << " " << path;
       }
