@@ -61,8 +61,10 @@ function(skywatch_test NAME)
     SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
   include(GoogleTest)
   # PROPERTIES: extra CTest properties of every discovered test (e.g.
-  # FIXTURES_REQUIRED name).
-  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${ARG_PROPERTIES})
+  # FIXTURES_REQUIRED name). Every test is labelled with its executable's name,
+  # so a job selects executables with `ctest -L` (deploy/sanitize.sh).
+  gtest_discover_tests(${NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${NAME}
+    ${ARG_PROPERTIES})
 endfunction()
 
 function(skywatch_benchmark NAME)

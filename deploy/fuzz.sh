@@ -2,9 +2,10 @@
 # Runs one libFuzzer target (or all) for SECONDS each:
 #   deploy/fuzz.sh TARGET SECONDS      e.g. deploy/fuzz.sh rig 60
 #   deploy/fuzz.sh all SECONDS         every target in fuzz/CMakeLists.txt
-# Builds build/fuzz with clang (ASan + UBSan + libFuzzer) on first use. The
-# committed seeds in fuzz/corpus/TARGET are read, never written: what the run
-# finds goes to build/fuzz/corpus/TARGET. A crash, leak or UB report fails the
+# Builds in the clang tree (build/fuzz, ASan + UBSan + libFuzzer;
+# deploy/clang-tree.sh), which deploy/sanitize.sh asan shares. The committed
+# seeds in fuzz/corpus/TARGET are read, never written: what the run finds goes
+# to build/fuzz/corpus/TARGET. A crash, leak or UB report fails the
 # script (exit 1) and leaves the input as build/fuzz/crash-*; the last line
 # per target says how many executions it survived (docs/reliability.md).
 set -euo pipefail
@@ -15,7 +16,6 @@ if [ $# -ne 2 ]; then
 fi
 TARGET=$1
 SECONDS_EACH=$2
-BUILD_DIR=${FUZZ_BUILD_DIR:-build/fuzz}
 ALL=$(sed -n 's/^skywatch_fuzzer(\([a-z_]*\) .*/\1/p' fuzz/CMakeLists.txt)
 if [ "$TARGET" = all ]; then TARGETS=$ALL; else TARGETS=$TARGET; fi
 for t in $TARGETS; do
@@ -24,10 +24,7 @@ for t in $TARGETS; do
     exit 2
   fi
 done
-if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    -DSKYWATCH_FUZZ=ON -DSKYWATCH_BUILD_TESTS=OFF -DSKYWATCH_BUILD_BENCHMARKS=OFF >/dev/null
-fi
+BUILD_DIR=$(./deploy/clang-tree.sh)
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target $(for t in $TARGETS; do echo "fuzz_$t"; done)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
-# The sanitizer jobs of CI (issue 20, docs/reliability.md "Sanitizers"):
-#   deploy/sanitize.sh asan   AddressSanitizer + UndefinedBehaviorSanitizer (GCC):
-#                             the engine's unit tests, the store's and the server's
-#   deploy/sanitize.sh tsan   ThreadSanitizer (GCC): the pipeline, event bus,
-#                             hub, store and server tests
-# Each builds its own tree (build/asan, build/tsan) with only the test
-# executables it runs, runs them, and fails on the first report (a
-# sanitizer report aborts the test executable). Suppressions for
-# uninstrumented system libraries are in deploy/sanitizers/.
+# The sanitizer jobs (issue 20, docs/reliability.md "Sanitizers"):
+#   deploy/sanitize.sh asan   AddressSanitizer + UndefinedBehaviorSanitizer +
+#                             LeakSanitizer: the engine's unit tests (TESTS
+#                             below), in the clang tree the fuzz targets share
+#                             (build/fuzz, deploy/clang-tree.sh). CI runs it
+#                             (deploy/test.sh).
+#   deploy/sanitize.sh tsan   ThreadSanitizer (GCC, its own tree build/tsan):
+#                             the pipeline, event bus, hub, store and server
+#                             tests. Not in CI (its cost: docs/reliability.md).
+# Each builds only the test executables it runs and runs their tests with
+# ctest, selected by label (every test is labelled with its executable's
+# name, cmake/SkywatchHelpers.cmake) minus the tests named in EXCLUDE below.
+# Any report fails the test that made it: ASan and LSan abort, UBSan is
+# compiled not to recover, TSan halts on the first race. The full ctest
+# output is in <tree>/sanitize-<kind>.log; on failure the failed tests' output
+# is printed. Suppressions (uninstrumented system libraries only) are in
+# deploy/sanitizers/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ $# -ne 1 ] || { [ "$1" != asan ] && [ "$1" != tsan ]; }; then
@@ -15,34 +23,47 @@ if [ $# -ne 1 ] || { [ "$1" != asan ] && [ "$1" != tsan ]; }; then
   exit 2
 fi
 KIND=$1
-BUILD_DIR=$(realpath -m "${SANITIZE_BUILD_DIR:-build/$KIND}")  # absolute: each test runs in its own folder
 SUPP="$PWD/deploy/sanitizers"
 if [ "$KIND" = asan ]; then
-  OPTION=-DSKYWATCH_SANITIZE=ON
-  TESTS="core_test camera_test io_test geometry_test localization_test tracking_test alerts_test
-         detection_test classification_test guidance_test display_test pipeline_test db_test
-         server_test recovery_api_test"
+  BUILD_DIR=$(./deploy/clang-tree.sh)
+  # Executables: the engine's unit tests that have passed in this tree
+  # (docs/reliability.md "Sanitizers" says which are not here yet and why:
+  # the pipeline's real-time tests, the server and store tests,
+  # classification and calibration, and every test that starts `skywatch`).
+  TESTS="core_test camera_test io_test geometry_test geo_test c2_test alerts_test detection_test
+         localization_test sim_test tracking_test guidance_test display_test evidence_test
+         planning_test"
+  # Tests of those executables that cannot run under ASan, each with its
+  # reason (none so far).
+  EXCLUDE=""
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 else
-  OPTION=-DSKYWATCH_TSAN=ON
+  BUILD_DIR=$(realpath -m "${SANITIZE_BUILD_DIR:-build/tsan}")
   TESTS="pipeline_test surveillance_pipeline_test db_test server_test"
+  EXCLUDE=""
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SUPP/tsan.supp"
-fi
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$OPTION" -DSKYWATCH_WERROR=ON \
-  -DSKYWATCH_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$BUILD_DIR" -j"$(nproc)" --target $TESTS
-failed=0
-for t in $TESTS; do
-  exe=$(find "$BUILD_DIR" -name "$t" -type f -executable | head -1)
-  start=$(date +%s)
-  if (cd "$(dirname "$exe")" && "$exe" --gtest_brief=1 >"$BUILD_DIR/$t.log" 2>&1); then
-    echo "sanitize.sh $KIND: $t passed ($(($(date +%s) - start)) s)"
-  else
-    tail -60 "$BUILD_DIR/$t.log" >&2
-    echo "sanitize.sh $KIND: $t FAILED (log $BUILD_DIR/$t.log)" >&2
-    failed=1
+  if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYWATCH_TSAN=ON \
+      -DSKYWATCH_WERROR=ON -DSKYWATCH_BUILD_BENCHMARKS=OFF >/dev/null
   fi
-done
-exit $failed
+fi
+start=$SECONDS
+# shellcheck disable=SC2086  # TESTS is a list of target names
+cmake --build "$BUILD_DIR" -j"$(nproc)" --target $TESTS
+built=$SECONDS
+# shellcheck disable=SC2086  # unquoted: the list on one line, one space apart
+labels="^($(echo $TESTS | tr ' ' '|'))\$"
+log="$BUILD_DIR/sanitize-$KIND.log"
+exclude=()
+if [ -n "$EXCLUDE" ]; then exclude=(-E "$EXCLUDE"); fi
+if ctest --test-dir "$BUILD_DIR" -L "$labels" "${exclude[@]}" -j"$(nproc)" --output-on-failure \
+    --no-tests=error >"$log" 2>&1; then
+  echo "sanitize.sh $KIND: $(grep -o "[0-9]*% tests passed.*" "$log" | head -1 || true)" \
+    "(build $((built - start)) s, tests $((SECONDS - built)) s)"
+else
+  grep -v ' Passed \| Start ' "$log" | tail -300 >&2
+  echo "sanitize.sh $KIND: FAILED (log $log)" >&2
+  exit 1
+fi

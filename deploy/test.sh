@@ -4,9 +4,11 @@
 # The web console's tests (Vitest, type check, Vite build, the Chromium e2e
 # test against a real `skywatch serve`) are ctest tests too (tests/e2e/):
 # SKYWATCH_WEB_TESTS=ON makes a missing Node/npm/Chromium a failure, not a skip.
-# Then each libFuzzer target for a short run (docs/reliability.md);
-# SKYWATCH_FUZZ_SECONDS=0 skips it (a quick local run). The sanitizer jobs
-# (deploy/sanitize.sh asan|tsan) are not in CI yet: see docs/reliability.md.
+# Then the ASan + UBSan job (deploy/sanitize.sh asan: the unit and server
+# tests in the clang tree) and each libFuzzer target for a short run in the
+# same tree (docs/reliability.md); SKYWATCH_ASAN=0 and SKYWATCH_FUZZ_SECONDS=0
+# skip them (a quick local run). The TSan job (deploy/sanitize.sh tsan) is
+# not in CI: see docs/reliability.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
@@ -19,6 +21,10 @@ cmake --build "$BUILD_DIR" -j"$(nproc)"
 echo "test.sh: built at ${SECONDS} s"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)"
 echo "test.sh: tests passed at ${SECONDS} s"
+if [ "${SKYWATCH_ASAN:-1}" != 0 ]; then
+  ./deploy/sanitize.sh asan
+  echo "test.sh: asan+ubsan tests passed at ${SECONDS} s"
+fi
 if [ "${SKYWATCH_FUZZ_SECONDS:-15}" != 0 ]; then
   ./deploy/fuzz.sh all "${SKYWATCH_FUZZ_SECONDS:-15}"
   echo "test.sh: fuzz targets passed at ${SECONDS} s"

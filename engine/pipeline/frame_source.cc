@@ -45,13 +45,28 @@ bool Pacer::Wait(std::chrono::milliseconds timeout) {
   return true;
 }
 
-SharedTrigger::SharedTrigger(double rate_hz, double backlog_s)
-    : period_(static_cast<TimeNs>(1e9 / rate_hz)),
-      backlog_ticks_(static_cast<std::int64_t>(std::ceil(backlog_s * rate_hz))) {
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz))
+namespace {
+// Checked before any conversion: a double outside int64's range (1e9 / 0 is
+// inf) converted to an integer is undefined behaviour (UBSan found it).
+constexpr double kMaxTicks = 4e18;
+
+double CheckedRate(double rate_hz) {
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz) || !(1e9 / rate_hz < kMaxTicks))
     throw std::invalid_argument("SharedTrigger: rate_hz must be > 0");
-  if (!(backlog_s >= 0)) throw std::invalid_argument("SharedTrigger: backlog_s must be >= 0");
+  return rate_hz;
 }
+
+double CheckedBacklog(double backlog_s, double rate_hz) {
+  if (!(backlog_s >= 0) || !(backlog_s * rate_hz < kMaxTicks))
+    throw std::invalid_argument("SharedTrigger: backlog_s must be >= 0 and finite");
+  return backlog_s;
+}
+}  // namespace
+
+SharedTrigger::SharedTrigger(double rate_hz, double backlog_s)
+    : period_(static_cast<TimeNs>(1e9 / CheckedRate(rate_hz))),
+      backlog_ticks_(
+          static_cast<std::int64_t>(std::ceil(CheckedBacklog(backlog_s, rate_hz) * rate_hz))) {}
 
 std::int64_t SharedTrigger::Next(std::int64_t last, std::chrono::milliseconds timeout) {
   const TimeNs now = SteadyNowNs();

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <thread>
@@ -483,7 +485,18 @@ TEST(SharedTrigger, TicksInOrderCatchUpWithinTheBacklogAndLoseTheOldestBeyond) {
       next = k;
   }
   EXPECT_EQ(timeouts, 1);
-  EXPECT_THROW(SharedTrigger(0), std::invalid_argument);
+}
+
+// Refused before any conversion to ticks: 1e9 / 0 is inf, and converting it
+// to int64 was undefined behaviour (UBSan found it in the test above).
+TEST(SharedTrigger, RefusesRatesAndBacklogsOutsideTheTickRange) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double rate : {0.0, -1.0, 1e-300, inf, std::nan("")})
+    EXPECT_THROW(SharedTrigger{rate}, std::invalid_argument) << rate;
+  for (const double backlog : {-1.0, 1e300, inf, std::nan("")})
+    EXPECT_THROW((SharedTrigger{100, backlog}), std::invalid_argument) << backlog;
+  EXPECT_NO_THROW((SharedTrigger{1e-6, 0}));  // one tick in 11.6 days
+  EXPECT_NO_THROW((SharedTrigger{1e6, 3600}));
 }
 
 }  // namespace
