@@ -16,4 +16,10 @@ bool Rig::HasAllPoses() const {
   return !cameras.empty();
 }
 
+std::vector<ModalityChoice> CameraModalities(const Rig& rig, const ModalityChoices& given) {
+  std::vector<ModalityChoice> out;
+  for (const RigCamera& c : rig.cameras) out.push_back(ChooseModality(given, c.id, c.modality));
+  return out;
+}
+
 }  // namespace skywatch

@@ -9,6 +9,7 @@
 #include "engine/camera/camera.h"
 #include "engine/camera/rigid.h"
 #include "engine/core/geodetic.h"
+#include "engine/core/modality.h"
 #include "engine/core/types.h"
 
 namespace skywatch {
@@ -18,6 +19,9 @@ struct RigCamera {
   Camera camera;
   std::optional<Rigid3d> world_from_cam;  // absent: "intrinsics only"
   std::optional<std::string> mask_path;
+  // "modality" (docs/interfaces-extensions.md): what the camera sees;
+  // kAuto when the rig does not say (guessed from its first frame).
+  ModalityChoice modality = ModalityChoice::kAuto;
   std::string extra_json;  // unknown fields of this camera object, as JSON
 };
 
@@ -34,5 +38,11 @@ struct Rig {
   int IndexOf(const CameraId& id) const;
   bool HasAllPoses() const;
 };
+
+// Per camera of `rig` (rig order), the modality it runs with:
+// ChooseModality(given, its id, its own) (engine/core/modality.h: what is
+// given explicitly > the rig's > kAuto). The one place the precedence is
+// applied for a rig (detect, track --video, serve's site engine, edge, bench).
+std::vector<ModalityChoice> CameraModalities(const Rig& rig, const ModalityChoices& given = {});
 
 }  // namespace skywatch

@@ -79,45 +79,6 @@ double ReadReal(const cv::FileNode& node, const char* key, const std::string& wh
 
 const char* DefaultClassifierModelPath() { return SKYWATCH_DEFAULT_CLASSIFIER_MODEL; }
 
-const char* ModalityName(Modality m) {
-  switch (m) {
-    case Modality::kVisible:
-      return "visible";
-    case Modality::kThermal:
-      return "thermal";
-    case Modality::kMonoVisible:
-      return "mono-visible";
-  }
-  return "?";
-}
-
-bool ParseModality(const std::string& text, Modality* out) {
-  for (int m = 0; m < kNumModalities; ++m) {
-    if (text == ModalityName(static_cast<Modality>(m))) {
-      *out = static_cast<Modality>(m);
-      return true;
-    }
-  }
-  return false;
-}
-
-bool ParseModalityChoice(const std::string& text, ClassifierOptions::ModalityChoice* out) {
-  using Choice = ClassifierOptions::ModalityChoice;
-  if (text == "auto") {
-    *out = Choice::kAuto;
-    return true;
-  }
-  Modality m;
-  if (!ParseModality(text, &m)) return false;
-  *out = static_cast<Choice>(static_cast<int>(m) + 1);
-  return true;
-}
-
-const char* ModalityChoiceName(ClassifierOptions::ModalityChoice choice) {
-  if (choice == ClassifierOptions::ModalityChoice::kAuto) return "auto";
-  return ModalityName(static_cast<Modality>(static_cast<int>(choice) - 1));
-}
-
 Modality ResolveModality(ClassifierOptions::ModalityChoice choice, const cv::Mat& first_frame) {
   if (choice != ClassifierOptions::ModalityChoice::kAuto)
     return static_cast<Modality>(static_cast<int>(choice) - 1);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/classification/features.h"
+#include "engine/core/modality.h"
 #include "engine/core/target_class.h"
 #include "engine/detection/detector.h"
 
@@ -32,15 +33,8 @@ enum ModelClass : int {
 };
 using ClassProbabilities = std::array<double, kNumModelClasses>;
 
-// What a camera sees, which picks the model's weight group: a colour
-// visible camera (the Halmstad visible clips), a thermal camera (the
-// Halmstad IR clips) and a mono visible camera (the array's fisheye cameras,
-// the simulator's renders): a grey visible-light frame is not a thermal one.
-enum class Modality { kVisible = 0, kThermal = 1, kMonoVisible = 2 };
-constexpr int kNumModalities = 3;
-const char* ModalityName(Modality m);  // "visible", "thermal", "mono-visible"
-// "visible", "thermal", "mono-visible" -> the modality; false for another text.
-bool ParseModality(const std::string& text, Modality* out);
+// The camera modalities (visible, thermal, mono-visible) that pick the
+// model's weight group: engine/core/modality.h.
 
 struct LogisticModel {
   FeatureVector mean{};   // feature standardisation
@@ -133,20 +127,13 @@ struct ClassifierOptions {
   double min_class_probability = 0.5;
   // Tracklets not seen for this many frames are forgotten.
   int forget_after_frames = 15;
-  // The camera's modality; kAuto (the fallback when a camera does not say)
-  // guesses from the first frame: real colour is visible, grey is thermal.
-  // A mono visible camera must say kMonoVisible.
-  enum class ModalityChoice {
-    kAuto,
-    kVisible,
-    kThermal,
-    kMonoVisible
-  } modality = ModalityChoice::kAuto;
+  // The camera's modality; kAuto (the fallback when neither an option nor
+  // the rig says) guesses from the first frame: real colour is visible, grey
+  // is thermal. A mono visible camera must say kMonoVisible.
+  using ModalityChoice = skywatch::ModalityChoice;
+  ModalityChoice modality = ModalityChoice::kAuto;
   void Check() const;
 };
-// "auto", "visible", "thermal", "mono-visible" -> the choice; false otherwise.
-bool ParseModalityChoice(const std::string& text, ClassifierOptions::ModalityChoice* out);
-const char* ModalityChoiceName(ClassifierOptions::ModalityChoice choice);
 // The modality a camera with `choice` has, given its first frame (kAuto:
 // FrameHasColour ? visible : thermal).
 Modality ResolveModality(ClassifierOptions::ModalityChoice choice, const cv::Mat& first_frame);

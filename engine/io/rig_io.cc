@@ -138,6 +138,13 @@ RigCamera ParseCamera(const JsonReader& r, const json& c, const std::string& pat
     rc.world_from_cam = pose;
   }
   if (c.contains("mask")) rc.mask_path = r.String(c["mask"], path + ".mask");
+  if (c.contains("modality")) {
+    const std::string mpath = path + ".modality";
+    const std::string m = r.String(c["modality"], mpath);
+    if (!ParseModalityChoice(m, &rc.modality))
+      r.Fail(mpath,
+             "camera '" + rc.id + "': '" + m + "' is not auto, visible, thermal or mono-visible");
+  }
   rc.extra_json = c.dump();
   return rc;
 }
@@ -253,6 +260,11 @@ std::string RigToJson(const Rig& rig) {
       c["mask"] = *rc.mask_path;
     else
       c.erase("mask");
+    // "auto" is the same as no field: not written.
+    if (rc.modality != ModalityChoice::kAuto)
+      c["modality"] = ModalityChoiceName(rc.modality);
+    else
+      c.erase("modality");
     cams.push_back(c);
   }
   doc["cameras"] = cams;

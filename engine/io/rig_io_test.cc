@@ -97,6 +97,62 @@ TEST(RigIo, ErrorsNameTheJsonPath) {
   EXPECT_EQ(ErrorOf("{\"cameras\": [").rfind("r.json: invalid JSON", 0), 0u);
 }
 
+// The optional per-camera "modality" (docs/interfaces-extensions.md): read
+// strictly, written when set, "auto" the same as none.
+TEST(RigIo, CameraModalityRoundTrips) {
+  nlohmann::json doc = nlohmann::json::parse(kRig);
+  doc["cameras"][0]["modality"] = "mono-visible";
+  doc["cameras"][1]["modality"] = "thermal";
+  doc["cameras"][2]["modality"] = "auto";
+  const Rig rig = ParseRig(doc.dump(), "r.json");
+  EXPECT_EQ(rig.cameras[0].modality, ModalityChoice::kMonoVisible);
+  EXPECT_EQ(rig.cameras[1].modality, ModalityChoice::kThermal);
+  EXPECT_EQ(rig.cameras[2].modality, ModalityChoice::kAuto);
+  EXPECT_EQ(ParseRig(kRig, "r.json").cameras[0].modality, ModalityChoice::kAuto);  // absent
+  auto out = nlohmann::json::parse(RigToJson(rig));
+  EXPECT_EQ(out["cameras"][0]["modality"], "mono-visible");
+  EXPECT_EQ(out["cameras"][1]["modality"], "thermal");
+  EXPECT_FALSE(out["cameras"][2].contains("modality"));
+  EXPECT_FALSE(nlohmann::json::parse(RigToJson(ParseRig(kRig, "r.json")))["cameras"][0].contains(
+      "modality"));
+  // Set in code: written; cleared in code: gone from the rewrite.
+  Rig edited = ParseRig(out.dump(), "again");
+  EXPECT_EQ(edited.cameras[1].modality, ModalityChoice::kThermal);
+  edited.cameras[1].modality = ModalityChoice::kAuto;
+  edited.cameras[2].modality = ModalityChoice::kVisible;
+  out = nlohmann::json::parse(RigToJson(edited));
+  EXPECT_FALSE(out["cameras"][1].contains("modality"));
+  EXPECT_EQ(out["cameras"][2]["modality"], "visible");
+  EXPECT_EQ(ParseRig(out.dump(), "x").cameras[0].modality, ModalityChoice::kMonoVisible);
+}
+
+TEST(RigIo, CameraModalityErrorsNameTheCameraAndField) {
+  nlohmann::json doc = nlohmann::json::parse(kRig);
+  doc["cameras"][1]["modality"] = "infrared";
+  EXPECT_EQ(ErrorOf(doc.dump()),
+            "r.json: cameras[1].modality: camera 'cam2': 'infrared' is not auto, visible, thermal "
+            "or mono-visible");
+  doc["cameras"][1]["modality"] = "Thermal";  // exact words only
+  EXPECT_NE(ErrorOf(doc.dump()).find("'Thermal' is not"), std::string::npos);
+  doc["cameras"][1]["modality"] = 2;
+  EXPECT_EQ(ErrorOf(doc.dump()), "r.json: cameras[1].modality: expected a string, found number");
+}
+
+// The precedence (engine/core/modality.h): given > the rig's > auto.
+TEST(RigModality, GivenBeatsTheRigWhichBeatsAuto) {
+  nlohmann::json doc = nlohmann::json::parse(kRig);
+  doc["cameras"][0]["modality"] = "mono-visible";
+  doc["cameras"][1]["modality"] = "thermal";
+  const Rig rig = ParseRig(doc.dump(), "r.json");
+  using C = ModalityChoice;
+  EXPECT_EQ(CameraModalities(rig), (std::vector<C>{C::kMonoVisible, C::kThermal, C::kAuto}));
+  EXPECT_EQ(CameraModalities(rig, {{"cam2", C::kVisible}, {"cam3", C::kMonoVisible}}),
+            (std::vector<C>{C::kMonoVisible, C::kVisible, C::kMonoVisible}));
+  // An explicit auto overrides the rig too (the frame's guess, on purpose).
+  EXPECT_EQ(CameraModalities(rig, {{"cam1", C::kAuto}}),
+            (std::vector<C>{C::kAuto, C::kThermal, C::kAuto}));
+}
+
 TEST(RigIo, SiteOriginRoundTripsAndKeepsTheSiteName) {
   nlohmann::json doc = nlohmann::json::parse(kRig);
   EXPECT_FALSE(ParseRig(doc.dump(), "r.json").site.has_value());  // a name only: no origin

@@ -81,6 +81,7 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
                                 " cameras");
   if (!sink) throw std::invalid_argument("SurveillancePipeline: no sink");
   for (const RigCamera& cam : rig_->cameras) camera_ids_.push_back(cam.id);
+  const std::vector<ModalityChoice> modalities = CameraModalities(*rig_, options.modalities);
   for (int c = 0; c < static_cast<int>(rig_->cameras.size()); ++c) {
     if (options.detectors) {
       detect_.push_back(options.detectors(c));
@@ -101,8 +102,7 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
     if (c < static_cast<int>(options.masks.size())) stage.mask = options.masks[c];
     stage.classifier = options.classifier;
     stage.classifier_options = options.classifier_options;
-    if (c < static_cast<int>(options.modalities.size()))
-      stage.classifier_options.modality = options.modalities[c];
+    stage.classifier_options.modality = modalities[static_cast<std::size_t>(c)];
     stage.background_start = options.background_start;
     stages_.push_back(std::make_unique<CameraDetectStage>(camera_ids_[c], stage));
   }

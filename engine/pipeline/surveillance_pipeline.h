@@ -57,11 +57,13 @@ struct SurveillanceOptions {
   // carry no class.
   std::shared_ptr<const ClassifierModel> classifier;
   ClassifierOptions classifier_options;
-  // Per camera in rig order, the camera's modality (visible, thermal,
-  // mono-visible; picks the model's weight group and its detector settings);
-  // cameras past the end take classifier_options.modality (kAuto: guessed
-  // from the first frame).
-  std::vector<ClassifierOptions::ModalityChoice> modalities;
+  // The cameras' modalities given explicitly, by camera id (an option, a
+  // site config's detector.modality); every other camera runs with the
+  // rig's (RigCamera::modality; kAuto when the rig says none: guessed from
+  // its first frame). CameraModalities (engine/camera/rig.h) applies the
+  // precedence; the modality picks the model's weight group and its
+  // detector settings. classifier_options.modality is not used.
+  ModalityChoices modalities;
   // CameraDetectStageOptions::background_start for every camera: live
   // cameras (PipelineOptions::Live), so the model's initialisation on the
   // first frame does not stall the set stream.

@@ -467,6 +467,11 @@ Scenario ScenarioFromJson(const std::string& text, const std::string& source) {
     }
     r.Done();
   }
+  // What the renders are, written in rig.json (docs/simulator.md "Outputs"):
+  // a visible-light sky, grey (mono-visible) or colour (sensor.channels 3).
+  for (RigCamera& camera : s.rig.cameras)
+    camera.modality =
+        s.sensor.channels == 3 ? ModalityChoice::kVisible : ModalityChoice::kMonoVisible;
   s.uavs = ParseList<UavSpec>(o, "uavs", ParseUav);
   s.birds = ExpandFlocks(ParseList<ParsedBird>(o, "birds", ParseBird), source);
   s.insects =

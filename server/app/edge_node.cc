@@ -222,13 +222,13 @@ EdgeNode::EdgeNode(const EdgeConfig& config) : impl_(std::make_unique<Impl>()) {
   } else {
     CameraDetectStageOptions stage;
     stage.detector = SiteDetectorOptions(config.cameras);
-    stage.classifier = LoadClassifierModel();  // InputError naming a missing model
-    const auto& modalities = config.cameras.detector.modalities;  // rig order
+    stage.classifier = LoadClassifierModel();       // InputError naming a missing model
+    const std::vector<ModalityChoice> modalities =  // the config's > the rig's
+        CameraModalities(config.rig, config.cameras.detector.modalities);
     for (int c : config.camera_index) {
       const auto i = static_cast<std::size_t>(c);
       sources.push_back(SiteInput(config.cameras, config.rig, i));
-      stage.classifier_options.modality =
-          i < modalities.size() ? modalities[i] : ClassifierOptions::ModalityChoice::kAuto;
+      stage.classifier_options.modality = modalities[i];
       d.stages.push_back(std::make_unique<CameraDetectStage>(config.rig.cameras[i].id, stage));
     }
     options = SitePipelineOptions(config.cameras);

@@ -332,11 +332,10 @@ ClassifierOptions::ModalityChoice ModalityAt(const json& value, const std::strin
 }
 
 // "detector": {"adaptive_radius": true, "modality": "mono-visible" |
-// {"cam1": "thermal", ...}} (optional; cameras not named: auto).
+// {"cam1": "thermal", ...}} (optional; cameras not named: the rig's).
 SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& config,
                                    const std::string& source) {
   SiteDetectorSettings d;
-  d.modalities.assign(config.rig.cameras.size(), ClassifierOptions::ModalityChoice::kAuto);
   if (!site.Has("detector")) return d;
   sim::StrictObject o = site.Object("detector");
   if (config.source == SiteSource::kDemo)
@@ -352,12 +351,13 @@ SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& co
         if (config.rig.IndexOf(it.key()) < 0)
           sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
       }
-      for (std::size_t c = 0; c < config.rig.cameras.size(); ++c) {
-        const std::string& id = config.rig.cameras[c].id;
-        if (m.contains(id)) d.modalities[c] = ModalityAt(m.at(id), source, path + "." + id);
+      for (const RigCamera& camera : config.rig.cameras) {
+        if (m.contains(camera.id))
+          d.modalities[camera.id] = ModalityAt(m.at(camera.id), source, path + "." + camera.id);
       }
     } else {
-      d.modalities.assign(config.rig.cameras.size(), ModalityAt(m, source, path));
+      const ClassifierOptions::ModalityChoice all = ModalityAt(m, source, path);
+      for (const RigCamera& camera : config.rig.cameras) d.modalities[camera.id] = all;
     }
   }
   o.Done();

@@ -70,11 +70,12 @@ struct SiteDetectorSettings {
   // Per-pixel background radius, for small faint targets on a calm sky
   // (docs/detection.md; what `track --video --adaptive-radius` does).
   bool adaptive_radius = false;
-  // Per camera of the rig (rig order): its modality ("modality": one for
-  // every camera or {"<camera id>": ...}; docs/classification.md
-  // "Modalities"): the classifier's weight group and the model's detector
-  // settings for it. kAuto (the default) guesses from the first frame.
-  std::vector<ClassifierOptions::ModalityChoice> modalities;
+  // The cameras' modalities given here ("modality": one for every camera
+  // or {"<camera id>": ...}; docs/classification.md "Modalities"), by
+  // camera id: they override the rig's (RigCamera::modality), which a camera
+  // not named here runs with (CameraModalities, engine/camera/rig.h); kAuto
+  // when neither says (guessed from the first frame).
+  ModalityChoices modalities;
 };
 
 // The "mqtt" source: the fusion node of a scaled-out site

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "engine/core/error.h"
@@ -48,34 +49,30 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
   return out;
 }
 
-ClassifierOptions::ModalityChoice CameraModalities::For(const std::string& camera) const {
-  const auto it = cameras.find(camera);
-  return it == cameras.end() ? all : it->second;
-}
-
-CameraModalities ParseModalities(const std::vector<std::string>& values,
-                                 const std::set<std::string>& cameras, const std::string& flag) {
-  CameraModalities out;
-  bool all_given = false;
+ModalityChoices ParseModalities(const std::vector<std::string>& values,
+                                const std::set<std::string>& cameras, const std::string& flag) {
+  std::optional<ModalityChoice> all;
+  ModalityChoices one;
   for (const std::string& v : values) {
     const auto eq = v.find('=');
     const std::string id = eq == std::string::npos ? std::string() : v.substr(0, eq);
     const std::string name = eq == std::string::npos ? v : v.substr(eq + 1);
-    ClassifierOptions::ModalityChoice choice;
+    ModalityChoice choice;
     if (!ParseModalityChoice(name, &choice))
       throw InputError(flag + " " + v + ": '" + name +
                        "' is not auto, visible, thermal or mono-visible");
     if (eq == std::string::npos) {
-      if (all_given) throw InputError(flag + " " + v + ": a modality for every camera given twice");
-      all_given = true;
-      out.all = choice;
+      if (all) throw InputError(flag + " " + v + ": a modality for every camera given twice");
+      all = choice;
       continue;
     }
     if (!cameras.count(id)) throw InputError(flag + " " + v + ": no camera '" + id + "'");
-    if (!out.cameras.emplace(id, choice).second)
+    if (!one.emplace(id, choice).second)
       throw InputError(flag + " " + v + ": camera id '" + id + "' given twice");
   }
-  return out;
+  if (all)
+    for (const std::string& id : cameras) one.emplace(id, *all);  // ID=... kept
+  return one;
 }
 
 }  // namespace skywatch::cli

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/classification/classifier.h"
+#include "engine/core/modality.h"
 
 namespace skywatch::cli {
 
@@ -32,17 +32,14 @@ std::map<std::string, std::string> ParseIdPairs(const std::vector<std::string>& 
 // the flag and the item that is not a number.
 std::vector<double> ParseNumberList(const std::string& text, const std::string& flag);
 
-// The cameras' modalities from repeated --modality values: "MODALITY" for
-// every camera, "ID=MODALITY" for one (overrides the former); MODALITY is
-// auto, visible, thermal or mono-visible (docs/classification.md
+// The cameras' modalities given by repeated --modality values, by camera
+// id: "MODALITY" for every camera of `cameras`, "ID=MODALITY" for one
+// (overrides the former); MODALITY is auto, visible, thermal or
+// mono-visible; a camera given none is not in the result (it runs with the
+// rig's: CameraModalities, engine/camera/rig.h; docs/classification.md
 // "Modalities"). Throws InputError naming the flag and the value for a bad
 // modality, an ID not in `cameras`, or a camera (or "every camera") given twice.
-struct CameraModalities {
-  ClassifierOptions::ModalityChoice all = ClassifierOptions::ModalityChoice::kAuto;
-  std::map<std::string, ClassifierOptions::ModalityChoice> cameras;
-  ClassifierOptions::ModalityChoice For(const std::string& camera) const;
-};
-CameraModalities ParseModalities(const std::vector<std::string>& values,
-                                 const std::set<std::string>& cameras, const std::string& flag);
+ModalityChoices ParseModalities(const std::vector<std::string>& values,
+                                const std::set<std::string>& cameras, const std::string& flag);
 
 }  // namespace skywatch::cli

@@ -1,6 +1,7 @@
 // skywatch bench: the whole surveillance pipeline (detection per camera,
 // association + localisation, tracking, a sink) on frames rendered by the
-// simulator ahead of time, in two runs:
+// simulator ahead of time (each camera with its modality, the committed
+// classifier and the model's detector for it, as `serve` runs), in two runs:
 //   throughput - unpaced, every frame processed (offline policies): frame
 //                sets per second and the per-stage table;
 //   realtime   - paced at --rate with the live policies (drop oldest):
@@ -14,9 +15,11 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
+#include "engine/pipeline/camera_detect_stage.h"
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/presets.h"
@@ -34,6 +37,8 @@ struct BenchOptions {
   int rendered = 48;  // frame sets rendered ahead and replayed back and forth
   double rate_hz = 30;
   std::uint64_t seed = 1;
+  // --modality values over the rig's (the simulator's: mono-visible).
+  std::vector<std::string> modalities;
 };
 
 // The swarm preset with `cameras` cameras (the preset's four, repeated 40 m
@@ -131,8 +136,14 @@ json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
           {"stages", stages}};
 }
 
-json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, bool realtime) {
+json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, bool realtime,
+         const std::shared_ptr<const ClassifierModel>& classifier,
+         const ModalityChoices& modalities) {
   SurveillanceOptions options;
+  // The per-camera detect stage as `track --video` and `serve` run it: the
+  // committed classifier, each camera's modality the model's detector for it.
+  options.classifier = classifier;
+  options.modalities = modalities;
   options.pipeline =
       realtime ? PipelineOptions::Live(SyncMode::kFrameId) : PipelineOptions::Offline();
   options.background_start = realtime;
@@ -178,6 +189,10 @@ int RunBench(BenchOptions o) {
   if (o.rendered < 1) throw InputError("--rendered: must be >= 1");
   if (!(o.rate_hz >= 0)) throw InputError("--rate: must be >= 0");
   const sim::Scenario scenario = BenchScenario(o);
+  std::set<std::string> ids;
+  for (const RigCamera& camera : scenario.rig.cameras) ids.insert(camera.id);
+  const ModalityChoices modalities = ParseModalities(o.modalities, ids, "--modality");
+  const auto classifier = LoadClassifierModel();
   const TimeNs r0 = SteadyNowNs();
   const RenderedCameras frames(scenario, o.seed, std::min(o.rendered, o.frames));
   const double render_s = static_cast<double>(SteadyNowNs() - r0) * 1e-9;
@@ -193,12 +208,17 @@ int RunBench(BenchOptions o) {
                  {"render_s", render_s}};
   getloadavg(load, 3);
   result["load_average_before"] = {load[0], load[1], load[2]};
-  const json throughput = Run(scenario.rig, frames, o, false);
+  json modality = json::object();
+  const std::vector<ModalityChoice> run_with = CameraModalities(scenario.rig, modalities);
+  for (std::size_t c = 0; c < run_with.size(); ++c)
+    modality[scenario.rig.cameras[c].id] = ModalityChoiceName(run_with[c]);
+  result["modality"] = modality;
+  const json throughput = Run(scenario.rig, frames, o, false, classifier, modalities);
   result["throughput"] = throughput;
   result["frame_sets_per_s"] = throughput["frame_sets_per_s"];
   result["stages"] = throughput["stages"];
   if (o.rate_hz > 0) {
-    const json realtime = Run(scenario.rig, frames, o, true);
+    const json realtime = Run(scenario.rig, frames, o, true, classifier, modalities);
     result["realtime"] = realtime;
     result["latency_p99_ms"] = realtime["latency_ms"]["p99_ms"];
     result["drops"] = realtime["dropped_sets"].get<std::int64_t>() +
@@ -243,6 +263,10 @@ void AddBenchCommand(CLI::App& app, Action* run) {
                   "Frame sets rendered ahead of time (replayed back and forth)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
+  cmd->add_option("--modality", o->modalities,
+                  "MODALITY or ID=MODALITY over the rig's (the simulator's grey renders: "
+                  "mono-visible, the adaptive radius); e.g. thermal for the fixed radius "
+                  "(docs/classification.md \"Modalities\")");
   cmd->callback([run, o] { *run = [o] { return RunBench(*o); }; });
 }
 

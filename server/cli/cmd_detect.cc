@@ -6,6 +6,7 @@
 #include "engine/core/error.h"
 #include "engine/detection/video_detection.h"
 #include "engine/io/csv_io.h"
+#include "engine/io/rig_io.h"
 #include "engine/pipeline/camera_detect_stage.h"
 #include "server/cli/commands.h"
 
@@ -18,7 +19,7 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       "per-camera class of each candidate's tracklet (drone, bird, aircraft, unknown)");
   struct Opts {
     std::vector<std::string> videos, masks, modalities;
-    std::string out, classifier_model;
+    std::string out, classifier_model, rig;
     bool adaptive_radius = false, no_classify = false;
   };
   auto o = std::make_shared<Opts>();
@@ -34,10 +35,13 @@ void AddDetectCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--no-classify", o->no_classify,
                 "Detector only: no class,class_score,tracklet columns");
   cmd->add_option("--modality", o->modalities,
-                  "MODALITY or ID=MODALITY: auto (default: a colour frame is visible, a grey one "
-                  "thermal), visible, thermal or mono-visible (a mono visible-light camera); the "
-                  "classifier's weights and the model's detector settings for it "
-                  "(docs/classification.md)");
+                  "MODALITY or ID=MODALITY: auto (a colour frame is visible, a grey one thermal), "
+                  "visible, thermal or mono-visible (a mono visible-light camera); the "
+                  "classifier's weights and the model's detector settings for it; default: the "
+                  "--rig camera's \"modality\", else auto (docs/classification.md)");
+  cmd->add_option("--rig", o->rig,
+                  "rig.json whose cameras (the --video ids) say their \"modality\" (optional; "
+                  "only the modality is read from it)");
   cmd->callback([run, o] {
     *run = [o] {
       const auto videos = ParseIdPairs(o->videos, "--video");
@@ -57,9 +61,24 @@ void AddDetectCommand(CLI::App& app, Action* run) {
         throw InputError("--classifier-model and --no-classify exclude each other");
       std::set<std::string> ids;
       for (const auto& [id, file] : videos) ids.insert(id);
-      const CameraModalities modalities = ParseModalities(o->modalities, ids, "--modality");
+      const ModalityChoices given = ParseModalities(o->modalities, ids, "--modality");
       if (o->no_classify && !o->modalities.empty())
         throw InputError("--modality and --no-classify exclude each other");
+      // Each camera's modality: --modality > the rig's > auto.
+      ModalityChoices modalities;
+      if (!o->rig.empty()) {
+        const Rig rig = ReadRig(o->rig);
+        for (const std::string& id : ids) {
+          if (rig.IndexOf(id) < 0)
+            throw InputError("--video " + id + "=" + videos.at(id) + ": camera '" + id +
+                             "' is not in " + o->rig);
+        }
+        const std::vector<ModalityChoice> of_rig = CameraModalities(rig, given);
+        for (std::size_t c = 0; c < rig.cameras.size(); ++c)
+          modalities[rig.cameras[c].id] = of_rig[c];
+      }
+      for (const std::string& id : ids)
+        modalities.emplace(id, ChooseModality(given, id, ModalityChoice::kAuto));
       CameraDetectStageOptions stage;
       stage.detector.vibe.adaptive_radius = o->adaptive_radius;
       // The model first: a bad one fails before any video is decoded.
@@ -68,7 +87,7 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       for (const auto& [id, file] : videos) {
         const auto mask_it = masks.find(id);
         stage.mask = mask_it == masks.end() ? cv::Mat() : ReadMask(mask_it->second);
-        stage.classifier_options.modality = modalities.For(id);
+        stage.classifier_options.modality = modalities.at(id);
         VideoDetectionStats stats;
         auto camera_rows = DetectVideo(file, id, stage, &stats);
         std::cout << id << ": " << stats.frames_decoded << " frames, " << stats.frames_skipped

@@ -124,7 +124,7 @@ int RunVideos(const TrackOptions& o) {
   }
   std::set<std::string> ids;
   for (const RigCamera& cam : rig.cameras) ids.insert(cam.id);
-  const CameraModalities modalities = ParseModalities(o.modalities, ids, "--modality");
+  const ModalityChoices modalities = ParseModalities(o.modalities, ids, "--modality");
   // OpenCV/FFmpeg warnings would break the one-line error contract.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   std::vector<std::unique_ptr<FrameSource>> sources;
@@ -146,7 +146,7 @@ int RunVideos(const TrackOptions& o) {
   // columns of --detections-out).
   options.detector.vibe.adaptive_radius = o.adaptive_radius;
   if (!o.no_classify) options.classifier = LoadClassifierModel(o.classifier_model);
-  for (const RigCamera& cam : rig.cameras) options.modalities.push_back(modalities.For(cam.id));
+  options.modalities = modalities;  // over the rig's cameras' own
   // Frames of the wrong size would give pixels of another camera model.
   options.before_detect = [&rig](int c, const Frame& f) {
     const RigCamera& cam = rig.cameras[static_cast<std::size_t>(c)];
@@ -202,10 +202,10 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--no-classify", o->no_classify,
                 "Video mode: detector only (no class columns in --detections-out)");
   cmd->add_option("--modality", o->modalities,
-                  "Video mode: MODALITY or ID=MODALITY: auto (default: a colour frame is visible, "
-                  "a grey one thermal), visible, thermal or mono-visible (a mono visible-light "
-                  "camera); the classifier's weights and the model's detector settings for it "
-                  "(docs/classification.md)");
+                  "Video mode: MODALITY or ID=MODALITY: auto (a colour frame is visible, a grey "
+                  "one thermal), visible, thermal or mono-visible (a mono visible-light camera); "
+                  "the classifier's weights and the model's detector settings for it; default: "
+                  "the rig camera's \"modality\", else auto (docs/classification.md)");
   cmd->add_option("--pixel-sigma", o->pixel_sigma_px,
                   "Prior and least standard deviation of a candidate's position, pixels; each "
                   "camera's is then estimated online from the reprojection residuals, never below "

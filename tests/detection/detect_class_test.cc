@@ -272,11 +272,43 @@ TEST_F(DetectClasses, ModalityFlagPicksTheWeightGroup) {
   EXPECT_GT(differ, 100);  // another group than kAuto's thermal one
 }
 
+// The precedence (docs/classification.md "Modalities"): --modality > the
+// rig camera's "modality" > auto. A rig saying mono-visible gives the rows
+// of --modality mono-visible; --modality thermal over it gives auto's rows
+// (a grey clip: thermal).
+TEST_F(DetectClasses, RigModalityIsTheDefaultAndTheFlagOverridesIt) {
+  if (!std::filesystem::exists(kIrClip)) GTEST_SKIP() << "shared data absent: " << kIrClip;
+  const std::string rig = dir_ + "/rig.json";
+  std::ofstream(rig) << R"({"version": 1, "cameras": [{"id": "cam1", "model": "pinhole",
+    "width": 640, "height": 512, "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 256},
+    "modality": "mono-visible"}]})";
+  auto detect = [&](const std::string& name, std::vector<std::string> flags) {
+    const std::string out = dir_ + "/" + name + ".csv";
+    std::vector<std::string> args = {"detect", "--video", "cam1=" + kIrClip, "--out", out};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto r = RunSkywatch(args);
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    return ReadText(out);
+  };
+  const std::string by_rig = detect("rig", {"--rig", rig});
+  const std::string by_flag = detect("flag", {"--modality", "mono-visible"});
+  const std::string overridden = detect("override", {"--rig", rig, "--modality", "cam1=thermal"});
+  const std::string by_frame = detect("auto", {});
+  EXPECT_GT(Lines(by_rig), 500);
+  EXPECT_EQ(by_rig, by_flag);
+  EXPECT_EQ(overridden, by_frame);
+  EXPECT_NE(by_rig, by_frame);  // the groups (and detectors) differ on this clip
+}
+
 TEST_F(DetectClasses, BadModalityIsExit2NamingIt) {
   const std::string rig = dir_ + "/rig.json";
   std::ofstream(rig) << R"({"version": 1, "cameras": [{"id": "cam1", "model": "pinhole",
     "width": 640, "height": 512, "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 256},
     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})";
+  const std::string bad_rig = dir_ + "/bad_rig.json";  // a modality the reader does not know
+  std::ofstream(bad_rig) << R"({"version": 1, "cameras": [{"id": "cam1", "model": "pinhole",
+    "width": 640, "height": 512, "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 256},
+    "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}, "modality": "infrared"}]})";
   const std::string out = dir_ + "/out.csv";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--modality", "infrared"}, "--modality infrared: 'infrared' is not auto, visible,"},
@@ -285,11 +317,13 @@ TEST_F(DetectClasses, BadModalityIsExit2NamingIt) {
       {{"--modality", "cam1=thermal", "--modality", "cam1=visible"}, "given twice"},
       {{"--modality", "thermal", "--modality", "visible"}, "given twice"},
       {{"--modality", "thermal", "--no-classify"}, "--modality and --no-classify"},
+      {{"--rig", bad_rig}, "cameras[0].modality: camera 'cam1': 'infrared' is not auto"},
   };
   for (const auto& [flags, says] : cases) {
     for (const std::string command : {"detect", "track"}) {
       std::vector<std::string> args = {command, "--video", "cam1=" + kIrClip, "--out", out};
-      if (command == "track") args.insert(args.end(), {"--rig", rig});
+      const bool gives_rig = std::find(flags.begin(), flags.end(), "--rig") != flags.end();
+      if (command == "track" && !gives_rig) args.insert(args.end(), {"--rig", rig});
       args.insert(args.end(), flags.begin(), flags.end());
       const auto r = RunSkywatch(args);
       EXPECT_EQ(r.exit_code, 2) << command << " " << says << ": " << r.err;

@@ -46,7 +46,7 @@ foreach(file ${cameras})
   list(APPEND videos --video "${cam}=${tmp}/sim/${file}")
 endforeach()
 run("${SKYWATCH}" track --rig "${tmp}/sim/rig.json" --out "${tmp}/tracks.csv"
-    --points-out "${tmp}/points.csv" --detections-out "${tmp}/det.csv" --modality mono-visible ${videos})
+    --points-out "${tmp}/points.csv" --detections-out "${tmp}/det.csv" ${videos})
 file(WRITE "${tmp}/track.txt" "${out}")
 if(DROP_VIDEOS)
   list(TRANSFORM cameras PREPEND "${tmp}/sim/")

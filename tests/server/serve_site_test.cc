@@ -257,29 +257,42 @@ DbState ReadDb(const std::string& path) {
 // The "detector" section reaches every camera's detector options.
 TEST(ServeSite, DetectorSectionSetsEveryCamerasDetector) {
   const auto dir = FreshDir("serve_site_detector");
+  // cam2's rig entry says it is a mono visible camera, cam1's says nothing.
   Write(dir / "rig.json", R"({"version": 1, "cameras": [
     {"id": "cam1", "model": "pinhole", "width": 640, "height": 480,
      "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240},
-     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})");
+     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}},
+    {"id": "cam2", "model": "pinhole", "width": 640, "height": 480, "modality": "mono-visible",
+     "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240},
+     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [5,0,0]}}]})");
   Write(dir / "cam1.mp4", "a file");
+  Write(dir / "cam2.mp4", "a file");
   auto parse = [&](const std::string& extra) {
-    return ParseSiteConfig(R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},)" +
-                               extra + R"( "rig": "rig.json"})",
-                           "site.json", dir.string());
+    return ParseSiteConfig(
+        R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4", "cam2": "cam2.mp4"}},)" +
+            extra + R"( "rig": "rig.json"})",
+        "site.json", dir.string());
   };
   EXPECT_FALSE(SiteDetectorOptions(parse("")).vibe.adaptive_radius);
   EXPECT_TRUE(
       SiteDetectorOptions(parse(R"("detector": {"adaptive_radius": true},)")).vibe.adaptive_radius);
   EXPECT_FALSE(SiteDetectorOptions(parse(R"("detector": {},)")).vibe.adaptive_radius);
-  // The cameras' modalities (rig order), auto unless given.
-  using Choice = ClassifierOptions::ModalityChoice;
-  EXPECT_EQ(parse("").detector.modalities, std::vector<Choice>{Choice::kAuto});
-  EXPECT_EQ(parse(R"("detector": {"modality": "mono-visible"},)").detector.modalities,
-            std::vector<Choice>{Choice::kMonoVisible});
-  EXPECT_EQ(parse(R"("detector": {"modality": {"cam1": "thermal"}},)").detector.modalities,
-            std::vector<Choice>{Choice::kThermal});
-  EXPECT_EQ(parse(R"("detector": {"modality": {}},)").detector.modalities,
-            std::vector<Choice>{Choice::kAuto});
+  // The cameras' modalities the site engine and edge run with (rig order):
+  // detector.modality > the rig's > auto.
+  using C = ModalityChoice;
+  auto modalities = [&](const std::string& extra) {
+    const SiteConfig site = parse(extra);
+    return CameraModalities(site.rig, site.detector.modalities);
+  };
+  EXPECT_EQ(modalities(""), (std::vector<C>{C::kAuto, C::kMonoVisible}));
+  EXPECT_EQ(modalities(R"("detector": {"modality": {}},)"),
+            (std::vector<C>{C::kAuto, C::kMonoVisible}));
+  EXPECT_EQ(modalities(R"("detector": {"modality": "thermal"},)"),
+            (std::vector<C>{C::kThermal, C::kThermal}));
+  EXPECT_EQ(modalities(R"("detector": {"modality": {"cam1": "visible"}},)"),
+            (std::vector<C>{C::kVisible, C::kMonoVisible}));
+  EXPECT_EQ(modalities(R"("detector": {"modality": {"cam2": "auto"}},)"),
+            (std::vector<C>{C::kAuto, C::kAuto}));
 }
 
 TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
