@@ -1847,6 +1847,10 @@ components:
                 type: integer
               height:
                 type: integer
+              modality:
+                type: string
+                enum: [visible, thermal, mono-visible]
+                description: Optional; what the camera sees, which picks the classifier's weights and the detector (docs/classification.md "Modalities"); absent = guessed from the frames
     Zone:
       description: A protected volume in the world frame (metres, z up), a prism over a simple polygon or a vertical cylinder, between z_min and z_max
       oneOf:

@@ -72,6 +72,23 @@ TEST(BenchCli, TakesWidthByHeight) {
   EXPECT_EQ(j["height"], 256);
   EXPECT_EQ(j["throughput"]["frame_sets"], 4);
   EXPECT_DOUBLE_EQ(j["memory"]["rendered_input_mb"].get<double>(), 2 * 320 * 256 / 1048576.0);
+  // The bench's rig is the simulator's: its grey renders are mono-visible.
+  EXPECT_EQ(j["modality"]["cam1"], "mono-visible");
+}
+
+// --modality over the rig's: what each camera ran with is in the JSON.
+TEST(BenchCli, ModalityOptionOverridesTheRigs) {
+  const auto r = testing::RunSkywatch({"bench", "--cameras", "2", "--size", "128", "--frames", "2",
+                                       "--rendered", "1", "--rate", "0", "--modality", "thermal",
+                                       "--modality", "cam2=visible"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["modality"]["cam1"], "thermal");
+  EXPECT_EQ(j["modality"]["cam2"], "visible");
+  const auto bad = testing::RunSkywatch({"bench", "--modality", "cam9=thermal"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--modality cam9=thermal: no camera 'cam9'"), std::string::npos)
+      << bad.err;
 }
 
 TEST(BenchCli, BadValuesExitTwo) {

@@ -4,8 +4,9 @@
 // 60 and 45 degrees apart; 5 UAVs crossing one point in turn), each over the
 // crossing preset's three 1024 px cameras with its bird, mast light and
 // clouds, 5 s at 20 fps. The CTest fixture crossing_video renders each once
-// and runs `skywatch track --video --modality mono-visible` on it (the
-// committed model's detector for mono visible cameras: the adaptive radius)
+// and runs `skywatch track --video` on it, no option: the rig says its
+// cameras are mono-visible (the committed model's detector for them: the
+// adaptive radius)
 // (render_track_video.cmake); these tests score tracks.csv against gt.csv at
 // 1 m, the bird as "don't care" (docs/tracking.md "From rendered video:
 // crossing scenarios"). Deterministic run to run (same seed, same bytes).

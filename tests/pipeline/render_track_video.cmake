@@ -8,9 +8,10 @@
 #   cmake -DSKYWATCH=path/to/skywatch -DSCENARIO=file.json -DOUT=dir [-DDROP_VIDEOS=ON] -P ...
 # Writes OUT/sim (simulate's output), OUT/tracks.csv, points.csv, det.csv and
 # OUT/track.txt (track's summary line); OUT appears only once complete.
-# The simulator's cameras are mono visible-light cameras: `--modality
-# mono-visible` (the model's weights and detector for them: the adaptive
-# radius, docs/classification.md "Modalities"); no detector option is given.
+# No option is given: the simulator's cameras are mono visible-light cameras
+# and its rig.json says so ("modality": "mono-visible"; the model's weights
+# and detector for them: the adaptive radius, docs/classification.md
+# "Modalities"), the default path a user runs.
 # DROP_VIDEOS: the videos (~45 MB a camera and 100 frames) are deleted once
 # tracked, for renders whose tests read only the CSV files.
 cmake_minimum_required(VERSION 3.19)

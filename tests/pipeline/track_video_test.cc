@@ -7,12 +7,15 @@
 // tests/tracking does). Rendering and tracking happen once, in the CTest
 // fixture track_video (render_track_video.cmake: each preset at its own
 // length, swarm 10 s ~30-50 s, crossing 4 s ~15 s); the tests read its
-// output. The cameras are given as mono visible (`--modality mono-visible`),
-// whose detector in the committed model is the per-pixel adaptive radius
+// output. No option is given: the simulator's rig.json says its cameras are
+// mono visible ("modality": "mono-visible"; before it did, the fixture
+// passed `--modality mono-visible`), whose detector in the committed model
+// is the per-pixel adaptive radius
 // (docs/classification.md "Modalities"; docs/detection.md: swarm recall
 // 0.72-0.79 per camera, 0.17-0.32 without; the fixed radius gives the swarm
 // 0.29).
-// Measured (seed 1, deterministic run to run; HEAD of session 6): swarm
+// Measured (seed 1, deterministic run to run; HEAD of session 6, and again
+// with the rig's modality instead of the flag, the same bytes): swarm
 // MOTA 0.968, IDF1 0.984 (24 misses of 750, 0 FP, 0 IDSW), crossing 0.956 /
 // IDF1 0.978 (7 of 160, start-up only; the crossing preset's 10 seeds
 // 0.95-0.9625, 0 IDSW, measured by hand). Issue 6's acceptance from video is
