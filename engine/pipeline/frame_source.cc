@@ -31,8 +31,11 @@ void FrameSource::CountError(const std::string& what) {
 }
 
 bool Pacer::Wait(std::chrono::milliseconds timeout) {
-  if (rate_hz_ <= 0) return true;
-  const TimeNs period = static_cast<TimeNs>(1e9 / rate_hz_);
+  if (!(rate_hz_ > 0)) return true;  // 0 (or NaN): as fast as asked
+  // At most one tick a day: a rate read from a damaged video header (say
+  // 1e-30 Hz) must not overflow the tick (a double beyond int64 in a cast is
+  // undefined behaviour).
+  const TimeNs period = static_cast<TimeNs>(std::min(1e9 / rate_hz_, 86400e9));
   const TimeNs now = SteadyNowNs();
   if (next_ == 0) next_ = now;
   if (next_ - now > std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count()) {

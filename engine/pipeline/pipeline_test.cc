@@ -499,5 +499,18 @@ TEST(SharedTrigger, RefusesRatesAndBacklogsOutsideTheTickRange) {
   EXPECT_NO_THROW((SharedTrigger{1e6, 3600}));
 }
 
+// A video's rate comes from its header, which a damaged file fills with
+// anything: a tiny rate paces one tick a day (not a cast of 1e39 to int64),
+// NaN and 0 do not pace.
+TEST(Pacer, AnyRateFromAFileIsATickOrUnpaced) {
+  Pacer slow(1e-30);
+  EXPECT_TRUE(slow.Wait(std::chrono::milliseconds(1)));   // the first tick is now
+  EXPECT_FALSE(slow.Wait(std::chrono::milliseconds(1)));  // the next one is a day away
+  for (const double rate : {0.0, -5.0, std::nan("")}) {
+    Pacer unpaced(rate);
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(unpaced.Wait(std::chrono::milliseconds(1))) << rate;
+  }
+}
+
 }  // namespace
 }  // namespace skywatch
