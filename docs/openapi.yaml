@@ -208,6 +208,11 @@ paths:
                       type: number
                     grid:
                       type: integer
+                    centre_m:
+                      description: "[x, y] the grid's centre (default: the cameras' mean centre), so that two layouts are compared over the same square"
+                      type: array
+                      items:
+                        type: number
                     drone_size_m:
                       type: number
                     min_pixels:
@@ -2221,8 +2226,11 @@ components:
             type: number
     CalibrationReview:
       type: object
-      required: [cameras, histogram_bin_px, points, num_points, baselines, metric_scale, baseline_rms_m]
+      required: [cameras, histogram_bin_px, points, num_points, baselines, metric_scale, baseline_rms_m, rig]
       properties:
+        rig:
+          description: The solved layout (a rig.json, spec "Rig file"); what save makes active.
+          type: object
         cameras:
           type: array
           items:

@@ -17,6 +17,7 @@ void PlanOptions::Check() const {
     if (!std::isfinite(a)) throw InputError("altitudes: not a finite number");
   }
   if (!(extent_m > 0 && std::isfinite(extent_m))) throw InputError("extent must be > 0 m");
+  if (centre_m && !centre_m->allFinite()) throw InputError("centre: not a finite point");
   if (grid < 1 || grid > 4000)
     throw InputError("grid must be in [1, 4000] cells a side (got " + std::to_string(grid) + ")");
   target.Check();
@@ -26,6 +27,7 @@ GridFrame GridAround(const std::vector<PlannedCamera>& cameras, const PlanOption
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const PlannedCamera& c : cameras) centre += c.world_from_cam.translation;
   if (!cameras.empty()) centre /= static_cast<double>(cameras.size());
+  if (options.centre_m) centre.head<2>() = *options.centre_m;
   GridFrame grid;
   grid.n = options.grid;
   grid.step_m = options.extent_m / options.grid;

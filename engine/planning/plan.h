@@ -5,7 +5,8 @@
 // a drone of the target size with enough pixels (detection_range.h), and
 // summary statistics over the covered cells.
 //
-// The grid is centred on the mean of the camera centres (x, y), extent_m on
+// The grid is centred on the mean of the camera centres (x, y), or on
+// `centre_m` when given (two layouts compared over the same square), extent_m on
 // a side, n x n cells; cell (row j, column i) is the point
 //   x = x_min + (i + 0.5) * step,  y = y_min + (j + 0.5) * step,  z = altitude
 // in the rig's world frame (z up: the simulator's and a site frame's ENU).
@@ -22,6 +23,7 @@ struct PlanOptions {
   std::vector<double> altitudes_m = {5, 20, 50, 100};
   double extent_m = 200.0;
   int grid = 100;
+  std::optional<Eigen::Vector2d> centre_m;  // the grid's centre (x, y); none: the cameras' mean
   TargetSpec target;
   void Check() const;  // throws InputError naming the option
 };

@@ -22,6 +22,10 @@ PlanRequest ParsePlanRequest(const json& body, Rig* rig) {
     if (o.Has("altitudes_m")) plan.altitudes_m = o.Numbers("altitudes_m", 1, 8);
     plan.extent_m = o.Number("extent_m", plan.extent_m, 1, 1e5);
     plan.grid = o.Int("grid", 50, 1, 200);
+    if (o.Has("centre_m")) {
+      const auto c = o.Numbers("centre_m", 2, 2);
+      plan.centre_m = Eigen::Vector2d(c[0], c[1]);
+    }
     plan.target.size_m = o.Number("drone_size_m", plan.target.size_m, 1e-3, 100);
     plan.target.min_pixels = o.Number("min_pixels", plan.target.min_pixels, 0.1, 1000);
     request.suggest = o.Bool("suggest", false);

@@ -21,6 +21,13 @@ double Round4(double v) {
 
 json Vec(const Eigen::Vector3d& v) { return {Round4(v.x()), Round4(v.y()), Round4(v.z())}; }
 
+// The rig file's R_wc: row-major (Eigen stores column-major).
+std::vector<double> RowMajor(const Eigen::Matrix3d& R) {
+  std::vector<double> out;
+  for (int i = 0; i < 9; ++i) out.push_back(R(i / 3, i % 3));
+  return out;
+}
+
 template <typename T>
 json Rows(const std::vector<T>& cells, int n) {
   json rows = json::array();
@@ -57,8 +64,7 @@ json SuggestionJson(const planning::Suggestion& s) {
   return {{"position", Vec(s.position)},
           {"tilt_deg", s.tilt_deg},
           {"tilt_azimuth_deg", s.tilt_azimuth_deg},
-          {"R_wc", std::vector<double>(s.camera.world_from_cam.rotation.transpose().data(),
-                                       s.camera.world_from_cam.rotation.transpose().data() + 9)},
+          {"R_wc", RowMajor(s.camera.world_from_cam.rotation)},
           {"median_bound_rms_m_before", Round4(s.median_before_m)},
           {"median_bound_rms_m_after", Round4(s.median_after_m)},
           {"improvement", Round4(1.0 - s.median_after_m / s.median_before_m)},

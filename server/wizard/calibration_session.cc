@@ -517,7 +517,9 @@ json CalibrationSession::MakeReview(const ExtrinsicResult& r,
 json CalibrationSession::Review() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!solved_rig_json_) throw SessionConflict("nothing solved yet (step 4)");
-  return review_;
+  json review = review_;
+  review["rig"] = json::parse(*solved_rig_json_);  // the console's coverage of the solved layout
+  return review;
 }
 
 std::string CalibrationSession::RigToSave() {

@@ -62,3 +62,6 @@ skywatch_e2e_test(recovery_e2e recovery 300)
 # The calibration wizard walked in the browser on the demo site's simulated
 # flight (rendered and searched for spots by the server: ~10 s of CPU).
 skywatch_e2e_test(wizard_e2e wizard 400)
+# The planner: a proposed layout dragged beside the active one, its coverage
+# recomputed, the suggested camera accepted, the active rig unchanged.
+skywatch_e2e_test(planner_e2e planner 120)

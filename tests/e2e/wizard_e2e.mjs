@@ -203,6 +203,19 @@ async function main() {
     const cloudView = await page.getAttribute("#wz-cloud", "data-view");
     const cloudCanvas = await page.locator("#wz-cloud canvas").count();
     check("cameras and lamp points drawn (3D view, or plan without WebGL)", cloudCanvas === 1, `${cloudView}: ${(await page.textContent("#wz-cloud-note")) ?? ""}`);
+    // The coverage of the cameras as solved: the planner's map of the review's rig.
+    const solved = '#wz-plan-map [data-map="solved"]';
+    await page.waitForFunction((sel) => document.querySelector(sel)?.dataset.median, solved, { timeout: 15000 }).catch(() => {});
+    const solvedMedian = Number(await page.getAttribute(solved, "data-median"));
+    const plan = await (
+      await fetch(server.url + "/api/v1/plan", {
+        method: "POST",
+        headers: { ...auth.headers, "Content-Type": "application/json" },
+        body: JSON.stringify({ rig: review.rig, options: { altitudes_m: [50], grid: 60, extent_m: 200 } }),
+      })
+    ).json();
+    const direct = plan.altitudes?.[0]?.bound_rms_stats?.median;
+    check("the review shows the solved layout's coverage at 50 m (POST /plan of its rig)", solvedMedian > 0 && solvedMedian === direct, `${(await page.textContent(`${solved} .cov-caption`)) ?? ""} | POST /plan ${direct} m`);
     await screenshot("review");
     await page.click("#wz-accept");
     await waitStep("save");

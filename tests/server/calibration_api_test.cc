@@ -319,6 +319,8 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   ASSERT_EQ(rig_text.status, 200);
   const Rig rig = ParseRig(rig_text.body, "GET /rig");
   ASSERT_EQ(rig.cameras.size(), 4u);
+  // The review's rig (the console's coverage of the solved layout) is what save made active.
+  EXPECT_EQ(review["rig"], json::parse(rig_text.body));
   // The solve used cam1's chessboard intrinsics, the others' stored ones.
   EXPECT_EQ(rig.cameras[0].camera.params(), fitted_cam1.params());
   EXPECT_EQ(rig.cameras[1].camera.params(), truth.cameras[1].camera.params());

@@ -34,7 +34,9 @@ export interface CameraImageResult {
 export class ApiClient {
   constructor(private token: () => string) {}
 
-  async request<T = unknown>(method: string, path: string, body?: unknown): Promise<ApiResult<T>> {
+  // `signal` aborts the request (a newer one replaces it): it then resolves
+  // as a network failure.
+  async request<T = unknown>(method: string, path: string, body?: unknown, signal?: AbortSignal): Promise<ApiResult<T>> {
     const headers: Record<string, string> = { Accept: "application/json" };
     const token = this.token();
     if (token) headers.Authorization = `Bearer ${token}`;
@@ -46,6 +48,7 @@ export class ApiClient {
         headers,
         body: body === undefined ? undefined : JSON.stringify(body),
         cache: "no-store",
+        signal,
       });
     } catch (e) {
       return { ok: false, status: 0, error: `network: ${e instanceof Error ? e.message : String(e)}` };

@@ -1,5 +1,5 @@
 import { describe, expect, it } from "vitest";
-import { BLIND_RGBA, COVERED_ALPHA, coverageImage, logFraction, parseCoverage, rampColor } from "./coverage";
+import { BLIND_RGBA, COVERED_ALPHA, compareSlices, coverageImage, differenceSummary, logFraction, parseCoverage, rampColor, sliceSummary, withCommonScale } from "./coverage";
 
 // A 2 x 2 slice as POST /plan answers it: row 0 south (y = 5), row 1 north.
 const plan = {
@@ -46,5 +46,24 @@ describe("coverage layer", () => {
     expect(at(1, 1)).toEqual(BLIND_RGBA);
     expect(at(0, 0)).toEqual(BLIND_RGBA);
     expect(at(0, 1)).toEqual([253, 231, 37, COVERED_ALPHA]);
+  });
+
+  it("two layouts on one colour scale, and their difference", () => {
+    const a = parseCoverage(plan, 0)!; // 0.1 .. 1.0 m, median 0.3, blind 50 %
+    const b = { ...parseCoverage(plan, 1)!, median: 0.2, lo: 0.05, hi: 0.4 }; // blind 0 %
+    const [sa, sb] = withCommonScale(a, b);
+    expect([sa.lo, sa.hi, sb.lo, sb.hi]).toEqual([0.05, 1.0, 0.05, 1.0]);
+    expect(sa.bound).toBe(a.bound);
+    // the same bound is the same colour in both images
+    // (0.1 m at the south-west cell: image row 1, column 0)
+    expect(coverageImage(sa).slice(8, 12)).toEqual(coverageImage({ ...sb, bound: [0.1, null, null, null] }).slice(8, 12));
+    expect(coverageImage(sa).slice(8, 12)).not.toEqual(coverageImage(a).slice(8, 12)); // its own scale draws it darker
+    const d = compareSlices(a, b);
+    expect(d.medianDelta).toBeCloseTo(-0.1, 12);
+    expect(d.medianRatio).toBeCloseTo(2 / 3, 12);
+    expect(d.coveredDelta).toBeCloseTo(0.5, 12);
+    expect(differenceSummary(d)).toBe("median bound -0.10 m (-33 %), covered +50.0 points");
+    expect(compareSlices(a, { ...b, median: null }).medianDelta).toBeNull();
+    expect(sliceSummary(a)).toBe("median bound 0.30 m, covered 50.0 %");
   });
 });

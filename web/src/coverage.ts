@@ -93,3 +93,40 @@ export function coverageImage(s: CoverageSlice): Uint8ClampedArray<ArrayBuffer> 
   }
   return out;
 }
+
+// Two slices drawn with the same colour scale (side by side: the same
+// colour is the same bound in both maps).
+export function withCommonScale(a: CoverageSlice, b: CoverageSlice): [CoverageSlice, CoverageSlice] {
+  const lo = Math.min(a.lo, b.lo);
+  const hi = Math.max(a.hi, b.hi);
+  return [{ ...a, lo, hi }, { ...b, lo, hi }];
+}
+
+export interface SliceDifference {
+  medianDelta: number | null; // b - a, metres; null when either has no median
+  medianRatio: number | null; // b / a
+  coveredDelta: number; // covered fraction b - a
+}
+
+// What layout b changes against layout a at the slice's altitude.
+export function compareSlices(a: CoverageSlice, b: CoverageSlice): SliceDifference {
+  const both = a.median !== null && b.median !== null;
+  return {
+    medianDelta: both ? b.median! - a.median! : null,
+    medianRatio: both && a.median! > 0 ? b.median! / a.median! : null,
+    coveredDelta: a.blindFraction - b.blindFraction,
+  };
+}
+
+// One line for the map's caption: "median bound 0.63 m, covered 100 %".
+export function sliceSummary(s: CoverageSlice): string {
+  const median = s.median === null ? "-" : s.median.toPrecision(2);
+  return `median bound ${median} m, covered ${(100 * (1 - s.blindFraction)).toFixed(1)} %`;
+}
+
+export function differenceSummary(d: SliceDifference): string {
+  const median =
+    d.medianDelta === null ? "median bound: -" : `median bound ${d.medianDelta >= 0 ? "+" : ""}${d.medianDelta.toPrecision(2)} m (${d.medianRatio === null ? "-" : `${(100 * (d.medianRatio - 1)).toFixed(0)} %`})`;
+  const covered = `covered ${d.coveredDelta >= 0 ? "+" : ""}${(100 * d.coveredDelta).toFixed(1)} points`;
+  return `${median}, ${covered}`;
+}

@@ -13,6 +13,7 @@ import { CLASS_STYLE, ClassFilter, classLabel, TARGET_CLASSES } from "./track_cl
 import { trackColor } from "./views/colors";
 import { esc, HealthView } from "./views/health_view";
 import { PlanView } from "./views/plan_view";
+import { Planner } from "./views/planner";
 import { RecoveryView } from "./views/recovery";
 import { Wizard } from "./views/wizard";
 import type { SceneData, SceneView } from "./views/scene_data";
@@ -70,6 +71,7 @@ class Console {
   private started = false;
   private cameraPanels = new CameraPanels($("camera-panels"), (camera) => this.api.image(camera));
   private wizard = new Wizard(this.api);
+  private planner = new Planner(this.api);
   private recoveryView = new RecoveryView($("right"), this.api);
   private healthView = new HealthView($("health-table"), $("health-warnings"), $("chart-fps"), $("chart-stages"));
 
@@ -176,6 +178,7 @@ class Console {
     const rig = parseRig(r.data);
     this.cameras = rig.cameras;
     this.rigDoc = r.data;
+    this.planner.setActive(r.data);
     void this.loadCoverage();
     if (rig.warnings.length) this.message(rig.warnings.join("; "));
     this.cameraPanels.setCameras(rig.cameras);
@@ -628,6 +631,13 @@ class Console {
     calibrate.title = "Guided calibration of the camera array (lamp flight)";
     calibrate.addEventListener("click", () => void this.wizard.open());
     $("logout").before(calibrate);
+    const planner = document.createElement("button");
+    planner.type = "button";
+    planner.id = "open-planner";
+    planner.textContent = "Planner";
+    planner.title = "A proposed camera layout: its coverage, beside the active one (nothing saved unless you save it)";
+    planner.addEventListener("click", () => this.planner.open());
+    calibrate.before(planner);
     $("view-3d").addEventListener("click", () => this.setView("3d", true));
     $("view-plan").addEventListener("click", () => this.setView("plan", true));
     $("view-fit").addEventListener("click", () => this.view?.fit());

@@ -123,6 +123,7 @@ export interface Review {
   baselines: { a: string; b: string; measured_m: number; calibrated_m: number | null; error_m: number | null }[];
   metric_scale: boolean;
   baseline_rms_m: number | null;
+  rig?: unknown; // the solved layout (rig.json): what save makes active
 }
 
 function isObject(v: unknown): v is Record<string, unknown> {

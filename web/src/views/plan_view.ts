@@ -2,12 +2,22 @@
 // optical axes, zones, tracks with trails, the 2-sigma horizontal uncertainty
 // ellipse and the velocity vector; under them, when asked, the coverage
 // layer (the bound on the position error at one altitude, docs/console.md).
-// Works without WebGL.
+// With `onCameraDrag` (the planner's proposal) a camera is dragged instead of
+// the view panned. Works without WebGL.
 import { coverageImage, logFraction, rampColor, type CoverageSlice } from "../coverage";
 import { opticalAxis, planEllipse } from "../geometry";
 import { CLASS_STYLE, classLabel, classMarkerPath } from "../track_class";
 import { trackColor } from "./colors";
 import { sceneBounds, type SceneData, type SceneView } from "./scene_data";
+
+export interface PlanViewOptions {
+  // Called while a camera is dragged (world x, y of the pointer) and once
+  // more with done = true when it is let go; without it drags pan.
+  onCameraDrag?: (id: string, x: number, y: number, done: boolean) => void;
+  fitCoverage?: boolean; // fit frames the coverage square too
+}
+
+const CAMERA_GRAB_PX = 12;
 
 export class PlanView implements SceneView {
   private canvas: HTMLCanvasElement;
@@ -20,8 +30,13 @@ export class PlanView implements SceneView {
   private userMoved = false; // after a pan or zoom the view stops following
   private drag: { x: number; y: number; cx: number; cy: number } | null = null;
   private coverageCanvas: { slice: CoverageSlice; canvas: HTMLCanvasElement } | null = null;
+  private cameraDrag: string | null = null; // the camera being dragged
+  private fittedCoverage = false;
 
-  constructor(private host: HTMLElement) {
+  constructor(
+    private host: HTMLElement,
+    private options: PlanViewOptions = {},
+  ) {
     this.canvas = document.createElement("canvas");
     this.canvas.className = "view-canvas";
     host.appendChild(this.canvas);
@@ -34,10 +49,21 @@ export class PlanView implements SceneView {
       this.draw();
     });
     this.canvas.addEventListener("pointerdown", (e) => {
-      this.drag = { x: e.clientX, y: e.clientY, cx: this.center[0], cy: this.center[1] };
+      this.cameraDrag = this.options.onCameraDrag ? this.cameraAt(e) : null;
+      if (this.cameraDrag) this.canvas.setPointerCapture?.(e.pointerId);
+      else this.drag = { x: e.clientX, y: e.clientY, cx: this.center[0], cy: this.center[1] };
     });
-    window.addEventListener("pointerup", () => (this.drag = null));
+    window.addEventListener("pointerup", (e) => {
+      this.drag = null;
+      const id = this.cameraDrag;
+      this.cameraDrag = null;
+      if (id) this.options.onCameraDrag?.(id, ...this.toWorld(e), true);
+    });
     this.canvas.addEventListener("pointermove", (e) => {
+      if (this.cameraDrag) {
+        this.options.onCameraDrag?.(this.cameraDrag, ...this.toWorld(e), false);
+        return;
+      }
       if (!this.drag) return;
       this.center = [
         this.drag.cx - (e.clientX - this.drag.x) / this.scale,
@@ -57,7 +83,10 @@ export class PlanView implements SceneView {
 
   update(data: SceneData): void {
     this.data = data;
-    if (!this.fitted && (data.cameras.length > 0 || data.tracks.length > 0)) this.fit();
+    if (this.options.fitCoverage && data.coverage && !this.fittedCoverage && !this.userMoved) {
+      this.fittedCoverage = true;
+      this.fit();
+    } else if (!this.fitted && (data.cameras.length > 0 || data.tracks.length > 0)) this.fit();
     else if (!this.userMoved && data.tracks.some((t) => !this.visible(t.position[0], t.position[1]))) this.fit();
     this.draw();
   }
@@ -72,6 +101,13 @@ export class PlanView implements SceneView {
     this.userMoved = false;
     if (!this.data) return;
     const { min, max } = sceneBounds(this.data);
+    const s = this.data.coverage;
+    if (this.options.fitCoverage && s) {
+      min[0] = Math.min(min[0], s.xMin);
+      min[1] = Math.min(min[1], s.yMin);
+      max[0] = Math.max(max[0], s.xMin + s.n * s.step);
+      max[1] = Math.max(max[1], s.yMin + s.n * s.step);
+    }
     const w = this.canvas.clientWidth || 400;
     const h = this.canvas.clientHeight || 300;
     this.center = [(min[0] + max[0]) / 2, (min[1] + max[1]) / 2];
@@ -94,6 +130,31 @@ export class PlanView implements SceneView {
   dispose(): void {
     this.resizeObserver.disconnect();
     this.canvas.remove();
+  }
+
+  private toWorld(e: { clientX: number; clientY: number }): [number, number] {
+    const r = this.canvas.getBoundingClientRect();
+    return [
+      this.center[0] + (e.clientX - r.left - this.canvas.clientWidth / 2) / this.scale,
+      this.center[1] - (e.clientY - r.top - this.canvas.clientHeight / 2) / this.scale,
+    ];
+  }
+
+  // The camera under the pointer (within a few pixels), if any.
+  private cameraAt(e: { clientX: number; clientY: number }): string | null {
+    const r = this.canvas.getBoundingClientRect();
+    let best: string | null = null;
+    let bestD = CAMERA_GRAB_PX;
+    for (const c of this.data?.cameras ?? []) {
+      if (!c.t_wc) continue;
+      const [px, py] = this.toPx(c.t_wc[0], c.t_wc[1]);
+      const d = Math.hypot(px - (e.clientX - r.left), py - (e.clientY - r.top));
+      if (d <= bestD) {
+        bestD = d;
+        best = c.id;
+      }
+    }
+    return best;
   }
 
   private toPx(x: number, y: number): [number, number] {
@@ -143,9 +204,13 @@ export class PlanView implements SceneView {
       ctx.fillText(`${z.id} (${z.zMin}-${z.zMax} m)`, lx + 4, ly - 4);
     }
 
+    const at: Record<string, [number, number]> = {};
     for (const c of d.cameras) {
       if (!c.t_wc || !c.R_wc) continue;
       const [px, py] = this.toPx(c.t_wc[0], c.t_wc[1]);
+      at[c.id] = [Math.round(px), Math.round(py)];
+      const ghost = d.ghosts?.includes(c.id) ?? false;
+      ctx.setLineDash(ghost ? [3, 3] : []);
       const axis = opticalAxis(c.R_wc);
       const horiz = Math.hypot(axis[0], axis[1]);
       ctx.strokeStyle = "#7fc4ff";
@@ -157,20 +222,28 @@ export class PlanView implements SceneView {
         ctx.lineTo(px + (axis[0] / horiz) * len, py - (axis[1] / horiz) * len);
         ctx.stroke();
       }
-      ctx.fillStyle = "#7fc4ff";
+      ctx.fillStyle = ghost ? "rgba(255, 90, 90, 0.6)" : "#7fc4ff";
       ctx.beginPath();
       ctx.rect(px - 5, py - 5, 10, 10);
       ctx.fill();
+      if (d.selectedCamera === c.id) {
+        ctx.strokeStyle = "#ffffff";
+        ctx.strokeRect(px - 8, py - 8, 16, 16);
+        ctx.strokeStyle = "#7fc4ff";
+      }
       if (axis[2] > 0.5) {
         // looking up: a ring marks the zenith-facing lens
         ctx.beginPath();
         ctx.arc(px, py, 9, 0, Math.PI * 2);
         ctx.stroke();
       }
+      ctx.setLineDash([]);
       ctx.fillStyle = "#cfe8ff";
       ctx.font = "11px sans-serif";
       ctx.fillText(c.id, px + 10, py + 14);
     }
+    // where each camera is drawn (CSS px on the canvas): the e2e test drags them
+    if (this.options.onCameraDrag) this.canvas.dataset.cameras = JSON.stringify(at);
 
     for (const [id, trail] of d.trails) {
       if (trail.length < 2) continue;

@@ -13,6 +13,8 @@ export interface SceneData {
   alertedTracks: Set<number>; // tracks with an unacknowledged alert
   points?: Vec3[]; // a static point cloud (the calibration wizard's triangulated lamp spots)
   coverage?: CoverageSlice | null; // the plan view's coverage layer (POST /plan of the layout)
+  selectedCamera?: string | null; // the planner's camera being edited (plan view)
+  ghosts?: string[]; // cameras drawn dashed: the planner's suggested camera not accepted yet
 }
 
 export interface SceneView {

@@ -6,6 +6,8 @@
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import "./wizard.css";
+import { cloneRig } from "../proposal";
+import { CoverageMap } from "./coverage_map";
 import type { ApiClient, ApiResult } from "../api";
 import { esc } from "./health_view";
 import type { SceneView } from "./scene_data";
@@ -111,6 +113,7 @@ export class Wizard {
   private boardCam: string | null = null; // the camera whose chessboard panel is open
   private boardStatus = "";
   private scene3d: SceneView | null = null;
+  private coverageMap: CoverageMap | null = null; // the review's coverage of the solved layout
   private frameCache = new Map<string, { key: string; bitmap: ImageBitmap }>(); // newest flight frame per camera
 
   constructor(private api: ApiClient) {
@@ -207,6 +210,8 @@ export class Wizard {
     const s = this.state!;
     this.scene3d?.dispose();
     this.scene3d = null;
+    this.coverageMap?.dispose();
+    this.coverageMap = null;
     const page = this.renderShell();
     this.root.querySelector("#wz-site")!.textContent = s.site;
     const steps = this.root.querySelector<HTMLElement>("#wz-steps")!;
@@ -501,6 +506,10 @@ export class Wizard {
         .join("")}</tbody></table>
       <div class="wz-cams"><div id="wz-histogram"></div><div class="wz-cam"><div id="wz-cloud" class="wz-cloud"></div><span class="wz-note" id="wz-cloud-note"></span></div></div>
       <div class="wz-cams" id="wz-residuals"></div>
+      <div class="wz-row"><label>coverage of the solved layout at <select id="wz-plan-alt">${[5, 20, 50, 100]
+        .map((a) => `<option value="${a}" ${a === 50 ? "selected" : ""}>${a} m</option>`)
+        .join("")}</select></label></div>
+      <div id="wz-plan-map" class="wz-plan-map"></div>
       <div class="wz-row"><button type="button" id="wz-accept">Accept</button><button type="button" id="wz-redo">Redo the flight</button></div>`;
     this.plot?.destroy();
     this.plot = new uPlot(
@@ -518,6 +527,10 @@ export class Wizard {
     void this.showCloud(page.querySelector<HTMLElement>("#wz-cloud")!, rv);
     const res = page.querySelector<HTMLElement>("#wz-residuals")!;
     for (const c of rv.cameras) res.appendChild(this.residualTile(c));
+    // The console's coverage map (views/coverage_map.ts) of the cameras as solved.
+    this.coverageMap = new CoverageMap(this.api, page.querySelector<HTMLElement>("#wz-plan-map")!, { name: "solved", title: "solved layout" });
+    this.coverageMap.setLayout(cloneRig(rv.rig));
+    page.querySelector("#wz-plan-alt")!.addEventListener("change", (e) => this.coverageMap?.setAltitude(Number((e.target as HTMLSelectElement).value)));
     page.querySelector("#wz-accept")!.addEventListener("click", () => this.go("save"));
     page.querySelector("#wz-redo")!.addEventListener("click", () => this.go("flight"));
   }
