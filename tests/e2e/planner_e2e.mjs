@@ -90,15 +90,12 @@ async function main() {
     const t0 = Date.now();
     await page.mouse.move(box.x + px, box.y + py);
     await page.mouse.down();
-    for (let k = 1; k <= 15; ++k) {
-      await page.mouse.move(box.x + px + 10 * k, box.y + py + (20 * k) / 3);
-      await page.waitForTimeout(30);
-    }
+    for (let k = 1; k <= 6; ++k) await page.mouse.move(box.x + px + 25 * k, box.y + py + (50 * k) / 3);
     await page.mouse.up();
     const tUp = Date.now();
     const m1 = await settle("proposal", m0);
     const dragMs = Date.now() - t0;
-    console.log(`planner: drag ${tUp - t0} ms (15 moves), then the new median in ${Date.now() - tUp} ms`);
+    console.log(`planner: drag ${tUp - t0} ms (6 moves), then the new median in ${Date.now() - tUp} ms`);
     const x1 = Number(await page.inputValue("#pl-x"));
     const y1 = Number(await page.inputValue("#pl-y"));
     const cams1 = JSON.parse((await canvas.getAttribute("data-cameras")) ?? "{}");

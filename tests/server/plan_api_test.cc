@@ -35,7 +35,7 @@ TEST(PlanApi, AnswersThePlanOfTheRigInTheBody) {
             r.Json()["suggestion"]["median_bound_rms_m_before"].get<double>());
   // R_wc is row-major as in the rig file: its third column, the optical axis,
   // is tilted by tilt_deg towards tilt_azimuth_deg (clockwise from north).
-  const json& suggestion = r.Json()["suggestion"];
+  const json suggestion = r.Json()["suggestion"];
   const auto R = suggestion["R_wc"].get<std::vector<double>>();
   const double tilt = suggestion["tilt_deg"].get<double>() * M_PI / 180;
   const double azimuth = suggestion["tilt_azimuth_deg"].get<double>() * M_PI / 180;

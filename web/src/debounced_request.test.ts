@@ -1,17 +1,17 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from "vitest";
 import { DebouncedRequest } from "./debounced_request";
 
-// A request that answers when the test says so, recording its signals.
+// A request that answers when the test says so; each run records the state
+// it read (the layout at the time) and its signal.
 function fakeRun() {
-  const pending: { signal: AbortSignal; resolve: (v: number) => void; state: number }[] = [];
+  const runs: { signal: AbortSignal; resolve: (v: number) => void; state: number }[] = [];
   let state = 0;
   return {
-    pending,
+    runs,
     setState: (s: number) => (state = s),
     run: (signal: AbortSignal) =>
       new Promise<number>((resolve, reject) => {
-        const entry = { signal, resolve, state };
-        pending.push(entry);
+        runs.push({ signal, resolve, state });
         signal.addEventListener("abort", () => reject(new Error("aborted")));
       }),
   };
@@ -34,50 +34,64 @@ describe("debounced request", () => {
     expect(d.runs).toBe(0);
     await vi.advanceTimersByTimeAsync(60);
     expect(d.runs).toBe(1);
-    f.pending[0].resolve(7);
+    expect(d.busy).toBe(true);
+    f.runs[0].resolve(7);
     await vi.advanceTimersByTimeAsync(0);
     expect(got).toEqual([7]);
     expect(d.busy).toBe(false);
   });
 
-  it("runs at least every maxWait during a long drag, aborting the run in flight", async () => {
+  it("follows a long drag: a run every maxWait, one in flight, then the newest state", async () => {
     const f = fakeRun();
     const got: number[] = [];
     const d = new DebouncedRequest(f.run, (v) => got.push(v), 100, 300, timers);
-    // a pointer move every 16 ms for a second
+    // a pointer move every 16 ms for a second; the server answers in 500 ms
     for (let t = 0; t < 1000; t += 16) {
       f.setState(t);
       d.ask();
+      if (t === 800) f.runs[0].resolve(f.runs[0].state);
       await vi.advanceTimersByTimeAsync(16);
     }
-    // runs at ~300, ~600, ~900 ms; each newer one aborted the one before
-    expect(d.runs).toBe(3);
-    expect(f.pending.map((p) => p.signal.aborted)).toEqual([true, true, false]);
-    expect(d.aborted).toBe(2);
-    // an aborted run's late answer is not delivered; only the newest is
-    f.pending[0].resolve(1);
-    f.pending[2].resolve(3);
+    // the first run at ~300 ms; the asks due at ~600 and ~900 ms wait for it;
+    // when it answers (at 800 ms) one run starts with the state of then
+    expect(f.runs.map((r) => r.state)).toEqual([288, 800]);
+    expect(got).toEqual([288]);
+    expect(f.runs.every((r) => !r.signal.aborted)).toBe(true);
+    // the drag ends (a flush on pointer up): the newest state runs after the one in flight
+    d.flush();
+    expect(d.runs).toBe(2);
+    expect(d.busy).toBe(true);
+    f.runs[1].resolve(800);
     await vi.advanceTimersByTimeAsync(0);
-    expect(got).toEqual([3]);
-    // the drag ends: one more run after the delay
-    await vi.advanceTimersByTimeAsync(100);
-    expect(d.runs).toBe(4);
+    expect(f.runs.map((r) => r.state)).toEqual([288, 800, 992]);
+    expect(d.busy).toBe(true); // busy while the queued run goes, even as the older answer is delivered
+    f.runs[2].resolve(992);
+    await vi.advanceTimersByTimeAsync(200);
+    expect(got).toEqual([288, 800, 992]);
+    expect(d.runs).toBe(3);
+    expect(d.busy).toBe(false);
   });
 
-  it("flush runs now, cancel delivers nothing", async () => {
+  it("restart aborts the obsolete answer; cancel delivers nothing", async () => {
     const f = fakeRun();
     const got: number[] = [];
     const d = new DebouncedRequest(f.run, (v) => got.push(v), 100, 300, timers);
-    d.ask();
-    void d.flush();
-    expect(d.runs).toBe(1);
-    await vi.advanceTimersByTimeAsync(500);
-    expect(d.runs).toBe(1); // the pending ask was folded into the flush
-    d.cancel();
-    expect(f.pending[0].signal.aborted).toBe(true);
-    f.pending[0].resolve(5);
+    f.setState(1);
+    d.flush();
+    f.setState(2);
+    d.restart(); // e.g. another altitude
+    expect(f.runs.map((r) => [r.state, r.signal.aborted])).toEqual([[1, true], [2, false]]);
+    f.runs[0].resolve(1); // too late: dropped
+    f.runs[1].resolve(2);
     await vi.advanceTimersByTimeAsync(0);
-    expect(got).toEqual([]);
-    expect(d.busy).toBe(false);
+    expect(got).toEqual([2]);
+    d.ask();
+    await vi.advanceTimersByTimeAsync(150);
+    d.cancel();
+    expect(f.runs[2].signal.aborted).toBe(true);
+    f.runs[2].resolve(3);
+    await vi.advanceTimersByTimeAsync(500);
+    expect(got).toEqual([2]);
+    expect([d.runs, d.aborted, d.busy]).toEqual([3, 2, false]);
   });
 });

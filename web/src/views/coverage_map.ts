@@ -1,7 +1,7 @@
 // One layout's coverage map (docs/console.md "Planner"): a plan view of the
 // layout's cameras over its coverage layer at one altitude (POST /plan,
-// asked again, debounced, whenever the layout changes; a newer ask aborts the
-// one in flight) with a caption giving the median bound and the covered
+// asked again, debounced, whenever the layout changes; src/debounced_request.ts)
+// with a caption giving the median bound and the covered
 // fraction. The planner shows two side by side; the calibration wizard's
 // review one of the solved layout.
 import type { ApiClient } from "../api";
@@ -63,9 +63,10 @@ export class CoverageMap {
     this.draw();
   }
 
-  // The layout to show. `now`: ask at once (a new layout, an altitude);
-  // otherwise debounced (a camera being dragged).
-  setLayout(rig: RigDoc | null, now = true): void {
+  // The layout to show. "replace": another layout (the answer in flight is
+  // dropped); "now": an edit of this one (asked at once, or right after the
+  // answer in flight); "debounce": a camera being dragged.
+  setLayout(rig: RigDoc | null, how: "replace" | "now" | "debounce" = "replace"): void {
     this.rig = rig;
     this.draw();
     if (!rig) {
@@ -74,13 +75,14 @@ export class CoverageMap {
       this.options.onSlice?.(null);
       return;
     }
-    if (now) void this.request.flush();
+    if (how === "replace") this.request.restart();
+    else if (how === "now") this.request.flush();
     else this.request.ask();
   }
 
-  setAltitude(altitude: number): void {
+  setAltitude(altitude: number, ask = true): void {
     this.altitude = altitude;
-    if (this.rig) void this.request.flush();
+    if (this.rig && ask) this.request.restart();
   }
 
   setCentre(centre: [number, number] | null): void {

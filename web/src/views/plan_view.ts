@@ -53,12 +53,7 @@ export class PlanView implements SceneView {
       if (this.cameraDrag) this.canvas.setPointerCapture?.(e.pointerId);
       else this.drag = { x: e.clientX, y: e.clientY, cx: this.center[0], cy: this.center[1] };
     });
-    window.addEventListener("pointerup", (e) => {
-      this.drag = null;
-      const id = this.cameraDrag;
-      this.cameraDrag = null;
-      if (id) this.options.onCameraDrag?.(id, ...this.toWorld(e), true);
-    });
+    window.addEventListener("pointerup", this.onPointerUp);
     this.canvas.addEventListener("pointermove", (e) => {
       if (this.cameraDrag) {
         this.options.onCameraDrag?.(this.cameraDrag, ...this.toWorld(e), false);
@@ -127,7 +122,15 @@ export class PlanView implements SceneView {
     this.draw();
   }
 
+  private onPointerUp = (e: PointerEvent): void => {
+    this.drag = null;
+    const id = this.cameraDrag;
+    this.cameraDrag = null;
+    if (id) this.options.onCameraDrag?.(id, ...this.toWorld(e), true);
+  };
+
   dispose(): void {
+    window.removeEventListener("pointerup", this.onPointerUp);
     this.resizeObserver.disconnect();
     this.canvas.remove();
   }

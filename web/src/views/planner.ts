@@ -151,7 +151,7 @@ export class Planner {
     const centre = this.active ? planCentre(this.active) : this.proposal ? planCentre(this.proposal) : null;
     for (const m of [this.mapA, this.mapB]) {
       m?.setCentre(centre);
-      m?.setAltitude(this.altitude);
+      m?.setAltitude(this.altitude, false); // asked with the layout below
     }
     this.mapA?.setLayout(this.proposal);
     this.showCompared();
@@ -188,7 +188,7 @@ export class Planner {
   }
 
   private changed(now: boolean): void {
-    this.mapA?.setLayout(this.proposal, now);
+    this.mapA?.setLayout(this.proposal, now ? "now" : "debounce");
     this.showCamera();
   }
 
