@@ -260,7 +260,7 @@ paths:
           $ref: "#/components/responses/Unauthorized"
   /stream:
     get:
-      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), candidates (Candidates + type, the newest only for a slow client), recovery (RecoveryStatus + type; the newest one is also in the snapshot). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
+      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), candidates (Candidates + type, the newest only for a slow client), recovery (RecoveryStatus + type; the newest one is also in the snapshot), incident (IncidentMessage: an incident created, updated or deleted). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
       parameters:
         - name: access_token
           in: query
@@ -1537,7 +1537,7 @@ components:
           type: string
     IncidentDetails:
       type: object
-      required: [id, track_id, first_t, last_t, alert_count, media_count, acknowledged, notes, exported, alerts, media, path, class_history]
+      required: [id, track_id, first_t, last_t, alert_count, media_count, acknowledged, notes, exported, may_edit, may_delete, alerts, media, path, class_history]
       properties:
         id:
           type: integer
@@ -1557,6 +1557,12 @@ components:
           type: string
         exported:
           type: boolean
+        may_edit:
+          type: boolean
+          description: The caller's role may acknowledge, annotate and export it (operator or admin)
+        may_delete:
+          type: boolean
+          description: The caller's role may delete it (admin)
         alerts:
           type: array
           items:
@@ -1610,6 +1616,9 @@ components:
           type: string
         acknowledged_at:
           type: number
+        incident_id:
+          type: integer
+          description: The incident the store grouped the alert into (absent when it is in none, e.g. after the incident was deleted)
     CameraHealth:
       type: object
       required: [id, state, fps, drops, last_frame_age_s]
@@ -1705,6 +1714,22 @@ components:
                 description: frame sets dropped from the output's full queue (the engine never waits)
               last_error:
                 type: string
+    IncidentMessage:
+      type: object
+      description: "Stream message incident: an alert or evidence went into an incident (created when it is all the incident holds, else updated), or an operator changed it through the incident routes (ack, notes, export: updated; delete: deleted). Extension of the spec (docs/server.md)."
+      required: [type, event, id]
+      properties:
+        type:
+          type: string
+          enum: [incident]
+        event:
+          type: string
+          enum: [created, updated, deleted]
+        id:
+          type: integer
+        incident:
+          $ref: "#/components/schemas/Incident"
+          description: The incident as GET /incidents lists it now; absent when deleted
     Calibration:
       type: object
       required: [t, stage, progress, message]

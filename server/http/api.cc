@@ -110,7 +110,9 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
       static_files_(std::move(static_files)),
       options_(options),
       recovery_(store),
-      incidents_(store) {
+      incidents_(store, [this](std::int64_t id, IncidentChange change) {
+        hub_->BroadcastIncident(id, change);
+      }) {
   using std::placeholders::_1;
   if (options_.site_origin) site_.emplace(*options_.site_origin);
   Add("GET", "/health", Role::kNone, std::bind(&Api::GetHealth, this, _1));
@@ -157,7 +159,7 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
   Add("GET", "/incidents", Role::kViewer,
       [this](Call& c) { return incidents_.List(c.request, c.query); });
   Add("GET", "/incidents/{id}", Role::kViewer,
-      [this](Call& c) { return incidents_.Get(c.request, c.params.at(0)); });
+      [this](Call& c) { return incidents_.Get(c.request, c.params.at(0), c.who); });
   Add(
       "GET", "/incidents/{id}/media/{media_id}", Role::kViewer,
       [this](Call& c) { return incidents_.Media(c.request, c.params.at(0), c.params.at(1)); },

@@ -1,5 +1,7 @@
 #include "server/http/event_json.h"
 
+#include "server/http/api.h"
+
 namespace skywatch::server {
 
 using nlohmann::json;
@@ -59,6 +61,52 @@ json AlertJson(const db::AlertRecord& alert) {
     j["acknowledged_by"] = *alert.acknowledged_by;
     j["acknowledged_at"] = alert.acknowledged_at;
   }
+  if (alert.incident_id != 0) j["incident_id"] = alert.incident_id;
+  return j;
+}
+
+std::string MediaUrl(const db::MediaRecord& media) {
+  return std::string(kApiPrefix) + "/incidents/" + std::to_string(media.incident_id) + "/media/" +
+         std::to_string(media.id);
+}
+
+json IncidentJson(const db::IncidentRecord& i) {
+  json j = {{"id", i.id},
+            {"track_id", i.track_id},
+            {"first_t", i.first_t},
+            {"last_t", i.last_t},
+            {"created_at", i.created_at},
+            {"alert_count", i.alert_count},
+            {"media_count", i.media_count},
+            {"media_bytes", i.media_bytes},
+            {"acknowledged", i.acknowledged_by.has_value()},
+            {"notes", i.notes},
+            {"exported", i.exported_at.has_value()}};
+  if (i.acknowledged_by) {
+    j["acknowledged_by"] = *i.acknowledged_by;
+    j["acknowledged_at"] = i.acknowledged_at;
+  }
+  if (i.exported_at) j["exported_at"] = *i.exported_at;
+  return j;
+}
+
+json IncidentListJson(db::Store& store, const db::IncidentRecord& incident) {
+  json j = IncidentJson(incident);
+  for (const auto& m : store.IncidentMedia(incident.id)) {
+    if (m.kind == "snapshot") {
+      j["thumbnail"] = MediaUrl(m);
+      break;
+    }
+  }
+  return j;
+}
+
+json IncidentMessageJson(IncidentChange change, std::int64_t id, const json* incident) {
+  const char* event = change == IncidentChange::kCreated   ? "created"
+                      : change == IncidentChange::kUpdated ? "updated"
+                                                           : "deleted";
+  json j = {{"type", "incident"}, {"event", event}, {"id", id}};
+  if (incident != nullptr && change != IncidentChange::kDeleted) j["incident"] = *incident;
   return j;
 }
 

@@ -107,6 +107,7 @@ void Hub::OnEvent(const events::Event& event) {
 void Hub::StoreEvidence(const events::Evidence& evidence) {
   const double now =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  std::map<std::int64_t, std::int64_t> stored;  // incident -> media stored into it here
   for (const events::EvidenceMedia& m : evidence.media) {
     if (!m.bytes) continue;
     db::NewMedia media;
@@ -122,7 +123,7 @@ void Hub::StoreEvidence(const events::Evidence& evidence) {
     media.extension = m.extension;
     media.data = *m.bytes;
     try {
-      store_.AddMedia(evidence.track_id, evidence.t, media, now);
+      ++stored[store_.AddMedia(evidence.track_id, evidence.t, media, now).incident_id];
       ++metrics_.evidence_media;
     } catch (const std::exception& e) {
       // A full disk loses the evidence, never the tracking; the metric and
@@ -131,6 +132,18 @@ void Hub::StoreEvidence(const events::Evidence& evidence) {
       std::cerr << "skywatch serve: storing evidence of track " << evidence.track_id
                 << " failed: " << e.what() << "\n";
     }
+  }
+  for (const auto& [id, count] : stored) {
+    // An incident holding only these media was made for them (an alert
+    // that could not be stored, or evidence after the incident gap).
+    std::optional<db::IncidentRecord> incident;
+    try {
+      incident = store_.GetIncident(id);
+    } catch (const std::exception&) {
+    }
+    if (!incident) continue;
+    const bool created = incident->alert_count == 0 && incident->media_count == count;
+    BroadcastIncident(id, created ? IncidentChange::kCreated : IncidentChange::kUpdated);
   }
 }
 
@@ -194,14 +207,23 @@ void Hub::Drain() {
   }
   for (const auto& alert : alerts) {
     db::AlertRecord record = ToAlertRecord(alert);
+    std::optional<db::IncidentRecord> incident;
     try {
       record.id = store_.AddAlert(record);
+      if (const auto stored = store_.GetAlert(record.id)) record = *stored;  // its incident
+      if (record.incident_id != 0) incident = store_.GetIncident(record.incident_id);
     } catch (const std::exception& e) {
       // Still shown live; the store's failure is visible in the logs.
       std::cerr << "skywatch serve: storing alert failed: " << e.what() << "\n";
     }
     ++metrics_.alerts;
     BroadcastAlert(record);
+    if (incident) {
+      // The alert's incident, new when the alert is all it holds.
+      const bool created = incident->alert_count == 1 && incident->media_count == 0;
+      BroadcastIncident(incident->id,
+                        created ? IncidentChange::kCreated : IncidentChange::kUpdated);
+    }
   }
   if (health) {
     {
@@ -238,6 +260,23 @@ void Hub::BroadcastAlert(const db::AlertRecord& alert) {
   json envelope = AlertJson(alert);
   envelope["type"] = "alert";
   auto message = Message(envelope);
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  BroadcastLocked(message, MessageKind::kOther);
+}
+
+void Hub::BroadcastIncident(std::int64_t id, IncidentChange change) {
+  std::optional<json> item;
+  if (change != IncidentChange::kDeleted) {
+    try {
+      const auto incident = store_.GetIncident(id);
+      if (!incident) return;  // deleted meanwhile: its own message says so
+      item = IncidentListJson(store_, *incident);
+    } catch (const std::exception& e) {
+      std::cerr << "skywatch serve: reading incident " << id << " failed: " << e.what() << "\n";
+      return;
+    }
+  }
+  auto message = Message(IncidentMessageJson(change, id, item ? &*item : nullptr));
   std::lock_guard<std::mutex> lock(state_mutex_);
   BroadcastLocked(message, MessageKind::kOther);
 }

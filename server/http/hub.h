@@ -24,6 +24,7 @@
 
 #include "db/store.h"
 #include "engine/events/events.h"
+#include "server/http/event_json.h"
 #include "server/http/metrics.h"
 
 namespace skywatch::server {
@@ -75,6 +76,11 @@ class Hub : public std::enable_shared_from_this<Hub> {
 
   // Sends an alert (new or changed, e.g. acknowledged) to every client.
   void BroadcastAlert(const db::AlertRecord& alert);
+  // Sends the incident's `incident` message (docs/server.md) to every
+  // client: its list item as the store has it now, or only its id when
+  // deleted. Called when an alert or media go into an incident and after
+  // the incident routes changed one.
+  void BroadcastIncident(std::int64_t id, IncidentChange change);
   // Sends {"type": "zones", "zones": [...]} to every client (after an edit).
   void BroadcastZones(const nlohmann::json& zones);
   // Sends the current health to every client (the server calls it each second).

@@ -25,11 +25,6 @@ double WallNow() {
 // Seconds of track before the first and after the last alert in the path.
 constexpr double kPathMarginS = 10;
 
-std::string MediaUrl(const db::MediaRecord& m) {
-  return std::string(kApiPrefix) + "/incidents/" + std::to_string(m.incident_id) + "/media/" +
-         std::to_string(m.id);
-}
-
 json MediaJson(const db::MediaRecord& m) {
   return {{"id", m.id},         {"camera", m.camera},
           {"kind", m.kind},     {"content_type", m.content_type},
@@ -38,26 +33,6 @@ json MediaJson(const db::MediaRecord& m) {
           {"frames", m.frames}, {"width", m.width},
           {"height", m.height}, {"box", m.box},
           {"file", m.file},     {"url", MediaUrl(m)}};
-}
-
-json IncidentJson(const db::IncidentRecord& i) {
-  json j = {{"id", i.id},
-            {"track_id", i.track_id},
-            {"first_t", i.first_t},
-            {"last_t", i.last_t},
-            {"created_at", i.created_at},
-            {"alert_count", i.alert_count},
-            {"media_count", i.media_count},
-            {"media_bytes", i.media_bytes},
-            {"acknowledged", i.acknowledged_by.has_value()},
-            {"notes", i.notes},
-            {"exported", i.exported_at.has_value()}};
-  if (i.acknowledged_by) {
-    j["acknowledged_by"] = *i.acknowledged_by;
-    j["acknowledged_at"] = i.acknowledged_at;
-  }
-  if (i.exported_at) j["exported_at"] = *i.exported_at;
-  return j;
 }
 
 IncidentApi::Response Reply(const IncidentApi::Request& request, boost::beast::http::status status,
@@ -145,17 +120,8 @@ IncidentApi::Response IncidentApi::List(const Request& request, const Query& que
   if (filter.from && filter.to && *filter.from > *filter.to)
     throw InputError("query: 'from' must not be after 'to'");
   json list = json::array();
-  for (const auto& incident : store_.Incidents(filter)) {
-    json j = IncidentJson(incident);
-    // The first snapshot per incident for a gallery card.
-    for (const auto& m : store_.IncidentMedia(incident.id)) {
-      if (m.kind == "snapshot") {
-        j["thumbnail"] = MediaUrl(m);
-        break;
-      }
-    }
-    list.push_back(std::move(j));
-  }
+  for (const auto& incident : store_.Incidents(filter))
+    list.push_back(IncidentListJson(store_, incident));
   return Reply(request, boost::beast::http::status::ok, list);
 }
 
@@ -187,11 +153,17 @@ json IncidentApi::Details(const db::IncidentRecord& incident) {
   return j;
 }
 
-IncidentApi::Response IncidentApi::Get(const Request& request, const std::string& id_text) {
+IncidentApi::Response IncidentApi::Get(const Request& request, const std::string& id_text,
+                                       const Principal& who) {
   const auto id = ParseId(id_text);
   const auto incident = id ? store_.GetIncident(*id) : std::nullopt;
   if (!incident) return NotFound(request, "incident: " + id_text);
-  return Reply(request, boost::beast::http::status::ok, Details(*incident));
+  json j = Details(*incident);
+  // What the caller's role may do with it (the console enables its controls
+  // by these; the routes check the role anyway).
+  j["may_edit"] = static_cast<int>(who.role) >= static_cast<int>(Role::kOperator);
+  j["may_delete"] = who.role == Role::kAdmin;
+  return Reply(request, boost::beast::http::status::ok, j);
 }
 
 IncidentApi::Response IncidentApi::Media(const Request& request, const std::string& id_text,
@@ -269,6 +241,7 @@ IncidentApi::Response IncidentApi::Export(const Request& request, const std::str
   tar.Add(root + "incident.json", DumpJson(doc), static_cast<std::int64_t>(now));
   store_.MarkIncidentExported(*id, now);
   store_.Audit(who.name, "incident.export", "incident " + std::to_string(*id), now);
+  Changed(*id, IncidentChange::kUpdated);
   Response response{http::status::ok, request.version()};
   response.set(http::field::server, "skywatch");
   response.set(http::field::content_type, "application/x-tar");
@@ -296,6 +269,7 @@ IncidentApi::Response IncidentApi::Acknowledge(const Request& request, const std
                              incident->acknowledged_by.value_or("?"),
                          request.version(), request.keep_alive());
   store_.Audit(who.name, "incident.ack", "incident " + id_text, now);
+  Changed(*id, IncidentChange::kUpdated);
   return Reply(request, http::status::ok, IncidentJson(*incident));
 }
 
@@ -311,6 +285,7 @@ IncidentApi::Response IncidentApi::PutNotes(const Request& request, const std::s
   if (notes.size() > 20000) throw InputError("request body: notes longer than 20000 bytes");
   store_.SetIncidentNotes(*id, notes);
   store_.Audit(who.name, "incident.notes", "incident " + id_text, WallNow());
+  Changed(*id, IncidentChange::kUpdated);
   return Reply(request, boost::beast::http::status::ok, IncidentJson(*store_.GetIncident(*id)));
 }
 
@@ -319,6 +294,7 @@ IncidentApi::Response IncidentApi::Delete(const Request& request, const std::str
   const auto id = ParseId(id_text);
   if (!id || !store_.DeleteIncident(*id)) return NotFound(request, "incident: " + id_text);
   store_.Audit(who.name, "incident.delete", "incident " + id_text, WallNow());
+  Changed(*id, IncidentChange::kDeleted);
   return Reply(request, boost::beast::http::status::ok, json{{"deleted", *id}});
 }
 

@@ -65,3 +65,7 @@ skywatch_e2e_test(wizard_e2e wizard 400)
 # The planner: a proposed layout dragged beside the active one, its coverage
 # recomputed, the suggested camera accepted, the active rig unchanged.
 skywatch_e2e_test(planner_e2e planner 120)
+# The incidents view on the demo's first incident: the snapshot per camera
+# that saw the track, every clip played in Chromium, notes over a reload,
+# the export's tar listing, ack, viewer read-only, admin delete.
+skywatch_e2e_test(incidents_e2e incidents 300)

@@ -252,6 +252,8 @@ export async function startFakeServer({ port = 0, host = "127.0.0.1", webRoot = 
     if (req.method === "GET" && route === "/rig") return send(res, 200, rig);
     if (req.method === "GET" && route === "/rig/versions") return send(res, 200, [{ version: 1, active: true, changed_by: "fake", changed_at: t0 / 1000 }]);
     if (req.method === "GET" && route === "/zones") return send(res, 200, ZONES);
+    // The double keeps no evidence: no incidents (its alerts carry no incident_id).
+    if (req.method === "GET" && route === "/incidents") return send(res, 200, []);
     // The double has no camera images (the console then draws the image circle).
     if (req.method === "GET" && /^\/cameras\/[^/]+\/image$/.test(route)) {
       res.writeHead(204);

@@ -389,9 +389,10 @@ TEST(OpenApi, StreamMessagesMatchTheDocument) {
   s.bus.Publish(recovery);
   const std::map<std::string, std::string> schema_of = {
       {"tracks", "Tracks"},           {"alert", "Alert"},           {"health", "Health"},
-      {"calibration", "Calibration"}, {"candidates", "Candidates"}, {"recovery", "RecoveryStatus"}};
+      {"calibration", "Calibration"}, {"candidates", "Candidates"}, {"recovery", "RecoveryStatus"},
+      {"incident", "IncidentMessage"}};  // the alert's incident, created
   std::set<std::string> seen;
-  while (seen.size() < 6) {
+  while (seen.size() < schema_of.size()) {
     const auto message = ws.ReadJson(std::chrono::seconds(3));
     ASSERT_TRUE(message) << "saw only " << seen.size() << " types";
     const std::string type = (*message)["type"];

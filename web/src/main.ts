@@ -11,10 +11,12 @@ import { parseZones, type Zone } from "./zones";
 import { CameraPanels } from "./views/camera_panels";
 import { CLASS_STYLE, ClassFilter, classLabel, TARGET_CLASSES } from "./track_class";
 import { trackColor } from "./views/colors";
-import { esc, HealthView } from "./views/health_view";
+import { HealthView } from "./views/health_view";
 import { PlanView } from "./views/plan_view";
 import { Planner } from "./views/planner";
 import { RecoveryView } from "./views/recovery";
+import { groupAlerts } from "./incidents";
+import { alertGroupsHtml, IncidentsView } from "./views/incidents";
 import { Wizard } from "./views/wizard";
 import type { SceneData, SceneView } from "./views/scene_data";
 
@@ -69,10 +71,17 @@ class Console {
   private has3d = false;
   private dirty = true;
   private started = false;
+  private streamWasLive = false;
   private cameraPanels = new CameraPanels($("camera-panels"), (camera) => this.api.image(camera));
   private wizard = new Wizard(this.api);
   private planner = new Planner(this.api);
   private recoveryView = new RecoveryView($("right"), this.api);
+  private incidentsView = new IncidentsView(
+    this.api,
+    () => this.token,
+    () => ({ cameras: this.cameras, zones: this.zones }),
+    () => this.renderAlerts(),
+  );
   private healthView = new HealthView($("health-table"), $("health-warnings"), $("chart-fps"), $("chart-stages"));
 
   constructor() {
@@ -135,7 +144,7 @@ class Console {
     if (list.tracks.length > 0) this.onTracks({ t: list.tracks[0].t, frame: 0, seq: 0, tracks: list.tracks });
     this.started = true;
     this.stream.start();
-    await Promise.all([this.loadRig(), this.loadAlerts(), this.loadZones(), this.recoveryView.load()]);
+    await Promise.all([this.loadRig(), this.loadAlerts(), this.loadZones(), this.recoveryView.load(), this.incidentsView.load()]);
   }
 
   private logout(): void {
@@ -308,6 +317,9 @@ class Console {
       case "recovery":
         this.recoveryView.onMessage(env.data);
         break;
+      case "incident":
+        this.incidentsView.onMessage(env.data);
+        break;
       case "unknown":
         break; // newer server: ignore what we do not know
       case "invalid":
@@ -334,8 +346,12 @@ class Console {
   private onStreamState(s: StreamState): void {
     const el = $("conn-state");
     el.dataset.state = s.state;
-    if (s.state === "live") el.textContent = "live";
-    else if (s.state === "connecting") el.textContent = s.attempt ? `connecting (try ${s.attempt + 1})` : "connecting";
+    if (s.state === "live") {
+      el.textContent = "live";
+      // Incidents changed while the stream was down are not replayed: ask again.
+      if (this.streamWasLive) void this.incidentsView.load();
+      this.streamWasLive = true;
+    } else if (s.state === "connecting") el.textContent = s.attempt ? `connecting (try ${s.attempt + 1})` : "connecting";
     else if (s.state === "waiting") {
       el.textContent = `reconnecting in ${Math.max(0, Math.ceil((s.retryAt - Date.now()) / 1000))} s`;
       el.title = s.reason;
@@ -563,23 +579,12 @@ class Console {
       this.alertsHtml = "";
       return;
     }
-    const html = list
-      .slice(0, 200)
-      .map((a) => {
-        const err = this.ackErrors.get(a.id);
-        const foot = a.acknowledged
-          ? `acknowledged${a.acknowledged_by ? ` by ${esc(a.acknowledged_by)}` : ""}${a.acknowledged_at ? ` at ${new Date(a.acknowledged_at * 1000).toLocaleTimeString()}` : ""}`
-          : `<button type="button" class="ack" data-ack="${a.id}" ${this.acking.has(a.id) ? "disabled" : ""}>Acknowledge</button>`;
-        return (
-          `<div class="alert" data-alert-id="${a.id}" data-acknowledged="${a.acknowledged}">` +
-          `<div class="head"><span class="kind">${esc(a.kind.replace(/_/g, " "))}</span>` +
-          `<span class="when">t ${a.t.toFixed(1)} s · #${a.id}</span></div>` +
-          `<div class="where">track T${a.track_id}${a.zone ? ` · zone ${esc(a.zone)}` : ""}</div>` +
-          (a.message ? `<div class="msg">${esc(a.message)}</div>` : "") +
-          `<div class="foot">${foot}${err ? ` <span class="err">${esc(err)}</span>` : ""}</div></div>`
-        );
-      })
-      .join("");
+    // One card per incident with its alerts (docs/console.md "Incidents").
+    const html = alertGroupsHtml(groupAlerts(list.slice(0, 200), this.incidentsView.list), {
+      token: this.token,
+      acking: this.acking,
+      ackErrors: this.ackErrors,
+    });
     // unchanged alerts (e.g. the same one again from a reconnect snapshot):
     // keep the elements, so a click in progress is not lost
     if (html !== this.alertsHtml) {
@@ -638,6 +643,13 @@ class Console {
     planner.title = "A proposed camera layout: its coverage, beside the active one (nothing saved unless you save it)";
     planner.addEventListener("click", () => this.planner.open());
     calibrate.before(planner);
+    const incidents = document.createElement("button");
+    incidents.type = "button";
+    incidents.id = "open-incidents";
+    incidents.textContent = "Incidents";
+    incidents.title = "Incidents: the alerts of a track with the cameras' snapshots and clips, notes, export";
+    incidents.addEventListener("click", () => void this.incidentsView.open());
+    calibrate.before(incidents);
     $("view-3d").addEventListener("click", () => this.setView("3d", true));
     $("view-plan").addEventListener("click", () => this.setView("plan", true));
     $("view-fit").addEventListener("click", () => this.view?.fit());
@@ -645,6 +657,8 @@ class Console {
     $("alert-list").addEventListener("click", (e) => {
       const btn = (e.target as HTMLElement).closest<HTMLElement>("button[data-ack]");
       if (btn) void this.acknowledge(Number(btn.dataset.ack));
+      const open = (e.target as HTMLElement).closest<HTMLElement>("button[data-incident-open]");
+      if (open) void this.incidentsView.open(Number(open.dataset.incidentOpen));
     });
     $("track-list").addEventListener("click", (e) => {
       const row = (e.target as HTMLElement).closest<HTMLElement>("tr[data-track-id]");

@@ -7,6 +7,7 @@
 import { parseZones, type Zone } from "./zones";
 import { parseRecovery, type RecoveryStatus } from "./recovery_model";
 import { parseTargetClass, type TargetClass } from "./track_class";
+import { parseIncidentMessage, type IncidentMessage } from "./incidents";
 
 export type Vec3 = [number, number, number];
 
@@ -38,6 +39,7 @@ export interface Alert {
   acknowledged: boolean;
   acknowledged_by?: string;
   acknowledged_at?: number;
+  incident_id?: number; // the incident the server grouped it into (docs/evidence.md)
 }
 
 export interface CameraHealth {
@@ -103,6 +105,7 @@ export type Envelope =
   | { type: "candidates"; data: CandidatesFrame }
   | { type: "zones"; data: Zone[] }
   | { type: "recovery"; data: RecoveryStatus }
+  | { type: "incident"; data: IncidentMessage }
   | { type: "unknown"; messageType: string }
   | { type: "invalid"; error: string };
 
@@ -178,6 +181,7 @@ export function parseAlert(v: Json): Alert {
   };
   if (typeof v.acknowledged_by === "string") alert.acknowledged_by = v.acknowledged_by;
   if (typeof v.acknowledged_at === "number") alert.acknowledged_at = v.acknowledged_at;
+  if (typeof v.incident_id === "number" && Number.isInteger(v.incident_id)) alert.incident_id = v.incident_id;
   return alert;
 }
 
@@ -273,6 +277,8 @@ export function parseEnvelope(text: string): Envelope {
         return { type: "zones", data: parseZones(v) };
       case "recovery": // the recovery controller's status (docs/server.md "Recovery")
         return { type: "recovery", data: parseRecovery(v) };
+      case "incident": // an incident created, updated or deleted (docs/server.md)
+        return { type: "incident", data: parseIncidentMessage(v) };
       default:
         return { type: "unknown", messageType: v.type };
     }
