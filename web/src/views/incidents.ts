@@ -45,6 +45,7 @@ export class IncidentsView {
   private plan: PlanView | null = null;
   private filter: Filter = "all";
   private loading = 0; // only the newest details answer is shown
+  private headHtml = ""; // what #inc-head shows
 
   // `token` for the media URLs, `site` for the plan, `changed` after the
   // list changed (the alert list's groups show the incidents).
@@ -206,6 +207,7 @@ export class IncidentsView {
     if (!d) return;
     const host = this.$("inc-details");
     if (!host.querySelector("#inc-head")) {
+      this.headHtml = "";
       host.innerHTML = `<div id="inc-head"></div>
         <div class="inc-row"><div id="inc-gallery"></div></div>
         <div class="inc-row"><div class="inc-plan-box"><h3>Path (plan view)</h3><div id="inc-plan"></div></div>
@@ -226,7 +228,7 @@ export class IncidentsView {
       this.$("inc-save-notes").addEventListener("click", () => void this.saveNotes());
     }
     const last = d.class_history[d.class_history.length - 1];
-    this.$("inc-head").innerHTML = `<h3>Incident #${d.id} · track T${d.track_id}${last ? ` · ${esc(last.class)} ${last.class_score.toFixed(2)}` : ""}
+    const head = `<h3>Incident #${d.id} · track T${d.track_id}${last ? ` · ${esc(last.class)} ${last.class_score.toFixed(2)}` : ""}
         <span class="muted">t ${d.first_t.toFixed(1)} … ${d.last_t.toFixed(1)} s · ${d.alert_count} alerts · ${d.media_count} media (${(d.media_bytes / 1024).toFixed(0)} kB)</span></h3>
       <div class="inc-actions">
         <span id="inc-ack-state" data-acknowledged="${d.acknowledged}">${
@@ -239,6 +241,11 @@ export class IncidentsView {
         <button type="button" data-action="delete" id="inc-delete" class="danger" ${d.may_delete ? "" : "disabled"} title="Delete the incident and its media (admin)">Delete</button>
         ${d.may_edit ? "" : `<span class="muted">read only (viewer token)</span>`}
       </div>`;
+    // Unchanged (the same state again): keep the buttons, so a click in progress is not lost.
+    if (head !== this.headHtml) {
+      this.$("inc-head").innerHTML = head;
+      this.headHtml = head;
+    }
     this.renderGallery(d);
     this.renderPlan(d);
     this.$("inc-class").textContent = classHistoryText(d.class_history);
