@@ -19,9 +19,8 @@
 // Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
 import crypto from "node:crypto";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
+import { makeChecks, openBrowser, parseE2eArgs, prepareRun, startSkywatch } from "./e2e_common.mjs";
 
 const { check, run } = makeChecks();
 
@@ -39,10 +38,7 @@ function parseArgs(argv) {
 
 async function main() {
   const o = parseArgs(process.argv.slice(2));
-  if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first (cd web && npm run build)`);
-  if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
-  fs.mkdirSync(o.artifacts, { recursive: true });
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-e2e-"));
+  const tmp = prepareRun(o, "console");
 
   let server;
   if (o.fake) {
@@ -54,28 +50,19 @@ async function main() {
     console.log(`server: ${o.skywatch} serve on ${server.url} (db and log in ${tmp})`);
   }
 
-  const profile = path.join(tmp, "chromium-profile");
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1600, height: 1000 },
-  });
-  const errors = [];
   const notes = [];
   let outage = false;
   let wrongToken = false;
+  // The 401s of the wrong-token step and the refused connections of the
+  // outage step are expected then: notes, not errors.
+  const expected = (text, msg) => {
+    if (wrongToken && /status of 401/.test(msg.text())) notes.push(`wrong token: ${text}`);
+    else if (outage && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(msg.text())) notes.push(`during the outage: ${text}`);
+    else return false;
+    return true;
+  };
+  const { context, page, errors } = await openBrowser(tmp, { expected });
   try {
-    const page = context.pages()[0] ?? (await context.newPage());
-    page.on("console", (msg) => {
-      if (msg.type() !== "error") return;
-      const where = msg.location()?.url ?? "";
-      const text = `${msg.text()}${where ? ` (${where})` : ""}`.replace(/access_token=[^&'"\s]+/g, "access_token=<token>");
-      if (wrongToken && /status of 401/.test(msg.text())) notes.push(`wrong token: ${text}`);
-      else if (outage && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(msg.text())) notes.push(`during the outage: ${text}`);
-      else errors.push(text);
-    });
-    page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
 
     await page.goto(server.url + "/", { waitUntil: "load" });
     await page.locator("#token-input").waitFor({ state: "visible", timeout: 10000 });

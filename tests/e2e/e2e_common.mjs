@@ -1,9 +1,11 @@
-// Shared by the browser tests (console_e2e, recovery_e2e, wizard_e2e): Debian's
-// Chromium through playwright-core, and `skywatch serve` as a child process.
+// Shared by the browser tests (console, incidents, planner, recovery, wizard):
+// Debian's Chromium through playwright-core, and `skywatch serve` as a child
+// process.
 import { spawn } from "node:child_process";
 import { createRequire } from "node:module";
 import crypto from "node:crypto";
 import fs from "node:fs";
+import os from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -23,6 +25,44 @@ export const CHROMIUM_ARGS = [
   "--disable-component-update",
   "--disable-sync",
 ];
+
+// Checks what every browser test needs (the built console in o.web and
+// Chromium), creates o.artifacts and returns a new temporary folder
+// skywatch-NAME-e2e-XXXXXX for the run (database, log, browser profile).
+export function prepareRun(o, name) {
+  if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first (cd web && npm run build)`);
+  if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
+  fs.mkdirSync(o.artifacts, { recursive: true });
+  return fs.mkdtempSync(path.join(os.tmpdir(), `skywatch-${name}-e2e-`));
+}
+
+// Access tokens in logged URLs (?access_token=...) masked.
+export const maskTokens = (text) => text.replace(/access_token=[^&'"\s]+/g, "access_token=<token>");
+
+// Launches Chromium on a fresh profile under `tmp` and returns its page and
+// `errors`: every console error (with its source URL, tokens masked) and
+// every uncaught page error, except the console errors `expected(text, msg)`
+// claims by returning true (e.g. the 401s a test provokes on purpose).
+// `viewport`, extra Chromium `args` and `acceptDownloads` as playwright's.
+export async function openBrowser(tmp, { viewport = { width: 1600, height: 1000 }, args = [], acceptDownloads = false, expected = () => false } = {}) {
+  const context = await chromium.launchPersistentContext(path.join(tmp, "chromium-profile"), {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: [...CHROMIUM_ARGS, ...args],
+    viewport,
+    acceptDownloads,
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const errors = [];
+  page.on("console", (msg) => {
+    if (msg.type() !== "error") return;
+    const where = msg.location()?.url ?? "";
+    const text = maskTokens(`${msg.text()}${where ? ` (${where})` : ""}`);
+    if (!expected(text, msg)) errors.push(text);
+  });
+  page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
+  return { context, page, errors };
+}
 
 // Starts `skywatch serve` on an ephemeral port (--listen 127.0.0.1:0) with a
 // temporary database and an admin token from SKYWATCH_ADMIN_TOKEN; resolves

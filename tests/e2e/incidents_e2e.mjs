@@ -25,9 +25,8 @@
 import { execFileSync } from "node:child_process";
 import { createRequire } from "node:module";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, repo, startSkywatch } from "./e2e_common.mjs";
+import { makeChecks, openBrowser, parseE2eArgs, prepareRun, repo, startSkywatch } from "./e2e_common.mjs";
 
 const require = createRequire(path.join(repo, "web/package.json"));
 const WebSocket = require("ws");
@@ -57,27 +56,12 @@ function watchSightings(server) {
 
 async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
-  if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first`);
-  if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
-  fs.mkdirSync(o.artifacts, { recursive: true });
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-incidents-e2e-"));
+  const tmp = prepareRun(o, "incidents");
   const server = await startSkywatch(o.skywatch, o.web, tmp);
   console.log(`server: ${o.skywatch} serve on ${server.url}`);
   const watch = watchSightings(server);
-  const context = await chromium.launchPersistentContext(path.join(tmp, "chromium-profile"), {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: [...CHROMIUM_ARGS, "--autoplay-policy=no-user-gesture-required"],
-    viewport: { width: 1600, height: 1000 },
-    acceptDownloads: true,
-  });
-  const errors = [];
+  const { context, page, errors } = await openBrowser(tmp, { args: ["--autoplay-policy=no-user-gesture-required"], acceptDownloads: true });
   try {
-    const page = context.pages()[0] ?? (await context.newPage());
-    page.on("console", (msg) => {
-      if (msg.type() === "error") errors.push(msg.text().replace(/access_token=[^&'"\s]+/g, "access_token=<token>"));
-    });
-    page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
     const login = async (token) => {
       if (await page.locator("#incidents").isVisible()) await page.click("#inc-close");
       if (await page.locator("#login").isHidden()) await page.click("#logout");

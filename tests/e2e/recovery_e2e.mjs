@@ -17,9 +17,8 @@
 // errors. The full landing is the server test's (tests/server/recovery_api_test.cc).
 // Prints one line per check and "N passed, M failed"; exit 0 only if all pass.
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
+import { makeChecks, openBrowser, parseE2eArgs, prepareRun, startSkywatch } from "./e2e_common.mjs";
 
 const { check, run } = makeChecks();
 
@@ -58,25 +57,11 @@ const kv = (page, key) => page.textContent(`#recovery-body .kv[data-key="${key}"
 
 async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
-  if (!fs.existsSync(path.join(o.web, "index.html"))) throw new Error(`${o.web}/index.html missing: build the console first`);
-  if (!fs.existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} missing: run deploy/install-web-deps.sh`);
-  fs.mkdirSync(o.artifacts, { recursive: true });
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-recovery-e2e-"));
+  const tmp = prepareRun(o, "recovery");
   const server = await startSkywatch(o.skywatch, o.web, tmp);
   console.log(`server: ${o.skywatch} serve on ${server.url}`);
-  const context = await chromium.launchPersistentContext(path.join(tmp, "chromium-profile"), {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1600, height: 1000 },
-  });
-  const errors = [];
+  const { context, page, errors } = await openBrowser(tmp);
   try {
-    const page = context.pages()[0] ?? (await context.newPage());
-    page.on("console", (msg) => {
-      if (msg.type() === "error") errors.push(msg.text().replace(/access_token=[^&'"\s]+/g, "access_token=<token>"));
-    });
-    page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
     // Logs in as an operator would: "Change token" if a token is in use (not
     // localStorage.clear(): a page still checking its stored token writes it
     // back when the check returns, and the next load logs in with it).

@@ -16,9 +16,8 @@
 // if all pass.
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
-import os from "node:os";
 import path from "node:path";
-import { CHROMIUM, CHROMIUM_ARGS, chromium, makeChecks, parseE2eArgs, startSkywatch } from "./e2e_common.mjs";
+import { makeChecks, openBrowser, parseE2eArgs, prepareRun, startSkywatch } from "./e2e_common.mjs";
 
 const { check, failures, run } = makeChecks();
 
@@ -58,26 +57,17 @@ function rigErrors(got, truth) {
 
 async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
-  fs.mkdirSync(o.artifacts, { recursive: true });
-  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-wizard-e2e-"));
+  const tmp = prepareRun(o, "wizard");
   const truth = truthRig(o.skywatch, tmp);
   const server = await startSkywatch(o.skywatch, o.web, tmp);
   console.log(`server: ${o.skywatch} serve on ${server.url} (db and log in ${tmp})`);
-  const context = await chromium.launchPersistentContext(path.join(tmp, "chromium-profile"), {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: CHROMIUM_ARGS,
+  // The 4xx answers the test provokes are logged by Chromium as failed loads.
+  const { context, page, errors } = await openBrowser(tmp, {
     viewport: { width: 1500, height: 1100 },
+    expected: (text, msg) => /status of 40[09]/.test(msg.text()),
   });
-  const errors = [];
   let shot = 0;
   try {
-    const page = context.pages()[0] ?? (await context.newPage());
-    page.on("console", (msg) => {
-      // The 4xx answers the test provokes are logged by Chromium as failed loads.
-      if (msg.type() === "error" && !/status of 40[09]/.test(msg.text())) errors.push(msg.text());
-    });
-    page.on("pageerror", (e) => errors.push(`uncaught: ${e.message}`));
     // The wizard is a scrolling overlay: grow the viewport to its height for the shot.
     const screenshot = async (name) => {
       const height = await page.evaluate(() => document.getElementById("wizard")?.scrollHeight ?? 0);
