@@ -1,4 +1,6 @@
-// db/: incidents and their media (issue 25): alerts of a track grouped,
+// db/: incidents and their media (issue 25): alerts of a track (or of
+// tracks close in time and space) grouped, acknowledgements of alerts and
+// incidents agreeing,
 // media files beside the database with their rows, retention by age and by
 // size (oldest unprotected first), the startup check, and kill -9 in the
 // middle of media writes.
@@ -24,8 +26,9 @@ namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) { return testing::FreshDir("incidents", name); }
 
-AlertRecord Alert(TrackId track, double t) {
+AlertRecord Alert(TrackId track, double t, std::optional<std::array<double, 3>> at = {}) {
   AlertRecord a;
+  a.position = at;
   a.t = t;
   a.kind = "zone_entry";
   a.track_id = track;
@@ -48,7 +51,9 @@ NewMedia Medium(const std::string& camera, const std::string& kind, std::size_t 
 std::unique_ptr<Store> Open(const fs::path& dir) {
   SqliteStoreOptions o;
   o.path = (dir / "sky.db").string();
-  o.incident_gap_s = 60;
+  o.incidents.gap_s = 60;
+  o.incidents.join_window_s = 30;
+  o.incidents.join_radius_m = 100;
   return OpenSqliteStore(o);
 }
 
@@ -88,6 +93,103 @@ TEST(Incidents, AlertsOfATrackCloseInTimeAreOneIncident) {
   EXPECT_TRUE(store->SetIncidentNotes(first, "two quadcopters, north fence"));
   EXPECT_EQ(store->GetIncident(first)->notes, "two quadcopters, north fence");
   EXPECT_FALSE(store->SetIncidentNotes(999, "x"));
+}
+
+// A swarm: alerts of other tracks within join_window_s (30 s) and
+// join_radius_m (100 m) of an open incident's alert join it; further away,
+// later, or without a position they open their own.
+TEST(Incidents, AlertsOfTracksCloseInTimeAndSpaceAreOneIncident) {
+  auto store = Open(FreshDir("swarm"));
+  const auto a1 = store->AddAlert(Alert(1, 100, {{0, 0, 50}}));
+  const auto a2 = store->AddAlert(Alert(2, 110, {{60, 70, 40}}));      // 93 m, 10 s
+  const auto a3 = store->AddAlert(Alert(3, 125, {{130, 70, 40}}));     // 70 m from a2, 15 s
+  const auto far = store->AddAlert(Alert(4, 112, {{300, 0, 50}}));     // > 180 m from each
+  const auto late = store->AddAlert(Alert(5, 160, {{0, 0, 50}}));      // 35 s after a3
+  const auto blind = store->AddAlert(Alert(6, 101));                   // no position
+  const auto edge = store->AddAlert(Alert(7, 130, {{130, 170, 40}}));  // 100 m, 5 s from a3
+  const auto swarm = store->GetAlert(a1)->incident_id;
+  EXPECT_EQ(store->GetAlert(a2)->incident_id, swarm);
+  EXPECT_EQ(store->GetAlert(a3)->incident_id, swarm);
+  EXPECT_EQ(store->GetAlert(edge)->incident_id, swarm);
+  for (const auto alone : {far, late, blind}) {
+    const auto id = store->GetAlert(alone)->incident_id;
+    EXPECT_NE(id, swarm);
+    EXPECT_EQ(store->GetIncident(id)->track_ids.size(), 1u);
+  }
+  EXPECT_EQ(store->Incidents({}).size(), 4u);
+  const auto incident = store->GetIncident(swarm);
+  EXPECT_EQ(incident->track_id, 1);
+  EXPECT_EQ(incident->track_ids, (std::vector<TrackId>{1, 2, 3, 7}));
+  EXPECT_EQ(incident->alert_count, 4);
+  EXPECT_DOUBLE_EQ(incident->first_t, 100);
+  EXPECT_DOUBLE_EQ(incident->last_t, 130);
+  EXPECT_EQ(store->GetAlert(a2)->position, (std::array<double, 3>{60, 70, 40}));
+  EXPECT_FALSE(store->GetAlert(blind)->position);
+  // Listed by any of its tracks.
+  IncidentFilter by_track;
+  by_track.track_id = 3;
+  const auto found = store->Incidents(by_track);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].id, swarm);
+  // Track 2's next alert goes into its incident by the track (rule 1), far
+  // from every alert in space.
+  EXPECT_EQ(store->GetAlert(store->AddAlert(Alert(2, 150, {{900, 900, 40}})))->incident_id, swarm);
+}
+
+TEST(Incidents, JoinWindowZeroGroupsByTrackOnly) {
+  SqliteStoreOptions o;
+  o.path = (FreshDir("no_swarm") / "sky.db").string();
+  o.incidents.join_window_s = 0;
+  auto store = OpenSqliteStore(o);
+  const auto a = store->AddAlert(Alert(1, 100, {{0, 0, 50}}));
+  const auto b = store->AddAlert(Alert(2, 100, {{1, 0, 50}}));
+  EXPECT_NE(store->GetAlert(a)->incident_id, store->GetAlert(b)->incident_id);
+  o.incidents.join_radius_m = -1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+}
+
+// Acknowledging an incident acknowledges its alerts; acknowledging the last
+// open alert of an incident acknowledges the incident; an acknowledged
+// incident takes no new alerts, but its alert's media still go into it.
+TEST(Incidents, AcknowledgementsOfAlertsAndTheirIncidentAgree) {
+  const fs::path dir = FreshDir("ack");
+  auto store = Open(dir);
+  const auto a1 = store->AddAlert(Alert(1, 100, {{0, 0, 50}}));
+  const auto a2 = store->AddAlert(Alert(2, 105, {{10, 0, 50}}));
+  const auto a3 = store->AddAlert(Alert(1, 120, {{20, 0, 50}}));
+  const auto swarm = store->GetAlert(a1)->incident_id;
+  ASSERT_EQ(store->GetIncident(swarm)->alert_count, 3);
+  ASSERT_EQ(store->AcknowledgeAlert(a1, "op1", 200), AckResult::kAcknowledged);
+  ASSERT_EQ(store->AcknowledgeAlert(a2, "op1", 201), AckResult::kAcknowledged);
+  EXPECT_FALSE(store->GetIncident(swarm)->acknowledged_by) << "a3 is still open";
+  ASSERT_EQ(store->AcknowledgeAlert(a3, "op2", 202), AckResult::kAcknowledged);
+  auto incident = store->GetIncident(swarm);
+  ASSERT_TRUE(incident->acknowledged_by);
+  EXPECT_EQ(*incident->acknowledged_by, "op2");
+  EXPECT_DOUBLE_EQ(incident->acknowledged_at, 202);
+
+  // Closed: track 1's next alert opens a new incident ...
+  const auto b1 = store->AddAlert(Alert(1, 130, {{20, 0, 50}}));
+  const auto b2 = store->AddAlert(Alert(3, 131, {{25, 0, 50}}));
+  const auto next = store->GetAlert(b1)->incident_id;
+  EXPECT_NE(next, swarm);
+  EXPECT_EQ(store->GetAlert(b2)->incident_id, next);
+  // ... while the evidence of a2 (captured after the acknowledgement) joins a2's.
+  EXPECT_EQ(store->AddMedia(2, 105, Medium("cam1", "snapshot", 10), 300).incident_id, swarm);
+  EXPECT_EQ(store->AddMedia(3, 131, Medium("cam1", "snapshot", 10), 300).incident_id, next);
+
+  // The incident's acknowledgement acknowledges its open alerts, keeping an
+  // earlier one's.
+  ASSERT_EQ(store->AcknowledgeAlert(b2, "op1", 400), AckResult::kAcknowledged);
+  EXPECT_FALSE(store->GetIncident(next)->acknowledged_by);
+  ASSERT_EQ(store->AcknowledgeIncident(next, "op3", 410), AckResult::kAcknowledged);
+  EXPECT_EQ(store->GetAlert(b1)->acknowledged_by, "op3");
+  EXPECT_DOUBLE_EQ(store->GetAlert(b1)->acknowledged_at, 410);
+  EXPECT_EQ(store->GetAlert(b2)->acknowledged_by, "op1");
+  for (const auto& alert : store->Alerts(100)) EXPECT_TRUE(alert.acknowledged_by) << alert.id;
+  // A refused acknowledgement changes nothing.
+  EXPECT_EQ(store->AcknowledgeAlert(a1, "op9", 500), AckResult::kAlreadyAcknowledged);
+  EXPECT_EQ(store->GetIncident(swarm)->acknowledged_by, "op2");
 }
 
 TEST(Incidents, MediaAreFilesBesideTheDatabaseWithTheirRows) {

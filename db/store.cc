@@ -13,6 +13,7 @@
 #include <future>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "db/media_files.h"
@@ -122,6 +123,30 @@ ALTER TABLE alerts ADD COLUMN incident_id INTEGER;
 INSERT INTO incidents(track_id, first_t, last_t, created_at)
   SELECT track_id, MIN(t), MAX(t), 0 FROM alerts GROUP BY track_id ORDER BY MIN(id);
 UPDATE alerts SET incident_id = (SELECT id FROM incidents WHERE incidents.track_id = alerts.track_id);
+)sql",
+    // 4: where the track was at each alert (incidents group tracks close in
+    // time and space) and the acknowledgement rule both ways: an acknowledged
+    // incident's alerts are acknowledged, an incident whose alerts all are
+    // is (docs/evidence.md "Incidents").
+    R"sql(
+ALTER TABLE alerts ADD COLUMN x REAL;
+ALTER TABLE alerts ADD COLUMN y REAL;
+ALTER TABLE alerts ADD COLUMN z REAL;
+CREATE INDEX alerts_incident ON alerts(incident_id);
+CREATE INDEX alerts_t ON alerts(t);
+UPDATE alerts SET
+  acknowledged_by = (SELECT i.acknowledged_by FROM incidents i WHERE i.id = alerts.incident_id),
+  acknowledged_at = (SELECT i.acknowledged_at FROM incidents i WHERE i.id = alerts.incident_id)
+  WHERE acknowledged_by IS NULL AND incident_id IN
+    (SELECT id FROM incidents WHERE acknowledged_by IS NOT NULL);
+UPDATE incidents SET
+  acknowledged_by = (SELECT a.acknowledged_by FROM alerts a WHERE a.incident_id = incidents.id
+                     ORDER BY a.acknowledged_at DESC LIMIT 1),
+  acknowledged_at = (SELECT MAX(a.acknowledged_at) FROM alerts a WHERE a.incident_id = incidents.id)
+  WHERE acknowledged_by IS NULL
+    AND EXISTS (SELECT 1 FROM alerts a WHERE a.incident_id = incidents.id)
+    AND NOT EXISTS (SELECT 1 FROM alerts a WHERE a.incident_id = incidents.id
+                    AND a.acknowledged_by IS NULL);
 )sql",
 };
 
@@ -394,17 +419,23 @@ class SqliteStore final : public Store {
   std::int64_t AddAlert(const AlertRecord& alert) override {
     std::int64_t id = 0;
     Write([&](sqlite3* db) {
-      const std::int64_t incident = IncidentFor(db, alert.track_id, alert.t, WallNow());
-      Statement(db,
-                "INSERT INTO alerts(t, kind, track_id, zone, message, incident_id) "
-                "VALUES (?1,?2,?3,?4,?5,?6)")
-          .Bind(1, alert.t)
+      const std::int64_t incident = IncidentForAlert(db, alert, WallNow());
+      Statement insert(db,
+                       "INSERT INTO alerts(t, kind, track_id, zone, message, incident_id, x, y, z) "
+                       "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)");
+      insert.Bind(1, alert.t)
           .Bind(2, alert.kind)
           .Bind(3, static_cast<std::int64_t>(alert.track_id))
           .Bind(4, alert.zone)
           .Bind(5, alert.message)
-          .Bind(6, incident)
-          .Run();
+          .Bind(6, incident);
+      for (int k = 0; k < 3; ++k) {
+        if (alert.position)
+          insert.Bind(7 + k, (*alert.position)[k]);
+        else
+          insert.BindNull(7 + k);
+      }
+      insert.Run();
       id = sqlite3_last_insert_rowid(db);
     });
     return id;
@@ -421,7 +452,13 @@ class SqliteStore final : public Store {
   }
 
   AckResult AcknowledgeAlert(std::int64_t id, const std::string& by, double at) override {
-    return AcknowledgeRow("alerts", id, by, at);
+    // The incident of the last open alert is acknowledged with it.
+    return AcknowledgeRow(
+        "alerts", id, by, at,
+        "UPDATE incidents SET acknowledged_by = ?2, acknowledged_at = ?3 "
+        "WHERE id = (SELECT incident_id FROM alerts WHERE id = ?1) AND acknowledged_by IS NULL "
+        "AND NOT EXISTS (SELECT 1 FROM alerts a WHERE a.incident_id = incidents.id "
+        "AND a.acknowledged_by IS NULL)");
   }
 
   // ---- zones ---------------------------------------------------------------
@@ -525,7 +562,7 @@ class SqliteStore final : public Store {
     std::string written;  // removed again when the row is not committed
     try {
       Write([&](sqlite3* db) {
-        record.incident_id = IncidentFor(db, track_id, t, at);
+        record.incident_id = IncidentForMedia(db, track_id, t, at);
         record.file =
             MediaFileName(record.incident_id, record.camera, record.kind, media.extension);
         written = MediaPathOf(record.file);
@@ -569,7 +606,9 @@ class SqliteStore final : public Store {
   std::vector<IncidentRecord> Incidents(const IncidentFilter& filter) override {
     std::lock_guard<std::mutex> lock(db_mutex_);
     Statement q(db_, (std::string(kIncidentSelect) +
-                      "WHERE (?1 IS NULL OR i.track_id = ?1) AND (?2 IS NULL OR i.last_t >= ?2) "
+                      "WHERE (?1 IS NULL OR i.track_id = ?1 OR EXISTS (SELECT 1 FROM alerts a "
+                      "WHERE a.incident_id = i.id AND a.track_id = ?1)) "
+                      "AND (?2 IS NULL OR i.last_t >= ?2) "
                       "AND (?3 IS NULL OR i.first_t <= ?3) "
                       "AND (?4 IS NULL OR (i.acknowledged_by IS NOT NULL) = ?4) "
                       "ORDER BY i.last_t DESC, i.id DESC LIMIT ?5")
@@ -613,7 +652,10 @@ class SqliteStore final : public Store {
   }
 
   AckResult AcknowledgeIncident(std::int64_t id, const std::string& by, double at) override {
-    return AcknowledgeRow("incidents", id, by, at);
+    // Its open alerts with it.
+    return AcknowledgeRow("incidents", id, by, at,
+                          "UPDATE alerts SET acknowledged_by = ?2, acknowledged_at = ?3 "
+                          "WHERE incident_id = ?1 AND acknowledged_by IS NULL");
   }
 
   bool SetIncidentNotes(std::int64_t id, const std::string& notes) override {
@@ -812,9 +854,10 @@ class SqliteStore final : public Store {
 
   // Marks row `id` of `table` (alerts and incidents both have
   // acknowledged_by/acknowledged_at) acknowledged; the first acknowledgement
-  // is kept.
+  // is kept. `then` (?1 id, ?2 by, ?3 at) runs in the same transaction after
+  // a new acknowledgement: the other side of the alert/incident rule.
   AckResult AcknowledgeRow(const std::string& table, std::int64_t id, const std::string& by,
-                           double at) {
+                           double at, const char* then) {
     const std::string select =
         "SELECT acknowledged_by IS NOT NULL FROM " + table + " WHERE id = ?1";
     const std::string update =
@@ -829,6 +872,7 @@ class SqliteStore final : public Store {
         return;
       }
       Statement(db, update.c_str()).Bind(1, id).Bind(2, by).Bind(3, at).Run();
+      Statement(db, then).Bind(1, id).Bind(2, by).Bind(3, at).Run();
       result = AckResult::kAcknowledged;
     });
     return result;
@@ -839,7 +883,9 @@ class SqliteStore final : public Store {
       "(SELECT COUNT(*) FROM alerts a WHERE a.incident_id = i.id), "
       "(SELECT COUNT(*) FROM media m WHERE m.incident_id = i.id), "
       "(SELECT COALESCE(SUM(bytes), 0) FROM media m WHERE m.incident_id = i.id), "
-      "i.acknowledged_by, i.acknowledged_at, i.notes, i.exported_at FROM incidents i ";
+      "i.acknowledged_by, i.acknowledged_at, i.notes, i.exported_at, "
+      "(SELECT group_concat(DISTINCT a.track_id) FROM alerts a WHERE a.incident_id = i.id) "
+      "FROM incidents i ";
 
   static IncidentRecord ReadIncident(const Statement& q) {
     IncidentRecord r;
@@ -857,26 +903,76 @@ class SqliteStore final : public Store {
     }
     r.notes = q.Text(10);
     if (!q.IsNull(11)) r.exported_at = q.Double(11);
+    std::set<TrackId> tracks{r.track_id};
+    std::istringstream list(q.IsNull(12) ? std::string() : q.Text(12));
+    for (std::string id; std::getline(list, id, ',');) tracks.insert(std::stoll(id));
+    r.track_ids.assign(tracks.begin(), tracks.end());
     return r;
   }
 
-  // The track's incident around rig time t (within the gap), else a new
-  // one; its time span grows to cover t. On the writer thread.
-  std::int64_t IncidentFor(sqlite3* db, TrackId track_id, double t, double at) {
-    Statement q(db,
-                "SELECT id FROM incidents WHERE track_id = ?1 AND ?2 >= first_t - ?3 "
-                "AND ?2 <= last_t + ?3 ORDER BY id DESC LIMIT 1");
-    q.Bind(1, static_cast<std::int64_t>(track_id)).Bind(2, t).Bind(3, options_.incident_gap_s);
-    if (q.Step()) {
-      const std::int64_t id = q.Int(0);
-      Statement(db,
-                "UPDATE incidents SET first_t = min(first_t, ?2), last_t = max(last_t, ?2) "
-                "WHERE id = ?1")
-          .Bind(1, id)
-          .Bind(2, t)
-          .Run();
-      return id;
+  // The incident a new alert goes into (IncidentGrouping: the track's open
+  // incident, else an open one with an alert of another track close in time
+  // and space, else a new one); its span grows to cover the alert. On the
+  // writer thread.
+  std::int64_t IncidentForAlert(sqlite3* db, const AlertRecord& alert, double at) {
+    std::optional<std::int64_t> id = OpenTrackIncident(db, alert.track_id, alert.t);
+    const IncidentGrouping& g = options_.incidents;
+    if (!id && alert.position && g.join_window_s > 0) {
+      const auto& p = *alert.position;
+      Statement q(db,
+                  "SELECT a.incident_id FROM alerts a JOIN incidents i ON i.id = a.incident_id "
+                  "WHERE i.acknowledged_by IS NULL AND a.x IS NOT NULL "
+                  "AND a.t >= ?1 - ?5 AND a.t <= ?1 + ?5 "
+                  "AND (a.x - ?2) * (a.x - ?2) + (a.y - ?3) * (a.y - ?3) + (a.z - ?4) * (a.z - ?4) "
+                  "<= ?6 * ?6 ORDER BY abs(a.t - ?1), a.id DESC LIMIT 1");
+      q.Bind(1, alert.t).Bind(2, p[0]).Bind(3, p[1]).Bind(4, p[2]);
+      q.Bind(5, g.join_window_s).Bind(6, g.join_radius_m);
+      if (q.Step()) id = q.Int(0);
     }
+    if (!id) return NewIncident(db, alert.track_id, alert.t, at);
+    ExtendIncident(db, *id, alert.t);
+    return *id;
+  }
+
+  // The incident of a medium of the alert of `track_id` at t: that alert's
+  // (even when acknowledged since), else the track's open one, else a new
+  // one (the alert could not be stored).
+  std::int64_t IncidentForMedia(sqlite3* db, TrackId track_id, double t, double at) {
+    Statement q(db,
+                "SELECT incident_id FROM alerts WHERE track_id = ?1 AND incident_id IS NOT NULL "
+                "AND abs(t - ?2) <= 1e-6 ORDER BY id DESC LIMIT 1");
+    q.Bind(1, static_cast<std::int64_t>(track_id)).Bind(2, t);
+    std::optional<std::int64_t> id;
+    if (q.Step()) id = q.Int(0);
+    if (!id) id = OpenTrackIncident(db, track_id, t);
+    if (!id) return NewIncident(db, track_id, t, at);
+    ExtendIncident(db, *id, t);
+    return *id;
+  }
+
+  // The open incident holding the track (an alert of it, or opened by its
+  // medium) whose span is within the gap of t.
+  std::optional<std::int64_t> OpenTrackIncident(sqlite3* db, TrackId track_id, double t) {
+    Statement q(db,
+                "SELECT i.id FROM incidents i WHERE i.acknowledged_by IS NULL "
+                "AND ?2 >= i.first_t - ?3 AND ?2 <= i.last_t + ?3 AND (i.track_id = ?1 OR "
+                "EXISTS (SELECT 1 FROM alerts a WHERE a.incident_id = i.id AND a.track_id = ?1)) "
+                "ORDER BY i.id DESC LIMIT 1");
+    q.Bind(1, static_cast<std::int64_t>(track_id)).Bind(2, t).Bind(3, options_.incidents.gap_s);
+    if (!q.Step()) return std::nullopt;
+    return q.Int(0);
+  }
+
+  static void ExtendIncident(sqlite3* db, std::int64_t id, double t) {
+    Statement(db,
+              "UPDATE incidents SET first_t = min(first_t, ?2), last_t = max(last_t, ?2) "
+              "WHERE id = ?1")
+        .Bind(1, id)
+        .Bind(2, t)
+        .Run();
+  }
+
+  static std::int64_t NewIncident(sqlite3* db, TrackId track_id, double t, double at) {
     Statement(db,
               "INSERT INTO incidents(track_id, first_t, last_t, created_at) VALUES (?1,?2,?2,?3)")
         .Bind(1, static_cast<std::int64_t>(track_id))
@@ -1007,7 +1103,7 @@ class SqliteStore final : public Store {
     std::lock_guard<std::mutex> lock(db_mutex_);
     const std::string sql =
         "SELECT id, t, kind, track_id, zone, message, acknowledged_by, acknowledged_at, "
-        "incident_id FROM alerts " +
+        "incident_id, x, y, z FROM alerts " +
         where + (ascending ? " ORDER BY id" : " ORDER BY id DESC") + " LIMIT ?2";
     Statement q(db_, sql.c_str());
     q.Bind(1, arg).Bind(2, static_cast<std::int64_t>(limit));
@@ -1025,6 +1121,7 @@ class SqliteStore final : public Store {
         a.acknowledged_at = q.Double(7);
       }
       if (!q.IsNull(8)) a.incident_id = q.Int(8);
+      if (!q.IsNull(9)) a.position = std::array<double, 3>{q.Double(9), q.Double(10), q.Double(11)};
       alerts.push_back(std::move(a));
     }
     return alerts;
@@ -1159,8 +1256,15 @@ void SqliteStoreOptions::Check() const {
   if (!(flush_interval_s > 0))
     throw std::invalid_argument("SqliteStoreOptions.flush_interval_s must be > 0");
   if (max_batch == 0) throw std::invalid_argument("SqliteStoreOptions.max_batch must be > 0");
-  if (!(incident_gap_s >= 0))
-    throw std::invalid_argument("SqliteStoreOptions.incident_gap_s must be >= 0");
+  incidents.Check();
+}
+
+void IncidentGrouping::Check() const {
+  if (!(gap_s >= 0)) throw std::invalid_argument("IncidentGrouping.gap_s must be >= 0");
+  if (!(join_window_s >= 0))
+    throw std::invalid_argument("IncidentGrouping.join_window_s must be >= 0");
+  if (!(join_radius_m >= 0))
+    throw std::invalid_argument("IncidentGrouping.join_radius_m must be >= 0");
 }
 
 void MediaRetentionPolicy::Check() const {

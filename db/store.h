@@ -62,13 +62,19 @@ struct AlertRecord {
   std::optional<std::string> acknowledged_by;
   double acknowledged_at = 0;
   std::int64_t incident_id = 0;  // the incident the store grouped it into
+  // Where the track was when it fired (site frame, metres); none for alerts
+  // stored before schema 4 or raised without a position. Alerts of other
+  // tracks join an incident by it (IncidentGrouping).
+  std::optional<std::array<double, 3>> position;
 };
 
-// The alerts of one track close in time (issue 25, docs/evidence.md), with
-// the media the engine captured and the operator's acknowledgement and notes.
+// The alerts of one track, or of tracks close in time and space (a swarm),
+// grouped (issue 25, docs/evidence.md "Incidents"), with the media the engine
+// captured and the operator's acknowledgement and notes.
 struct IncidentRecord {
   std::int64_t id = 0;
-  TrackId track_id = 0;
+  TrackId track_id = 0;             // the track whose alert (or medium) opened it
+  std::vector<TrackId> track_ids;   // every track of its alerts and `track_id`, ascending
   double first_t = 0, last_t = 0;  // rig seconds: its first and last alert or medium
   double created_at = 0;           // wall clock
   std::int64_t alert_count = 0;
@@ -107,7 +113,7 @@ struct NewMedia {
 };
 
 struct IncidentFilter {
-  std::optional<TrackId> track_id;
+  std::optional<TrackId> track_id;  // incidents holding this track
   std::optional<double> from, to;  // rig seconds: incidents overlapping [from, to]
   std::optional<bool> acknowledged;
   std::size_t limit = 100;
@@ -139,6 +145,23 @@ struct MediaRetentionResult {
 struct MediaReconcileResult {
   std::int64_t orphan_files = 0;
   std::int64_t missing_files = 0;
+};
+
+// Which incident a new alert goes into (docs/evidence.md "Incidents"). Only
+// an open (unacknowledged) incident takes new alerts:
+//  1. the incident holding an alert of the same track (or opened by its
+//     medium) whose span [first_t, last_t] is within `gap_s` of the alert;
+//  2. else the incident holding an alert of another track at most
+//     `join_window_s` before or after it and `join_radius_m` from it (both
+//     alerts with a position): a swarm entering a zone is one incident;
+//  3. else a new incident.
+// A medium goes into the incident of its alert (same track and time), even
+// an acknowledged one, else by rule 1, else a new incident.
+struct IncidentGrouping {
+  double gap_s = 300;
+  double join_window_s = 30;   // 0: no grouping across tracks
+  double join_radius_m = 100;
+  void Check() const;  // std::invalid_argument naming the field
 };
 
 enum class AckResult { kAcknowledged, kAlreadyAcknowledged, kNotFound };
@@ -219,6 +242,8 @@ class Store {
   virtual std::optional<AlertRecord> GetAlert(std::int64_t id) = 0;
   // Newest first.
   virtual std::vector<AlertRecord> Alerts(std::size_t limit) = 0;
+  // Acknowledging the last unacknowledged alert of an incident also
+  // acknowledges the incident (by the same operator, at the same time).
   virtual AckResult AcknowledgeAlert(std::int64_t id, const std::string& by, double at) = 0;
 
   virtual void PutZone(const ZoneRecord& zone) = 0;  // insert or replace by id
@@ -239,9 +264,9 @@ class Store {
 
   // ---- incidents and their media (docs/evidence.md) ----------------------
   // Stores `media`'s file (temporary file, fsync, rename) and then its row,
-  // in the incident of `track_id` at rig time t (the track's incident whose
-  // times are within the incident gap of t, else a new one). Returns the
-  // stored record. std::runtime_error without a media directory.
+  // in the incident of the alert of `track_id` at rig time t (see
+  // IncidentGrouping). Returns the stored record. std::runtime_error without
+  // a media directory.
   virtual MediaRecord AddMedia(TrackId track_id, double t, const NewMedia& media, double at) = 0;
   virtual std::vector<IncidentRecord> Incidents(const IncidentFilter& filter) = 0;  // newest first
   virtual std::optional<IncidentRecord> GetIncident(std::int64_t id) = 0;
@@ -250,6 +275,8 @@ class Store {
   virtual std::optional<MediaRecord> GetMedia(std::int64_t id) = 0;
   // The medium's file: the media directory + its name.
   virtual std::string MediaPath(const MediaRecord& media) = 0;
+  // Also acknowledges every unacknowledged alert of the incident (same
+  // transaction): an acknowledged incident's alerts are all acknowledged.
   virtual AckResult AcknowledgeIncident(std::int64_t id, const std::string& by, double at) = 0;
   virtual bool SetIncidentNotes(std::int64_t id, const std::string& notes) = 0;
   virtual bool MarkIncidentExported(std::int64_t id, double at) = 0;
@@ -272,7 +299,7 @@ struct SqliteStoreOptions {
   // The incidents' media files; "" = "<path>.media" for a file database,
   // none for ":memory:" (AddMedia throws).
   std::string media_dir = "";
-  double incident_gap_s = 300;  // alerts of a track further apart start a new incident
+  IncidentGrouping incidents{};  // which incident an alert goes into
   void Check() const;
 };
 

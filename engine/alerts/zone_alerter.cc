@@ -69,6 +69,7 @@ events::Alert ZoneAlerter::Make(const events::TrackState& track, const Zone& zon
   alert.kind = kind;
   alert.track_id = track.id;
   alert.zone = zone.id;
+  alert.position = track.position;
   // A named class is said ("track 7 (drone 0.91) entered zone A"); an
   // unknown track's message is as before classes existed.
   std::string who = "track " + std::to_string(track.id);

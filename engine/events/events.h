@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -84,6 +85,9 @@ struct Alert {
   TrackId track_id = 0;
   std::string zone;
   std::string message;
+  // The track's position when it fired (world frame, metres); the store
+  // groups alerts of tracks close in time and space into one incident.
+  std::optional<std::array<double, 3>> position;
 };
 
 struct CalibrationProgress {

@@ -110,9 +110,10 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
       static_files_(std::move(static_files)),
       options_(options),
       recovery_(store),
-      incidents_(store, [this](std::int64_t id, IncidentChange change) {
-        hub_->BroadcastIncident(id, change);
-      }) {
+      incidents_(
+          store,
+          [this](std::int64_t id, IncidentChange change) { hub_->BroadcastIncident(id, change); },
+          [this](const db::AlertRecord& alert) { hub_->BroadcastAlert(alert); }) {
   using std::placeholders::_1;
   if (options_.site_origin) site_.emplace(*options_.site_origin);
   Add("GET", "/health", Role::kNone, std::bind(&Api::GetHealth, this, _1));
@@ -396,6 +397,8 @@ Response Api::AckAlert(Call& call) {
   }
   store_.Audit(call.who.name, "alert.ack", "alert " + std::to_string(*id), now);
   hub_->BroadcastAlert(*alert);
+  // Its incident (acknowledged with its last open alert) as it is now.
+  if (alert->incident_id != 0) hub_->BroadcastIncident(alert->incident_id, IncidentChange::kUpdated);
   return Json(call.request, http::status::ok, AlertJson(*alert));
 }
 

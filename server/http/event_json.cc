@@ -62,6 +62,7 @@ json AlertJson(const db::AlertRecord& alert) {
     j["acknowledged_at"] = alert.acknowledged_at;
   }
   if (alert.incident_id != 0) j["incident_id"] = alert.incident_id;
+  if (alert.position) j["position"] = *alert.position;
   return j;
 }
 
@@ -73,6 +74,7 @@ std::string MediaUrl(const db::MediaRecord& media) {
 json IncidentJson(const db::IncidentRecord& i) {
   json j = {{"id", i.id},
             {"track_id", i.track_id},
+            {"track_ids", i.track_ids},
             {"first_t", i.first_t},
             {"last_t", i.last_t},
             {"created_at", i.created_at},
@@ -152,6 +154,7 @@ db::AlertRecord ToAlertRecord(const events::Alert& alert) {
   a.track_id = alert.track_id;
   a.zone = alert.zone;
   a.message = alert.message;
+  a.position = alert.position;
   return a;
 }
 

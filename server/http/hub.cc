@@ -319,6 +319,21 @@ void Hub::Join(const std::shared_ptr<StreamClient>& client) {
     envelope["type"] = "alert";
     client->Send(Message(envelope), MessageKind::kOther);
   }
+  // The open incidents, oldest first, each as an `updated` message (the
+  // incident as it is now; clients key incidents by id).
+  try {
+    db::IncidentFilter open;
+    open.acknowledged = false;
+    open.limit = options_.snapshot_incidents;
+    const auto incidents = store_.Incidents(open);
+    for (auto it = incidents.rbegin(); it != incidents.rend(); ++it) {
+      const json item = IncidentListJson(store_, *it);
+      client->Send(Message(IncidentMessageJson(IncidentChange::kUpdated, it->id, &item)),
+                   MessageKind::kOther);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "skywatch serve: reading incidents failed: " << e.what() << "\n";
+  }
 }
 
 void Hub::CloseAll() {

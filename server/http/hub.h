@@ -46,7 +46,8 @@ struct HubOptions {
   std::int64_t min_free_disk_bytes = 1LL << 30;  // below: a health warning
   double engine_stale_s = 5.0;                   // no HealthUpdate for longer: "stale"
   std::size_t max_pending_alerts = 10000;
-  std::size_t snapshot_alerts = 100;  // unacknowledged alerts sent on connect
+  std::size_t snapshot_alerts = 100;     // unacknowledged alerts sent on connect
+  std::size_t snapshot_incidents = 100;  // open incidents sent on connect (newest)
 };
 
 class Hub : public std::enable_shared_from_this<Hub> {
@@ -57,7 +58,8 @@ class Hub : public std::enable_shared_from_this<Hub> {
   void Detach();
 
   // Registers a client and queues its snapshot: the latest tracks frame, the
-  // health, the latest calibration progress and the unacknowledged alerts.
+  // health, the latest calibration progress, the unacknowledged alerts and
+  // the open incidents.
   void Join(const std::shared_ptr<StreamClient>& client);
   void CloseAll();
   std::size_t ClientCount();

@@ -133,23 +133,32 @@ json IncidentApi::Details(const db::IncidentRecord& incident) {
   json media = json::array();
   for (const auto& m : store_.IncidentMedia(incident.id)) media.push_back(MediaJson(m));
   j["media"] = std::move(media);
-  // The track's 3D path around the alerts and its class history (the
-  // stored points; an alert's track is never thinned by retention).
-  json path = json::array();
-  json classes = json::array();
-  std::string last_class;
-  for (const auto& p :
-       store_.TrackPoints(incident.first_t - kPathMarginS, incident.last_t + kPathMarginS,
-                          incident.track_id, 20000)) {
-    path.push_back({{"t", p.t}, {"position", p.position}});
-    const std::string c = TargetClassName(p.target_class);
-    if (c != last_class) {
-      classes.push_back({{"t", p.t}, {"class", c}, {"class_score", p.class_score}});
-      last_class = c;
+  // Each track's 3D path around the alerts and its class history (the
+  // stored points; an alert's track is never thinned by retention): `tracks`
+  // for every track of the incident, `path` and `class_history` the opening
+  // track's (as before incidents grouped several tracks).
+  json tracks = json::array();
+  for (const TrackId track : incident.track_ids) {
+    json path = json::array();
+    json classes = json::array();
+    std::string last_class;
+    for (const auto& p : store_.TrackPoints(incident.first_t - kPathMarginS,
+                                            incident.last_t + kPathMarginS, track, 20000)) {
+      path.push_back({{"t", p.t}, {"position", p.position}});
+      const std::string c = TargetClassName(p.target_class);
+      if (c != last_class) {
+        classes.push_back({{"t", p.t}, {"class", c}, {"class_score", p.class_score}});
+        last_class = c;
+      }
     }
+    if (track == incident.track_id) {
+      j["path"] = path;
+      j["class_history"] = classes;
+    }
+    tracks.push_back(
+        {{"track_id", track}, {"path", std::move(path)}, {"class_history", std::move(classes)}});
   }
-  j["path"] = std::move(path);
-  j["class_history"] = std::move(classes);
+  j["tracks"] = std::move(tracks);
   return j;
 }
 
@@ -270,6 +279,11 @@ IncidentApi::Response IncidentApi::Acknowledge(const Request& request, const std
                          request.version(), request.keep_alive());
   store_.Audit(who.name, "incident.ack", "incident " + id_text, now);
   Changed(*id, IncidentChange::kUpdated);
+  if (alert_changed_) {
+    // Its alerts, acknowledged with it (those acknowledged before too: the
+    // stream's clients key alerts by id).
+    for (const auto& alert : store_.IncidentAlerts(*id)) alert_changed_(alert);
+  }
   return Reply(request, http::status::ok, IncidentJson(*incident));
 }
 

@@ -5,13 +5,14 @@
 //                                           and what the caller may do (may_edit, may_delete)
 //   GET    /incidents/{id}/media/{id}       a medium's bytes (Range requests: 206 / 416)
 //   GET    /incidents/{id}/export           one tar: incident.json + media (marks it exported)
-//   POST   /incidents/{id}/ack              acknowledge
+//   POST   /incidents/{id}/ack              acknowledge (and its open alerts)
 //   PUT    /incidents/{id}/notes            {"notes": "..."}
 //   DELETE /incidents/{id}                  the incident and its media (admin)
 // Unknown ids are 404; a medium is only ever read by its id, from the store's
 // media directory under the plain name the store gave it. Every change made
 // through these routes (ack, notes, export, delete) is told to `changed`
-// (the server's hub: the stream's `incident` message).
+// (the server's hub: the stream's `incident` message), every alert an
+// acknowledgement changed to `alert_changed` (its `alert` message).
 #include <boost/beast/http.hpp>
 #include <functional>
 #include <map>
@@ -32,9 +33,13 @@ class IncidentApi {
   using Query = std::map<std::string, std::string>;
 
   using ChangeListener = std::function<void(std::int64_t id, IncidentChange change)>;
+  // An alert the routes changed (acknowledging an incident acknowledges its
+  // alerts): the hub's `alert` message.
+  using AlertListener = std::function<void(const db::AlertRecord& alert)>;
 
-  explicit IncidentApi(db::Store& store, ChangeListener changed = {})
-      : store_(store), changed_(std::move(changed)) {}
+  explicit IncidentApi(db::Store& store, ChangeListener changed = {},
+                       AlertListener alert_changed = {})
+      : store_(store), changed_(std::move(changed)), alert_changed_(std::move(alert_changed)) {}
 
   Response List(const Request& request, const Query& query);
   Response Get(const Request& request, const std::string& id, const Principal& who);
@@ -52,6 +57,7 @@ class IncidentApi {
 
   db::Store& store_;
   ChangeListener changed_;
+  AlertListener alert_changed_;
 };
 
 // A single "bytes=" range of a body of `size` bytes: [first, last], or
