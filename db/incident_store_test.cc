@@ -5,6 +5,7 @@
 // size (oldest unprotected first), the startup check, and kill -9 in the
 // middle of media writes.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -210,6 +211,7 @@ TEST(Incidents, MediaAreFilesBesideTheDatabaseWithTheirRows) {
   const auto back = store->GetMedia(stored.id);
   ASSERT_TRUE(back);
   EXPECT_EQ(back->camera, "cam 1/..");
+  EXPECT_EQ(back->track_id, 3);
   EXPECT_EQ(back->box[3], 40);
   EXPECT_EQ(back->width, 640);
   EXPECT_EQ(store->IncidentMedia(stored.incident_id).size(), 1u);
@@ -323,6 +325,44 @@ TEST(MediaReconcile, StartupRemovesOrphanFilesAndRowsWithoutFiles) {
   EXPECT_EQ(files[0], kept.file);
   const auto again = store->ReconcileMedia();
   EXPECT_EQ(again.orphan_files + again.missing_files, 0);
+}
+
+// A medium's file is only ever the plain name the store gave it inside the
+// media directory: a row edited to point outside (a path, "..") is refused
+// when read and removed by the startup check, never followed.
+TEST(MediaReconcile, RowsPointingOutsideTheStoreAreRefusedAndRemoved) {
+  const fs::path dir = FreshDir("outside");
+  const std::string secret = (dir / "secret.txt").string();
+  std::ofstream(secret) << "not evidence";
+  MediaRecord kept;
+  std::vector<std::int64_t> bad;
+  {
+    auto store = Open(dir);
+    kept = store->AddMedia(1, 1, Medium("cam1", "snapshot", 10), 1);
+    for (int i = 0; i < 3; ++i)
+      bad.push_back(store->AddMedia(1, 1, Medium("cam2", "snapshot", 10), 1).id);
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "sky.db").c_str(), &db), SQLITE_OK);
+    const std::vector<std::string> names = {"../secret.txt", secret, "sub/../../secret.txt"};
+    for (std::size_t i = 0; i < bad.size(); ++i) {
+      const std::string sql =
+          "UPDATE media SET file = '" + names[i] + "' WHERE id = " + std::to_string(bad[i]);
+      ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+    }
+    sqlite3_close(db);
+    for (const auto id : bad) {
+      const auto m = store->GetMedia(id);
+      ASSERT_TRUE(m);
+      EXPECT_THROW(store->MediaPath(*m), std::runtime_error) << m->file;
+    }
+    EXPECT_EQ(store->MediaPath(kept), (dir / "sky.db.media" / kept.file).string());
+  }
+  auto store = Open(dir);  // the startup check
+  for (const auto id : bad) EXPECT_FALSE(store->GetMedia(id));
+  EXPECT_TRUE(store->GetMedia(kept.id));
+  EXPECT_EQ(ReadWholeFile(secret), "not evidence");
+  // The three files the rows had named before are orphans now: removed.
+  EXPECT_EQ(ListFiles((dir / "sky.db.media").string()), std::vector<std::string>{kept.file});
 }
 
 // The child (re-executed with SKYWATCH_MEDIA_CHILD=<dir>) stores media of

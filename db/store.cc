@@ -125,13 +125,15 @@ INSERT INTO incidents(track_id, first_t, last_t, created_at)
 UPDATE alerts SET incident_id = (SELECT id FROM incidents WHERE incidents.track_id = alerts.track_id);
 )sql",
     // 4: where the track was at each alert (incidents group tracks close in
-    // time and space) and the acknowledgement rule both ways: an acknowledged
+    // time and space), which track each medium shows, and the
+    // acknowledgement rule both ways: an acknowledged
     // incident's alerts are acknowledged, an incident whose alerts all are
     // is (docs/evidence.md "Incidents").
     R"sql(
 ALTER TABLE alerts ADD COLUMN x REAL;
 ALTER TABLE alerts ADD COLUMN y REAL;
 ALTER TABLE alerts ADD COLUMN z REAL;
+ALTER TABLE media ADD COLUMN track_id INTEGER;
 CREATE INDEX alerts_incident ON alerts(incident_id);
 CREATE INDEX alerts_t ON alerts(t);
 UPDATE alerts SET
@@ -559,6 +561,7 @@ class SqliteStore final : public Store {
     record.bytes = static_cast<std::int64_t>(media.data.size());
     record.sha256 = Sha256Hex(media.data);
     record.created_at = at;
+    record.track_id = track_id;
     std::string written;  // removed again when the row is not committed
     try {
       Write([&](sqlite3* db) {
@@ -574,8 +577,8 @@ class SqliteStore final : public Store {
         });
         Statement(db,
                   "INSERT INTO media(incident_id, camera, kind, content_type, file, bytes, sha256, "
-                  "t, duration_s, frames, width, height, box, created_at) "
-                  "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14)")
+                  "t, duration_s, frames, width, height, box, created_at, track_id) "
+                  "VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15)")
             .Bind(1, record.incident_id)
             .Bind(2, record.camera)
             .Bind(3, record.kind)
@@ -590,6 +593,7 @@ class SqliteStore final : public Store {
             .Bind(12, record.height)
             .Bind(13, BoxText(record.box))
             .Bind(14, at)
+            .Bind(15, static_cast<std::int64_t>(track_id))
             .Run();
         record.id = sqlite3_last_insert_rowid(db);
       });
@@ -986,7 +990,7 @@ class SqliteStore final : public Store {
     std::lock_guard<std::mutex> lock(db_mutex_);
     const std::string sql =
         "SELECT id, incident_id, camera, kind, content_type, file, bytes, sha256, t, duration_s, "
-        "frames, width, height, box, created_at FROM media " +
+        "frames, width, height, box, created_at, track_id FROM media " +
         where;
     Statement q(db_, sql.c_str());
     q.Bind(1, arg);
@@ -1008,6 +1012,7 @@ class SqliteStore final : public Store {
       m.height = static_cast<int>(q.Int(12));
       m.box = ParseBox(q.Text(13));
       m.created_at = q.Double(14);
+      if (!q.IsNull(15)) m.track_id = q.Int(15);
       out.push_back(std::move(m));
     }
     return out;

@@ -73,8 +73,8 @@ struct AlertRecord {
 // captured and the operator's acknowledgement and notes.
 struct IncidentRecord {
   std::int64_t id = 0;
-  TrackId track_id = 0;             // the track whose alert (or medium) opened it
-  std::vector<TrackId> track_ids;   // every track of its alerts and `track_id`, ascending
+  TrackId track_id = 0;            // the track whose alert (or medium) opened it
+  std::vector<TrackId> track_ids;  // every track of its alerts and `track_id`, ascending
   double first_t = 0, last_t = 0;  // rig seconds: its first and last alert or medium
   double created_at = 0;           // wall clock
   std::int64_t alert_count = 0;
@@ -90,6 +90,7 @@ struct IncidentRecord {
 struct MediaRecord {
   std::int64_t id = 0;
   std::int64_t incident_id = 0;
+  TrackId track_id = 0;  // the track it shows (0: stored before schema 4)
   std::string camera;
   std::string kind;  // "snapshot", "crop", "clip"
   std::string content_type;
@@ -104,8 +105,8 @@ struct MediaRecord {
   double created_at = 0;
 };
 
-// A medium to store: its metadata (id, incident_id, file, bytes, sha256 and
-// created_at are the store's) and its bytes.
+// A medium to store: its metadata (id, incident_id, track_id, file, bytes,
+// sha256 and created_at are the store's) and its bytes.
 struct NewMedia {
   MediaRecord meta;
   std::string extension;  // "jpg", "webm": [a-z0-9]{1,8}
@@ -114,7 +115,7 @@ struct NewMedia {
 
 struct IncidentFilter {
   std::optional<TrackId> track_id;  // incidents holding this track
-  std::optional<double> from, to;  // rig seconds: incidents overlapping [from, to]
+  std::optional<double> from, to;   // rig seconds: incidents overlapping [from, to]
   std::optional<bool> acknowledged;
   std::size_t limit = 100;
 };
@@ -159,7 +160,7 @@ struct MediaReconcileResult {
 // an acknowledged one, else by rule 1, else a new incident.
 struct IncidentGrouping {
   double gap_s = 300;
-  double join_window_s = 30;   // 0: no grouping across tracks
+  double join_window_s = 30;  // 0: no grouping across tracks
   double join_radius_m = 100;
   void Check() const;  // std::invalid_argument naming the field
 };

@@ -107,7 +107,7 @@ paths:
           $ref: "#/components/responses/Unauthorized"
   /alerts/{id}/ack:
     post:
-      summary: Acknowledge an alert (operator or admin).
+      summary: Acknowledge an alert (operator or admin). The last open alert of an incident acknowledges the incident too (the stream's incident message says so).
       parameters:
         - name: id
           in: path
@@ -260,7 +260,7 @@ paths:
           $ref: "#/components/responses/Unauthorized"
   /stream:
     get:
-      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), candidates (Candidates + type, the newest only for a slow client), recovery (RecoveryStatus + type; the newest one is also in the snapshot), incident (IncidentMessage: an incident created, updated or deleted). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
+      summary: "WebSocket. Send an Upgrade request; the token goes in the Authorization header or, for browsers, in ?access_token=. On connect a snapshot (the newest tracks frame, health, the newest calibration progress, unacknowledged alerts, the open incidents as incident messages with event updated), then updates. Each text message is a JSON object with type: tracks (Envelope Tracks), alert (Alert + type), health (Health + type), calibration (Calibration + type), candidates (Candidates + type, the newest only for a slow client), recovery (RecoveryStatus + type; the newest one is also in the snapshot), incident (IncidentMessage: an incident created, updated or deleted). A client that does not keep up gets only the newest tracks frame and is closed if it stays behind."
       parameters:
         - name: access_token
           in: query
@@ -1237,7 +1237,7 @@ paths:
           $ref: "#/components/responses/NotFound"
   /incidents/{id}/ack:
     post:
-      summary: Acknowledge an incident (operator or admin); an acknowledged incident's media are kept over the size cap until it is exported.
+      summary: Acknowledge an incident (operator or admin) and with it its open alerts (each sent as an alert message); an acknowledged incident takes no new alerts and its media are kept over the size cap until it is exported.
       parameters:
         - name: id
           in: path
@@ -1466,13 +1466,19 @@ components:
             $ref: "#/components/schemas/Track"
     Incident:
       type: object
-      description: The alerts of one track close in time (docs/evidence.md)
-      required: [id, track_id, first_t, last_t, created_at, alert_count, media_count, media_bytes, acknowledged, notes, exported]
+      description: The alerts of one track close in time, or of tracks close in time and space (a swarm; docs/evidence.md "Incidents")
+      required: [id, track_id, track_ids, first_t, last_t, created_at, alert_count, media_count, media_bytes, acknowledged, notes, exported]
       properties:
         id:
           type: integer
         track_id:
           type: integer
+          description: The track whose alert (or medium) opened it
+        track_ids:
+          type: array
+          description: Every track of its alerts, ascending (track_id included)
+          items:
+            type: integer
         first_t:
           type: number
         last_t:
@@ -1501,10 +1507,13 @@ components:
           type: string
     Media:
       type: object
-      required: [id, camera, kind, content_type, bytes, sha256, t, duration_s, frames, width, height, box, file, url]
+      required: [id, track_id, camera, kind, content_type, bytes, sha256, t, duration_s, frames, width, height, box, file, url]
       properties:
         id:
           type: integer
+        track_id:
+          type: integer
+          description: The track it shows (an incident of several tracks has media of each; 0 for media stored before it was kept)
         camera:
           type: string
         kind:
@@ -1537,12 +1546,16 @@ components:
           type: string
     IncidentDetails:
       type: object
-      required: [id, track_id, first_t, last_t, alert_count, media_count, acknowledged, notes, exported, may_edit, may_delete, alerts, media, path, class_history]
+      required: [id, track_id, track_ids, first_t, last_t, alert_count, media_count, acknowledged, notes, exported, may_edit, may_delete, alerts, media, path, class_history, tracks]
       properties:
         id:
           type: integer
         track_id:
           type: integer
+        track_ids:
+          type: array
+          items:
+            type: integer
         first_t:
           type: number
         last_t:
@@ -1583,16 +1596,42 @@ components:
                 $ref: "#/components/schemas/Vector3"
         class_history:
           type: array
+          description: The opening track's (track_id) class changes
+          items:
+            $ref: "#/components/schemas/ClassChange"
+        tracks:
+          type: array
+          description: Every track of the incident (track_ids order), its stored path from 10 s before the first to 10 s after the last alert and its class changes
           items:
             type: object
-            required: [t, class, class_score]
+            required: [track_id, path, class_history]
             properties:
-              t:
-                type: number
-              class:
-                type: string
-              class_score:
-                type: number
+              track_id:
+                type: integer
+              path:
+                type: array
+                items:
+                  type: object
+                  required: [t, position]
+                  properties:
+                    t:
+                      type: number
+                    position:
+                      $ref: "#/components/schemas/Vector3"
+              class_history:
+                type: array
+                items:
+                  $ref: "#/components/schemas/ClassChange"
+    ClassChange:
+      type: object
+      required: [t, class, class_score]
+      properties:
+        t:
+          type: number
+        class:
+          type: string
+        class_score:
+          type: number
     Alert:
       type: object
       required: [id, t, kind, track_id, zone, message, acknowledged]
@@ -1619,6 +1658,9 @@ components:
         incident_id:
           type: integer
           description: The incident the store grouped the alert into (absent when it is in none, e.g. after the incident was deleted)
+        position:
+          $ref: "#/components/schemas/Vector3"
+          description: Where the track was when the alert fired (absent for alerts stored before it was kept)
     CameraHealth:
       type: object
       required: [id, state, fps, drops, last_frame_age_s]

@@ -25,7 +25,7 @@ namespace {
 
 class DemoEngine : public RunningEngine {
  public:
-  DemoEngine(events::EventBus& bus, double speed)
+  DemoEngine(events::EventBus& bus, double speed, const evidence::EvidenceOptions& evidence_options)
       : bus_(bus),
         simulated_(WithRecoveryDrone(sim::PresetScenario("demo")), 1),
         candidates_(bus, simulated_.rig()) {
@@ -43,10 +43,8 @@ class DemoEngine : public RunningEngine {
         });
     pipeline_->Start();
     // The evidence of alerts (engine/evidence): the demo has no full-size
-    // frames, so its ring buffers keep the console's renders (every one).
-    evidence::EvidenceOptions evidence_options;
-    evidence_options.ring.fps = 0;
-    evidence_options.min_box_px = 32;
+    // frames, so its ring buffers keep the console's renders (by default
+    // every one: DefaultEvidenceSettings).
     std::vector<CameraId> ids;
     for (const RigCamera& cam : simulated_.rig().cameras) ids.push_back(cam.id);
     evidence_ = std::make_unique<evidence::EvidenceRecorder>(bus_, ids, evidence_options);
@@ -82,8 +80,9 @@ class DemoEngine : public RunningEngine {
 
 }  // namespace
 
-std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus, double speed) {
-  return std::make_unique<DemoEngine>(bus, speed);
+std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus, double speed,
+                                               const evidence::EvidenceOptions& evidence) {
+  return std::make_unique<DemoEngine>(bus, speed, evidence);
 }
 
 std::string DemoRigJson() { return RigToJson(sim::PresetScenario("demo").rig); }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/events/events.h"
+#include "server/app/evidence_config.h"
 
 namespace skywatch::guidance {
 class RecoveryController;
@@ -22,8 +23,11 @@ class RunningEngine {
 };
 
 // Starts the demo engine on its own thread (real time, the preset's rate;
-// `speed` > 1 runs the simulated site that much faster, for tests).
-std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus, double speed = 1.0);
+// `speed` > 1 runs the simulated site that much faster, for tests), its
+// alerts' recorder with `evidence` (a site config's "evidence" section).
+std::unique_ptr<RunningEngine> StartDemoEngine(
+    events::EventBus& bus, double speed = 1.0,
+    const evidence::EvidenceOptions& evidence = DefaultEvidenceSettings(true).recorder);
 // The demo site's rig (rig.json text), stored as the active layout when the
 // store has none.
 std::string DemoRigJson();

@@ -38,6 +38,7 @@ int RunServe(const ServeOptions& options) {
 
   db::SqliteStoreOptions store_options;
   store_options.path = options.db;
+  store_options.incidents = site.evidence.incidents;
   auto store = db::OpenSqliteStore(store_options);
   events::EventBus bus;
 
@@ -119,7 +120,7 @@ int RunServe(const ServeOptions& options) {
   const std::string unposed = demo ? "" : CameraWithoutPose(running.rig);
   std::unique_ptr<RunningEngine> engine;
   if (demo) {
-    engine = StartDemoEngine(bus, options.demo_speed);
+    engine = StartDemoEngine(bus, options.demo_speed, site.evidence.recorder);
   } else if (unposed.empty()) {
     engine = StartSiteEngine(bus, running);
   }
@@ -149,15 +150,12 @@ int RunServe(const ServeOptions& options) {
     retention.async_wait([&](boost::system::error_code ec) {
       if (ec) return;
       // Evidence media: by wall-clock age, total size and a free-space floor
-      // (docs/evidence.md "Retention").
+      // (the site config's evidence.retention; docs/evidence.md "Retention").
       try {
         const double wall =
             std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
                 .count();
-        db::MediaRetentionPolicy media_policy;
-        // Evidence gives way before the track history runs out of disk.
-        media_policy.min_free_bytes = std::int64_t{512} << 20;
-        store->ApplyMediaRetention(media_policy, wall);
+        store->ApplyMediaRetention(site.evidence.retention, wall);
       } catch (const std::exception& e) {
         std::cerr << "skywatch serve: media retention failed: " << e.what() << "\n";
       }

@@ -426,6 +426,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   config.calibration = ParseCalibration(site, config, source, base_dir);
   config.detector = ParseDetector(site, config, source);
   config.c2 = ParseC2Settings(site, config.rig.site, config.source == SiteSource::kDemo);
+  config.evidence = ParseEvidenceSettings(site, config.source == SiteSource::kDemo);
   site.Done();
   return config;
 }
@@ -439,6 +440,7 @@ SiteConfig DemoSiteConfig() {
   SiteConfig config;
   config.name = "demo";
   config.source = SiteSource::kDemo;
+  config.evidence = DefaultEvidenceSettings(true);
   // On the demo preset's paths (`skywatch simulate --print-preset demo`):
   // uav1's first leg, (-30,-20,40) -> (40,-15,45) at 8 m/s, crosses "tower"
   // about 3 s after the start; uav2 wanders around (8, 8, 30) +- 35 m, mostly

@@ -17,6 +17,7 @@
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/synchronizer.h"
 #include "server/app/c2_config.h"
+#include "server/app/evidence_config.h"
 #include "server/scaleout/candidate_inbox.h"
 #include "server/scaleout/mosquitto_client.h"
 
@@ -123,6 +124,9 @@ struct SiteConfig {
   SiteDetectorSettings detector;
   // Live C2 outputs (docs/c2.md "Live outputs"); none without a "c2" section.
   C2Settings c2;
+  // The alerts' recorder, media retention and incident grouping (the
+  // optional "evidence" section, docs/server.md "Evidence").
+  EvidenceSettings evidence = DefaultEvidenceSettings(false);
 };
 
 SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,

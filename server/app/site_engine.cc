@@ -180,7 +180,7 @@ class SiteEngine : public RunningEngine {
         rig_(std::make_shared<const Rig>(site.rig)),
         images_(static_cast<int>(rig_->cameras.size()), site.images_rate_hz),
         publisher_(bus, *rig_),
-        evidence_(bus, CameraIds(*rig_), evidence::EvidenceOptions{}),
+        evidence_(bus, CameraIds(*rig_), site.evidence.recorder),
         detector_options_(SiteDetectorOptions(site)) {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;

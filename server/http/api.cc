@@ -398,7 +398,8 @@ Response Api::AckAlert(Call& call) {
   store_.Audit(call.who.name, "alert.ack", "alert " + std::to_string(*id), now);
   hub_->BroadcastAlert(*alert);
   // Its incident (acknowledged with its last open alert) as it is now.
-  if (alert->incident_id != 0) hub_->BroadcastIncident(alert->incident_id, IncidentChange::kUpdated);
+  if (alert->incident_id != 0)
+    hub_->BroadcastIncident(alert->incident_id, IncidentChange::kUpdated);
   return Json(call.request, http::status::ok, AlertJson(*alert));
 }
 

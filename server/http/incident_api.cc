@@ -26,13 +26,21 @@ double WallNow() {
 constexpr double kPathMarginS = 10;
 
 json MediaJson(const db::MediaRecord& m) {
-  return {{"id", m.id},         {"camera", m.camera},
-          {"kind", m.kind},     {"content_type", m.content_type},
-          {"bytes", m.bytes},   {"sha256", m.sha256},
-          {"t", m.t},           {"duration_s", m.duration_s},
-          {"frames", m.frames}, {"width", m.width},
-          {"height", m.height}, {"box", m.box},
-          {"file", m.file},     {"url", MediaUrl(m)}};
+  return {{"id", m.id},
+          {"track_id", m.track_id},
+          {"camera", m.camera},
+          {"kind", m.kind},
+          {"content_type", m.content_type},
+          {"bytes", m.bytes},
+          {"sha256", m.sha256},
+          {"t", m.t},
+          {"duration_s", m.duration_s},
+          {"frames", m.frames},
+          {"width", m.width},
+          {"height", m.height},
+          {"box", m.box},
+          {"file", m.file},
+          {"url", MediaUrl(m)}};
 }
 
 IncidentApi::Response Reply(const IncidentApi::Request& request, boost::beast::http::status status,

@@ -252,6 +252,18 @@ export async function startFakeServer({ port = 0, host = "127.0.0.1", webRoot = 
     if (req.method === "GET" && route === "/rig") return send(res, 200, rig);
     if (req.method === "GET" && route === "/rig/versions") return send(res, 200, [{ version: 1, active: true, changed_by: "fake", changed_at: t0 / 1000 }]);
     if (req.method === "GET" && route === "/zones") return send(res, 200, ZONES);
+    // The double has no recoverable vehicle: the real server's answer for a
+    // site without a recovery controller (server/http/recovery_api.cc).
+    if (req.method === "GET" && route === "/recovery") {
+      return send(res, 200, {
+        available: false, t: 0, armed: false, track_usable: false, phase: "idle", reason: "",
+        pad: [0, 0, 0], command: { velocity: [0, 0, 0], yaw_rate_rps: 0, land_sent: false },
+        vehicle: "", may_command: false,
+      });
+    }
+    if (req.method === "POST" && /^\/recovery\/(arm|start|abort)$/.test(route)) {
+      return send(res, 503, { error: "no recoverable vehicle on this site" });
+    }
     // The double keeps no evidence: no incidents (its alerts carry no incident_id).
     if (req.method === "GET" && route === "/incidents") return send(res, 200, []);
     // The double has no camera images (the console then draws the image circle).

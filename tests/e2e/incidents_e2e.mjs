@@ -121,7 +121,9 @@ async function main() {
     // The gallery: a decoded snapshot per camera with media, and those are
     // the cameras that saw the track.
     await page.click(`#inc-list .inc-card[data-incident-id="${id}"]`);
-    const restCameras = [...new Set(incident.media.filter((m) => m.kind === "snapshot").map((m) => m.camera))].sort();
+    // The opening track's (an incident of tracks close together has each one's media).
+    const own = incident.media.filter((m) => m.track_id === incident.track_id);
+    const restCameras = [...new Set(own.filter((m) => m.kind === "snapshot").map((m) => m.camera))].sort();
     await page.waitForFunction(
       (n) => {
         const imgs = [...document.querySelectorAll("#inc-gallery img.inc-snapshot")];
@@ -130,8 +132,14 @@ async function main() {
       restCameras.length,
       { timeout: 15000 },
     );
-    const shown = await page.$$eval("#inc-gallery .inc-cam", (cams) =>
-      cams.filter((c) => (c.querySelector("img.inc-snapshot")?.naturalWidth ?? 0) > 0).map((c) => c.dataset.camera).sort(),
+    const shown = await page.$$eval(
+      "#inc-gallery .inc-cam",
+      (cams, track) =>
+        cams
+          .filter((c) => c.dataset.track === String(track) && (c.querySelector("img.inc-snapshot")?.naturalWidth ?? 0) > 0)
+          .map((c) => c.dataset.camera)
+          .sort(),
+      incident.track_id,
     );
     const seenBy = new Map();
     for (const s of watch.sightings) if (s.track === incident.track_id && Math.abs(s.t - alertT) <= 5) seenBy.set(s.camera, (seenBy.get(s.camera) ?? 0) + 1);

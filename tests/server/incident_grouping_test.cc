@@ -55,7 +55,8 @@ void Fly(events::EventBus& bus, double t0, const std::vector<std::pair<TrackId, 
 // incident id -> its track ids, from the alerts as GET /alerts lists them.
 std::map<std::int64_t, std::set<TrackId>> IncidentsOfAlerts(const json& alerts) {
   std::map<std::int64_t, std::set<TrackId>> out;
-  for (const auto& a : alerts) out[a.at("incident_id").get<std::int64_t>()].insert(a.at("track_id"));
+  for (const auto& a : alerts)
+    out[a.at("incident_id").get<std::int64_t>()].insert(a.at("track_id"));
   return out;
 }
 
@@ -166,7 +167,7 @@ TEST(IncidentGrouping, AcknowledgementsOfAnIncidentAndItsAlertsAreOneOnTheStream
   // incident acknowledged with the last (its `incident` message says so).
   const auto ack_alert = [&](const json& a) {
     return Post(http, "/api/v1/alerts/" + std::to_string(a["id"].get<std::int64_t>()) + "/ack", "",
-                     s.op);
+                s.op);
   };
   const auto incident_update = [&] {
     for (int i = 0; i < 20; ++i) {

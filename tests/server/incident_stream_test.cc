@@ -135,5 +135,33 @@ TEST(IncidentStream, CreatedUpdatedByAlertsEvidenceAndRoutesThenDeleted) {
   EXPECT_EQ((*lone)["incident"]["media_count"], 2);
 }
 
+// A medium is served only under its own incident, only by its id: another
+// incident's medium, a name, a path or an encoded one are 404.
+TEST(IncidentStream, MediaOnlyUnderTheirOwnIncident) {
+  TestServer s;
+  HttpClient http(s.port());
+  s.bus.Publish(Snapshot(1, 10, "cam1"));
+  s.bus.Publish(Snapshot(2, 5000, "cam2"));  // another track, much later: its own incident
+  json incidents;
+  ASSERT_TRUE(WaitFor([&] {
+    incidents = http.Get("/api/v1/incidents", s.viewer).Json();
+    return incidents.size() == 2 && incidents[0]["media_count"] == 2 &&
+           incidents[1]["media_count"] == 2;
+  }));
+  const std::string a = "/api/v1/incidents/" + std::to_string(incidents[0]["id"].get<int>());
+  const std::string b = "/api/v1/incidents/" + std::to_string(incidents[1]["id"].get<int>());
+  const json media_b = http.Get(b, s.viewer).Json()["media"];
+  ASSERT_EQ(media_b.size(), 2u);
+  const std::string id_b = std::to_string(media_b[0]["id"].get<int>());
+  EXPECT_EQ(http.Get(b + "/media/" + id_b, s.viewer).status, 200);
+  for (const std::string target :
+       {a + "/media/" + id_b, a + "/media/" + media_b[0]["file"].get<std::string>(),
+        a + "/media/..%2f" + id_b, a + "/media/%2e%2e", b + "/media/" + id_b + "%00"}) {
+    const auto r = http.Get(target, s.viewer);
+    EXPECT_EQ(r.status, 404) << target;
+    EXPECT_EQ(r.body.find(std::string(200, 's')), std::string::npos) << target;
+  }
+}
+
 }  // namespace
 }  // namespace skywatch::server::testing

@@ -80,6 +80,10 @@ TEST(Incidents, DemoAlertGivesSnapshotAndClipPerCameraThatSawTheTrack) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const auto& m : incident["media"]) {
+    // The opening track's media (an incident of several tracks close
+    // together has each one's).
+    ASSERT_TRUE(m.contains("track_id")) << m.dump();
+    if (m["track_id"] != track) continue;
     const std::string camera = m["camera"];
     const std::string kind = m["kind"];
     kinds[camera].insert(kind);

@@ -209,6 +209,9 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
       {R"({"source": {"type": "aravis", "cameras": {"cam1": {"exposure_us": 300}}},
            "rig": "rig.json"})",
        "source.cameras.cam1: missing required key 'device'"},
+      // The evidence section (docs/server.md "Evidence").
+      {R"({"source": {"type": "demo"}, "evidence": {"retention": {"max_bytes": "20G"}}})",
+       "evidence.retention.max_bytes: expected a number"},
   };
   int i = 0;
   for (const auto& [text, expected] : cases) {

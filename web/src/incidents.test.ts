@@ -7,6 +7,7 @@ import {
   IncidentList,
   parseIncident,
   parseIncidentDetails,
+  trackIdsText,
   parseIncidentList,
   pathPositionAt,
   withAccessToken,
@@ -66,6 +67,26 @@ describe("incident parsing", () => {
     expect(d.class_history.map((c) => c.class)).toEqual(["unknown", "drone", "unknown"]);
     expect(d.may_edit).toBe(true);
     expect(d.may_delete).toBe(false); // absent: not allowed
+  });
+
+  it("reads a swarm's tracks: ids, each one's path and class history; an older server's as one track", () => {
+    const d = parseIncidentDetails({
+      ...wire(6),
+      track_ids: [3, 5, "x"],
+      path: [{ t: 9, position: [1, 2, 3] }],
+      tracks: [
+        { track_id: 3, path: [{ t: 9, position: [1, 2, 3] }], class_history: [{ t: 9, class: "drone", class_score: 0.9 }] },
+        { track_id: 5, path: [{ t: 9, position: [7, 8, 9] }, { t: 10, position: [8, 8, 9] }], class_history: [] },
+        { path: [] }, // no track id: skipped
+      ],
+    });
+    expect(d.track_ids).toEqual([3, 5]);
+    expect(trackIdsText(d)).toBe("T3, T5");
+    expect(d.tracks.map((t) => [t.track_id, t.path.length])).toEqual([[3, 1], [5, 2]]);
+    expect(d.tracks[0].class_history[0].class).toBe("drone");
+    const old = parseIncidentDetails({ ...wire(6), path: [{ t: 9, position: [1, 2, 3] }] });
+    expect(old.track_ids).toEqual([3]);
+    expect(old.tracks).toEqual([{ track_id: 3, path: [{ t: 9, position: [1, 2, 3] }], class_history: [] }]);
   });
 
   it("parses the incident stream message, refuses bad ones without throwing", () => {
@@ -135,7 +156,7 @@ describe("the alert list grouped per incident", () => {
 });
 
 describe("evidence helpers", () => {
-  const m = (id: number, camera: string, kind: string) => ({ id, camera, kind, content_type: "", url: `/m/${id}`, t: 0, duration_s: 0, frames: 1, width: 0, height: 0 });
+  const m = (id: number, camera: string, kind: string, track_id = 3) => ({ id, track_id, camera, kind, content_type: "", url: `/m/${id}`, t: 0, duration_s: 0, frames: 1, width: 0, height: 0 });
 
   it("collects one snapshot, crop and clip per camera, cameras in natural order", () => {
     const cams = evidenceByCamera([m(1, "cam10", "clip"), m(2, "cam2", "snapshot"), m(3, "cam2", "clip"), m(4, "cam2", "snapshot"), m(5, "cam2", "other"), m(6, "cam10", "crop")]);
@@ -144,6 +165,11 @@ describe("evidence helpers", () => {
     expect(cams[0].clip?.id).toBe(3);
     expect(cams[0].crop).toBeUndefined();
     expect(cams[1].crop?.id).toBe(6);
+  });
+
+  it("keeps each track's media of a camera apart (an incident of several tracks)", () => {
+    const cams = evidenceByCamera([m(1, "cam2", "snapshot", 5), m(2, "cam2", "snapshot", 3), m(3, "cam1", "clip", 5)]);
+    expect(cams.map((c) => [c.track_id, c.camera, (c.snapshot ?? c.clip)?.id])).toEqual([[3, "cam2", 2], [5, "cam1", 3], [5, "cam2", 1]]);
   });
 
   it("adds the access token for <img> and <video>", () => {

@@ -7,7 +7,8 @@ import { parseTargetClass, type TargetClass } from "./track_class";
 
 export interface Incident {
   id: number;
-  track_id: number;
+  track_id: number; // the track that opened it
+  track_ids: number[]; // every track of its alerts (a swarm: several), ascending
   first_t: number;
   last_t: number;
   created_at: number;
@@ -24,6 +25,7 @@ export interface Incident {
 
 export interface IncidentMedia {
   id: number;
+  track_id: number; // the track it shows (0: an older server's)
   camera: string;
   kind: string; // snapshot, crop, clip
   content_type: string;
@@ -41,11 +43,21 @@ export interface ClassChange {
   class_score: number;
 }
 
+export type PathPoint = { t: number; position: Vec3 };
+
+// One track of an incident: its stored path around the alerts and its class changes.
+export interface IncidentTrack {
+  track_id: number;
+  path: PathPoint[];
+  class_history: ClassChange[];
+}
+
 export interface IncidentDetails extends Incident {
   alerts: Alert[];
   media: IncidentMedia[];
-  path: { t: number; position: Vec3 }[];
+  path: PathPoint[]; // the opening track's
   class_history: ClassChange[];
+  tracks: IncidentTrack[]; // every track (an older server: the opening one only)
   may_edit: boolean; // the caller may acknowledge, annotate, export
   may_delete: boolean; // the caller may delete (admin)
 }
@@ -75,6 +87,7 @@ export function parseIncident(v: unknown): Incident {
   const i: Incident = {
     id: id(v.id, "incident"),
     track_id: num(v.track_id),
+    track_ids: [],
     first_t: num(v.first_t),
     last_t: num(v.last_t),
     created_at: num(v.created_at),
@@ -88,7 +101,14 @@ export function parseIncident(v: unknown): Incident {
   if (typeof v.acknowledged_by === "string") i.acknowledged_by = v.acknowledged_by;
   if (typeof v.acknowledged_at === "number") i.acknowledged_at = v.acknowledged_at;
   if (typeof v.thumbnail === "string") i.thumbnail = v.thumbnail;
+  const ids = Array.isArray(v.track_ids) ? v.track_ids.filter((t): t is number => Number.isInteger(t)) : [];
+  i.track_ids = ids.includes(i.track_id) ? ids : [i.track_id, ...ids].sort((a, b) => a - b);
   return i;
+}
+
+// "T1" or "T1, T2, T3" (a swarm).
+export function trackIdsText(i: Incident): string {
+  return i.track_ids.map((t) => `T${t}`).join(", ");
 }
 
 export function parseIncidentList(v: unknown): Incident[] {
@@ -108,6 +128,7 @@ function parseMedia(v: unknown): IncidentMedia | null {
   if (!isObj(v) || typeof v.url !== "string" || typeof v.id !== "number") return null;
   return {
     id: v.id,
+    track_id: num(v.track_id),
     camera: str(v.camera, "?"),
     kind: str(v.kind),
     content_type: str(v.content_type),
@@ -125,18 +146,27 @@ export function parseIncidentDetails(v: unknown): IncidentDetails {
   const o = v as Obj;
   const list = <T>(x: unknown, f: (e: unknown) => T | null): T[] =>
     Array.isArray(x) ? x.map(f).filter((e): e is T => e !== null) : [];
+  const path = (x: unknown): PathPoint[] =>
+    list(x, (p) => {
+      if (!isObj(p) || !Array.isArray(p.position) || p.position.length !== 3) return null;
+      const position = p.position.map((x) => num(x, NaN)) as Vec3;
+      return position.some(Number.isNaN) ? null : { t: num(p.t), position };
+    });
+  const classes = (x: unknown): ClassChange[] =>
+    list(x, (c) => (isObj(c) ? { t: num(c.t), class: parseTargetClass(c.class), class_score: num(c.class_score, 1) } : null));
+  const own: IncidentTrack = { track_id: base.track_id, path: path(o.path), class_history: classes(o.class_history) };
+  const tracks = list(o.tracks, (t) =>
+    isObj(t) && Number.isInteger(t.track_id)
+      ? { track_id: t.track_id as number, path: path(t.path), class_history: classes(t.class_history) }
+      : null,
+  );
   return {
     ...base,
     alerts: Array.isArray(o.alerts) ? parseAlertList(o.alerts) : [],
     media: list(o.media, parseMedia),
-    path: list(o.path, (p) => {
-      if (!isObj(p) || !Array.isArray(p.position) || p.position.length !== 3) return null;
-      const position = p.position.map((x) => num(x, NaN)) as Vec3;
-      return position.some(Number.isNaN) ? null : { t: num(p.t), position };
-    }),
-    class_history: list(o.class_history, (c) =>
-      isObj(c) ? { t: num(c.t), class: parseTargetClass(c.class), class_score: num(c.class_score, 1) } : null,
-    ),
+    path: own.path,
+    class_history: own.class_history,
+    tracks: tracks.length > 0 ? tracks : [own],
     may_edit: o.may_edit === true,
     may_delete: o.may_delete === true,
   };
@@ -226,21 +256,26 @@ export function groupAlerts(alerts: Iterable<Alert>, incidents: IncidentList): A
 
 export interface CameraEvidence {
   camera: string;
+  track_id: number;
   snapshot?: IncidentMedia;
   crop?: IncidentMedia;
   clip?: IncidentMedia;
 }
 
-// The gallery: one entry per camera that saw the track, by camera id.
+// The gallery: one entry per camera that saw a track, by track, then camera id
+// (an incident of several tracks has each one's media).
 export function evidenceByCamera(media: IncidentMedia[]): CameraEvidence[] {
   const byCamera = new Map<string, CameraEvidence>();
   for (const m of media) {
     if (m.kind !== "snapshot" && m.kind !== "crop" && m.kind !== "clip") continue;
-    const e = byCamera.get(m.camera) ?? { camera: m.camera };
+    const key = `${m.track_id}\u0000${m.camera}`;
+    const e = byCamera.get(key) ?? { camera: m.camera, track_id: m.track_id };
     if (!e[m.kind]) e[m.kind] = m; // the first of a kind (the store lists by camera, kind, id)
-    byCamera.set(m.camera, e);
+    byCamera.set(key, e);
   }
-  return [...byCamera.values()].sort((a, b) => a.camera.localeCompare(b.camera, undefined, { numeric: true }));
+  return [...byCamera.values()].sort(
+    (a, b) => a.track_id - b.track_id || a.camera.localeCompare(b.camera, undefined, { numeric: true }),
+  );
 }
 
 // A media URL an <img> or <video> can load: they cannot send the bearer
@@ -257,7 +292,7 @@ export function classHistoryText(history: ClassChange[]): string {
 
 // The track's position at rig time t along its stored path (linear between
 // the two points around t; the nearest end outside it); null without a path.
-export function pathPositionAt(path: { t: number; position: Vec3 }[], t: number): Vec3 | null {
+export function pathPositionAt(path: PathPoint[], t: number): Vec3 | null {
   if (path.length === 0) return null;
   if (t <= path[0].t) return path[0].position;
   for (let i = 1; i < path.length; ++i) {

@@ -18,6 +18,7 @@ import {
   parseIncidentDetails,
   parseIncidentList,
   pathPositionAt,
+  trackIdsText,
   withAccessToken,
   type AlertGroup,
   type IncidentDetails,
@@ -152,7 +153,7 @@ export class IncidentsView {
         this.cards.set(i.id, card);
       }
       const html = `${i.thumbnail ? `<img class="inc-thumb" alt="" src="${esc(withAccessToken(i.thumbnail, token))}">` : `<div class="inc-thumb none">no image yet</div>`}
-          <div><b>#${i.id}</b> T${i.track_id} <span class="muted">t ${i.first_t.toFixed(1)}…${i.last_t.toFixed(1)} s</span><br>
+          <div><b>#${i.id}</b> ${trackIdsText(i)} <span class="muted">t ${i.first_t.toFixed(1)}…${i.last_t.toFixed(1)} s</span><br>
           ${i.alert_count} alert${i.alert_count === 1 ? "" : "s"} · ${i.media_count} media ·
           ${i.acknowledged ? `<span class="ok">acknowledged</span>` : `<span class="hot">open</span>`}${i.exported ? " · exported" : ""}</div>`;
       if (html !== card.html) {
@@ -228,7 +229,7 @@ export class IncidentsView {
       this.$("inc-save-notes").addEventListener("click", () => void this.saveNotes());
     }
     const last = d.class_history[d.class_history.length - 1];
-    const head = `<h3>Incident #${d.id} · track T${d.track_id}${last ? ` · ${esc(last.class)} ${last.class_score.toFixed(2)}` : ""}
+    const head = `<h3>Incident #${d.id} · ${d.track_ids.length > 1 ? "tracks" : "track"} ${trackIdsText(d)}${last ? ` · ${esc(last.class)} ${last.class_score.toFixed(2)}` : ""}
         <span class="muted">t ${d.first_t.toFixed(1)} … ${d.last_t.toFixed(1)} s · ${d.alert_count} alerts · ${d.media_count} media (${(d.media_bytes / 1024).toFixed(0)} kB)</span></h3>
       <div class="inc-actions">
         <span id="inc-ack-state" data-acknowledged="${d.acknowledged}">${
@@ -264,11 +265,12 @@ export class IncidentsView {
     this.galleryKey = key;
     const token = this.token();
     const cams = evidenceByCamera(d.media);
+    const several = d.track_ids.length > 1; // say whose media each entry is
     this.$("inc-gallery").innerHTML =
       cams
         .map((c) => {
           const src = (m?: { url: string }) => (m ? esc(withAccessToken(m.url, token)) : "");
-          return `<div class="inc-cam" data-camera="${esc(c.camera)}"><div class="inc-cam-title">${esc(c.camera)}</div>
+          return `<div class="inc-cam" data-camera="${esc(c.camera)}" data-track="${c.track_id}"><div class="inc-cam-title">${esc(c.camera)}${several ? ` · T${c.track_id}` : ""}</div>
             ${c.snapshot ? `<img class="inc-snapshot" alt="${esc(c.camera)} snapshot" src="${src(c.snapshot)}">` : `<div class="muted">no snapshot</div>`}
             <div class="inc-cam-row">${c.crop ? `<img class="inc-crop" alt="${esc(c.camera)} crop" src="${src(c.crop)}">` : ""}
             ${
@@ -281,26 +283,28 @@ export class IncidentsView {
         .join("") || `<div class="muted pad">No media yet: the cameras' evidence is stored a few seconds after the alert.</div>`;
   }
 
-  // The track's stored path on a plan view of the site; the track's marker
-  // where it was at the first alert, in the class it had then.
+  // Each track's stored path on a plan view of the site; its marker where
+  // it was at its first alert, in the class it had then.
   private renderPlan(d: IncidentDetails): void {
     if (!this.plan) this.plan = new PlanView(this.$("inc-plan"));
     const site = this.site();
-    const at = d.alerts[0]?.t ?? d.first_t;
-    const position = pathPositionAt(d.path, at);
-    const cls = [...d.class_history].reverse().find((c) => c.t <= at) ?? d.class_history[0];
-    const tracks: Track[] = position
-      ? [{ id: d.track_id, t: at, position, velocity: [0, 0, 0], covariance: [], state: "confirmed", class: cls?.class ?? "unknown", class_score: cls?.class_score ?? 1 }]
-      : [];
+    const tracks: Track[] = [];
+    for (const tr of d.tracks) {
+      const at = d.alerts.find((a) => a.track_id === tr.track_id)?.t ?? d.first_t;
+      const position = pathPositionAt(tr.path, at);
+      if (!position) continue;
+      const cls = [...tr.class_history].reverse().find((c) => c.t <= at) ?? tr.class_history[0];
+      tracks.push({ id: tr.track_id, t: at, position, velocity: [0, 0, 0], covariance: [], state: "confirmed", class: cls?.class ?? "unknown", class_score: cls?.class_score ?? 1 });
+    }
     this.plan.update({
       cameras: site.cameras,
       zones: site.zones,
       tracks,
-      trails: new Map([[d.track_id, d.path.map((p) => p.position)]]),
+      trails: new Map(d.tracks.map((tr) => [tr.track_id, tr.path.map((p) => p.position)])),
       selected: d.track_id,
-      alertedTracks: d.acknowledged ? new Set() : new Set([d.track_id]),
+      alertedTracks: d.acknowledged ? new Set() : new Set(d.track_ids),
     });
-    this.$("inc-plan").dataset.pathPoints = String(d.path.length);
+    this.$("inc-plan").dataset.pathPoints = String(d.tracks.reduce((n, tr) => n + tr.path.length, 0));
   }
 
   private disposePlan(): void {
@@ -393,7 +397,7 @@ export function alertGroupsHtml(
         g.incidentId === null
           ? ""
           : `<div class="group-head">${i?.thumbnail ? `<img class="thumb" alt="" src="${esc(withAccessToken(i.thumbnail, o.token))}">` : ""}
-            <span><b>Incident #${g.incidentId}</b> · T${g.trackId} · ${g.alerts.length} alert${g.alerts.length === 1 ? "" : "s"}${i ? ` · ${i.media_count} media${i.acknowledged ? " · acknowledged" : ""}` : ""}</span>
+            <span><b>Incident #${g.incidentId}</b> · ${i ? trackIdsText(i) : `T${g.trackId}`} · ${g.alerts.length} alert${g.alerts.length === 1 ? "" : "s"}${i ? ` · ${i.media_count} media${i.acknowledged ? " · acknowledged" : ""}` : ""}</span>
             <button type="button" class="open-incident" data-incident-open="${g.incidentId}">Open</button></div>`;
       const alerts = g.alerts
         .map((a) => {

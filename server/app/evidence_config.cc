@@ -1,0 +1,91 @@
+#include "server/app/evidence_config.h"
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace skywatch::server {
+namespace {
+
+// A byte count: a whole number in [lo, hi].
+std::int64_t Bytes(sim::StrictObject& o, const std::string& key, std::int64_t fallback,
+                   std::int64_t lo, std::int64_t hi) {
+  const double v = o.Number(key, static_cast<double>(fallback), static_cast<double>(lo),
+                            static_cast<double>(hi));
+  if (v != std::floor(v)) o.Fail(key, "expected a whole number of bytes");
+  return static_cast<std::int64_t>(v);
+}
+
+constexpr std::int64_t kMiB = std::int64_t{1} << 20;
+constexpr std::int64_t kMaxBytes = std::int64_t{1} << 50;  // a petabyte: any disk
+constexpr double kDay = 24 * 3600.0;
+
+void ParseRing(sim::StrictObject& evidence, evidence::FrameRingOptions& ring) {
+  if (!evidence.Has("ring")) return;
+  sim::StrictObject o = evidence.Object("ring");
+  ring.seconds = o.Number("seconds", ring.seconds, 1, 600);
+  ring.fps = o.Number("fps", ring.fps, 0, 240);
+  ring.max_bytes = static_cast<std::size_t>(
+      Bytes(o, "max_bytes", static_cast<std::int64_t>(ring.max_bytes), kMiB, kMaxBytes));
+  o.Done();
+}
+
+void ParseRetention(sim::StrictObject& evidence, db::MediaRetentionPolicy& policy) {
+  if (!evidence.Has("retention")) return;
+  sim::StrictObject o = evidence.Object("retention");
+  policy.max_age_s = o.Number("max_age_s", policy.max_age_s, 60, 10 * 366 * kDay);
+  policy.max_bytes = Bytes(o, "max_bytes", policy.max_bytes, 0, kMaxBytes);
+  policy.min_free_bytes = Bytes(o, "min_free_bytes", policy.min_free_bytes, 0, kMaxBytes);
+  o.Done();
+}
+
+void ParseIncidents(sim::StrictObject& evidence, db::IncidentGrouping& g) {
+  if (!evidence.Has("incidents")) return;
+  sim::StrictObject o = evidence.Object("incidents");
+  g.gap_s = o.Number("gap_s", g.gap_s, 0, kDay);
+  g.join_window_s = o.Number("join_window_s", g.join_window_s, 0, 3600);
+  g.join_radius_m = o.Number("join_radius_m", g.join_radius_m, 0, 100000);
+  o.Done();
+}
+
+}  // namespace
+
+EvidenceSettings DefaultEvidenceSettings(bool demo) {
+  EvidenceSettings s;
+  if (demo) {
+    // The demo has no full-size frames: its rings keep the console's renders
+    // (320 px, 2 Hz), every one.
+    s.recorder.ring.fps = 0;
+    s.recorder.min_box_px = 32;
+  }
+  // Evidence gives way before the track history runs out of disk.
+  s.retention.min_free_bytes = 512 * kMiB;
+  return s;
+}
+
+EvidenceSettings ParseEvidenceSettings(sim::StrictObject& site, bool demo) {
+  EvidenceSettings s = DefaultEvidenceSettings(demo);
+  if (!site.Has("evidence")) return s;
+  sim::StrictObject o = site.Object("evidence");
+  evidence::EvidenceOptions& r = s.recorder;
+  ParseRing(o, r.ring);
+  r.pre_s = o.Number("pre_s", r.pre_s, 0, 300);
+  r.post_s = o.Number("post_s", r.post_s, 0, 300);
+  if (r.pre_s + r.post_s > r.ring.seconds) {
+    o.Fail(o.Has("post_s")  ? "post_s"
+           : o.Has("pre_s") ? "pre_s"
+                            : "ring",
+           "pre_s + post_s (" + nlohmann::json(r.pre_s + r.post_s).dump() +
+               " s) must fit in ring.seconds (" + nlohmann::json(r.ring.seconds).dump() + " s)");
+  }
+  r.cooldown_s = o.Number("cooldown_s", r.cooldown_s, 0, kDay);
+  r.clip_max_side = o.Int("clip_max_side", r.clip_max_side, 16, 8192);
+  r.jpeg_quality = o.Int("jpeg_quality", r.jpeg_quality, 1, 100);
+  ParseRetention(o, s.retention);
+  ParseIncidents(o, s.incidents);
+  o.Done();
+  r.Check();  // the ranges above keep it
+  return s;
+}
+
+}  // namespace skywatch::server
