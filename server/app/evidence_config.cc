@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 namespace skywatch::server {
@@ -14,6 +15,12 @@ std::int64_t Bytes(sim::StrictObject& o, const std::string& key, std::int64_t fa
                             static_cast<double>(hi));
   if (v != std::floor(v)) o.Fail(key, "expected a whole number of bytes");
   return static_cast<std::int64_t>(v);
+}
+
+std::string Seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g s", s);
+  return text;
 }
 
 constexpr std::int64_t kMiB = std::int64_t{1} << 20;
@@ -75,8 +82,8 @@ EvidenceSettings ParseEvidenceSettings(sim::StrictObject& site, bool demo) {
     o.Fail(o.Has("post_s")  ? "post_s"
            : o.Has("pre_s") ? "pre_s"
                             : "ring",
-           "pre_s + post_s (" + nlohmann::json(r.pre_s + r.post_s).dump() +
-               " s) must fit in ring.seconds (" + nlohmann::json(r.ring.seconds).dump() + " s)");
+           "pre_s + post_s (" + Seconds(r.pre_s + r.post_s) + ") must fit in ring.seconds (" +
+               Seconds(r.ring.seconds) + ")");
   }
   r.cooldown_s = o.Number("cooldown_s", r.cooldown_s, 0, kDay);
   r.clip_max_side = o.Int("clip_max_side", r.clip_max_side, 16, 8192);

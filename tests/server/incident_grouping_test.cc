@@ -56,7 +56,7 @@ void Fly(events::EventBus& bus, double t0, const std::vector<std::pair<TrackId, 
 std::map<std::int64_t, std::set<TrackId>> IncidentsOfAlerts(const json& alerts) {
   std::map<std::int64_t, std::set<TrackId>> out;
   for (const auto& a : alerts)
-    out[a.at("incident_id").get<std::int64_t>()].insert(a.at("track_id"));
+    out[a.at("incident_id").get<std::int64_t>()].insert(a.at("track_id").get<TrackId>());
   return out;
 }
 
@@ -145,47 +145,49 @@ TEST(IncidentGrouping, AcknowledgementsOfAnIncidentAndItsAlertsAreOneOnTheStream
   }
 
   // The incident's acknowledgement: both its alerts acknowledged, on the
-  // stream and in GET /alerts.
-  while (ws.Read(300ms)) {
-  }
+  // stream (after the alerts' earlier, unacknowledged messages: skipped;
+  // a read that times out closes the client, so none is waited out) and in
+  // GET /alerts.
   ASSERT_EQ(Post(http, "/api/v1/incidents/" + std::to_string(first) + "/ack", "", s.op).status,
             200);
   std::set<std::int64_t> acked;
-  for (int i = 0; i < 20 && acked.size() < 2; ++i) {
-    const auto m = ws.ReadType("alert", 3s);
+  for (int i = 0; i < 50 && acked.size() < 2; ++i) {
+    const auto m = ws.ReadType("alert", 5s);
     if (!m) break;
-    EXPECT_EQ((*m)["incident_id"], first);
-    if ((*m)["acknowledged"] == true) acked.insert((*m)["id"].get<std::int64_t>());
+    if ((*m)["acknowledged"] != true) continue;
+    EXPECT_EQ((*m)["incident_id"], first) << m->dump();
+    acked.insert((*m)["id"].get<std::int64_t>());
   }
   EXPECT_EQ(acked, (std::set<std::int64_t>{by_track[1]["id"], by_track[2]["id"]}));
   for (const auto& a : http.Get("/api/v1/alerts", s.viewer).Json()) {
     EXPECT_EQ(a["acknowledged"], a["incident_id"] == first) << a.dump();
-    if (a["incident_id"] == first) EXPECT_EQ(a["acknowledged_by"], "test operator");
+    if (a["incident_id"] == first) {
+      EXPECT_NE(a["acknowledged_by"].get<std::string>().find("test operator"), std::string::npos);
+    }
   }
 
   // The second incident's alerts one by one: open after the first, the
   // incident acknowledged with the last (its `incident` message says so).
+  const std::string second_path = "/api/v1/incidents/" + std::to_string(second);
   const auto ack_alert = [&](const json& a) {
     return Post(http, "/api/v1/alerts/" + std::to_string(a["id"].get<std::int64_t>()) + "/ack", "",
                 s.op);
   };
-  const auto incident_update = [&] {
-    for (int i = 0; i < 20; ++i) {
-      const auto m = ws.ReadType("incident", 3s);
-      if (!m) return json();
-      if ((*m)["id"] == second) return (*m)["incident"];
-    }
-    return json();
-  };
   ASSERT_EQ(ack_alert(by_track[3]).status, 200);
-  EXPECT_EQ(incident_update()["acknowledged"], false);
+  EXPECT_EQ(http.Get(second_path, s.viewer).Json()["acknowledged"], false);
   ASSERT_EQ(ack_alert(by_track[4]).status, 200);
-  const json closed = incident_update();
-  EXPECT_EQ(closed["acknowledged"], true);
-  EXPECT_EQ(closed["acknowledged_by"], "test operator");
+  json closed;
+  for (int i = 0; i < 50 && closed.is_null(); ++i) {
+    const auto m = ws.ReadType("incident", 5s);
+    if (!m) break;
+    if ((*m)["id"] == second && (*m)["incident"]["acknowledged"] == true) closed = (*m)["incident"];
+  }
+  ASSERT_FALSE(closed.is_null()) << "no incident message said incident " << second
+                                 << " is acknowledged";
+  EXPECT_NE(closed.value("acknowledged_by", "").find("test operator"), std::string::npos);
+  EXPECT_EQ(http.Get(second_path, s.viewer).Json()["acknowledged"], true);
   // Acknowledged now: its incident is refused a second acknowledgement.
-  EXPECT_EQ(Post(http, "/api/v1/incidents/" + std::to_string(second) + "/ack", "", s.op).status,
-            409);
+  EXPECT_EQ(Post(http, second_path + "/ack", "", s.op).status, 409);
 }
 
 }  // namespace

@@ -81,6 +81,11 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   alert.track_id = 1;
   alert.zone = "z";
   s.bus.Publish(alert);
+  // Another track's alert: incident 2 (acknowledging alert 1 below also
+  // acknowledges incident 1, its only alert's; incident 2 is acknowledged
+  // through its own route).
+  alert.track_id = 2;
+  s.bus.Publish(alert);
   // The engine's evidence of that alert's track: one snapshot (incident 1, medium 1).
   events::Evidence evidence;
   evidence.track_id = 1;
@@ -100,7 +105,7 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   s.bus.Publish(image);
   HttpClient client(s.port());
   ASSERT_TRUE(WaitFor([&] {
-    return client.Get("/api/v1/alerts", s.viewer).Json().size() == 1 &&
+    return client.Get("/api/v1/alerts", s.viewer).Json().size() == 2 &&
            client.Get("/api/v1/health").Json()["engine"] == "running" &&
            s.store->GetMedia(1).has_value();
   }));
@@ -224,11 +229,11 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"get", "/incidents/{id}/media/{media_id}", "/incidents/2/media/1", v, ""},
       {"get", "/incidents/{id}/media/{media_id}", "/incidents/1/media/..", v, ""},
       {"get", "/incidents/{id}/media/{media_id}", "/incidents/1/media/1", "", ""},
-      {"post", "/incidents/{id}/ack", "/incidents/1/ack", v, ""},
-      {"post", "/incidents/{id}/ack", "/incidents/1/ack", o, ""},
-      {"post", "/incidents/{id}/ack", "/incidents/1/ack", o, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/2/ack", v, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/2/ack", o, ""},
+      {"post", "/incidents/{id}/ack", "/incidents/2/ack", o, ""},
       {"post", "/incidents/{id}/ack", "/incidents/9/ack", o, ""},
-      {"post", "/incidents/{id}/ack", "/incidents/1/ack", "", ""},
+      {"post", "/incidents/{id}/ack", "/incidents/2/ack", "", ""},
       {"put", "/incidents/{id}/notes", "/incidents/1/notes", o, R"({"notes": "two rotors"})"},
       {"put", "/incidents/{id}/notes", "/incidents/1/notes", o, R"({"text": 1})"},
       {"put", "/incidents/{id}/notes", "/incidents/9/notes", o, R"({"notes": ""})"},
