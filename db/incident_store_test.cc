@@ -193,6 +193,47 @@ TEST(Incidents, AcknowledgementsOfAlertsAndTheirIncidentAgree) {
   EXPECT_EQ(store->GetIncident(swarm)->acknowledged_by, "op2");
 }
 
+// Migration 4 makes the acknowledgement rule hold for what schema 3 stored:
+// an acknowledged incident's open alerts are acknowledged (an earlier
+// acknowledgement kept), an incident whose alerts all were is.
+TEST(Incidents, MigrationFourAgreesTheAcknowledgements) {
+  const fs::path dir = FreshDir("migration4");
+  std::int64_t a1 = 0, a2 = 0, b1 = 0;
+  {
+    auto store = Open(dir);
+    a1 = store->AddAlert(Alert(1, 10));
+    a2 = store->AddAlert(Alert(1, 20));
+    b1 = store->AddAlert(Alert(2, 5000));
+    store->AddAlert(Alert(2, 5010));
+  }
+  const std::string to_schema3 = R"sql(
+DROP INDEX alerts_incident;
+DROP INDEX alerts_t;
+ALTER TABLE alerts DROP COLUMN x;
+ALTER TABLE alerts DROP COLUMN y;
+ALTER TABLE alerts DROP COLUMN z;
+ALTER TABLE media DROP COLUMN track_id;
+DELETE FROM schema_version WHERE version = 4;
+UPDATE incidents SET acknowledged_by = 'op', acknowledged_at = 7 WHERE track_id = 1;
+UPDATE alerts SET acknowledged_by = 'early', acknowledged_at = 3 WHERE t = 10;
+UPDATE alerts SET acknowledged_by = 'op2', acknowledged_at = 8 WHERE track_id = 2;
+)sql";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "sky.db").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, to_schema3.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  auto store = Open(dir);
+  EXPECT_EQ(store->SchemaVersion(), LatestSchemaVersion());
+  EXPECT_EQ(store->GetAlert(a1)->acknowledged_by, "early");
+  EXPECT_EQ(store->GetAlert(a2)->acknowledged_by, "op");
+  EXPECT_DOUBLE_EQ(store->GetAlert(a2)->acknowledged_at, 7);
+  const auto b = store->GetIncident(store->GetAlert(b1)->incident_id);
+  EXPECT_EQ(b->acknowledged_by, "op2");
+  EXPECT_DOUBLE_EQ(b->acknowledged_at, 8);
+  EXPECT_FALSE(store->GetAlert(b1)->position);  // schema 3 kept none
+}
+
 TEST(Incidents, MediaAreFilesBesideTheDatabaseWithTheirRows) {
   const fs::path dir = FreshDir("media");
   auto store = Open(dir);

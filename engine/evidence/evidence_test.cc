@@ -130,8 +130,8 @@ TEST(EvidenceRecorder, AnAlertGivesSnapshotCropAndClipPerCameraThatSawTheTrack) 
     update.cameras[2].candidates.push_back({300, 300, 0, 0, 1, 0, -1});  // clutter, no track
     bus.Publish(update);
     if (i == 50) {
-      bus.Publish(events::Alert{11, t, "zone_entry", track, "north", "entered"});
-      bus.Publish(events::Alert{12, t + 0.1, "loiter", track, "north", "again"});  // cooldown
+      bus.Publish(events::Alert{11, t, "zone_entry", track, "north", "entered", {}});
+      bus.Publish(events::Alert{12, t + 0.1, "loiter", track, "north", "again", {}});  // cooldown
     }
   }
   {
