@@ -183,7 +183,8 @@ async function main() {
         return { camera, readyState: v.readyState, width: v.videoWidth, t0, t1, range: max - min, duration: v.duration };
       });
     });
-    const clipsOk = played.length === restCameras.length && played.every((p) => !p.error && p.readyState >= 2 && p.width > 0 && p.t1 > p.t0 && p.range > 0);
+    // Every clip of the gallery: each camera's of every track of the incident (a swarm has several).
+    const clipsOk = played.length >= restCameras.length && played.every((p) => !p.error && p.readyState >= 2 && p.width > 0 && p.t1 > p.t0 && p.range > 0);
     check(
       "every camera's clip plays in Chromium",
       clipsOk,
