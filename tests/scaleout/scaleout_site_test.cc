@@ -98,11 +98,69 @@ struct Broker {
   }
 };
 
+// A fresh folder for one test's files.
+fs::path TestDir(const std::string& name) {
+  const fs::path dir = fs::path(SKYWATCH_TEST_TMP) / (name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The fusion node's site (this process): the scenario's rig, its cameras
+// from `nodes` over the test's broker.
+server::SiteConfig FusionSite(const std::string& name, const std::string& site_id,
+                              const sim::Scenario& scenario, const Broker& broker,
+                              std::vector<NodeCameras> nodes) {
+  server::SiteConfig site;
+  site.name = name;
+  site.source = server::SiteSource::kMqtt;
+  site.rig = scenario.rig;
+  site.mqtt.broker = {"127.0.0.1", broker.port, "skywatch", "s3cret-edge", 5};
+  site.mqtt.site = site_id;
+  site.mqtt.nodes = std::move(nodes);
+  for (const auto& node : site.mqtt.nodes)
+    for (const auto& c : node.cameras) site.inputs.emplace_back(c, node.node);
+  site.mqtt.sync_tolerance = 5'000'000;
+  // Five processes on a loaded 2-core machine: a camera's message may come
+  // late; the set waits for it (the live default is 100 ms).
+  site.mqtt.sync_max_wait = 500'000'000;
+  return site;
+}
+
+// `skywatch edge` for one node of `site` on the demo source, its cameras
+// triggered on the wall clock from `start`.
+std::unique_ptr<ChildProcess> StartEdge(const fs::path& dir, const Broker& broker,
+                                        const server::SiteConfig& site, const NodeCameras& node,
+                                        TimeNs start) {
+  std::string cameras;
+  for (const auto& c : node.cameras) cameras += (cameras.empty() ? "\"" : ", \"") + c + "\"";
+  const fs::path config = dir / (node.node + ".json");
+  Write(config,
+        "{\"node\": \"" + node.node + "\", \"site\": \"" + site.mqtt.site + "\", \"broker\": " +
+            broker.BrokerJson() + ", \"source\": {\"type\": \"demo\"}, \"cameras\": [" + cameras +
+            "], \"clock\": {\"start_unix_ms\": " + std::to_string(start / 1'000'000) + "}}");
+  return std::make_unique<ChildProcess>(
+      std::vector<std::string>{SKYWATCH_BINARY, "edge", "--config", config.string()},
+      (dir / (node.node + ".log")).string());
+}
+
 struct Collected {
   std::mutex mutex;
   std::vector<events::TrackUpdate> tracks;
   std::vector<TimeNs> latency;  // wall clock at the sink minus capture
   std::optional<events::HealthUpdate> health;
+
+  // Keeps the bus's track updates (with their latency) and latest health.
+  void Subscribe(events::EventBus& bus) {
+    bus.Subscribe([this](const events::Event& e) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (const auto* t = std::get_if<events::TrackUpdate>(&e)) {
+        tracks.push_back(*t);
+        latency.push_back(WallNow() - SecondsToNs(t->t));
+      }
+      if (const auto* h = std::get_if<events::HealthUpdate>(&e)) health = *h;
+    });
+  }
 
   std::string CameraState(const std::string& id) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -160,54 +218,27 @@ TEST(ScaleOutSite, ThreeEdgesAndAFusionNodeTrackAsOneProcessAndSurviveALostNode)
   const sim::Scenario scenario = sim::PresetScenario("demo");
   ASSERT_EQ(scenario.rig.cameras.size(), 4u);
   const double fps = scenario.frame_rate;
-  const fs::path dir = fs::path(SKYWATCH_TEST_TMP) / ("scaleout-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = TestDir("scaleout");
   Broker broker(dir);
   ASSERT_TRUE(Accepts(broker.port)) << broker.process->Log();
 
   // The fusion node (this process).
-  server::SiteConfig site;
-  site.name = "scaleout-test";
-  site.source = server::SiteSource::kMqtt;
-  site.rig = scenario.rig;
-  site.mqtt.broker = {"127.0.0.1", broker.port, "skywatch", "s3cret-edge", 5};
-  site.mqtt.site = "t";
-  site.mqtt.nodes = {{"e1", {"cam1", "cam2"}}, {"e2", {"cam3"}}, {"e3", {"cam4"}}};
-  for (const auto& node : site.mqtt.nodes)
-    for (const auto& c : node.cameras) site.inputs.emplace_back(c, node.node);
-  site.mqtt.sync_tolerance = 5'000'000;
-  // Five processes on a loaded 2-core machine: a camera's message may come
-  // late; the set waits for it (the live default is 100 ms).
-  site.mqtt.sync_max_wait = 500'000'000;
+  server::SiteConfig site =
+      FusionSite("scaleout-test", "t", scenario, broker,
+                 {{"e1", {"cam1", "cam2"}}, {"e2", {"cam3"}}, {"e3", {"cam4"}}});
   site.mqtt.record = (dir / "candidates.jsonl").string();
   events::EventBus bus;
   Collected got;
-  bus.Subscribe([&](const events::Event& e) {
-    std::lock_guard<std::mutex> lock(got.mutex);
-    if (const auto* t = std::get_if<events::TrackUpdate>(&e)) {
-      got.tracks.push_back(*t);
-      got.latency.push_back(WallNow() - SecondsToNs(t->t));
-    }
-    if (const auto* h = std::get_if<events::HealthUpdate>(&e)) got.health = *h;
-  });
+  got.Subscribe(bus);
 
   // The fusion node first: it sees every frame from the first.
   auto engine = server::StartMqttSiteEngine(bus, site);
   // Three edges on one wall-clock trigger 2.5 s from now.
   const TimeNs start = (WallNow() / 1'000'000 + 2500) * 1'000'000;
-  const std::map<std::string, std::string> cameras = {
-      {"e1", "[\"cam1\", \"cam2\"]"}, {"e2", "[\"cam3\"]"}, {"e3", "[\"cam4\"]"}};
   std::map<std::string, std::unique_ptr<ChildProcess>> edges;
-  const auto start_edge = [&](const std::string& node) {
-    const fs::path config = dir / (node + ".json");
-    Write(config,
-          "{\"node\": \"" + node + "\", \"site\": \"t\", \"broker\": " + broker.BrokerJson() +
-              ", \"source\": {\"type\": \"demo\"}, \"cameras\": " + cameras.at(node) +
-              ", \"clock\": {\"start_unix_ms\": " + std::to_string(start / 1'000'000) + "}}");
-    edges[node] = std::make_unique<ChildProcess>(
-        std::vector<std::string>{SKYWATCH_BINARY, "edge", "--config", config.string()},
-        (dir / (node + ".log")).string());
+  const auto start_edge = [&](const std::string& name) {
+    for (const auto& node : site.mqtt.nodes)
+      if (node.node == name) edges[name] = StartEdge(dir, broker, site, node, start);
   };
   for (const char* node : {"e1", "e2", "e3"}) start_edge(node);
 
@@ -321,44 +352,19 @@ TEST(ScaleOutSite, ThreeEdgesAndAFusionNodeTrackAsOneProcessAndSurviveALostNode)
 // the edges republish their status, and the site tracks again.
 TEST(ScaleOutSite, BrokerRestartIsSurvivedByEveryNode) {
   const sim::Scenario scenario = sim::PresetScenario("demo");
-  const fs::path dir =
-      fs::path(SKYWATCH_TEST_TMP) / ("scaleout-broker-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = TestDir("scaleout-broker");
   Broker broker(dir);
   ASSERT_TRUE(Accepts(broker.port)) << broker.process->Log();
-  server::SiteConfig site;
-  site.name = "broker-restart";
-  site.source = server::SiteSource::kMqtt;
-  site.rig = scenario.rig;
-  site.mqtt.broker = {"127.0.0.1", broker.port, "skywatch", "s3cret-edge", 5};
-  site.mqtt.site = "b";
-  site.mqtt.nodes = {{"n1", {"cam1", "cam2"}}, {"n2", {"cam3", "cam4"}}};
-  for (const auto& node : site.mqtt.nodes)
-    for (const auto& c : node.cameras) site.inputs.emplace_back(c, node.node);
-  site.mqtt.sync_tolerance = 5'000'000;
-  site.mqtt.sync_max_wait = 500'000'000;
+  const server::SiteConfig site = FusionSite("broker-restart", "b", scenario, broker,
+                                             {{"n1", {"cam1", "cam2"}}, {"n2", {"cam3", "cam4"}}});
   events::EventBus bus;
   Collected got;
-  bus.Subscribe([&](const events::Event& e) {
-    std::lock_guard<std::mutex> lock(got.mutex);
-    if (const auto* t = std::get_if<events::TrackUpdate>(&e)) got.tracks.push_back(*t);
-    if (const auto* h = std::get_if<events::HealthUpdate>(&e)) got.health = *h;
-  });
+  got.Subscribe(bus);
   auto engine = server::StartMqttSiteEngine(bus, site);
   const TimeNs start = (WallNow() / 1'000'000 + 2000) * 1'000'000;
   std::vector<std::unique_ptr<ChildProcess>> edges;
-  for (const auto& [node, cams] : std::vector<std::pair<std::string, std::string>>{
-           {"n1", "[\"cam1\", \"cam2\"]"}, {"n2", "[\"cam3\", \"cam4\"]"}}) {
-    const fs::path config = dir / (node + ".json");
-    Write(config,
-          "{\"node\": \"" + node + "\", \"site\": \"b\", \"broker\": " + broker.BrokerJson() +
-              ", \"source\": {\"type\": \"demo\"}, \"cameras\": " + cams +
-              ", \"clock\": {\"start_unix_ms\": " + std::to_string(start / 1'000'000) + "}}");
-    edges.push_back(std::make_unique<ChildProcess>(
-        std::vector<std::string>{SKYWATCH_BINARY, "edge", "--config", config.string()},
-        (dir / (node + ".log")).string()));
-  }
+  for (const auto& node : site.mqtt.nodes)
+    edges.push_back(StartEdge(dir, broker, site, node, start));
   const auto tracked_since = [&](TimeNs since) {
     std::lock_guard<std::mutex> lock(got.mutex);
     int n = 0;
