@@ -85,21 +85,28 @@ class ServeVideo : public ::testing::Test {
     fs::remove_all(*dir_);
     delete dir_;
   }
+  // Writes <name>.json, a site on the rendered rig whose cameras read
+  // `videos` (camera id -> file in the suite's folder, non-realtime), and
+  // returns serve's arguments for it with the database DbOf(name).
+  static std::vector<std::string> VideoSite(const std::string& name,
+                                            const std::map<std::string, std::string>& videos) {
+    json site = {{"name", name},
+                 {"source", {{"type", "video"}, {"videos", videos}, {"realtime", false}}},
+                 {"rig", "sim/rig.json"}};
+    const fs::path config = *dir_ / (name + ".json");
+    std::ofstream(config) << site.dump();
+    return {"serve", "--config", config.string(), "--db", DbOf(name), "--listen", "127.0.0.1:0"};
+  }
+  static std::string DbOf(const std::string& name) { return (*dir_ / (name + ".db")).string(); }
   static fs::path* dir_;
 };
 fs::path* ServeVideo::dir_ = nullptr;
 
 TEST_F(ServeVideo, ConfirmedTracksMatchTheSimulatorsTruthThroughTheApi) {
   const fs::path& d = *dir_;
-  const std::string db = (d / "sky.db").string();
-  std::ofstream(d / "site.json") << R"({
-    "name": "rendered crossing",
-    "source": {"type": "video", "videos": {"cam1": "sim/cam1.avi", "cam2": "sim/cam2.avi",
-                                            "cam3": "sim/cam3.avi"}, "realtime": false},
-    "rig": "sim/rig.json"
-  })";
-  ServeProcess serve(
-      {"serve", "--config", (d / "site.json").string(), "--db", db, "--listen", "127.0.0.1:0"});
+  ServeProcess serve(VideoSite(
+      "crossing", {{"cam1", "sim/cam1.avi"}, {"cam2", "sim/cam2.avi"}, {"cam3", "sim/cam3.avi"}}));
+  const std::string db = DbOf("crossing");
   // The stream client connects as soon as the port is open: the engine
   // starts after that and needs > 1 s to confirm tracks.
   const auto listening = serve.WaitFor(std::regex("listening on http://127\\.0\\.0\\.1:(\\d+)"));
@@ -200,16 +207,9 @@ TEST_F(ServeVideo, TruncatedAndCorruptedRecordingsAreReadToTheirEnd) {
     rotten[i] = static_cast<char>(rotten[i] ^ 0x5a);
   std::ofstream(d / "cut.avi", std::ios::binary) << cut;
   std::ofstream(d / "rotten.avi", std::ios::binary) << rotten;
-  const std::string db = (d / "garbage.db").string();
-  std::ofstream(d / "garbage.json") << R"({
-    "name": "garbage frames",
-    "source": {"type": "video", "videos": {"cam1": "sim/cam1.avi", "cam2": "cut.avi",
-                                            "cam3": "rotten.avi"}, "realtime": false},
-    "rig": "sim/rig.json"
-  })";
-  ServeProcess serve(
-      {"serve", "--config", (d / "garbage.json").string(), "--db", db, "--listen", "127.0.0.1:0"});
-  const Started s = WaitUntilRunning(serve, db);
+  ServeProcess serve(VideoSite(
+      "garbage", {{"cam1", "sim/cam1.avi"}, {"cam2", "cut.avi"}, {"cam3", "rotten.avi"}}));
+  const Started s = WaitUntilRunning(serve, DbOf("garbage"));
   HttpClient client(s.port);
   bool ended = false;
   for (int i = 0; i < 150 && !ended; ++i) {
