@@ -372,11 +372,10 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   s.Call(verb::delete_, "/flight");  // 409: none running
   r = s.Call(verb::post, "/reset");
   EXPECT_EQ(r.Json()["step"], "cameras");
-  for (auto it = s.spec["paths"].begin(); it != s.spec["paths"].end(); ++it) {
-    if (it.key().rfind("/calibration", 0) != 0) continue;
-    for (auto m = it.value().begin(); m != it.value().end(); ++m)
-      EXPECT_TRUE(s.called.count(m.key() + " " + it.key())) << m.key() << " " << it.key();
-  }
+  testing::ForEachOperation(
+      s.spec, "/calibration", [&](const std::string& path, const std::string& method, const json&) {
+        EXPECT_TRUE(s.called.count(method + " " + path)) << method << " " << path;
+      });
 }
 
 // A flight in which one camera never sees the lamp, and one too short.

@@ -224,6 +224,16 @@ inline json LoadOpenApi(const std::string& path) {
   return MiniYaml::Parse(text.str());
 }
 
+// Calls fn(path, method, operation) for every documented operation whose
+// path starts with `prefix` (lower-case method, as in the document).
+template <typename Fn>
+void ForEachOperation(const json& spec, const std::string& prefix, Fn fn) {
+  for (auto p = spec["paths"].begin(); p != spec["paths"].end(); ++p) {
+    if (p.key().rfind(prefix, 0) != 0) continue;
+    for (auto m = p.value().begin(); m != p.value().end(); ++m) fn(p.key(), m.key(), m.value());
+  }
+}
+
 // The document's path template for a concrete path under /api/v1
 // ("/calibration/layouts/3" -> "/calibration/layouts/{id}"); the query is
 // ignored. Empty if none fits.

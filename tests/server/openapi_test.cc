@@ -38,21 +38,19 @@ TEST(OpenApi, EveryRouteIsDocumentedAndEveryDocumentedRouteExists) {
   std::set<std::string> server_ops, doc_ops;
   const std::vector<RouteInfo> routes = s.server->api().Routes();  // a copy: one vector
   for (const auto& r : routes) server_ops.insert(r.method + " " + r.path);
-  for (const auto& [path, ops] : spec["paths"].items()) {
-    for (const auto& [method, op] : ops.items()) {
-      std::string upper = method;
-      for (auto& c : upper) c = static_cast<char>(std::toupper(c));
-      doc_ops.insert(upper + " " + path);
-      const bool open = op.contains("security") && op["security"].empty();
-      // C++17 lambdas cannot capture a structured binding (clang refuses it).
-      const auto route = std::find_if(
-          routes.begin(), routes.end(),
-          [&, &path = path](const RouteInfo& r) { return r.method == upper && r.path == path; });
-      if (route != routes.end()) {
-        EXPECT_EQ(open, route->min_role == Role::kNone) << upper << " " << path;
-      }
-    }
-  }
+  ForEachOperation(
+      spec, "", [&](const std::string& path, const std::string& method, const json& op) {
+        std::string upper = method;
+        for (auto& c : upper) c = static_cast<char>(std::toupper(c));
+        doc_ops.insert(upper + " " + path);
+        const bool open = op.contains("security") && op["security"].empty();
+        const auto route = std::find_if(routes.begin(), routes.end(), [&](const RouteInfo& r) {
+          return r.method == upper && r.path == path;
+        });
+        if (route != routes.end()) {
+          EXPECT_EQ(open, route->min_role == Role::kNone) << upper << " " << path;
+        }
+      });
   EXPECT_EQ(server_ops, doc_ops);
 }
 
@@ -352,17 +350,16 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   // statuses; tests/server/calibration_api_test.cc walks them over a real
   // socket, checks every answer against this document (CheckResponse,
   // tests/server/openapi_spec.h) and that each of them was called.
-  for (const auto& [path, ops] : spec["paths"].items()) {
-    if (path.rfind("/calibration", 0) == 0) continue;
-    for (const auto& [method, op] : ops.items()) {
-      EXPECT_TRUE(exercised.count(method + " " + path)) << method << " " << path;
-      for (const auto& [status, unused] : op["responses"].items()) {
-        if (status == "101") continue;
-        EXPECT_TRUE(statuses_seen.count(method + " " + path + " " + status))
-            << "documented but never produced: " << method << " " << path << " " << status;
-      }
-    }
-  }
+  ForEachOperation(
+      spec, "", [&](const std::string& path, const std::string& method, const json& op) {
+        if (path.rfind("/calibration", 0) == 0) return;
+        EXPECT_TRUE(exercised.count(method + " " + path)) << method << " " << path;
+        for (auto status = op["responses"].begin(); status != op["responses"].end(); ++status) {
+          if (status.key() == "101") continue;
+          EXPECT_TRUE(statuses_seen.count(method + " " + path + " " + status.key()))
+              << "documented but never produced: " << method << " " << path << " " << status.key();
+        }
+      });
 }
 
 TEST(OpenApi, StreamMessagesMatchTheDocument) {
