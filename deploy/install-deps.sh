@@ -9,7 +9,7 @@ PACKAGES=(
   nlohmann-json3-dev libsqlite3-dev libaravis-dev libusb-1.0-0-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev
   libgeographiclib-dev protobuf-compiler libprotobuf-dev tshark
-  mosquitto libmosquitto-dev
+  mosquitto libmosquitto-dev openssl
 )
 
 missing=()

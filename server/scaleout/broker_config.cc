@@ -9,6 +9,20 @@ namespace skywatch::scaleout {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// A file the config names, relative to the config's folder; it must be
+// readable now (a typo is exit 2 at start-up, not a silent reconnect loop).
+std::string ReadableFile(sim::StrictObject& o, const std::string& key,
+                         const std::string& base_dir) {
+  fs::path file(o.String(key));
+  if (!file.is_absolute() && !base_dir.empty()) file = fs::path(base_dir) / file;
+  if (!std::ifstream(file)) o.Fail(key, "cannot read " + file.string());
+  return file.string();
+}
+
+}  // namespace
+
 BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
                            const std::string& base_dir) {
   BrokerSettings b;
@@ -26,6 +40,18 @@ BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
     if (!in || !std::getline(in, b.password))
       o.Fail("password_file", "cannot read " + file.string());
     if (!b.password.empty() && b.password.back() == '\r') b.password.pop_back();
+  }
+  if (o.Has("tls")) {
+    sim::StrictObject tls = o.Object("tls");
+    b.ca_file = ReadableFile(tls, "ca_file", base_dir);
+    if (tls.Has("cert_file") != tls.Has("key_file"))
+      tls.Fail(tls.Has("cert_file") ? "key_file" : "cert_file",
+               "cert_file and key_file go together (the client's certificate and its key)");
+    if (tls.Has("cert_file")) {
+      b.cert_file = ReadableFile(tls, "cert_file", base_dir);
+      b.key_file = ReadableFile(tls, "key_file", base_dir);
+    }
+    tls.Done();
   }
   o.Done();
   return b;

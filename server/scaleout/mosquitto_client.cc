@@ -31,6 +31,17 @@ MosquittoClient::MosquittoClient(MosquittoClientOptions options) : options_(std:
       Check(mosquitto_username_pw_set(handle_, options_.broker.username.c_str(),
                                       options_.broker.password.c_str()),
             "credentials");
+    const BrokerSettings& b = options_.broker;
+    if (!b.ca_file.empty()) {
+      const auto or_null = [](const std::string& file) {
+        return file.empty() ? nullptr : file.c_str();
+      };
+      // Peer verification and host-name check are libmosquitto's defaults
+      // once a CA is given; the TLS version is the library's (1.2 or 1.3).
+      Check(mosquitto_tls_set(handle_, b.ca_file.c_str(), nullptr, or_null(b.cert_file),
+                              or_null(b.key_file), nullptr),
+            "TLS files");
+    }
     if (options_.will) {
       const LastWill& w = *options_.will;
       Check(mosquitto_will_set(handle_, w.topic.c_str(), static_cast<int>(w.payload.size()),

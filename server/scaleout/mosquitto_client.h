@@ -26,6 +26,12 @@ struct BrokerSettings {
   std::string username;  // empty: anonymous
   std::string password;
   int keepalive_s = 5;  // the broker declares us lost (the will) after 1.5x this
+  // TLS when ca_file is set: the broker's certificate is verified against
+  // it, host name included. cert_file + key_file: this client's certificate
+  // (PEM), for a broker that requires one; empty: none.
+  std::string ca_file;
+  std::string cert_file;
+  std::string key_file;
 };
 
 struct MqttMessage {

@@ -9,3 +9,13 @@ skywatch_test(scaleout_site_test
 if(TARGET scaleout_site_test)
   add_dependencies(scaleout_site_test skywatch)
 endif()
+
+# The broker link over TLS with client certificates (a loopback mosquitto,
+# certificates made by openssl in the test).
+skywatch_test(mqtt_tls_test
+  SOURCES mqtt_tls_test.cc
+  DEPS skywatch::scaleout)
+if(TARGET mqtt_tls_test)
+  target_compile_definitions(mqtt_tls_test PRIVATE
+    SKYWATCH_EXAMPLE_ACL="${SKYWATCH_SOURCE_ROOT}/deploy/systemd/mosquitto-skywatch.acl")
+endif()

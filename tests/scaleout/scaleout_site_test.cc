@@ -3,10 +3,6 @@
 // preset's four cameras (simulated detections, one wall-clock trigger) and
 // the fusion node's engine in this process; its tracks against a
 // single-process run of the same frames, then one edge killed for 5 s.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,76 +23,22 @@
 #include "server/app/mqtt_site_engine.h"
 #include "server/scaleout/candidate_recording.h"
 #include "tests/metrics/mot_metrics.h"
-#include "tests/scaleout/child_process.h"
+#include "tests/scaleout/test_broker.h"
 
 namespace skywatch::scaleout {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Accepts;
+using testing::Broker;
 using testing::ChildProcess;
+using testing::Write;
 
 TimeNs WallNow() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
-
-int FreePort() {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
-  ::close(s);
-  return ntohs(a.sin_port);
-}
-
-bool Accepts(int port) {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const bool ok = ::connect(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  ::close(s);
-  return ok;
-}
-
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
-
-// The broker of the test: its own port, config and password file.
-struct Broker {
-  fs::path dir;
-  int port = FreePort();
-  std::unique_ptr<ChildProcess> process;
-  explicit Broker(const fs::path& d) : dir(d) {
-    Write(dir / "password", "s3cret-edge\n");
-    const std::string passwd = "/usr/bin/mosquitto_passwd -b -c " +
-                               (dir / "mosquitto.passwd").string() +
-                               " skywatch s3cret-edge >/dev/null 2>&1";
-    EXPECT_EQ(std::system(passwd.c_str()), 0);
-    Write(dir / "mosquitto.conf", "listener " + std::to_string(port) +
-                                      " 127.0.0.1\nallow_anonymous false\npassword_file " +
-                                      (dir / "mosquitto.passwd").string() +
-                                      "\npersistence false\nuser root\nlog_dest stderr\n");
-    Start();
-  }
-  // (Re)starts the broker on its port and config; waits until it accepts.
-  void Start() {
-    process = std::make_unique<ChildProcess>(
-        std::vector<std::string>{"/usr/sbin/mosquitto", "-c", (dir / "mosquitto.conf").string()},
-        (dir / "broker.log").string());
-    for (int i = 0; i < 100 && !Accepts(port); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::string BrokerJson() const {
-    return "{\"host\": \"127.0.0.1\", \"port\": " + std::to_string(port) +
-           ", \"username\": \"skywatch\", \"password_file\": \"" + (dir / "password").string() +
-           "\", \"keepalive_s\": 5}";
-  }
-};
 
 // A fresh folder for one test's files.
 fs::path TestDir(const std::string& name) {
@@ -115,7 +57,7 @@ server::SiteConfig FusionSite(const std::string& name, const std::string& site_i
   site.name = name;
   site.source = server::SiteSource::kMqtt;
   site.rig = scenario.rig;
-  site.mqtt.broker = {"127.0.0.1", broker.port, "skywatch", "s3cret-edge", 5};
+  site.mqtt.broker = broker.Settings();
   site.mqtt.site = site_id;
   site.mqtt.nodes = std::move(nodes);
   for (const auto& node : site.mqtt.nodes)
