@@ -26,16 +26,21 @@ KIND=$1
 SUPP="$PWD/deploy/sanitizers"
 if [ "$KIND" = asan ]; then
   BUILD_DIR=$(./deploy/clang-tree.sh)
-  # Executables: the engine's unit tests that have passed in this tree
-  # (docs/reliability.md "Sanitizers" says which are not here yet and why:
-  # the pipeline's real-time tests, the server and store tests,
-  # classification and calibration, and every test that starts `skywatch`).
+  # Executables: the engine's unit tests and the store and in-process
+  # server tests that have passed in this tree (docs/reliability.md
+  # "Sanitizers" says which are not here yet and why: the pipeline's
+  # real-time tests, classification and calibration, and every test that
+  # starts `skywatch`).
   TESTS="core_test camera_test io_test geometry_test geo_test c2_test alerts_test detection_test
          localization_test sim_test tracking_test guidance_test display_test evidence_test
-         planning_test"
+         planning_test db_test server_test recovery_api_test site_layout_test"
   # Tests of those executables that cannot run under ASan, each with its
-  # reason (none so far).
-  EXCLUDE=""
+  # reason: both run the demo site against the wall clock, which the
+  # instrumented engine cannot keep up with (3-8x slower): the demo renders
+  # one frame per clip instead of >= 2 (incident clips), and the recovery
+  # controller sees the drone late and aborts the landing. Neither gave a
+  # sanitizer report.
+  EXCLUDE="^(Incidents\.DemoAlertGivesSnapshotAndClipPerCameraThatSawTheTrack|RecoveryApi\.TheDemoDroneLandsOnThePadPhasesStreamed)\$"
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
