@@ -10,6 +10,7 @@ target_include_directories(skywatch_c2_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINAR
 target_link_libraries(skywatch_c2_proto PUBLIC protobuf::libprotobuf)
 skywatch_library(c2
   SOURCES utc_time.cc ulid.cc cot_encoder.cc sapient_encoder.cc asterix_encoder.cc c2_encoder.cc
+          sapient_node.cc sapient_session.cc c2_stream.cc
   DEPS skywatch::geo skywatch::core skywatch_c2_proto)
 skywatch_test(c2_test
   SOURCES utc_time_test.cc ulid_test.cc c2_encoder_test.cc

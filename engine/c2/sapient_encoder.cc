@@ -1,17 +1,15 @@
 #include "engine/c2/sapient_encoder.h"
 
+#include <cstdio>
 #include <stdexcept>
 
-#include "engine/c2/sapient_v2.pb.h"
+#include "engine/c2/sapient_pb.h"
 #include "engine/c2/ulid.h"
 #include "engine/geo/geo_track.h"
 
 namespace skywatch::c2 {
 namespace {
 
-namespace pb = sapient_msg::bsi_flex_335_v2_0;
-
-std::uint64_t UnixMs(UtcNs t) { return t > 0 ? static_cast<std::uint64_t>(t / 1000000) : 0; }
 
 // Our classes in the standard's taxonomy (Dstl's test harness; docs/c2.md).
 void AddClassification(const C2Track& track, pb::DetectionReport* report) {
@@ -42,36 +40,13 @@ void AddClassification(const C2Track& track, pb::DetectionReport* report) {
 
 }  // namespace
 
-void SapientOptions::Check() const {
-  if (!IsLowerCaseUuidV4(node_id))
-    throw std::invalid_argument("node_id: must be a lower-case version-4 UUID, e.g. " +
-                                UuidV4FromSeed("example"));
-}
-
-std::string SapientObjectId(const SapientOptions& o, TrackId track) {
-  const std::string key = o.node_id + "/track/" + std::to_string(track);
-  return MakeUlid(UnixMs(o.session_start), HashIdentity(key, 11), HashIdentity(key, 12));
-}
-
-std::string SapientReportId(const SapientOptions& o, UtcNs time, FrameIndex frame, TrackId track) {
-  const std::string key = o.node_id + "/" + std::to_string(o.session_start) + "/frame/" +
-                          std::to_string(frame) + "/track/" + std::to_string(track);
-  return MakeUlid(UnixMs(time), HashIdentity(key, 21), HashIdentity(key, 22));
-}
-
-std::string EncodeSapientDetection(const SapientOptions& o, const geo::SiteFrame& site, UtcNs time,
-                                   FrameIndex frame, const C2Track& track) {
-  const geo::GeoTrackState g =
-      geo::ToGeoTrackState(site, track.position, track.velocity, track.covariance);
-  pb::SapientMessage m;
+void SetSapientTimestamp(UtcNs time, google::protobuf::Timestamp* out) {
   const std::int64_t seconds = time >= 0 ? time / 1000000000 : -((-time + 999999999) / 1000000000);
-  m.mutable_timestamp()->set_seconds(seconds);
-  m.mutable_timestamp()->set_nanos(static_cast<std::int32_t>(time - seconds * 1000000000));
-  m.set_node_id(o.node_id);
-  pb::DetectionReport* r = m.mutable_detection_report();
-  r->set_report_id(SapientReportId(o, time, frame, track.id));
-  r->set_object_id(SapientObjectId(o, track.id));
-  pb::Location* l = r->mutable_location();
+  out->set_seconds(seconds);
+  out->set_nanos(static_cast<std::int32_t>(time - seconds * 1000000000));
+}
+
+void SetSapientLocation(const geo::GeoTrackState& g, pb::Location* l) {
   l->set_x(g.position.lon_deg);
   l->set_y(g.position.lat_deg);
   l->set_z(g.position.alt_m);
@@ -85,6 +60,51 @@ std::string EncodeSapientDetection(const SapientOptions& o, const geo::SiteFrame
   }
   l->set_coordinate_system(pb::LOCATION_COORDINATE_SYSTEM_LAT_LNG_DEG_M);
   l->set_datum(pb::LOCATION_DATUM_WGS84_E);
+}
+
+std::uint64_t SapientUnixMs(UtcNs t) { return t > 0 ? static_cast<std::uint64_t>(t / 1000000) : 0; }
+
+void SapientOptions::Check() const {
+  if (!IsLowerCaseUuidV4(node_id))
+    throw std::invalid_argument("node_id: must be a lower-case version-4 UUID, e.g. " +
+                                UuidV4FromSeed("example"));
+  if (!(heartbeat_s >= 0.1 && heartbeat_s <= 3600))
+    throw std::invalid_argument("heartbeat_s: must be in [0.1, 3600]");
+}
+
+std::string DefaultSapientNodeId(const GeodeticPoint& site) {
+  char seed[128];
+  std::snprintf(seed, sizeof seed, "skywatch site %.9f %.9f %.3f", site.lat_deg, site.lon_deg,
+                site.alt_m);
+  return UuidV4FromSeed(seed);
+}
+
+std::string SapientObjectId(const SapientOptions& o, TrackId track) {
+  const std::string key = o.node_id + "/track/" + std::to_string(track);
+  return MakeUlid(SapientUnixMs(o.session_start), HashIdentity(key, 11), HashIdentity(key, 12));
+}
+
+std::string SapientReportId(const SapientOptions& o, UtcNs time, FrameIndex frame, TrackId track) {
+  const std::string key = o.node_id + "/" + std::to_string(o.session_start) + "/frame/" +
+                          std::to_string(frame) + "/track/" + std::to_string(track);
+  return MakeUlid(SapientUnixMs(time), HashIdentity(key, 21), HashIdentity(key, 22));
+}
+
+std::string EncodeSapientDetection(const SapientOptions& o, const geo::SiteFrame& site, UtcNs time,
+                                   FrameIndex frame, const C2Track& track) {
+  const geo::GeoTrackState g =
+      geo::ToGeoTrackState(site, track.position, track.velocity, track.covariance);
+  pb::SapientMessage m;
+  SetSapientTimestamp(time, m.mutable_timestamp());
+  m.set_node_id(o.node_id);
+  pb::DetectionReport* r = m.mutable_detection_report();
+  r->set_report_id(SapientReportId(o, time, frame, track.id));
+  r->set_object_id(SapientObjectId(o, track.id));
+  // The track's number, declared in the Registration (track_info "track_id").
+  auto* info = r->add_track_info();
+  info->set_type("track_id");
+  info->set_value(std::to_string(track.id));
+  SetSapientLocation(g, r->mutable_location());
   AddClassification(track, r);
   pb::ENUVelocity* v = r->mutable_enu_velocity();
   v->set_east_rate(g.velocity_enu.x());

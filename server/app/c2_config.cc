@@ -20,23 +20,23 @@ C2OutputSettings ParseOutput(const nlohmann::json& value, const std::string& pat
   sim::StrictObject o(value, path, &source);
   C2OutputSettings s;
   const std::string kind = o.String("kind");
-  if (kind == "sapient") {
-    o.Fail("kind",
-           "the live SAPIENT output is not built yet (docs/c2.md); `skywatch export "
-           "sapient` writes its messages");
-  }
   const auto format = c2::ParseC2Format(kind);
-  if (!format) o.Fail("kind", "expected \"cot\" or \"asterix\", found \"" + kind + "\"");
+  if (!format) {
+    o.Fail("kind", "expected \"cot\", \"sapient\" or \"asterix\", found \"" + kind + "\"");
+  }
   s.format = *format;
-  const std::string transport = o.String("transport", "udp");
-  if (transport == "udp") {
+  // CoT: either; SAPIENT: a TCP client (the standard's framing); ASTERIX: UDP.
+  const bool sapient = s.format == c2::C2Format::kSapient;
+  const std::string transport = o.String("transport", sapient ? "tcp" : "udp");
+  if (transport == "udp" && !sapient) {
     s.transport = C2Transport::kUdp;
-  } else if (transport == "tcp" && s.format == c2::C2Format::kCot) {
+  } else if (transport == "tcp" && s.format != c2::C2Format::kAsterix) {
     s.transport = C2Transport::kTcp;
   } else {
     o.Fail("transport", s.format == c2::C2Format::kCot
                             ? "expected \"udp\" or \"tcp\", found \"" + transport + "\""
-                            : "ASTERIX goes over \"udp\" only");
+                            : (sapient ? "SAPIENT goes over \"tcp\" only"
+                                       : "ASTERIX goes over \"udp\" only"));
   }
   s.address = o.String("address");
   try {
@@ -51,18 +51,21 @@ C2OutputSettings ParseOutput(const nlohmann::json& value, const std::string& pat
     c.cot.affiliation = affiliation.size() == 1 ? affiliation[0] : '?';
     c.cot.stale_s = o.Number("stale_s", 5, 0.1, 3600);
     c.cot.uid_prefix = o.String("uid_prefix", "skywatch");
-    try {
-      c.cot.Check();
-    } catch (const std::invalid_argument& e) {
-      const std::string what = e.what();
-      o.Fail(what.substr(0, what.find(':')), what.substr(what.find(':') + 2));
-    }
+  } else if (sapient) {
+    c.sapient.node_id = o.String("node_id", c2::DefaultSapientNodeId(origin));
+    c.sapient.heartbeat_s = o.Number("heartbeat_s", 5, 0.1, 3600);
   } else {
     c.asterix.sac = o.Int("sac", 0, 0, 255);
     c.asterix.sic = o.Int("sic", 1, 0, 255);
     c.asterix.service_id = o.Int("service_id", 1, 0, 255);
   }
-  (void)origin;
+  try {  // the encoder's own checks, as `export` makes them ("field: what")
+    if (s.format == c2::C2Format::kCot) c.cot.Check();
+    if (sapient) c.sapient.Check();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    o.Fail(what.substr(0, what.find(':')), what.substr(what.find(':') + 2));
+  }
   o.Done();
   return s;
 }

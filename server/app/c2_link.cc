@@ -45,7 +45,10 @@ class UdpLink : public C2Link {
     error_ = Errno("sendto");  // e.g. ECONNREFUSED from an earlier datagram, EAGAIN
     return false;
   }
+  bool Open() override { return fd_ >= 0; }
+  std::string Receive() override { return ""; }
   bool connected() const override { return fd_ >= 0; }
+  std::uint64_t connections() const override { return fd_ >= 0 ? 1 : 0; }
   std::string last_error() const override { return error_; }
 
  private:
@@ -59,8 +62,10 @@ class TcpClientLink : public C2Link {
   TcpClientLink(const C2Address& a, C2LinkOptions o) : to_(SocketAddress(a)), options_(o) {}
   ~TcpClientLink() override { Close(); }
 
+  bool Open() override { return fd_ >= 0 || Connect(); }
+
   bool Send(const std::string& m) override {
-    if (fd_ < 0 && !Connect()) return false;
+    if (!Open()) return false;
     std::size_t done = 0;
     const auto end = Clock::now() + options_.send_timeout;
     while (done < m.size()) {
@@ -82,7 +87,23 @@ class TcpClientLink : public C2Link {
     }
     return true;
   }
+  std::string Receive() override {
+    std::string out;
+    char buffer[4096];
+    while (fd_ >= 0) {
+      const auto n = ::recv(fd_, buffer, sizeof buffer, MSG_DONTWAIT);
+      if (n > 0) {
+        out.append(buffer, static_cast<std::size_t>(n));
+        continue;
+      }
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+      error_ = n == 0 ? "the receiver closed the connection" : Errno("recv");
+      Close();
+    }
+    return out;
+  }
   bool connected() const override { return fd_ >= 0; }
+  std::uint64_t connections() const override { return connections_; }
   std::string last_error() const override { return error_; }
 
  private:
@@ -127,6 +148,7 @@ class TcpClientLink : public C2Link {
       Close();
       return false;
     }
+    ++connections_;
     return true;
   }
   void Close() {
@@ -137,6 +159,7 @@ class TcpClientLink : public C2Link {
   sockaddr_in to_;
   C2LinkOptions options_;
   int fd_ = -1;
+  std::uint64_t connections_ = 0;
   Clock::time_point next_attempt_{};
   std::string error_;
 };

@@ -5,7 +5,8 @@
 // block it for long: a send waits at most `send_timeout` for the socket, a
 // connection attempt at most `connect_timeout`, and a client whose peer is
 // gone tries again at most every `retry_interval` (in between, sends fail
-// at once and the messages are counted lost).
+// at once and the messages are counted lost). A TCP client also reads
+// what the peer sends (SAPIENT's acks and tasks) without waiting.
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -32,9 +33,18 @@ struct C2LinkOptions {
 class C2Link {
  public:
   virtual ~C2Link() = default;
+  // Connects when not connected (a TCP client: at most once a
+  // retry_interval); true when connected.
+  virtual bool Open() = 0;
   // False when the message could not be sent (it is lost; the caller counts).
   virtual bool Send(const std::string& message) = 0;
+  // What the peer has sent since the last call, without waiting ("" for
+  // UDP); a peer that closed the connection closes it here too.
+  virtual std::string Receive() = 0;
   virtual bool connected() const = 0;
+  // Connections made so far: a new value is a new connection (a protocol
+  // with a session starts it again).
+  virtual std::uint64_t connections() const = 0;
   virtual std::string last_error() const = 0;
 };
 

@@ -12,6 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/events/events.h"
 #include "engine/io/json_text.h"
+#include "engine/io/rig_io.h"
 #include "server/app/c2_outputs.h"
 #include "server/app/demo_calibration.h"
 #include "server/app/demo_engine.h"
@@ -98,7 +99,13 @@ int RunServe(const ServeOptions& options) {
   // shows each one's state (docs/c2.md "Live outputs").
   std::unique_ptr<C2Outputs> c2_outputs;
   if (!site.c2.outputs.empty()) {
-    c2_outputs = std::make_unique<C2Outputs>(bus, *site.c2.site, site.c2);
+    // A SAPIENT node registers the health of every camera of the rig it runs.
+    C2Settings c2_settings = site.c2;
+    const Rig c2_rig = demo ? ParseRig(DemoRigJson(), "demo rig") : running.rig;
+    for (C2OutputSettings& o : c2_settings.outputs) {
+      for (const RigCamera& camera : c2_rig.cameras) o.options.sapient.cameras.push_back(camera.id);
+    }
+    c2_outputs = std::make_unique<C2Outputs>(bus, *site.c2.site, c2_settings);
     C2Outputs* outputs = c2_outputs.get();
     server.hub().AddHealthSection("c2", [outputs] { return C2StateJson(outputs->State()); });
     for (const C2OutputSettings& o : site.c2.outputs) {

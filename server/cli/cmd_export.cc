@@ -27,15 +27,6 @@ struct ExportOptions {
   int sac = 0, sic = 1, service_id = 1;
 };
 
-// The node id a site gets unless told: a version-4 UUID from its origin, so
-// that exports of one site agree.
-std::string DefaultNodeId(const GeodeticPoint& site) {
-  char seed[128];
-  std::snprintf(seed, sizeof seed, "skywatch site %.9f %.9f %.3f", site.lat_deg, site.lon_deg,
-                site.alt_m);
-  return c2::UuidV4FromSeed(seed);
-}
-
 int RunExport(const ExportOptions& o) {
   const auto format = c2::ParseC2Format(o.format);
   if (!format)
@@ -56,7 +47,7 @@ int RunExport(const ExportOptions& o) {
   options.cot.affiliation = o.affiliation[0];
   options.cot.uid_prefix = o.uid_prefix;
   options.cot.stale_s = o.stale_s;
-  options.sapient.node_id = o.node_id.empty() ? DefaultNodeId(*rig.site) : o.node_id;
+  options.sapient.node_id = o.node_id.empty() ? c2::DefaultSapientNodeId(*rig.site) : o.node_id;
   options.sapient.session_start = *epoch;
   options.asterix.sac = o.sac;
   options.asterix.sic = o.sic;
