@@ -13,7 +13,7 @@ skywatch_library(c2
           sapient_node.cc sapient_session.cc c2_stream.cc
   DEPS skywatch::geo skywatch::core skywatch_c2_proto)
 skywatch_test(c2_test
-  SOURCES utc_time_test.cc ulid_test.cc c2_encoder_test.cc
+  SOURCES utc_time_test.cc ulid_test.cc c2_encoder_test.cc sapient_session_test.cc
   DEPS skywatch::c2)
 skywatch_benchmark(c2_benchmark
   SOURCES c2_benchmark.cc

@@ -10,9 +10,7 @@ class EncoderStream : public C2Stream {
  public:
   EncoderStream(C2Format format, const C2Options& options, const GeodeticPoint& site, UtcNs epoch)
       : encoder_(format, options, site, epoch) {}
-  std::vector<std::string> OnFrame(const C2Frame& frame) override {
-    return encoder_.Encode(frame);
-  }
+  std::vector<std::string> OnFrame(const C2Frame& frame) override { return encoder_.Encode(frame); }
 
  private:
   C2Encoder encoder_;

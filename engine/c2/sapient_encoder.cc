@@ -10,7 +10,6 @@
 namespace skywatch::c2 {
 namespace {
 
-
 // Our classes in the standard's taxonomy (Dstl's test harness; docs/c2.md).
 void AddClassification(const C2Track& track, pb::DetectionReport* report) {
   if (!track.target_class) return;

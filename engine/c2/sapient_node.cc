@@ -114,8 +114,8 @@ std::string EncodeSapientRegistration(const SapientOptions& o, UtcNs now) {
 }
 
 SapientSystem SapientSystemOf(const std::vector<C2CameraHealth>& cameras) {
-  const auto ok = std::count_if(cameras.begin(), cameras.end(),
-                                [](const C2CameraHealth& c) { return c.ok(); });
+  const auto ok =
+      std::count_if(cameras.begin(), cameras.end(), [](const C2CameraHealth& c) { return c.ok(); });
   if (ok == static_cast<std::ptrdiff_t>(cameras.size())) return SapientSystem::kOk;
   return ok == 0 ? SapientSystem::kError : SapientSystem::kWarning;
 }
@@ -261,7 +261,8 @@ void SapientDeframer::Append(std::string_view bytes) { buffer_.append(bytes); }
 std::optional<std::string> SapientDeframer::Next() {
   if (buffer_.size() < 4) return std::nullopt;
   std::uint32_t n = 0;
-  for (int i = 0; i < 4; ++i) n |= static_cast<std::uint32_t>(static_cast<unsigned char>(buffer_[i])) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    n |= static_cast<std::uint32_t>(static_cast<unsigned char>(buffer_[i])) << (8 * i);
   if (n > kMaxMessage) {
     error_ = "the peer announced a message of " + std::to_string(n) +
              " bytes (more than 1 MiB): stream dropped";
@@ -273,6 +274,5 @@ std::optional<std::string> SapientDeframer::Next() {
   buffer_.erase(0, 4 + static_cast<std::size_t>(n));
   return message;
 }
-
 
 }  // namespace skywatch::c2

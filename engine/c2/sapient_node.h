@@ -39,8 +39,8 @@ std::string EncodeSapientStatus(const SapientOptions& options, const geo::SiteFr
 
 // An alert of a zone rule: its location the track's at the alert (when
 // known), linked to the track's object id.
-std::string EncodeSapientAlert(const SapientOptions& options, const geo::SiteFrame& site,
-                               UtcNs now, const C2Alert& alert, const C2Track* track);
+std::string EncodeSapientAlert(const SapientOptions& options, const geo::SiteFrame& site, UtcNs now,
+                               const C2Alert& alert, const C2Track* track);
 
 std::string EncodeSapientTaskAck(const SapientOptions& options, UtcNs now,
                                  const std::string& task_id, bool accepted,

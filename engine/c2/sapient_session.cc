@@ -30,7 +30,8 @@ C2Options WithSession(C2Options options, UtcNs epoch) {
 SapientSession::SapientSession(const C2Options& options, const GeodeticPoint& site, UtcNs epoch)
     : options_(WithSession(options, epoch).sapient),
       detections_(C2Format::kSapient, WithSession(options, epoch), site, epoch),
-      site_(site) {
+      site_(site),
+      epoch_(epoch) {
   for (const std::string& id : options_.cameras) cameras_.push_back({id, "unknown"});
 }
 
@@ -109,15 +110,31 @@ std::string SapientSession::Status(UtcNs now, bool force_new) {
 std::vector<std::string> SapientSession::OnFrame(const C2Frame& frame) {
   last_tracks_.clear();
   for (const C2Track& t : frame.tracks) last_tracks_[t.id] = t;
-  if (!ready()) return {};
-  return detections_.Encode(frame);
+  if (!ready()) {
+    waiting_alerts_.clear();
+    return {};
+  }
+  std::vector<std::string> out = detections_.Encode(frame);
+  // Alerts raised on this frame set for a track it starts (the rules hear
+  // the update before the outputs do): now with the track's location.
+  for (const C2Alert& alert : waiting_alerts_) out.push_back(Alert(alert, UtcAt(epoch_, frame.t)));
+  waiting_alerts_.clear();
+  return out;
 }
 
 std::vector<std::string> SapientSession::OnAlert(const C2Alert& alert, UtcNs now) {
   if (!ready()) return {};
+  if (last_tracks_.count(alert.track_id) == 0) {
+    waiting_alerts_.push_back(alert);  // sent with the next frame set
+    return {};
+  }
+  return {Alert(alert, now)};
+}
+
+std::string SapientSession::Alert(const C2Alert& alert, UtcNs now) const {
   const auto track = last_tracks_.find(alert.track_id);
-  return {FrameSapientMessage(EncodeSapientAlert(
-      options_, site_, now, alert, track == last_tracks_.end() ? nullptr : &track->second))};
+  return FrameSapientMessage(EncodeSapientAlert(
+      options_, site_, now, alert, track == last_tracks_.end() ? nullptr : &track->second));
 }
 
 std::vector<std::string> SapientSession::OnTick(UtcNs now,

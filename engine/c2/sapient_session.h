@@ -34,10 +34,12 @@ class SapientSession : public C2Stream {
   enum class State { kIdle, kAwaitingAck, kRegistered, kRejected };
   std::string Status(UtcNs now, bool force_new);
   std::vector<std::string> AnswerTask(const SapientIncoming& task, UtcNs now);
+  std::string Alert(const C2Alert& alert, UtcNs now) const;
 
   SapientOptions options_;
   C2Encoder detections_;
   geo::SiteFrame site_;
+  UtcNs epoch_;
   State state_ = State::kIdle;
   SapientDeframer deframer_;
   std::string error_;
@@ -47,6 +49,7 @@ class SapientSession : public C2Stream {
   std::int64_t serial_ = 0;
   UtcNs next_status_ = 0;
   std::map<TrackId, C2Track> last_tracks_;  // of the last frame set (alerts' locations)
+  std::vector<C2Alert> waiting_alerts_;     // for a track the next frame set starts
 };
 
 }  // namespace skywatch::c2

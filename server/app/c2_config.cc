@@ -33,10 +33,10 @@ C2OutputSettings ParseOutput(const nlohmann::json& value, const std::string& pat
   } else if (transport == "tcp" && s.format != c2::C2Format::kAsterix) {
     s.transport = C2Transport::kTcp;
   } else {
-    o.Fail("transport", s.format == c2::C2Format::kCot
-                            ? "expected \"udp\" or \"tcp\", found \"" + transport + "\""
-                            : (sapient ? "SAPIENT goes over \"tcp\" only"
-                                       : "ASTERIX goes over \"udp\" only"));
+    o.Fail("transport",
+           s.format == c2::C2Format::kCot
+               ? "expected \"udp\" or \"tcp\", found \"" + transport + "\""
+               : (sapient ? "SAPIENT goes over \"tcp\" only" : "ASTERIX goes over \"udp\" only"));
   }
   s.address = o.String("address");
   try {
