@@ -39,6 +39,10 @@ struct C2OutputState {
   std::optional<c2::UtcNs> epoch;  // UTC of the rig clock's t = 0, once tied
 };
 nlohmann::json C2StateJson(const std::vector<C2OutputState>& states);
+// The same as Prometheus text (GET /metrics): per output, labelled with its
+// index, kind, transport and address, skywatch_c2_connected (gauge) and
+// skywatch_c2_{frames,sent,lost,dropped_frames}_total.
+std::string C2StateMetrics(const std::vector<C2OutputState>& states);
 
 class C2Outputs {
  public:

@@ -108,6 +108,7 @@ int RunServe(const ServeOptions& options) {
     c2_outputs = std::make_unique<C2Outputs>(bus, *site.c2.site, c2_settings);
     C2Outputs* outputs = c2_outputs.get();
     server.hub().AddHealthSection("c2", [outputs] { return C2StateJson(outputs->State()); });
+    server.hub().AddMetricsSection([outputs] { return C2StateMetrics(outputs->State()); });
     for (const C2OutputSettings& o : site.c2.outputs) {
       std::cerr << "skywatch serve: C2 output " << c2::C2FormatName(o.format) << " over "
                 << C2TransportName(o.transport) << " to " << o.address << "\n";

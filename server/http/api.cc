@@ -657,6 +657,7 @@ std::string Api::RenderMetrics() {
   gauge("skywatch_store_db_bytes", "database size", static_cast<double>(stats.db_bytes));
   gauge("skywatch_store_disk_free_bytes", "free disk space where the database lives (-1: memory)",
         static_cast<double>(stats.disk_free_bytes));
+  out << hub_->MetricsSections();
   return out.str();
 }
 

@@ -378,6 +378,22 @@ void Hub::AddHealthSection(std::string key, std::function<json()> section) {
   health_sections_.emplace_back(std::move(key), std::move(section));
 }
 
+void Hub::AddMetricsSection(std::function<std::string()> section) {
+  std::lock_guard<std::mutex> lock(sections_mutex_);
+  metrics_sections_.push_back(std::move(section));
+}
+
+std::string Hub::MetricsSections() {
+  std::vector<std::function<std::string()>> sections;
+  {
+    std::lock_guard<std::mutex> lock(sections_mutex_);
+    sections = metrics_sections_;
+  }
+  std::string out;
+  for (const auto& section : sections) out += section();
+  return out;
+}
+
 json Hub::Health() {
   std::optional<events::HealthUpdate> engine;
   double age_s = 0;

@@ -72,6 +72,10 @@ class Hub : public std::enable_shared_from_this<Hub> {
   // the asking thread, outside the hub's locks; it must be quick). For the
   // parts of a site the hub does not know, e.g. the C2 outputs.
   void AddHealthSection(std::string key, std::function<nlohmann::json()> section);
+  // Likewise for GET /metrics: `section` returns Prometheus text (HELP, TYPE
+  // and samples) appended to the server's own.
+  void AddMetricsSection(std::function<std::string()> section);
+  std::string MetricsSections();
   std::optional<events::HealthUpdate> EngineHealth();
   // The newest CameraImage of a camera (GET /cameras/{id}/image).
   std::optional<events::CameraImage> LatestImage(const std::string& camera);
@@ -134,6 +138,7 @@ class Hub : public std::enable_shared_from_this<Hub> {
   std::chrono::steady_clock::time_point engine_health_at_;
   std::mutex sections_mutex_;
   std::vector<std::pair<std::string, std::function<nlohmann::json()>>> health_sections_;
+  std::vector<std::function<std::string()>> metrics_sections_;
   std::int64_t tracks_seq_ = 0;
 };
 

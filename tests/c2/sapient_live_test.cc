@@ -343,6 +343,22 @@ TEST(SapientLive, DemoRegistersReportsAnswersTasksAndSurvivesAPeerRestart) {
   EXPECT_EQ(later["lost"], after["lost"]) << "lost after the reconnect";
   EXPECT_GT(later["sent"].get<int>(), after["sent"].get<int>());
   EXPECT_EQ(later["dropped_frames"], 0);
+  // The metrics say the same.
+  const std::string metrics = http.Get("/api/v1/metrics", token).body;
+  const std::string labels =
+      "\\{output=\"0\",kind=\"sapient\",transport=\"tcp\",address=\"127\\.0\\.0\\.1:" +
+      std::to_string(port) + "\"\\} ";
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(metrics, m, std::regex("skywatch_c2_connected" + labels + "(\\d+)")))
+      << metrics;
+  EXPECT_EQ(m[1], "1");
+  ASSERT_TRUE(
+      std::regex_search(metrics, m, std::regex("skywatch_c2_lost_total" + labels + "(\\d+)")));
+  EXPECT_EQ(std::stoi(m[1]), later["lost"].get<int>());
+  ASSERT_TRUE(
+      std::regex_search(metrics, m, std::regex("skywatch_c2_sent_total" + labels + "(\\d+)")));
+  EXPECT_GE(std::stoi(m[1]), later["sent"].get<int>());
   for (const json& l : peer->Lines()) EXPECT_FALSE(l.contains("error")) << l.dump();
   std::cout << "fps before " << fps_before << ", during the outage " << during.value("fps", 0.0)
             << "; worst position error " << worst << " m over " << matched << " reports; sapient "
