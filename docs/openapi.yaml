@@ -1729,11 +1729,11 @@ components:
           description: only when the site config has a "c2" section (docs/c2.md "Live outputs")
           items:
             type: object
-            required: [kind, transport, address, connected, frames, sent, lost, dropped_frames, last_error]
+            required: [kind, transport, address, connected, frames, sent, lost, dropped_frames, last_error, epoch]
             properties:
               kind:
                 type: string
-                enum: [cot, asterix]
+                enum: [cot, sapient, asterix]
               transport:
                 type: string
                 enum: [udp, tcp]
@@ -1745,12 +1745,19 @@ components:
               frames:
                 type: integer
                 description: frame sets encoded
+              session:
+                type: string
+                description: "sapient only: not connected, awaiting registration ack, registered, registration rejected"
+              epoch:
+                type: string
+                nullable: true
+                description: UTC (ISO 8601, ms) of t = 0 on the rig clock, fixed at the first track update; null before it
               sent:
                 type: integer
-                description: messages sent (CoT events, CAT062 blocks)
+                description: messages sent (CoT events, CAT062 blocks, SAPIENT messages)
               lost:
                 type: integer
-                description: messages that could not be sent (receiver down, send timeout)
+                description: messages that could not be sent (receiver down, send timeout; SAPIENT also before the peer's RegistrationAck)
               dropped_frames:
                 type: integer
                 description: frame sets dropped from the output's full queue (the engine never waits)

@@ -1,5 +1,6 @@
 // The operator console: login, the live stream and REST calls, and the views.
 import "./style.css";
+import { formatGeodetic, parseSiteOrigin, siteToGeodetic, type GeodeticPoint } from "./geodesy";
 import { ApiClient, loadToken, saveToken, streamUrl } from "./api";
 import { parseCoverage, type CoverageSlice } from "./coverage";
 import { covarianceEllipsoid, parseRig, type RigCamera } from "./geometry";
@@ -61,6 +62,9 @@ class Console {
   private acking = new Set<number>();
   private health: Health | null = null;
   private selected: number | null = null;
+  // The site frame's WGS84 origin (the rig's `site`), null when the rig has
+  // none: the selected track's latitude/longitude (docs/c2.md).
+  private siteOrigin: GeodeticPoint | null = null;
   private mode: "live" | "playback" = "live";
   private recording: Recording | null = null;
   private cursor = 0;
@@ -185,6 +189,7 @@ class Console {
       return;
     }
     const rig = parseRig(r.data);
+    this.siteOrigin = parseSiteOrigin(r.data);
     this.cameras = rig.cameras;
     this.rigDoc = r.data;
     this.planner.setActive(r.data);
@@ -195,6 +200,15 @@ class Console {
     const rigZones = parseZones(r.data);
     if (rigZones.length > 0 && this.zones.length === 0) this.zones = rigZones;
     this.dirty = true;
+  }
+
+  // The selected track's WGS84 position under the track list.
+  private renderSelectedGeo(tracks: Track[]): void {
+    const host = $("track-geo");
+    const track = tracks.find((tr) => tr.id === this.selected);
+    const text = track && this.siteOrigin ? `T${track.id}: ${formatGeodetic(siteToGeodetic(this.siteOrigin, track.position))}` : "";
+    if (host.textContent !== text) host.textContent = text;
+    host.hidden = text === "";
   }
 
   private async loadZones(): Promise<void> {
@@ -487,6 +501,7 @@ class Console {
     }
     this.cameraPanels.setTracks(tracks, this.mode === "live");
     this.renderTrackList(tracks, alerted, current.tracks.length);
+    this.renderSelectedGeo(tracks);
     this.recoveryView.setPicked(this.selected, this.mode === "live" && tracks.some((tr) => tr.id === this.selected));
     const stale = this.mode === "live" && this.live && Date.now() - this.liveAt > 3000;
     $("clock").textContent = t === null ? "t = –" : `t = ${t.toFixed(2)} s${stale ? " (no frames)" : ""}`;

@@ -56,6 +56,20 @@ export interface StageTiming {
   p99_ms: number;
 }
 
+// One live C2 output of the site config's "c2" section (docs/c2.md "Live outputs").
+export interface C2OutputHealth {
+  kind: string; // "cot", "sapient", "asterix"
+  transport: string; // "udp", "tcp"
+  address: string;
+  connected: boolean;
+  session?: string; // SAPIENT: "registered", "awaiting registration ack", ...
+  frames: number;
+  sent: number;
+  lost: number;
+  dropped_frames: number;
+  last_error: string;
+}
+
 export interface Health {
   status: string;
   engine: string;
@@ -65,6 +79,7 @@ export interface Health {
   stages: StageTiming[];
   warnings: string[];
   clients?: number;
+  c2?: C2OutputHealth[];
 }
 
 export interface Calibration {
@@ -213,7 +228,33 @@ export function parseHealth(v: Json): Health {
   };
   if (typeof v.t === "number") health.t = v.t;
   if (typeof v.clients === "number") health.clients = v.clients;
+  if (Array.isArray(v.c2)) {
+    health.c2 = v.c2.filter(isObj).map((o) => {
+      const out: C2OutputHealth = {
+        kind: str(o.kind, "?"),
+        transport: str(o.transport, "?"),
+        address: str(o.address, "?"),
+        connected: o.connected === true,
+        frames: num(o.frames, 0),
+        sent: num(o.sent, 0),
+        lost: num(o.lost, 0),
+        dropped_frames: num(o.dropped_frames, 0),
+        last_error: str(o.last_error),
+      };
+      if (typeof o.session === "string") out.session = o.session;
+      return out;
+    });
+  }
   return health;
+}
+
+// What the console says of a C2 output's link: "connected", "registered"
+// (SAPIENT), "down" (a TCP receiver away) or the session's state; `bad`
+// when the receiver does not get the messages.
+export function c2OutputState(o: C2OutputHealth): { text: string; bad: boolean } {
+  if (!o.connected) return { text: o.transport === "tcp" ? "down" : "no socket", bad: true };
+  if (o.session !== undefined) return { text: o.session, bad: o.session !== "registered" };
+  return { text: "connected", bad: false };
 }
 
 function parseCalibration(v: Obj): Calibration {

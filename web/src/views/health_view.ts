@@ -2,7 +2,7 @@
 // per-camera fps over time, per-stage mean time over time (uPlot), warnings.
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
-import type { Health } from "../model";
+import { c2OutputState, type Health } from "../model";
 import { SeriesRing } from "../series";
 
 const PALETTE = ["#7fc4ff", "#ffb347", "#9be37b", "#ff7a9c", "#c79bff", "#ffe066", "#5ee6d0", "#ff9f6b"];
@@ -78,12 +78,20 @@ export class HealthView {
     const stageRows = h.stages.map(
       (s) => `<tr><td colspan="2">${esc(s.stage)}</td><td>${s.mean_ms.toFixed(2)}</td><td colspan="2">${s.p99_ms.toFixed(2)}</td></tr>`,
     );
+    const c2Rows = (h.c2 ?? []).map((o) => {
+      const state = c2OutputState(o);
+      const title = o.last_error ? ` title="${esc(o.last_error)}"` : "";
+      return `<tr data-c2="${esc(o.kind)}-${esc(o.transport)}-${esc(o.address)}" class="${state.bad ? "bad" : ""}"${title}><td>${esc(o.kind)} ${esc(o.transport)} ${esc(o.address)}</td><td>${esc(state.text)}</td><td>${o.sent}</td><td>${o.lost}</td><td>${o.dropped_frames}</td></tr>`;
+    });
     this.table.innerHTML =
       `<table class="grid"><thead><tr><th>camera</th><th>state</th><th>fps</th><th>drops</th><th>last frame</th></tr></thead><tbody>` +
       (rows.length ? rows.join("") : `<tr><td colspan="5" class="muted">no camera reports (engine: ${esc(h.engine)})</td></tr>`) +
       `</tbody></table>` +
       (stageRows.length
         ? `<table class="grid"><thead><tr><th colspan="2">stage</th><th>mean ms</th><th colspan="2">p99 ms</th></tr></thead><tbody>${stageRows.join("")}</tbody></table>`
+        : "") +
+      (c2Rows.length
+        ? `<table class="grid" id="c2-outputs"><thead><tr><th>C2 output</th><th>state</th><th>sent</th><th title="messages that could not be sent">lost</th><th title="frame sets dropped from a full queue">dropped</th></tr></thead><tbody>${c2Rows.join("")}</tbody></table>`
         : "");
     this.warnings.replaceChildren(
       ...h.warnings.map((w) => {
