@@ -950,6 +950,32 @@ paths:
   /calibration/save:
     post:
       summary: "Step 6 (operator): the solved rig becomes a new active camera-layout version (GET /rig); audit-logged, the review stored as a calibration report."
+      description: "An optional body gives the site's WGS84 origin, saved as the layout's `site` (spec \"Geo-referencing\"), checked as the rig reader checks it (400 naming the field)."
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema:
+              type: object
+              additionalProperties: false
+              properties:
+                site:
+                  type: object
+                  required: [lat_deg, lon_deg, alt_m]
+                  properties:
+                    lat_deg:
+                      type: number
+                      minimum: -90
+                      maximum: 90
+                    lon_deg:
+                      type: number
+                      minimum: -180
+                      maximum: 180
+                    alt_m:
+                      type: number
+                      minimum: -12000
+                      maximum: 100000
+                      description: height above the WGS84 ellipsoid, metres
       responses:
         "200":
           description: Saved
@@ -963,6 +989,8 @@ paths:
                     type: integer
                   active:
                     type: boolean
+        "400":
+          $ref: "#/components/responses/BadRequest"
         "401":
           $ref: "#/components/responses/Unauthorized"
         "403":

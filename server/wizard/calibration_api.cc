@@ -97,6 +97,28 @@ std::int64_t VersionId(const std::string& text) {
   return v;
 }
 
+// The layout to save with the site origin the operator gave (POST
+// /calibration/save {"site": {"lat_deg", "lon_deg", "alt_m"}}; spec
+// "Geo-referencing"), checked by the rig reader itself: its errors name the
+// field ("request body: site.lat_deg: out of range (must be in [-90, 90])").
+// Other keys of the rig's `site` (e.g. a name) stay.
+std::string WithSiteOrigin(const std::string& rig_json, const std::string& text) {
+  const json body = Body(text);
+  for (const auto& [key, value] : body.items()) {
+    if (key != "site") throw InputError("request body: unknown key '" + key + "'");
+  }
+  if (!body.contains("site")) return rig_json;
+  if (!body["site"].is_object())
+    throw InputError("request body: site: expected {lat_deg, lon_deg, alt_m}");
+  json doc = json::parse(rig_json);
+  if (!doc.contains("site") || !doc["site"].is_object()) doc["site"] = json::object();
+  for (const auto& [key, value] : body["site"].items()) doc["site"][key] = value;
+  const std::string out = DumpJson(doc, 2);  // as the solved rig is written
+  if (!ParseRig(out, "request body").site)
+    throw InputError("request body: site: expected {lat_deg, lon_deg, alt_m}");
+  return out;
+}
+
 // Conflicts and refusals become their status; InputError goes on to Api (400).
 CalibrationApi::Handle Guarded(CalibrationApi::Handle handle) {
   return
@@ -200,9 +222,10 @@ std::vector<CalibrationApi::Route> CalibrationApi::Routes() {
         return Reply{Status::ok, Session().Review()};
       });
   add("POST", "/calibration/save", Role::kOperator,
-      [this](const std::string&, Params, const Principal& who) {
+      [this](const std::string& text, Params, const Principal& who) {
         CalibrationSession& s = Session();
-        const std::string rig_json = s.RigToSave();
+        std::string rig_json = s.RigToSave();
+        if (!text.empty()) rig_json = WithSiteOrigin(rig_json, text);
         const double now = WallNow();
         const auto id = store_.AddRigVersion(rig_json, who.name + " (calibration wizard)", now);
         store_.AddCalibrationReport({0, now, "extrinsics", DumpJson(s.Review())});

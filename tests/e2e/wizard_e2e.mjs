@@ -6,7 +6,7 @@
 //
 // Walks the six steps (cameras with cam1's intrinsics calibrated from
 // chessboard images uploaded in the file input, baselines, lamp flight,
-// solve, review, save); on the way checks that bad input gets the server's message on the
+// solve, review, save with a site origin); on the way checks that bad input gets the server's message on the
 // page (a missing baseline, a solve before the flight), that reloading the
 // page resumes at the same step, and at the end that the active layout
 // (GET /api/v1/rig) matches the simulator's truth (skywatch simulate
@@ -210,13 +210,22 @@ async function main() {
     await page.click("#wz-accept");
     await waitStep("save");
 
-    // Step 6: save; the active layout is the simulator's truth.
+    // Step 6: save with the site's WGS84 origin; the active layout is the
+    // simulator's truth. A latitude out of range first gets the rig reader's message.
+    await page.fill("#wz-site-lat", "95");
+    await page.fill("#wz-site-lon", "-1.8262");
+    await page.fill("#wz-site-alt", "100.5");
+    await page.click("#wz-save");
+    const siteError = (await page.textContent("#wz-error")) ?? "";
+    check("a site origin out of range is refused naming the field", /site\.lat_deg: out of range/.test(siteError), siteError);
+    await page.fill("#wz-site-lat", "51.1789");
     await page.click("#wz-save");
     await page.waitForFunction(() => /saved as version \d+/.test(document.getElementById("wz-saved")?.textContent ?? ""), null, { timeout: 10000 });
     await page.waitForSelector("#wz-layouts tbody tr", { timeout: 10000 });
     await screenshot("save");
     const rig = await (await fetch(server.url + "/api/v1/rig", { headers: { Authorization: `Bearer ${server.token}` } })).json();
     const e = rigErrors(rig, truth);
+    check("the layout is saved with the site origin", rig.site?.lat_deg === 51.1789 && rig.site?.lon_deg === -1.8262 && rig.site?.alt_m === 100.5, JSON.stringify(rig.site));
     const state = await (await fetch(server.url + "/api/v1/calibration", { headers: { Authorization: `Bearer ${server.token}` } })).json();
     const fitted = state.site_cameras[0].chessboard.params;
     const used = rig.cameras[0].intrinsics;

@@ -311,16 +311,41 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   EXPECT_EQ(s.Call(verb::get, "", nullptr, s.viewer).Json()["step"], "review");
 
   // Step 6: save; the active layout is the simulator's truth (camera 1's frame).
+  // The operator gives the site's WGS84 origin with it (spec
+  // "Geo-referencing"), checked as the rig reader checks a rig's `site`.
   const auto before = s.store->RigVersions();
-  r = s.Call(verb::post, "/save");
+  const std::vector<std::pair<json, std::string>> bad_sites = {
+      {{{"site", {{"lat_deg", 95}, {"lon_deg", -1.8}, {"alt_m", 100}}}},
+       "site.lat_deg: out of range"},
+      {{{"site", {{"lat_deg", 51.2}, {"lon_deg", 181}, {"alt_m", 100}}}},
+       "site.lon_deg: out of range"},
+      {{{"site", {{"lat_deg", 51.2}, {"lon_deg", -1.8}}}}, "site: missing required field 'alt_m'"},
+      {{{"site", {{"lat_deg", "51"}, {"lon_deg", -1.8}, {"alt_m", 100}}}}, "site.lat_deg"},
+      {{{"site", {{"name", "north field"}}}}, "site: expected {lat_deg, lon_deg, alt_m}"},
+      {{{"origin", 1}}, "unknown key 'origin'"}};
+  for (const auto& [body, what] : bad_sites) {
+    r = s.Call(verb::post, "/save", body);
+    EXPECT_EQ(r.status, 400) << body.dump();
+    EXPECT_NE(r.body.find(what), std::string::npos) << body.dump() << ": " << r.body;
+  }
+  EXPECT_EQ(s.store->RigVersions().size(), before.size()) << "a refused save stores nothing";
+  r = s.Call(verb::post, "/save",
+             {{"site", {{"lat_deg", 51.1789}, {"lon_deg", -1.8262}, {"alt_m", 100.5}}}});
   ASSERT_EQ(r.status, 200) << r.body;
   const std::int64_t version = r.Json()["version"];
   const auto rig_text = s.client->Request(verb::get, "/api/v1/rig", s.viewer);
   ASSERT_EQ(rig_text.status, 200);
   const Rig rig = ParseRig(rig_text.body, "GET /rig");
   ASSERT_EQ(rig.cameras.size(), 4u);
-  // The review's rig (the console's coverage of the solved layout) is what save made active.
-  EXPECT_EQ(review["rig"], json::parse(rig_text.body));
+  ASSERT_TRUE(rig.site.has_value());
+  EXPECT_EQ(rig.site->lat_deg, 51.1789);
+  EXPECT_EQ(rig.site->lon_deg, -1.8262);
+  EXPECT_EQ(rig.site->alt_m, 100.5);
+  // The review's rig (the console's coverage of the solved layout) is what
+  // save made active, with the origin.
+  json saved = json::parse(rig_text.body);
+  saved.erase("site");
+  EXPECT_EQ(review["rig"], saved);
   // The solve used cam1's chessboard intrinsics, the others' stored ones.
   EXPECT_EQ(rig.cameras[0].camera.params(), fitted_cam1.params());
   EXPECT_EQ(rig.cameras[1].camera.params(), truth.cameras[1].camera.params());
@@ -364,7 +389,7 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
   EXPECT_EQ(again["baselines"].size(), 2u);
   EXPECT_EQ(again["flight"]["spots"], flight["spots"]);
   EXPECT_EQ(resumed.Review(), review);
-  EXPECT_EQ(resumed.RigToSave(), rig_text.body);
+  EXPECT_EQ(json::parse(resumed.RigToSave()), saved) << "the same layout, but for its origin";
 
   // The walk called every documented /calibration operation (each answer
   // was checked against docs/openapi.yaml in Call).

@@ -212,6 +212,33 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
       // The evidence section (docs/server.md "Evidence").
       {R"({"source": {"type": "demo"}, "evidence": {"retention": {"max_bytes": "20G"}}})",
        "evidence.retention.max_bytes: expected a number"},
+      // C2 outputs (docs/c2.md "Live outputs"): each error names its field.
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 95, "lon_deg": 0, "alt_m": 0},
+           "outputs": []}})",
+       "c2.site.lat_deg: must be in [-90, 90]"},
+      {R"({"source": {"type": "demo"}, "c2": {"outputs": []}})",
+       "c2.site: the demo needs a site origin"},
+      {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": "rig.json",
+           "c2": {"outputs": []}})",
+       "c2.site: the rig has no site origin"},
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 51, "lon_deg": 0, "alt_m": 0},
+           "outputs": [{"kind": "link16", "address": "127.0.0.1:1"}]}})",
+       "c2.outputs[0].kind: expected \"cot\", \"sapient\" or \"asterix\", found \"link16\""},
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 51, "lon_deg": 0, "alt_m": 0},
+           "outputs": [{"kind": "cot", "address": "localhost:6969"}]}})",
+       "c2.outputs[0].address: 'localhost' is not an IPv4 address"},
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 51, "lon_deg": 0, "alt_m": 0},
+           "outputs": [{"kind": "asterix", "address": "127.0.0.1:70000"}]}})",
+       "c2.outputs[0].address: port must be in [1, 65535]"},
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 51, "lon_deg": 0, "alt_m": 0},
+           "outputs": [{"kind": "sapient", "transport": "udp", "address": "127.0.0.1:5020"}]}})",
+       "c2.outputs[0].transport: SAPIENT goes over \"tcp\" only"},
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 51, "lon_deg": 0, "alt_m": 0},
+           "outputs": [{"kind": "sapient", "address": "127.0.0.1:5020", "node_id": "NODE-1"}]}})",
+       "c2.outputs[0].node_id: must be a lower-case version-4 UUID"},
+      {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 51, "lon_deg": 0, "alt_m": 0},
+           "outputs": [{"kind": "sapient", "address": "127.0.0.1:5020", "heartbeat_s": 0}]}})",
+       "c2.outputs[0].heartbeat_s"},
   };
   int i = 0;
   for (const auto& [text, expected] : cases) {

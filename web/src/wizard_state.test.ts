@@ -10,6 +10,7 @@ import {
   parseWizardState,
   reviewBounds,
   reviewScene,
+  siteOriginBody,
   stepReachable,
   type Review,
   type WizardState,
@@ -180,5 +181,17 @@ describe("wizard state", () => {
     expect(scene.cameras.map((c) => [c.id, c.fov_deg, c.t_wc])).toEqual([["cam1", 160, [0, 0, 0]], ["cam2", undefined, null]]);
     expect(scene.points).toEqual(review.points);
     expect(scene.tracks).toEqual([]);
+  });
+});
+
+describe("siteOriginBody", () => {
+  it("gives the layout's site, none when empty, errors naming the field", () => {
+    expect(siteOriginBody("51.1789", " -1.8262", "100.5")).toEqual({ site: { lat_deg: 51.1789, lon_deg: -1.8262, alt_m: 100.5 } });
+    expect(siteOriginBody("", " ", "")).toBeNull();
+    expect(siteOriginBody("95", "0", "0")).toEqual({ error: "site.lat_deg: out of range (must be in [-90, 90])" });
+    expect(siteOriginBody("10", "-180.5", "0")).toEqual({ error: "site.lon_deg: out of range (must be in [-180, 180])" });
+    expect(siteOriginBody("10", "20", "")).toEqual({ error: "site.alt_m: expected a number" });
+    expect(siteOriginBody("ten", "20", "3")).toEqual({ error: "site.lat_deg: expected a number" });
+    expect(siteOriginBody("10", "20", "200000")).toEqual({ error: "site.alt_m: out of range (must be in [-12000, 100000])" });
   });
 });

@@ -266,3 +266,25 @@ export function reviewScene(review: Review, site: SiteCamera[]): SceneData {
   }));
   return { cameras, zones: [], tracks: [], trails: new Map(), selected: null, alertedTracks: new Set(), points: review.points };
 }
+
+// Step 6: the site's WGS84 origin the operator typed (the layout's `site`,
+// spec "Geo-referencing"): all three empty -> no origin given (the save
+// keeps the layout's own); otherwise each a number in the rig reader's
+// range, or an error naming the field as the server would.
+export type SiteOriginInput = { site: { lat_deg: number; lon_deg: number; alt_m: number } } | null;
+export function siteOriginBody(lat: string, lon: string, alt: string): SiteOriginInput | { error: string } {
+  if (lat.trim() === "" && lon.trim() === "" && alt.trim() === "") return null;
+  const fields: Array<[string, string, number, number]> = [
+    ["lat_deg", lat, -90, 90],
+    ["lon_deg", lon, -180, 180],
+    ["alt_m", alt, -12000, 100000],
+  ];
+  const site: Record<string, number> = {};
+  for (const [key, text, lo, hi] of fields) {
+    const v = text.trim() === "" ? NaN : Number(text);
+    if (!Number.isFinite(v)) return { error: `site.${key}: expected a number` };
+    if (v < lo || v > hi) return { error: `site.${key}: out of range (must be in [${lo}, ${hi}])` };
+    site[key] = v;
+  }
+  return { site: { lat_deg: site.lat_deg, lon_deg: site.lon_deg, alt_m: site.alt_m } };
+}

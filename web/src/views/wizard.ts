@@ -22,6 +22,7 @@ import {
   parseWizardState,
   reviewBounds,
   reviewScene,
+  siteOriginBody,
   stepReachable,
   WIZARD_STEPS,
   type BoardSet,
@@ -606,13 +607,35 @@ export class Wizard {
   private renderSave(page: HTMLElement): void {
     const s = this.state!;
     page.innerHTML = `<h3>Save the camera layout</h3>
+      <div class="wz-row" title="The WGS84 position of the site frame's origin (x east, y north, z up there): C2 outputs and the tracks' latitude/longitude need it">
+        site origin: latitude <input id="wz-site-lat" size="12" placeholder="51.1789"/> °,
+        longitude <input id="wz-site-lon" size="12" placeholder="-1.8262"/> °,
+        height above the WGS84 ellipsoid <input id="wz-site-alt" size="8" placeholder="100"/> m (empty: none)</div>
       <div class="wz-row"><button type="button" id="wz-save" ${this.review ? "" : "disabled"}>Save as the active layout</button>
         <span id="wz-saved">${s.saved_version !== null ? `saved as version ${s.saved_version}` : ""}</span></div>
       <h3>Layout versions</h3><table id="wz-layouts"><tbody></tbody></table><pre id="wz-layout-view" class="wz-note"></pre>`;
+    const field = (id: string) => page.querySelector<HTMLInputElement>(`#${id}`)!;
     page.querySelector("#wz-save")!.addEventListener("click", async () => {
-      if ((await this.call("POST", "/save")).ok) void this.refresh(false);
+      const origin = siteOriginBody(field("wz-site-lat").value, field("wz-site-lon").value, field("wz-site-alt").value);
+      if (origin !== null && "error" in origin) {
+        this.setError(origin.error);
+        return;
+      }
+      if ((await this.call("POST", "/save", origin ?? undefined)).ok) void this.refresh(false);
     });
+    void this.loadSiteOrigin(page);
     void this.loadLayouts(page);
+  }
+
+  // The active layout's origin fills the fields (kept unless changed).
+  private async loadSiteOrigin(page: HTMLElement): Promise<void> {
+    const r = await this.api.get<{ site?: { lat_deg?: unknown; lon_deg?: unknown; alt_m?: unknown } }>("/rig");
+    const site = r.ok ? r.data.site : undefined;
+    if (!site || typeof site.lat_deg !== "number" || typeof site.lon_deg !== "number" || typeof site.alt_m !== "number") return;
+    for (const [id, v] of [["wz-site-lat", site.lat_deg], ["wz-site-lon", site.lon_deg], ["wz-site-alt", site.alt_m]] as const) {
+      const input = page.querySelector<HTMLInputElement>(`#${id}`);
+      if (input && input.value === "") input.value = String(v);
+    }
   }
 
   private async loadLayouts(page: HTMLElement): Promise<void> {
