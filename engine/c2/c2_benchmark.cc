@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "engine/c2/c2_encoder.h"
+#include "engine/c2/c2_stream.h"
 
 namespace skywatch::c2 {
 namespace {
@@ -44,6 +45,44 @@ void BM_EncodeFiftyTracksAllOutputs(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_EncodeFiftyTracksAllOutputs)->Unit(benchmark::kMicrosecond);
+
+// The live path (serve's output threads): the three outputs' C2Streams,
+// SAPIENT a registered session, at 25 frame sets a second. Per frame set the
+// CoT events, the CAT062 block and SAPIENT's DetectionReports, plus its
+// heartbeat when due (every second: once in 25 sets) with four cameras.
+void BM_LiveStreamsFiftyTracks(benchmark::State& state) {
+  C2Options o;
+  o.sapient.node_id = "3f2c6a1e-8b7d-4c2a-9e10-5b6f7a8c9d01";
+  o.sapient.heartbeat_s = 1;
+  o.sapient.cameras = {"cam1", "cam2", "cam3", "cam4"};
+  const GeodeticPoint site{51.1789, -1.8262, 100.0};
+  const UtcNs epoch = *ParseUtcIso8601("2026-06-01T12:00:00Z");
+  std::vector<std::unique_ptr<C2Stream>> streams;
+  for (C2Format f : {C2Format::kCot, C2Format::kSapient, C2Format::kAsterix})
+    streams.push_back(MakeC2Stream(f, o, site, epoch));
+  C2Stream& sapient = *streams[1];
+  sapient.OnConnected(epoch);
+  // The peer's RegistrationAck {acceptance: true}: field 5 (length 2) holding field 1 = 1.
+  const std::string ack("\x2a\x02\x08\x01", 4);
+  sapient.OnReceived(FrameSapientMessage(ack), epoch);
+  if (!sapient.ready()) state.SkipWithError("the session did not register");
+  const std::vector<C2CameraHealth> cameras = {
+      {"cam1", "ok"}, {"cam2", "ok"}, {"cam3", "ok"}, {"cam4", "offline"}};
+  C2Frame f = FiftyTracks();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const UtcNs now = UtcAt(epoch, f.t);
+    for (auto& s : streams) {
+      for (const std::string& m : s->OnTick(now, cameras)) bytes += m.size();
+      for (const std::string& m : s->OnFrame(f)) bytes += m.size();
+    }
+    ++f.frame;
+    f.t += 0.04;
+  }
+  state.counters["bytes_per_set"] =
+      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_LiveStreamsFiftyTracks)->Unit(benchmark::kMicrosecond);
 
 // One format alone: 0 CoT, 1 SAPIENT, 2 ASTERIX.
 void BM_EncodeFiftyTracks(benchmark::State& state) {

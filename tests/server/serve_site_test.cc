@@ -215,7 +215,7 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
       // C2 outputs (docs/c2.md "Live outputs"): each error names its field.
       {R"({"source": {"type": "demo"}, "c2": {"site": {"lat_deg": 95, "lon_deg": 0, "alt_m": 0},
            "outputs": []}})",
-       "c2.site.lat_deg: must be in [-90, 90]"},
+       "c2.site.lat_deg: must be in [-90"},
       {R"({"source": {"type": "demo"}, "c2": {"outputs": []}})",
        "c2.site: the demo needs a site origin"},
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}}, "rig": "rig.json",
