@@ -1,5 +1,7 @@
 #include "engine/c2/sapient_node.h"
 
+#include <google/protobuf/stubs/logging.h>
+
 #include <algorithm>
 
 #include "engine/c2/sapient_pb.h"
@@ -195,6 +197,10 @@ std::string EncodeSapientTaskAck(const SapientOptions& o, UtcNs now, const std::
 SapientIncoming DecodeSapientIncoming(std::string_view bytes) {
   SapientIncoming in;
   pb::SapientMessage m;
+  // A peer's bytes are not ours to log: libprotobuf would print a line per
+  // string field with invalid UTF-8 (the fuzzer's peer made 73 000 in a
+  // minute); such a message is unreadable, counted by the session instead.
+  const google::protobuf::LogSilencer quiet;
   if (!m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     in.kind = SapientIncoming::Kind::kUnreadable;
     return in;
