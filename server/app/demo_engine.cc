@@ -61,8 +61,11 @@ class DemoEngine : public RunningEngine {
   ~DemoEngine() override {
     health_.reset();
     images_.reset();
-    evidence_.reset();
+    // The pipeline's sink publishes to the bus the recorder listens on: it
+    // stops before the recorder goes (ASan: a use-after-free in
+    // TrackBoxes::Add when the recorder went first).
     pipeline_->Stop();
+    evidence_.reset();
   }
   guidance::RecoveryController* recovery() override { return &recovery_->controller(); }
 
