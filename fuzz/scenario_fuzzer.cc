@@ -1,5 +1,5 @@
-// The simulator's scenario reader (also the site config's JSON reader,
-// engine/sim/strict_json): accept or InputError.
+// The simulator's scenario reader (on engine/io/strict_json, the strict JSON
+// reader of every config): accept or InputError.
 #include "engine/sim/scenario.h"
 #include "fuzz/fuzz_input.h"
 

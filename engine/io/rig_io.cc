@@ -7,72 +7,18 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
+#include "engine/io/strict_json.h"
 
 namespace skywatch {
 namespace {
 
+using io::StrictObject;
 using nlohmann::json;
 
-class JsonReader {
- public:
-  explicit JsonReader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const std::string& path, const std::string& what) const {
-    throw InputError(source_ + ": " + (path.empty() ? std::string("(top level)") : path) + ": " +
-                     what);
-  }
-  const json& Member(const json& obj, const std::string& path, const std::string& key) const {
-    if (!obj.contains(key)) Fail(path, "missing required field '" + key + "'");
-    return obj.at(key);
-  }
-  double Number(const json& v, const std::string& path) const {
-    if (!v.is_number()) Fail(path, "expected a number, found " + std::string(v.type_name()));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) Fail(path, "expected a finite number");
-    return d;
-  }
-  int PositiveInt(const json& v, const std::string& path, int max_value) const {
-    if (!v.is_number_integer() && !v.is_number_unsigned()) Fail(path, "expected an integer");
-    const auto i = v.get<long long>();
-    if (i <= 0 || i > max_value) Fail(path, "must be in [1, " + std::to_string(max_value) + "]");
-    return static_cast<int>(i);
-  }
-  std::string String(const json& v, const std::string& path) const {
-    if (!v.is_string()) Fail(path, "expected a string, found " + std::string(v.type_name()));
-    return v.get<std::string>();
-  }
-  std::vector<double> Numbers(const json& v, const std::string& path, std::size_t min_n,
-                              std::size_t max_n) const {
-    if (!v.is_array()) Fail(path, "expected an array of numbers");
-    if (v.size() < min_n || v.size() > max_n) {
-      Fail(path, "expected " +
-                     (min_n == max_n ? std::to_string(min_n)
-                                     : std::to_string(min_n) + " to " + std::to_string(max_n)) +
-                     " numbers, found " + std::to_string(v.size()));
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      out.push_back(Number(v[i], path + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  void Object(const json& v, const std::string& path) const {
-    if (!v.is_object()) Fail(path, "expected an object, found " + std::string(v.type_name()));
-  }
-
- private:
-  std::string source_;
-};
-
-Eigen::Matrix3d RotationFrom(const JsonReader& r, const json& v, const std::string& path) {
-  const auto n = r.Numbers(v, path, 9, 9);
-  Eigen::Matrix3d R;
-  for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = n[i];  // row-major
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
-    r.Fail(path, "not a rotation matrix (must be orthonormal with determinant +1, to 1e-6)");
-  }
-  // Re-orthonormalise the rounding away.
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return svd.matrixU() * svd.matrixV().transpose();
+// A required integer in [1, max_value].
+int PositiveInt(StrictObject& o, const std::string& key, int max_value) {
+  o.Get(key);
+  return o.Int(key, 0, 1, max_value);
 }
 
 std::string FormatNumber(double v) {
@@ -88,74 +34,53 @@ json RotationTo(const Eigen::Matrix3d& R) {
   return a;
 }
 
-RigCamera ParseCamera(const JsonReader& r, const json& c, const std::string& path) {
-  r.Object(c, path);
+// The rig keeps the keys it does not know (spec: "Rig file"), so no Done().
+RigCamera ParseCamera(StrictObject c) {
   RigCamera rc;
-  rc.id = r.String(r.Member(c, path, "id"), path + ".id");
+  rc.id = c.String("id");
   if (rc.id.empty() || rc.id.find_first_of(",\n\r\" =") != std::string::npos) {
-    r.Fail(path + ".id", "camera id must be non-empty and contain no comma, space, '=' or quote");
+    c.Fail("id", "camera id must be non-empty and contain no comma, space, '=' or quote");
   }
-  const std::string model_name = r.String(r.Member(c, path, "model"), path + ".model");
+  const std::string model_name = c.String("model");
   CameraModelId model;
   try {
     model = CameraModelFromName(model_name);
   } catch (const std::invalid_argument& e) {
-    r.Fail(path + ".model", e.what());
+    c.Fail("model", e.what());
   }
-  const int width = r.PositiveInt(r.Member(c, path, "width"), path + ".width", 1 << 16);
-  const int height = r.PositiveInt(r.Member(c, path, "height"), path + ".height", 1 << 16);
+  const int width = PositiveInt(c, "width", 1 << 16);
+  const int height = PositiveInt(c, "height", 1 << 16);
   std::optional<double> fov;
-  if (c.contains("fov_deg")) fov = r.Number(c["fov_deg"], path + ".fov_deg");
-  const std::string ipath = path + ".intrinsics";
-  const json& in = r.Member(c, path, "intrinsics");
-  r.Object(in, ipath);
-  std::vector<double> params;
-  for (const char* k : {"fx", "fy", "cx", "cy"})
-    params.push_back(r.Number(r.Member(in, ipath, k), ipath + "." + k));
-  if (model == CameraModelId::kKannalaBrandt) {
-    const auto k = r.Numbers(r.Member(in, ipath, "k"), ipath + ".k", 4, 4);
-    params.insert(params.end(), k.begin(), k.end());
-    params.push_back(in.contains("k2nd") ? r.Number(in["k2nd"], ipath + ".k2nd") : 0.0);
-  } else if (model == CameraModelId::kPinholeRadTan) {
-    std::vector<double> d;
-    if (in.contains("dist")) d = r.Numbers(in["dist"], ipath + ".dist", 0, 5);
-    d.resize(5, 0.0);
-    params.insert(params.end(), d.begin(), d.end());
-  }
+  if (c.Has("fov_deg")) fov = c.Number("fov_deg");
+  StrictObject in = c.Object("intrinsics");
+  const std::vector<double> params = ReadIntrinsicParams(in, model);
   try {
     rc.camera = Camera(model, width, height, params, fov);
   } catch (const std::invalid_argument& e) {
-    r.Fail(path, e.what());
+    c.Fail("", e.what());
   }
-  if (c.contains("pose")) {
-    const std::string ppath = path + ".pose";
-    const json& p = c["pose"];
-    r.Object(p, ppath);
+  if (c.Has("pose")) {
+    StrictObject p = c.Object("pose");
     Rigid3d pose;
-    pose.rotation = RotationFrom(r, r.Member(p, ppath, "R_wc"), ppath + ".R_wc");
-    const auto t = r.Numbers(r.Member(p, ppath, "t_wc"), ppath + ".t_wc", 3, 3);
-    pose.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+    pose.rotation = ReadRotation(p, "R_wc");
+    pose.translation = p.Vec3("t_wc");
     rc.world_from_cam = pose;
   }
-  if (c.contains("mask")) rc.mask_path = r.String(c["mask"], path + ".mask");
-  if (c.contains("modality")) {
-    const std::string mpath = path + ".modality";
-    const std::string m = r.String(c["modality"], mpath);
+  if (c.Has("mask")) rc.mask_path = c.String("mask");
+  if (c.Has("modality")) {
+    const std::string m = c.String("modality");
     if (!ParseModalityChoice(m, &rc.modality))
-      r.Fail(mpath,
+      c.Fail("modality",
              "camera '" + rc.id + "': '" + m + "' is not auto, visible, thermal or mono-visible");
   }
-  rc.extra_json = c.dump();
   return rc;
 }
 
 // `site`: the geodetic origin when the object names any of its three keys
 // (then all three are required); other keys of `site` (e.g. a name) are the
 // rig's unknown fields, kept on rewrite.
-std::optional<GeodeticPoint> ParseSite(const JsonReader& r, const json& s) {
-  const std::string path = "site";
-  r.Object(s, path);
-  if (!s.contains("lat_deg") && !s.contains("lon_deg") && !s.contains("alt_m")) return std::nullopt;
+std::optional<GeodeticPoint> ParseSite(StrictObject s) {
+  if (!s.Has("lat_deg") && !s.Has("lon_deg") && !s.Has("alt_m")) return std::nullopt;
   struct Field {
     const char* key;
     double min, max;
@@ -163,11 +88,10 @@ std::optional<GeodeticPoint> ParseSite(const JsonReader& r, const json& s) {
   const Field fields[] = {{"lat_deg", -90, 90}, {"lon_deg", -180, 180}, {"alt_m", -12000, 100000}};
   double v[3];
   for (int i = 0; i < 3; ++i) {
-    const std::string fpath = path + "." + fields[i].key;
-    v[i] = r.Number(r.Member(s, path, fields[i].key), fpath);
+    v[i] = s.Number(fields[i].key);
     if (v[i] < fields[i].min || v[i] > fields[i].max) {
-      r.Fail(fpath, "out of range (must be in [" + FormatNumber(fields[i].min) + ", " +
-                        FormatNumber(fields[i].max) + "])");
+      s.Fail(fields[i].key, "out of range (must be in [" + FormatNumber(fields[i].min) + ", " +
+                                FormatNumber(fields[i].max) + "])");
     }
   }
   return GeodeticPoint{v[0], v[1], v[2]};
@@ -175,39 +99,65 @@ std::optional<GeodeticPoint> ParseSite(const JsonReader& r, const json& s) {
 
 }  // namespace
 
+Eigen::Matrix3d ReadRotation(io::StrictObject& o, const std::string& key) {
+  const auto n = o.Numbers(key, 9, 9);
+  Eigen::Matrix3d R;
+  for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = n[i];  // row-major
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
+    o.Fail(key, "not a rotation matrix (must be orthonormal with determinant +1, to 1e-6)");
+  }
+  // Re-orthonormalise the rounding away.
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+std::vector<double> ReadIntrinsicParams(io::StrictObject& in, CameraModelId model) {
+  std::vector<double> params;
+  for (const char* k : {"fx", "fy", "cx", "cy"}) params.push_back(in.Number(k));
+  if (model == CameraModelId::kKannalaBrandt) {
+    const auto k = in.Numbers("k", 4, 4);
+    params.insert(params.end(), k.begin(), k.end());
+    params.push_back(in.Number("k2nd", 0.0));
+  } else if (model == CameraModelId::kPinholeRadTan) {
+    std::vector<double> d;
+    if (in.Has("dist")) d = in.Numbers("dist", 0, 5);
+    d.resize(5, 0.0);
+    params.insert(params.end(), d.begin(), d.end());
+  }
+  return params;
+}
+
 Rig ParseRig(const std::string& text, const std::string& source) {
-  json doc = ParseJson(text, source);
-  JsonReader r(source);
-  r.Object(doc, "");
+  const json doc = ParseJson(text, source);
+  StrictObject r(doc, "", &source);
   Rig rig;
-  if (doc.contains("version")) {
-    if (!doc["version"].is_number_integer() || doc["version"].get<long long>() != 1) {
+  if (r.Has("version")) {
+    const json& version = r.Get("version");
+    if (!version.is_number_integer() || version.get<long long>() != 1) {
       r.Fail("version", "unsupported rig version (this build reads version 1)");
     }
   }
-  const json& cams = r.Member(doc, "", "cameras");
+  const json& cams = r.Get("cameras");
   if (!cams.is_array() || cams.empty()) r.Fail("cameras", "expected a non-empty array of cameras");
   if (cams.size() > 64) r.Fail("cameras", "at most 64 cameras are supported");
   std::set<std::string> ids;
   for (std::size_t i = 0; i < cams.size(); ++i) {
-    const std::string path = "cameras[" + std::to_string(i) + "]";
-    rig.cameras.push_back(ParseCamera(r, cams[i], path));
+    const std::string path = io::IndexPath("cameras", i);
+    rig.cameras.push_back(ParseCamera(StrictObject(cams[i], path, &source)));
+    rig.cameras.back().extra_json = cams[i].dump();
     if (!ids.insert(rig.cameras.back().id).second)
-      r.Fail(path + ".id", "duplicate camera id '" + rig.cameras.back().id + "'");
+      io::FailAt(source, path + ".id", "duplicate camera id '" + rig.cameras.back().id + "'");
   }
-  if (doc.contains("world_from_reference")) {
-    const json& s = doc["world_from_reference"];
-    const std::string path = "world_from_reference";
-    r.Object(s, path);
+  if (r.Has("world_from_reference")) {
+    StrictObject s = r.Object("world_from_reference");
     Sim3d sim;
-    sim.scale = r.Number(r.Member(s, path, "scale"), path + ".scale");
-    if (!(sim.scale > 0)) r.Fail(path + ".scale", "must be positive");
-    sim.rotation = RotationFrom(r, r.Member(s, path, "R"), path + ".R");
-    const auto t = r.Numbers(r.Member(s, path, "t"), path + ".t", 3, 3);
-    sim.translation = Eigen::Vector3d(t[0], t[1], t[2]);
+    sim.scale = s.Number("scale");
+    if (!(sim.scale > 0)) s.Fail("scale", "must be positive");
+    sim.rotation = ReadRotation(s, "R");
+    sim.translation = s.Vec3("t");
     rig.world_from_reference = sim;
   }
-  if (doc.contains("site")) rig.site = ParseSite(r, doc["site"]);
+  if (r.Has("site")) rig.site = ParseSite(r.Object("site"));
   rig.extra_json = doc.dump();
   return rig;
 }

@@ -70,7 +70,7 @@ TEST(RigIo, ErrorsNameTheJsonPath) {
   EXPECT_EQ(with([](auto& d) { d["cameras"][0]["intrinsics"]["fx"] = "391"; }),
             "r.json: cameras[0].intrinsics.fx: expected a number, found string");
   EXPECT_EQ(with([](auto& d) { d["cameras"][1].erase("width"); }),
-            "r.json: cameras[1]: missing required field 'width'");
+            "r.json: cameras[1]: missing required key 'width'");
   EXPECT_EQ(with([](auto& d) {
               d["cameras"][0]["intrinsics"]["k"] = {1, 2};
             }),
@@ -195,7 +195,7 @@ TEST(RigIo, SiteOriginErrorsNameTheField) {
   EXPECT_EQ(with([](auto& d) { d["site"]["alt_m"] = 2e5; }),
             "r.json: site.alt_m: out of range (must be in [-12000, 100000])");
   EXPECT_EQ(with([](auto& d) { d["site"].erase("alt_m"); }),
-            "r.json: site: missing required field 'alt_m'");
+            "r.json: site: missing required key 'alt_m'");
   EXPECT_EQ(with([](auto& d) { d["site"]["lat_deg"] = "51"; }),
             "r.json: site.lat_deg: expected a number, found string");
   EXPECT_EQ(with([](auto& d) { d["site"] = 5; }), "r.json: site: expected an object, found number");

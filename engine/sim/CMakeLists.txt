@@ -20,7 +20,7 @@ add_custom_command(
   VERBATIM)
 
 skywatch_library(sim
-  SOURCES strict_json.cc scenario.cc presets.cc ${CMAKE_CURRENT_BINARY_DIR}/preset_files.cc
+  SOURCES scenario.cc presets.cc ${CMAKE_CURRENT_BINARY_DIR}/preset_files.cc
           world.cc splat.cc renderer.cc simulator.cc sim_output.cc
   DEPS skywatch::camera skywatch::io skywatch::core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 skywatch_test(sim_test

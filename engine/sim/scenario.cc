@@ -6,11 +6,17 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/rig_io.h"
+#include "engine/io/strict_json.h"
 
 namespace skywatch::sim {
 namespace {
 
+using io::FailAt;
+using io::IndexPath;
+using io::NumberAt;
+using io::ParseJsonWithPaths;
+using io::StrictObject;
 using nlohmann::json;
 
 constexpr double kBig = 1e6;
@@ -269,18 +275,7 @@ RigCamera ParseCamera(StrictObject o) {
   std::optional<double> fov;
   if (o.Has("fov_deg")) fov = o.Number("fov_deg", 0, 1, 360);
   StrictObject in = o.Object("intrinsics");
-  std::vector<double> params;
-  for (const char* k : {"fx", "fy", "cx", "cy"}) params.push_back(in.Number(k));
-  if (model == CameraModelId::kKannalaBrandt) {
-    const auto k = in.Numbers("k", 4, 4);
-    params.insert(params.end(), k.begin(), k.end());
-    params.push_back(in.Number("k2nd", 0.0));
-  } else if (model == CameraModelId::kPinholeRadTan) {
-    std::vector<double> d;
-    if (in.Has("dist")) d = in.Numbers("dist", 0, 5);
-    d.resize(5, 0.0);
-    params.insert(params.end(), d.begin(), d.end());
-  }
+  const std::vector<double> params = ReadIntrinsicParams(in, model);
   in.Done();
   try {
     rc.camera = Camera(model, width, height, params, fov);
@@ -292,13 +287,7 @@ RigCamera ParseCamera(StrictObject o) {
   Rigid3d pose;
   if (has_pose) {
     StrictObject p = o.Object("pose");
-    const auto r = p.Numbers("R_wc", 9, 9);
-    Eigen::Matrix3d R;
-    for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = r[i];
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
-      p.Fail("R_wc", "not a rotation matrix (orthonormal, determinant +1, to 1e-6)");
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    pose.rotation = svd.matrixU() * svd.matrixV().transpose();
+    pose.rotation = ReadRotation(p, "R_wc");
     pose.translation = p.Vec3("t_wc");
     p.Done();
   } else {

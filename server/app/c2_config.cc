@@ -7,8 +7,8 @@
 namespace skywatch::server {
 namespace {
 
-GeodeticPoint ParseOrigin(sim::StrictObject& c2) {
-  sim::StrictObject o = c2.Object("site");
+GeodeticPoint ParseOrigin(io::StrictObject& c2) {
+  io::StrictObject o = c2.Object("site");
   GeodeticPoint g{o.RequiredNumber("lat_deg", -90, 90), o.RequiredNumber("lon_deg", -180, 180),
                   o.RequiredNumber("alt_m", -12000, 100000)};
   o.Done();
@@ -17,7 +17,7 @@ GeodeticPoint ParseOrigin(sim::StrictObject& c2) {
 
 C2OutputSettings ParseOutput(const nlohmann::json& value, const std::string& path,
                              const std::string& source, const GeodeticPoint& origin) {
-  sim::StrictObject o(value, path, &source);
+  io::StrictObject o(value, path, &source);
   C2OutputSettings s;
   const std::string kind = o.String("kind");
   const auto format = c2::ParseC2Format(kind);
@@ -72,11 +72,11 @@ C2OutputSettings ParseOutput(const nlohmann::json& value, const std::string& pat
 
 }  // namespace
 
-C2Settings ParseC2Settings(sim::StrictObject& site, const std::optional<GeodeticPoint>& rig_site,
+C2Settings ParseC2Settings(io::StrictObject& site, const std::optional<GeodeticPoint>& rig_site,
                            bool demo) {
   C2Settings settings;
   if (!site.Has("c2")) return settings;
-  sim::StrictObject c2 = site.Object("c2");
+  io::StrictObject c2 = site.Object("c2");
   if (c2.Has("site")) {
     if (!demo) c2.Fail("site", "the site origin is the rig's (its \"site\"): give none here");
     settings.site = ParseOrigin(c2);
@@ -91,7 +91,7 @@ C2Settings ParseC2Settings(sim::StrictObject& site, const std::optional<Geodetic
   settings.queue_frames = static_cast<std::size_t>(c2.Int("queue_frames", 8, 1, 1000));
   const nlohmann::json& outputs = c2.Array("outputs");
   for (std::size_t i = 0; i < outputs.size(); ++i) {
-    settings.outputs.push_back(ParseOutput(outputs[i], sim::IndexPath(c2.ChildPath("outputs"), i),
+    settings.outputs.push_back(ParseOutput(outputs[i], io::IndexPath(c2.ChildPath("outputs"), i),
                                            c2.source(), *settings.site));
   }
   c2.Done();

@@ -14,7 +14,7 @@
 
 #include "engine/c2/c2_encoder.h"
 #include "engine/core/geodetic.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 #include "server/app/c2_link.h"
 
 namespace skywatch::server {
@@ -37,7 +37,7 @@ struct C2Settings {
 
 // `site` is the config's top level; `rig_site` the rig's origin (none for
 // the demo, whose "c2" must then give "site"); `demo`: the source.
-C2Settings ParseC2Settings(sim::StrictObject& site, const std::optional<GeodeticPoint>& rig_site,
+C2Settings ParseC2Settings(io::StrictObject& site, const std::optional<GeodeticPoint>& rig_site,
                            bool demo);
 
 }  // namespace skywatch::server

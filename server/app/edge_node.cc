@@ -18,11 +18,11 @@
 
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
+#include "engine/io/strict_json.h"
 #include "engine/pipeline/camera_detect_stage.h"
 #include "engine/pipeline/pipeline.h"
 #include "engine/pipeline/simulated_cameras.h"
 #include "engine/sim/presets.h"
-#include "engine/sim/strict_json.h"
 #include "server/app/site_engine.h"
 #include "server/scaleout/broker_config.h"
 #include "server/scaleout/candidate_message.h"
@@ -40,7 +40,7 @@ TimeNs WallNow() {
       .count();
 }
 
-std::string Name(sim::StrictObject& o, const std::string& key) {
+std::string Name(io::StrictObject& o, const std::string& key) {
   const std::string s = o.String(key);
   try {
     scaleout::CheckName(s, key);
@@ -82,8 +82,8 @@ std::unique_ptr<FrameSource> EpochSource(const std::string& name, TimeNs start, 
 
 EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
                            const std::string& base_dir) {
-  const json doc = sim::ParseJsonWithPaths(text, source);
-  sim::StrictObject edge(doc, "", &source);
+  const json doc = io::ParseJsonWithPaths(text, source);
+  io::StrictObject edge(doc, "", &source);
   EdgeConfig c;
   if (edge.Has("version")) edge.Int("version", 1, 1, 1);
   c.node = Name(edge, "node");
@@ -96,7 +96,7 @@ EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
   }
   if (!edge.Has("source")) edge.Get("source");  // "missing key" naming it
   {
-    sim::StrictObject src = edge.Object("source");
+    io::StrictObject src = edge.Object("source");
     if (src.Has("type") && src.String("type") == "mqtt")
       src.Fail("type", "an edge node captures: \"mqtt\" is the fusion node's source");
   }
@@ -116,11 +116,11 @@ EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
     if (!demo) edge.Fail("cameras", "the node runs every camera of its rig and source: give none");
     const json& ids = edge.Array("cameras");
     for (std::size_t i = 0; i < ids.size(); ++i) {
-      const std::string at = sim::IndexPath("cameras", i);
+      const std::string at = io::IndexPath("cameras", i);
       const int index = ids[i].is_string() ? c.rig.IndexOf(ids[i].get<std::string>()) : -1;
-      if (index < 0) sim::FailAt(source, at, "not a camera of preset " + c.preset);
+      if (index < 0) io::FailAt(source, at, "not a camera of preset " + c.preset);
       if (std::find(c.camera_index.begin(), c.camera_index.end(), index) != c.camera_index.end())
-        sim::FailAt(source, at, "named twice");
+        io::FailAt(source, at, "named twice");
       c.camera_index.push_back(index);
     }
     if (c.camera_index.empty()) edge.Fail("cameras", "name at least one camera");
@@ -129,7 +129,7 @@ EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
     for (int i = 0; i < static_cast<int>(c.rig.cameras.size()); ++i) c.camera_index.push_back(i);
   }
   if (edge.Has("clock")) {
-    sim::StrictObject clock = edge.Object("clock");
+    io::StrictObject clock = edge.Object("clock");
     if (c.cameras.source == SiteSource::kAravis)
       edge.Fail("clock", "Aravis cameras are stamped with the host's clock: give none");
     c.start = static_cast<TimeNs>(clock.RequiredNumber("start_unix_ms", 0, 1e14)) * 1'000'000;

@@ -11,7 +11,7 @@
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
 #include "engine/io/rig_io.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 #include "server/http/zone_json.h"
 #include "server/scaleout/broker_config.h"
 
@@ -37,18 +37,18 @@ fs::path Resolve(const std::string& path, const std::string& base_dir) {
 
 // "rig": a path to rig.json or the rig object itself, parsed by the engine's
 // rig parser either way.
-Rig SiteRig(sim::StrictObject& site, const std::string& source, const std::string& base_dir) {
+Rig SiteRig(io::StrictObject& site, const std::string& source, const std::string& base_dir) {
   const json& rig = site.Get("rig");
   const std::string path = site.ChildPath("rig");
   if (rig.is_string()) {
     const fs::path file = Resolve(rig.get<std::string>(), base_dir);
     return ParseRig(ReadText(file, source + ": " + path), file.string());
   }
-  if (!rig.is_object()) sim::FailAt(source, path, "expected a rig.json path or a rig object");
+  if (!rig.is_object()) io::FailAt(source, path, "expected a rig.json path or a rig object");
   return ParseRig(DumpJson(rig), source + ": " + path);  // throws InputError naming the problem
 }
 
-SiteSource ParseSourceType(sim::StrictObject& o) {
+SiteSource ParseSourceType(io::StrictObject& o) {
   const std::string type = o.String("type");
   if (type == "demo") return SiteSource::kDemo;
   if (type == "video") return SiteSource::kVideo;
@@ -65,19 +65,19 @@ struct CameraEntry {
   std::string path;
 };
 
-std::vector<CameraEntry> PerCamera(sim::StrictObject& o, const std::string& key, const Rig& rig,
+std::vector<CameraEntry> PerCamera(io::StrictObject& o, const std::string& key, const Rig& rig,
                                    const std::string& source) {
   const json& map = o.Get(key);
   const std::string path = o.ChildPath(key);
-  if (!map.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": ..., ...}");
+  if (!map.is_object()) io::FailAt(source, path, "expected {\"<camera id>\": ..., ...}");
   std::vector<CameraEntry> out;
   for (const auto& camera : rig.cameras) {
-    if (!map.contains(camera.id)) sim::FailAt(source, path, "no entry for camera " + camera.id);
+    if (!map.contains(camera.id)) io::FailAt(source, path, "no entry for camera " + camera.id);
     out.push_back({camera.id, &map.at(camera.id), path + "." + camera.id});
   }
   for (auto it = map.begin(); it != map.end(); ++it) {
     if (rig.IndexOf(it.key()) < 0) {
-      sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+      io::FailAt(source, path + "." + it.key(), "not a camera of the rig");
     }
   }
   return out;
@@ -96,7 +96,7 @@ std::string Joined(const std::vector<std::string>& names) {
 }
 
 // pixel_format, exposure_us, gain_db of `o` over `defaults`.
-AravisCameraSettings CameraSettings(sim::StrictObject& o, AravisCameraSettings s) {
+AravisCameraSettings CameraSettings(io::StrictObject& o, AravisCameraSettings s) {
   if (o.Has("pixel_format")) {
     s.pixel_format = o.String("pixel_format");
     const auto& formats = AravisPixelFormats();
@@ -110,7 +110,7 @@ AravisCameraSettings CameraSettings(sim::StrictObject& o, AravisCameraSettings s
 
 // "trigger": "free_run" | "software" | {"mode": ..., "source": "Line1",
 // "activation": "RisingEdge"} (source and activation: hardware only).
-void ParseTrigger(sim::StrictObject& src, AravisSiteSettings& a) {
+void ParseTrigger(io::StrictObject& src, AravisSiteSettings& a) {
   if (!src.Has("trigger")) return;
   const json& t = src.Get("trigger");
   const std::string path = src.ChildPath("trigger");
@@ -118,15 +118,15 @@ void ParseTrigger(sim::StrictObject& src, AravisSiteSettings& a) {
     if (mode == "free_run") return TriggerMode::kFreeRun;
     if (mode == "software") return TriggerMode::kSoftware;
     if (mode == "hardware") return TriggerMode::kHardware;
-    sim::FailAt(src.source(), at,
-                "expected \"free_run\", \"software\" or \"hardware\", found \"" + mode + "\"");
+    io::FailAt(src.source(), at,
+               "expected \"free_run\", \"software\" or \"hardware\", found \"" + mode + "\"");
   };
   if (t.is_string()) {
     a.trigger = mode_of(t.get<std::string>(), path);
     return;
   }
-  if (!t.is_object()) sim::FailAt(src.source(), path, "expected a mode string or an object");
-  sim::StrictObject o = src.Object("trigger");
+  if (!t.is_object()) io::FailAt(src.source(), path, "expected a mode string or an object");
+  io::StrictObject o = src.Object("trigger");
   a.trigger = mode_of(o.String("mode"), o.ChildPath("mode"));
   if (a.trigger == TriggerMode::kHardware) {
     a.trigger_source = o.String("source", a.trigger_source);
@@ -149,10 +149,10 @@ void ParseTrigger(sim::StrictObject& src, AravisSiteSettings& a) {
 }
 
 // "sync": {"mode": "frame_id" | "timestamp", "tolerance_ms", "max_wait_ms"}.
-void ParseSync(sim::StrictObject& src, double fps, AravisSiteSettings& a) {
+void ParseSync(io::StrictObject& src, double fps, AravisSiteSettings& a) {
   a.sync = a.trigger == TriggerMode::kFreeRun ? SyncMode::kTimestamp : SyncMode::kFrameId;
   if (!src.Has("sync")) return;
-  sim::StrictObject o = src.Object("sync");
+  io::StrictObject o = src.Object("sync");
   if (o.Has("mode")) {
     const std::string mode = o.String("mode");
     if (mode == "frame_id") {
@@ -184,7 +184,7 @@ void ParseSync(sim::StrictObject& src, double fps, AravisSiteSettings& a) {
 
 // The "aravis" source: device per camera (a string, or an object with
 // "device" and that camera's settings), the shared settings, trigger, sync.
-void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& config) {
+void ParseAravis(io::StrictObject& src, const std::string& source, SiteConfig& config) {
   config.fps = src.Number("fps", 0, 0, 1000);
   config.aravis_fake = src.Bool("fake_interface", false);
   AravisSiteSettings& a = config.aravis;
@@ -202,8 +202,8 @@ void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& 
       continue;
     }
     if (!e.value->is_object())
-      sim::FailAt(source, e.path, "expected a device id or {\"device\": ..., settings}");
-    sim::StrictObject camera(*e.value, e.path, &source);
+      io::FailAt(source, e.path, "expected a device id or {\"device\": ..., settings}");
+    io::StrictObject camera(*e.value, e.path, &source);
     config.inputs.emplace_back(e.camera, camera.String("device"));
     a.cameras.push_back(CameraSettings(camera, shared));
     camera.Done();
@@ -213,14 +213,14 @@ void ParseAravis(sim::StrictObject& src, const std::string& source, SiteConfig& 
 std::string ExistingFile(const std::string& value, const std::string& base_dir,
                          const std::string& source, const std::string& path) {
   const fs::path file = Resolve(value, base_dir);
-  if (!fs::is_regular_file(file)) sim::FailAt(source, path, "no such file " + file.string());
+  if (!fs::is_regular_file(file)) io::FailAt(source, path, "no such file " + file.string());
   return file.string();
 }
 
 // The "mqtt" source: {"broker": {...}, "site": "north", "nodes": {"edge1":
 // ["cam1", "cam2"], ...}, "sync": {"tolerance_ms", "max_wait_ms"},
 // "clock_tolerance_ms": 5, "record": "candidates.jsonl"}.
-void ParseMqtt(sim::StrictObject& src, const std::string& source, const std::string& base_dir,
+void ParseMqtt(io::StrictObject& src, const std::string& source, const std::string& base_dir,
                SiteConfig& config) {
   MqttSiteSettings& m = config.mqtt;
   if (src.Has("replay")) {
@@ -238,35 +238,35 @@ void ParseMqtt(sim::StrictObject& src, const std::string& source, const std::str
   const json& nodes = src.Get("nodes");
   const std::string path = src.ChildPath("nodes");
   if (!nodes.is_object() || nodes.empty())
-    sim::FailAt(source, path, "expected {\"<node>\": [\"<camera id>\", ...], ...}");
+    io::FailAt(source, path, "expected {\"<node>\": [\"<camera id>\", ...], ...}");
   std::map<CameraId, std::string> node_of;
   for (auto it = nodes.begin(); it != nodes.end(); ++it) {
     const std::string at = path + "." + it.key();
     try {
       scaleout::CheckName(it.key(), "node");
     } catch (const InputError& e) {
-      sim::FailAt(source, at, e.what());
+      io::FailAt(source, at, e.what());
     }
     if (!it.value().is_array() || it.value().empty())
-      sim::FailAt(source, at, "expected a non-empty list of camera ids");
+      io::FailAt(source, at, "expected a non-empty list of camera ids");
     scaleout::NodeCameras n{it.key(), {}};
     for (std::size_t i = 0; i < it.value().size(); ++i) {
       const json& id = it.value()[i];
-      const std::string where = sim::IndexPath(at, i);
+      const std::string where = io::IndexPath(at, i);
       if (!id.is_string() || config.rig.IndexOf(id.get<std::string>()) < 0)
-        sim::FailAt(source, where, "not a camera of the rig");
+        io::FailAt(source, where, "not a camera of the rig");
       if (!node_of.emplace(id.get<std::string>(), it.key()).second)
-        sim::FailAt(source, where, "camera already served by node " + node_of[id]);
+        io::FailAt(source, where, "camera already served by node " + node_of[id]);
       n.cameras.push_back(id.get<std::string>());
     }
     m.nodes.push_back(std::move(n));
   }
   for (const auto& camera : config.rig.cameras) {
-    if (!node_of.count(camera.id)) sim::FailAt(source, path, "no node serves camera " + camera.id);
+    if (!node_of.count(camera.id)) io::FailAt(source, path, "no node serves camera " + camera.id);
     config.inputs.emplace_back(camera.id, node_of[camera.id]);
   }
   if (src.Has("sync")) {
-    sim::StrictObject o = src.Object("sync");
+    io::StrictObject o = src.Object("sync");
     if (o.Has("tolerance_ms"))
       m.sync_tolerance = static_cast<TimeNs>(o.Number("tolerance_ms", 5, 0.01, 1000) * 1e6);
     if (o.Has("max_wait_ms"))
@@ -283,33 +283,33 @@ std::string ExistingRecording(const std::string& value, const std::string& base_
                               const std::string& source, const std::string& path) {
   const fs::path file = Resolve(value, base_dir);
   if (!fs::is_regular_file(file) && !fs::is_directory(file))
-    sim::FailAt(source, path, "no such file or folder " + file.string());
+    io::FailAt(source, path, "no such file or folder " + file.string());
   return file.string();
 }
 
 // "calibration": {"flights": {"cam1": "flight/cam1.avi", ...}, "fps": 25,
 // "target_correspondences": 400} (all optional; flights for any cameras).
-SiteCalibrationSettings ParseCalibration(sim::StrictObject& site, const SiteConfig& config,
+SiteCalibrationSettings ParseCalibration(io::StrictObject& site, const SiteConfig& config,
                                          const std::string& source, const std::string& base_dir) {
   SiteCalibrationSettings c;
   if (!site.Has("calibration")) return c;
-  sim::StrictObject o = site.Object("calibration");
+  io::StrictObject o = site.Object("calibration");
   if (config.source == SiteSource::kDemo)
     site.Fail("calibration", "the demo source flies the simulated calibration flight: give none");
   if (o.Has("flights")) {
     const json& flights = o.Get("flights");
     const std::string path = o.ChildPath("flights");
-    if (!flights.is_object()) sim::FailAt(source, path, "expected {\"<camera id>\": path, ...}");
+    if (!flights.is_object()) io::FailAt(source, path, "expected {\"<camera id>\": path, ...}");
     const Rig& rig = config.rig;
     for (auto it = flights.begin(); it != flights.end(); ++it) {
       if (rig.IndexOf(it.key()) < 0)
-        sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+        io::FailAt(source, path + "." + it.key(), "not a camera of the rig");
     }
     for (const auto& camera : rig.cameras) {  // rig order
       if (!flights.contains(camera.id)) continue;
       const json& value = flights.at(camera.id);
       const std::string at = path + "." + camera.id;
-      if (!value.is_string()) sim::FailAt(source, at, "expected a video or image folder path");
+      if (!value.is_string()) io::FailAt(source, at, "expected a video or image folder path");
       c.flights.emplace_back(camera.id,
                              ExistingRecording(value.get<std::string>(), base_dir, source, at));
     }
@@ -325,19 +325,19 @@ ClassifierOptions::ModalityChoice ModalityAt(const json& value, const std::strin
                                              const std::string& path) {
   ClassifierOptions::ModalityChoice choice;
   if (!value.is_string() || !ParseModalityChoice(value.get<std::string>(), &choice))
-    sim::FailAt(source, path,
-                "expected \"auto\", \"visible\", \"thermal\" or \"mono-visible\", found " +
-                    DumpJson(value));
+    io::FailAt(source, path,
+               "expected \"auto\", \"visible\", \"thermal\" or \"mono-visible\", found " +
+                   DumpJson(value));
   return choice;
 }
 
 // "detector": {"adaptive_radius": true, "modality": "mono-visible" |
 // {"cam1": "thermal", ...}} (optional; cameras not named: the rig's).
-SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& config,
+SiteDetectorSettings ParseDetector(io::StrictObject& site, const SiteConfig& config,
                                    const std::string& source) {
   SiteDetectorSettings d;
   if (!site.Has("detector")) return d;
-  sim::StrictObject o = site.Object("detector");
+  io::StrictObject o = site.Object("detector");
   if (config.source == SiteSource::kDemo)
     site.Fail("detector", "the demo source simulates its detections: give none");
   if (config.source == SiteSource::kMqtt)
@@ -349,7 +349,7 @@ SiteDetectorSettings ParseDetector(sim::StrictObject& site, const SiteConfig& co
     if (m.is_object()) {
       for (auto it = m.begin(); it != m.end(); ++it) {
         if (config.rig.IndexOf(it.key()) < 0)
-          sim::FailAt(source, path + "." + it.key(), "not a camera of the rig");
+          io::FailAt(source, path + "." + it.key(), "not a camera of the rig");
       }
       for (const RigCamera& camera : config.rig.cameras) {
         if (m.contains(camera.id))
@@ -382,12 +382,12 @@ const char* SiteSourceName(SiteSource source) {
 
 SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
                            const std::string& base_dir) {
-  const json doc = sim::ParseJsonWithPaths(text, source);
-  sim::StrictObject site(doc, "", &source);
+  const json doc = io::ParseJsonWithPaths(text, source);
+  io::StrictObject site(doc, "", &source);
   SiteConfig config;
   if (site.Has("version")) site.Int("version", 1, 1, 1);  // the only version so far
   config.name = site.String("name", "site");
-  sim::StrictObject src = site.Object("source");
+  io::StrictObject src = site.Object("source");
   config.source = ParseSourceType(src);
   if (config.source == SiteSource::kDemo) {
     if (site.Has("rig")) {
@@ -398,7 +398,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   }
   if (config.source == SiteSource::kVideo) {
     for (const CameraEntry& e : PerCamera(src, "videos", config.rig, source)) {
-      if (!e.value->is_string()) sim::FailAt(source, e.path, "expected a string");
+      if (!e.value->is_string()) io::FailAt(source, e.path, "expected a string");
       config.inputs.emplace_back(e.camera, e.value->get<std::string>());
     }
     for (auto& [camera, video] : config.inputs)
@@ -416,9 +416,9 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     const json& zones = site.Array("zones");
     std::set<std::string> ids;
     for (std::size_t i = 0; i < zones.size(); ++i) {
-      const std::string path = sim::IndexPath("zones", i);
+      const std::string path = io::IndexPath("zones", i);
       alerts::Zone zone = ParseZone(zones[i], path, source);
-      if (!ids.insert(zone.id).second) sim::FailAt(source, path + ".id", "duplicate zone id");
+      if (!ids.insert(zone.id).second) io::FailAt(source, path + ".id", "duplicate zone id");
       config.zones.push_back(std::move(zone));
     }
   }

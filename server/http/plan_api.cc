@@ -3,7 +3,7 @@
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
 #include "engine/io/rig_io.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 
 namespace skywatch::server {
 
@@ -11,12 +11,12 @@ using nlohmann::json;
 
 PlanRequest ParsePlanRequest(const json& body, Rig* rig) {
   static const std::string source = "POST /plan";
-  sim::StrictObject top(body, "", &source);
+  io::StrictObject top(body, "", &source);
   *rig = ParseRig(DumpJson(top.Get("rig")), source + ": rig");
   PlanRequest request;
   request.suggest = false;
   if (top.Has("options")) {
-    sim::StrictObject o = top.Object("options");
+    io::StrictObject o = top.Object("options");
     planning::PlanOptions& plan = request.plan;
     plan.pixel_sigma_px = o.Number("pixel_sigma_px", plan.pixel_sigma_px, 1e-3, 100);
     if (o.Has("altitudes_m")) plan.altitudes_m = o.Numbers("altitudes_m", 1, 8);

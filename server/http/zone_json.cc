@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "engine/core/error.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 
 namespace skywatch::server {
 
@@ -24,24 +24,24 @@ bool ValidId(const std::string& id) {
 }
 
 alerts::Point2 Xy(const json& v, const std::string& path, const std::string& source) {
-  if (!v.is_array() || v.size() != 2) sim::FailAt(source, path, "expected [x, y]");
-  return {sim::NumberAt(v[0], sim::IndexPath(path, 0), source),
-          sim::NumberAt(v[1], sim::IndexPath(path, 1), source)};
+  if (!v.is_array() || v.size() != 2) io::FailAt(source, path, "expected [x, y]");
+  return {io::NumberAt(v[0], io::IndexPath(path, 0), source),
+          io::NumberAt(v[1], io::IndexPath(path, 1), source)};
 }
 
 // "classes": a non-empty array of distinct class words.
-std::vector<TargetClass> Classes(sim::StrictObject& o) {
+std::vector<TargetClass> Classes(io::StrictObject& o) {
   const json& list = o.Array("classes");
   if (list.empty()) o.Fail("classes", "expected at least one of drone, bird, aircraft, unknown");
   std::vector<TargetClass> classes;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = sim::IndexPath(o.ChildPath("classes"), i);
+    const std::string path = io::IndexPath(o.ChildPath("classes"), i);
     TargetClass c = TargetClass::kUnknown;
     if (!list[i].is_string() || !ParseTargetClass(list[i].get<std::string>(), &c))
-      sim::FailAt(o.source(), path,
-                  "expected one of \"drone\", \"bird\", \"aircraft\", \"unknown\"");
+      io::FailAt(o.source(), path,
+                 "expected one of \"drone\", \"bird\", \"aircraft\", \"unknown\"");
     if (std::find(classes.begin(), classes.end(), c) != classes.end())
-      sim::FailAt(o.source(), path, std::string("\"") + TargetClassName(c) + "\" given twice");
+      io::FailAt(o.source(), path, std::string("\"") + TargetClassName(c) + "\" given twice");
     classes.push_back(c);
   }
   return classes;
@@ -50,7 +50,7 @@ std::vector<TargetClass> Classes(sim::StrictObject& o) {
 }  // namespace
 
 alerts::Zone ParseZone(const json& value, const std::string& path, const std::string& source) {
-  sim::StrictObject o(value, path, &source);
+  io::StrictObject o(value, path, &source);
   alerts::Zone zone;
   zone.id = o.String("id");
   if (!ValidId(zone.id)) {
@@ -66,7 +66,7 @@ alerts::Zone ParseZone(const json& value, const std::string& path, const std::st
     alerts::PrismShape p;
     const json& polygon = o.Array("polygon");
     for (std::size_t i = 0; i < polygon.size(); ++i) {
-      p.polygon.push_back(Xy(polygon[i], sim::IndexPath(o.ChildPath("polygon"), i), source));
+      p.polygon.push_back(Xy(polygon[i], io::IndexPath(o.ChildPath("polygon"), i), source));
     }
     zone.shape = std::move(p);
   } else {
@@ -107,7 +107,7 @@ json ZoneJson(const alerts::Zone& zone) {
 
 alerts::AlertRules ParseAlertRules(const json& value, const std::string& path,
                                    const std::string& source) {
-  sim::StrictObject o(value, path, &source);
+  io::StrictObject o(value, path, &source);
   alerts::AlertRules rules;
   constexpr double kDay = 86400;
   rules.predict_horizon_s = o.Number("predict_horizon_s", rules.predict_horizon_s, 0, 3600);

@@ -13,7 +13,7 @@ namespace {
 
 // A file the config names, relative to the config's folder; it must be
 // readable now (a typo is exit 2 at start-up, not a silent reconnect loop).
-std::string ReadableFile(sim::StrictObject& o, const std::string& key,
+std::string ReadableFile(io::StrictObject& o, const std::string& key,
                          const std::string& base_dir) {
   fs::path file(o.String(key));
   if (!file.is_absolute() && !base_dir.empty()) file = fs::path(base_dir) / file;
@@ -23,10 +23,10 @@ std::string ReadableFile(sim::StrictObject& o, const std::string& key,
 
 }  // namespace
 
-BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
+BrokerSettings ParseBroker(io::StrictObject& parent, const std::string& key,
                            const std::string& base_dir) {
   BrokerSettings b;
-  sim::StrictObject o = parent.Object(key);
+  io::StrictObject o = parent.Object(key);
   b.host = o.String("host", b.host);
   if (b.host.empty()) o.Fail("host", "must not be empty");
   b.port = o.Int("port", b.port, 1, 65535);
@@ -42,7 +42,7 @@ BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
     if (!b.password.empty() && b.password.back() == '\r') b.password.pop_back();
   }
   if (o.Has("tls")) {
-    sim::StrictObject tls = o.Object("tls");
+    io::StrictObject tls = o.Object("tls");
     b.ca_file = ReadableFile(tls, "ca_file", base_dir);
     if (tls.Has("cert_file") != tls.Has("key_file"))
       tls.Fail(tls.Has("cert_file") ? "key_file" : "cert_file",

@@ -11,12 +11,12 @@
 // the file and JSON path.
 #include <string>
 
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 #include "server/scaleout/mosquitto_client.h"
 
 namespace skywatch::scaleout {
 
-BrokerSettings ParseBroker(sim::StrictObject& parent, const std::string& key,
+BrokerSettings ParseBroker(io::StrictObject& parent, const std::string& key,
                            const std::string& base_dir);
 
 }  // namespace skywatch::scaleout

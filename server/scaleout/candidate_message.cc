@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 
 namespace skywatch::scaleout {
 
@@ -31,7 +31,7 @@ json Parse(const std::string& payload, const std::string& source) {
   return doc;
 }
 
-void CheckVersion(sim::StrictObject& o) {
+void CheckVersion(io::StrictObject& o) {
   const json& v = o.Get("v");
   if (!v.is_number_integer() || v.get<std::int64_t>() != kMessageVersion)
     o.Fail("v", "expected version " + std::to_string(kMessageVersion));
@@ -42,7 +42,7 @@ void CheckVersion(sim::StrictObject& o) {
 // frame-set windows) then never overflow.
 constexpr std::int64_t kMaxTimeNs = std::int64_t{1} << 62;
 
-std::int64_t Integer(sim::StrictObject& o, const std::string& key, std::int64_t lo,
+std::int64_t Integer(io::StrictObject& o, const std::string& key, std::int64_t lo,
                      std::int64_t hi) {
   const json& v = o.Get(key);
   if (!v.is_number_integer()) o.Fail(key, "expected an integer");
@@ -55,7 +55,7 @@ std::int64_t Integer(sim::StrictObject& o, const std::string& key, std::int64_t 
   return i;
 }
 
-std::string Name(sim::StrictObject& o, const std::string& key) {
+std::string Name(io::StrictObject& o, const std::string& key) {
   const std::string s = o.String(key);
   try {
     CheckName(s, key);
@@ -65,7 +65,7 @@ std::string Name(sim::StrictObject& o, const std::string& key) {
   return s;
 }
 
-double Optional(sim::StrictObject& o, const std::string& key, double lo, double hi) {
+double Optional(io::StrictObject& o, const std::string& key, double lo, double hi) {
   return o.Has(key) ? o.Number(key, 0, lo, hi) : kNoValue;
 }
 
@@ -91,7 +91,7 @@ json CandidateJson(const Observation2d& c) {
 
 Observation2d ParseCandidate(const json& value, const std::string& path,
                              const std::string& source) {
-  sim::StrictObject o(value, path, &source);
+  io::StrictObject o(value, path, &source);
   Observation2d c;
   c.x = o.RequiredNumber("x", -kMaxPixel, kMaxPixel);
   c.y = o.RequiredNumber("y", -kMaxPixel, kMaxPixel);
@@ -170,7 +170,7 @@ std::string EncodeCandidates(const CandidateMessage& m) {
 
 CandidateMessage DecodeCandidates(const std::string& payload, const std::string& source) {
   const json doc = Parse(payload, source);
-  sim::StrictObject o(doc, "", &source);
+  io::StrictObject o(doc, "", &source);
   CheckVersion(o);
   CandidateMessage m;
   m.node = Name(o, "node");
@@ -184,7 +184,7 @@ CandidateMessage DecodeCandidates(const std::string& payload, const std::string&
     o.Fail("candidates", "more than " + std::to_string(kMaxCandidates));
   m.candidates.reserve(candidates.size());
   for (std::size_t i = 0; i < candidates.size(); ++i)
-    m.candidates.push_back(ParseCandidate(candidates[i], sim::IndexPath("candidates", i), source));
+    m.candidates.push_back(ParseCandidate(candidates[i], io::IndexPath("candidates", i), source));
   o.Done();
   return m;
 }
@@ -200,7 +200,7 @@ std::string EncodeStatus(const NodeStatus& s) {
 
 NodeStatus DecodeStatus(const std::string& payload, const std::string& source) {
   const json doc = Parse(payload, source);
-  sim::StrictObject o(doc, "", &source);
+  io::StrictObject o(doc, "", &source);
   CheckVersion(o);
   NodeStatus s;
   s.node = Name(o, "node");
@@ -210,8 +210,8 @@ NodeStatus DecodeStatus(const std::string& payload, const std::string& source) {
   const json& cameras = o.Array("cameras");
   if (cameras.size() > 64) o.Fail("cameras", "more than 64");
   for (std::size_t i = 0; i < cameras.size(); ++i) {
-    const std::string at = sim::IndexPath("cameras", i);
-    if (!cameras[i].is_string()) sim::FailAt(source, at, "expected a camera id");
+    const std::string at = io::IndexPath("cameras", i);
+    if (!cameras[i].is_string()) io::FailAt(source, at, "expected a camera id");
     const std::string id = cameras[i].get<std::string>();
     try {
       CheckName(id, at);

@@ -51,7 +51,7 @@ bool WaitUntil(F done, double seconds) {
 BrokerSettings Parse(const std::string& json_text, const fs::path& base_dir) {
   const std::string source = "edge.json";
   const nlohmann::json doc = nlohmann::json::parse("{\"broker\": " + json_text + "}");
-  sim::StrictObject root(doc, "", &source);
+  io::StrictObject root(doc, "", &source);
   BrokerSettings b = ParseBroker(root, "broker", base_dir.string());
   root.Done();
   return b;

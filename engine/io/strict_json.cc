@@ -1,11 +1,11 @@
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 
 #include <cmath>
 
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
 
-namespace skywatch::sim {
+namespace skywatch::io {
 namespace {
 
 using nlohmann::json;
@@ -234,4 +234,4 @@ const json& StrictObject::Array(const std::string& key) {
   return v;
 }
 
-}  // namespace skywatch::sim
+}  // namespace skywatch::io

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace skywatch::sim {
+namespace skywatch::io {
 
 // Parses JSON text; a syntax error names the source, line:column and the
 // JSON path reached (e.g. "s.json:12:18: uavs[0].path.speed_mps: invalid
@@ -65,4 +65,4 @@ class StrictObject {
 std::string IndexPath(const std::string& path, std::size_t i);
 double NumberAt(const nlohmann::json& v, const std::string& path, const std::string& source);
 
-}  // namespace skywatch::sim
+}  // namespace skywatch::io
