@@ -221,7 +221,7 @@ EdgeNode::EdgeNode(const EdgeConfig& config) : impl_(std::make_unique<Impl>()) {
     options = PipelineOptions::Live(SyncMode::kFrameId);
   } else {
     CameraDetectStageOptions stage;
-    stage.detector = SiteDetectorOptions(config.cameras);
+    stage.detector = config.cameras.detector.options;
     stage.classifier = LoadClassifierModel();       // InputError naming a missing model
     const std::vector<ModalityChoice> modalities =  // the config's > the rig's
         CameraModalities(config.rig, config.cameras.detector.modalities);

@@ -12,6 +12,7 @@
 #include "engine/io/json_text.h"
 #include "engine/io/rig_io.h"
 #include "engine/io/strict_json.h"
+#include "server/app/detector_config.h"
 #include "server/http/zone_json.h"
 #include "server/scaleout/broker_config.h"
 
@@ -331,8 +332,9 @@ ClassifierOptions::ModalityChoice ModalityAt(const json& value, const std::strin
   return choice;
 }
 
-// "detector": {"adaptive_radius": true, "modality": "mono-visible" |
-// {"cam1": "thermal", ...}} (optional; cameras not named: the rig's).
+// "detector": {<DetectorOptions' fields> (detector_config.h), "modality":
+// "mono-visible" | {"cam1": "thermal", ...}} (optional; cameras not named:
+// the rig's).
 SiteDetectorSettings ParseDetector(io::StrictObject& site, const SiteConfig& config,
                                    const std::string& source) {
   SiteDetectorSettings d;
@@ -342,7 +344,7 @@ SiteDetectorSettings ParseDetector(io::StrictObject& site, const SiteConfig& con
     site.Fail("detector", "the demo source simulates its detections: give none");
   if (config.source == SiteSource::kMqtt)
     site.Fail("detector", "the edge nodes detect: give it in their configs");
-  d.adaptive_radius = o.Bool("adaptive_radius", false);
+  d.options = ParseDetectorOptions(o);
   if (o.Has("modality")) {
     const json& m = o.Get("modality");
     const std::string path = o.ChildPath("modality");

@@ -14,6 +14,7 @@
 #include "engine/camera/rig.h"
 #include "engine/classification/classifier.h"
 #include "engine/core/types.h"
+#include "engine/detection/detector.h"
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/synchronizer.h"
 #include "server/app/c2_config.h"
@@ -68,9 +69,10 @@ struct SiteCalibrationSettings {
 // The optional "detector" section: detector options of every camera of a
 // video or Aravis site (docs/server.md "Detector").
 struct SiteDetectorSettings {
-  // Per-pixel background radius, for small faint targets on a calm sky
-  // (docs/detection.md; what `track --video --adaptive-radius` does).
-  bool adaptive_radius = false;
+  // Every camera's detector options, one key per field (detector_config.h);
+  // with the model's settings for the camera's modality added
+  // (CameraDetectStageOptions::detector).
+  DetectorOptions options;
   // The cameras' modalities given here ("modality": one for every camera
   // or {"<camera id>": ...}; docs/classification.md "Modalities"), by
   // camera id: they override the rig's (RigCamera::modality), which a camera

@@ -143,12 +143,6 @@ PipelineOptions SitePipelineOptions(const SiteConfig& site) {
   return o;
 }
 
-DetectorOptions SiteDetectorOptions(const SiteConfig& site) {
-  DetectorOptions o;
-  o.vibe.adaptive_radius = site.detector.adaptive_radius;
-  return o;
-}
-
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
   if (site.source == SiteSource::kDemo) return;
   if (site.source == SiteSource::kMqtt) {
@@ -181,7 +175,7 @@ class SiteEngine : public RunningEngine {
         images_(static_cast<int>(rig_->cameras.size()), site.images_rate_hz),
         publisher_(bus, *rig_),
         evidence_(bus, CameraIds(*rig_), site.evidence.recorder),
-        detector_options_(SiteDetectorOptions(site)) {
+        detector_options_(site.detector.options) {
     image_options_.rate_hz = site.images_rate_hz;
     SurveillanceOptions options;
     options.pipeline = SitePipelineOptions(site);

@@ -40,8 +40,6 @@ std::unique_ptr<FrameSource> SiteInput(const SiteConfig& site, const Rig& rig, s
 // The pipeline's policies for the site's source: live or offline replay
 // for videos; live, with the config's synchronisation, for cameras.
 PipelineOptions SitePipelineOptions(const SiteConfig& site);
-// Every camera's detector options (the config's "detector" section).
-DetectorOptions SiteDetectorOptions(const SiteConfig& site);
 
 std::unique_ptr<RunningEngine> StartSiteEngine(events::EventBus& bus, const SiteConfig& site);
 

@@ -20,13 +20,14 @@ void AddDetectCommand(CLI::App& app, Action* run) {
   struct Opts {
     std::vector<std::string> videos, masks, modalities;
     std::string out, classifier_model, rig;
-    bool adaptive_radius = false, no_classify = false;
+    bool no_classify = false;
+    DetectorOptions detector;  // the flags set its fields
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--video", o->videos, "ID=FILE, one per camera")->required();
   cmd->add_option("--mask", o->masks, "ID=FILE, 8-bit mask (0 = ignore)");
   cmd->add_option("--out", o->out, "detections.csv to write")->required();
-  cmd->add_flag("--adaptive-radius", o->adaptive_radius,
+  cmd->add_flag("--adaptive-radius", o->detector.vibe.adaptive_radius,
                 "Per-pixel background radius, for small faint targets on a calm sky (more false "
                 "candidates on cluttered skies; docs/detection.md)");
   cmd->add_option("--classifier-model", o->classifier_model,
@@ -80,7 +81,7 @@ void AddDetectCommand(CLI::App& app, Action* run) {
       for (const std::string& id : ids)
         modalities.emplace(id, ChooseModality(given, id, ModalityChoice::kAuto));
       CameraDetectStageOptions stage;
-      stage.detector.vibe.adaptive_radius = o->adaptive_radius;
+      stage.detector = o->detector;
       // The model first: a bad one fails before any video is decoded.
       if (!o->no_classify) stage.classifier = LoadClassifierModel(o->classifier_model);
       std::vector<Observation2d> rows;

@@ -32,7 +32,7 @@ struct TrackOptions {
   double ground_z = -std::numeric_limits<double>::infinity();
   double max_range_m = std::numeric_limits<double>::infinity();
   double miss_probability = 0.1;
-  bool adaptive_radius = false;  // detector: per-pixel ViBe radius (docs/detection.md)
+  DetectorOptions detector;      // video mode; the flags set its fields (docs/detection.md)
   std::string classifier_model;  // video mode: "" = the committed model
   bool no_classify = false;
 };
@@ -144,7 +144,7 @@ int RunVideos(const TrackOptions& o) {
   options.localizer = MakeLocalizerOptions(o);
   // The per-camera detect stage (detector, then classifier: the class
   // columns of --detections-out).
-  options.detector.vibe.adaptive_radius = o.adaptive_radius;
+  options.detector = o.detector;
   if (!o.no_classify) options.classifier = LoadClassifierModel(o.classifier_model);
   options.modalities = modalities;  // over the rig's cameras' own
   // Frames of the wrong size would give pixels of another camera model.
@@ -193,7 +193,7 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_option("--out", o->out, "tracks.csv to write")->required();
   cmd->add_option("--points-out", o->points_out, "points.csv to write (per-frame 3D points)");
   cmd->add_option("--detections-out", o->detections_out, "detections.csv to write (video mode)");
-  cmd->add_flag("--adaptive-radius", o->adaptive_radius,
+  cmd->add_flag("--adaptive-radius", o->detector.vibe.adaptive_radius,
                 "Video mode: per-pixel background radius, for small faint targets on a calm sky "
                 "(more false candidates on cluttered skies; docs/detection.md)");
   cmd->add_option("--classifier-model", o->classifier_model,

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "db/store.h"
+#include "engine/core/error.h"
 #include "server/app/site_config.h"
 #include "server/app/site_engine.h"
 #include "tests/server/serve_process.h"
@@ -303,10 +304,10 @@ TEST(ServeSite, DetectorSectionSetsEveryCamerasDetector) {
             extra + R"( "rig": "rig.json"})",
         "site.json", dir.string());
   };
-  EXPECT_FALSE(SiteDetectorOptions(parse("")).vibe.adaptive_radius);
+  EXPECT_FALSE(parse("").detector.options.vibe.adaptive_radius);
   EXPECT_TRUE(
-      SiteDetectorOptions(parse(R"("detector": {"adaptive_radius": true},)")).vibe.adaptive_radius);
-  EXPECT_FALSE(SiteDetectorOptions(parse(R"("detector": {},)")).vibe.adaptive_radius);
+      parse(R"("detector": {"adaptive_radius": true},)").detector.options.vibe.adaptive_radius);
+  EXPECT_FALSE(parse(R"("detector": {},)").detector.options.vibe.adaptive_radius);
   // The cameras' modalities the site engine and edge run with (rig order):
   // detector.modality > the rig's > auto.
   using C = ModalityChoice;
@@ -323,6 +324,109 @@ TEST(ServeSite, DetectorSectionSetsEveryCamerasDetector) {
             (std::vector<C>{C::kVisible, C::kMonoVisible}));
   EXPECT_EQ(modalities(R"("detector": {"modality": {"cam2": "auto"}},)"),
             (std::vector<C>{C::kAuto, C::kAuto}));
+}
+
+// Every DetectorOptions field is one key of the "detector" section, under its
+// own name and nested as the struct is; none given: the struct's defaults.
+TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
+  const auto dir = FreshDir("serve_site_detector_options");
+  Write(dir / "rig.json", R"({"version": 1, "cameras": [
+    {"id": "cam1", "model": "pinhole", "width": 640, "height": 480,
+     "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240},
+     "pose": {"R_wc": [1,0,0, 0,1,0, 0,0,1], "t_wc": [0,0,0]}}]})");
+  Write(dir / "cam1.mp4", "a file");
+  auto parse = [&](const std::string& detector) {
+    return ParseSiteConfig(R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
+        "detector": )" + detector +
+                               R"(, "rig": "rig.json"})",
+                           "site.json", dir.string())
+        .detector.options;
+  };
+  const DetectorOptions defaults;
+  const DetectorOptions none = parse("{}");
+  EXPECT_EQ(none.vibe.radius, defaults.vibe.radius);
+  EXPECT_EQ(none.vibe.bootstrap_window_px, defaults.vibe.bootstrap_window_px);
+  EXPECT_EQ(none.temporal.confirm_hits, defaults.temporal.confirm_hits);
+  EXPECT_EQ(none.regions.min_area_px, defaults.regions.min_area_px);
+  EXPECT_EQ(none.min_contrast, defaults.min_contrast);
+  EXPECT_EQ(none.use_temporal_filter, defaults.use_temporal_filter);
+
+  // Every field set to a value other than its default.
+  const DetectorOptions d = parse(R"({
+      "vibe": {"num_samples": 24, "radius": 18, "min_matches": 3, "subsampling": 8,
+               "propagate": false, "absorb_after_frames": 60, "adaptive_radius": true,
+               "radius_window": 0.25, "min_radius": 5, "radius_per_sigma": 3.5,
+               "radius_refresh_frames": 8, "bootstrap_window_px": 0, "bootstrap_frames": 4,
+               "seed": 7},
+      "regions": {"merge_gap_px": 2.5, "merge_gap_rel": 0.25, "min_area_px": 3,
+                  "max_size_fraction": 0.1, "max_elongation": 6, "max_components": 2000},
+      "temporal": {"window": 7, "confirm_hits": 4, "max_misses": 2, "gate_px": 5,
+                   "gate_rel": 0.5, "max_incoherence": 0.3},
+      "colour": "mono", "median_size": 5, "reinit_foreground_fraction": 0.4,
+      "warmup_frames": 2, "min_contrast": 3.5, "ring_px": 5, "ring_rel": 0.75,
+      "noise_floor": 1.5, "ghost_ratio": 0.8, "use_temporal_filter": false})");
+  EXPECT_EQ(d.vibe.num_samples, 24);
+  EXPECT_EQ(d.vibe.radius, 18);
+  EXPECT_EQ(d.vibe.min_matches, 3);
+  EXPECT_EQ(d.vibe.subsampling, 8);
+  EXPECT_FALSE(d.vibe.propagate);
+  EXPECT_EQ(d.vibe.absorb_after_frames, 60);
+  EXPECT_TRUE(d.vibe.adaptive_radius);
+  EXPECT_EQ(d.vibe.radius_window, 0.25);
+  EXPECT_EQ(d.vibe.min_radius, 5);
+  EXPECT_EQ(d.vibe.radius_per_sigma, 3.5);
+  EXPECT_EQ(d.vibe.radius_refresh_frames, 8);
+  EXPECT_EQ(d.vibe.bootstrap_window_px, 0);
+  EXPECT_EQ(d.vibe.bootstrap_frames, 4);
+  EXPECT_EQ(d.vibe.seed, 7u);
+  EXPECT_EQ(d.regions.merge_gap_px, 2.5);
+  EXPECT_EQ(d.regions.merge_gap_rel, 0.25);
+  EXPECT_EQ(d.regions.min_area_px, 3);
+  EXPECT_EQ(d.regions.max_size_fraction, 0.1);
+  EXPECT_EQ(d.regions.max_elongation, 6);
+  EXPECT_EQ(d.regions.max_components, 2000);
+  EXPECT_EQ(d.temporal.window, 7);
+  EXPECT_EQ(d.temporal.confirm_hits, 4);
+  EXPECT_EQ(d.temporal.max_misses, 2);
+  EXPECT_EQ(d.temporal.gate_px, 5);
+  EXPECT_EQ(d.temporal.gate_rel, 0.5);
+  EXPECT_EQ(d.temporal.max_incoherence, 0.3);
+  EXPECT_EQ(d.colour, ColourMode::kMono);
+  EXPECT_EQ(d.median_size, 5);
+  EXPECT_EQ(d.reinit_foreground_fraction, 0.4);
+  EXPECT_EQ(d.warmup_frames, 2);
+  EXPECT_EQ(d.min_contrast, 3.5);
+  EXPECT_EQ(d.ring_px, 5);
+  EXPECT_EQ(d.ring_rel, 0.75);
+  EXPECT_EQ(d.noise_floor, 1.5);
+  EXPECT_EQ(d.ghost_ratio, 0.8);
+  EXPECT_FALSE(d.use_temporal_filter);
+
+  // Strict: the error names the field's path (ranges: DetectorOptions::Check()).
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {R"({"vibe": {"radius": 300}})", "site.json: detector.vibe.radius: must be in [1, 255]"},
+      {R"({"vibe": {"radius": 2.5}})", "site.json: detector.vibe.radius: expected an integer"},
+      {R"({"vibe": {"radiuz": 8}})", "site.json: detector.vibe.radiuz: unknown key"},
+      {R"({"regions": {"min_area_px": 0}})",
+       "site.json: detector.regions.min_area_px: must be >= 1"},
+      {R"({"temporal": {"confirm_hits": 9}})",
+       "site.json: detector.temporal.confirm_hits: must be in [1, window]"},
+      {R"({"temporal": []})", "site.json: detector.temporal: expected an object, found array"},
+      {R"({"median_size": 4})", "site.json: detector.median_size: must be 1 (off), 3 or 5"},
+      {R"({"use_temporal_filter": 1})",
+       "site.json: detector.use_temporal_filter: expected true or false, found number"},
+      {R"({"colour": "grey"})",
+       "site.json: detector.colour: expected \"auto\", \"mono\" or \"colour\", found \"grey\""},
+      {R"({"adaptive_radius": true, "vibe": {"adaptive_radius": true}})",
+       "site.json: detector.adaptive_radius: give it here or in vibe, not both"}};
+  for (const auto& [detector, message] : bad) {
+    try {
+      parse(detector);
+      ADD_FAILURE() << detector << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), message) << detector;
+    }
+  }
 }
 
 TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
