@@ -1,6 +1,7 @@
 # Engine modules, in dependency order. Each folder is one library; a module
 # may only link the ones listed before it.
 #   core        - ids, time, errors, CSV reading, atomic file output
+#   events      - typed events out of the engine and their bus (header only)
 #   camera      - camera models (pixel <-> bearing), camera poses, the rig
 #   io          - the spec's file formats (rig.json, observation/track CSVs)
 #   geo         - the site frame and WGS84 (GeographicLib)
@@ -18,7 +19,7 @@
 #   evidence    - frame ring buffers, snapshots and clips of alerts (events::Evidence)
 #   guidance    - recovery (landing) guidance and MAVLink
 #   planning    - coverage and accuracy of a layout, where to add a camera
-foreach(module core camera io geo c2 geometry localization tracking alerts sim detection classification calibration pipeline display evidence guidance planning)
+foreach(module core events camera io geo c2 geometry localization tracking alerts sim detection classification calibration pipeline display evidence guidance planning)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -3,7 +3,7 @@
 # monitor that turns TrackUpdate events into Alert events on the bus.
 skywatch_library(alerts
   SOURCES class_rule.cc zone.cc zone_alerter.cc alert_monitor.cc
-  DEPS skywatch::core)
+  DEPS skywatch::events skywatch::core)
 
 skywatch_test(alerts_test
   SOURCES zone_test.cc zone_alerter_test.cc alert_monitor_test.cc class_rule_test.cc

@@ -5,7 +5,7 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 skywatch_library(display
   SOURCES camera_images.cc candidate_views.cc simulated_images.cc
-  DEPS skywatch::core skywatch::surveillance skywatch::sim opencv_core opencv_imgproc opencv_imgcodecs)
+  DEPS skywatch::events skywatch::core skywatch::surveillance skywatch::sim opencv_core opencv_imgproc opencv_imgcodecs)
 
 skywatch_test(display_test
   SOURCES display_test.cc

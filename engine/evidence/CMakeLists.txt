@@ -6,7 +6,7 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 skywatch_library(evidence
   SOURCES frame_ring.cc track_boxes.cc evidence_media.cc evidence_recorder.cc
-  DEPS skywatch::core opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio Threads::Threads)
+  DEPS skywatch::events skywatch::core opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio Threads::Threads)
 
 skywatch_test(evidence_test
   SOURCES evidence_test.cc

@@ -15,7 +15,7 @@ skywatch_library(pipeline
 skywatch_test(pipeline_test
   SOURCES bounded_queue_test.cc stats_test.cc synchronizer_test.cc file_sources_test.cc
           aravis_source_test.cc pipeline_test.cc
-  DEPS skywatch::pipeline)
+  DEPS skywatch::pipeline skywatch::events)
 
 skywatch_benchmark(pipeline_benchmark
   SOURCES pipeline_benchmark.cc
@@ -27,7 +27,7 @@ skywatch_benchmark(pipeline_benchmark
 skywatch_library(surveillance
   SOURCES camera_detect_stage.cc surveillance_pipeline.cc simulated_cameras.cc
   DEPS skywatch::pipeline skywatch::detection skywatch::classification skywatch::localization
-       skywatch::tracking skywatch::sim)
+       skywatch::tracking skywatch::sim skywatch::events)
 skywatch_test(surveillance_pipeline_test
   SOURCES surveillance_pipeline_test.cc camera_detect_stage_test.cc
   DEPS skywatch::surveillance)

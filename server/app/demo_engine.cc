@@ -10,7 +10,6 @@
 // pipeline's stats (server/app/health_publisher.h).
 #include "server/app/demo_engine.h"
 
-#include "engine/display/candidate_views.h"
 #include "engine/display/simulated_images.h"
 #include "engine/evidence/evidence_recorder.h"
 #include "engine/io/rig_io.h"
@@ -19,6 +18,7 @@
 #include "engine/sim/presets.h"
 #include "server/app/demo_recovery.h"
 #include "server/app/health_publisher.h"
+#include "server/app/result_publisher.h"
 
 namespace skywatch::server {
 namespace {
@@ -73,7 +73,7 @@ class DemoEngine : public RunningEngine {
   events::EventBus& bus_;
   SimulatedObservations simulated_;
   std::unique_ptr<DemoRecovery> recovery_;  // the cooperative drone, seen by simulated_
-  display::ResultPublisher candidates_;
+  ResultPublisher candidates_;
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::unique_ptr<evidence::EvidenceRecorder> evidence_;
   std::unique_ptr<display::SimulatedImageFeed> images_;

@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "engine/core/error.h"
-#include "engine/display/candidate_views.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "server/app/health_publisher.h"
+#include "server/app/result_publisher.h"
 #include "server/scaleout/candidate_inbox.h"
 #include "server/scaleout/candidate_recording.h"
 #include "server/scaleout/mosquitto_client.h"
@@ -99,7 +99,7 @@ class MqttSiteEngine : public RunningEngine {
   }
 
   std::shared_ptr<const Rig> rig_;
-  display::ResultPublisher publisher_;
+  ResultPublisher publisher_;
   std::unique_ptr<scaleout::CandidateRecorder> recorder_;
   std::atomic<TimeNs> replay_clock_{0};
   std::unique_ptr<scaleout::CandidateInbox> inbox_;  // the pipeline's sources: outlives it

@@ -12,7 +12,6 @@
 
 #include "engine/core/error.h"
 #include "engine/display/camera_images.h"
-#include "engine/display/candidate_views.h"
 #include "engine/evidence/evidence_recorder.h"
 #include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/file_sources.h"
@@ -20,6 +19,7 @@
 #include "engine/pipeline/trigger_clock.h"
 #include "server/app/health_publisher.h"
 #include "server/app/mqtt_site_engine.h"
+#include "server/app/result_publisher.h"
 #include "server/scaleout/candidate_recording.h"
 
 namespace skywatch::server {
@@ -237,7 +237,7 @@ class SiteEngine : public RunningEngine {
   std::shared_ptr<const Rig> rig_;  // the pipeline's too: one immutable copy
   display::CameraImageOptions image_options_;
   display::RateLimiter images_;
-  display::ResultPublisher publisher_;
+  ResultPublisher publisher_;
   evidence::EvidenceRecorder evidence_;  // alerts' snapshots and clips (engine/evidence)
   DetectorOptions detector_options_;     // every camera's (before pipeline_: its stages use it)
   std::unique_ptr<SurveillancePipeline> pipeline_;

@@ -4,4 +4,4 @@
 # It knows no site: the application hands it a CalibrationSite.
 skywatch_library(wizard
   SOURCES calibration_api.cc calibration_boards.cc calibration_report.cc calibration_session.cc
-  DEPS skywatch::http skywatch::calibration skywatch::display skywatch::io)
+  DEPS skywatch::events skywatch::http skywatch::calibration skywatch::display skywatch::io)
