@@ -9,7 +9,7 @@ namespace skywatch::server {
 namespace {
 
 // A byte count: a whole number in [lo, hi].
-std::int64_t Bytes(sim::StrictObject& o, const std::string& key, std::int64_t fallback,
+std::int64_t Bytes(io::StrictObject& o, const std::string& key, std::int64_t fallback,
                    std::int64_t lo, std::int64_t hi) {
   const double v = o.Number(key, static_cast<double>(fallback), static_cast<double>(lo),
                             static_cast<double>(hi));
@@ -27,9 +27,9 @@ constexpr std::int64_t kMiB = std::int64_t{1} << 20;
 constexpr std::int64_t kMaxBytes = std::int64_t{1} << 50;  // a petabyte: any disk
 constexpr double kDay = 24 * 3600.0;
 
-void ParseRing(sim::StrictObject& evidence, evidence::FrameRingOptions& ring) {
+void ParseRing(io::StrictObject& evidence, evidence::FrameRingOptions& ring) {
   if (!evidence.Has("ring")) return;
-  sim::StrictObject o = evidence.Object("ring");
+  io::StrictObject o = evidence.Object("ring");
   ring.seconds = o.Number("seconds", ring.seconds, 1, 600);
   ring.fps = o.Number("fps", ring.fps, 0, 240);
   ring.max_bytes = static_cast<std::size_t>(
@@ -37,18 +37,18 @@ void ParseRing(sim::StrictObject& evidence, evidence::FrameRingOptions& ring) {
   o.Done();
 }
 
-void ParseRetention(sim::StrictObject& evidence, db::MediaRetentionPolicy& policy) {
+void ParseRetention(io::StrictObject& evidence, db::MediaRetentionPolicy& policy) {
   if (!evidence.Has("retention")) return;
-  sim::StrictObject o = evidence.Object("retention");
+  io::StrictObject o = evidence.Object("retention");
   policy.max_age_s = o.Number("max_age_s", policy.max_age_s, 60, 10 * 366 * kDay);
   policy.max_bytes = Bytes(o, "max_bytes", policy.max_bytes, 0, kMaxBytes);
   policy.min_free_bytes = Bytes(o, "min_free_bytes", policy.min_free_bytes, 0, kMaxBytes);
   o.Done();
 }
 
-void ParseIncidents(sim::StrictObject& evidence, db::IncidentGrouping& g) {
+void ParseIncidents(io::StrictObject& evidence, db::IncidentGrouping& g) {
   if (!evidence.Has("incidents")) return;
-  sim::StrictObject o = evidence.Object("incidents");
+  io::StrictObject o = evidence.Object("incidents");
   g.gap_s = o.Number("gap_s", g.gap_s, 0, kDay);
   g.join_window_s = o.Number("join_window_s", g.join_window_s, 0, 3600);
   g.join_radius_m = o.Number("join_radius_m", g.join_radius_m, 0, 100000);
@@ -70,10 +70,10 @@ EvidenceSettings DefaultEvidenceSettings(bool demo) {
   return s;
 }
 
-EvidenceSettings ParseEvidenceSettings(sim::StrictObject& site, bool demo) {
+EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool demo) {
   EvidenceSettings s = DefaultEvidenceSettings(demo);
   if (!site.Has("evidence")) return s;
-  sim::StrictObject o = site.Object("evidence");
+  io::StrictObject o = site.Object("evidence");
   evidence::EvidenceOptions& r = s.recorder;
   ParseRing(o, r.ring);
   r.pre_s = o.Number("pre_s", r.pre_s, 0, 300);

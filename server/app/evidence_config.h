@@ -13,7 +13,7 @@
 // and the JSON path.
 #include "db/store.h"
 #include "engine/evidence/evidence_recorder.h"
-#include "engine/sim/strict_json.h"
+#include "engine/io/strict_json.h"
 
 namespace skywatch::server {
 
@@ -29,6 +29,6 @@ struct EvidenceSettings {
 EvidenceSettings DefaultEvidenceSettings(bool demo);
 
 // `site` is the config's top level.
-EvidenceSettings ParseEvidenceSettings(sim::StrictObject& site, bool demo);
+EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool demo);
 
 }  // namespace skywatch::server
