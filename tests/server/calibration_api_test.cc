@@ -319,7 +319,7 @@ TEST(CalibrationApi, WizardWalkRecoversTheSimulatedRigAndResumes) {
        "site.lat_deg: out of range"},
       {{{"site", {{"lat_deg", 51.2}, {"lon_deg", 181}, {"alt_m", 100}}}},
        "site.lon_deg: out of range"},
-      {{{"site", {{"lat_deg", 51.2}, {"lon_deg", -1.8}}}}, "site: missing required field 'alt_m'"},
+      {{{"site", {{"lat_deg", 51.2}, {"lon_deg", -1.8}}}}, "site: missing required key 'alt_m'"},
       {{{"site", {{"lat_deg", "51"}, {"lon_deg", -1.8}, {"alt_m", 100}}}}, "site.lat_deg"},
       {{{"site", {{"name", "north field"}}}}, "site: expected {lat_deg, lon_deg, alt_m}"},
       {{{"origin", 1}}, "unknown key 'origin'"}};
