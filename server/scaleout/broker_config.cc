@@ -13,8 +13,7 @@ namespace {
 
 // A file the config names, relative to the config's folder; it must be
 // readable now (a typo is exit 2 at start-up, not a silent reconnect loop).
-std::string ReadableFile(io::StrictObject& o, const std::string& key,
-                         const std::string& base_dir) {
+std::string ReadableFile(io::StrictObject& o, const std::string& key, const std::string& base_dir) {
   fs::path file(o.String(key));
   if (!file.is_absolute() && !base_dir.empty()) file = fs::path(base_dir) / file;
   if (!std::ifstream(file)) o.Fail(key, "cannot read " + file.string());
