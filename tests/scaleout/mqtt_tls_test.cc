@@ -29,23 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::Broker;
 using testing::BrokerAuth;
-
-fs::path TestDir(const std::string& name) {
-  const fs::path dir = fs::path(SKYWATCH_TEST_TMP) / (name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-template <typename F>
-bool WaitUntil(F done, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
+using testing::TestDir;
+using testing::WaitUntil;
 
 // The settings a node's "broker" section gives (parsed as the edge does).
 BrokerSettings Parse(const std::string& json_text, const fs::path& base_dir) {

@@ -32,20 +32,14 @@ namespace fs = std::filesystem;
 using testing::Accepts;
 using testing::Broker;
 using testing::ChildProcess;
+using testing::TestDir;
+using testing::WaitUntil;
 using testing::Write;
 
 TimeNs WallNow() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-// A fresh folder for one test's files.
-fs::path TestDir(const std::string& name) {
-  const fs::path dir = fs::path(SKYWATCH_TEST_TMP) / (name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 // The fusion node's site (this process): the scenario's rig, its cameras
@@ -119,16 +113,6 @@ struct Collected {
     return "";
   }
 };
-
-template <typename F>
-bool WaitUntil(F done, double seconds) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return true;
-}
 
 // Frame k's tracks as MOT hypotheses, the truth of the same seed.
 std::vector<metrics::MotFrame> Frames(const sim::Scenario& scenario,

@@ -47,6 +47,26 @@ inline bool Accepts(int port) {
   return ok;
 }
 
+// A fresh folder for one test's files under the build's test-tmp.
+inline std::filesystem::path TestDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(SKYWATCH_TEST_TMP) / (name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Polls `done` every 20 ms for up to `seconds`; whether it came true.
+template <typename F>
+bool WaitUntil(F done, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
 inline void Write(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path) << text;
 }
