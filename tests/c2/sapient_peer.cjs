@@ -11,20 +11,9 @@
 // node should accept it), a request "Reset" and a look_at (it should
 // reject both with a reason).
 //   node sapient_peer.cjs WEB_DIR SAPIENT_PROTO_DIR PORT
-const path = require('path'), fs = require('fs'), net = require('net');
+const net = require('net');
 const [webDir, dir, port] = process.argv.slice(2);
-const protobuf = require(path.join(webDir, 'node_modules/protobufjs'));
-const root = new protobuf.Root();
-root.resolvePath = (origin, target) => {
-  if (target.startsWith('sapient_msg/')) return path.join(dir, target.slice('sapient_msg/'.length));
-  if (target.startsWith('google/protobuf/')) {
-    const shipped = path.join(webDir, 'node_modules/protobufjs', target);
-    return fs.existsSync(shipped) ? shipped : target;
-  }
-  return target;
-};
-root.loadSync('sapient_msg/bsi_flex_335_v2_0/sapient_message.proto', { keepCase: true });
-const SapientMessage = root.lookupType('sapient_msg.bsi_flex_335_v2_0.SapientMessage');
+const { SapientMessage } = require('./sapient_proto.cjs')(webDir, dir);
 const PEER_ID = '6b1f3c2d-4e5a-4b7c-8d9e-0f1a2b3c4d5e';
 const print = (o) => process.stdout.write(JSON.stringify(o) + '\n');
 
