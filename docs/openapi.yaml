@@ -91,6 +91,24 @@ paths:
           $ref: "#/components/responses/Unauthorized"
         "404":
           $ref: "#/components/responses/NotFound"
+  /site:
+    get:
+      summary: The WGS84 origin of the site frame the server computes WGS84 from (GeoJSON, C2 outputs), or null.
+      description: "The running rig's site, or the demo's c2.site; null when the site has none. The console shows the selected track's latitude and longitude from it when the rig document has no site."
+      responses:
+        "200":
+          description: The origin
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [origin]
+                properties:
+                  origin:
+                    $ref: "#/components/schemas/SiteOrigin"
+                    nullable: true
+        "401":
+          $ref: "#/components/responses/Unauthorized"
   /alerts:
     get:
       summary: Alerts, newest first.
@@ -1352,6 +1370,17 @@ components:
           schema:
             $ref: "#/components/schemas/Error"
   schemas:
+    SiteOrigin:
+      type: object
+      description: The WGS84 origin of the site frame (latitude, longitude, height above the ellipsoid)
+      required: [lat_deg, lon_deg, alt_m]
+      properties:
+        lat_deg:
+          type: number
+        lon_deg:
+          type: number
+        alt_m:
+          type: number
     Error:
       type: object
       required: [error]
@@ -1407,16 +1436,7 @@ components:
         frame:
           type: integer
         site:
-          type: object
-          description: The WGS84 origin of the site frame the coordinates were computed from
-          required: [lat_deg, lon_deg, alt_m]
-          properties:
-            lat_deg:
-              type: number
-            lon_deg:
-              type: number
-            alt_m:
-              type: number
+          $ref: "#/components/schemas/SiteOrigin"
         features:
           type: array
           items:

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "server/http/prometheus.h"
+
 namespace skywatch::server {
 
 using Item = std::variant<c2::C2Frame, c2::C2Alert>;
@@ -44,32 +46,32 @@ nlohmann::json C2StateJson(const std::vector<C2OutputState>& states) {
 }
 
 std::string C2StateMetrics(const std::vector<C2OutputState>& states) {
-  // The label values need no escaping: kind and transport are ours, the
-  // address a checked a.b.c.d:port.
-  std::vector<std::string> labels;
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    const C2OutputState& s = states[i];
-    labels.push_back("{output=\"" + std::to_string(i) + "\",kind=\"" + s.kind + "\",transport=\"" +
-                     s.transport + "\",address=\"" + s.address + "\"}");
-  }
-  std::string out;
-  const auto family = [&](const char* name, const char* type, const char* help, auto value) {
-    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
-    for (std::size_t i = 0; i < states.size(); ++i)
-      out += name + labels[i] + " " + std::to_string(value(states[i])) + "\n";
+  const auto family = [&states](PrometheusText& out, const char* name, const char* type,
+                                const char* help, auto value) {
+    std::vector<PrometheusText::Sample> samples;
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const C2OutputState& s = states[i];
+      samples.push_back({{{"output", std::to_string(i)},
+                          {"kind", s.kind},
+                          {"transport", s.transport},
+                          {"address", s.address}},
+                         static_cast<double>(value(s))});
+    }
+    out.Family(name, type, help, samples);
   };
-  family("skywatch_c2_connected", "gauge", "C2 output connected (1) or not (0)",
+  PrometheusText out;
+  family(out, "skywatch_c2_connected", "gauge", "C2 output connected (1) or not (0)",
          [](const C2OutputState& s) { return s.connected ? 1 : 0; });
-  family("skywatch_c2_frames_total", "counter", "frame sets a C2 output encoded",
+  family(out, "skywatch_c2_frames_total", "counter", "frame sets a C2 output encoded",
          [](const C2OutputState& s) { return s.frames; });
-  family("skywatch_c2_sent_total", "counter", "messages a C2 output sent",
+  family(out, "skywatch_c2_sent_total", "counter", "messages a C2 output sent",
          [](const C2OutputState& s) { return s.sent; });
-  family("skywatch_c2_lost_total", "counter", "messages a C2 output could not send",
+  family(out, "skywatch_c2_lost_total", "counter", "messages a C2 output could not send",
          [](const C2OutputState& s) { return s.lost; });
-  family("skywatch_c2_dropped_frames_total", "counter",
+  family(out, "skywatch_c2_dropped_frames_total", "counter",
          "frame sets dropped from a C2 output's full queue",
          [](const C2OutputState& s) { return s.dropped_frames; });
-  return out;
+  return out.str();
 }
 
 namespace {

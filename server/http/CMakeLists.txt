@@ -8,6 +8,6 @@
 skywatch_library(http
   SOURCES api.cc auth.cc camera_image_api.cc event_json.cc http_server.cc hub.cc plan_api.cc plan_json.cc
           recovery_api.cc static_files.cc zone_json.cc incident_api.cc query.cc tar_writer.cc
-          geojson.cc
+          geojson.cc prometheus.cc
   DEPS skywatch::events skywatch::db skywatch::geo skywatch::planning skywatch::guidance skywatch::alerts skywatch::io Boost::headers
        nlohmann_json::nlohmann_json Threads::Threads)

@@ -11,6 +11,7 @@
 #include "server/http/camera_image_api.h"
 #include "server/http/event_json.h"
 #include "server/http/geojson.h"
+#include "server/http/prometheus.h"
 #include "server/http/query.h"
 #include "server/http/zone_json.h"
 
@@ -74,20 +75,6 @@ std::string BearerToken(const Request& request) {
 
 json ParseBody(const Request& request) { return ParseJson(request.body(), "request body"); }
 
-// Prometheus label values: backslash, quote and newline escaped.
-std::string Label(const std::string& value) {
-  std::string out;
-  for (char c : value) {
-    if (c == '\\' || c == '"') out.push_back('\\');
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out.push_back(c);
-  }
-  return out;
-}
-
 }  // namespace
 
 Response ErrorResponse(http::status status, const std::string& message, unsigned version,
@@ -120,6 +107,7 @@ Api::Api(db::Store& store, Auth& auth, std::shared_ptr<Hub> hub, Metrics& metric
   Add("GET", "/tracks", Role::kViewer, std::bind(&Api::GetTracks, this, _1));
   Add("GET", "/tracks/history", Role::kViewer, std::bind(&Api::GetHistory, this, _1));
   Add("GET", "/tracks/geojson", Role::kViewer, std::bind(&Api::GetTracksGeoJson, this, _1));
+  Add("GET", "/site", Role::kViewer, std::bind(&Api::GetSite, this, _1));
   Add("GET", "/alerts", Role::kViewer, std::bind(&Api::GetAlerts, this, _1));
   Add("POST", "/alerts/{id}/ack", Role::kOperator, std::bind(&Api::AckAlert, this, _1));
   Add("GET", "/rig", Role::kViewer, std::bind(&Api::GetRig, this, _1));
@@ -370,6 +358,11 @@ Response Api::GetTracksGeoJson(Call& call) {
   return response;
 }
 
+Response Api::GetSite(Call& call) {
+  return Json(call.request, http::status::ok,
+              {{"origin", site_ ? GeodeticJson(site_->origin()) : json(nullptr)}});
+}
+
 Response Api::GetAlerts(Call& call) {
   json alerts = json::array();
   for (const auto& a : store_.Alerts(options_.alerts_limit)) alerts.push_back(AlertJson(a));
@@ -581,84 +574,72 @@ Response Api::StreamWithoutUpgrade(Call& call) {
 }
 
 std::string Api::RenderMetrics() {
-  std::ostringstream out;
-  const auto counter = [&out](const char* name, const char* help, std::int64_t value) {
-    out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << " counter\n"
-        << name << ' ' << value << '\n';
-  };
-  const auto gauge = [&out](const char* name, const char* help, double value) {
-    out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << " gauge\n"
-        << name << ' ' << value << '\n';
-  };
-  counter("skywatch_http_requests_total", "HTTP requests handled", metrics_.http_requests);
-  out << "# HELP skywatch_http_responses_total HTTP responses by status class\n"
-      << "# TYPE skywatch_http_responses_total counter\n"
-      << "skywatch_http_responses_total{code=\"2xx\"} " << metrics_.http_responses_2xx << '\n'
-      << "skywatch_http_responses_total{code=\"4xx\"} " << metrics_.http_responses_4xx << '\n'
-      << "skywatch_http_responses_total{code=\"5xx\"} " << metrics_.http_responses_5xx << '\n';
-  counter("skywatch_http_malformed_total", "requests rejected before routing (parse errors)",
-          metrics_.http_malformed);
-  gauge("skywatch_ws_clients", "connected WebSocket clients",
-        static_cast<double>(metrics_.ws_clients.load()));
-  counter("skywatch_ws_messages_sent_total", "WebSocket messages written",
-          metrics_.ws_messages_sent);
-  counter("skywatch_ws_tracks_dropped_total",
-          "tracks frames replaced by a newer one for a slow client", metrics_.ws_tracks_replaced);
-  counter("skywatch_ws_closed_slow_total", "WebSocket clients closed for staying behind",
-          metrics_.ws_closed_slow);
-  counter("skywatch_ws_errors_total", "WebSocket sessions ended by a protocol or I/O error",
-          metrics_.ws_bad_frames);
-  counter("skywatch_track_updates_total", "TrackUpdate events received", metrics_.track_updates);
-  counter("skywatch_health_updates_total", "HealthUpdate events received", metrics_.health_updates);
-  counter("skywatch_alerts_total", "alerts received", metrics_.alerts);
-  counter("skywatch_evidence_media_total", "evidence media stored", metrics_.evidence_media);
-  counter("skywatch_evidence_failures_total", "evidence media the store could not write",
-          metrics_.evidence_failures);
-  counter("skywatch_events_coalesced_total", "events replaced before the server sent them",
-          metrics_.events_coalesced);
-  counter("skywatch_candidate_updates_total", "CandidateUpdate events received",
-          metrics_.candidate_updates);
-  counter("skywatch_camera_images_total", "camera images received from the engine",
-          metrics_.camera_images);
-  counter("skywatch_camera_image_bytes_served_total", "JPEG bytes sent by GET /cameras/{id}/image",
-          metrics_.camera_image_bytes_served);
-  gauge("skywatch_tracks", "live confirmed tracks", static_cast<double>(hub_->LiveTrackCount()));
+  PrometheusText out;
+  out.Counter("skywatch_http_requests_total", "HTTP requests handled", metrics_.http_requests);
+  out.Family("skywatch_http_responses_total", "counter", "HTTP responses by status class",
+             {{{{"code", "2xx"}}, static_cast<double>(metrics_.http_responses_2xx)},
+              {{{"code", "4xx"}}, static_cast<double>(metrics_.http_responses_4xx)},
+              {{{"code", "5xx"}}, static_cast<double>(metrics_.http_responses_5xx)}});
+  out.Counter("skywatch_http_malformed_total", "requests rejected before routing (parse errors)",
+              metrics_.http_malformed);
+  out.Gauge("skywatch_ws_clients", "connected WebSocket clients",
+            static_cast<double>(metrics_.ws_clients.load()));
+  out.Counter("skywatch_ws_messages_sent_total", "WebSocket messages written",
+              metrics_.ws_messages_sent);
+  out.Counter("skywatch_ws_tracks_dropped_total",
+              "tracks frames replaced by a newer one for a slow client",
+              metrics_.ws_tracks_replaced);
+  out.Counter("skywatch_ws_closed_slow_total", "WebSocket clients closed for staying behind",
+              metrics_.ws_closed_slow);
+  out.Counter("skywatch_ws_errors_total", "WebSocket sessions ended by a protocol or I/O error",
+              metrics_.ws_bad_frames);
+  out.Counter("skywatch_track_updates_total", "TrackUpdate events received",
+              metrics_.track_updates);
+  out.Counter("skywatch_health_updates_total", "HealthUpdate events received",
+              metrics_.health_updates);
+  out.Counter("skywatch_alerts_total", "alerts received", metrics_.alerts);
+  out.Counter("skywatch_evidence_media_total", "evidence media stored", metrics_.evidence_media);
+  out.Counter("skywatch_evidence_failures_total", "evidence media the store could not write",
+              metrics_.evidence_failures);
+  out.Counter("skywatch_events_coalesced_total", "events replaced before the server sent them",
+              metrics_.events_coalesced);
+  out.Counter("skywatch_candidate_updates_total", "CandidateUpdate events received",
+              metrics_.candidate_updates);
+  out.Counter("skywatch_camera_images_total", "camera images received from the engine",
+              metrics_.camera_images);
+  out.Counter("skywatch_camera_image_bytes_served_total",
+              "JPEG bytes sent by GET /cameras/{id}/image", metrics_.camera_image_bytes_served);
+  out.Gauge("skywatch_tracks", "live confirmed tracks",
+            static_cast<double>(hub_->LiveTrackCount()));
   const auto engine = hub_->EngineHealth();
-  gauge("skywatch_fps", "frame sets per second through the pipeline", engine ? engine->fps : 0.0);
-  out << "# HELP skywatch_stage_ms per-stage processing time\n# TYPE skywatch_stage_ms gauge\n";
+  out.Gauge("skywatch_fps", "frame sets per second through the pipeline",
+            engine ? engine->fps : 0.0);
+  std::vector<PrometheusText::Sample> stage_ms, camera_fps, camera_drops;
   if (engine) {
     for (const auto& s : engine->stages) {
-      out << "skywatch_stage_ms{stage=\"" << Label(s.stage) << "\",stat=\"mean\"} " << s.mean_ms
-          << '\n'
-          << "skywatch_stage_ms{stage=\"" << Label(s.stage) << "\",stat=\"p99\"} " << s.p99_ms
-          << '\n';
+      stage_ms.push_back({{{"stage", s.stage}, {"stat", "mean"}}, s.mean_ms});
+      stage_ms.push_back({{{"stage", s.stage}, {"stat", "p99"}}, s.p99_ms});
     }
-  }
-  out << "# HELP skywatch_camera_fps per-camera frames per second\n"
-      << "# TYPE skywatch_camera_fps gauge\n";
-  if (engine) {
     for (const auto& c : engine->cameras) {
-      out << "skywatch_camera_fps{camera=\"" << Label(c.id) << "\"} " << c.fps << '\n';
+      camera_fps.push_back({{{"camera", c.id}}, c.fps});
+      camera_drops.push_back({{{"camera", c.id}}, static_cast<double>(c.drops)});
     }
   }
-  out << "# HELP skywatch_camera_drops_total per-camera dropped frames\n"
-      << "# TYPE skywatch_camera_drops_total counter\n";
-  if (engine) {
-    for (const auto& c : engine->cameras) {
-      out << "skywatch_camera_drops_total{camera=\"" << Label(c.id) << "\"} " << c.drops << '\n';
-    }
-  }
+  out.Family("skywatch_stage_ms", "gauge", "per-stage processing time", stage_ms);
+  out.Family("skywatch_camera_fps", "gauge", "per-camera frames per second", camera_fps);
+  out.Family("skywatch_camera_drops_total", "counter", "per-camera dropped frames", camera_drops);
   const auto stats = store_.Stats();
-  gauge("skywatch_store_queued_points", "track points waiting for the writer",
-        static_cast<double>(stats.queued_points));
-  counter("skywatch_store_written_points_total", "track points committed", stats.written_points);
-  counter("skywatch_store_dropped_points_total", "track points that could not be stored",
-          stats.dropped_points);
-  gauge("skywatch_store_db_bytes", "database size", static_cast<double>(stats.db_bytes));
-  gauge("skywatch_store_disk_free_bytes", "free disk space where the database lives (-1: memory)",
-        static_cast<double>(stats.disk_free_bytes));
-  out << hub_->MetricsSections();
-  return out.str();
+  out.Gauge("skywatch_store_queued_points", "track points waiting for the writer",
+            static_cast<double>(stats.queued_points));
+  out.Counter("skywatch_store_written_points_total", "track points committed",
+              stats.written_points);
+  out.Counter("skywatch_store_dropped_points_total", "track points that could not be stored",
+              stats.dropped_points);
+  out.Gauge("skywatch_store_db_bytes", "database size", static_cast<double>(stats.db_bytes));
+  out.Gauge("skywatch_store_disk_free_bytes",
+            "free disk space where the database lives (-1: memory)",
+            static_cast<double>(stats.disk_free_bytes));
+  return out.str() + hub_->MetricsSections();
 }
 
 }  // namespace skywatch::server

@@ -105,6 +105,7 @@ class Api {
   Response GetTracks(Call& call);
   Response GetHistory(Call& call);
   Response GetTracksGeoJson(Call& call);
+  Response GetSite(Call& call);
   Response GetAlerts(Call& call);
   Response AckAlert(Call& call);
   Response GetRig(Call& call);

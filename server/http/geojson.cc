@@ -43,16 +43,19 @@ nlohmann::json Feature(const events::TrackState& track, const geo::SiteFrame& si
 
 }  // namespace
 
+nlohmann::json GeodeticJson(const GeodeticPoint& point) {
+  return {{"lat_deg", point.lat_deg}, {"lon_deg", point.lon_deg}, {"alt_m", point.alt_m}};
+}
+
 nlohmann::json TracksGeoJson(const events::TrackUpdate& update, const geo::SiteFrame& site) {
   nlohmann::json features = nlohmann::json::array();
   for (const events::TrackState& track : update.tracks) features.push_back(Feature(track, site));
-  const GeodeticPoint& o = site.origin();
   // Foreign members (RFC 7946 section 6.1): the update's time and frame and
   // the site origin the coordinates were computed from.
   return {{"type", "FeatureCollection"},
           {"t", update.t},
           {"frame", update.frame},
-          {"site", {{"lat_deg", o.lat_deg}, {"lon_deg", o.lon_deg}, {"alt_m", o.alt_m}}},
+          {"site", GeodeticJson(site.origin())},
           {"features", std::move(features)}};
 }
 

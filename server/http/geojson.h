@@ -13,6 +13,9 @@
 
 namespace skywatch::server {
 
+// {lat_deg, lon_deg, alt_m}: a site origin as the rig's `site` spells it.
+nlohmann::json GeodeticJson(const GeodeticPoint& point);
+
 nlohmann::json TracksGeoJson(const events::TrackUpdate& update, const geo::SiteFrame& site);
 
 }  // namespace skywatch::server

@@ -12,7 +12,9 @@
 // Checks: the console asks for the token and accepts it; at least two
 // confirmed tracks are listed within 15 s of logging in; every camera panel
 // draws its camera's image (real server only); an alert can be
-// acknowledged (the button, then the server's GET /alerts agrees); history
+// acknowledged (the button, then the server's GET /alerts agrees); the
+// selected track's latitude and longitude near the demo's origin (real
+// server only: GET /site, the demo's c2.site); history
 // playback loads stored points; the plan view's coverage layer appears and
 // follows the altitude (real server only); no console errors and no uncaught
 // page errors.
@@ -23,6 +25,9 @@ import path from "node:path";
 import { makeChecks, openBrowser, parseE2eArgs, prepareRun, startSkywatch } from "./e2e_common.mjs";
 
 const { check, run } = makeChecks();
+
+// The real server's demo runs with this WGS84 origin (its c2.site).
+const DEMO_ORIGIN = { lat_deg: 51.1789, lon_deg: -1.8262, alt_m: 100 };
 
 function parseArgs(argv) {
   return parseE2eArgs(argv, import.meta.url, {
@@ -46,7 +51,17 @@ async function main() {
     server = await startFakeServer({ port: 0, webRoot: o.web, token: crypto.randomBytes(16).toString("hex") });
     console.log(`server: FAKE test double (tests/e2e/fake_server.mjs) on ${server.url}`);
   } else {
-    server = await startSkywatch(o.skywatch, o.web, tmp);
+    // The demo with a WGS84 origin (c2.site, no outputs): the console shows
+    // the selected track's latitude and longitude from GET /site. A config
+    // replaces the built-in demo site's zones, so it gives the same two
+    // (server/app/site_config.cc DemoSiteConfig) for the alert checks.
+    const config = path.join(tmp, "site.json");
+    const zones = [
+      { id: "tower", type: "cylinder", center: [5, -17.5], radius: 8, z_min: 0, z_max: 80 },
+      { id: "inner-field", type: "prism", polygon: [[-15, -5], [30, -5], [30, 30], [-15, 30]], z_min: 0, z_max: 60 },
+    ];
+    fs.writeFileSync(config, JSON.stringify({ source: { type: "demo" }, zones, c2: { site: DEMO_ORIGIN, outputs: [] } }));
+    server = await startSkywatch(o.skywatch, o.web, tmp, ["--config", config]);
     console.log(`server: ${o.skywatch} serve on ${server.url} (db and log in ${tmp})`);
   }
 
@@ -113,6 +128,16 @@ async function main() {
       await selectedRow.waitFor({ timeout: 3000 }).catch(() => {});
       const selected = await selectedRow.count();
       check("clicking a track row selects it", selected === 1, `track ${id}`);
+      if (!o.fake) {
+        // WGS84 of the selected track, from the server's origin (GET /site):
+        // the demo's tracks are within ~100 m of it.
+        const geo = page.locator("#track-geo");
+        await geo.waitFor({ state: "visible", timeout: 3000 }).catch(() => {});
+        const text = (await geo.isVisible()) ? await geo.innerText() : "";
+        const m = text.match(/([0-9.]+)° N, ([0-9.]+)° W/);
+        const near = m && Math.abs(Number(m[1]) - DEMO_ORIGIN.lat_deg) < 0.01 && Math.abs(Number(m[2]) + DEMO_ORIGIN.lon_deg) < 0.01;
+        check("the selected track's latitude and longitude near the site origin", Boolean(near), text);
+      }
     }
     if (nTracks > 0) {
       // Classes (docs/console.md "Classes"): every row names one; unticking

@@ -66,11 +66,12 @@ export async function openBrowser(tmp, { viewport = { width: 1600, height: 1000 
 
 // Starts `skywatch serve` on an ephemeral port (--listen 127.0.0.1:0) with a
 // temporary database and an admin token from SKYWATCH_ADMIN_TOKEN; resolves
-// when it prints the port it listens on.
-export function startSkywatch(bin, web, tmp) {
+// when it prints the port it listens on. `extraArgs` go after serve's own
+// (e.g. ["--config", file]).
+export function startSkywatch(bin, web, tmp, extraArgs = []) {
   const token = crypto.randomBytes(24).toString("hex");
   const db = path.join(tmp, "skywatch.db");
-  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, "--web", web];
+  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, "--web", web, ...extraArgs];
   const child = spawn(path.resolve(bin), args, {
     env: { ...process.env, SKYWATCH_ADMIN_TOKEN: token },
     stdio: ["ignore", "pipe", "pipe"],

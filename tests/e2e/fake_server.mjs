@@ -252,6 +252,8 @@ export async function startFakeServer({ port = 0, host = "127.0.0.1", webRoot = 
     if (req.method === "GET" && route === "/rig") return send(res, 200, rig);
     if (req.method === "GET" && route === "/rig/versions") return send(res, 200, [{ version: 1, active: true, changed_by: "fake", changed_at: t0 / 1000 }]);
     if (req.method === "GET" && route === "/zones") return send(res, 200, ZONES);
+    // The canned rig has no WGS84 origin, nor does the double.
+    if (req.method === "GET" && route === "/site") return send(res, 200, { origin: null });
     // The double has no recoverable vehicle: the real server's answer for a
     // site without a recovery controller (server/http/recovery_api.cc).
     if (req.method === "GET" && route === "/recovery") {

@@ -91,5 +91,26 @@ TEST(GeoJson, WithoutASiteOriginIsNotFoundSayingWhy) {
   EXPECT_NE(r.Json()["error"].get<std::string>().find("WGS84 origin"), std::string::npos);
 }
 
+// GET /site: the origin the server computes WGS84 from (the console's
+// lat/lon when the rig document has no `site`, e.g. the demo's c2.site).
+TEST(GeoJson, SiteNamesTheOriginOrNull) {
+  ServerOptions options;
+  options.api.site_origin = GeodeticPoint{51.1789, -1.8262, 100.0};
+  TestServer s(options);
+  HttpClient client(s.port());
+  EXPECT_EQ(client.Get("/api/v1/site").status, 401);
+  auto r = client.Get("/api/v1/site", s.viewer);
+  ASSERT_EQ(r.status, 200);
+  EXPECT_DOUBLE_EQ(r.Json()["origin"]["lat_deg"].get<double>(), 51.1789);
+  EXPECT_DOUBLE_EQ(r.Json()["origin"]["lon_deg"].get<double>(), -1.8262);
+  EXPECT_DOUBLE_EQ(r.Json()["origin"]["alt_m"].get<double>(), 100.0);
+
+  TestServer none;
+  HttpClient other(none.port());
+  r = other.Get("/api/v1/site", none.viewer);
+  ASSERT_EQ(r.status, 200);
+  EXPECT_TRUE(r.Json()["origin"].is_null());
+}
+
 }  // namespace
 }  // namespace skywatch::server::testing

@@ -138,6 +138,8 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
       {"get", "/tracks", "/tracks", "", ""},
       {"get", "/tracks/geojson", "/tracks/geojson", v, ""},
       {"get", "/tracks/geojson", "/tracks/geojson", "", ""},
+      {"get", "/site", "/site", v, ""},
+      {"get", "/site", "/site", "", ""},
       {"get", "/tracks/history", "/tracks/history?from=0&to=100", v, ""},
       {"get", "/tracks/history", "/tracks/history?from=0&to=100&id=2&limit=3", v, ""},
       {"get", "/tracks/history", "/tracks/history?from=x", v, ""},

@@ -62,8 +62,9 @@ class Console {
   private acking = new Set<number>();
   private health: Health | null = null;
   private selected: number | null = null;
-  // The site frame's WGS84 origin (the rig's `site`), null when the rig has
-  // none: the selected track's latitude/longitude (docs/c2.md).
+  // The site frame's WGS84 origin (the rig's `site`, else the server's from
+  // GET /site: the demo's c2.site), null when there is none: the selected
+  // track's latitude/longitude (docs/c2.md).
   private siteOrigin: GeodeticPoint | null = null;
   private mode: "live" | "playback" = "live";
   private recording: Recording | null = null;
@@ -173,6 +174,12 @@ class Console {
     }
   }
 
+  // GET /site's origin (null when the server has none or cannot say).
+  private async serverSiteOrigin(): Promise<GeodeticPoint | null> {
+    const r = await this.api.get("/site");
+    return r.ok ? parseSiteOrigin({ site: (r.data as { origin?: unknown } | null)?.origin }) : null;
+  }
+
   private async loadRig(): Promise<void> {
     // Ask for the versions first: GET /rig answers 404 while no layout is
     // stored, and the browser would log that as an error.
@@ -189,7 +196,7 @@ class Console {
       return;
     }
     const rig = parseRig(r.data);
-    this.siteOrigin = parseSiteOrigin(r.data);
+    this.siteOrigin = parseSiteOrigin(r.data) ?? (await this.serverSiteOrigin());
     this.cameras = rig.cameras;
     this.rigDoc = r.data;
     this.planner.setActive(r.data);
