@@ -16,19 +16,6 @@
 namespace skywatch::server {
 namespace {
 
-PipelineOptions FusionPipelineOptions(const MqttSiteSettings& m) {
-  PipelineOptions o = PipelineOptions::Live(SyncMode::kTimestamp);
-  o.acquisition.sync.tolerance = m.sync_tolerance;
-  o.acquisition.sync.max_wait = m.sync_max_wait;
-  // A node that is back is taken again within a second.
-  o.acquisition.capture.retry_max = 1'000'000'000;
-  // A lost node is known at once (its will); a silent camera of a live node
-  // is down after 5 s, not 1 s: nodes that start a little apart must not
-  // come up one by one, with partial frame sets in between.
-  o.acquisition.capture.stall_timeout = 5'000'000'000;
-  return o;
-}
-
 class MqttSiteEngine : public RunningEngine {
  public:
   MqttSiteEngine(events::EventBus& bus, const SiteConfig& site)
@@ -49,7 +36,7 @@ class MqttSiteEngine : public RunningEngine {
     inbox_ = std::make_unique<scaleout::CandidateInbox>(inbox);
 
     SurveillanceOptions options;
-    options.pipeline = FusionPipelineOptions(m);
+    options.pipeline = scaleout::FusionPipelineOptions(m.sync_tolerance, m.sync_max_wait);
     options.observations = inbox_->Observations();
     std::vector<std::unique_ptr<FrameSource>> sources;
     for (int c = 0; c < static_cast<int>(rig_->cameras.size()); ++c)

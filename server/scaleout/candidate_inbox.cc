@@ -30,6 +30,15 @@ std::string Ms(TimeNs t) {
 
 }  // namespace
 
+PipelineOptions FusionPipelineOptions(TimeNs sync_tolerance, TimeNs sync_max_wait) {
+  PipelineOptions o = PipelineOptions::Live(SyncMode::kTimestamp);
+  o.acquisition.sync.tolerance = sync_tolerance;
+  o.acquisition.sync.max_wait = sync_max_wait;
+  o.acquisition.capture.retry_max = 1'000'000'000;
+  o.acquisition.capture.stall_timeout = 5'000'000'000;
+  return o;
+}
+
 void InboxOptions::Check() const {
   CheckName(site, "InboxOptions.site");
   std::set<CameraId> seen;

@@ -63,6 +63,14 @@ struct InboxCounters {
   std::int64_t rejected() const { return unparsable + unknown + clock; }
 };
 
+// The fusion node's pipeline over an inbox's sources: live, frame sets by
+// capture timestamp within `sync_tolerance`, a set waiting `sync_max_wait`
+// for a late node; a node that is back is taken again within a second, and
+// a silent camera of a live node is down after 5 s (a lost node is known at
+// once from its will; nodes that start a little apart must not come up one
+// by one, with partial frame sets in between).
+PipelineOptions FusionPipelineOptions(TimeNs sync_tolerance, TimeNs sync_max_wait);
+
 class CandidateInbox {
  public:
   explicit CandidateInbox(InboxOptions options);

@@ -2,9 +2,17 @@
 # and the fusion node's engine (docs/scale-out.md). Needs /usr/sbin/mosquitto.
 # Five processes on a live clock: run alone (RUN_SERIAL), as the browser
 # tests are, so that the other tests' load does not cost them frame sets.
+# Edge nodes played in-process (a simulated site's candidate messages,
+# published on the wall clock): the benchmark's and the replay test's.
+if(SKYWATCH_BUILD_TESTS OR SKYWATCH_BUILD_BENCHMARKS)
+  skywatch_library(scaleout_testing
+    SOURCES simulated_edges.cc
+    DEPS skywatch::scaleout skywatch::pipeline skywatch::sim)
+endif()
+
 skywatch_test(scaleout_site_test
   SOURCES scaleout_site_test.cc
-  DEPS skywatch::app skywatch::scaleout skywatch_metrics skywatch::surveillance skywatch::sim
+  DEPS skywatch::scaleout_testing skywatch::app skywatch::scaleout skywatch_metrics skywatch::surveillance skywatch::sim
   PROPERTIES RUN_SERIAL TRUE)
 if(TARGET scaleout_site_test)
   add_dependencies(scaleout_site_test skywatch)
@@ -19,3 +27,9 @@ if(TARGET mqtt_tls_test)
   target_compile_definitions(mqtt_tls_test PRIVATE
     SKYWATCH_EXAMPLE_ACL="${SKYWATCH_SOURCE_ROOT}/deploy/systemd/mosquitto-skywatch.acl")
 endif()
+
+# The fusion node at 16 cameras / 4 nodes / 30 Hz / 20 UAVs (docs/scale-out.md
+# "Sizing"); the last benchmark runs a loopback mosquitto.
+skywatch_benchmark(fusion_benchmark
+  SOURCES fusion_benchmark.cc
+  DEPS skywatch::scaleout_testing GTest::gtest)

@@ -58,6 +58,7 @@ class ChildProcess {
     status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return status_;
   }
+  pid_t pid() const { return pid_; }
   std::string Log() const {
     std::ifstream in(log_path_);
     std::ostringstream text;

@@ -23,6 +23,7 @@
 #include "server/app/mqtt_site_engine.h"
 #include "server/scaleout/candidate_recording.h"
 #include "tests/metrics/mot_metrics.h"
+#include "tests/scaleout/simulated_edges.h"
 #include "tests/scaleout/test_broker.h"
 
 namespace skywatch::scaleout {
@@ -324,6 +325,104 @@ TEST(ScaleOutSite, BrokerRestartIsSurvivedByEveryNode) {
   for (auto& edge : edges) EXPECT_EQ(edge->Kill(SIGTERM), 0) << edge->Log();
   engine.reset();
   broker.process->Kill(SIGTERM);
+}
+
+// Record and replay (docs/scale-out.md "Record and replay"): a live fusion
+// run over the broker (two nodes publishing the demo's simulated candidates
+// in this process) records its candidate stream; a fusion node with
+// "replay" re-runs it at the recorded pace, through the same inbox with the
+// recorded arrival times as its clock. The frame sets come out as they did
+// live, so do the tracks: the same ids at the same instants, the same
+// positions.
+TEST(ScaleOutSite, ReplayOfARecordedRunGivesTheLiveTracks) {
+  const sim::Scenario scenario = sim::PresetScenario("demo");
+  const fs::path dir = TestDir("scaleout-replay");
+  Broker broker(dir);
+  ASSERT_TRUE(Accepts(broker.port)) << broker.process->Log();
+  server::SiteConfig site =
+      FusionSite("replay-test", "r", scenario, broker, testing::SimulatedNodes(scenario, 2));
+  site.mqtt.record = (dir / "candidates.jsonl").string();
+  std::vector<CameraId> cameras;
+  for (const auto& c : scenario.rig.cameras) cameras.push_back(c.id);
+
+  // Live: 4 s of frames, from 1.5 s on (the nodes connect meanwhile).
+  events::EventBus live_bus;
+  Collected live;
+  live.Subscribe(live_bus);
+  {
+    auto engine = server::StartMqttSiteEngine(live_bus, site);
+    const TimeNs start = (WallNow() / 1'000'000 + 1500) * 1'000'000;
+    testing::SimulatedEdges edges(
+        broker.Settings(), site.mqtt.site, site.mqtt.nodes, cameras,
+        testing::SimulatedMessages(scenario, site.mqtt.nodes,
+                                   static_cast<std::int64_t>(4 * scenario.frame_rate), start),
+        scenario.frame_rate);
+    ASSERT_TRUE(WaitUntil([&] { return edges.done(); }, 15.0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last sets drain
+  }
+  broker.process->Kill(SIGTERM);
+  const auto recorded = ReadCandidateRecording(site.mqtt.record);
+  ASSERT_FALSE(recorded.empty());
+  const double span_s = static_cast<double>(recorded.back().at - recorded.front().at) * 1e-9;
+
+  // Replay: no broker at all.
+  site.mqtt.replay = site.mqtt.record;
+  site.mqtt.record.clear();
+  events::EventBus replay_bus;
+  Collected replayed;
+  replayed.Subscribe(replay_bus);
+  {
+    auto engine = server::StartMqttSiteEngine(replay_bus, site);
+    std::this_thread::sleep_for(std::chrono::duration<double>(span_s));
+    WaitUntil(
+        [&] {
+          std::lock_guard<std::mutex> lock(replayed.mutex);
+          return replayed.tracks.size() >= live.tracks.size();
+        },
+        5.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+
+  const auto by_time = [](Collected& c) {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    std::map<double, events::TrackUpdate> out;
+    for (const auto& u : c.tracks) out[u.t] = u;
+    return out;
+  };
+  const auto a = by_time(live), b = by_time(replayed);
+  std::int64_t common = 0, same_ids = 0, tracked = 0;
+  double worst_m = 0;
+  for (const auto& [t, u] : a) {
+    const auto it = b.find(t);
+    if (it == b.end()) continue;
+    ++common;
+    tracked += !u.tracks.empty();
+    std::map<TrackId, Eigen::Vector3d> live_tracks;
+    for (const auto& track : u.tracks)
+      live_tracks[track.id] = {track.position[0], track.position[1], track.position[2]};
+    bool same = live_tracks.size() == it->second.tracks.size();
+    for (const auto& track : it->second.tracks) {
+      const auto l = live_tracks.find(track.id);
+      if (l == live_tracks.end()) {
+        same = false;
+        continue;
+      }
+      worst_m = std::max(worst_m, (l->second - Eigen::Vector3d(track.position[0], track.position[1],
+                                                               track.position[2]))
+                                      .norm());
+    }
+    same_ids += same;
+  }
+  std::cerr << "recorded " << recorded.size() << " messages over " << span_s << " s; frame sets "
+            << a.size() << " live, " << b.size() << " replayed, " << common << " in both, "
+            << same_ids << " with the same ids, " << tracked
+            << " with tracks; largest position difference " << worst_m << " m\n";
+  const auto frames = static_cast<std::int64_t>(4 * scenario.frame_rate);
+  EXPECT_GE(static_cast<std::int64_t>(a.size()), frames - frames / 20);
+  EXPECT_GE(common, static_cast<std::int64_t>(a.size()) - frames / 50);
+  EXPECT_GT(tracked, common / 2);  // a real scenario, tracked
+  EXPECT_EQ(same_ids, common);
+  EXPECT_LT(worst_m, 1e-6);
 }
 
 TEST(ScaleOutSite, EdgeConfigNamingAnUnknownSourceExitsTwo) {
