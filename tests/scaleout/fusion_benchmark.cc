@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -60,30 +61,36 @@ struct Site {
   std::vector<std::vector<MqttMessage>> encoded;        // sent = time + 0.5 ms
 };
 
-const Site& TheSite() {
-  static const Site site = [] {
-    Site s;
-    testing::SimulatedSiteOptions o;
-    o.nodes = kNodes;
-    o.cameras_per_node = kCamerasPerNode;
-    o.uavs = kUavs;
-    o.rate_hz = kRateHz;
-    s.scenario = testing::SimulatedSite(o);
-    s.nodes = testing::SimulatedNodes(s.scenario, kNodes);
-    for (const auto& c : s.scenario.rig.cameras) s.cameras.push_back(c.id);
-    s.messages = testing::SimulatedMessages(s.scenario, s.nodes, kWarmup + kTimed,
-                                            1'800'000'000'000'000'000);
-    for (const auto& set : s.messages) {
-      std::vector<MqttMessage> out;
-      for (CandidateMessage m : set) {
-        m.sent = m.time + 500'000;
-        out.push_back({CandidatesTopic("bench", m.node), EncodeCandidates(m), false});
-      }
-      s.encoded.push_back(std::move(out));
+Site MakeSite(int nodes, int cameras_per_node, int uavs) {
+  Site s;
+  testing::SimulatedSiteOptions o;
+  o.nodes = nodes;
+  o.cameras_per_node = cameras_per_node;
+  o.uavs = uavs;
+  o.rate_hz = kRateHz;
+  s.scenario = testing::SimulatedSite(o);
+  s.nodes = testing::SimulatedNodes(s.scenario, nodes);
+  for (const auto& c : s.scenario.rig.cameras) s.cameras.push_back(c.id);
+  s.messages =
+      testing::SimulatedMessages(s.scenario, s.nodes, kWarmup + kTimed, 1'800'000'000'000'000'000);
+  for (const auto& set : s.messages) {
+    std::vector<MqttMessage> out;
+    for (CandidateMessage m : set) {
+      m.sent = m.time + 500'000;
+      out.push_back({CandidatesTopic("bench", m.node), EncodeCandidates(m), false});
     }
-    return s;
-  }();
-  return site;
+    s.encoded.push_back(std::move(out));
+  }
+  return s;
+}
+
+// The site (4 nodes x 4 cameras, 20 UAVs) by default.
+const Site& TheSite(int nodes = kNodes, int cameras_per_node = kCamerasPerNode, int uavs = kUavs) {
+  static std::map<std::array<int, 3>, Site> sites;
+  const std::array<int, 3> key{nodes, cameras_per_node, uavs};
+  auto it = sites.find(key);
+  if (it == sites.end()) it = sites.emplace(key, MakeSite(nodes, cameras_per_node, uavs)).first;
+  return it->second;
 }
 
 double Candidates(const Site& site) {
@@ -195,7 +202,8 @@ struct SerialFusionNode {
 };
 
 void BM_FusionFrameSetSerial(benchmark::State& state) {
-  const Site& site = TheSite();
+  const Site& site = TheSite(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                             static_cast<int>(state.range(2)));
   SerialFusionNode node(site);
   std::int64_t ns[5] = {0, 0, 0, 0, 0};
   std::size_t k = 0;
@@ -222,7 +230,14 @@ void BM_FusionFrameSetSerial(benchmark::State& state) {
   state.counters["candidates_per_set"] = Candidates(site);
   if (node.sets != static_cast<std::int64_t>(n)) state.SkipWithError("frame sets lost");
 }
-BENCHMARK(BM_FusionFrameSetSerial)->Unit(benchmark::kMicrosecond)->Iterations(kTimed);
+BENCHMARK(BM_FusionFrameSetSerial)
+    ->ArgNames({"nodes", "cameras_per_node", "uavs"})
+    ->Args({kNodes, kCamerasPerNode, kUavs})
+    ->Args({2, 4, 20})  // how it scales: 8 and 32 cameras, 10 UAVs
+    ->Args({8, 4, 20})
+    ->Args({4, 4, 10})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kTimed);
 
 double CpuSeconds() {
   timespec t{};
@@ -256,7 +271,8 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 void BM_FusionNodeOverBroker(benchmark::State& state) {
-  const Site& site = TheSite();
+  const Site& site = TheSite(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                             static_cast<int>(state.range(2)));
   namespace fs = std::filesystem;
   const fs::path dir =
       fs::temp_directory_path() / ("skywatch-fusion-bench-" + std::to_string(::getpid()));
@@ -334,18 +350,23 @@ void BM_FusionNodeOverBroker(benchmark::State& state) {
     pipeline.Stop();
 
     std::lock_guard<std::mutex> lock(mutex);
-    std::map<TimeNs, TimeNs> last_sent;  // capture time -> its last message's send
-    std::vector<double> transit_ms, added_ms;
+    // Capture time -> its last message's send and arrival.
+    std::map<TimeNs, TimeNs> last_sent, last_arrival;
+    std::vector<double> transit_ms, added_ms, forming_ms;
     for (const auto& [at, payload] : arrivals) {
       if (payload.find("\"candidates\"") == std::string::npos) continue;  // a status
       const CandidateMessage m = DecodeCandidates(payload, "arrival");
       transit_ms.push_back(static_cast<double>(at - m.sent) * 1e-6);
       TimeNs& s = last_sent[m.time];
       s = std::max(s, m.sent);
+      TimeNs& a = last_arrival[m.time];
+      a = std::max(a, at);
     }
     for (const auto& [time, at] : handed) {
       const auto it = last_sent.find(time);
-      if (it != last_sent.end()) added_ms.push_back(static_cast<double>(at - it->second) * 1e-6);
+      if (it == last_sent.end()) continue;
+      added_ms.push_back(static_cast<double>(at - it->second) * 1e-6);
+      forming_ms.push_back(static_cast<double>(at - last_arrival[time]) * 1e-6);
     }
     const double n = static_cast<double>(sets.load());
     state.counters["sets"] = n;
@@ -358,13 +379,21 @@ void BM_FusionNodeOverBroker(benchmark::State& state) {
     state.counters["transit_p99_ms"] = Percentile(transit_ms, 0.99);
     state.counters["added_p50_ms"] = Percentile(added_ms, 0.5);
     state.counters["added_p99_ms"] = Percentile(added_ms, 0.99);
+    state.counters["set_forming_p50_ms"] = Percentile(forming_ms, 0.5);
+    state.counters["set_forming_p99_ms"] = Percentile(forming_ms, 0.99);
     state.counters["pipeline_mean_ms"] = stats.latency.mean_ms;
     state.counters["pipeline_p99_ms"] = stats.latency.p99_ms;
     broker.process->Kill(SIGTERM);
   }
   fs::remove_all(dir);
 }
-BENCHMARK(BM_FusionNodeOverBroker)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_FusionNodeOverBroker)
+    ->ArgNames({"nodes", "cameras_per_node", "uavs"})
+    ->Args({kNodes, kCamerasPerNode, kUavs})
+    ->Args({2, 2, 3})  // the demo's size: what the split adds, little else running
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace skywatch::scaleout
