@@ -33,3 +33,8 @@ endif()
 skywatch_benchmark(fusion_benchmark
   SOURCES fusion_benchmark.cc
   DEPS skywatch::scaleout_testing GTest::gtest)
+
+# Two arrays in one site frame: a track hands over between them keeping its id.
+skywatch_test(scaleout_arrays_test
+  SOURCES arrays_test.cc
+  DEPS skywatch::scaleout_testing skywatch::surveillance skywatch::sim)

@@ -15,31 +15,43 @@ TimeNs WallNowNs() {
       .count();
 }
 
-sim::Scenario SimulatedSite(const SimulatedSiteOptions& options) {
-  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(sim::PresetJson("demo"));
+sim::Scenario DemoLensSite(const std::vector<LensMount>& cameras, double rate_hz,
+                           const std::string& patch_json) {
+  nlohmann::json doc = nlohmann::json::parse(sim::PresetJson("demo"));
   doc["name"] = "scale-out";
-  doc["frame_rate"] = options.rate_hz;
-  const nlohmann::ordered_json lens = doc["rig"]["cameras"][0];
+  doc["frame_rate"] = rate_hz;
+  const nlohmann::json lens = doc["rig"]["cameras"][0];
+  nlohmann::json rig = nlohmann::json::array();
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const LensMount& m = cameras[i];
+    nlohmann::json c = lens;
+    c["id"] = "cam" + std::to_string(i + 1);
+    c["mount"] = {{"position", {m.position.x(), m.position.y(), m.position.z()}},
+                  {"tilt_deg", m.tilt_deg},
+                  {"tilt_azimuth_deg", m.tilt_azimuth_deg},
+                  {"roll_deg", 0}};
+    rig.push_back(c);
+  }
+  doc["rig"]["cameras"] = rig;
+  doc.merge_patch(nlohmann::json::parse(patch_json));
+  return sim::ScenarioFromJson(doc.dump(), "simulated site");
+}
+
+sim::Scenario SimulatedSite(const SimulatedSiteOptions& options) {
   const int n = options.nodes * options.cameras_per_node;
-  nlohmann::ordered_json cameras = nlohmann::ordered_json::array();
+  std::vector<LensMount> cameras;
   for (int i = 0; i < n; ++i) {
     // Tilted 10 degrees outwards, as an array ringing a perimeter would be.
     const double azimuth = 360.0 * i / n;
     const double a = azimuth * M_PI / 180.0;
-    nlohmann::ordered_json c = lens;
-    c["id"] = "cam" + std::to_string(i + 1);
-    c["mount"] = {
-        {"position", {options.ring_radius_m * std::sin(a), options.ring_radius_m * std::cos(a), 0}},
-        {"tilt_deg", 10},
-        {"tilt_azimuth_deg", azimuth},
-        {"roll_deg", 0}};
-    cameras.push_back(c);
+    cameras.push_back({Eigen::Vector3d(options.ring_radius_m * std::sin(a),
+                                       options.ring_radius_m * std::cos(a), 0),
+                       10, azimuth});
   }
-  doc["rig"]["cameras"] = cameras;
-  const nlohmann::ordered_json uav = doc["uavs"][0];
-  nlohmann::ordered_json uavs = nlohmann::ordered_json::array();
+  const nlohmann::json uav = nlohmann::json::parse(sim::PresetJson("demo"))["uavs"][0];
+  nlohmann::json uavs = nlohmann::json::array();
   for (int i = 0; i < options.uavs; ++i) {
-    nlohmann::ordered_json u = uav;
+    nlohmann::json u = uav;
     u["id"] = "uav" + std::to_string(i + 1);
     // Spread over the ring, 30-50 m up, 4-10 m/s.
     const double a = 2 * M_PI * (i * 0.618034);
@@ -50,8 +62,7 @@ sim::Scenario SimulatedSite(const SimulatedSiteOptions& options) {
                  {"speed_mps", 4 + (i % 7)}};
     uavs.push_back(u);
   }
-  doc["uavs"] = uavs;
-  return sim::ScenarioFromJson(doc.dump(), "simulated site");
+  return DemoLensSite(cameras, options.rate_hz, nlohmann::json{{"uavs", uavs}}.dump());
 }
 
 std::vector<NodeCameras> SimulatedNodes(const sim::Scenario& scenario, int nodes) {

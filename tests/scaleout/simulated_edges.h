@@ -6,6 +6,7 @@
 // candidates as the version-1 message an edge publishes, and publishers
 // that send them over a broker on the wall clock as `skywatch edge` does
 // (one MQTT connection per node, stamped when sent).
+#include <Eigen/Core>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -31,6 +32,16 @@ struct SimulatedSiteOptions {
 // The demo preset with its rig replaced by the ring and its UAVs by
 // `uavs` random flights at 30-50 m over it (the demo's birds stay).
 sim::Scenario SimulatedSite(const SimulatedSiteOptions& options);
+
+// A camera of the demo's lens on the ground ("cam<i+1>" in order).
+struct LensMount {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double tilt_deg = 0, tilt_azimuth_deg = 0;
+};
+// The demo preset with these cameras as its rig, then `patch` merged into
+// the scenario's JSON (RFC 7396: e.g. its "uavs", "birds", "observations").
+sim::Scenario DemoLensSite(const std::vector<LensMount>& cameras, double rate_hz,
+                           const std::string& patch_json = "{}");
 // Node i ("e1", "e2", ...) serves cameras [i * per_node, (i + 1) * per_node).
 std::vector<NodeCameras> SimulatedNodes(const sim::Scenario& scenario, int nodes);
 
