@@ -6,8 +6,8 @@
 # published on the wall clock): the benchmark's and the replay test's.
 if(SKYWATCH_BUILD_TESTS OR SKYWATCH_BUILD_BENCHMARKS)
   skywatch_library(scaleout_testing
-    SOURCES simulated_edges.cc
-    DEPS skywatch::scaleout skywatch::pipeline skywatch::sim)
+    SOURCES simulated_edges.cc measured_fusion_node.cc
+    DEPS skywatch::scaleout skywatch::surveillance skywatch::pipeline skywatch::sim)
 endif()
 
 skywatch_test(scaleout_site_test

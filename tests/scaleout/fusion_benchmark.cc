@@ -34,6 +34,7 @@
 #include "engine/localization/frame_candidates.h"
 #include "engine/pipeline/synchronizer.h"
 #include "engine/tracking/frame_fusion.h"
+#include "tests/scaleout/measured_fusion_node.h"
 #include "tests/scaleout/simulated_edges.h"
 #include "tests/scaleout/test_broker.h"
 
@@ -46,6 +47,7 @@ TimeNs ThreadCpuNs() {
   return static_cast<TimeNs>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
+using testing::Percentile;
 using testing::WallNowNs;
 
 constexpr int kNodes = 4, kCamerasPerNode = 4, kUavs = 20;
@@ -264,12 +266,6 @@ double ProcessCpuSeconds(pid_t pid) {
   return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
-
 void BM_FusionNodeOverBroker(benchmark::State& state) {
   const Site& site = TheSite(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
                              static_cast<int>(state.range(2)));
@@ -284,52 +280,7 @@ void BM_FusionNodeOverBroker(benchmark::State& state) {
       state.SkipWithError(("no broker: " + broker.process->Log()).c_str());
       return;
     }
-    InboxOptions io;
-    io.site = "bench";
-    io.cameras = site.cameras;
-    io.nodes = site.nodes;
-    CandidateInbox inbox(io);
-
-    // What the split adds: each message's arrival, and each set's hand-over
-    // to fusion (its last camera's rows taken by the detect stage).
-    std::mutex mutex;
-    std::vector<std::pair<TimeNs, std::string>> arrivals;
-    std::map<TimeNs, TimeNs> handed;  // capture time -> last camera's rows taken
-    SurveillanceOptions options;
-    options.pipeline = FusionPipelineOptions(5'000'000, 100'000'000);
-    options.observations = [&](int camera) -> ObservationFunction {
-      ObservationFunction rows = inbox.Observations()(camera);
-      return [&, rows](const Frame& f) {
-        CameraDetections out = rows(f);
-        const TimeNs now = WallNowNs();
-        std::lock_guard<std::mutex> lock(mutex);
-        TimeNs& h = handed[f.time];
-        h = std::max(h, now);
-        return out;
-      };
-    };
-    std::vector<std::unique_ptr<FrameSource>> sources;
-    for (int c = 0; c < static_cast<int>(site.cameras.size()); ++c)
-      sources.push_back(inbox.Source(c));
-    std::atomic<std::int64_t> sets{0}, tracks{0};
-    SurveillancePipeline pipeline(site.scenario.rig, std::move(sources), options,
-                                  [&](SurveillanceResult& r) {
-                                    ++sets;
-                                    tracks += static_cast<std::int64_t>(r.tracks.size());
-                                  });
-    pipeline.Start();
-    MosquittoClientOptions co;
-    co.client_id = "fusion-bench";
-    co.broker = broker.Settings();
-    co.subscriptions = {{CandidatesFilter("bench"), 1}, {StatusFilter("bench"), 1}};
-    co.on_message = [&](const MqttMessage& m) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        arrivals.emplace_back(WallNowNs(), m.payload);
-      }
-      inbox.Receive(m);
-    };
-    MosquittoClient fusion_client(co);
+    testing::MeasuredFusionNode fusion(site.scenario, site.nodes, broker.Settings(), "bench");
 
     // The edges' frames from 1.5 s on, on the wall clock.
     const TimeNs start = WallNowNs() + 1'500'000'000;
@@ -346,41 +297,22 @@ void BM_FusionNodeOverBroker(benchmark::State& state) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last sets drain
     const double cpu = CpuSeconds() - cpu0;
     const double broker_cpu = ProcessCpuSeconds(broker.process->pid()) - broker0;
-    const PipelineStats stats = pipeline.Stats();
-    pipeline.Stop();
-
-    std::lock_guard<std::mutex> lock(mutex);
-    // Capture time -> its last message's send and arrival.
-    std::map<TimeNs, TimeNs> last_sent, last_arrival;
-    std::vector<double> transit_ms, added_ms, forming_ms;
-    for (const auto& [at, payload] : arrivals) {
-      if (payload.find("\"candidates\"") == std::string::npos) continue;  // a status
-      const CandidateMessage m = DecodeCandidates(payload, "arrival");
-      transit_ms.push_back(static_cast<double>(at - m.sent) * 1e-6);
-      TimeNs& s = last_sent[m.time];
-      s = std::max(s, m.sent);
-      TimeNs& a = last_arrival[m.time];
-      a = std::max(a, at);
-    }
-    for (const auto& [time, at] : handed) {
-      const auto it = last_sent.find(time);
-      if (it == last_sent.end()) continue;
-      added_ms.push_back(static_cast<double>(at - it->second) * 1e-6);
-      forming_ms.push_back(static_cast<double>(at - last_arrival[time]) * 1e-6);
-    }
-    const double n = static_cast<double>(sets.load());
+    fusion.Stop();
+    const PipelineStats stats = fusion.Stats();
+    const testing::SplitLatency latency = fusion.Latency();
+    const double n = static_cast<double>(fusion.sets());
     state.counters["sets"] = n;
     state.counters["complete"] = static_cast<double>(stats.complete_sets);
     state.counters["partial"] = static_cast<double>(stats.partial_sets);
-    state.counters["tracks_per_set"] = static_cast<double>(tracks.load()) / std::max(1.0, n);
+    state.counters["tracks_per_set"] = static_cast<double>(fusion.tracks()) / std::max(1.0, n);
     state.counters["cpu_us_per_set"] = 1e6 * cpu / std::max(1.0, n);
     state.counters["broker_cpu_us_per_set"] = 1e6 * broker_cpu / std::max(1.0, n);
-    state.counters["transit_p50_ms"] = Percentile(transit_ms, 0.5);
-    state.counters["transit_p99_ms"] = Percentile(transit_ms, 0.99);
-    state.counters["added_p50_ms"] = Percentile(added_ms, 0.5);
-    state.counters["added_p99_ms"] = Percentile(added_ms, 0.99);
-    state.counters["set_forming_p50_ms"] = Percentile(forming_ms, 0.5);
-    state.counters["set_forming_p99_ms"] = Percentile(forming_ms, 0.99);
+    state.counters["transit_p50_ms"] = Percentile(latency.transit_ms, 0.5);
+    state.counters["transit_p99_ms"] = Percentile(latency.transit_ms, 0.99);
+    state.counters["added_p50_ms"] = Percentile(latency.added_ms, 0.5);
+    state.counters["added_p99_ms"] = Percentile(latency.added_ms, 0.99);
+    state.counters["set_forming_p50_ms"] = Percentile(latency.forming_ms, 0.5);
+    state.counters["set_forming_p99_ms"] = Percentile(latency.forming_ms, 0.99);
     state.counters["pipeline_mean_ms"] = stats.latency.mean_ms;
     state.counters["pipeline_p99_ms"] = stats.latency.p99_ms;
     broker.process->Kill(SIGTERM);
