@@ -76,6 +76,12 @@ function(skywatch_benchmark NAME)
   target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
   target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  # The tests' paths too: a benchmark may share a test's fixtures (e.g.
+  # tests/scaleout/test_broker.h's TestDir).
+  target_compile_definitions(${NAME} PRIVATE
+    SKYWATCH_SHARED_DIR="${SKYWATCH_SHARED_DIR}"
+    SKYWATCH_BINARY="$<TARGET_FILE_DIR:skywatch>/skywatch"
+    SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 endfunction()
 
 function(skywatch_fuzzer NAME)

@@ -53,9 +53,14 @@ MosquittoClient::MosquittoClient(MosquittoClientOptions options) : options_(std:
     mosquitto_disconnect_callback_set(handle_, &MosquittoClient::OnDisconnect);
     mosquitto_message_callback_set(handle_, &MosquittoClient::OnMessage);
     // Asynchronous: a broker that is down now is retried by the loop thread.
+    // So is one whose TLS handshake fails (a certificate being replaced, or
+    // one the node refuses): the handshake may complete inside this call or
+    // on the loop thread, depending on timing, and both must behave alike:
+    // not connected, retried (mqtt_tls_test saw the throw 1 run in 5).
     const int rc = mosquitto_connect_async(handle_, options_.broker.host.c_str(),
                                            options_.broker.port, options_.broker.keepalive_s);
-    if (rc != MOSQ_ERR_SUCCESS && rc != MOSQ_ERR_ERRNO && rc != MOSQ_ERR_CONN_REFUSED)
+    if (rc != MOSQ_ERR_SUCCESS && rc != MOSQ_ERR_ERRNO && rc != MOSQ_ERR_CONN_REFUSED &&
+        rc != MOSQ_ERR_TLS)
       Check(rc, "connect to " + options_.broker.host + ":" + std::to_string(options_.broker.port));
     Check(mosquitto_loop_start(handle_), "network thread");
   } catch (...) {
