@@ -1,5 +1,7 @@
 #include "engine/classification/labelled_clips.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 #include <fstream>
 #include <opencv2/videoio.hpp>
@@ -145,15 +147,33 @@ void ClipRecorder::Process(const cv::Mat& frame) {
 ClipRecord RecordClip(const std::string& name, const std::string& video,
                       const std::string& labels_csv, Modality modality,
                       const DetectorOptions& detector_options,
-                      const FeatureOptions& feature_options) {
+                      const FeatureOptions& feature_options, double scale) {
   ClipRecord clip;
   clip.name = name;
   clip.modality = modality;
   clip.boxes = ReadBoxLabels(labels_csv);
+  if (scale != 1.0) {
+    // Pixel i spans [i, i + 1): box edges scale with the image.
+    for (auto& [frame, boxes] : clip.boxes) {
+      for (LabelledBox& b : boxes) {
+        b.x *= scale;
+        b.y *= scale;
+        b.w *= scale;
+        b.h *= scale;
+      }
+    }
+  }
   cv::VideoCapture capture = OpenVideo(video);
   ClipRecorder recorder(&clip, detector_options, feature_options);
-  cv::Mat frame;
-  while (ReadFrame(capture, &frame)) recorder.Process(frame);
+  cv::Mat frame, resized;
+  while (ReadFrame(capture, &frame)) {
+    if (scale == 1.0) {
+      recorder.Process(frame);
+      continue;
+    }
+    cv::resize(frame, resized, cv::Size(), scale, scale, cv::INTER_AREA);
+    recorder.Process(resized);
+  }
   if (clip.frames == 0) throw InputError(video + ": no decodable frame");
   return clip;
 }

@@ -65,9 +65,12 @@ class ClipRecorder {
 
 // Decodes `video`, runs Detector(detector) and TrackletFeatureTracker(features)
 // on every frame. InputError naming the file when it cannot be read.
+// `scale` != 1 resizes every frame (area interpolation) and the boxes by it
+// before detection: the same flight seen from farther (< 1) or nearer.
 ClipRecord RecordClip(const std::string& name, const std::string& video,
                       const std::string& labels_csv, Modality modality,
-                      const DetectorOptions& detector, const FeatureOptions& features);
+                      const DetectorOptions& detector, const FeatureOptions& features,
+                      double scale = 1.0);
 
 // Per-row log-probabilities of some model (rows without features: unused).
 using RowLogProbabilities = std::vector<ClassProbabilities>;

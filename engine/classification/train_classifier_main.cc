@@ -14,6 +14,10 @@
 // IR_DRONE_145 of DIR with the trained model through the online path
 // (Detector + CameraClassifier). Deterministic: the same data give a
 // byte-identical model. Exit 2 with one line on stderr for bad input.
+// Experiments (docs/classification.md "Tried"): --augment-scale S,... also
+// records every real clip resized by S (trained on with its clip, never
+// scored); --forest TREES cross-validates an OpenCV random forest instead of
+// the logistic regression and writes its report only (no model).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -27,6 +31,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <opencv2/ml.hpp>
 
 #include "engine/classification/classifier.h"
 #include "engine/classification/labelled_clips.h"
@@ -59,6 +65,14 @@ struct Args {
   // Per modality: the detector's sensitive mode for that modality's clips
   // (recorded in the model, ModelDetectorOptions).
   std::array<bool, kNumModalities> adaptive_radius{};
+  // Experiment (cross-validation only): a random forest of this many trees
+  // (OpenCV ml RTrees) instead of the logistic regression; 0 = off.
+  int forest_trees = 0;
+  int forest_depth = 8;
+  int forest_min_samples = 20;
+  // Every real clip also recorded at these scales (resized frames and boxes:
+  // the same flight farther away), trained on with its clip, never scored.
+  std::vector<double> augment_scales;
 };
 
 // "visible,mono-visible" / "all" -> the modalities named.
@@ -140,12 +154,28 @@ Args Parse(int argc, char** argv) {
         throw InputError("--render-only-weight: in (0, 1]");
     } else if (k == "--adaptive-radius") {
       a.adaptive_radius = ParseModalityList(k, value());
+    } else if (k == "--augment-scale") {
+      std::stringstream ss(value());
+      std::string v;
+      while (std::getline(ss, v, ',')) {
+        const double f = std::stod(v);
+        if (!(f > 0.1 && f <= 4 && f != 1)) throw InputError("--augment-scale: in (0.1, 4], not 1");
+        a.augment_scales.push_back(f);
+      }
+    } else if (k == "--forest") {
+      a.forest_trees = std::stoi(value());
+    } else if (k == "--forest-depth") {
+      a.forest_depth = std::stoi(value());
+    } else if (k == "--forest-min-samples") {
+      a.forest_min_samples = std::stoi(value());
     } else if (k == "--first-frame") {
       a.first_frame = std::stol(value());
     } else if (k == "--help" || k == "-h") {
       std::cout << "skywatch_train_classifier --data DIR [--out model.yml] [--report report.md]"
                    " [--dev DIR] [--first-frame 30] [--sim PRESET:SEEDS]... [--sim-test"
-                   " PRESET:SEEDS]... [--sim-weight 0.5] [--adaptive-radius MODALITY,...|all]\n";
+                   " PRESET:SEEDS]... [--sim-weight 0.5] [--adaptive-radius MODALITY,...|all]"
+                   " [--augment-scale S,...] [--forest TREES [--forest-depth 8]"
+                   " [--forest-min-samples 20]]\n";
       std::exit(0);
     } else {
       throw InputError("unknown argument " + k);
@@ -354,6 +384,74 @@ std::vector<LogisticModel> TrainModalities(std::vector<TrainingSample> samples,
   return out;
 }
 
+// Experiment: an OpenCV random forest over the features and the group's
+// one-hot code (deterministic: RTrees seeds its own RNG), votes as
+// probabilities ((votes + 0.5) / (trees + 2)).
+struct Forest {
+  cv::Ptr<cv::ml::RTrees> trees;
+  int count = 0;
+};
+cv::Mat ForestRow(const FeatureVector& x, int group, const std::vector<int>& dropped) {
+  cv::Mat row(1, kNumFeatures + kNumModalities, CV_32F, cv::Scalar(0));
+  for (int j = 0; j < kNumFeatures; ++j) row.at<float>(j) = static_cast<float>(x[j]);
+  for (int j : dropped) row.at<float>(j) = 0;
+  row.at<float>(kNumFeatures + group) = 1;
+  return row;
+}
+Forest TrainForest(const std::vector<TrainingSample>& samples, const Args& args) {
+  cv::Mat x(static_cast<int>(samples.size()), kNumFeatures + kNumModalities, CV_32F);
+  cv::Mat y(static_cast<int>(samples.size()), 1, CV_32S),
+      w(static_cast<int>(samples.size()), 1, CV_32F);
+  double total = 0;
+  for (const TrainingSample& s : samples) total += s.weight;
+  for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+    ForestRow(samples[i].x, samples[i].group, {}).copyTo(x.row(i));
+    y.at<int>(i) = samples[i].label;
+    w.at<float>(i) = static_cast<float>(samples[i].weight / total * samples.size());
+  }
+  cv::Mat var_type(1, kNumFeatures + kNumModalities + 1, CV_8U, cv::Scalar(cv::ml::VAR_ORDERED));
+  var_type.at<uchar>(kNumFeatures + kNumModalities) = cv::ml::VAR_CATEGORICAL;
+  auto data = cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y, cv::noArray(), cv::noArray(), w,
+                                        var_type);
+  Forest f;
+  f.trees = cv::ml::RTrees::create();
+  f.trees->setMaxDepth(args.forest_depth);
+  f.trees->setMinSampleCount(args.forest_min_samples);
+  f.trees->setCVFolds(0);
+  f.trees->setUseSurrogates(false);
+  f.trees->setActiveVarCount(0);
+  f.trees->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, args.forest_trees, 0));
+  f.trees->train(data);
+  f.count = args.forest_trees;
+  return f;
+}
+RowLogProbabilities ScoreForest(const Forest& f, const ClipRecord& clip,
+                                const std::vector<int>& dropped) {
+  RowLogProbabilities out(clip.rows.size());
+  std::vector<int> index;
+  cv::Mat x;
+  for (std::size_t i = 0; i < clip.rows.size(); ++i) {
+    if (!clip.rows[i].has_features) continue;
+    index.push_back(static_cast<int>(i));
+    x.push_back(ForestRow(clip.rows[i].x, static_cast<int>(clip.modality), dropped));
+  }
+  if (index.empty()) return out;
+  cv::Mat votes;
+  f.trees->getVotes(x, votes, 0);  // row 0: the class labels, then one row per sample
+  for (std::size_t r = 0; r < index.size(); ++r) {
+    ClassProbabilities p;
+    p.fill(0.5);
+    for (int c = 0; c < votes.cols; ++c) {
+      const int label = votes.at<int>(0, c);
+      if (label >= 0 && label < kNumModelClasses)
+        p[label] += votes.at<int>(static_cast<int>(r) + 1, c);
+    }
+    for (double& v : p) v = std::log(v / (f.count + 2.0));
+    out[static_cast<std::size_t>(index[r])] = p;
+  }
+  return out;
+}
+
 struct CrossValidation {
   // Every held-out clip in unit order (deterministic sums) and its
   // out-of-fold log-probabilities.
@@ -379,7 +477,8 @@ CrossValidation CrossValidate(const std::vector<Unit>& units,
                               const MakeSamples& samples, const TrainOptions& train,
                               const Dropped& dropped, const ClassifierOptions& options,
                               long first_frame, std::array<double, kNumModalities>* temperature,
-                              std::array<double, kNumModalities>* nll) {
+                              std::array<double, kNumModalities>* nll, const Args& args,
+                              const std::set<const ClipRecord*>& unscored) {
   CrossValidation cv;
   for (std::size_t held = 0; held < units.size(); ++held) {
     std::vector<const ClipRecord*> rest;
@@ -387,8 +486,18 @@ CrossValidation CrossValidate(const std::vector<Unit>& units,
       if (u != held) rest.insert(rest.end(), units[u].begin(), units[u].end());
     }
     rest.insert(rest.end(), always.begin(), always.end());
+    if (args.forest_trees > 0) {
+      const Forest forest = TrainForest(samples(rest), args);
+      for (const ClipRecord* c : units[held]) {
+        if (unscored.count(c)) continue;
+        cv.clips.push_back(c);
+        cv.oof.push_back(ScoreForest(forest, *c, dropped[static_cast<int>(c->modality)]));
+      }
+      continue;
+    }
     const auto fold = TrainModalities(samples(rest), train, dropped);
     for (const ClipRecord* c : units[held]) {
+      if (unscored.count(c)) continue;
       cv.clips.push_back(c);
       cv.oof.push_back(ScoreRows(*c, fold[static_cast<int>(c->modality)]));
     }
@@ -452,6 +561,24 @@ int Run(const Args& args) {
     std::cerr << e.name << ": " << clips.back().frames << " frames, " << clips.back().rows.size()
               << " candidates\n";
   }
+  std::vector<ClipRecord> augmented;
+  std::vector<std::size_t> augmented_of;  // index of the source clip
+  for (double scale : args.augment_scales) {
+    for (std::size_t i = 0; i < index.size(); ++i) {
+      const ClipEntry& e = index[i];
+      augmented.push_back(RecordClip(e.name + "@" + Number(scale),
+                                     args.data + "/" + e.name + ".mp4",
+                                     args.data + "/" + e.name + ".csv", e.modality,
+                                     detectors[static_cast<int>(e.modality)], features, scale));
+      augmented_of.push_back(i);
+      std::cerr << augmented.back().name << ": " << augmented.back().rows.size() << " candidates\n";
+    }
+  }
+  const std::set<const ClipRecord*> augmented_set = [&] {
+    std::set<const ClipRecord*> out;
+    for (const ClipRecord& c : augmented) out.insert(&c);
+    return out;
+  }();
   std::vector<const ClipRecord*> all;
   for (const ClipRecord& c : clips) all.push_back(&c);
   // The simulator's renders, every camera a clip: trained on, held out.
@@ -477,6 +604,8 @@ int Run(const Args& args) {
   // (the visible group is scored on the real clips).
   std::vector<Unit> units;
   for (const ClipRecord* c : all) units.push_back({c});
+  for (std::size_t a = 0; a < augmented.size(); ++a)
+    units[augmented_of[a]].push_back(&augmented[a]);
   std::vector<const ClipRecord*> always;
   {
     std::map<std::string, std::size_t> unit_of;
@@ -507,6 +636,7 @@ int Run(const Args& args) {
       out << "\n";
       std::vector<const ClipRecord*> listed = all;
       listed.insert(listed.end(), sim_all.begin(), sim_all.end());
+      for (const SimulatedClip& c : sim_test) listed.push_back(&c.record);
       for (const ClipRecord* c : listed) {
         for (const CandidateRow& r : c->rows) {
           if (!r.has_features) continue;
@@ -553,7 +683,7 @@ int Run(const Args& args) {
     // The decision threshold on the cross-validated outputs (no retraining).
     std::array<double, kNumModalities> temp{}, nll{};
     const CrossValidation cv = CrossValidate(units, always, samples, train, dropped, options,
-                                             args.first_frame, &temp, &nll);
+                                             args.first_frame, &temp, &nll, args, augmented_set);
     for (double p : {0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.7}) {
       options.min_class_probability = p;
       std::cout << "min_class_probability " << p << summary(cv, temp, nll) << std::endl;
@@ -595,8 +725,9 @@ int Run(const Args& args) {
                  ", render-only weight " + Number(args.render_only_weight) + ")") +
       ", detector " + detector_text + ", leave-one-clip-out calibrated";
   std::array<double, kNumModalities> temperature{}, nll{};
-  const CrossValidation cv = CrossValidate(units, always, samples, train, dropped, options,
-                                           args.first_frame, &temperature, &nll);
+  const CrossValidation cv =
+      CrossValidate(units, always, samples, train, dropped, options, args.first_frame, &temperature,
+                    &nll, args, augmented_set);
   std::cerr << "cross-validated:" << summary(cv, temperature, nll) << "\n";
   for (int mi = 0; mi < kNumModalities; ++mi) {
     report << "\nFeatures left out of the " << ModalityName(static_cast<Modality>(mi)) << " model:";
@@ -639,7 +770,18 @@ int Run(const Args& args) {
                total);
     report << per_clip.str();
   }
+  if (args.forest_trees > 0) {
+    // The forest is an experiment: its cross-validated report only, no model.
+    report << "\nRandom forest (experiment): " << args.forest_trees << " trees, depth "
+           << args.forest_depth << ", min samples " << args.forest_min_samples << "\n";
+    if (!args.report.empty()) {
+      const std::string text = report.str();
+      WriteFileAtomically(args.report, [&](std::ostream& out) { out << text; });
+    }
+    return 0;
+  }
   std::vector<const ClipRecord*> everything = all;
+  for (const ClipRecord& c : augmented) everything.push_back(&c);
   everything.insert(everything.end(), sim_all.begin(), sim_all.end());
   const auto final_models = TrainModalities(samples(everything), train, dropped);
   for (int mi = 0; mi < kNumModalities; ++mi) {
