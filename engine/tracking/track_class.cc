@@ -60,6 +60,26 @@ ClassVector CandidateProbabilities(const Observation2d& row) {
   return out;
 }
 
+// Whether a candidate's class says anything: the classifier gives a
+// tracklet with no feature frames yet exactly uniform probabilities (its
+// placeholder). Rows read from a file (no probabilities) always count.
+bool HasEvidence(const Observation2d& row) {
+  const auto& p = row.class_probabilities;
+  if (!std::all_of(p.begin(), p.end(), [](double v) { return std::isfinite(v); })) return true;
+  return !std::all_of(p.begin(), p.end(), [](double v) { return v == 1.0 / kNumTargetClasses; });
+}
+
+// One camera's log-likelihood ratios: ln((1 - e) p + e / 4), centred on
+// the most likely hypothesis (0) and floored at -cap.
+ClassVector CameraLogRatio(const ClassVector& p, double e, double cap) {
+  ClassVector l{};
+  for (int h = 0; h < kNumTargetClasses; ++h)
+    l[h] = std::log((1 - e) * p[h] + e / kNumTargetClasses);
+  const double top = *std::max_element(l.begin(), l.end());
+  for (double& v : l) v = std::max(v - top, -cap);
+  return l;
+}
+
 // Angle between the bearings of two pixels of one camera; false where the
 // model has none.
 bool PixelAngle(const Camera& camera, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
@@ -93,6 +113,9 @@ void TrackClassOptions::Check() const {
   positive(size_noise_log, "size_noise_log");
   positive(size_noise_px, "size_noise_px");
   positive(forget_after_s, "forget_after_s");
+  positive(camera_max_log_ratio, "camera_max_log_ratio");
+  if (!(camera_correlation >= 0 && camera_correlation <= 1))
+    throw std::invalid_argument("TrackClassOptions.camera_correlation must be in [0, 1]");
   auto probability = [](double v, const char* name) {
     if (!(v > 0 && v < 1))
       throw std::invalid_argument(std::string("TrackClassOptions.") + name + " must be in (0, 1)");
@@ -178,13 +201,13 @@ bool TrackClassFusion::LogSize(const TrackState& track, const ViewRef& view,
 
 ClassVector TrackClassFusion::FrameEvidence(const TrackState& track,
                                             const std::vector<ViewRef>& views,
-                                            const FrameCandidates& candidates,
-                                            bool* classified) const {
+                                            const FrameCandidates& candidates, TimeNs now,
+                                            CameraMemories* memories, bool* classified) const {
   ClassVector l{};
-  // Per-camera classes: the mean over the cameras that classified the
-  // candidate (they see the same target: their calls are not independent).
+  // Per-camera classes: each camera's capped log-likelihood ratios, summed
+  // over the cameras and discounted for their correlation.
   ClassVector camera{};
-  int num_classified = 0;
+  int num_cameras = 0;
   double size_sum = 0, size_var_sum = 0;
   int num_sizes = 0;
   const double e = options_.camera_outlier_probability;
@@ -192,10 +215,27 @@ ClassVector TrackClassFusion::FrameEvidence(const TrackState& track,
     const Observation2d* row = Row(candidates, v);
     if (row == nullptr) continue;
     if (row->HasClass()) {
-      const ClassVector p = CandidateProbabilities(*row);
-      for (int h = 0; h < kNumTargetClasses; ++h)
-        camera[h] += std::log((1 - e) * p[h] + e / kNumTargetClasses);
-      ++num_classified;
+      const ClassVector* ratio = nullptr;
+      ClassVector fresh;
+      if (HasEvidence(*row)) {
+        fresh = CameraLogRatio(CandidateProbabilities(*row), e, options_.camera_max_log_ratio);
+        ratio = &fresh;
+        if (memories != nullptr) (*memories)[v.camera_index] = {fresh, now};
+      } else if (memories != nullptr) {
+        // A tracklet without evidence yet: the camera's earlier word on
+        // this track, faded by its age.
+        const auto it = memories->find(v.camera_index);
+        if (it != memories->end()) {
+          const double age = std::max(0.0, NsToSeconds(now - it->second.time));
+          const double fade = std::exp(-age / options_.memory_s);
+          for (int h = 0; h < kNumTargetClasses; ++h) fresh[h] = fade * it->second.log_ratio[h];
+          ratio = &fresh;
+        }
+      }
+      if (ratio != nullptr) {
+        Add(&camera, *ratio);
+        ++num_cameras;
+      }
     }
     double log_size = 0, var = 0;
     if (LogSize(track, v, *row, &log_size, &var)) {
@@ -204,9 +244,11 @@ ClassVector TrackClassFusion::FrameEvidence(const TrackState& track,
       ++num_sizes;
     }
   }
-  *classified = num_classified > 0;
-  if (num_classified > 0)
-    for (int h = 0; h < kNumTargetClasses; ++h) l[h] += camera[h] / num_classified;
+  *classified = num_cameras > 0;
+  if (num_cameras > 0) {
+    const double samples = 1.0 + (num_cameras - 1) * options_.camera_correlation;
+    for (int h = 0; h < kNumTargetClasses; ++h) l[h] += camera[h] / samples;
+  }
   // 3D evidence. Sizes of the views averaged (the same noise sources).
   const double f = options_.feature_outlier_probability;
   if (num_sizes > 0)
@@ -259,7 +301,7 @@ void TrackClassFusion::Update(const FrameCandidates& candidates,
     ClassVector log_posterior = log_prior_;
     if (views != nullptr && !views->empty()) {
       bool classified = false;
-      const ClassVector l = FrameEvidence(track, *views, candidates, &classified);
+      const ClassVector l = FrameEvidence(track, *views, candidates, now, &s.cameras, &classified);
       s.classified |= classified;
       for (int h = 0; h < kNumTargetClasses; ++h)
         s.log_evidence[h] = decay * s.log_evidence[h] + weight * l[h];

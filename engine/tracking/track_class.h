@@ -10,6 +10,15 @@
 //    candidate's angular box size x range), speed, height above the
 //    cameras and climb rate, each a class-conditional normal likelihood
 //    (TrackClassOptions: the parameters and why).
+// Cameras: each camera's evidence is its calibrated log-likelihood ratio
+// (its probabilities read with an outlier floor), centred on its most
+// likely hypothesis and capped at camera_max_log_ratio, so one camera moves
+// no pair of hypotheses by more than the cap a sample; the m cameras of a
+// frame are summed and divided by 1 + (m - 1) rho (camera_correlation: m
+// views of one target count as m / (1 + (m - 1) rho) independent samples).
+// A camera whose tracklet has no evidence yet (a tracklet just restarted)
+// speaks with what its previous tracklets of this track said, faded like
+// the track's evidence: a tracklet break does not reset the track's class.
 // One mechanism: per hypothesis (drone, bird, aircraft, other) a log-evidence
 // L accumulated as L <- exp(-dt / memory_s) L + min(df, tau) / tau * l, with
 // l the frame's log-likelihoods, dt the time since the track's last
@@ -64,6 +73,15 @@ struct TrackClassOptions {
   // 0.5-0.6 of detected drones called drone) that one camera's call must
   // not be certain (at most ln(37) = 3.6 nats a sample).
   double camera_outlier_probability = 0.1;
+  // One camera's log-likelihood ratio between any two hypotheses is capped
+  // at this (nats a sample): a camera sure of bird cannot outweigh two that
+  // call drone at p >= 0.6 (1.0 nats each against 0.2 bird; docs/tracking.md
+  // "Track class").
+  double camera_max_log_ratio = 2.0;
+  // Correlation of the cameras' errors on one target (the same target, the
+  // same features, other angles and backgrounds): m views are m / (1 + (m -
+  // 1) rho) samples; 1 is their mean (one sample), 0 independent views.
+  double camera_correlation = 0.5;
   // Each named class's feature density is (1 - e) its own + e other's: a
   // bird that hovers a moment, a drone flying like a bird, cost at most
   // about ln(1/e) a sample, not the normal's tail.
@@ -121,11 +139,21 @@ class TrackClassFusion {
   // reported; the prior for a track without state.
   ClassVector Probabilities(TrackId id) const;
 
+  // What a track remembers of each camera's class evidence: the camera's
+  // last log-likelihood ratios with evidence and their time, by camera index.
+  struct CameraMemory {
+    ClassVector log_ratio{};
+    TimeNs time = 0;
+  };
+  using CameraMemories = std::map<int, CameraMemory>;
+
   // This frame's log-likelihoods of one track seen through `views` (the
-  // point's or the bearings' candidates); `classified` is set when one of
-  // them had a per-camera class.
+  // point's or the bearings' candidates) at `now`; `classified` is set when
+  // a camera said something (its candidate's tracklet had evidence, or a
+  // previous tracklet of this camera did: `memories`, updated, may be null).
   ClassVector FrameEvidence(const TrackState& track, const std::vector<ViewRef>& views,
-                            const FrameCandidates& candidates, bool* classified) const;
+                            const FrameCandidates& candidates, TimeNs now, CameraMemories* memories,
+                            bool* classified) const;
 
   const TrackClassOptions& options() const { return options_; }
 
@@ -136,6 +164,7 @@ class TrackClassFusion {
     TimeNs seen_time = 0;      // last reported
     bool classified = false;   // has had a classified candidate
     ClassVector probabilities{};
+    CameraMemories cameras;
   };
   // The candidate row of a view, or null when the set carries no rows.
   const Observation2d* Row(const FrameCandidates& candidates, const ViewRef& view) const;

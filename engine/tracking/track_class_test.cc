@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
+#include <vector>
 
 #include "engine/localization/frame_candidates.h"
 #include "engine/localization/testing/synthetic_scene.h"
@@ -16,8 +18,10 @@ namespace {
 
 constexpr double kFps = 20.0;
 
-std::shared_ptr<const Rig> TestRig() {
-  return std::make_shared<const Rig>(testing::MakeFisheyeRig({}, 1));
+std::shared_ptr<const Rig> TestRig(int num_cameras = 4) {
+  testing::SyntheticRigOptions options;
+  options.num_cameras = num_cameras;
+  return std::make_shared<const Rig>(testing::MakeFisheyeRig(options, 1));
 }
 
 // The per-camera class of every candidate of a frame: probabilities of
@@ -25,6 +29,16 @@ std::shared_ptr<const Rig> TestRig() {
 struct CameraCall {
   bool classified = true;
   ClassVector p{0.25, 0.25, 0.25, 0.25};
+};
+
+// The calls of a frame: one for every camera, or one per camera index.
+struct Calls {
+  std::vector<CameraCall> per_camera;
+  Calls(const CameraCall& every) : per_camera{every} {}  // NOLINT: implicit on purpose
+  Calls(std::vector<CameraCall> each) : per_camera(std::move(each)) {}
+  const CameraCall& Of(int camera) const {
+    return per_camera.size() == 1 ? per_camera[0] : per_camera.at(camera);
+  }
 };
 
 // What a target of `size_m` at `position` gives every camera that sees it:
@@ -58,7 +72,7 @@ struct OneTargetFrame {
 };
 
 OneTargetFrame MakeFrame(const Rig& rig, int frame, const Eigen::Vector3d& position,
-                         const Eigen::Vector3d& velocity, double size_m, const CameraCall& call) {
+                         const Eigen::Vector3d& velocity, double size_m, const Calls& calls) {
   std::vector<Observation2d> rows;
   LocalizedPoint point;
   for (int c = 0; c < static_cast<int>(rig.cameras.size()); ++c) {
@@ -67,7 +81,7 @@ OneTargetFrame MakeFrame(const Rig& rig, int frame, const Eigen::Vector3d& posit
     Eigen::Vector2d pixel;
     if (!cam.camera.Sees(in_cam, &pixel)) continue;
     point.views.push_back({c, 0});
-    rows.push_back(RowOf(cam, pixel, in_cam.norm(), size_m, call));
+    rows.push_back(RowOf(cam, pixel, in_cam.norm(), size_m, calls.Of(c)));
   }
   OneTargetFrame out;
   const TimeNs time = SecondsToNs(frame / kFps);
@@ -120,7 +134,7 @@ struct Reported {
 // Runs the fusion for frames [first, last) of `path` with the calls of
 // `call(frame)`; returns what it reported at each frame.
 std::vector<Reported> RunFusion(TrackClassFusion* fusion, const Rig& rig, const Path& path,
-                                int first, int last, const std::function<CameraCall(int)>& call) {
+                                int first, int last, const std::function<Calls(int)>& call) {
   std::vector<Reported> out;
   for (int f = first; f < last; ++f) {
     const double t = f / kFps;
@@ -135,7 +149,11 @@ std::vector<Reported> RunFusion(TrackClassFusion* fusion, const Rig& rig, const 
 
 const CameraCall kDroneCall{true, {0.6, 0.2, 0.1, 0.1}};
 const CameraCall kBirdCall{true, {0.2, 0.6, 0.1, 0.1}};
-const CameraCall kNoCall{true, {0.25, 0.25, 0.25, 0.25}};  // classified, says nothing
+// Settled, no named class preferred (a far airliner's tracklets are called
+// unknown): the 3D terms decide.
+const CameraCall kNoCall{true, {0.3, 0.3, 0.3, 0.1}};
+// The classifier's placeholder for a tracklet with no evidence yet.
+const CameraCall kNoEvidence{true, {0.25, 0.25, 0.25, 0.25}};
 const CameraCall kUnclassified{false, {}};
 
 TEST(TrackClass, DroneEvidenceMakesADroneThatSettles) {
@@ -195,7 +213,7 @@ TEST(TrackClass, ChangedEvidenceFlipsTheClass) {
 
 TEST(TrackClass, ThreeDEvidenceAloneSeparatesAnAircraftFromAHoveringDrone) {
   const auto rig = TestRig();
-  // The cameras say nothing (every candidate uniform): the 3D terms decide.
+  // The cameras do not prefer a named class: the 3D terms decide.
   TrackClassFusion aircraft_fusion(rig), drone_fusion(rig);
   const int frames = 6 * static_cast<int>(kFps);
   const auto aircraft = RunFusion(&aircraft_fusion, *rig, Straight(60, 400, 20), 0, frames,
@@ -242,6 +260,79 @@ TEST(TrackClass, NoCameraClassMeansUnknownWithScoreOne) {
   }
 }
 
+TEST(TrackClass, TrackletsWithoutEvidenceYetDoNotClassify) {
+  const auto rig = TestRig();
+  TrackClassFusion fusion(rig);
+  // Every camera's tracklet is new (the classifier's uniform placeholder):
+  // nothing speaks for a class yet, whatever the 3D terms say.
+  const auto r = RunFusion(&fusion, *rig, Straight(60, 400, 20), 0, 2 * static_cast<int>(kFps),
+                           [](int) { return kNoEvidence; });
+  for (const Reported& x : r) {
+    EXPECT_EQ(x.target_class, TargetClass::kUnknown);
+    EXPECT_EQ(x.class_score, 1.0);
+  }
+}
+
+// Cameras 0 and 1 call one class at 0.7, camera 2 the other at 0.98, on a
+// path whose 3D terms hardly separate a drone from a bird (7 m/s, 0.5 m,
+// 30 m up). The mean of the cameras' log-likelihoods (the rule before)
+// favours the sure camera (drone - bird: (2 x 1.41 - 3.28) / 3 < 0), so
+// does their sum; capped at 2 nats a camera the two win by 0.82 / 2.
+std::vector<Reported> TwoAgainstOne(const CameraCall& two, const CameraCall& one,
+                                    const TrackClassOptions& options = {}) {
+  const auto rig = TestRig(3);
+  TrackClassFusion fusion(rig, options);
+  const Path path = Straight(7, 30, 0.5);
+  const OneTargetFrame first = MakeFrame(*rig, 0, path.position(0), path.velocity(0), 0.5, two);
+  EXPECT_EQ(first.points[0].views.size(), 3u);  // every camera sees it
+  return RunFusion(&fusion, *rig, path, 0, 4 * static_cast<int>(kFps), [&](int) {
+    return Calls({two, two, one});
+  });
+}
+
+TEST(TrackClass, TwoAgreeingCamerasOutweighOneSureCamera) {
+  const CameraCall drone{true, {0.7, 0.15, 0.1, 0.05}}, sure_bird{true, {0.01, 0.98, 0.005, 0.005}};
+  const CameraCall bird{true, {0.15, 0.7, 0.1, 0.05}}, sure_drone{true, {0.98, 0.01, 0.005, 0.005}};
+  const auto drones = TwoAgainstOne(drone, sure_bird);
+  const auto birds = TwoAgainstOne(bird, sure_drone);
+  // From the first frame with evidence on, never the one camera's class.
+  for (std::size_t f = 1; f < drones.size(); ++f) {
+    EXPECT_NE(drones[f].target_class, TargetClass::kBird) << f;
+    EXPECT_NE(birds[f].target_class, TargetClass::kDrone) << f;
+  }
+  EXPECT_EQ(drones.back().target_class, TargetClass::kDrone);
+  EXPECT_GT(drones.back().class_score, 0.6);
+  EXPECT_EQ(birds.back().target_class, TargetClass::kBird);
+  EXPECT_GT(birds.back().class_score, 0.6);
+  // It is the cap: uncapped, the cameras' mean (correlation 1, the rule
+  // before) lets the sure camera win.
+  TrackClassOptions uncapped;
+  uncapped.camera_max_log_ratio = 1e3;
+  uncapped.camera_correlation = 1.0;
+  EXPECT_EQ(TwoAgainstOne(drone, sure_bird, uncapped).back().target_class, TargetClass::kBird);
+  EXPECT_EQ(TwoAgainstOne(bird, sure_drone, uncapped).back().target_class, TargetClass::kDrone);
+}
+
+TEST(TrackClass, ATrackletBreakKeepsTheCamerasEvidence) {
+  const auto rig = TestRig(3);
+  TrackClassFusion fusion(rig);
+  // The crossing preset's far drone: 12 m/s, 0.45 m, 37 m up, where the 3D
+  // terms favour a bird by about a nat a sample. Three cameras call it
+  // drone for 4 s; then every camera's tracklet breaks and the new ones
+  // have no evidence for 2 s (uniform); then they call drone again.
+  const Path path = Straight(12, 37, 0.45);
+  const int settled = 4 * static_cast<int>(kFps), resumed = 6 * static_cast<int>(kFps);
+  const auto r = RunFusion(&fusion, *rig, path, 0, 8 * static_cast<int>(kFps), [&](int f) {
+    return f >= settled && f < resumed ? kNoEvidence : kDroneCall;
+  });
+  ASSERT_EQ(r[settled - 1].target_class, TargetClass::kDrone);
+  // Without the cameras' remembered evidence the 3D terms alone would make
+  // it a bird within the break (1.5 nats of drone faded by e^(-2/3), 2 s of
+  // a nat a second for bird).
+  for (int f = settled; f < static_cast<int>(r.size()); ++f)
+    EXPECT_EQ(r[f].target_class, TargetClass::kDrone) << f;
+}
+
 TEST(TrackClass, ClassAndScoreFromAFileAreUsedWithoutProbabilities) {
   const auto rig = TestRig();
   TrackClassFusion fusion(rig);
@@ -282,6 +373,12 @@ TEST(TrackClass, OptionsAreChecked) {
   EXPECT_THROW(o.Check(), std::invalid_argument);
   o = {};
   o.min_class_probability = 1;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = {};
+  o.camera_correlation = 1.5;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = {};
+  o.camera_max_log_ratio = 0;
   EXPECT_THROW(o.Check(), std::invalid_argument);
   EXPECT_THROW(TrackClassFusion(nullptr), std::invalid_argument);
 }
