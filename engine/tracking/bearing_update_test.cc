@@ -168,8 +168,8 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
   // For 10 frames UAV 0 gets no point and camera 0 sees:
   enum Mode {
     kBoth,            // both UAVs (UAV 1 no point either): each track takes its own
-    kBlob,            // one blob between them (no points): neither takes it
-    kBlobOtherPoint,  // the blob, UAV 1 located by the other cameras: no bearing
+    kBlob,            // one blob of both between them (no points): they share it
+    kBlobOtherPoint,  // the blob, UAV 1 located by the other cameras: track 0 shares it
     kOwnOtherPoint,   // UAV 0 only, UAV 1's point uses camera 0's candidate: a bearing
   };
   for (const Mode mode : {kBoth, kBlob, kBlobOtherPoint, kOwnOtherPoint}) {
@@ -187,6 +187,8 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
         seen.push_back(Bearing(kCamera, Pair(0, f), &rng));
       } else {
         seen.push_back(Bearing(kCamera, blob, &rng));
+        // The blob of both spans their 30 mrad plus each one's size.
+        seen.back().half_size_rad = 0.02;
       }
       if (mode == kBlobOtherPoint || mode == kOwnOtherPoint) {
         points.push_back(Point(Pair(1, f), &rng));
@@ -196,9 +198,8 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
       const auto out = tracker.Update(f, FrameTime(f), points, seen);
       // Held by their bearings or points, or coasting: reported for
       // report_coast_s only.
-      const bool coasting = mode == kBlob || mode == kBlobOtherPoint;
       // (kBlobOtherPoint: UAV 1's point may also hold track 0, in both gates.)
-      const std::size_t after_coast[] = {2, 0, 1, 2};
+      const std::size_t after_coast[] = {2, 2, 1, 2};
       if (mode != kBlobOtherPoint || f - 44 <= 0.5 * kFps) {
         ASSERT_EQ(out.size(), f - 44 > 0.5 * kFps ? after_coast[mode] : 2u) << mode << " " << f;
       }
@@ -208,15 +209,26 @@ TEST(BearingUpdate, TwoTracksNearOneCamerasCandidatesKeepTheirIds) {
         // Each track stays on its own UAV (closer to it than to the other).
         EXPECT_LT((s->position - Pair(k, f)).norm(), (s->position - Pair(1 - k, f)).norm())
             << mode << " " << f;
-        if (!coasting) {
-          EXPECT_LT((s->position - Pair(k, f)).norm(), 0.5) << mode << " " << f;
+        EXPECT_LT((s->position - Pair(k, f)).norm(), 0.5) << mode << " " << f;
+        // Honest while merged: the other track named, the spread in the
+        // covariance (0.6 m from the pair's mean: 0.36 m^2 along y).
+        if (!s->merged_with.empty()) {
+          EXPECT_EQ(s->merged_with, std::vector<TrackId>{id_of.at(1 - k)}) << mode << " " << f;
+          EXPECT_GT(s->position_covariance(1, 1), 0.3) << mode << " " << f;
         }
       }
     }
-    const std::int64_t expected_bearings[] = {20, 0, 0, 10};
-    EXPECT_EQ(tracker.stats().bearing_updates, expected_bearings[mode]) << mode;
-    if (expected_bearings[mode] == 0) {
-      EXPECT_GT(tracker.stats().bearing_ambiguous, 0) << mode;
+    // Shared blobs: every frame for both tracks; with UAV 1's point, track
+    // 0's when that point does not hold it.
+    const std::int64_t expected_bearings[] = {20, 20, -1, 10};
+    const std::int64_t expected_shared[] = {0, 20, -1, 0};
+    if (mode == kBlobOtherPoint) {
+      EXPECT_GT(tracker.stats().merged_bearing_updates, 0);
+      EXPECT_EQ(tracker.stats().bearing_updates, tracker.stats().merged_bearing_updates);
+      EXPECT_LE(tracker.stats().bearing_updates, 10);
+    } else {
+      EXPECT_EQ(tracker.stats().bearing_updates, expected_bearings[mode]) << mode;
+      EXPECT_EQ(tracker.stats().merged_bearing_updates, expected_shared[mode]) << mode;
     }
     // Points again: each UAV's point goes to its own track.
     const auto out =
@@ -250,7 +262,8 @@ TEST(BearingUpdate, AnOffCentreBlobIsLeftWhenTheOtherUavHasNoCandidateInThatCame
       EXPECT_LT((s->position - Pair(k, f)).norm(), 0.45) << k << " " << f;
     }
   }
-  EXPECT_EQ(tracker.stats().bearing_updates, 20);  // camera 1's, none from the blob
+  // Camera 1's; camera 0's blob only shared, never taken by one track.
+  EXPECT_EQ(tracker.stats().bearing_updates - tracker.stats().merged_bearing_updates, 20);
   EXPECT_GT(tracker.stats().bearing_ambiguous, 0);
 }
 

@@ -1,12 +1,30 @@
 #include "engine/tracking/frame_fusion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "engine/geometry/epipolar.h"
 
 namespace skywatch {
+namespace {
+
+// Half the larger side of candidate k's box in camera c as an angle from
+// its bearing `b` (0 without a box).
+double HalfSizeRad(const Camera& camera, const FrameCandidates& candidates, int c, int k,
+                   const Eigen::Vector3d& b) {
+  if (c >= static_cast<int>(candidates.rows.size()) ||
+      k >= static_cast<int>(candidates.rows[c].size()) || !candidates.rows[c][k].HasBox())
+    return 0.0;
+  const Observation2d& row = candidates.rows[c][k];
+  const double half = 0.5 * std::max(row.w, row.h);
+  const auto edge = camera.CamFromImg(candidates.pixels[c][k] + Eigen::Vector2d(half, 0.0));
+  if (!edge) return 0.0;
+  return std::acos(std::clamp(edge->normalized().dot(b.normalized()), -1.0, 1.0));
+}
+
+}  // namespace
 
 FrameFusion::FrameFusion(const Rig& rig, const FusionOptions& options)
     : FrameFusion(std::make_shared<const Rig>(rig), options) {}
@@ -58,6 +76,7 @@ std::vector<BearingObservation> FrameFusion::UnusedBearings(
       o.origin = cam.world_from_cam->translation;
       o.direction = (rot * *b).normalized();
       o.covariance = rot * *cov * rot.transpose();
+      o.half_size_rad = HalfSizeRad(cam.camera, candidates, c, k, *b);
       out.push_back(o);
     }
   }

@@ -122,6 +122,7 @@ void Tracker::PredictTracks() {
     t.held = false;
     t.bearing_update = false;
     t.bearing_views.clear();
+    t.merged_with.clear();
     t.hit_history <<= 1;
   }
 }
@@ -247,6 +248,20 @@ TrackState Tracker::Report(const Track& t) const {
   s.score = t.score;
   s.assigned_point = t.assigned_point;
   s.bearing_views = t.bearing_views;
+  if (!t.merged_with.empty()) {
+    // Honest while merged: the group's spread joins the covariance.
+    s.merged_with = t.merged_with;
+    std::sort(s.merged_with.begin(), s.merged_with.end());
+    std::vector<Eigen::Vector3d> positions = {s.position};
+    for (const Track& o : tracks_)
+      if (std::find(s.merged_with.begin(), s.merged_with.end(), o.id) != s.merged_with.end())
+        positions.push_back(o.current.Position());
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : positions) mean += p;
+    mean /= static_cast<double>(positions.size());
+    for (const auto& p : positions)
+      s.position_covariance += (p - mean) * (p - mean).transpose() / positions.size();
+  }
   return s;
 }
 

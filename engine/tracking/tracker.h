@@ -141,6 +141,18 @@ struct TrackerOptions {
   // of a blob of two UAVs lies anywhere between them (the detector merges
   // regions a few pixels apart; 40 mrad = 14 px at 360 px/rad).
   double bearing_merge_radius_rad = 0.04;
+  // Merged blobs shared (docs/tracking.md "Near-collisions: merged blobs
+  // shared"): confirmed tracks predicted within bearing_merge_radius_rad of
+  // each other in a camera, no one of them with a candidate of its own
+  // there, and exactly one unused candidate there whose blob covers every
+  // one of their predicted bearings (its half size plus each one's gate
+  // radius; a candidate without a box counts as a point) are two UAVs seen
+  // as one blob. Each track without a point takes that bearing shifted by
+  // its own predicted offset from the group's mean bearing, with the
+  // group's spread added to its covariance: the blob moves the group, not
+  // the tracks apart, so identities go on by their own motion. false: such
+  // tracks coast (as before).
+  bool share_merged_blobs = true;
 
   // Initial velocity sigma per axis = factor * class max speed.
   double init_velocity_sigma_factor = 0.5;
@@ -184,6 +196,13 @@ struct TrackState {
   // itself leaves them at unknown, 1.
   TargetClass target_class = TargetClass::kUnknown;
   double class_score = 1.0;
+  // Near-collisions: the other confirmed tracks whose UAVs this track's UAV
+  // is merged with this frame (one blob shared in a camera, or one point
+  // held for all of them), sorted; empty otherwise. While merged,
+  // position_covariance also holds the group's spread (the covariance of
+  // the merged tracks' positions about their mean): which of them is where
+  // inside the blob is not measured (docs/tracking.md).
+  std::vector<TrackId> merged_with;
 };
 
 // tracks.csv row of a reported state.
@@ -214,6 +233,9 @@ struct BearingObservation {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();      // camera centre, m, world
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit, world
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of direction, rad^2 (rank 2)
+  // Half the candidate's larger box side as an angle, rad (0: no box, a
+  // point): whether its blob can hold several predicted UAVs.
+  double half_size_rad = 0.0;
 };
 
 struct TrackerStats {
@@ -231,6 +253,7 @@ struct TrackerStats {
   std::int64_t bearing_updates = 0;         // single-view updates applied
   std::int64_t bearing_range_refusals = 0;  // (track, camera) refused: along-ray sigma too large
   std::int64_t bearing_ambiguous = 0;       // bearings not applied: another assignment as good
+  std::int64_t merged_bearing_updates = 0;  // single-view updates with a shared merged blob
 };
 
 class Tracker {
@@ -308,6 +331,9 @@ class Tracker {
     // exceeds bearing_max_along_ray_sigma_m.
     Eigen::Vector3d bearing_ray = Eigen::Vector3d::Zero();
     double deterministic_position_var = 0.0;  // trace of F P F^T, position block
+    // Ids of the confirmed tracks merged with this one this frame: one
+    // shared blob or one held point.
+    std::vector<TrackId> merged_with;
   };
   // Working sets of two steps, defined in their files.
   struct GatedPair;       // tracker_association.cc
@@ -389,6 +415,14 @@ class Tracker {
   void RefuseBearingsOfMergedClusters(CameraBearings* cb);
   void ApplyBearings(const std::vector<BearingObservation>& bearings,
                      const std::vector<int>& eligible, const CameraBearings& cb);
+  // Merged blobs shared by the tracks whose UAVs one candidate holds
+  // (share_merged_blobs), after ApplyBearings.
+  void ShareMergedBlobs(const std::vector<BearingObservation>& bearings, const CameraBearings& cb);
+  // One track's update with its shifted bearing; false if out of its gate.
+  bool ApplySharedBearing(int index, const BearingObservation& blob, const Eigen::Vector3d& offset,
+                          const Eigen::Matrix3d& spread);
+  // Records that the tracks of `group` (indices into tracks_) are merged.
+  void MarkMerged(const std::vector<int>& group);
 
   // Life cycle (tracker_life_cycle.cc).
   // Tentative tracks from the points nobody took, unless in an established

@@ -161,12 +161,16 @@ void Tracker::AssignCluster(const std::vector<GatedPair>& pairs, const std::vect
       // The point supports every track whose gate holds it and whose own
       // hold has not expired: the target is still there (docs/tracking.md).
       (*point_used)[cols[c]] = 1;
+      std::vector<int> holding;
       for (int r2 = 0; r2 < static_cast<int>(rows.size()); ++r2) {
         Track& other = tracks_[track_indices[rows[r2]]];
         if (std::isfinite(cost(r2, c)) &&
-            NsToSeconds(time_ - other.update_time) < options_.ambiguity_max_hold_s)
+            NsToSeconds(time_ - other.update_time) < options_.ambiguity_max_hold_s) {
           other.held = true;
+          holding.push_back(track_indices[rows[r2]]);
+        }
       }
+      if (merged) MarkMerged(holding);
       ++stats_.ambiguous_holds;
       continue;
     }

@@ -51,9 +51,11 @@ void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings
     CameraBearings cb;
     if (!CollectCameraBearings(camera, bearings, &cb)) continue;
     ListBearingTracks(eligible, points, &cb);
-    if (!GateBearings(bearings, &cb)) continue;
-    RefuseBearingsOfMergedClusters(&cb);
-    ApplyBearings(bearings, eligible, cb);
+    if (GateBearings(bearings, &cb)) {
+      RefuseBearingsOfMergedClusters(&cb);
+      ApplyBearings(bearings, eligible, cb);
+    }
+    if (options_.share_merged_blobs) ShareMergedBlobs(bearings, cb);
   }
 }
 
@@ -228,6 +230,113 @@ void Tracker::ApplyBearings(const std::vector<BearingObservation>& bearings,
     t.bearing_views.push_back({bearings[cb.cols[c]].camera, bearings[cb.cols[c]].candidate});
     ++stats_.bearing_updates;
   }
+}
+
+void Tracker::ShareMergedBlobs(const std::vector<BearingObservation>& bearings,
+                               const CameraBearings& cb) {
+  const int camera = cb.camera;
+  const int num_nodes = static_cast<int>(cb.nodes.size());
+  const int num_cols = static_cast<int>(cb.cols.size());
+  auto bearing_here = [camera](const Track& t) {
+    return std::any_of(t.bearing_views.begin(), t.bearing_views.end(),
+                       [camera](const ViewRef& v) { return v.camera_index == camera; });
+  };
+  // This camera's candidates that a bearing update took.
+  std::vector<char> taken(num_cols, 0);
+  for (const Track& t : tracks_)
+    for (const ViewRef& v : t.bearing_views)
+      for (int c = 0; c < num_cols; ++c)
+        if (v.camera_index == camera && bearings[cb.cols[c]].candidate == v.candidate_index)
+          taken[c] = 1;
+  // Groups of tracks predicted within the merge radius of each other here.
+  DisjointSets sets(num_nodes);
+  for (int n = 0; n < num_nodes; ++n)
+    for (int m = n + 1; m < num_nodes; ++m)
+      if (cb.radius[n] > 0.0 && cb.radius[m] > 0.0 &&
+          (cb.predicted[n] - cb.predicted[m]).norm() < options_.bearing_merge_radius_rad)
+        sets.Union(n, m);
+  std::vector<std::vector<int>> groups(num_nodes);
+  for (int n = 0; n < num_nodes; ++n)
+    if (cb.radius[n] > 0.0) groups[sets.Find(n)].push_back(n);
+  for (const std::vector<int>& group : groups) {
+    if (group.size() < 2) continue;
+    // A track with a candidate of its own here: the camera sees them apart.
+    if (std::any_of(group.begin(), group.end(),
+                    [&](int n) { return n < cb.rows && bearing_here(tracks_[cb.nodes[n]]); }))
+      continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int n : group) centre += cb.predicted[n];
+    centre.normalize();
+    // Exactly one unused candidate near them, whose blob covers each one.
+    int blob = -1, near = 0;
+    for (int c = 0; c < num_cols; ++c)
+      if (!taken[c] &&
+          (bearings[cb.cols[c]].direction - centre).norm() < options_.bearing_merge_radius_rad) {
+        blob = c;
+        ++near;
+      }
+    if (near != 1) continue;
+    const BearingObservation& b = bearings[cb.cols[blob]];
+    if (std::any_of(group.begin(), group.end(), [&](int n) {
+          return (cb.predicted[n] - b.direction).norm() > b.half_size_rad + cb.radius[n];
+        }))
+      continue;
+    // Where each UAV is inside the blob (its centre is a contrast-weighted
+    // mean) is not measured: the group's spread is added to the noise.
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    for (int n : group)
+      spread += (cb.predicted[n] - centre) * (cb.predicted[n] - centre).transpose();
+    spread /= static_cast<double>(group.size());
+    bool shared = false;
+    for (int n : group)
+      if (n < cb.rows && ApplySharedBearing(cb.nodes[n], b, cb.predicted[n] - centre, spread))
+        shared = true;
+    if (!shared) continue;
+    std::vector<int> members;
+    for (int n : group) members.push_back(cb.nodes[n]);
+    MarkMerged(members);
+  }
+}
+
+bool Tracker::ApplySharedBearing(int index, const BearingObservation& blob,
+                                 const Eigen::Vector3d& offset, const Eigen::Matrix3d& spread) {
+  Track& t = tracks_[index];
+  const double floor_var = options_.min_bearing_sigma_rad * options_.min_bearing_sigma_rad;
+  const Eigen::Vector3d ray = (t.current.x.head<3>() - blob.origin).normalized();
+  const Eigen::Matrix3d P = t.current.P.topLeftCorner<3, 3>();
+  if (ray.dot(P * ray) >
+      options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m) {
+    ++stats_.bearing_range_refusals;
+    return false;
+  }
+  // The blob as this track's bearing: shifted by its predicted offset from
+  // the group's mean bearing, so every track of the group gets the same
+  // innovation (the group moves, their relative motion is their own).
+  const BearingInnovation in =
+      ComputeBearingInnovation(t.current, blob.origin, (blob.direction + offset).normalized(),
+                               blob.covariance + spread + floor_var * Eigen::Matrix3d::Identity());
+  if (!in.valid || in.mahalanobis2 > options_.bearing_gate_chi2) return false;
+  t.bearing_ray = ray;
+  t.current = UpdateState(t.current, in);
+  HoldSpeedLimit(&t);
+  t.posterior = t.current;
+  t.update_time = time_;
+  t.support_time = time_;
+  t.bearing_update = true;
+  t.bearing_views.push_back({blob.camera, blob.candidate});
+  ++stats_.bearing_updates;
+  ++stats_.merged_bearing_updates;
+  return true;
+}
+
+void Tracker::MarkMerged(const std::vector<int>& group) {
+  for (int i : group)
+    for (int j : group) {
+      if (i == j || tracks_[j].id < 0) continue;
+      std::vector<TrackId>& with = tracks_[i].merged_with;
+      if (std::find(with.begin(), with.end(), tracks_[j].id) == with.end())
+        with.push_back(tracks_[j].id);
+    }
 }
 
 }  // namespace skywatch
