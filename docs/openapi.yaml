@@ -1423,6 +1423,11 @@ components:
         class_score:
           type: number
           description: Probability of that class in [0, 1]; for unknown 1 - the most likely named class's probability, 1 when the track has no class evidence (no classifier)
+        merged_with:
+          type: array
+          items:
+            type: integer
+          description: Ours, live tracks only, present only while merged. The other tracks whose UAVs share one blob with this one's this frame (a near-collision); the covariance then includes the group's spread (docs/tracking.md "Near-collisions")
     TracksGeoJson:
       type: object
       required: [type, t, frame, site, features]

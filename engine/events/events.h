@@ -34,6 +34,11 @@ struct TrackState {
   // with 1 when the track has no class evidence, e.g. no classifier).
   TargetClass target_class = TargetClass::kUnknown;
   double class_score = 1.0;
+  // Ours (docs/interfaces-extensions.md): the other tracks this one's UAV is
+  // merged with this frame (one blob shared, docs/tracking.md
+  // "Near-collisions"); empty otherwise. The covariance then holds the
+  // group's spread.
+  std::vector<TrackId> merged_with;
 };
 
 // Every frame set: the complete list of live tracks (not a delta).

@@ -48,6 +48,7 @@ events::TrackUpdate ToTrackUpdate(FrameIndex frame, TimeNs time,
     e.state = TrackStatusName(s.status);
     e.target_class = s.target_class;
     e.class_score = s.class_score;
+    e.merged_with = s.merged_with;
     update.tracks.push_back(std::move(e));
   }
   return update;

@@ -302,8 +302,15 @@ bool Tracker::ApplySharedBearing(int index, const BearingObservation& blob,
                                  const Eigen::Vector3d& offset, const Eigen::Matrix3d& spread) {
   Track& t = tracks_[index];
   const double floor_var = options_.min_bearing_sigma_rad * options_.min_bearing_sigma_rad;
-  const Eigen::Vector3d ray = (t.current.x.head<3>() - blob.origin).normalized();
+  const Eigen::Vector3d d = t.current.x.head<3>() - blob.origin;
+  const double range = d.norm();
+  const Eigen::Vector3d ray = d / range;
   const Eigen::Matrix3d P = t.current.P.topLeftCorner<3, 3>();
+  // Only once the track's own prediction is no better than the blob: while
+  // its cross-ray variance is below the group's spread, a blob whose centre
+  // is a contrast-weighted mean would pull the group more than it informs
+  // it (a crossing's short merge is coasted, as before).
+  if ((P.trace() - ray.dot(P * ray)) / (range * range) < spread.trace()) return false;
   if (ray.dot(P * ray) >
       options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m) {
     ++stats_.bearing_range_refusals;

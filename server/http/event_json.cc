@@ -7,14 +7,16 @@ namespace skywatch::server {
 using nlohmann::json;
 
 json TrackJson(const events::TrackState& track) {
-  return {{"id", track.id},
-          {"t", track.t},
-          {"position", track.position},
-          {"velocity", track.velocity},
-          {"covariance", track.covariance},
-          {"state", track.state},
-          {"class", TargetClassName(track.target_class)},
-          {"class_score", track.class_score}};
+  json j = {{"id", track.id},
+            {"t", track.t},
+            {"position", track.position},
+            {"velocity", track.velocity},
+            {"covariance", track.covariance},
+            {"state", track.state},
+            {"class", TargetClassName(track.target_class)},
+            {"class_score", track.class_score}};
+  if (!track.merged_with.empty()) j["merged_with"] = track.merged_with;
+  return j;
 }
 
 json TrackPointJson(const db::TrackPointRecord& point) {

@@ -6,10 +6,13 @@
 # (tests/pipeline/scenarios/crossing_2x30.json: three 1024 px 160-degree
 # fisheyes) plus a fourth camera, its bird, mast light and clouds.
 #
-#   near_collision.sh scenario SKYWATCH SEED CAMERAS DURATION_S > file.json
-#       the scenario of SEED (heading, angle 4-8 deg, vertical offset
-#       0.1-0.3 m, crossing point and altitude drawn from it), CAMERAS (2-4)
-#       cameras, DURATION_S seconds at 20 fps; they pass at mid-time.
+#   near_collision.sh scenario SKYWATCH SEED CAMERAS DURATION_S [SIM_SEED] > file.json
+#       the scenario of SEED (heading, angle 4-8 deg, offset 0.1-0.3 m,
+#       crossing point and altitude drawn from it), CAMERAS (2-4) cameras,
+#       DURATION_S seconds at 20 fps; they pass near mid-time. The paths are
+#       corrected (observation runs of SKYWATCH simulate --seed SIM_SEED,
+#       default SEED) until the flown UAVs, which the simulator's gusts move
+#       by decimetres, pass at that offset, the 350 mm one above.
 #   near_collision.sh measure SKYWATCH OUT SEED...
 #       per seed: renders the 4-camera scenario of 10 s (`simulate --scenario
 #       --seed SEED`), `track --video` (no option) on the 4 cameras, then
@@ -24,11 +27,12 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 
-scenario() {  # skywatch seed cameras duration
+scenario() {  # skywatch seed cameras duration [sim_seed]
   python3 - "$here/scenarios/crossing_2x30.json" "$@" <<'PY'
 import csv, json, math, os, random, subprocess, sys, tempfile
 base_file, skywatch = sys.argv[1], sys.argv[2]
 seed, cameras, duration = int(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5])
+sim_seed = int(sys.argv[6]) if len(sys.argv) > 6 else seed
 rng = random.Random(seed)
 heading = rng.uniform(0, 360)
 angle = rng.uniform(4, 8)
@@ -65,7 +69,7 @@ def closest(s):
     # gusts move each by decimetres): distance, uav2 - uav1 then, time.
     with tempfile.TemporaryDirectory() as tmp:
         json.dump(s, open(tmp + "/s.json", "w"))
-        subprocess.run([skywatch, "simulate", "--scenario", tmp + "/s.json", "--seed", str(seed),
+        subprocess.run([skywatch, "simulate", "--scenario", tmp + "/s.json", "--seed", str(sim_seed),
                         "--observations-only", "--out", tmp + "/o"], check=True,
                        stdout=subprocess.DEVNULL)
         frames = {}
@@ -96,7 +100,7 @@ s["description"] = (
     "%.2f m; as flown (simulate --seed %d) the 350 mm one passes %.3f m from the other at t = %.2f s; "
     "%d 1024 px cameras (the crossing scenarios' cam1-cam3, then cam4 at (14, 12)); %.0f s at 20 fps "
     "(tests/pipeline/near_collision.sh, docs/tracking.md)."
-    % (seed, heading, heading + angle, cx, cy, alt, seed, dist, t, cameras, duration))
+    % (seed, heading, heading + angle, cx, cy, alt, sim_seed, dist, t, cameras, duration))
 print(json.dumps(s, indent=2))
 PY
 }
@@ -139,5 +143,5 @@ measure() {  # skywatch out seeds...
 case "${1:-}" in
   scenario) shift && scenario "$@" ;;
   measure) shift && measure "$@" ;;
-  *) echo "usage: $0 scenario SKYWATCH SEED CAMERAS DURATION_S | measure SKYWATCH OUT SEED..." >&2 && exit 2 ;;
+  *) echo "usage: $0 scenario SKYWATCH SEED CAMERAS DURATION_S [SIM_SEED] | measure SKYWATCH OUT SEED..." >&2 && exit 2 ;;
 esac

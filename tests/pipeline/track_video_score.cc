@@ -21,7 +21,11 @@ std::string TrackVideoDir(const std::string& name) {
 
 TrackVideoScore ScoreTrackVideo(const std::string& name, bool distractors_dont_care,
                                 double threshold_m) {
-  const std::string d = TrackVideoDir(name);
+  return ScoreTrackDir(TrackVideoDir(name), distractors_dont_care, threshold_m);
+}
+
+TrackVideoScore ScoreTrackDir(const std::string& d, bool distractors_dont_care,
+                              double threshold_m) {
   EXPECT_TRUE(std::filesystem::exists(d + "/tracks.csv"))
       << d << " is missing: run through ctest (a fixture of tests/pipeline renders it)";
   std::ifstream summary(d + "/track.txt");
@@ -67,12 +71,13 @@ TrackVideoScore ScoreTrackVideo(const std::string& name, bool distractors_dont_c
   s.tracked_rmse_with_point_m = metrics::Rmse(tracked_errors);
   s.point_rmse_with_track_m = metrics::Rmse(point_errors);
 
-  std::cout << name << " from videos: MOTA " << s.mot.mota << " IDF1 " << s.identity.idf1
-            << " IDSW " << s.mot.id_switches << " FN " << s.mot.false_negatives << " FP "
-            << s.mot.false_positives << " of " << s.mot.num_truth << ", RMSE " << s.mot.rmse_m
-            << " m (points " << s.point_rmse_m << " m, " << s.drone_points << " on a UAV; on the "
-            << s.frames_with_both << " UAV-frames with both: tracks " << s.tracked_rmse_with_point_m
-            << " m, points " << s.point_rmse_with_track_m << " m)\n";
+  std::cout << std::filesystem::path(d).filename().string() << " from videos: MOTA " << s.mot.mota
+            << " IDF1 " << s.identity.idf1 << " IDSW " << s.mot.id_switches << " FN "
+            << s.mot.false_negatives << " FP " << s.mot.false_positives << " of " << s.mot.num_truth
+            << ", RMSE " << s.mot.rmse_m << " m (points " << s.point_rmse_m << " m, "
+            << s.drone_points << " on a UAV; on the " << s.frames_with_both
+            << " UAV-frames with both: tracks " << s.tracked_rmse_with_point_m << " m, points "
+            << s.point_rmse_with_track_m << " m)\n";
   return s;
 }
 

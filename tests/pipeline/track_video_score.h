@@ -37,5 +37,9 @@ std::string TrackVideoDir(const std::string& name);
 // to exist.
 TrackVideoScore ScoreTrackVideo(const std::string& name, bool distractors_dont_care,
                                 double threshold_m = 1.0);
+// The same for an output directory of that layout (sim/gt.csv, tracks.csv,
+// points.csv, track.txt), e.g. one of tests/pipeline/near_collision.sh.
+TrackVideoScore ScoreTrackDir(const std::string& dir, bool distractors_dont_care,
+                              double threshold_m = 1.0);
 
 }  // namespace skywatch::testing
