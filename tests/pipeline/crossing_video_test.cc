@@ -93,8 +93,9 @@ TEST(CrossingVideo, FiveUavsInTurnAt36Degrees) { ExpectCrossing("crossing_5x36_s
 // every camera for most of it; three cameras, 5 s (the family's geometry of
 // seed 24, flown with simulate's seed 1). Both identities kept through the
 // merge and MOTA >= 0.95. Measured: MOTA 0.96, IDF1 0.980, 0 IDSW, 0 FP, FN
-// 8 of 200 (start-up); main's tracker (46ab8a5) on the same det.csv: see
-// docs/tracking.md "From rendered video: near-collisions".
+// 8 of 200 (start-up); main's tracker (46ab8a5) on the same det.csv: MOTA
+// 0.69, IDF1 0.418, 2 IDSW, FN 60 (docs/tracking.md "From rendered video:
+// near-collisions").
 TEST(CrossingVideo, TwoUavsPassingDecimetresApartKeepTheirIds) {
   const std::string name = "near_collision_3cams";
   const testing::TrackVideoScore s = testing::ScoreTrackVideo(name, true);
