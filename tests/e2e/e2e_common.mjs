@@ -66,12 +66,13 @@ export async function openBrowser(tmp, { viewport = { width: 1600, height: 1000 
 
 // Starts `skywatch serve` on an ephemeral port (--listen 127.0.0.1:0) with a
 // temporary database and an admin token from SKYWATCH_ADMIN_TOKEN; resolves
-// when it prints the port it listens on. `extraArgs` go after serve's own
-// (e.g. ["--config", file]).
-export function startSkywatch(bin, web, tmp, extraArgs = []) {
+// when it prints the port it listens on (within `listenTimeoutS`), with the
+// url, token, pid, database path and close(). `extraArgs` go after serve's
+// own (e.g. ["--config", file]); `web` null serves no console.
+export function startSkywatch(bin, web, tmp, extraArgs = [], { listenTimeoutS = 20 } = {}) {
   const token = crypto.randomBytes(24).toString("hex");
   const db = path.join(tmp, "skywatch.db");
-  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, "--web", web, ...extraArgs];
+  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, ...(web ? ["--web", web] : []), ...extraArgs];
   const child = spawn(path.resolve(bin), args, {
     env: { ...process.env, SKYWATCH_ADMIN_TOKEN: token },
     stdio: ["ignore", "pipe", "pipe"],
@@ -81,8 +82,8 @@ export function startSkywatch(bin, web, tmp, extraArgs = []) {
   return new Promise((resolve, reject) => {
     const timer = setTimeout(() => {
       child.kill("SIGKILL");
-      reject(new Error(`skywatch serve did not report its port within 20 s; stderr:\n${stderr}`));
-    }, 20000);
+      reject(new Error(`skywatch serve did not report its port within ${listenTimeoutS} s; stderr:\n${stderr}`));
+    }, listenTimeoutS * 1000);
     child.stdout.pipe(log);
     child.stderr.on("data", (chunk) => {
       log.write(chunk);
@@ -93,6 +94,9 @@ export function startSkywatch(bin, web, tmp, extraArgs = []) {
         resolve({
           url: `http://${m[1]}:${m[2]}`,
           token,
+          pid: child.pid,
+          db,
+          exited: () => child.exitCode !== null || child.signalCode !== null,
           stderr: () => stderr,
           async close() {
             if (child.exitCode !== null) return child.exitCode;

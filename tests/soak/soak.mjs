@@ -3,7 +3,7 @@
 // and leaving, sampling the server's memory, file descriptors and database.
 //
 //   node tests/soak/soak.mjs --skywatch build/dev/server/skywatch [--minutes 15] [--speed 4]
-//        [--sample-s 10] [--keep]
+//        [--sample-s 10] [--keep]   (the e2e tests' options: tests/e2e/e2e_common.mjs)
 //
 // Clients: every second one REST round (a new connection each time: health,
 // tracks, alerts, incidents, metrics, a history window); WebSocket clients
@@ -16,62 +16,23 @@
 // descriptors within +8 (bounded, not leaking); the database grows no
 // faster in the second half than in the first (retention aside, the demo's
 // rate is constant). Prints the samples as a table and a JSON summary line.
-import { spawn } from "node:child_process";
-import crypto from "node:crypto";
 import fs from "node:fs";
 import { createRequire } from "node:module";
 import os from "node:os";
 import path from "node:path";
+import { parseE2eArgs, startSkywatch } from "../e2e/e2e_common.mjs";
 
 const require = createRequire(new URL("../../web/package.json", import.meta.url));
 const WebSocket = require("ws");
 
 function parseArgs(argv) {
-  const o = { skywatch: process.env.SKYWATCH_BIN, minutes: 15, speed: 4, sampleS: 10, keep: false };
-  for (let i = 0; i < argv.length; ++i) {
-    const a = argv[i];
-    const next = () => {
-      if (i + 1 >= argv.length) throw new Error(`${a} needs a value`);
-      return argv[++i];
-    };
-    if (a === "--skywatch") o.skywatch = next();
-    else if (a === "--minutes") o.minutes = Number(next());
-    else if (a === "--speed") o.speed = Number(next());
-    else if (a === "--sample-s") o.sampleS = Number(next());
-    else if (a === "--keep") o.keep = true;
-    else throw new Error(`unknown option ${a}`);
-  }
-  if (!o.skywatch) throw new Error("--skywatch BIN (or SKYWATCH_BIN) is required");
-  if (!(o.minutes > 0) || !(o.speed > 0) || !(o.sampleS > 0)) throw new Error("--minutes, --speed and --sample-s must be positive");
-  return o;
-}
-
-function startServe(o, tmp) {
-  const token = crypto.randomBytes(24).toString("hex");
-  const db = path.join(tmp, "soak.db");
-  const args = ["serve", "--listen", "127.0.0.1:0", "--db", db, "--demo-speed", String(o.speed)];
-  const child = spawn(path.resolve(o.skywatch), args, {
-    env: { ...process.env, SKYWATCH_ADMIN_TOKEN: token },
-    stdio: ["ignore", "pipe", "pipe"],
-  });
-  const log = fs.createWriteStream(path.join(tmp, "serve.log"));
-  child.stdout.pipe(log);
-  let stderr = "";
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => {
-      child.kill("SIGKILL");
-      reject(new Error(`serve did not listen within 120 s:\n${stderr}`));
-    }, 120000);
-    child.stderr.on("data", (chunk) => {
-      log.write(chunk);
-      stderr += chunk;
-      const m = stderr.match(/listening on (http:\/\/127\.0\.0\.1:\d+)/);
-      if (m) {
-        clearTimeout(timer);
-        resolve({ child, url: m[1], token, db, log: () => stderr });
-      }
-    });
-    child.on("exit", (code) => reject(new Error(`serve exited (${code}) before listening:\n${stderr}`)));
+  const number = (key) => (o, next) => {
+    o[key] = Number(next());
+    if (!(o[key] > 0)) throw new Error(`${key} must be a positive number`);
+  };
+  return parseE2eArgs(argv, import.meta.url, {
+    defaults: { minutes: 15, speed: 4, sampleS: 10 },
+    flags: { "--minutes": number("minutes"), "--speed": number("speed"), "--sample-s": number("sampleS") },
   });
 }
 
@@ -98,15 +59,15 @@ function dbBytes(db) {
 async function main() {
   const o = parseArgs(process.argv.slice(2));
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-soak-"));
-  const server = await startServe(o, tmp);
-  const pid = server.child.pid;
+  // No console files; a starved machine may take long to start the demo.
+  const server = await startSkywatch(o.skywatch, null, tmp, ["--demo-speed", String(o.speed)], { listenTimeoutS: 120 });
+  const pid = server.pid;
   const auth = { authorization: `Bearer ${server.token}` };
   const api = `${server.url}/api/v1`;
   console.log(`serve pid ${pid} on ${server.url}, --demo-speed ${o.speed}, ${o.minutes} min (db and log in ${tmp})`);
 
   const counts = { rest: 0, rest5xx: 0, restFailed: 0, wsOpened: 0, wsMessages: 0, wsErrors: 0, wsStalled: 0 };
-  let exited = null;
-  server.child.on("exit", (code, signal) => (exited = { code, signal }));
+  const exited = () => server.exited();
 
   // REST: a new connection for every request (no keep-alive agent).
   const restRound = async () => {
@@ -160,9 +121,9 @@ async function main() {
   const restTimer = setInterval(() => void restRound(), 1000);
   const wsTimer = setInterval(wsJoin, 2000);
   await sample();
-  while (Date.now() < endAt && !exited) {
+  while (Date.now() < endAt && !exited()) {
     await new Promise((r) => setTimeout(r, o.sampleS * 1000));
-    if (!exited) await sample();
+    if (!exited()) await sample();
   }
   clearInterval(restTimer);
   clearInterval(wsTimer);
@@ -178,7 +139,7 @@ async function main() {
   const half = samples.filter((s) => s.min >= samples[samples.length - 1].min / 2);
   const first = samples.filter((s) => !half.includes(s));
   const failures = [];
-  if (exited) failures.push(`serve exited during the soak (${JSON.stringify(exited)})`);
+  if (exited()) failures.push("serve exited during the soak");
   if (counts.rest5xx) failures.push(`${counts.rest5xx} 5xx answers`);
   if (half.length >= 2 && first.length >= 2) {
     const rssRise = Math.max(...half.map((s) => s.rssMiB)) - half[0].rssMiB;
@@ -193,8 +154,7 @@ async function main() {
   const last = samples[samples.length - 1];
   const summary = { ...counts, minutes: o.minutes, speed: o.speed, samples: samples.length, last, failures };
   console.log(JSON.stringify(summary));
-  if (!exited) server.child.kill("SIGTERM");
-  await new Promise((r) => setTimeout(r, 1000));
+  await server.close();
   if (!o.keep && !failures.length) fs.rmSync(tmp, { recursive: true, force: true });
   console.log(failures.length ? `soak FAILED: ${failures.join("; ")}` : "soak passed");
   process.exit(failures.length ? 1 : 0);
