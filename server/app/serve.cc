@@ -134,19 +134,22 @@ int RunServe(const ServeOptions& options) {
   }
   server.api().recovery().SetController(engine ? engine->recovery() : nullptr);
   const std::string name = options.config.empty() ? std::string("demo site") : "site " + site.name;
-  if (layout) std::cerr << "skywatch serve: " << name << " layout: " << layout->note << "\n";
+  // Each line is one write: the cameras' threads log their settings while
+  // these lines are written (a line split by another broke a test's wait).
+  if (layout) std::cerr << "skywatch serve: " + name + " layout: " + layout->note + "\n";
+  const std::string zones = std::to_string(alert_monitor.Zones().size()) + " zones watched\n";
   if (!engine) {
-    std::cerr << "skywatch serve: " << name << " not calibrated (camera " << unposed
-              << " has no pose): no surveillance engine, calibrate it in the browser's wizard "
-                 "and restart serve; "
-              << alert_monitor.Zones().size() << " zones watched\n";
+    std::cerr << "skywatch serve: " + name + " not calibrated (camera " + unposed +
+                     " has no pose): no surveillance engine, calibrate it in the browser's "
+                     "wizard and restart serve; " +
+                     zones;
   } else {
-    std::cerr << "skywatch serve: " << name << " running ("
-              << (demo ? "demo source: simulated cameras and detections, real association, "
-                         "localisation and tracking"
-                       : std::string(SiteSourceName(site.source)) +
-                             " source: detection, association, localisation and tracking")
-              << "), " << alert_monitor.Zones().size() << " zones watched\n";
+    std::cerr << "skywatch serve: " + name + " running (" +
+                     (demo ? std::string("demo source: simulated cameras and detections, real "
+                                         "association, localisation and tracking")
+                           : std::string(SiteSourceName(site.source)) +
+                                 " source: detection, association, localisation and tracking") +
+                     "), " + zones;
   }
 
   // Retention once a minute, on the rig clock of the newest live data (track

@@ -110,9 +110,11 @@ AravisOptions SiteAravisOptions(const SiteConfig& site, const Rig& rig, std::siz
   o.host_timestamps = true;
   o.name = "aravis:" + camera.id + "=" + device;
   // What the camera accepted, at every (re-)open: a camera clamps and rounds.
+  // One write: the line must not be split by another thread's (serve's
+  // start-up lines are written meanwhile; serve_video_test waits for it).
   o.on_open = [id = camera.id, device, asked = o](const AravisApplied& applied) {
-    std::cerr << "skywatch serve: camera " << id << " (" << device
-              << "): " << FormatApplied(asked, applied) << "\n";
+    std::cerr << "skywatch serve: camera " + id + " (" + device +
+                     "): " + FormatApplied(asked, applied) + "\n";
   };
   return o;
 }
