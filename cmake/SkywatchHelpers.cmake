@@ -46,6 +46,16 @@ function(skywatch_library NAME)
   target_link_libraries(skywatch_${NAME} PUBLIC ${ARG_DEPS})
 endfunction()
 
+# The paths a test (or a benchmark sharing a test's fixtures, e.g.
+# tests/scaleout/test_broker.h's TestDir) is compiled with: the shared data,
+# the skywatch binary and the tests' temporary folder.
+function(skywatch_test_paths NAME)
+  target_compile_definitions(${NAME} PRIVATE
+    SKYWATCH_SHARED_DIR="${SKYWATCH_SHARED_DIR}"
+    SKYWATCH_BINARY="$<TARGET_FILE_DIR:skywatch>/skywatch"
+    SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+endfunction()
+
 function(skywatch_test NAME)
   if(NOT SKYWATCH_BUILD_TESTS)
     return()
@@ -55,10 +65,7 @@ function(skywatch_test NAME)
   target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
   target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
-  target_compile_definitions(${NAME} PRIVATE
-    SKYWATCH_SHARED_DIR="${SKYWATCH_SHARED_DIR}"
-    SKYWATCH_BINARY="$<TARGET_FILE_DIR:skywatch>/skywatch"
-    SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  skywatch_test_paths(${NAME})
   include(GoogleTest)
   # PROPERTIES: extra CTest properties of every discovered test (e.g.
   # FIXTURES_REQUIRED name). Every test is labelled with its executable's name,
@@ -76,12 +83,7 @@ function(skywatch_benchmark NAME)
   target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
   target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
-  # The tests' paths too: a benchmark may share a test's fixtures (e.g.
-  # tests/scaleout/test_broker.h's TestDir).
-  target_compile_definitions(${NAME} PRIVATE
-    SKYWATCH_SHARED_DIR="${SKYWATCH_SHARED_DIR}"
-    SKYWATCH_BINARY="$<TARGET_FILE_DIR:skywatch>/skywatch"
-    SKYWATCH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  skywatch_test_paths(${NAME})
 endfunction()
 
 function(skywatch_fuzzer NAME)

@@ -12,7 +12,7 @@ namespace {
 std::string Number(double value) {
   if (std::isnan(value)) return "NaN";
   if (std::isinf(value)) return value > 0 ? "+Inf" : "-Inf";
-  if (std::isfinite(value) && value == std::floor(value) && std::fabs(value) < 9.0e15) {
+  if (value == std::floor(value) && std::fabs(value) < 9.0e15) {
     return std::to_string(static_cast<std::int64_t>(value));
   }
   char buffer[32];
