@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 
+#include "engine/core/log_line.h"
 #include "engine/sim/simulator.h"
 
 namespace skywatch::display {
@@ -56,7 +56,7 @@ void SimulatedImageFeed::Run(sim::Scenario scenario, std::uint64_t seed, const S
         }
       }
     } catch (const std::exception& e) {
-      std::cerr << "skywatch: demo camera images: " << e.what() << "\n";
+      LogLine("skywatch: demo camera images: ", e.what());
     }
   }
 }

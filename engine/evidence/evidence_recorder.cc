@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/log_line.h"
 #include "engine/evidence/evidence_media.h"
 
 namespace skywatch::evidence {
@@ -119,8 +119,8 @@ void EvidenceRecorder::Run(const StopSignal& stop) {
         ++captures_;
       } catch (const std::exception& e) {
         ++failed_;
-        std::cerr << "skywatch: evidence of alert " << alert->id << " (track " << alert->track_id
-                  << "): " << e.what() << "\n";
+        LogLine("skywatch: evidence of alert ", alert->id, " (track ", alert->track_id,
+                "): ", e.what());
       }
       if (stop.stopped()) return;
     }

@@ -10,13 +10,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <thread>
 
 #include <opencv2/core/utils/logger.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/log_line.h"
 #include "engine/io/json_text.h"
 #include "engine/io/strict_json.h"
 #include "engine/pipeline/camera_detect_stage.h"
@@ -290,12 +290,12 @@ int RunEdge(const std::string& config_path) {
   int signal = 0;
   {
     EdgeNode node(config);
-    std::cerr << "skywatch edge: " << node.Describe() << "\n";
+    LogLine("skywatch edge: ", node.Describe());
     sigwait(&signals, &signal);
-    std::cerr << "skywatch edge: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ", stopping ("
-              << node.published() << " messages published)\n";
+    LogLine("skywatch edge: ", signal == SIGINT ? "SIGINT" : "SIGTERM", ", stopping (",
+            node.published(), " messages published)");
   }
-  std::cerr << "skywatch edge: stopped\n";
+  LogLine("skywatch edge: stopped");
   return 0;
 }
 

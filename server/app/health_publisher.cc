@@ -1,7 +1,8 @@
 #include "server/app/health_publisher.h"
 
 #include <chrono>
-#include <iostream>
+
+#include "engine/core/log_line.h"
 
 namespace skywatch::server {
 
@@ -17,7 +18,7 @@ void HealthPublisher::Run(const StopSignal& stop) {
     try {
       bus_.Publish(health_());
     } catch (const std::exception& e) {
-      std::cerr << "skywatch serve: " << what_ << ": " << e.what() << "\n";
+      LogLine("skywatch serve: ", what_, ": ", e.what());
     }
   } while (!stop.WaitFor(std::chrono::seconds(1)));
 }

@@ -5,11 +5,11 @@
 #include <boost/asio/steady_timer.hpp>
 #include <csignal>
 #include <cstdlib>
-#include <iostream>
 
 #include "db/store.h"
 #include "engine/alerts/alert_monitor.h"
 #include "engine/core/error.h"
+#include "engine/core/log_line.h"
 #include "engine/events/events.h"
 #include "engine/io/json_text.h"
 #include "engine/io/rig_io.h"
@@ -90,9 +90,9 @@ int RunServe(const ServeOptions& options) {
                                   : (options.db == ":memory:" ? std::string("skywatch.admin-token")
                                                               : options.db + ".admin-token");
   if (admin_token) {
-    std::cerr << "skywatch serve: admin token from SKYWATCH_ADMIN_TOKEN\n";
+    LogLine("skywatch serve: admin token from SKYWATCH_ADMIN_TOKEN");
   } else if (const auto written = server.auth().EnsureAdminToken(token_file, now)) {
-    std::cerr << "skywatch serve: created an admin token, written to " << *written << "\n";
+    LogLine("skywatch serve: created an admin token, written to ", *written);
   }
 
   // The live C2 outputs hear the bus from before the engine starts; /health
@@ -110,8 +110,8 @@ int RunServe(const ServeOptions& options) {
     server.hub().AddHealthSection("c2", [outputs] { return C2StateJson(outputs->State()); });
     server.hub().AddMetricsSection([outputs] { return C2StateMetrics(outputs->State()); });
     for (const C2OutputSettings& o : site.c2.outputs) {
-      std::cerr << "skywatch serve: C2 output " << c2::C2FormatName(o.format) << " over "
-                << C2TransportName(o.transport) << " to " << o.address << "\n";
+      LogLine("skywatch serve: C2 output ", c2::C2FormatName(o.format), " over ",
+              C2TransportName(o.transport), " to ", o.address);
     }
   }
 
@@ -120,8 +120,8 @@ int RunServe(const ServeOptions& options) {
   net::io_context main_ioc;
   net::signal_set signals(main_ioc, SIGINT, SIGTERM);
   server.Start();
-  std::cerr << "skywatch serve: listening on http://" << server_options.address << ":"
-            << server.port() << " (database " << options.db << ")\n";
+  LogLine("skywatch serve: listening on http://", server_options.address, ":", server.port(),
+          " (database ", options.db, ")");
   // A site whose layout has a camera without a pose is not calibrated yet:
   // no surveillance engine, only the wizard (its saved layout is what the
   // engine runs on from the next start).
@@ -134,22 +134,20 @@ int RunServe(const ServeOptions& options) {
   }
   server.api().recovery().SetController(engine ? engine->recovery() : nullptr);
   const std::string name = options.config.empty() ? std::string("demo site") : "site " + site.name;
-  // Each line is one write: the cameras' threads log their settings while
-  // these lines are written (a line split by another broke a test's wait).
-  if (layout) std::cerr << "skywatch serve: " + name + " layout: " + layout->note + "\n";
-  const std::string zones = std::to_string(alert_monitor.Zones().size()) + " zones watched\n";
+  if (layout) LogLine("skywatch serve: ", name, " layout: ", layout->note);
+  const std::size_t zones = alert_monitor.Zones().size();
   if (!engine) {
-    std::cerr << "skywatch serve: " + name + " not calibrated (camera " + unposed +
-                     " has no pose): no surveillance engine, calibrate it in the browser's "
-                     "wizard and restart serve; " +
-                     zones;
+    LogLine("skywatch serve: ", name, " not calibrated (camera ", unposed,
+            " has no pose): no surveillance engine, calibrate it in the browser's wizard and "
+            "restart serve; ",
+            zones, " zones watched");
   } else {
-    std::cerr << "skywatch serve: " + name + " running (" +
-                     (demo ? std::string("demo source: simulated cameras and detections, real "
-                                         "association, localisation and tracking")
-                           : std::string(SiteSourceName(site.source)) +
-                                 " source: detection, association, localisation and tracking") +
-                     "), " + zones;
+    LogLine("skywatch serve: ", name, " running (",
+            demo ? std::string("demo source: simulated cameras and detections, real "
+                               "association, localisation and tracking")
+                 : std::string(SiteSourceName(site.source)) +
+                       " source: detection, association, localisation and tracking",
+            "), ", zones, " zones watched");
   }
 
   // Retention once a minute, on the rig clock of the newest live data (track
@@ -168,14 +166,14 @@ int RunServe(const ServeOptions& options) {
                 .count();
         store->ApplyMediaRetention(site.evidence.retention, wall);
       } catch (const std::exception& e) {
-        std::cerr << "skywatch serve: media retention failed: " << e.what() << "\n";
+        LogLine("skywatch serve: media retention failed: ", e.what());
       }
       const auto tracks = server.hub().LiveTracks();
       if (!tracks.empty()) {
         try {
           store->ApplyRetention(policy, tracks.front().value("t", 0.0));
         } catch (const std::exception& e) {
-          std::cerr << "skywatch serve: retention failed: " << e.what() << "\n";
+          LogLine("skywatch serve: retention failed: ", e.what());
         }
       }
       schedule_retention();
@@ -183,7 +181,7 @@ int RunServe(const ServeOptions& options) {
   };
   schedule_retention();
   signals.async_wait([&](boost::system::error_code, int signal) {
-    std::cerr << "skywatch serve: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ", stopping\n";
+    LogLine("skywatch serve: ", signal == SIGINT ? "SIGINT" : "SIGTERM", ", stopping");
     retention.cancel();
   });
   main_ioc.run();
@@ -193,7 +191,7 @@ int RunServe(const ServeOptions& options) {
   server.Stop();
   c2_outputs.reset();  // after the server: /health asks it until then
   store->Flush();
-  std::cerr << "skywatch serve: stopped\n";
+  LogLine("skywatch serve: stopped");
   return 0;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <iostream>
 #include <stdexcept>
 
 #include <fcntl.h>
@@ -11,6 +10,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/log_line.h"
 #include "engine/display/camera_images.h"
 #include "engine/evidence/evidence_recorder.h"
 #include "engine/pipeline/aravis_source.h"
@@ -113,8 +113,7 @@ AravisOptions SiteAravisOptions(const SiteConfig& site, const Rig& rig, std::siz
   // One write: the line must not be split by another thread's (serve's
   // start-up lines are written meanwhile; serve_video_test waits for it).
   o.on_open = [id = camera.id, device, asked = o](const AravisApplied& applied) {
-    std::cerr << "skywatch serve: camera " + id + " (" + device +
-                     "): " + FormatApplied(asked, applied) + "\n";
+    LogLine("skywatch serve: camera ", id, " (", device, "): ", FormatApplied(asked, applied));
   };
   return o;
 }

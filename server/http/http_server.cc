@@ -10,9 +10,9 @@
 #include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <deque>
-#include <iostream>
 
 #include "engine/core/error.h"
+#include "engine/core/log_line.h"
 
 namespace skywatch::server {
 
@@ -322,7 +322,7 @@ class Listener : public std::enable_shared_from_this<Listener> {
     if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
     if (ec) {
       // E.g. out of file descriptors: wait a little instead of spinning.
-      std::cerr << "skywatch serve: accept: " << ec.message() << "\n";
+      LogLine("skywatch serve: accept: ", ec.message());
       retry_.expires_after(std::chrono::milliseconds(100));
       retry_.async_wait([self = shared_from_this()](beast::error_code wait_ec) {
         if (!wait_ec) self->DoAccept();

@@ -1,8 +1,8 @@
 #include "server/http/hub.h"
 
 #include <boost/asio/post.hpp>
-#include <iostream>
 
+#include "engine/core/log_line.h"
 #include "engine/io/json_text.h"
 #include "server/http/event_json.h"
 #include "server/http/recovery_api.h"
@@ -129,8 +129,8 @@ void Hub::StoreEvidence(const events::Evidence& evidence) {
       // A full disk loses the evidence, never the tracking; the metric and
       // the log say so.
       ++metrics_.evidence_failures;
-      std::cerr << "skywatch serve: storing evidence of track " << evidence.track_id
-                << " failed: " << e.what() << "\n";
+      LogLine("skywatch serve: storing evidence of track ", evidence.track_id,
+              " failed: ", e.what());
     }
   }
   for (const auto& [id, count] : stored) {
@@ -214,7 +214,7 @@ void Hub::Drain() {
       if (record.incident_id != 0) incident = store_.GetIncident(record.incident_id);
     } catch (const std::exception& e) {
       // Still shown live; the store's failure is visible in the logs.
-      std::cerr << "skywatch serve: storing alert failed: " << e.what() << "\n";
+      LogLine("skywatch serve: storing alert failed: ", e.what());
     }
     ++metrics_.alerts;
     BroadcastAlert(record);
@@ -272,7 +272,7 @@ void Hub::BroadcastIncident(std::int64_t id, IncidentChange change) {
       if (!incident) return;  // deleted meanwhile: its own message says so
       item = IncidentListJson(store_, *incident);
     } catch (const std::exception& e) {
-      std::cerr << "skywatch serve: reading incident " << id << " failed: " << e.what() << "\n";
+      LogLine("skywatch serve: reading incident ", id, " failed: ", e.what());
       return;
     }
   }
@@ -311,7 +311,7 @@ void Hub::Join(const std::shared_ptr<StreamClient>& client) {
   try {
     alerts = store_.Alerts(options_.snapshot_alerts);
   } catch (const std::exception& e) {
-    std::cerr << "skywatch serve: reading alerts failed: " << e.what() << "\n";
+    LogLine("skywatch serve: reading alerts failed: ", e.what());
   }
   for (auto it = alerts.rbegin(); it != alerts.rend(); ++it) {
     if (it->acknowledged_by) continue;
@@ -332,7 +332,7 @@ void Hub::Join(const std::shared_ptr<StreamClient>& client) {
                    MessageKind::kOther);
     }
   } catch (const std::exception& e) {
-    std::cerr << "skywatch serve: reading incidents failed: " << e.what() << "\n";
+    LogLine("skywatch serve: reading incidents failed: ", e.what());
   }
 }
 

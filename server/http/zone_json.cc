@@ -1,10 +1,10 @@
 #include "server/http/zone_json.h"
 
 #include <algorithm>
-#include <iostream>
 #include <stdexcept>
 
 #include "engine/core/error.h"
+#include "engine/core/log_line.h"
 #include "engine/io/strict_json.h"
 
 namespace skywatch::server {
@@ -124,7 +124,7 @@ std::vector<alerts::Zone> StoredZones(db::Store& store) {
     try {
       zones.push_back(ParseZone(json::parse(record.json), "", "stored zone " + record.id));
     } catch (const std::exception& e) {
-      std::cerr << "skywatch serve: skipping a stored zone: " << e.what() << "\n";
+      LogLine("skywatch serve: skipping a stored zone: ", e.what());
     }
   }
   return zones;

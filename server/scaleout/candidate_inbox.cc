@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <set>
 #include <stdexcept>
 
 #include "engine/core/error.h"
+#include "engine/core/log_line.h"
 
 namespace skywatch::scaleout {
 namespace {
@@ -113,7 +113,7 @@ class CandidateInbox::CameraSource : public FrameSource {
 CandidateInbox::CandidateInbox(InboxOptions options) : options_(std::move(options)) {
   options_.Check();
   if (!options_.now) options_.now = WallNow;
-  if (!options_.log) options_.log = [](const std::string& line) { std::cerr << line << "\n"; };
+  if (!options_.log) options_.log = [](const std::string& line) { WriteLogLine(line); };
   cameras_.resize(options_.cameras.size());
   for (const NodeCameras& n : options_.nodes) {
     Node node;

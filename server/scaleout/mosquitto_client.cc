@@ -2,9 +2,10 @@
 
 #include <mosquitto.h>
 
-#include <iostream>
 #include <mutex>
 #include <stdexcept>
+
+#include "engine/core/log_line.h"
 
 namespace skywatch::scaleout {
 namespace {
@@ -84,9 +85,8 @@ bool MosquittoClient::Publish(const std::string& topic, const std::string& paylo
 void MosquittoClient::OnConnect(mosquitto* m, void* self, int rc) {
   auto* client = static_cast<MosquittoClient*>(self);
   if (rc != 0) {
-    std::cerr << "mqtt: broker " << client->options_.broker.host << ":"
-              << client->options_.broker.port
-              << " refused the connection: " << mosquitto_connack_string(rc) << "\n";
+    LogLine("mqtt: broker ", client->options_.broker.host, ":", client->options_.broker.port,
+            " refused the connection: ", mosquitto_connack_string(rc));
     return;
   }
   for (const auto& [filter, qos] : client->options_.subscriptions)
