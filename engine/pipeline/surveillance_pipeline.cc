@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/core/log_line.h"
 #include "engine/localization/frame_candidates.h"
 #include "engine/pipeline/health_events.h"
 
@@ -161,6 +162,7 @@ SurveillanceResult SurveillancePipeline::Fuse(const DetectedSet<CameraDetections
       result.detections.push_back(std::move(row));
     }
   }
+  RestartIfTimeWentBack(result.frame, result.time);
   const TimeNs t0 = SteadyNowNs();
   // Track-aided association (the confirmed tracks predicted to this set),
   // then points and single-view bearings to the tracker.
@@ -174,6 +176,27 @@ SurveillanceResult SurveillancePipeline::Fuse(const DetectedSet<CameraDetections
   track_timing_.Record(t2 - t1, t2);
   result.update = ToTrackUpdate(result.frame, result.time, result.tracks);
   return result;
+}
+
+// A live stream's clock can go back: a camera that rebooted restarts its
+// timestamps, a host clock is stepped (host timestamps). The tracks' states
+// are on the old time line and the tracker refuses time going back, so every
+// later set would fail until the clock caught up (an hour's step: an hour
+// without tracks). Instead the tracks end and tracking restarts at once on
+// the new time line; ids go on (no id is reused).
+void SurveillancePipeline::RestartIfTimeWentBack(FrameIndex frame, TimeNs time) {
+  if (last_set_time_ && time < *last_set_time_) {
+    fusion_.Restart();
+    const std::int64_t steps = ++time_steps_;
+    const TimeNs now = SteadyNowNs();
+    if (steps == 1 || now - last_step_log_ >= SecondsToNs(10.0)) {
+      last_step_log_ = now;
+      LogLine("skywatch: frame set ", frame, " is ", NsToSeconds(*last_set_time_ - time),
+              " s before the previous one (a clock stepped back?): tracks restarted (", steps,
+              " time step", steps == 1 ? "" : "s", " so far)");
+    }
+  }
+  last_set_time_ = time;
 }
 
 void SurveillancePipeline::NoteError(const std::string& stage, const std::exception& e) {

@@ -12,9 +12,11 @@
 // site engine of `skywatch serve`. Detection can be replaced per camera (the demo's
 // observation mode plugs the simulator's candidates in here), everything
 // after it is always the production code.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -128,18 +130,27 @@ class SurveillancePipeline {
   // The first exception message of a detect or fuse stage ("" if none): the
   // machinery only counts them, offline callers turn this into an error.
   std::string FirstStageError() const;
+  // Frame sets whose time was before the previous set's (a camera or host
+  // clock that stepped back): at each, the tracks were ended and tracking
+  // restarted on the new time line (FrameFusion::Restart), with one log line
+  // (at most one every 10 s).
+  std::int64_t TimeSteps() const { return time_steps_.load(); }
 
   const Rig& rig() const { return *rig_; }
   const std::vector<CameraId>& camera_ids() const { return camera_ids_; }
 
  private:
   SurveillanceResult Fuse(const DetectedSet<CameraDetections>& set);
+  void RestartIfTimeWentBack(FrameIndex frame, TimeNs time);
   void NoteError(const std::string& stage, const std::exception& e);
 
   // One immutable rig, shared with the fusion stage and its localiser.
   std::shared_ptr<const Rig> rig_;
   std::vector<CameraId> camera_ids_;
-  FrameFusion fusion_;                                      // fusion thread only
+  FrameFusion fusion_;                   // fusion thread only
+  std::optional<TimeNs> last_set_time_;  // fusion thread only
+  TimeNs last_step_log_ = 0;             // fusion thread only (steady)
+  std::atomic<std::int64_t> time_steps_{0};
   std::vector<DetectFunction> detect_;                      // options.detectors
   std::vector<ObservationFunction> observe_;                // or options.observations
   std::vector<std::unique_ptr<CameraDetectStage>> stages_;  // or the detect stage

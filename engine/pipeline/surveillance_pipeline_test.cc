@@ -238,3 +238,89 @@ TEST(SurveillancePipeline, AStalledCameraRejoinsTheSameTriggerTicks) {
 
 }  // namespace
 }  // namespace skywatch
+
+namespace skywatch {
+namespace {
+
+// A camera whose clock stepped back by `step` at frame `at`: its frames
+// before it carry times `step` later than the rest (every camera alike, as
+// a host clock step does to host timestamps).
+class ClockStepSource : public FrameSource {
+ public:
+  ClockStepSource(std::unique_ptr<FrameSource> inner, std::int64_t at, TimeNs step)
+      : inner_(std::move(inner)), at_(at), step_(step) {}
+  void Open() override { inner_->Open(); }
+  GrabResult Grab(std::chrono::milliseconds timeout) override {
+    GrabResult r = inner_->Grab(timeout);
+    if (r.status == GrabStatus::kFrame && r.frame.frame_id < at_) r.frame.time += step_;
+    return r;
+  }
+  void Close() override { inner_->Close(); }
+  std::string Describe() const override { return inner_->Describe(); }
+
+ private:
+  std::unique_ptr<FrameSource> inner_;
+  std::int64_t at_;
+  TimeNs step_;
+};
+
+// The stream's clock goes back an hour at set 75: tracking restarts on the
+// new time line at once (before, the tracker refused every later set until
+// the clock caught up: an hour without tracks), with new ids only.
+TEST(SurveillancePipeline, AClockSteppedBackRestartsTheTracksAtOnce) {
+  const sim::Scenario scenario = sim::PresetScenario("demo");
+  SimulatedObservations simulated(scenario, 1);
+  SurveillanceOptions options;
+  options.detectors = simulated.Detectors();
+  auto sources = simulated.Sources(0, 150);
+  constexpr std::int64_t kStepAt = 75;
+  for (auto& s : sources)
+    s = std::make_unique<ClockStepSource>(std::move(s), kStepAt, SecondsToNs(3600.0));
+  std::vector<SurveillanceResult> results;
+  SurveillancePipeline pipeline(simulated.rig(), std::move(sources), options,
+                                [&](SurveillanceResult& r) { results.push_back(std::move(r)); });
+  pipeline.Start();
+  pipeline.Wait();
+  EXPECT_EQ(pipeline.FirstStageError(), "");
+  EXPECT_EQ(pipeline.TimeSteps(), 1);
+  ASSERT_EQ(results.size(), 150u);
+
+  sim::Simulator truth_sim(scenario, 1);
+  std::set<TrackId> before;  // every id reported before the step
+  std::map<TrackId, int> after;
+  int uavs_tracked_at_end = 0;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const SurveillanceResult& r = results[k];
+    const sim::FrameTruth truth = truth_sim.Skip();
+    const bool stepped = static_cast<std::int64_t>(k) >= kStepAt;
+    for (const auto& t : r.update.tracks) {
+      if (!stepped) before.insert(t.id);
+      if (stepped) {
+        EXPECT_FALSE(before.count(t.id)) << "track " << t.id << " outlived the step at " << k;
+        ++after[t.id];
+      }
+      if (t.state == "confirmed") {
+        EXPECT_LT(NearestObject(truth, t.position), 1.0) << "frame " << k;
+      }
+    }
+    if (k + 1 == results.size()) {
+      for (const auto& u : truth.uavs) {
+        bool tracked = false;
+        for (const auto& t : r.update.tracks)
+          tracked |= t.state == "confirmed" && Distance(u, t.position) < 1.0;
+        uavs_tracked_at_end += tracked;
+      }
+    }
+  }
+  ASSERT_FALSE(before.empty());
+  EXPECT_GT(*std::min_element(before.begin(), before.end()), 0);
+  EXPECT_EQ(uavs_tracked_at_end, static_cast<int>(scenario.uavs.size()));
+  // Re-confirmed within a few sets of the step (as at the stream's start):
+  // each UAV's new track is reported in nearly every set after it.
+  int long_tracks = 0;
+  for (const auto& [id, sets] : after) long_tracks += sets >= 150 - kStepAt - 10;
+  EXPECT_GE(long_tracks, static_cast<int>(scenario.uavs.size()));
+}
+
+}  // namespace
+}  // namespace skywatch

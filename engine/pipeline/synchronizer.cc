@@ -17,6 +17,8 @@ void SynchronizerOptions::Check() const {
     throw std::invalid_argument("SynchronizerOptions.align_window must be >= 0");
   if (max_open_sets < 1)
     throw std::invalid_argument("SynchronizerOptions.max_open_sets must be >= 1");
+  if (clock_step != 0 && clock_step <= tolerance)
+    throw std::invalid_argument("SynchronizerOptions.clock_step must be 0 or above the tolerance");
 }
 
 Synchronizer::Synchronizer(int num_cameras, SynchronizerOptions options)
@@ -123,6 +125,7 @@ bool Synchronizer::Add(Frame frame, TimeNs now) {
     cam.last_key = cam.last_key ? std::max(*cam.last_key, key) : key;
   } else {
     key = frame.time;
+    if (OnOldTimeLine(cam, frame)) return false;
     if (last_emitted_key_ && frame.time <= *last_emitted_key_ + options_.tolerance) {
       ++cam.late;
       ++counters_.late_frames;
@@ -160,6 +163,37 @@ bool Synchronizer::Add(Frame frame, TimeNs now) {
   ++cam.pending;
   ++counters_.frames;
   return true;
+}
+
+bool Synchronizer::OnOldTimeLine(CameraSync& cam, const Frame& frame) {
+  if (options_.clock_step == 0) return false;
+  if (!cam.clock_went_back) {
+    if (!cam.last_key || frame.time >= *cam.last_key - options_.clock_step) return false;
+    cam.clock_went_back = true;
+  }
+  for (const CameraSync& other : cameras_) {
+    if (other.active && !other.clock_went_back) {
+      ++counters_.step_dropped_frames;
+      return true;
+    }
+  }
+  // Every active camera is on the new time line: every open set is on the
+  // old one.
+  for (const OpenSet& open : open_) {
+    for (int c = 0; c < num_cameras(); ++c) {
+      if (!open.set.Has(c)) continue;
+      --cameras_[c].pending;
+      ++counters_.step_dropped_frames;
+    }
+  }
+  open_.clear();
+  for (CameraSync& c : cameras_) {
+    c.last_key.reset();
+    c.clock_went_back = false;
+  }
+  last_emitted_key_.reset();
+  ++counters_.clock_steps;
+  return false;
 }
 
 bool Synchronizer::Ready(const OpenSet& open, TimeNs now, bool* by_deadline) const {

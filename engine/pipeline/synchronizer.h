@@ -49,8 +49,18 @@ struct SynchronizerOptions {
   bool align_frame_ids = false;
   TimeNs align_window = 10'000'000;
   TimeNs max_wait = 100'000'000;  // host time a set waits for late cameras
-  int max_open_sets = 8;          // frames one camera may have waiting in open sets
-  void Check() const;             // throws std::invalid_argument naming the field
+  // kTimestamp: a camera whose frame is stamped more than this before its
+  // previous one had its clock stepped back. Once every active camera has
+  // (the host clock of host timestamps stepped back: all within a frame or
+  // two), the frame sets start a new time line there: the open sets, all on
+  // the old one, are dropped, and so are the frames of the cameras that
+  // stepped first, while they wait for the others. Without it every frame
+  // would be late until the clock caught up (a 1 h step: 1 h without sets).
+  // A camera that steps alone (its own clock restarted) only loses its own
+  // frames, as late ones, as before. 0: off. Must exceed the tolerance.
+  TimeNs clock_step = 2'000'000'000;
+  int max_open_sets = 8;  // frames one camera may have waiting in open sets
+  void Check() const;     // throws std::invalid_argument naming the field
 };
 
 struct SyncCounters {
@@ -60,8 +70,10 @@ struct SyncCounters {
   std::int64_t partial = 0;
   std::int64_t late_frames = 0;  // their set had already left
   std::int64_t duplicate_frames = 0;
-  std::int64_t overflow_sets = 0;  // forced out by max_open_sets
-  std::int64_t deadline_sets = 0;  // forced out by max_wait
+  std::int64_t overflow_sets = 0;        // forced out by max_open_sets
+  std::int64_t deadline_sets = 0;        // forced out by max_wait
+  std::int64_t clock_steps = 0;          // new time lines started (clock_step)
+  std::int64_t step_dropped_frames = 0;  // frames of the old time line dropped at a step
 };
 
 class Synchronizer {
@@ -105,8 +117,9 @@ class Synchronizer {
     int pending = 0;                       // frames waiting in open sets
     std::int64_t late = 0;
     std::int64_t missing = 0;
-    std::int64_t offset = 0;  // key = unwrapped id + offset (align_frame_ids)
-    bool align = true;        // the next frame (re)learns the offset
+    std::int64_t offset = 0;       // key = unwrapped id + offset (align_frame_ids)
+    bool align = true;             // the next frame (re)learns the offset
+    bool clock_went_back = false;  // clock_step: waiting for the others to step
   };
   struct Emitted {
     std::int64_t key;
@@ -118,6 +131,10 @@ class Synchronizer {
   };
 
   bool Ready(const OpenSet& open, TimeNs now, bool* by_deadline) const;
+  // kTimestamp, clock_step: true (and the frame is dropped) if `frame`'s
+  // camera has stepped back but not every active camera has yet; the last
+  // one to step starts the new time line (and its frame is kept).
+  bool OnOldTimeLine(CameraSync& cam, const Frame& frame);
   std::int64_t AlignedOffset(const Frame& frame) const;
   std::int64_t IdResidue(std::int64_t raw_id) const;
   bool Overflowing(const OpenSet& oldest) const;

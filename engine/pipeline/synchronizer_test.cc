@@ -163,6 +163,77 @@ TEST(Synchronizer, TimestampModeGroupsWithinTolerance) {
   EXPECT_EQ(sync.counters().partial, 1);
 }
 
+// The host clock of host timestamps steps back an hour at tick 10: the
+// sets go on at once on the new time line (without clock_step every later
+// frame was late: no set for an hour).
+TEST(Synchronizer, HostClockSteppedBackStartsANewTimeLine) {
+  SynchronizerOptions o;
+  o.mode = SyncMode::kTimestamp;
+  o.tolerance = 5 * kMs;
+  o.max_wait = 100 * kMs;
+  Synchronizer sync(3, o);
+  constexpr TimeNs kStep = 3600'000 * kMs;
+  std::vector<FrameSet> all;
+  for (int n = 0; n < 20; ++n) {
+    const TimeNs t = n * 40 * kMs + (n < 10 ? kStep : 0);
+    for (int c = 0; c < 3; ++c) sync.Add(MakeFrame(c, -1, t + c * kMs), n * 40 * kMs);
+    for (FrameSet& s : sync.Poll(n * 40 * kMs)) all.push_back(std::move(s));
+  }
+  for (FrameSet& s : sync.Flush()) all.push_back(std::move(s));
+  // Ticks 0-9, then tick 10 with the last camera to step only (the first
+  // two's frames of that tick were dropped while they waited for it), then
+  // 11-19 complete.
+  ASSERT_EQ(all.size(), 20u);
+  for (int n = 0; n < 20; ++n) {
+    EXPECT_EQ(all[n].index, n);
+    EXPECT_EQ(all[n].Count(), n == 10 ? 1 : 3) << n;
+    EXPECT_NEAR(static_cast<double>(all[n].time), n * 40.0 * kMs + (n < 10 ? kStep : 0), 3.0 * kMs);
+  }
+  EXPECT_EQ(sync.counters().clock_steps, 1);
+  EXPECT_EQ(sync.counters().step_dropped_frames, 2);
+  EXPECT_EQ(sync.counters().late_frames, 0);
+
+  o.clock_step = 0;  // off: the old behaviour, every frame after the step is late
+  Synchronizer off(3, o);
+  std::vector<FrameSet> sets;
+  for (int n = 0; n < 20; ++n) {
+    const TimeNs t = n * 40 * kMs + (n < 10 ? kStep : 0);
+    for (int c = 0; c < 3; ++c) off.Add(MakeFrame(c, -1, t + c * kMs), n * 40 * kMs);
+    for (FrameSet& s : off.Poll(n * 40 * kMs)) sets.push_back(std::move(s));
+  }
+  for (FrameSet& s : off.Flush()) sets.push_back(std::move(s));
+  EXPECT_EQ(sets.size(), 10u);
+  EXPECT_EQ(off.counters().late_frames, 30);
+}
+
+// One camera's own clock restarts (not the host's): only its frames are
+// lost, the others' sets go on; no new time line.
+TEST(Synchronizer, ACameraWhoseClockSteppedAloneLosesOnlyItsFrames) {
+  SynchronizerOptions o;
+  o.mode = SyncMode::kTimestamp;
+  o.tolerance = 5 * kMs;
+  o.max_wait = 30 * kMs;
+  Synchronizer sync(3, o);
+  std::vector<FrameSet> all;
+  for (int n = 0; n < 20; ++n) {
+    const TimeNs now = n * 40 * kMs;
+    const TimeNs t = 3600'000 * kMs + n * 40 * kMs;
+    for (int c = 0; c < 3; ++c) {
+      const TimeNs stamp = (c == 1 && n >= 10) ? (n - 10) * 40 * kMs : t + c * kMs;
+      sync.Add(MakeFrame(c, -1, stamp), now);
+    }
+    for (FrameSet& s : sync.Poll(now + 35 * kMs)) all.push_back(std::move(s));
+  }
+  for (FrameSet& s : sync.Flush()) all.push_back(std::move(s));
+  ASSERT_EQ(all.size(), 20u);
+  for (int n = 0; n < 20; ++n) {
+    EXPECT_EQ(all[n].Count(), n < 10 ? 3 : 2) << n;
+    EXPECT_TRUE(all[n].Has(0) && all[n].Has(2)) << n;
+  }
+  EXPECT_EQ(sync.counters().clock_steps, 0);
+  EXPECT_EQ(sync.counters().step_dropped_frames, 10);
+}
+
 TEST(Synchronizer, OverflowForcesTheOldestOut) {
   SynchronizerOptions o = FrameIdOptions();
   o.max_open_sets = 3;
@@ -325,6 +396,9 @@ TEST(Synchronizer, BadOptionsAreRejected) {
   o.max_open_sets = 0;
   EXPECT_THROW(Synchronizer(2, o), std::invalid_argument);
   EXPECT_THROW(Synchronizer(0, {}), std::invalid_argument);
+  SynchronizerOptions step;
+  step.clock_step = step.tolerance;  // a step must be more than the tolerance
+  EXPECT_THROW(Synchronizer(2, step), std::invalid_argument);
   Synchronizer sync(2, {});
   EXPECT_THROW(sync.Add(MakeFrame(5, 0, 0), 0), std::invalid_argument);
 }

@@ -36,6 +36,11 @@ FrameFusion::FrameFusion(std::shared_ptr<const Rig> rig, const FusionOptions& op
       track_class_(rig_, options.track_class),
       track_aided_(options.track_aided) {}
 
+void FrameFusion::Restart() {
+  tracker_.Restart();
+  track_class_ = TrackClassFusion(rig_, track_class_.options());
+}
+
 std::vector<LocalizedPoint> FrameFusion::Localize(const FrameCandidates& candidates) {
   if (!track_aided_) return localizer_.Localize(candidates);
   return localizer_.Localize(candidates, ToPredictedTargets(tracker_.Predict(candidates.time)));

@@ -69,6 +69,10 @@ class FrameFusion {
   std::vector<BearingObservation> UnusedBearings(const FrameCandidates& candidates,
                                                  const std::vector<LocalizedPoint>& points) const;
 
+  // Tracker::Restart and the tracks' class evidence forgotten: the next set
+  // may be at any time (a live stream whose clock went back).
+  void Restart();
+
   const Localizer& localizer() const { return localizer_; }
   const Tracker& tracker() const { return tracker_; }
   Tracker& tracker() { return tracker_; }  // e.g. SetTrackClass

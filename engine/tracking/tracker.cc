@@ -79,6 +79,12 @@ std::vector<TrackState> Tracker::Update(FrameIndex frame, TimeNs time,
   return ReportedTracks();
 }
 
+void Tracker::Restart() {
+  tracks_.clear();
+  started_ = false;
+  ++stats_.restarts;
+}
+
 void Tracker::BeginFrame(FrameIndex frame, TimeNs time, const std::vector<LocalizedPoint>& points) {
   if (started_ && time < time_)
     throw std::invalid_argument("Tracker::Update: time " + std::to_string(time) +

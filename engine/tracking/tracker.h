@@ -240,6 +240,7 @@ struct BearingObservation {
 
 struct TrackerStats {
   std::int64_t frames = 0;
+  std::int64_t restarts = 0;  // Restart() calls (a stream's time went back)
   std::int64_t points = 0;
   std::int64_t rejected_points = 0;  // non-finite position / bad covariance
   std::int64_t assigned_points = 0;
@@ -276,6 +277,13 @@ class Tracker {
 
   // Every live track, tentative and static ones included, at the last frame.
   std::vector<TrackState> AllTracks() const;
+
+  // Drops every track and forgets the last frame's time, so the next Update
+  // may be at any time; ids go on from where they were (a restarted track
+  // never reuses an id the store or a client has seen) and the stats keep
+  // counting. For a live stream whose clock went back (a camera or host
+  // clock step): its tracks' states are on the old time line.
+  void Restart();
 
   // Changes a track's motion class (e.g. once classified). Returns false if
   // no live track has this id.

@@ -281,6 +281,24 @@ TEST(Tracker, TimeMustNotGoBackwards) {
   EXPECT_THROW(tracker.Update(1, SecondsToNs(0.5), {}), std::invalid_argument);
 }
 
+TEST(Tracker, RestartDropsTheTracksAcceptsAnyTimeAndNeverReusesAnId) {
+  Tracker tracker;
+  const Eigen::Vector3d v(0.0, 4.0, 0.0);
+  std::vector<TrackState> out;
+  for (int f = 0; f < 20; ++f) out = tracker.Update(f, FrameTime(f), {Point(v * (f / kFps))});
+  ASSERT_EQ(out.size(), 1u);
+  const TrackId first = out[0].id;
+  tracker.Restart();
+  EXPECT_TRUE(tracker.AllTracks().empty());
+  EXPECT_EQ(tracker.stats().restarts, 1);
+  // The stream's clock went back: the next frames are at times before the
+  // restart's, and a new track starts there with a new id.
+  for (int f = 0; f < 20; ++f) out = tracker.Update(100 + f, FrameTime(f), {Point(v * (f / kFps))});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_GT(out[0].id, first);
+  EXPECT_EQ(tracker.stats().frames, 40);
+}
+
 TEST(Tracker, CoastsThenStopsReportingThenDeletes) {
   TrackerOptions o;
   o.report_coast_s = 0.3;
