@@ -33,7 +33,8 @@ if [ "$KIND" = asan ]; then
   # starts `skywatch`).
   TESTS="core_test camera_test io_test geometry_test geo_test c2_test alerts_test detection_test
          localization_test sim_test tracking_test guidance_test display_test evidence_test
-         planning_test db_test server_test recovery_api_test site_layout_test"
+         planning_test db_test server_test recovery_api_test site_layout_test scaleout_test
+         site_aravis_test"
   # Tests of those executables that cannot run under ASan, each with its
   # reason: both run the demo site against the wall clock, which the
   # instrumented engine cannot keep up with (3-8x slower): the demo renders
