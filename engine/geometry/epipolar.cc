@@ -26,24 +26,51 @@ std::optional<Eigen::Matrix3d> BearingCovariance(const Camera& camera,
   return (sigma_px * sigma_px) * tangent * (m * m.transpose()) * tangent.transpose();
 }
 
+namespace {
+
+// e = b_a . (b_b x t) and its variance from the bearings' covariances:
+// de = (b_b x t) . db_a + (t x b_a) . db_b.
+struct Coplanarity {
+  Eigen::Vector3d bb_x_t, t_x_ba;
+  double e = 0.0, var = 0.0;
+};
+
+Coplanarity CoplanarityOf(const Eigen::Vector3d& t, const Eigen::Vector3d& bearing_a,
+                          const Eigen::Matrix3d& cov_a, const Eigen::Vector3d& bearing_b,
+                          const Eigen::Matrix3d& cov_b) {
+  Coplanarity c;
+  c.bb_x_t = bearing_b.cross(t);
+  c.t_x_ba = t.cross(bearing_a);
+  c.e = bearing_a.dot(c.bb_x_t);
+  c.var = c.bb_x_t.dot(cov_a * c.bb_x_t) + c.t_x_ba.dot(cov_b * c.t_x_ba);
+  return c;
+}
+
+double Chi2(const Coplanarity& c) {
+  return c.var > 0 ? c.e * c.e / c.var : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double EpipolarChi2(const Eigen::Vector3d& center_a, const Eigen::Vector3d& bearing_a,
+                    const Eigen::Matrix3d& cov_a, const Eigen::Vector3d& center_b,
+                    const Eigen::Vector3d& bearing_b, const Eigen::Matrix3d& cov_b) {
+  return Chi2(CoplanarityOf(center_b - center_a, bearing_a, cov_a, bearing_b, cov_b));
+}
+
 EpipolarError AngularEpipolarError(const Eigen::Vector3d& center_a,
                                    const Eigen::Vector3d& bearing_a, const Eigen::Matrix3d& cov_a,
                                    const Eigen::Vector3d& center_b,
                                    const Eigen::Vector3d& bearing_b, const Eigen::Matrix3d& cov_b) {
   EpipolarError out;
   const Eigen::Vector3d t = center_b - center_a;
-  const Eigen::Vector3d bb_x_t = bearing_b.cross(t);
-  const Eigen::Vector3d t_x_ba = t.cross(bearing_a);
-  const double e = bearing_a.dot(bb_x_t);
-  const double na = t_x_ba.norm();  // |t x b_a|
-  const double nb = bb_x_t.norm();  // |t x b_b|
-  const double kInf = std::numeric_limits<double>::infinity();
-  out.angle_b = na > 0 ? std::asin(std::min(1.0, std::abs(e) / na)) : M_PI / 2;
-  out.angle_a = nb > 0 ? std::asin(std::min(1.0, std::abs(e) / nb)) : M_PI / 2;
+  const Coplanarity c = CoplanarityOf(t, bearing_a, cov_a, bearing_b, cov_b);
+  const double na = c.t_x_ba.norm();  // |t x b_a|
+  const double nb = c.bb_x_t.norm();  // |t x b_b|
+  out.angle_b = na > 0 ? std::asin(std::min(1.0, std::abs(c.e) / na)) : M_PI / 2;
+  out.angle_a = nb > 0 ? std::asin(std::min(1.0, std::abs(c.e) / nb)) : M_PI / 2;
   out.symmetric = out.angle_a + out.angle_b;
-  // de = (b_b x t) . db_a + (t x b_a) . db_b
-  const double var = bb_x_t.dot(cov_a * bb_x_t) + t_x_ba.dot(cov_b * t_x_ba);
-  out.chi2 = var > 0 ? e * e / var : kInf;
+  out.chi2 = Chi2(c);
   // Closest points: minimise |c_a + s b_a - c_b - u b_b|^2.
   const double ab = bearing_a.dot(bearing_b);
   const double denom = 1.0 - ab * ab;

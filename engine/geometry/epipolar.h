@@ -41,4 +41,11 @@ EpipolarError AngularEpipolarError(const Eigen::Vector3d& center_a,
                                    const Eigen::Vector3d& center_b,
                                    const Eigen::Vector3d& bearing_b, const Eigen::Matrix3d& cov_b);
 
+// AngularEpipolarError's chi2 alone, bit for bit (no angles, no depths):
+// the cheap first test of a pair gate, where most pairs fail (the
+// localiser tests every candidate pair of every camera pair).
+double EpipolarChi2(const Eigen::Vector3d& center_a, const Eigen::Vector3d& bearing_a,
+                    const Eigen::Matrix3d& cov_a, const Eigen::Vector3d& center_b,
+                    const Eigen::Vector3d& bearing_b, const Eigen::Matrix3d& cov_b);
+
 }  // namespace skywatch

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace skywatch {
@@ -62,6 +63,25 @@ TEST(Epipolar, ZeroForMeetingRaysAndChiSquareUnderNoise) {
   EXPECT_GT(e.chi2, 50.0);  // > 7 sigma: far outside any gate
   // Rays that meet behind camera a.
   EXPECT_FALSE(AngularEpipolarError(ca, -ba, cov_a, cb, -bb, cov_b).InFront());
+}
+
+TEST(Epipolar, Chi2AloneIsTheFullTestsChi2BitForBit) {
+  const Camera cam = Fisheye();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d ca(0, 0, 0), cb(20, 5, -1);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d ba = Eigen::Vector3d(u(rng), u(rng), 1.0 + u(rng)).normalized();
+    const Eigen::Vector3d bb = Eigen::Vector3d(u(rng), u(rng), 1.0 + u(rng)).normalized();
+    const Eigen::Matrix3d cov_a = BearingCovariance(cam, ba, 0.5).value_or(Eigen::Matrix3d::Zero());
+    const Eigen::Matrix3d cov_b = BearingCovariance(cam, bb, 1.5).value_or(Eigen::Matrix3d::Zero());
+    const double full = AngularEpipolarError(ca, ba, cov_a, cb, bb, cov_b).chi2;
+    const double alone = EpipolarChi2(ca, ba, cov_a, cb, bb, cov_b);
+    EXPECT_EQ(alone, full) << i;  // exactly: the localiser's gate depends on it
+  }
+  EXPECT_EQ(EpipolarChi2(ca, Eigen::Vector3d::UnitZ(), Eigen::Matrix3d::Zero(), cb,
+                         Eigen::Vector3d::UnitZ(), Eigen::Matrix3d::Zero()),
+            std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

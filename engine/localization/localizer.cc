@@ -129,9 +129,13 @@ struct Localizer::Impl {
           for (int j : by_camera[b]) {
             const Candidate& x = candidates[i];
             const Candidate& y = candidates[j];
+            // The chi2 gate first (most pairs fail it), then the full test.
+            if (!(EpipolarChi2(ca, x.bearing, x.covariance, cb, y.bearing, y.covariance) <=
+                  self.pair_gate_chi2_))
+              continue;
             const EpipolarError e =
                 AngularEpipolarError(ca, x.bearing, x.covariance, cb, y.bearing, y.covariance);
-            if (e.chi2 <= self.pair_gate_chi2_ && e.InFront()) edge(i, j) = edge(j, i) = e.chi2;
+            if (e.InFront()) edge(i, j) = edge(j, i) = e.chi2;
           }
         }
       }
