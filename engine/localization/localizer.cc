@@ -367,8 +367,16 @@ struct Localizer::Impl {
           int best = -1;
           double best_cost = std::numeric_limits<double>::infinity();
           for (int k : by_camera[c]) {
+            // Edge costs are >= 0 (infinite: no edge), so a partial sum that
+            // reaches the best so far cannot win: stop summing there (most
+            // candidates have no edge to the first member). The same choice
+            // as the full sum, bit for bit, at a fraction of the cost with
+            // many cameras.
             double cost = 0.0;
-            for (int m : members) cost += edge(m, k);
+            for (int m : members) {
+              cost += edge(m, k);
+              if (!(cost < best_cost)) break;
+            }
             if (cost < best_cost) {
               best_cost = cost;
               best = k;
