@@ -374,7 +374,7 @@ struct Localizer::Impl {
             // many cameras.
             double cost = 0.0;
             for (int m : members) {
-              cost += edge(m, k);
+              cost += edge(k, m);  // = edge(m, k); contiguous in k (column-major)
               if (!(cost < best_cost)) break;
             }
             if (cost < best_cost) {
