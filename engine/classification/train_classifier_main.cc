@@ -17,7 +17,8 @@
 // Experiments (docs/classification.md "Tried"): --augment-scale S,... also
 // records every real clip resized by S (trained on with its clip, never
 // scored); --forest TREES cross-validates an OpenCV random forest instead of
-// the logistic regression and writes its report only (no model).
+// the logistic regression, --boost ROUNDS gradient boosting (OpenCV Boost, one
+// against the rest per class); both write their report only (no model).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -70,6 +71,11 @@ struct Args {
   int forest_trees = 0;
   int forest_depth = 8;
   int forest_min_samples = 20;
+  // Experiment (cross-validation only): gradient boosting (OpenCV ml Boost,
+  // Gentle AdaBoost, one against the rest per class) of this many trees of
+  // boost_depth; 0 = off.
+  int boost_rounds = 0;
+  int boost_depth = 1;
   // Every real clip also recorded at these scales (resized frames and boxes:
   // the same flight farther away), trained on with its clip, never scored.
   std::vector<double> augment_scales;
@@ -168,6 +174,10 @@ Args Parse(int argc, char** argv) {
       a.forest_depth = std::stoi(value());
     } else if (k == "--forest-min-samples") {
       a.forest_min_samples = std::stoi(value());
+    } else if (k == "--boost") {
+      a.boost_rounds = std::stoi(value());
+    } else if (k == "--boost-depth") {
+      a.boost_depth = std::stoi(value());
     } else if (k == "--first-frame") {
       a.first_frame = std::stol(value());
     } else if (k == "--help" || k == "-h") {
@@ -175,7 +185,7 @@ Args Parse(int argc, char** argv) {
                    " [--dev DIR] [--first-frame 30] [--sim PRESET:SEEDS]... [--sim-test"
                    " PRESET:SEEDS]... [--sim-weight 0.5] [--adaptive-radius MODALITY,...|all]"
                    " [--augment-scale S,...] [--forest TREES [--forest-depth 8]"
-                   " [--forest-min-samples 20]]\n";
+                   " [--forest-min-samples 20]] [--boost ROUNDS [--boost-depth 1]]\n";
       std::exit(0);
     } else {
       throw InputError("unknown argument " + k);
@@ -452,6 +462,60 @@ RowLogProbabilities ScoreForest(const Forest& f, const ClipRecord& clip,
   return out;
 }
 
+// Experiment: gradient boosting, one Gentle AdaBoost model per class
+// against the rest (OpenCV's Boost is two-class), over the rows of
+// ForestRow; its raw output F_k (half the log-odds of class k) gives the
+// per-row log-probabilities log softmax(2 F).
+struct Boosted {
+  std::array<cv::Ptr<cv::ml::Boost>, kNumModelClasses> one_vs_rest;
+};
+Boosted TrainBoost(const std::vector<TrainingSample>& samples, const Args& args) {
+  const int n = static_cast<int>(samples.size());
+  cv::Mat x(n, kNumFeatures + kNumModalities, CV_32F), w(n, 1, CV_32F);
+  double total = 0;
+  for (const TrainingSample& s : samples) total += s.weight;
+  for (int i = 0; i < n; ++i) {
+    ForestRow(samples[i].x, samples[i].group, {}).copyTo(x.row(i));
+    w.at<float>(i) = static_cast<float>(samples[i].weight / total * n);
+  }
+  cv::Mat var_type(1, kNumFeatures + kNumModalities + 1, CV_8U, cv::Scalar(cv::ml::VAR_ORDERED));
+  var_type.at<uchar>(kNumFeatures + kNumModalities) = cv::ml::VAR_CATEGORICAL;
+  Boosted b;
+  for (int k = 0; k < kNumModelClasses; ++k) {
+    cv::Mat y(n, 1, CV_32S);
+    for (int i = 0; i < n; ++i) y.at<int>(i) = samples[i].label == k ? 1 : 0;
+    auto data = cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y, cv::noArray(), cv::noArray(), w,
+                                          var_type);
+    b.one_vs_rest[k] = cv::ml::Boost::create();
+    b.one_vs_rest[k]->setBoostType(cv::ml::Boost::GENTLE);
+    b.one_vs_rest[k]->setWeakCount(args.boost_rounds);
+    b.one_vs_rest[k]->setMaxDepth(args.boost_depth);
+    b.one_vs_rest[k]->setWeightTrimRate(0);
+    b.one_vs_rest[k]->setUseSurrogates(false);
+    b.one_vs_rest[k]->setCVFolds(0);
+    b.one_vs_rest[k]->train(data);
+  }
+  return b;
+}
+RowLogProbabilities ScoreBoost(const Boosted& b, const ClipRecord& clip,
+                               const std::vector<int>& dropped) {
+  RowLogProbabilities out(clip.rows.size());
+  for (std::size_t i = 0; i < clip.rows.size(); ++i) {
+    if (!clip.rows[i].has_features) continue;
+    const cv::Mat row = ForestRow(clip.rows[i].x, static_cast<int>(clip.modality), dropped);
+    ClassProbabilities z;
+    for (int k = 0; k < kNumModelClasses; ++k) {
+      // RAW_OUTPUT: the sum of the trees' responses, > 0 for the label 1.
+      z[k] = 2.0 * b.one_vs_rest[k]->predict(row, cv::noArray(), cv::ml::StatModel::RAW_OUTPUT);
+    }
+    const double m = *std::max_element(z.begin(), z.end());
+    double sum = 0;
+    for (double v : z) sum += std::exp(v - m);
+    for (int k = 0; k < kNumModelClasses; ++k) out[i][k] = z[k] - m - std::log(sum);
+  }
+  return out;
+}
+
 struct CrossValidation {
   // Every held-out clip in unit order (deterministic sums) and its
   // out-of-fold log-probabilities.
@@ -486,6 +550,15 @@ CrossValidation CrossValidate(const std::vector<Unit>& units,
       if (u != held) rest.insert(rest.end(), units[u].begin(), units[u].end());
     }
     rest.insert(rest.end(), always.begin(), always.end());
+    if (args.boost_rounds > 0) {
+      const Boosted boosted = TrainBoost(samples(rest), args);
+      for (const ClipRecord* c : units[held]) {
+        if (unscored.count(c)) continue;
+        cv.clips.push_back(c);
+        cv.oof.push_back(ScoreBoost(boosted, *c, dropped[static_cast<int>(c->modality)]));
+      }
+      continue;
+    }
     if (args.forest_trees > 0) {
       const Forest forest = TrainForest(samples(rest), args);
       for (const ClipRecord* c : units[held]) {
@@ -770,10 +843,15 @@ int Run(const Args& args) {
                total);
     report << per_clip.str();
   }
-  if (args.forest_trees > 0) {
-    // The forest is an experiment: its cross-validated report only, no model.
-    report << "\nRandom forest (experiment): " << args.forest_trees << " trees, depth "
-           << args.forest_depth << ", min samples " << args.forest_min_samples << "\n";
+  if (args.forest_trees > 0 || args.boost_rounds > 0) {
+    // The forest and the boosting are experiments: their cross-validated
+    // report only, no model.
+    if (args.forest_trees > 0)
+      report << "\nRandom forest (experiment): " << args.forest_trees << " trees, depth "
+             << args.forest_depth << ", min samples " << args.forest_min_samples << "\n";
+    if (args.boost_rounds > 0)
+      report << "\nGradient boosting (experiment): Gentle AdaBoost, one against the rest, "
+             << args.boost_rounds << " trees of depth " << args.boost_depth << "\n";
     if (!args.report.empty()) {
       const std::string text = report.str();
       WriteFileAtomically(args.report, [&](std::ostream& out) { out << text; });
