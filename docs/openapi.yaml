@@ -298,7 +298,7 @@ paths:
                 $ref: "#/components/schemas/Error"
   /metrics:
     get:
-      summary: Prometheus text exposition (per-stage times, fps, drops, clients, tracks, store).
+      summary: Prometheus text exposition (per-stage times, fps, drops, clients, tracks, store; for a scaled-out site its edge nodes and the split's added latency).
       responses:
         "200":
           description: Metrics
@@ -1816,6 +1816,46 @@ components:
                 description: frame sets dropped from the output's full queue (the engine never waits)
               last_error:
                 type: string
+        nodes:
+          type: array
+          description: only for a scaled-out site (the "mqtt" source, docs/scale-out.md "Fusion node"), its edge nodes
+          items:
+            type: object
+            required: [id, state, clock_offset_ms, messages, rejected, cameras]
+            properties:
+              id:
+                type: string
+              state:
+                type: string
+                enum: [online, offline, lost, clock, unknown]
+                description: lost is the node's last will (crash, kill, link down); clock, its clock beyond clock_tolerance_ms (its frames are not fused)
+              clock_offset_ms:
+                type: number
+                description: estimated, its clock minus the fusion node's (the lower envelope of arrival - sent over its last 64 messages)
+              messages:
+                type: integer
+                description: candidate messages accepted
+              rejected:
+                type: integer
+                description: messages dropped (unparsable, unknown camera, clock beyond the tolerance)
+              cameras:
+                type: array
+                items:
+                  type: string
+        split_latency:
+          type: object
+          description: only for a scaled-out site, the latency the split adds per frame set (docs/scale-out.md "Added latency of the split") - the set's last candidate message published by its edge to the set complete and handed to fusion, on the fusion node's clock (each edge's send time moved by its estimated clock offset, so the fastest trip of its window is left out); percentiles over the last 1024 sets
+          required: [sets, p50_ms, p99_ms, max_ms]
+          properties:
+            sets:
+              type: integer
+              description: frame sets measured since the start
+            p50_ms:
+              type: number
+            p99_ms:
+              type: number
+            max_ms:
+              type: number
     IncidentMessage:
       type: object
       description: "Stream message incident: an alert or evidence went into an incident (created when it is all the incident holds, else updated), or an operator changed it through the incident routes (ack, notes, export: updated; delete: deleted). Extension of the spec (docs/server.md)."

@@ -73,11 +73,23 @@ struct NodeHealth {
   std::vector<CameraId> cameras;
 };
 
+// The latency a scaled-out site's split adds per frame set (docs/scale-out.md
+// "Added latency of the split"): the set's last candidate message published
+// by its edge -> the set complete and handed to fusion, on the fusion node's
+// clock (the edges' send times moved by their estimated clock offsets).
+struct SplitLatency {
+  std::int64_t sets = 0;  // frame sets measured since the start
+  double p50_ms = 0;      // over the most recent sets (up to 1024)
+  double p99_ms = 0;
+  double max_ms = 0;
+};
+
 struct HealthUpdate {
   double t = 0;
   std::vector<CameraHealth> cameras;
-  std::vector<NodeHealth> nodes;  // empty but for a site whose source is "mqtt"
-  double fps = 0;                 // frame sets per second through the whole pipeline
+  std::vector<NodeHealth> nodes;              // empty but for a site whose source is "mqtt"
+  std::optional<SplitLatency> split_latency;  // only for a site whose source is "mqtt"
+  double fps = 0;                             // frame sets per second through the whole pipeline
   std::vector<StageTiming> stages;
 };
 

@@ -61,11 +61,15 @@ TimingSummary TimingRecorder::Summary() const {
     window.reserve(filled_);
     for (int i = 0; i < filled_; ++i) window.push_back(durations_[(oldest + i) % size]);
   }
-  // p99: the smallest sample with at least 99% of the window at or below it.
-  const size_t rank = static_cast<size_t>(std::max<long>(
-      0, static_cast<long>(std::ceil(0.99 * static_cast<double>(window.size()))) - 1));
-  std::nth_element(window.begin(), window.begin() + static_cast<long>(rank), window.end());
-  summary.p99_ms = static_cast<double>(window[rank]) * 1e-6;
+  // pXX: the smallest sample with at least XX% of the window at or below it.
+  const auto percentile = [&window](double p) {
+    const size_t rank = static_cast<size_t>(std::max<long>(
+        0, static_cast<long>(std::ceil(p * static_cast<double>(window.size()))) - 1));
+    std::nth_element(window.begin(), window.begin() + static_cast<long>(rank), window.end());
+    return static_cast<double>(window[rank]) * 1e-6;
+  };
+  summary.p50_ms = percentile(0.50);
+  summary.p99_ms = percentile(0.99);
   summary.max_ms = static_cast<double>(*std::max_element(window.begin(), window.end())) * 1e-6;
   if (window.size() >= 2 && last_end > first_end) {
     summary.rate_hz =

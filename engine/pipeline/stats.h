@@ -22,13 +22,14 @@ TimeNs ThreadCpuNs();
 struct TimingSummary {
   std::int64_t count = 0;  // samples since the start
   double mean_ms = 0;      // over all samples
+  double p50_ms = 0;       // over the last `window` samples
   double p99_ms = 0;       // over the last `window` samples
   double max_ms = 0;       // over the last `window` samples
   double rate_hz = 0;      // samples per second over the last `window` samples
   double cpu_mean_ms = 0;  // thread CPU time per sample, over the samples that carry one
 };
 
-// Durations of one stage (or latencies): running mean over everything, p99
+// Durations of one stage (or latencies): running mean over everything, p50, p99
 // and rate over a sliding window of the most recent samples.
 class TimingRecorder {
  public:

@@ -7,13 +7,14 @@
 namespace skywatch {
 namespace {
 
-TEST(TimingRecorder, MeanP99AndRate) {
+TEST(TimingRecorder, MeanP50P99AndRate) {
   TimingRecorder r(1000);
-  // 1..1000 ms, one every 10 ms: mean 500.5, p99 = 990 ms, rate 100 Hz.
+  // 1..1000 ms, one every 10 ms: mean 500.5, p50 = 500 ms, p99 = 990 ms, rate 100 Hz.
   for (int i = 1; i <= 1000; ++i) r.Record(TimeNs{i} * 1'000'000, TimeNs{i} * 10'000'000);
   const TimingSummary s = r.Summary();
   EXPECT_EQ(s.count, 1000);
   EXPECT_NEAR(s.mean_ms, 500.5, 1e-9);
+  EXPECT_NEAR(s.p50_ms, 500.0, 1e-9);
   EXPECT_NEAR(s.p99_ms, 990.0, 1e-9);
   EXPECT_NEAR(s.max_ms, 1000.0, 1e-9);
   EXPECT_NEAR(s.rate_hz, 100.0, 1e-6);
@@ -27,6 +28,7 @@ TEST(TimingRecorder, WindowKeepsTheRecentSamplesOnly) {
   EXPECT_EQ(s.count, 110);
   EXPECT_NEAR(s.mean_ms, (100 * 1.0 + 10 * 5.0) / 110, 1e-9);  // over everything
   EXPECT_NEAR(s.p99_ms, 5.0, 1e-9);                            // window: the last 10
+  EXPECT_NEAR(s.p50_ms, 5.0, 1e-9);
   EXPECT_NEAR(s.rate_hz, 1000.0, 1e-6);
 }
 

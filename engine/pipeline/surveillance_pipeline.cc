@@ -76,7 +76,8 @@ SurveillancePipeline::SurveillancePipeline(std::shared_ptr<const Rig> rig,
     : rig_(std::move(rig)),
       fusion_(rig_, FusionOptions{options.localizer, options.tracker, true,
                                   options.track_class}),  // null: it throws
-      before_detect_(options.before_detect) {
+      before_detect_(options.before_detect),
+      before_fuse_(options.before_fuse) {
   if (sources.size() != rig_->cameras.size())
     throw std::invalid_argument("SurveillancePipeline: " + std::to_string(sources.size()) +
                                 " sources for " + std::to_string(rig_->cameras.size()) +
@@ -150,6 +151,7 @@ void SurveillancePipeline::Stop() { pipeline_->Stop(); }
 void SurveillancePipeline::Wait() { pipeline_->Wait(); }
 
 SurveillanceResult SurveillancePipeline::Fuse(const DetectedSet<CameraDetections>& set) {
+  if (before_fuse_) before_fuse_(set.frames);
   SurveillanceResult result;
   result.frame = set.frames.index;
   result.time = set.frames.time;

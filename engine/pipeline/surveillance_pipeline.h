@@ -50,6 +50,9 @@ using ObservationFactory = std::function<ObservationFunction(int camera)>;
 // Called on camera c's worker with each frame before its detect stage (a
 // frame-size check, a display image); may throw to reject the frame.
 using FrameHook = std::function<void(int camera, const Frame&)>;
+// Called on the fusion thread with each frame set (which camera-frames it
+// holds, their ids and times) after its detect stages, before association.
+using FrameSetHook = std::function<void(const FrameSet&)>;
 
 struct SurveillanceOptions {
   PipelineOptions pipeline = PipelineOptions::Offline();
@@ -70,7 +73,8 @@ struct SurveillanceOptions {
   // cameras (PipelineOptions::Live), so the model's initialisation on the
   // first frame does not stall the set stream.
   bool background_start = false;
-  FrameHook before_detect;  // optional
+  FrameHook before_detect;   // optional
+  FrameSetHook before_fuse;  // optional
   LocalizerOptions localizer;
   TrackerOptions tracker;
   TrackClassOptions track_class{};  // the tracks' class fusion (track_class.h)
@@ -155,6 +159,7 @@ class SurveillancePipeline {
   std::vector<ObservationFunction> observe_;                // or options.observations
   std::vector<std::unique_ptr<CameraDetectStage>> stages_;  // or the detect stage
   FrameHook before_detect_;
+  FrameSetHook before_fuse_;
   TimingRecorder localize_timing_, track_timing_;
   mutable std::mutex error_mutex_;
   std::string first_error_;

@@ -78,6 +78,12 @@ std::unique_ptr<FrameSource> EpochSource(const std::string& name, TimeNs start, 
   return std::make_unique<CallbackSource>(std::move(grab), options);
 }
 
+// The demo source's scenario: the preset or the scenario file.
+sim::Scenario DemoScenario(const EdgeConfig& c) {
+  return c.scenario_file.empty() ? sim::PresetScenario(c.preset)
+                                 : sim::ReadScenario(c.scenario_file);
+}
+
 }  // namespace
 
 EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
@@ -103,11 +109,17 @@ EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
   c.cameras = ParseSiteConfig(DumpJson(site), source, base_dir);
   const bool demo = c.cameras.source == SiteSource::kDemo;
   if (demo) {
-    c.preset = edge.String("preset", "demo");
-    c.rig = sim::PresetScenario(c.preset).rig;  // InputError naming an unknown preset
+    if (edge.Has("scenario")) {
+      if (edge.Has("preset")) edge.Fail("scenario", "give a preset or a scenario file, not both");
+      c.scenario_file = fs::absolute(fs::path(base_dir) / edge.String("scenario")).string();
+      c.preset = c.scenario_file;
+    } else {
+      c.preset = edge.String("preset", "demo");
+    }
+    c.rig = DemoScenario(c).rig;  // InputError naming an unknown preset or a bad file
     c.seed = static_cast<std::uint64_t>(edge.Int("seed", 1, 0, 1 << 30));
   } else {
-    for (const char* key : {"preset", "seed"}) {
+    for (const char* key : {"preset", "scenario", "seed"}) {
       if (edge.Has(key)) edge.Fail(key, "only for the demo source");
     }
     c.rig = c.cameras.rig;
@@ -118,7 +130,10 @@ EdgeConfig ParseEdgeConfig(const std::string& text, const std::string& source,
     for (std::size_t i = 0; i < ids.size(); ++i) {
       const std::string at = io::IndexPath("cameras", i);
       const int index = ids[i].is_string() ? c.rig.IndexOf(ids[i].get<std::string>()) : -1;
-      if (index < 0) io::FailAt(source, at, "not a camera of preset " + c.preset);
+      if (index < 0)
+        io::FailAt(source, at,
+                   std::string("not a camera of ") +
+                       (c.scenario_file.empty() ? "preset " : "scenario ") + c.preset);
       if (std::find(c.camera_index.begin(), c.camera_index.end(), index) != c.camera_index.end())
         io::FailAt(source, at, "named twice");
       c.camera_index.push_back(index);
@@ -212,7 +227,7 @@ EdgeNode::EdgeNode(const EdgeConfig& config) : impl_(std::make_unique<Impl>()) {
   std::vector<std::unique_ptr<FrameSource>> sources;
   PipelineOptions options;
   if (demo) {
-    const sim::Scenario scenario = sim::PresetScenario(config.preset);
+    const sim::Scenario scenario = DemoScenario(config);
     d.simulated = std::make_unique<SimulatedObservations>(scenario, config.seed);
     for (int c : config.camera_index)
       sources.push_back(

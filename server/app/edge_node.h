@@ -10,7 +10,8 @@
 //    "source": <a site config's source: demo, video or aravis>,
 //    "rig": <as in a site config; not for demo>, "detector": {...},
 //    "cameras": ["cam1", ...],       (demo only: which of the preset's cameras)
-//    "preset": "demo", "seed": 1,    (demo only: the simulated scenario)
+//    "preset": "demo", "seed": 1,    (demo only: the simulated scenario, a
+//    or "scenario": "file.json",      preset or a scenario file)
 //    "clock": {"start_unix_ms": ...}} (recordings and demo: the wall time of
 //                                      frame time 0, the same on every node)
 //
@@ -34,6 +35,7 @@ struct EdgeConfig {
   std::vector<int> camera_index;  // which rig cameras (rig order), all but for demo
   Rig rig;                        // the cameras' rig (the preset's for demo)
   std::string preset = "demo";
+  std::string scenario_file;  // demo: a scenario file instead of the preset (absolute)
   std::uint64_t seed = 1;
   std::optional<TimeNs> start;  // wall-clock ns of frame time 0 (not for aravis)
 };

@@ -38,6 +38,7 @@ class MqttSiteEngine : public RunningEngine {
     SurveillanceOptions options;
     options.pipeline = scaleout::FusionPipelineOptions(m.sync_tolerance, m.sync_max_wait);
     options.observations = inbox_->Observations();
+    options.before_fuse = inbox_->SetHandedToFusion();  // the split's added latency
     std::vector<std::unique_ptr<FrameSource>> sources;
     for (int c = 0; c < static_cast<int>(rig_->cameras.size()); ++c)
       sources.push_back(inbox_->Source(c));

@@ -573,6 +573,42 @@ Response Api::StreamWithoutUpgrade(Call& call) {
                        call.request.version(), call.request.keep_alive());
 }
 
+namespace {
+
+// A scaled-out site's edge nodes and the latency its split adds
+// (docs/scale-out.md): only for an mqtt site, the others' text is unchanged.
+void RenderNodeMetrics(const events::HealthUpdate& engine, PrometheusText& out) {
+  std::vector<PrometheusText::Sample> up, messages, rejected, offset;
+  for (const auto& n : engine.nodes) {
+    up.push_back({{{"node", n.id}}, n.state == "online" ? 1.0 : 0.0});
+    messages.push_back({{{"node", n.id}}, static_cast<double>(n.messages)});
+    rejected.push_back({{{"node", n.id}}, static_cast<double>(n.rejected)});
+    offset.push_back({{{"node", n.id}}, n.clock_offset_ms});
+  }
+  out.Family(
+      "skywatch_node_up", "gauge",
+      "edge node online (1) or not (lost, offline, clock, unknown: 0; the state is in /health)",
+      up);
+  out.Family("skywatch_node_messages_total", "counter", "candidate messages accepted per edge node",
+             messages);
+  out.Family("skywatch_node_rejected_total", "counter",
+             "messages dropped per edge node (unparsable, unknown camera, clock)", rejected);
+  out.Family("skywatch_node_clock_offset_ms", "gauge",
+             "estimated clock offset of the edge node (its clock minus the fusion node's)", offset);
+  if (!engine.split_latency) return;
+  const events::SplitLatency& split = *engine.split_latency;
+  out.Family("skywatch_split_latency_ms", "gauge",
+             "added latency of the split per frame set: last message published -> set handed to "
+             "fusion (recent sets)",
+             {{{{"stat", "p50"}}, split.p50_ms},
+              {{{"stat", "p99"}}, split.p99_ms},
+              {{{"stat", "max"}}, split.max_ms}});
+  out.Counter("skywatch_split_latency_sets_total", "frame sets whose split latency was measured",
+              split.sets);
+}
+
+}  // namespace
+
 std::string Api::RenderMetrics() {
   PrometheusText out;
   out.Counter("skywatch_http_requests_total", "HTTP requests handled", metrics_.http_requests);
@@ -628,6 +664,7 @@ std::string Api::RenderMetrics() {
   out.Family("skywatch_stage_ms", "gauge", "per-stage processing time", stage_ms);
   out.Family("skywatch_camera_fps", "gauge", "per-camera frames per second", camera_fps);
   out.Family("skywatch_camera_drops_total", "counter", "per-camera dropped frames", camera_drops);
+  if (engine && !engine->nodes.empty()) RenderNodeMetrics(*engine, out);
   const auto stats = store_.Stats();
   out.Gauge("skywatch_store_queued_points", "track points waiting for the writer",
             static_cast<double>(stats.queued_points));

@@ -47,6 +47,13 @@ json NodeHealthJson(const events::NodeHealth& node) {
           {"cameras", node.cameras}};
 }
 
+json SplitLatencyJson(const events::SplitLatency& split) {
+  return {{"sets", split.sets},
+          {"p50_ms", split.p50_ms},
+          {"p99_ms", split.p99_ms},
+          {"max_ms", split.max_ms}};
+}
+
 json StageJson(const events::StageTiming& stage) {
   return {{"stage", stage.stage}, {"mean_ms", stage.mean_ms}, {"p99_ms", stage.p99_ms}};
 }

@@ -12,6 +12,7 @@ nlohmann::json TrackJson(const events::TrackState& track);
 nlohmann::json TrackPointJson(const db::TrackPointRecord& point);
 nlohmann::json CameraHealthJson(const events::CameraHealth& camera);
 nlohmann::json NodeHealthJson(const events::NodeHealth& node);
+nlohmann::json SplitLatencyJson(const events::SplitLatency& split);
 nlohmann::json StageJson(const events::StageTiming& stage);
 // The alert; `incident_id` when the store grouped it into an incident.
 nlohmann::json AlertJson(const db::AlertRecord& alert);

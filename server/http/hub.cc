@@ -423,6 +423,8 @@ json Hub::Health() {
     for (const auto& node : engine->nodes) nodes.push_back(NodeHealthJson(node));
     health["nodes"] = std::move(nodes);
   }
+  if (engine && engine->split_latency)
+    health["split_latency"] = SplitLatencyJson(*engine->split_latency);
   json warnings = json::array();
   try {
     const db::StoreStats stats = store_.Stats();

@@ -20,7 +20,8 @@ TimeNs WallNow() {
 }
 
 constexpr TimeNs kSecond = 1'000'000'000;
-constexpr int kClockSamples = 4;  // messages of a node before its clock is judged
+constexpr int kClockSamples = 4;   // messages of a node before its clock is judged
+constexpr std::size_t kKept = 16;  // camera-frames kept per camera between the pipeline's stages
 
 std::string Ms(TimeNs t) {
   char text[32];
@@ -87,9 +88,9 @@ class CandidateInbox::CameraSource : public FrameSource {
     f.frame_id = cam.next_seq++;  // the fusion side's own count (edges restart theirs)
     f.time = p.time;
     f.image = cv::Mat(1, 1, CV_8UC1, cv::Scalar(0));  // the candidates stand for the image
-    cam.delivered[f.frame_id] = std::move(p.rows);
+    cam.delivered[f.frame_id] = std::move(p);
     // Frames the capture queue dropped never reach detection: keep a few.
-    while (cam.delivered.size() > 16) cam.delivered.erase(cam.delivered.begin());
+    while (cam.delivered.size() > kKept) cam.delivered.erase(cam.delivered.begin());
     lock.unlock();
     CountFrame();
     return GrabResult::Of(std::move(f));
@@ -263,7 +264,10 @@ void CandidateInbox::Accept(Node& n, int, int camera, CandidateMessage m) {
     cam.queue.pop_front();
     ++counters_.overflow;
   }
-  cam.queue.push_back({m.frame_id, m.time, std::move(m.candidates)});
+  // The send time on this clock: the estimate is the node's offset plus the
+  // fastest trip of its window, so the split latency leaves that trip out
+  // (docs/scale-out.md "Added latency of the split").
+  cam.queue.push_back({m.frame_id, m.time, std::move(m.candidates), m.sent + n.estimate});
   ++counters_.accepted;
   ++n.messages;
   changed_.notify_all();
@@ -294,11 +298,45 @@ ObservationFactory CandidateInbox::Observations() {
       auto& delivered = cameras_[static_cast<std::size_t>(camera)].delivered;
       const auto it = delivered.find(f.frame_id);
       if (it == delivered.end()) return CameraDetections{};
-      CameraDetections rows = std::move(it->second);
+      CameraDetections rows = std::move(it->second.rows);
+      auto& handed = cameras_[static_cast<std::size_t>(camera)].handed;
+      handed[f.frame_id] = {it->second.sent, options_.now()};
+      while (handed.size() > kKept) handed.erase(handed.begin());
       delivered.erase(delivered.begin(), std::next(it));
       return rows;
     };
   };
+}
+
+FrameSetHook CandidateInbox::SetHandedToFusion() {
+  return [this](const FrameSet& set) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    TimeNs sent = 0, taken = 0;
+    bool whole = set.cameras != 0;
+    for (int c = 0; c < set.NumCameras() && c < static_cast<int>(cameras_.size()); ++c) {
+      if (!set.Has(c) || !set.frames[static_cast<std::size_t>(c)]) continue;
+      auto& handed = cameras_[static_cast<std::size_t>(c)].handed;
+      const auto it = handed.find(set.frames[static_cast<std::size_t>(c)]->frame_id);
+      if (it == handed.end()) {
+        whole = false;  // not this inbox's, or no longer kept: not measured
+        continue;
+      }
+      sent = std::max(sent, it->second.sent);
+      taken = std::max(taken, it->second.taken);
+      handed.erase(handed.begin(), std::next(it));
+    }
+    if (whole) split_latency_.Record(taken - sent, SteadyNowNs());
+  };
+}
+
+events::SplitLatency CandidateInbox::SplitLatency() const {
+  const TimingSummary s = split_latency_.Summary();
+  events::SplitLatency out;
+  out.sets = s.count;
+  out.p50_ms = s.p50_ms;
+  out.p99_ms = s.p99_ms;
+  out.max_ms = s.max_ms;
+  return out;
 }
 
 std::vector<events::NodeHealth> CandidateInbox::Nodes() const {
@@ -320,6 +358,7 @@ std::vector<events::NodeHealth> CandidateInbox::Nodes() const {
 
 void CandidateInbox::Annotate(events::HealthUpdate* health) const {
   health->nodes = Nodes();
+  health->split_latency = SplitLatency();
   for (const events::NodeHealth& node : health->nodes) {
     if (node.state != "lost" && node.state != "offline" && node.state != "clock") continue;
     for (events::CameraHealth& camera : health->cameras) {

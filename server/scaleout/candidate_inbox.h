@@ -14,7 +14,11 @@
 // estimated from the messages' send times as the lower envelope of
 // (arrival - sent) over the last messages. A node whose offset exceeds the
 // tolerance is warned about and its frames are dropped, never put into
-// another instant's frame set. Thread-safe: Receive() on the MQTT thread,
+// another instant's frame set. It also measures what the split adds per
+// frame set (events::SplitLatency): the set's last message's send time, moved
+// onto the fusion node's clock by its node's offset estimate, to the set's
+// last rows taken by the pipeline's detect stage (the pipeline's before_fuse
+// hook calls SetHandedToFusion). Thread-safe: Receive() on the MQTT thread,
 // the sources on the pipeline's capture threads.
 #include <condition_variable>
 #include <cstdint>
@@ -28,6 +32,7 @@
 
 #include "engine/events/events.h"
 #include "engine/pipeline/frame_source.h"
+#include "engine/pipeline/stats.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "server/scaleout/candidate_message.h"
 #include "server/scaleout/mosquitto_client.h"
@@ -80,6 +85,10 @@ class CandidateInbox {
   // Rig camera c's source (one per camera, the pipeline's).
   std::unique_ptr<FrameSource> Source(int camera);
   ObservationFactory Observations();
+  // The pipeline's before_fuse hook: the set's split latency, once every
+  // camera-frame it holds came from this inbox and was taken.
+  FrameSetHook SetHandedToFusion();
+  events::SplitLatency SplitLatency() const;
   // The nodes' health, and the cameras of a lost (or clock-faulted) node
   // marked "lost" ("clock") in `health`.
   void Annotate(events::HealthUpdate* health) const;
@@ -103,12 +112,18 @@ class CandidateInbox {
     std::int64_t frame_id;
     TimeNs time;
     std::vector<Observation2d> rows;
+    TimeNs sent = 0;  // on the fusion node's clock: the node's sent + its offset estimate
+  };
+  struct Handed {
+    TimeNs sent = 0;   // as Pending::sent
+    TimeNs taken = 0;  // when the detect stage took its rows (the inbox's clock)
   };
   struct Camera {
     int node = -1;
     std::deque<Pending> queue;
     std::int64_t next_seq = 0;
-    std::map<std::int64_t, std::vector<Observation2d>> delivered;  // by fusion-side frame id
+    std::map<std::int64_t, Pending> delivered;  // by fusion-side frame id
+    std::map<std::int64_t, Handed> handed;      // taken, by fusion-side frame id
   };
 
   void Reject(std::int64_t InboxCounters::*counter, int node, const std::string& why, TimeNs now);
@@ -127,6 +142,7 @@ class CandidateInbox {
   std::vector<Node> nodes_;
   std::vector<Camera> cameras_;
   InboxCounters counters_;
+  TimingRecorder split_latency_;
   TimeNs last_reject_log_ = 0;
   std::int64_t rejects_since_log_ = 0;
 };

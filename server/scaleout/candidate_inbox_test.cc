@@ -26,9 +26,10 @@ struct Fixture {
     inbox = std::make_unique<CandidateInbox>(o);
   }
   // Node `node`'s camera message of frame k, captured at kT0 + 40 ms k on
-  // the node's clock `offset` ahead, sent 2 ms later, arriving 1 ms after that.
+  // the node's clock `offset` ahead, sent 2 ms later, arriving 1 ms (plus
+  // `late`) after that.
   void Send(const std::string& node, const std::string& camera, std::int64_t k, TimeNs offset,
-            double x = 10) {
+            double x = 10, TimeNs late = 0) {
     CandidateMessage m;
     m.node = node;
     m.camera = camera;
@@ -42,7 +43,7 @@ struct Fixture {
     row.class_score = 0.75;
     row.class_probabilities = {0.75, 0.125, 0.0625, 0.0625};
     m.candidates = {row};
-    now = kT0 + 40 * kMs * k + 3 * kMs;
+    now = kT0 + 40 * kMs * k + 3 * kMs + late;
     inbox->Receive({CandidatesTopic("s", node), EncodeCandidates(m), false});
   }
   void Status(const std::string& node, const std::string& state) {
@@ -147,6 +148,73 @@ TEST(CandidateInbox, GarbageIsCountedAndLoggedAtMostOnceASecond) {
   EXPECT_GE(f.log.size(), 1u);
   EXPECT_LE(f.log.size(), 3u);  // 1 s of garbage plus the last
   EXPECT_NE(f.log.front().find("rejected"), std::string::npos);
+}
+
+// The split's added latency per frame set: its last message's send time,
+// moved onto the fusion node's clock by the node's offset estimate (the
+// lower envelope of arrival - sent), to its last rows taken.
+TEST(CandidateInbox, MeasuresEachFrameSetsSplitLatencyOnTheFusionNodesClock) {
+  Fixture f;
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  std::vector<ObservationFunction> observe;
+  for (int c = 0; c < 3; ++c) {
+    sources.push_back(f.inbox->Source(c));
+    sources.back()->Open();
+    observe.push_back(f.inbox->Observations()(c));
+  }
+  const FrameSetHook handed = f.inbox->SetHandedToFusion();
+  // Each present camera's frame grabbed and its rows taken at kT0 + taken_ms.
+  const auto take = [&](std::vector<int> cameras, TimeNs taken) {
+    FrameSet set;
+    set.frames.resize(3);
+    for (int c : cameras) {
+      GrabResult g = sources[static_cast<std::size_t>(c)]->Grab(std::chrono::milliseconds(10));
+      EXPECT_EQ(g.status, GrabStatus::kFrame);
+      f.now = kT0 + taken;
+      EXPECT_EQ(observe[static_cast<std::size_t>(c)](g.frame).size(), 1u);
+      set.frames[static_cast<std::size_t>(c)] = g.frame;
+      set.cameras |= CameraBit(c);
+    }
+    handed(set);
+  };
+  EXPECT_EQ(f.inbox->SplitLatency().sets, 0);
+  // Frame 0: 1 ms in transit each, nb's clock 3 ms ahead (within the
+  // tolerance); every message arrives at kT0 + 3 ms, the last rows are
+  // taken at kT0 + 9 ms: 6 ms (the fastest trip, 1 ms, is in both nodes'
+  // offset estimates, so it is left out; on raw clocks nb's would say 4 ms).
+  f.Send("na", "a0", 0, 0);
+  f.Send("na", "a1", 0, 0);
+  f.Send("nb", "b0", 0, 3 * kMs);
+  take({0, 1, 2}, 9 * kMs);
+  // Frame 1: b0 3 ms slower than its fastest trip: 3 ms more than the
+  // forming (rows taken 1 ms after it arrived): 4 ms.
+  f.Send("na", "a0", 1, 0);
+  f.Send("na", "a1", 1, 0);
+  f.Send("nb", "b0", 1, 3 * kMs, 10, 3 * kMs);
+  take({0, 1, 2}, 47 * kMs);
+  // Frame 2 without nb: a0 and a1 arrive at kT0 + 83 ms, taken at + 85 ms.
+  f.Send("na", "a0", 2, 0);
+  f.Send("na", "a1", 2, 0);
+  take({0, 1}, 85 * kMs);
+  // A set holding a camera-frame the inbox never delivered: not measured.
+  FrameSet foreign;
+  foreign.frames.resize(3);
+  Frame stray;
+  stray.frame_id = 99;
+  foreign.frames[0] = stray;
+  foreign.cameras = CameraBit(0);
+  handed(foreign);
+
+  const events::SplitLatency split = f.inbox->SplitLatency();
+  EXPECT_EQ(split.sets, 3);
+  EXPECT_NEAR(split.p50_ms, 4.0, 1e-9);
+  EXPECT_NEAR(split.p99_ms, 6.0, 1e-9);
+  EXPECT_NEAR(split.max_ms, 6.0, 1e-9);
+  events::HealthUpdate h;
+  f.inbox->Annotate(&h);
+  ASSERT_TRUE(h.split_latency);
+  EXPECT_EQ(h.split_latency->sets, 3);
+  EXPECT_NEAR(h.split_latency->p50_ms, 4.0, 1e-9);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 # published on the wall clock): the benchmark's and the replay test's.
 if(SKYWATCH_BUILD_TESTS OR SKYWATCH_BUILD_BENCHMARKS)
   skywatch_library(scaleout_testing
-    SOURCES simulated_edges.cc measured_fusion_node.cc
+    SOURCES simulated_edges.cc measured_fusion_node.cc two_arrays.cc
     DEPS skywatch::scaleout skywatch::surveillance skywatch::pipeline skywatch::sim)
 endif()
 
@@ -16,6 +16,16 @@ skywatch_test(scaleout_site_test
   PROPERTIES RUN_SERIAL TRUE)
 if(TARGET scaleout_site_test)
   add_dependencies(scaleout_site_test skywatch)
+endif()
+
+# Hand-over over the broker: two `skywatch edge` processes, one array each,
+# the fusion node in the test (two_arrays.h); ~17 s on the wall clock.
+skywatch_test(scaleout_handover_test
+  SOURCES handover_test.cc
+  DEPS skywatch::scaleout_testing skywatch::app skywatch::scaleout skywatch::surveillance skywatch::sim
+  PROPERTIES RUN_SERIAL TRUE)
+if(TARGET scaleout_handover_test)
+  add_dependencies(scaleout_handover_test skywatch)
 endif()
 
 # The broker link over TLS with client certificates (a loopback mosquitto,

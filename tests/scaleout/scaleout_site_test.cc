@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -23,6 +24,7 @@
 #include "server/app/mqtt_site_engine.h"
 #include "server/scaleout/candidate_recording.h"
 #include "tests/metrics/mot_metrics.h"
+#include "tests/scaleout/fusion_site.h"
 #include "tests/scaleout/simulated_edges.h"
 #include "tests/scaleout/test_broker.h"
 
@@ -30,90 +32,16 @@ namespace skywatch::scaleout {
 namespace {
 
 namespace fs = std::filesystem;
+TimeNs WallNow() { return testing::WallNowNs(); }
 using testing::Accepts;
 using testing::Broker;
 using testing::ChildProcess;
+using testing::Collected;
+using testing::FusionSite;
+using testing::StartEdge;
 using testing::TestDir;
 using testing::WaitUntil;
 using testing::Write;
-
-TimeNs WallNow() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-// The fusion node's site (this process): the scenario's rig, its cameras
-// from `nodes` over the test's broker.
-server::SiteConfig FusionSite(const std::string& name, const std::string& site_id,
-                              const sim::Scenario& scenario, const Broker& broker,
-                              std::vector<NodeCameras> nodes) {
-  server::SiteConfig site;
-  site.name = name;
-  site.source = server::SiteSource::kMqtt;
-  site.rig = scenario.rig;
-  site.mqtt.broker = broker.Settings();
-  site.mqtt.site = site_id;
-  site.mqtt.nodes = std::move(nodes);
-  for (const auto& node : site.mqtt.nodes)
-    for (const auto& c : node.cameras) site.inputs.emplace_back(c, node.node);
-  site.mqtt.sync_tolerance = 5'000'000;
-  // Five processes on a loaded 2-core machine: a camera's message may come
-  // late; the set waits for it (the live default is 100 ms).
-  site.mqtt.sync_max_wait = 500'000'000;
-  return site;
-}
-
-// `skywatch edge` for one node of `site` on the demo source, its cameras
-// triggered on the wall clock from `start`.
-std::unique_ptr<ChildProcess> StartEdge(const fs::path& dir, const Broker& broker,
-                                        const server::SiteConfig& site, const NodeCameras& node,
-                                        TimeNs start) {
-  std::string cameras;
-  for (const auto& c : node.cameras) cameras += (cameras.empty() ? "\"" : ", \"") + c + "\"";
-  const fs::path config = dir / (node.node + ".json");
-  Write(config,
-        "{\"node\": \"" + node.node + "\", \"site\": \"" + site.mqtt.site + "\", \"broker\": " +
-            broker.BrokerJson() + ", \"source\": {\"type\": \"demo\"}, \"cameras\": [" + cameras +
-            "], \"clock\": {\"start_unix_ms\": " + std::to_string(start / 1'000'000) + "}}");
-  return std::make_unique<ChildProcess>(
-      std::vector<std::string>{SKYWATCH_BINARY, "edge", "--config", config.string()},
-      (dir / (node.node + ".log")).string());
-}
-
-struct Collected {
-  std::mutex mutex;
-  std::vector<events::TrackUpdate> tracks;
-  std::vector<TimeNs> latency;  // wall clock at the sink minus capture
-  std::optional<events::HealthUpdate> health;
-
-  // Keeps the bus's track updates (with their latency) and latest health.
-  void Subscribe(events::EventBus& bus) {
-    bus.Subscribe([this](const events::Event& e) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (const auto* t = std::get_if<events::TrackUpdate>(&e)) {
-        tracks.push_back(*t);
-        latency.push_back(WallNow() - SecondsToNs(t->t));
-      }
-      if (const auto* h = std::get_if<events::HealthUpdate>(&e)) health = *h;
-    });
-  }
-
-  std::string CameraState(const std::string& id) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!health) return "";
-    for (const auto& c : health->cameras)
-      if (c.id == id) return c.state;
-    return "";
-  }
-  std::string NodeState(const std::string& id) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!health) return "";
-    for (const auto& n : health->nodes)
-      if (n.id == id) return n.state;
-    return "";
-  }
-};
 
 // Frame k's tracks as MOT hypotheses, the truth of the same seed.
 std::vector<metrics::MotFrame> Frames(const sim::Scenario& scenario,
@@ -189,9 +117,33 @@ TEST(ScaleOutSite, ThreeEdgesAndAFusionNodeTrackAsOneProcessAndSurviveALostNode)
   EXPECT_EQ(got.NodeState("e3"), "online");
   std::cerr << "cam4 back " << static_cast<double>(WallNow() - restarted) * 1e-9
             << " s after the restart\n";
+  // The split's added latency as the fusion node reports it (its /health,
+  // /metrics): measured over the frame sets that reached fusion.
+  std::optional<events::HealthUpdate> last_health;
+  std::int64_t sets_by_then = 0;
+  {
+    std::lock_guard<std::mutex> lock(got.mutex);
+    last_health = got.health;
+    for (const auto& u : got.tracks) sets_by_then += last_health && u.t <= last_health->t;
+  }
   for (auto& [node, edge] : edges) EXPECT_EQ(edge->Kill(SIGTERM), 0) << node << edge->Log();
   engine.reset();
   broker.process->Kill(SIGTERM);
+  ASSERT_TRUE(last_health && last_health->split_latency);
+  const events::SplitLatency split = *last_health->split_latency;
+  std::cerr << "added latency of the split (the fusion node's statistic, " << split.sets
+            << " frame sets): p50 " << split.p50_ms << " ms, p99 " << split.p99_ms << " ms, max "
+            << split.max_ms << " ms\n";
+  // Every set that reached fusion is measured (a few more may be in fusion
+  // while the health is taken); no timing bound here: speed is measured by
+  // the benchmarks and deploy/measure-split-latency.sh.
+  EXPECT_GE(split.sets, sets_by_then - sets_by_then / 50);
+  EXPECT_LE(split.sets, sets_by_then + 10);
+  EXPECT_GT(split.p50_ms, 0);
+  EXPECT_LE(split.p50_ms, split.p99_ms);
+  EXPECT_LE(split.p99_ms, split.max_ms);
+  EXPECT_TRUE(std::isfinite(split.max_ms));
+  EXPECT_LT(split.max_ms, 10'000);  // plausible: no unit or clock mix-up (not a timing bound)
 
   // The fusion node's tracks by trigger tick.
   std::map<std::int64_t, events::TrackUpdate> fused;

@@ -17,6 +17,11 @@ TimeNs WallNowNs() {
 
 sim::Scenario DemoLensSite(const std::vector<LensMount>& cameras, double rate_hz,
                            const std::string& patch_json) {
+  return sim::ScenarioFromJson(DemoLensSiteJson(cameras, rate_hz, patch_json), "simulated site");
+}
+
+std::string DemoLensSiteJson(const std::vector<LensMount>& cameras, double rate_hz,
+                             const std::string& patch_json) {
   nlohmann::json doc = nlohmann::json::parse(sim::PresetJson("demo"));
   doc["name"] = "scale-out";
   doc["frame_rate"] = rate_hz;
@@ -34,7 +39,7 @@ sim::Scenario DemoLensSite(const std::vector<LensMount>& cameras, double rate_hz
   }
   doc["rig"]["cameras"] = rig;
   doc.merge_patch(nlohmann::json::parse(patch_json));
-  return sim::ScenarioFromJson(doc.dump(), "simulated site");
+  return doc.dump();
 }
 
 sim::Scenario SimulatedSite(const SimulatedSiteOptions& options) {

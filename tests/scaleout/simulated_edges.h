@@ -42,6 +42,9 @@ struct LensMount {
 // the scenario's JSON (RFC 7396: e.g. its "uavs", "birds", "observations").
 sim::Scenario DemoLensSite(const std::vector<LensMount>& cameras, double rate_hz,
                            const std::string& patch_json = "{}");
+// The same scenario as JSON text (a scenario file, e.g. for `skywatch edge`).
+std::string DemoLensSiteJson(const std::vector<LensMount>& cameras, double rate_hz,
+                             const std::string& patch_json = "{}");
 // Node i ("e1", "e2", ...) serves cameras [i * per_node, (i + 1) * per_node).
 std::vector<NodeCameras> SimulatedNodes(const sim::Scenario& scenario, int nodes);
 

@@ -73,6 +73,9 @@ TEST(OpenApi, RealResponsesMatchTheDocument) {
   health.fps = 20;
   health.cameras = {{"cam1", "ok", 20, 0, 0.05}};
   health.stages = {{"track", 1.0, 2.0}};
+  // A scaled-out site's additions (docs/scale-out.md), so that their schema is checked.
+  health.nodes = {{"e1", "online", 0.25, 100, 0, {"cam1"}}};
+  health.split_latency = events::SplitLatency{100, 0.5, 2.0, 3.0};
   s.bus.Publish(health);
   events::Alert alert;
   alert.kind = "zone_entry";

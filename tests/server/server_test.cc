@@ -281,6 +281,42 @@ TEST(ServerHttp, MetricsArePrometheusText) {
   EXPECT_NE(r.body.find("skywatch_track_updates_total 1\n"), std::string::npos);
 }
 
+// A scaled-out site's engine health (docs/scale-out.md): its edge nodes and
+// the split's added latency in /health and /metrics; a site without nodes
+// has neither.
+TEST(ServerHttp, ScaledOutSiteNodesAndSplitLatencyInHealthAndMetrics) {
+  TestServer s;
+  HttpClient client(s.port());
+  EXPECT_EQ(client.Get("/api/v1/metrics", s.viewer).body.find("skywatch_node_up"),
+            std::string::npos);
+  events::HealthUpdate health;
+  health.cameras = {{"cam1", "ok", 15, 0, 0.01}, {"cam2", "lost", 0, 0, 3.0}};
+  health.nodes = {{"e1", "online", 0.25, 1200, 3, {"cam1"}},
+                  {"e2", "lost", -0.5, 600, 0, {"cam2"}}};
+  health.split_latency = events::SplitLatency{900, 0.75, 4.5, 9.25};
+  s.bus.Publish(health);
+  ASSERT_TRUE(WaitFor([&] { return client.Get("/api/v1/health").Json().contains("nodes"); }));
+  const auto h = client.Get("/api/v1/health").Json();
+  ASSERT_EQ(h["nodes"].size(), 2u);
+  EXPECT_EQ(h["nodes"][1]["state"], "lost");
+  EXPECT_EQ(h["nodes"][0]["rejected"], 3);
+  EXPECT_EQ(h["split_latency"]["sets"], 900);
+  EXPECT_EQ(h["split_latency"]["p50_ms"], 0.75);
+  EXPECT_EQ(h["split_latency"]["p99_ms"], 4.5);
+  EXPECT_EQ(h["split_latency"]["max_ms"], 9.25);
+  const std::string m = client.Get("/api/v1/metrics", s.viewer).body;
+  for (const char* line :
+       {"\nskywatch_node_up{node=\"e1\"} 1\n", "\nskywatch_node_up{node=\"e2\"} 0\n",
+        "\nskywatch_node_messages_total{node=\"e2\"} 600\n",
+        "\nskywatch_node_rejected_total{node=\"e1\"} 3\n",
+        "\nskywatch_node_clock_offset_ms{node=\"e2\"} -0.5\n",
+        "\nskywatch_split_latency_ms{stat=\"p50\"} 0.75\n",
+        "\nskywatch_split_latency_ms{stat=\"p99\"} 4.5\n",
+        "\nskywatch_split_latency_ms{stat=\"max\"} 9.25\n",
+        "\nskywatch_split_latency_sets_total 900\n"})
+    EXPECT_NE(m.find(line), std::string::npos) << line << m;
+}
+
 TEST(ServerHttp, UnknownRoutesAndMethods) {
   TestServer s;
   HttpClient client(s.port());

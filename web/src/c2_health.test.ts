@@ -38,3 +38,28 @@ describe("C2 outputs in the health", () => {
     expect(parseHealth({ ...HEALTH, c2: undefined }).c2).toBeUndefined();
   });
 });
+
+describe("a scaled-out site's edge nodes in the health", () => {
+  // /health's "nodes" and "split_latency" as server/http/hub.cc writes them.
+  const SCALED = {
+    ...HEALTH,
+    c2: undefined,
+    nodes: [
+      { id: "e1", state: "online", clock_offset_ms: 0.25, messages: 1200, rejected: 3, cameras: ["cam1", "cam2"] },
+      { id: "e2", state: "lost", clock_offset_ms: -0.5, messages: 600, rejected: 0, cameras: ["cam3"] },
+    ],
+    split_latency: { sets: 900, p50_ms: 0.75, p99_ms: 4.5, max_ms: 9.25 },
+  };
+  it("reads every node and the split's latency", () => {
+    const h = parseHealth(SCALED);
+    expect(h.nodes).toHaveLength(2);
+    expect(h.nodes?.[0]).toEqual(SCALED.nodes[0]);
+    expect(h.nodes?.[1]).toMatchObject({ id: "e2", state: "lost", cameras: ["cam3"] });
+    expect(h.split_latency).toEqual({ sets: 900, p50_ms: 0.75, p99_ms: 4.5, max_ms: 9.25 });
+  });
+  it("a site without nodes has neither", () => {
+    const h = parseHealth(HEALTH);
+    expect(h.nodes).toBeUndefined();
+    expect(h.split_latency).toBeUndefined();
+  });
+});

@@ -70,6 +70,25 @@ export interface C2OutputHealth {
   last_error: string;
 }
 
+// An edge node of a scaled-out site (docs/scale-out.md "Fusion node").
+export interface NodeHealth {
+  id: string;
+  state: string; // "online", "offline", "lost" (its last will), "clock", "unknown"
+  clock_offset_ms: number;
+  messages: number;
+  rejected: number;
+  cameras: string[];
+}
+
+// What a scaled-out site's split adds per frame set (docs/scale-out.md
+// "Added latency of the split").
+export interface SplitLatency {
+  sets: number;
+  p50_ms: number;
+  p99_ms: number;
+  max_ms: number;
+}
+
 export interface Health {
   status: string;
   engine: string;
@@ -80,6 +99,8 @@ export interface Health {
   warnings: string[];
   clients?: number;
   c2?: C2OutputHealth[];
+  nodes?: NodeHealth[]; // a scaled-out site only
+  split_latency?: SplitLatency; // a scaled-out site only
 }
 
 export interface Calibration {
@@ -244,6 +265,20 @@ export function parseHealth(v: Json): Health {
       if (typeof o.session === "string") out.session = o.session;
       return out;
     });
+  }
+  if (Array.isArray(v.nodes)) {
+    health.nodes = v.nodes.filter(isObj).map((n) => ({
+      id: str(n.id, "?"),
+      state: str(n.state, "?"),
+      clock_offset_ms: num(n.clock_offset_ms, 0),
+      messages: num(n.messages, 0),
+      rejected: num(n.rejected, 0),
+      cameras: Array.isArray(n.cameras) ? n.cameras.filter((c): c is string => typeof c === "string") : [],
+    }));
+  }
+  if (isObj(v.split_latency)) {
+    const s = v.split_latency;
+    health.split_latency = { sets: num(s.sets, 0), p50_ms: num(s.p50_ms, NaN), p99_ms: num(s.p99_ms, NaN), max_ms: num(s.max_ms, NaN) };
   }
   return health;
 }

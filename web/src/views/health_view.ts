@@ -1,5 +1,6 @@
-// Health: per camera fps, drops and last frame age (table), pipeline and
-// per-camera fps over time, per-stage mean time over time (uPlot), warnings.
+// Health: per camera fps, drops and last frame age (table), a scaled-out
+// site's edge nodes and the split's added latency, pipeline and per-camera
+// fps over time, per-stage mean time over time (uPlot), warnings.
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { c2OutputState, type Health } from "../model";
@@ -83,12 +84,24 @@ export class HealthView {
       const title = o.last_error ? ` title="${esc(o.last_error)}"` : "";
       return `<tr data-c2="${esc(o.kind)}-${esc(o.transport)}-${esc(o.address)}" class="${state.bad ? "bad" : ""}"${title}><td>${esc(o.kind)} ${esc(o.transport)} ${esc(o.address)}</td><td>${esc(state.text)}</td><td>${o.sent}</td><td>${o.lost}</td><td>${o.dropped_frames}</td></tr>`;
     });
+    const nodeRows = (h.nodes ?? []).map((n) => {
+      const bad = n.state !== "online";
+      return `<tr data-node="${esc(n.id)}" class="${bad ? "bad" : ""}"><td>${esc(n.id)}</td><td>${esc(n.state)}</td><td>${n.clock_offset_ms.toFixed(1)}</td><td>${n.messages}</td><td>${n.rejected}</td><td>${esc(n.cameras.join(", "))}</td></tr>`;
+    });
+    const split = h.split_latency;
+    const splitRow =
+      split && split.sets > 0
+        ? `<tr id="split-latency"><td colspan="6" title="the frame set's last candidate message published by its edge -> the set handed to fusion, over the recent sets">split adds p50 ${split.p50_ms.toFixed(2)} ms, p99 ${split.p99_ms.toFixed(2)} ms (${split.sets} sets)</td></tr>`
+        : "";
     this.table.innerHTML =
       `<table class="grid"><thead><tr><th>camera</th><th>state</th><th>fps</th><th>drops</th><th>last frame</th></tr></thead><tbody>` +
       (rows.length ? rows.join("") : `<tr><td colspan="5" class="muted">no camera reports (engine: ${esc(h.engine)})</td></tr>`) +
       `</tbody></table>` +
       (stageRows.length
         ? `<table class="grid"><thead><tr><th colspan="2">stage</th><th>mean ms</th><th colspan="2">p99 ms</th></tr></thead><tbody>${stageRows.join("")}</tbody></table>`
+        : "") +
+      (nodeRows.length
+        ? `<table class="grid" id="edge-nodes"><thead><tr><th>edge node</th><th>state</th><th title="its clock minus this node's">clock ms</th><th>messages</th><th>rejected</th><th>cameras</th></tr></thead><tbody>${nodeRows.join("")}${splitRow}</tbody></table>`
         : "") +
       (c2Rows.length
         ? `<table class="grid" id="c2-outputs"><thead><tr><th>C2 output</th><th>state</th><th>sent</th><th title="messages that could not be sent">lost</th><th title="frame sets dropped from a full queue">dropped</th></tr></thead><tbody>${c2Rows.join("")}</tbody></table>`
