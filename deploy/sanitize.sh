@@ -47,7 +47,7 @@ if [ "$KIND" = asan ]; then
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 else
   BUILD_DIR=$(realpath -m "${SANITIZE_BUILD_DIR:-build/tsan}")
-  TESTS="pipeline_test surveillance_pipeline_test db_test server_test"
+  TESTS="capture_test pipeline_test surveillance_pipeline_test db_test server_test"
   EXCLUDE=""
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SUPP/tsan.supp"
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then

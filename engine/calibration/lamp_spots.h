@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "engine/calibration/spot_extractor.h"
+#include "engine/capture/frame_source.h"
 #include "engine/core/observation.h"
-#include "engine/pipeline/frame_source.h"
 
 namespace skywatch {
 

@@ -1,21 +1,16 @@
-# Real-time pipeline: frame sources (files, Aravis cameras, callbacks),
-# synchronisation, bounded queues, stage threads, statistics (docs/pipeline.md).
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc videoio imgcodecs)
+# Real-time pipeline: synchronisation of the frame sources' frames
+# (engine/capture), bounded queues, stage threads, statistics
+# (docs/pipeline.md).
 find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 skywatch_library(pipeline
-  SOURCES stats.cc frame_source.cc file_sources.cc aravis_source.cc aravis_settings.cc
-          synchronizer.cc trigger_clock.cc
-          acquisition.cc
-  DEPS skywatch::camera skywatch::core opencv_core opencv_imgproc opencv_videoio
-       opencv_imgcodecs Threads::Threads PkgConfig::ARAVIS)
+  SOURCES stats.cc synchronizer.cc acquisition.cc
+  DEPS skywatch::capture skywatch::core Threads::Threads)
 
 skywatch_test(pipeline_test
-  SOURCES bounded_queue_test.cc stats_test.cc synchronizer_test.cc file_sources_test.cc
-          aravis_source_test.cc pipeline_test.cc
-  DEPS skywatch::pipeline skywatch::events)
+  SOURCES bounded_queue_test.cc stats_test.cc synchronizer_test.cc pipeline_test.cc
+          source_acquisition_test.cc
+  DEPS skywatch::pipeline skywatch::events skywatch_capture_testing)
 
 skywatch_benchmark(pipeline_benchmark
   SOURCES pipeline_benchmark.cc

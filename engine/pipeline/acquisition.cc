@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engine/core/clock.h"
+
 namespace skywatch {
 
 struct Acquisition::Camera {

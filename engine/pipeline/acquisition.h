@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
+#include "engine/capture/frame.h"
+#include "engine/capture/frame_source.h"
 #include "engine/pipeline/bounded_queue.h"
-#include "engine/pipeline/frame.h"
-#include "engine/pipeline/frame_source.h"
 #include "engine/pipeline/stats.h"
 #include "engine/pipeline/synchronizer.h"
 

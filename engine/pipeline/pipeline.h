@@ -39,9 +39,10 @@
 #include <utility>
 #include <vector>
 
+#include "engine/capture/frame.h"
+#include "engine/core/clock.h"
 #include "engine/pipeline/acquisition.h"
 #include "engine/pipeline/bounded_queue.h"
-#include "engine/pipeline/frame.h"
 #include "engine/pipeline/stats.h"
 
 namespace skywatch {

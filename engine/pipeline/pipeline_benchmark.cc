@@ -10,6 +10,7 @@
 #include <atomic>
 #include <thread>
 
+#include "engine/core/clock.h"
 #include "engine/pipeline/pipeline.h"
 
 namespace skywatch {

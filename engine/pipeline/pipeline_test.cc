@@ -12,6 +12,8 @@
 #include <set>
 #include <thread>
 
+#include "engine/core/clock.h"
+
 namespace skywatch {
 namespace {
 

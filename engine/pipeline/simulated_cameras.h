@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/pipeline/frame_source.h"
+#include "engine/capture/frame_source.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/rng.h"
 #include "engine/sim/scenario.h"

@@ -1,26 +1,11 @@
 #include "engine/pipeline/stats.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include <time.h>
-
 namespace skywatch {
-
-TimeNs SteadyNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-TimeNs ThreadCpuNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 TimingRecorder::TimingRecorder(int window)
     : durations_(static_cast<size_t>(std::max(window, 2))),

@@ -12,13 +12,6 @@
 
 namespace skywatch {
 
-// Steady (monotonic) host clock in nanoseconds: stage times, arrival stamps,
-// latencies, deadlines.
-TimeNs SteadyNowNs();
-// CPU time consumed so far by the calling thread (CLOCK_THREAD_CPUTIME_ID):
-// a stage's own cost, apart from the time it waited for a core.
-TimeNs ThreadCpuNs();
-
 struct TimingSummary {
   std::int64_t count = 0;  // samples since the start
   double mean_ms = 0;      // over all samples

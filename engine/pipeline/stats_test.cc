@@ -40,7 +40,6 @@ TEST(TimingRecorder, CpuMeanIsOverTheSamplesThatCarryOne) {
   const TimingSummary s = r.Summary();
   EXPECT_DOUBLE_EQ(s.mean_ms, 20.0);
   EXPECT_DOUBLE_EQ(s.cpu_mean_ms, 3.0);
-  EXPECT_GT(ThreadCpuNs(), 0);
 }
 
 TEST(TimingRecorder, EmptyIsZero) {

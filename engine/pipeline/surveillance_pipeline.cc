@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/core/clock.h"
 #include "engine/core/log_line.h"
 #include "engine/localization/frame_candidates.h"
 #include "engine/pipeline/health_events.h"

@@ -21,7 +21,7 @@
 #include <optional>
 #include <vector>
 
-#include "engine/pipeline/frame.h"
+#include "engine/capture/frame.h"
 
 namespace skywatch {
 

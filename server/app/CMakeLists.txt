@@ -6,5 +6,5 @@ skywatch_library(app
           edge_node.cc health_publisher.cc mqtt_site_engine.cc result_publisher.cc serve.cc
           site_calibration.cc site_config.cc site_engine.cc site_layout.cc
   DEPS skywatch::events skywatch::scaleout skywatch::wizard skywatch::http skywatch::surveillance skywatch::display
-       skywatch::evidence skywatch::guidance skywatch::alerts skywatch::sim skywatch::pipeline skywatch::io
+       skywatch::evidence skywatch::guidance skywatch::alerts skywatch::sim skywatch::pipeline skywatch::capture skywatch::io
        skywatch::c2 skywatch::db Boost::headers)

@@ -6,9 +6,9 @@
 #include <mutex>
 #include <optional>
 
+#include "engine/capture/aravis_source.h"
+#include "engine/capture/file_sources.h"
 #include "engine/core/error.h"
-#include "engine/pipeline/aravis_source.h"
-#include "engine/pipeline/file_sources.h"
 #include "server/app/site_engine.h"
 
 namespace skywatch::server {

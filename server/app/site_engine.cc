@@ -9,14 +9,14 @@
 
 #include <opencv2/core/utils/logger.hpp>
 
+#include "engine/capture/aravis_source.h"
+#include "engine/capture/file_sources.h"
+#include "engine/capture/trigger_clock.h"
 #include "engine/core/error.h"
 #include "engine/core/log_line.h"
 #include "engine/display/camera_images.h"
 #include "engine/evidence/evidence_recorder.h"
-#include "engine/pipeline/aravis_source.h"
-#include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
-#include "engine/pipeline/trigger_clock.h"
 #include "server/app/health_publisher.h"
 #include "server/app/mqtt_site_engine.h"
 #include "server/app/result_publisher.h"

@@ -10,9 +10,9 @@
 #include <memory>
 
 #include "engine/camera/rig.h"
+#include "engine/capture/aravis_source.h"
 #include "engine/detection/detector.h"
 #include "engine/events/events.h"
-#include "engine/pipeline/aravis_source.h"
 #include "engine/pipeline/pipeline.h"
 #include "server/app/demo_engine.h"
 #include "server/app/site_config.h"

@@ -18,7 +18,7 @@ add_executable(skywatch
 target_compile_options(skywatch PRIVATE ${SKYWATCH_WARNINGS})
 target_include_directories(skywatch PRIVATE ${SKYWATCH_SOURCE_ROOT})
 target_link_libraries(skywatch PRIVATE CLI11::CLI11 skywatch::app skywatch::wizard skywatch::io skywatch::c2)
-foreach(optional_module sim localization tracking detection calibration pipeline surveillance guidance)
+foreach(optional_module sim localization tracking detection capture calibration pipeline surveillance guidance)
   if(TARGET skywatch_${optional_module})
     target_link_libraries(skywatch PRIVATE skywatch::${optional_module})
   endif()

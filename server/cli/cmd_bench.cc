@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "engine/core/clock.h"
 #include "engine/core/error.h"
 #include "engine/io/json_text.h"
 #include "engine/pipeline/camera_detect_stage.h"

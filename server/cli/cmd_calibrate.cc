@@ -13,12 +13,12 @@
 #include "engine/calibration/intrinsic_calibration.h"
 #include "engine/calibration/lamp_spots.h"
 #include "engine/calibration/spot_extractor.h"
+#include "engine/capture/file_sources.h"
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/io/csv_io.h"
 #include "engine/io/json_text.h"
 #include "engine/io/rig_io.h"
-#include "engine/pipeline/file_sources.h"
 #include "server/cli/commands.h"
 #include "server/wizard/calibration_report.h"
 

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/capture/file_sources.h"
 #include "engine/core/error.h"
 #include "engine/detection/detector.h"
 #include "engine/io/csv_io.h"
@@ -15,7 +16,6 @@
 #include "engine/localization/frame_candidates.h"
 #include "engine/localization/localizer.h"
 #include "engine/pipeline/camera_detect_stage.h"
-#include "engine/pipeline/file_sources.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/tracking/frame_fusion.h"
 #include "engine/tracking/tracker.h"

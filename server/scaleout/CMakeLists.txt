@@ -7,7 +7,7 @@ pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 skywatch_library(scaleout
   SOURCES broker_config.cc candidate_inbox.cc candidate_message.cc candidate_recording.cc
           mosquitto_client.cc
-  DEPS skywatch::events skywatch::surveillance skywatch::pipeline skywatch::io PkgConfig::MOSQUITTO)
+  DEPS skywatch::events skywatch::surveillance skywatch::capture skywatch::io PkgConfig::MOSQUITTO)
 
 skywatch_test(scaleout_test
   SOURCES candidate_message_test.cc candidate_inbox_test.cc

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/capture/frame_source.h"
 #include "engine/events/events.h"
-#include "engine/pipeline/frame_source.h"
 #include "engine/pipeline/stats.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "server/scaleout/candidate_message.h"

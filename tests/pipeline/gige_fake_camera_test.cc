@@ -21,7 +21,7 @@
 #include <string>
 #include <thread>
 
-#include "engine/pipeline/aravis_source.h"
+#include "engine/capture/aravis_source.h"
 #include "engine/pipeline/pipeline.h"
 
 namespace skywatch {

@@ -31,6 +31,7 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/core/clock.h"
 #include "engine/localization/frame_candidates.h"
 #include "engine/pipeline/synchronizer.h"
 #include "engine/tracking/frame_fusion.h"

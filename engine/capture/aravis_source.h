@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/pipeline/frame_source.h"
+#include "engine/capture/frame_source.h"
 
 namespace skywatch {
 

@@ -1,4 +1,4 @@
-#include "engine/pipeline/file_sources.h"
+#include "engine/capture/file_sources.h"
 
 #include <gtest/gtest.h>
 
@@ -11,31 +11,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "engine/capture/capture_testing.h"
 #include "engine/core/error.h"
-#include "engine/pipeline/pipeline.h"
 
 namespace skywatch {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  fs::path dir =
-      fs::path(SKYWATCH_TEST_TMP) / ("pipeline_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Frame i is uniformly grey 10 * i + 5 (MJPEG keeps flat images nearly exact).
-std::string WriteVideo(const fs::path& dir, int n, double fps) {
-  const std::string path = (dir / "clip.avi").string();
-  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(64, 48));
-  EXPECT_TRUE(writer.isOpened());
-  for (int i = 0; i < n; ++i) writer.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(10 * i + 5)));
-  writer.release();
-  return path;
-}
+using capture_test::TempDir;
+using capture_test::WriteGreyVideo;
 
 std::vector<Frame> ReadAll(FrameSource& source) {
   std::vector<Frame> frames;
@@ -52,7 +36,7 @@ std::vector<Frame> ReadAll(FrameSource& source) {
 TEST(VideoFileSource, ReadsEveryFrameWithIndexAndTime) {
   const fs::path dir = TempDir("video");
   VideoFileOptions o;
-  o.path = WriteVideo(dir, 20, 10.0);
+  o.path = WriteGreyVideo(dir, 20, 10.0);
   o.grey = true;
   o.start_time = 1'000'000'000;
   VideoFileSource source(o);
@@ -70,7 +54,7 @@ TEST(VideoFileSource, ReadsEveryFrameWithIndexAndTime) {
 
 TEST(VideoFileSource, UndecodableFrameMidStreamIsCountedAndSkipped) {
   const fs::path dir = TempDir("video_corrupt");
-  const std::string path = WriteVideo(dir, 20, 10.0);
+  const std::string path = WriteGreyVideo(dir, 20, 10.0);
   // Destroy frame 10's JPEG: overwrite it after its start-of-image marker.
   std::string bytes;
   {
@@ -111,7 +95,7 @@ TEST(VideoFileSource, UndecodableFrameMidStreamIsCountedAndSkipped) {
 TEST(VideoFileSource, ReopenResumesAfterTheLastDeliveredFrame) {
   const fs::path dir = TempDir("video_resume");
   VideoFileOptions o;
-  o.path = WriteVideo(dir, 20, 10.0);
+  o.path = WriteGreyVideo(dir, 20, 10.0);
   o.grey = true;
   VideoFileSource source(o);
   source.Open();
@@ -125,64 +109,6 @@ TEST(VideoFileSource, ReopenResumesAfterTheLastDeliveredFrame) {
     EXPECT_EQ(rest[k].frame_id, 7 + k);
     EXPECT_NEAR(cv::mean(rest[k].image)[0], 10 * (7 + k) + 5, 2.0);
   }
-}
-
-// What `skywatch track --video` does: recorded videos through the offline
-// pipeline. Every frame index becomes one frame set; the camera whose frame
-// 10 is undecodable is absent from set 10 only.
-TEST(VideoFileSource, OfflinePipelineOverTwoRecordings) {
-  const fs::path dir_a = TempDir("offline_a");
-  const fs::path dir_b = TempDir("offline_b");
-  const std::string a = WriteVideo(dir_a, 20, 10.0);
-  const std::string b = WriteVideo(dir_b, 20, 10.0);
-  {
-    std::string bytes;
-    {
-      std::ifstream in(b, std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    size_t pos = 0;
-    for (int i = 0; i <= 10; ++i) pos = bytes.find("\xff\xd8", pos + (i ? 2 : 0));
-    const size_t next = bytes.find("\xff\xd8", pos + 2);
-    ASSERT_NE(next, std::string::npos);
-    for (size_t k = pos; k + 8 < next; ++k) bytes[k] = 0;
-    std::ofstream out(b, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  }
-  std::vector<std::unique_ptr<FrameSource>> sources;
-  for (const std::string& path : {a, b}) {
-    VideoFileOptions o;
-    o.path = path;
-    o.grey = true;
-    sources.push_back(std::make_unique<VideoFileSource>(o));
-  }
-  struct Mean {
-    double value = 0;
-  };
-  std::vector<DetectedSet<Mean>> sets;
-  PipelineStages<Mean, int> stages;
-  stages.detect = [](const Frame& f) { return Mean{cv::mean(f.image)[0]}; };
-  stages.fuse = [](const DetectedSet<Mean>& s) { return s.frames.Count(); };
-  stages.sink = [&](const DetectedSet<Mean>& s, int&) { sets.push_back(s); };
-  Pipeline<Mean, int> pipeline(std::move(sources), PipelineOptions::Offline(), stages);
-  pipeline.Start();
-  pipeline.Wait();
-  ASSERT_EQ(sets.size(), 20u);
-  for (int k = 0; k < 20; ++k) {
-    EXPECT_EQ(sets[k].frames.index, k);
-    EXPECT_EQ(sets[k].frames.time, k * 100'000'000LL);
-    EXPECT_EQ(sets[k].frames.cameras, k == 10 ? CameraMask{0b01} : CameraMask{0b11}) << k;
-    for (int c = 0; c < 2; ++c) {
-      if (sets[k].detections[c]) {
-        EXPECT_NEAR(sets[k].detections[c]->value, 10 * k + 5, 2.0);
-      }
-    }
-  }
-  const PipelineStats stats = pipeline.Stats();
-  EXPECT_EQ(stats.cameras[1].source_errors, 1);
-  EXPECT_EQ(stats.cameras[1].missing, 1);
-  EXPECT_EQ(stats.cameras[0].missing, 0);
-  EXPECT_EQ(stats.dropped_sets, 0);
 }
 
 TEST(VideoFileSource, MissingFileIsAnInputError) {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "engine/pipeline/aravis_source.h"
+#include "engine/capture/aravis_source.h"
 
 namespace skywatch::aravis {
 

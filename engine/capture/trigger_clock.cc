@@ -1,4 +1,4 @@
-#include "engine/pipeline/trigger_clock.h"
+#include "engine/capture/trigger_clock.h"
 
 #include <algorithm>
 #include <stdexcept>

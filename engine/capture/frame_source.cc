@@ -1,11 +1,11 @@
-#include "engine/pipeline/frame_source.h"
+#include "engine/capture/frame_source.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
 
-#include "engine/pipeline/stats.h"
+#include "engine/core/clock.h"
 
 namespace skywatch {
 

@@ -1,6 +1,6 @@
 // AravisSource against Aravis's in-process fake camera ("Fake" interface,
 // device "Fake_1"): no sockets, real GenICam feature access and streaming.
-#include "engine/pipeline/aravis_source.h"
+#include "engine/capture/aravis_source.h"
 
 #include <arv.h>
 #include <gtest/gtest.h>
@@ -9,24 +9,13 @@
 #include <thread>
 #include <vector>
 
-#include "engine/pipeline/acquisition.h"
-#include "engine/pipeline/trigger_clock.h"
+#include "engine/capture/capture_testing.h"
+#include "engine/capture/trigger_clock.h"
 
 namespace skywatch {
 namespace {
 
-AravisOptions FakeOptions() {
-  AravisOptions o;
-  o.device_id = "Fake_1";
-  o.enable_fake_interface = true;
-  o.pixel_format = "Mono8";
-  o.width = 640;
-  o.height = 480;
-  o.exposure_us = 10000;  // the fake's ramp is scaled by 1 + gain + log10(exposure / 10 ms)
-  o.gain = 0;
-  o.frame_rate_hz = 100;
-  return o;
-}
+using capture_test::FakeAravisOptions;
 
 std::vector<Frame> GrabFrames(AravisSource& source, int n) {
   std::vector<Frame> frames;
@@ -44,7 +33,7 @@ int Ramp(int x, int y, std::int64_t frame_id, double scale) {
 }
 
 TEST(AravisSource, FakeCameraDeliversConfiguredFramesWithIdsAndTimes) {
-  AravisSource source(FakeOptions());
+  AravisSource source(FakeAravisOptions());
   source.Open();
   EXPECT_EQ(source.width(), 640);
   EXPECT_EQ(source.height(), 480);
@@ -79,7 +68,7 @@ TEST(AravisSource, FakeCameraDeliversConfiguredFramesWithIdsAndTimes) {
 }
 
 TEST(AravisSource, GainOptionReachesTheCamera) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.gain = 1;  // scale 2
   AravisSource source(o);
   source.Open();
@@ -105,7 +94,7 @@ void FillConstant(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelForma
 }
 
 TEST(AravisSource, CustomFillPatternIsRead) {
-  AravisSource source(FakeOptions());
+  AravisSource source(FakeAravisOptions());
   source.Open();
   ArvCamera* camera = static_cast<ArvCamera*>(source.native_camera());
   ASSERT_NE(camera, nullptr);
@@ -127,7 +116,7 @@ TEST(AravisSource, CustomFillPatternIsRead) {
 }
 
 TEST(AravisSource, UnknownDeviceFailsToOpenWithAMessage) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.device_id = "No-Such-Camera-42";
   o.enable_fake_interface = false;
   AravisSource source(o);
@@ -144,7 +133,7 @@ TEST(AravisSource, UnknownDeviceFailsToOpenWithAMessage) {
 // fake keeps whole microseconds of exposure and whole raw gain steps, its
 // frame period is whole microseconds, and it has GainRaw but no Gain (dB).
 TEST(AravisSource, SettingsAreAppliedAndReadBack) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.exposure_us = 1234.6;
   o.gain = 3;
   o.frame_rate_hz = 30;
@@ -181,7 +170,7 @@ TEST(AravisSource, SettingsAreAppliedAndReadBack) {
 
 // Out of the camera's range: clamped to it, with a warning; the frames go on.
 TEST(AravisSource, OutOfRangeValuesAreClampedWithAWarning) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.exposure_us = 2;       // the fake's ExposureTimeAbs: [10, 1e7] us
   o.gain = 20;             // GainRaw: [0, 10]
   o.frame_rate_hz = 5000;  // [0.1, 1000] Hz
@@ -203,7 +192,7 @@ TEST(AravisSource, OutOfRangeValuesAreClampedWithAWarning) {
 // ignores the trigger and runs at its own rate: one frame per trigger is
 // asserted on the GigE Vision fake, tests/pipeline/gige_fake_camera_test.cc.)
 TEST(AravisSource, TriggerModesReachTheCamera) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.gain.reset();  // no GainRaw warning
   o.trigger = TriggerMode::kSoftware;
   {
@@ -248,14 +237,14 @@ TEST(AravisSource, SettingsTheCameraDoesNotOfferFailWithTheOffer) {
     }
     return std::string("opened");
   };
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.pixel_format = "Mono12";
   std::string e = open_error(o);
   EXPECT_NE(e.find("pixel format Mono12 is not offered by the camera (it offers"),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("Mono16"), std::string::npos) << e;
-  o = FakeOptions();
+  o = FakeAravisOptions();
   o.trigger = TriggerMode::kHardware;  // Line1 by default; the fake has Line0 only
   e = open_error(o);
   EXPECT_NE(e.find("TriggerSource Line1 is not offered by the camera (it offers Line0, Software)"),
@@ -276,7 +265,7 @@ void FillMono16(ArvBuffer* buffer, void*, guint32, guint32, ArvPixelFormat) {
 }
 
 TEST(AravisSource, SixteenBitFramesConvertToEightBit) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.pixel_format = "Mono16";
   o.to_8bit = true;
   AravisSource source(o);
@@ -302,7 +291,7 @@ TEST(AravisSource, SixteenBitFramesConvertToEightBit) {
 // The in-process fake's trigger register shows each one (its stream ignores
 // it; frames per trigger are the GigE test's).
 TEST(SoftwareTriggerClock, WaitsForEveryCameraThenTriggersAllAtEachTick) {
-  AravisOptions o = FakeOptions();
+  AravisOptions o = FakeAravisOptions();
   o.trigger = TriggerMode::kSoftware;
   AravisSource a(o), b(o);
   a.Open();
@@ -342,86 +331,6 @@ TEST(SoftwareTriggerClock, WaitsForEveryCameraThenTriggersAllAtEachTick) {
   a.Close();
 }
 
-// Opens `inner` only after a delay: a camera that starts acquiring later
-// than the others, so its frame ids count from a later start.
-class DelayedOpen : public FrameSource {
- public:
-  DelayedOpen(std::unique_ptr<FrameSource> inner, std::chrono::milliseconds delay)
-      : inner_(std::move(inner)), delay_(delay) {}
-  void Open() override {
-    std::this_thread::sleep_for(delay_);
-    inner_->Open();
-    SetOpen(true);
-  }
-  GrabResult Grab(std::chrono::milliseconds timeout) override {
-    GrabResult r = inner_->Grab(timeout);
-    if (r.status == GrabStatus::kFrame) CountFrame();
-    return r;
-  }
-  void Close() override {
-    inner_->Close();
-    SetOpen(false);
-  }
-  std::string Describe() const override { return inner_->Describe(); }
-
- private:
-  std::unique_ptr<FrameSource> inner_;
-  std::chrono::milliseconds delay_;
-};
-
-// Two fakes at the same frame rate fill their frames at the same instants
-// (each sleeps to the next multiple of its period on the monotonic clock),
-// as cameras on one trigger line do, but each counts its ids from its own
-// start: camera 1 starts ~300 ms (7 frames) later. Frame-id sets with
-// align_frame_ids put the frames of one instant together all the same.
-TEST(AravisSource, FrameIdSetsAlignCamerasThatStartedLater) {
-  AravisOptions o = FakeOptions();
-  o.width = 64;
-  o.height = 48;
-  o.frame_rate_hz = 25;
-  o.host_timestamps = true;
-  std::vector<std::unique_ptr<FrameSource>> sources;
-  sources.push_back(std::make_unique<AravisSource>(o));
-  sources.push_back(std::make_unique<DelayedOpen>(std::make_unique<AravisSource>(o),
-                                                  std::chrono::milliseconds(300)));
-  AcquisitionOptions a;
-  a.sync.mode = SyncMode::kFrameId;
-  a.sync.frame_id_wrap = 65536;
-  a.sync.frame_id_skips_zero = true;
-  a.sync.align_frame_ids = true;
-  a.sync.align_window = 15'000'000;  // < half the 40 ms period
-  a.set_queue_capacity = 64;
-  Acquisition acquisition(std::move(sources), a);
-  acquisition.Start();
-  std::vector<FrameSet> sets;
-  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(1800);
-  while (std::chrono::steady_clock::now() < end) {
-    if (auto s = acquisition.output().PopFor(std::chrono::milliseconds(100)))
-      sets.push_back(std::move(*s));
-  }
-  acquisition.Stop();
-  int with_both = 0, after_join = 0, together = 0;
-  std::optional<std::int64_t> offset;
-  bool joined = false;
-  for (const FrameSet& s : sets) {
-    joined = joined || s.Has(1);
-    if (!joined) continue;
-    ++after_join;
-    if (!(s.Has(0) && s.Has(1))) continue;
-    ++with_both;
-    const std::int64_t d = s.frames[0]->frame_id - s.frames[1]->frame_id;
-    if (!offset) offset = d;
-    EXPECT_EQ(d, *offset) << "one instant, one id offset";
-    // Host reception times of one instant: apart by scheduling only.
-    together += std::llabs(s.frames[0]->time - s.frames[1]->time) < 20'000'000;
-  }
-  ASSERT_TRUE(offset.has_value()) << sets.size() << " sets, none with both cameras";
-  EXPECT_GE(*offset, 4) << "camera 1 counts from its own, later start";
-  EXPECT_GE(with_both, 20);
-  EXPECT_GE(with_both, after_join * 9 / 10) << with_both << " of " << after_join;
-  EXPECT_GE(together, with_both * 9 / 10) << together << " of " << with_both;
-}
-
 TEST(AravisSource, OptionsAreChecked) {
   AravisOptions o;
   EXPECT_THROW(o.Check(), std::invalid_argument);  // no device
@@ -437,45 +346,6 @@ TEST(AravisSource, OptionsAreChecked) {
   o.pixel_format = "Mono8";
   o.trigger_activation = "";
   EXPECT_THROW(o.Check(), std::invalid_argument);
-}
-
-// The fake's 16-bit GigE Vision style ids start at 65401: at 200 Hz they
-// wrap within a second. Frame sets keep counting across the wrap.
-TEST(AravisSource, FrameSetsCountAcrossTheFrameIdWrap) {
-  AravisOptions o = FakeOptions();
-  o.width = 64;
-  o.height = 48;
-  o.frame_rate_hz = 200;
-  std::vector<std::unique_ptr<FrameSource>> sources;
-  sources.push_back(std::make_unique<AravisSource>(o));
-  AcquisitionOptions a;
-  a.sync.mode = SyncMode::kFrameId;
-  a.sync.frame_id_wrap = 65536;
-  a.sync.frame_id_skips_zero = true;
-  a.capture.policy = QueuePolicy::kBlock;
-  a.set_policy = QueuePolicy::kBlock;
-  a.set_queue_capacity = 16;
-  Acquisition acquisition(std::move(sources), a);
-  acquisition.Start();
-  std::vector<FrameSet> sets;
-  while (sets.size() < 220) {
-    std::optional<FrameSet> s = acquisition.output().PopFor(std::chrono::seconds(3));
-    ASSERT_TRUE(s.has_value()) << "no frame set for 3 s";
-    sets.push_back(std::move(*s));
-  }
-  acquisition.Stop();
-  bool wrapped = false;
-  for (size_t i = 1; i < sets.size(); ++i) {
-    EXPECT_EQ(sets[i].key, sets[i - 1].key + 1) << i;
-    EXPECT_EQ(sets[i].index, sets[i - 1].index + 1);
-    const std::int64_t raw = sets[i].frames[0]->frame_id;
-    if (raw < sets[i - 1].frames[0]->frame_id) {
-      wrapped = true;
-      EXPECT_EQ(sets[i - 1].frames[0]->frame_id, 65535);
-      EXPECT_EQ(raw, 1);
-    }
-  }
-  EXPECT_TRUE(wrapped);
 }
 
 }  // namespace

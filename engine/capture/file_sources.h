@@ -9,7 +9,7 @@
 
 #include <opencv2/videoio.hpp>
 
-#include "engine/pipeline/frame_source.h"
+#include "engine/capture/frame_source.h"
 
 namespace skywatch {
 

@@ -1,4 +1,4 @@
-#include "engine/pipeline/aravis_settings.h"
+#include "engine/capture/aravis_settings.h"
 
 #include <algorithm>
 #include <cmath>

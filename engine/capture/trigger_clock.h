@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/capture/aravis_source.h"
 #include "engine/core/stoppable_thread.h"
-#include "engine/pipeline/aravis_source.h"
 
 namespace skywatch {
 

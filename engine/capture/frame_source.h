@@ -12,7 +12,7 @@
 #include <string>
 #include <utility>
 
-#include "engine/pipeline/frame.h"
+#include "engine/capture/frame.h"
 
 namespace skywatch {
 

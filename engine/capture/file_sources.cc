@@ -1,4 +1,4 @@
-#include "engine/pipeline/file_sources.h"
+#include "engine/capture/file_sources.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "engine/pipeline/aravis_source.h"
+#include "engine/capture/aravis_source.h"
 
 #include <arv.h>
 
@@ -10,8 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/pipeline/aravis_settings.h"
-#include "engine/pipeline/stats.h"
+#include "engine/capture/aravis_settings.h"
 
 namespace skywatch {
 namespace {
