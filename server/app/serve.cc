@@ -29,6 +29,112 @@ namespace skywatch::server {
 
 namespace net = boost::asio;
 
+namespace {
+
+// The admin token: SKYWATCH_ADMIN_TOKEN's, or one written beside the
+// database (--token-file) the first time.
+void AnnounceAdminToken(const ServeOptions& options, bool from_environment, Server& server,
+                        double now) {
+  const std::string token_file =
+      !options.token_file.empty() ? options.token_file
+                                  : (options.db == ":memory:" ? std::string("skywatch.admin-token")
+                                                              : options.db + ".admin-token");
+  if (from_environment) {
+    LogLine("skywatch serve: admin token from SKYWATCH_ADMIN_TOKEN");
+  } else if (const auto written = server.auth().EnsureAdminToken(token_file, now)) {
+    LogLine("skywatch serve: created an admin token, written to ", *written);
+  }
+}
+
+// The live C2 outputs (none if the site config has no c2 outputs). A SAPIENT
+// node registers the health of every camera of the rig it runs.
+std::unique_ptr<C2Outputs> StartC2Outputs(const SiteConfig& site, const SiteConfig& running,
+                                          bool demo, events::EventBus& bus, Server& server) {
+  if (site.c2.outputs.empty()) return nullptr;
+  C2Settings c2_settings = site.c2;
+  const Rig c2_rig = demo ? ParseRig(DemoRigJson(), "demo rig") : running.rig;
+  for (C2OutputSettings& o : c2_settings.outputs) {
+    for (const RigCamera& camera : c2_rig.cameras) o.options.sapient.cameras.push_back(camera.id);
+  }
+  auto c2_outputs = std::make_unique<C2Outputs>(bus, *site.c2.site, c2_settings);
+  C2Outputs* outputs = c2_outputs.get();
+  server.hub().AddHealthSection("c2", [outputs] { return C2StateJson(outputs->State()); });
+  server.hub().AddMetricsSection([outputs] { return C2StateMetrics(outputs->State()); });
+  for (const C2OutputSettings& o : site.c2.outputs) {
+    LogLine("skywatch serve: C2 output ", c2::C2FormatName(o.format), " over ",
+            C2TransportName(o.transport), " to ", o.address);
+  }
+  return c2_outputs;
+}
+
+// What runs, one log line each.
+void AnnounceEngine(const std::string& name, const SiteConfig& site, const SiteLayout* layout,
+                    bool running, const std::string& unposed, std::size_t zone_count) {
+  const bool demo = site.source == SiteSource::kDemo;
+  if (layout) LogLine("skywatch serve: ", name, " layout: ", layout->note);
+  if (!running) {
+    LogLine("skywatch serve: ", name, " not calibrated (camera ", unposed,
+            " has no pose): no surveillance engine, calibrate it in the browser's wizard and "
+            "restart serve; ",
+            zone_count, " zones watched");
+  } else {
+    LogLine("skywatch serve: ", name, " running (",
+            demo ? std::string("demo source: simulated cameras and detections, real "
+                               "association, localisation and tracking")
+                 : std::string(SiteSourceName(site.source)) +
+                       " source: detection, association, localisation and tracking",
+            "), ", zone_count, " zones watched");
+  }
+}
+
+// Retention once a minute: evidence media by wall-clock age, total size and
+// a free-space floor (the site config's evidence.retention; docs/evidence.md
+// "Retention"); the track history on the rig clock of the newest live data
+// (track times are rig-clock seconds, not wall-clock).
+class RetentionLoop {
+ public:
+  RetentionLoop(net::io_context& ioc, db::Store& store, Hub& hub,
+                const db::MediaRetentionPolicy& media)
+      : timer_(ioc), store_(store), hub_(hub), media_(media) {}
+  void Schedule() {
+    timer_.expires_after(std::chrono::minutes(1));
+    timer_.async_wait([this](boost::system::error_code ec) {
+      if (ec) return;
+      Apply();
+      Schedule();
+    });
+  }
+  void Cancel() { timer_.cancel(); }
+
+ private:
+  void Apply() {
+    try {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      store_.ApplyMediaRetention(media_, wall);
+    } catch (const std::exception& e) {
+      LogLine("skywatch serve: media retention failed: ", e.what());
+    }
+    const auto tracks = hub_.LiveTracks();
+    if (!tracks.empty()) {
+      try {
+        store_.ApplyRetention(policy_, tracks.front().value("t", 0.0));
+      } catch (const std::exception& e) {
+        LogLine("skywatch serve: retention failed: ", e.what());
+      }
+    }
+  }
+
+  net::steady_timer timer_;
+  db::Store& store_;
+  Hub& hub_;
+  const db::MediaRetentionPolicy media_;
+  const db::RetentionPolicy policy_;
+};
+
+}  // namespace
+
 int RunServe(const ServeOptions& options) {
   const SiteConfig site =
       options.config.empty() ? DemoSiteConfig() : ReadSiteConfig(options.config);
@@ -85,35 +191,11 @@ int RunServe(const ServeOptions& options) {
   server_options.api.site_origin = site.c2.site ? site.c2.site : running.rig.site;
   Server server(server_options, *store, bus, admin_token);
 
-  const std::string token_file =
-      !options.token_file.empty() ? options.token_file
-                                  : (options.db == ":memory:" ? std::string("skywatch.admin-token")
-                                                              : options.db + ".admin-token");
-  if (admin_token) {
-    LogLine("skywatch serve: admin token from SKYWATCH_ADMIN_TOKEN");
-  } else if (const auto written = server.auth().EnsureAdminToken(token_file, now)) {
-    LogLine("skywatch serve: created an admin token, written to ", *written);
-  }
+  AnnounceAdminToken(options, admin_token.has_value(), server, now);
 
   // The live C2 outputs hear the bus from before the engine starts; /health
   // shows each one's state (docs/c2.md "Live outputs").
-  std::unique_ptr<C2Outputs> c2_outputs;
-  if (!site.c2.outputs.empty()) {
-    // A SAPIENT node registers the health of every camera of the rig it runs.
-    C2Settings c2_settings = site.c2;
-    const Rig c2_rig = demo ? ParseRig(DemoRigJson(), "demo rig") : running.rig;
-    for (C2OutputSettings& o : c2_settings.outputs) {
-      for (const RigCamera& camera : c2_rig.cameras) o.options.sapient.cameras.push_back(camera.id);
-    }
-    c2_outputs = std::make_unique<C2Outputs>(bus, *site.c2.site, c2_settings);
-    C2Outputs* outputs = c2_outputs.get();
-    server.hub().AddHealthSection("c2", [outputs] { return C2StateJson(outputs->State()); });
-    server.hub().AddMetricsSection([outputs] { return C2StateMetrics(outputs->State()); });
-    for (const C2OutputSettings& o : site.c2.outputs) {
-      LogLine("skywatch serve: C2 output ", c2::C2FormatName(o.format), " over ",
-              C2TransportName(o.transport), " to ", o.address);
-    }
-  }
+  std::unique_ptr<C2Outputs> c2_outputs = StartC2Outputs(site, running, demo, bus, server);
 
   // Signals are caught from before the port opens: a SIGINT during start-up
   // still stops cleanly.
@@ -134,55 +216,14 @@ int RunServe(const ServeOptions& options) {
   }
   server.api().recovery().SetController(engine ? engine->recovery() : nullptr);
   const std::string name = options.config.empty() ? std::string("demo site") : "site " + site.name;
-  if (layout) LogLine("skywatch serve: ", name, " layout: ", layout->note);
-  const std::size_t zones = alert_monitor.Zones().size();
-  if (!engine) {
-    LogLine("skywatch serve: ", name, " not calibrated (camera ", unposed,
-            " has no pose): no surveillance engine, calibrate it in the browser's wizard and "
-            "restart serve; ",
-            zones, " zones watched");
-  } else {
-    LogLine("skywatch serve: ", name, " running (",
-            demo ? std::string("demo source: simulated cameras and detections, real "
-                               "association, localisation and tracking")
-                 : std::string(SiteSourceName(site.source)) +
-                       " source: detection, association, localisation and tracking",
-            "), ", zones, " zones watched");
-  }
+  AnnounceEngine(name, site, layout ? &*layout : nullptr, engine != nullptr, unposed,
+                 alert_monitor.Zones().size());
 
-  // Retention once a minute, on the rig clock of the newest live data (track
-  // times are rig-clock seconds, not wall-clock).
-  net::steady_timer retention(main_ioc);
-  db::RetentionPolicy policy;
-  std::function<void()> schedule_retention = [&] {
-    retention.expires_after(std::chrono::minutes(1));
-    retention.async_wait([&](boost::system::error_code ec) {
-      if (ec) return;
-      // Evidence media: by wall-clock age, total size and a free-space floor
-      // (the site config's evidence.retention; docs/evidence.md "Retention").
-      try {
-        const double wall =
-            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-                .count();
-        store->ApplyMediaRetention(site.evidence.retention, wall);
-      } catch (const std::exception& e) {
-        LogLine("skywatch serve: media retention failed: ", e.what());
-      }
-      const auto tracks = server.hub().LiveTracks();
-      if (!tracks.empty()) {
-        try {
-          store->ApplyRetention(policy, tracks.front().value("t", 0.0));
-        } catch (const std::exception& e) {
-          LogLine("skywatch serve: retention failed: ", e.what());
-        }
-      }
-      schedule_retention();
-    });
-  };
-  schedule_retention();
+  RetentionLoop retention(main_ioc, *store, server.hub(), site.evidence.retention);
+  retention.Schedule();
   signals.async_wait([&](boost::system::error_code, int signal) {
     LogLine("skywatch serve: ", signal == SIGINT ? "SIGINT" : "SIGTERM", ", stopping");
-    retention.cancel();
+    retention.Cancel();
   });
   main_ioc.run();
 
