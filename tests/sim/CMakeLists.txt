@@ -10,4 +10,4 @@ add_dependencies(sim_cli_test skywatch)
 add_test(NAME sim_preset_outputs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preset_outputs.sh $<TARGET_FILE:skywatch> --check
           ${CMAKE_CURRENT_SOURCE_DIR}/preset_outputs.sha256)
-set_tests_properties(sim_preset_outputs PROPERTIES TIMEOUT 600)
+set_tests_properties(sim_preset_outputs PROPERTIES TIMEOUT 600 LABELS output_hashes)
