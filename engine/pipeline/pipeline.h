@@ -72,8 +72,8 @@ struct PipelineOptions {
   int sink_queue_capacity = 8;  // results waiting for the sink
   QueuePolicy sink_policy = QueuePolicy::kBlock;
   // Live cameras: latency is bounded by design, a slow or loaded machine
-  // drops frame sets instead of queueing them (docs/pipeline.md, "Latency
-  // by design"): capture keeps at most 2 frames per camera and the
+  // drops frame sets instead of queueing them (docs/pipeline.md, "Queues
+  // and policies", "Decisions"): capture keeps at most 2 frames per camera and the
   // synchroniser hands on only the newest set (both drop the oldest); a set
   // waits at most 100 ms for a late camera (not less: a camera whose frames
   // come consistently later than that after the others' would have every
