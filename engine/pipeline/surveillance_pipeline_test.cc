@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -86,17 +87,16 @@ TEST(SurveillancePipeline, DemoPresetTracksEveryUavNearTheTruth) {
   EXPECT_EQ(health.cameras[0].id, scenario.rig.cameras[0].id);
 }
 
-// A camera whose driver throws for frames [from, to): each of those frames
-// is lost, the pipeline marks it down and re-opens it.
-class FailingSource : public FrameSource {
+// Another camera source's frames, each passed through `hook` before it is
+// delivered (a fault, a stall or a clock step injected into a real stream).
+class HookedSource : public FrameSource {
  public:
-  FailingSource(std::unique_ptr<FrameSource> inner, std::int64_t from, std::int64_t to)
-      : inner_(std::move(inner)), from_(from), to_(to) {}
+  HookedSource(std::unique_ptr<FrameSource> inner, std::function<void(Frame&)> hook)
+      : inner_(std::move(inner)), hook_(std::move(hook)) {}
   void Open() override { inner_->Open(); }
   GrabResult Grab(std::chrono::milliseconds timeout) override {
     GrabResult r = inner_->Grab(timeout);
-    if (r.status == GrabStatus::kFrame && r.frame.frame_id >= from_ && r.frame.frame_id < to_)
-      throw std::runtime_error("cable pulled");
+    if (r.status == GrabStatus::kFrame) hook_(r.frame);
     return r;
   }
   void Close() override { inner_->Close(); }
@@ -104,7 +104,7 @@ class FailingSource : public FrameSource {
 
  private:
   std::unique_ptr<FrameSource> inner_;
-  std::int64_t from_, to_;
+  std::function<void(Frame&)> hook_;
 };
 
 TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
@@ -115,7 +115,11 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   options.pipeline.acquisition.capture.retry_initial = 1'000'000;  // 1 ms
   options.pipeline.acquisition.capture.backoff_factor = 1.0;
   auto sources = simulated.Sources(200, 160);  // paced: cameras stay in step
-  sources[1] = std::make_unique<FailingSource>(std::move(sources[1]), 60, 80);
+  // Camera 1's driver throws for frames [60, 80): each of those frames is
+  // lost, the pipeline marks it down and re-opens it.
+  sources[1] = std::make_unique<HookedSource>(std::move(sources[1]), [](Frame& f) {
+    if (f.frame_id >= 60 && f.frame_id < 80) throw std::runtime_error("cable pulled");
+  });
   std::vector<SurveillanceResult> results;
   SurveillancePipeline pipeline(simulated.rig(), std::move(sources), options,
                                 [&](SurveillanceResult& r) { results.push_back(std::move(r)); });
@@ -184,27 +188,6 @@ TEST(SurveillancePipeline, CameraThatFailsMidRunRejoinsAndTracksContinue) {
   EXPECT_EQ(pipeline.FirstStageError(), "");
 }
 
-// A camera whose capture thread stalls once (the machine busy elsewhere).
-class StallingSource : public FrameSource {
- public:
-  StallingSource(std::unique_ptr<FrameSource> inner, std::int64_t at, std::chrono::milliseconds d)
-      : inner_(std::move(inner)), at_(at), stall_(d) {}
-  void Open() override { inner_->Open(); }
-  GrabResult Grab(std::chrono::milliseconds timeout) override {
-    GrabResult r = inner_->Grab(timeout);
-    if (r.status == GrabStatus::kFrame && r.frame.frame_id == at_)
-      std::this_thread::sleep_for(stall_);
-    return r;
-  }
-  void Close() override { inner_->Close(); }
-  std::string Describe() const override { return inner_->Describe(); }
-
- private:
-  std::unique_ptr<FrameSource> inner_;
-  std::int64_t at_;
-  std::chrono::milliseconds stall_;
-};
-
 // The demo's set-up (live policies, frame-id sync, paced sources): a camera
 // that stalls for 0.4 s catches up through the trigger ticks it missed, so
 // its frame k is again the others' frame k and the sets hold every camera
@@ -217,8 +200,10 @@ TEST(SurveillancePipeline, AStalledCameraRejoinsTheSameTriggerTicks) {
   options.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
   options.detectors = simulated.Detectors();
   auto sources = simulated.Sources(50, 100);
-  sources[2] =
-      std::make_unique<StallingSource>(std::move(sources[2]), 20, std::chrono::milliseconds(400));
+  // Camera 2's capture thread stalls once (the machine busy elsewhere).
+  sources[2] = std::make_unique<HookedSource>(std::move(sources[2]), [](Frame& f) {
+    if (f.frame_id == 20) std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  });
   std::vector<SurveillanceResult> results;
   SurveillancePipeline pipeline(simulated.rig(), std::move(sources), options,
                                 [&](SurveillanceResult& r) { results.push_back(std::move(r)); });
@@ -236,34 +221,6 @@ TEST(SurveillancePipeline, AStalledCameraRejoinsTheSameTriggerTicks) {
   EXPECT_EQ(pipeline.FirstStageError(), "");
 }
 
-}  // namespace
-}  // namespace skywatch
-
-namespace skywatch {
-namespace {
-
-// A camera whose clock stepped back by `step` at frame `at`: its frames
-// before it carry times `step` later than the rest (every camera alike, as
-// a host clock step does to host timestamps).
-class ClockStepSource : public FrameSource {
- public:
-  ClockStepSource(std::unique_ptr<FrameSource> inner, std::int64_t at, TimeNs step)
-      : inner_(std::move(inner)), at_(at), step_(step) {}
-  void Open() override { inner_->Open(); }
-  GrabResult Grab(std::chrono::milliseconds timeout) override {
-    GrabResult r = inner_->Grab(timeout);
-    if (r.status == GrabStatus::kFrame && r.frame.frame_id < at_) r.frame.time += step_;
-    return r;
-  }
-  void Close() override { inner_->Close(); }
-  std::string Describe() const override { return inner_->Describe(); }
-
- private:
-  std::unique_ptr<FrameSource> inner_;
-  std::int64_t at_;
-  TimeNs step_;
-};
-
 // The stream's clock goes back an hour at set 75: tracking restarts on the
 // new time line at once (before, the tracker refused every later set until
 // the clock caught up: an hour without tracks), with new ids only.
@@ -274,8 +231,13 @@ TEST(SurveillancePipeline, AClockSteppedBackRestartsTheTracksAtOnce) {
   options.detectors = simulated.Detectors();
   auto sources = simulated.Sources(0, 150);
   constexpr std::int64_t kStepAt = 75;
-  for (auto& s : sources)
-    s = std::make_unique<ClockStepSource>(std::move(s), kStepAt, SecondsToNs(3600.0));
+  // Every camera's clock stepped back an hour at frame kStepAt (a host clock
+  // step does that to host timestamps): the frames before it are an hour later.
+  for (auto& s : sources) {
+    s = std::make_unique<HookedSource>(std::move(s), [](Frame& f) {
+      if (f.frame_id < kStepAt) f.time += SecondsToNs(3600.0);
+    });
+  }
   std::vector<SurveillanceResult> results;
   SurveillancePipeline pipeline(simulated.rig(), std::move(sources), options,
                                 [&](SurveillanceResult& r) { results.push_back(std::move(r)); });

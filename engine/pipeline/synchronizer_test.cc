@@ -171,15 +171,20 @@ TEST(Synchronizer, HostClockSteppedBackStartsANewTimeLine) {
   o.mode = SyncMode::kTimestamp;
   o.tolerance = 5 * kMs;
   o.max_wait = 100 * kMs;
-  Synchronizer sync(3, o);
   constexpr TimeNs kStep = 3600'000 * kMs;
-  std::vector<FrameSet> all;
-  for (int n = 0; n < 20; ++n) {
-    const TimeNs t = n * 40 * kMs + (n < 10 ? kStep : 0);
-    for (int c = 0; c < 3; ++c) sync.Add(MakeFrame(c, -1, t + c * kMs), n * 40 * kMs);
-    for (FrameSet& s : sync.Poll(n * 40 * kMs)) all.push_back(std::move(s));
-  }
-  for (FrameSet& s : sync.Flush()) all.push_back(std::move(s));
+  // 25 Hz, three cameras 1 ms apart, every stamp before tick 10 an hour later.
+  const auto run = [](Synchronizer& sync) {
+    std::vector<FrameSet> sets;
+    for (int n = 0; n < 20; ++n) {
+      const TimeNs t = n * 40 * kMs + (n < 10 ? kStep : 0);
+      for (int c = 0; c < 3; ++c) sync.Add(MakeFrame(c, -1, t + c * kMs), n * 40 * kMs);
+      for (FrameSet& s : sync.Poll(n * 40 * kMs)) sets.push_back(std::move(s));
+    }
+    for (FrameSet& s : sync.Flush()) sets.push_back(std::move(s));
+    return sets;
+  };
+  Synchronizer sync(3, o);
+  const std::vector<FrameSet> all = run(sync);
   // Ticks 0-9, then tick 10 with the last camera to step only (the first
   // two's frames of that tick were dropped while they waited for it), then
   // 11-19 complete.
@@ -195,14 +200,7 @@ TEST(Synchronizer, HostClockSteppedBackStartsANewTimeLine) {
 
   o.clock_step = 0;  // off: the old behaviour, every frame after the step is late
   Synchronizer off(3, o);
-  std::vector<FrameSet> sets;
-  for (int n = 0; n < 20; ++n) {
-    const TimeNs t = n * 40 * kMs + (n < 10 ? kStep : 0);
-    for (int c = 0; c < 3; ++c) off.Add(MakeFrame(c, -1, t + c * kMs), n * 40 * kMs);
-    for (FrameSet& s : off.Poll(n * 40 * kMs)) sets.push_back(std::move(s));
-  }
-  for (FrameSet& s : off.Flush()) sets.push_back(std::move(s));
-  EXPECT_EQ(sets.size(), 10u);
+  EXPECT_EQ(run(off).size(), 10u);
   EXPECT_EQ(off.counters().late_frames, 30);
 }
 
