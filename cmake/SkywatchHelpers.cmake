@@ -34,6 +34,21 @@ if(SKYWATCH_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# Debug sections compressed (zlib) in every object and executable: the trees
+# of the README's test command (build/ci, the clang tree) hold ~100 static
+# test and fuzz executables with full debug information, and a CI run once
+# failed on a full disk while linking (docs/reliability.md "Disk"). gdb,
+# addr2line and the sanitizers' symbolizer read compressed sections.
+option(SKYWATCH_COMPRESS_DEBUG "Compress debug sections (-gz)" ON)
+if(SKYWATCH_COMPRESS_DEBUG)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-gz SKYWATCH_HAVE_GZ)
+  if(SKYWATCH_HAVE_GZ)
+    add_compile_options(-gz)
+    add_link_options(-gz)
+  endif()
+endif()
+
 set(SKYWATCH_SOURCE_ROOT ${CMAKE_SOURCE_DIR})
 set(SKYWATCH_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared CACHE PATH "shared/ folder with spec, reference and real data")
 
