@@ -87,17 +87,19 @@ void AnnounceEngine(const std::string& name, const SiteConfig& site, const SiteL
   }
 }
 
-// Retention once a minute: evidence media by wall-clock age, total size and
-// a free-space floor (the site config's evidence.retention; docs/evidence.md
-// "Retention"); the track history on the rig clock of the newest live data
+// Retention every history.every_s (a minute by default): evidence media by
+// wall-clock age, total size and a free-space floor (the site config's
+// evidence.retention; docs/evidence.md "Retention"); the track history by the
+// site config's history section on the rig clock of the newest live data
 // (track times are rig-clock seconds, not wall-clock).
 class RetentionLoop {
  public:
   RetentionLoop(net::io_context& ioc, db::Store& store, Hub& hub,
-                const db::MediaRetentionPolicy& media)
-      : timer_(ioc), store_(store), hub_(hub), media_(media) {}
+                const db::MediaRetentionPolicy& media, const HistorySettings& history)
+      : timer_(ioc), store_(store), hub_(hub), media_(media), history_(history) {}
   void Schedule() {
-    timer_.expires_after(std::chrono::minutes(1));
+    timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(history_.every_s)));
     timer_.async_wait([this](boost::system::error_code ec) {
       if (ec) return;
       Apply();
@@ -119,7 +121,7 @@ class RetentionLoop {
     const auto tracks = hub_.LiveTracks();
     if (!tracks.empty()) {
       try {
-        store_.ApplyRetention(policy_, tracks.front().value("t", 0.0));
+        store_.ApplyRetention(history_.retention, tracks.front().value("t", 0.0));
       } catch (const std::exception& e) {
         LogLine("skywatch serve: retention failed: ", e.what());
       }
@@ -130,7 +132,7 @@ class RetentionLoop {
   db::Store& store_;
   Hub& hub_;
   const db::MediaRetentionPolicy media_;
-  const db::RetentionPolicy policy_;
+  const HistorySettings history_;
 };
 
 }  // namespace
@@ -219,7 +221,7 @@ int RunServe(const ServeOptions& options) {
   AnnounceEngine(name, site, layout ? &*layout : nullptr, engine != nullptr, unposed,
                  alert_monitor.Zones().size());
 
-  RetentionLoop retention(main_ioc, *store, server.hub(), site.evidence.retention);
+  RetentionLoop retention(main_ioc, *store, server.hub(), site.evidence.retention, site.history);
   retention.Schedule();
   signals.async_wait([&](boost::system::error_code, int signal) {
     LogLine("skywatch serve: ", signal == SIGINT ? "SIGINT" : "SIGTERM", ", stopping");

@@ -429,6 +429,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   config.detector = ParseDetector(site, config, source);
   config.c2 = ParseC2Settings(site, config.rig.site, config.source == SiteSource::kDemo);
   config.evidence = ParseEvidenceSettings(site, config.source == SiteSource::kDemo);
+  config.history = ParseHistorySettings(site);
   site.Done();
   return config;
 }

@@ -19,6 +19,7 @@
 #include "engine/pipeline/synchronizer.h"
 #include "server/app/c2_config.h"
 #include "server/app/evidence_config.h"
+#include "server/app/history_config.h"
 #include "server/scaleout/candidate_inbox.h"
 #include "server/scaleout/mosquitto_client.h"
 
@@ -129,6 +130,8 @@ struct SiteConfig {
   // The alerts' recorder, media retention and incident grouping (the
   // optional "evidence" section, docs/server.md "Evidence").
   EvidenceSettings evidence = DefaultEvidenceSettings(false);
+  // The stored track history's retention (the optional "history" section).
+  HistorySettings history;
 };
 
 SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,

@@ -9,7 +9,7 @@ skywatch_test(server_test
   SOURCES server_test.cc stream_test.cc event_bus_test.cc openapi_test.cc zones_test.cc
           camera_stream_test.cc invalid_utf8_test.cc plan_api_test.cc incidents_test.cc
           geojson_test.cc incident_stream_test.cc incident_grouping_test.cc
-          evidence_config_test.cc result_publisher_test.cc prometheus_test.cc
+          evidence_config_test.cc history_config_test.cc result_publisher_test.cc prometheus_test.cc
   DEPS skywatch_server_testing skywatch::app skywatch::display)
 target_compile_definitions(server_test PRIVATE
   SKYWATCH_OPENAPI="${SKYWATCH_SOURCE_ROOT}/docs/openapi.yaml")

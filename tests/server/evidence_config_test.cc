@@ -4,8 +4,8 @@
 // option; bad values are an InputError naming the file and the JSON path.
 #include <gtest/gtest.h>
 
-#include "engine/core/error.h"
 #include "server/app/site_config.h"
+#include "tests/server/expect_input_errors.h"
 
 namespace skywatch::server {
 namespace {
@@ -89,15 +89,7 @@ TEST(EvidenceConfig, BadValuesNameTheField) {
       {R"({"incidents": {"join_window_s": true}})", "evidence.incidents.join_window_s: expected"},
       {R"({"incidents": {"radius_m": 5}})", "evidence.incidents.radius_m: unknown key"},
   };
-  for (const auto& [section, expected] : cases) {
-    try {
-      Demo(section);
-      ADD_FAILURE() << "accepted: " << section;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
-          << "expected '" << expected << "' in: " << e.what();
-    }
-  }
+  skywatch::testing::ExpectInputErrors([](const std::string& section) { Demo(section); }, cases);
 }
 
 }  // namespace

@@ -253,9 +253,26 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
   EXPECT_FALSE(fs::exists(db)) << "a bad config is refused before the database is opened";
 }
 
-// The newest track point time and the point count in a database file, read
-// with SQLite directly; and its integrity check.
+// Runs `sql` on a database file opened read-only with SQLite directly,
+// calling `row` for each result row.
+template <typename Row>
+void QueryDb(const std::string& path, const char* sql, Row&& row) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return;
+  }
+  sqlite3_stmt* stmt = nullptr;
+  sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr);
+  while (stmt != nullptr && sqlite3_step(stmt) == SQLITE_ROW) row(stmt);
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+}
+
+// The oldest and newest track point times and the point count in a database
+// file; and its integrity check.
 struct DbState {
+  double min_t = -1;
   double max_t = -1;
   std::int64_t points = 0;
   std::string integrity;
@@ -263,25 +280,14 @@ struct DbState {
 
 DbState ReadDb(const std::string& path) {
   DbState state;
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return state;
-  }
-  const auto query = [&](const char* sql, auto&& row) {
-    sqlite3_stmt* stmt = nullptr;
-    sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr);
-    while (stmt != nullptr && sqlite3_step(stmt) == SQLITE_ROW) row(stmt);
-    sqlite3_finalize(stmt);
-  };
-  query("SELECT COUNT(*), MAX(t) FROM track_points", [&](sqlite3_stmt* s) {
+  QueryDb(path, "SELECT COUNT(*), MIN(t), MAX(t) FROM track_points", [&](sqlite3_stmt* s) {
     state.points = sqlite3_column_int64(s, 0);
-    state.max_t = sqlite3_column_double(s, 1);
+    state.min_t = sqlite3_column_double(s, 1);
+    state.max_t = sqlite3_column_double(s, 2);
   });
-  query("PRAGMA integrity_check", [&](sqlite3_stmt* s) {
+  QueryDb(path, "PRAGMA integrity_check", [&](sqlite3_stmt* s) {
     state.integrity += reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
   });
-  sqlite3_close(db);
   return state;
 }
 
@@ -478,6 +484,63 @@ TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
             alerts_before);
   EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
   EXPECT_EQ(ReadDb(db).integrity, "ok");
+}
+
+// The "history" section's retention runs in serve: with points thinned to one
+// a second after 4 s and deleted after 8 s (rig clock), passes every second,
+// the demo's history keeps only its last seconds, the older ones thinned.
+// The defaults (24 h, 30 days) would keep every point of the run.
+TEST(ServeSite, HistorySectionBoundsTheStoredTrackHistory) {
+  const auto dir = FreshDir("serve_site_history");
+  const std::string db = (dir / "sky.db").string();
+  const std::string config = Write(dir / "site.json", R"({
+    "source": {"type": "demo"},
+    "history": {"thin_after_s": 4, "thin_interval_s": 1, "delete_after_s": 8, "every_s": 1}
+  })");
+  ServeProcess serve(
+      {"serve", "--config", config, "--db", db, "--listen", "127.0.0.1:0", "--demo-speed", "2"});
+  const Started s = WaitUntilServing(serve, db);
+  HttpClient client(s.port);
+  // 20 s of rig time: the first 12 s are past the deletion age.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        for (const auto& track : client.Get("/api/v1/tracks", s.token).Json()) {
+          if (track["t"].get<double>() > 20) return true;
+        }
+        return false;
+      },
+      std::chrono::seconds(60)))
+      << serve.err;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // one more pass
+  EXPECT_EQ(serve.Stop(SIGTERM), 0) << serve.err;
+  const DbState state = ReadDb(db);
+  ASSERT_GT(state.points, 0);
+  EXPECT_GT(state.max_t, 20);
+  // The last pass ran at most 1 s of wall time (2 s of rig time) and one
+  // flush before the newest point: nothing older than 8 + 3 s is left.
+  EXPECT_GE(state.min_t, state.max_t - 11) << "min " << state.min_t << " max " << state.max_t;
+  // Per track: points and distinct whole seconds with them, summed.
+  const auto points_and_seconds = [&](const std::string& where) {
+    std::pair<std::int64_t, std::int64_t> sum{0, 0};
+    const std::string sql =
+        "SELECT COUNT(*), COUNT(DISTINCT CAST(t AS INTEGER)) FROM track_points WHERE " + where +
+        " GROUP BY track_id";
+    QueryDb(db, sql.c_str(), [&](sqlite3_stmt* q) {
+      sum.first += sqlite3_column_int64(q, 0);
+      sum.second += sqlite3_column_int64(q, 1);
+    });
+    return sum;
+  };
+  // Points older than 4 + 3 s: at most one per track per second (two where a
+  // second straddles a pass), against one per frame set (15 Hz) for the
+  // newest.
+  const auto [old_points, old_seconds] =
+      points_and_seconds("t < " + std::to_string(state.max_t - 7));
+  ASSERT_GT(old_seconds, 0) << "thinned points are kept";
+  EXPECT_LE(old_points, 2 * old_seconds);
+  const auto [new_points, new_seconds] =
+      points_and_seconds("t > " + std::to_string(state.max_t - 3));
+  EXPECT_GE(new_points, 5 * new_seconds) << "the newest points are not thinned";
 }
 
 }  // namespace

@@ -3,7 +3,12 @@
 // and leaving, sampling the server's memory, file descriptors and database.
 //
 //   node tests/soak/soak.mjs --skywatch build/dev/server/skywatch [--minutes 15] [--speed 4]
-//        [--sample-s 10] [--keep]   (the e2e tests' options: tests/e2e/e2e_common.mjs)
+//        [--sample-s 10] [--history-s S] [--keep]   (the e2e tests' options: tests/e2e/e2e_common.mjs)
+//
+// --history-s S: the demo site from a site config with a history retention
+// of S seconds (thinned after S/2, deleted after S, a pass every 10 s;
+// docs/server.md "Track history") and no zones, so that no alert protects
+// the tracks' points; the run must be longer than S of demo time.
 //
 // Clients: every second one REST round (a new connection each time: health,
 // tracks, alerts, incidents, metrics, a history window); WebSocket clients
@@ -14,8 +19,10 @@
 // Verdict (exit 1 if any fails): serve alive to the end; no 5xx; over the
 // second half, RSS within +25 MiB of its level at the half-way mark and the
 // descriptors within +8 (bounded, not leaking); the database grows no
-// faster in the second half than in the first (retention aside, the demo's
-// rate is constant). Prints the samples as a table and a JSON summary line.
+// faster in the second half than in the first (the demo's rate is constant),
+// or with --history-s, the database over the last third within 10 % (and
+// 1 MiB) of its size at the two-thirds mark (bounded by the retention).
+// Prints the samples as a table and a JSON summary line.
 import fs from "node:fs";
 import { createRequire } from "node:module";
 import os from "node:os";
@@ -32,7 +39,12 @@ function parseArgs(argv) {
   };
   return parseE2eArgs(argv, import.meta.url, {
     defaults: { minutes: 15, speed: 4, sampleS: 10 },
-    flags: { "--minutes": number("minutes"), "--speed": number("speed"), "--sample-s": number("sampleS") },
+    flags: {
+      "--minutes": number("minutes"),
+      "--speed": number("speed"),
+      "--sample-s": number("sampleS"),
+      "--history-s": number("historyS"),
+    },
   });
 }
 
@@ -59,8 +71,18 @@ function dbBytes(db) {
 async function main() {
   const o = parseArgs(process.argv.slice(2));
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-soak-"));
+  const args = ["--demo-speed", String(o.speed)];
+  if (o.historyS) {
+    const site = {
+      source: { type: "demo" },
+      history: { thin_after_s: o.historyS / 2, thin_interval_s: 1, delete_after_s: o.historyS, every_s: 10 },
+    };
+    fs.writeFileSync(path.join(tmp, "site.json"), JSON.stringify(site));
+    args.push("--config", path.join(tmp, "site.json"));
+    if (o.historyS >= o.minutes * 60 * o.speed) throw new Error("--history-s must be shorter than the run's demo time");
+  }
   // No console files; a starved machine may take long to start the demo.
-  const server = await startSkywatch(o.skywatch, null, tmp, ["--demo-speed", String(o.speed)], { listenTimeoutS: 120 });
+  const server = await startSkywatch(o.skywatch, null, tmp, args, { listenTimeoutS: 120 });
   const pid = server.pid;
   const auth = { authorization: `Bearer ${server.token}` };
   const api = `${server.url}/api/v1`;
@@ -146,13 +168,20 @@ async function main() {
     const fdRise = Math.max(...half.map((s) => s.fds)) - half[0].fds;
     if (rssRise > 25) failures.push(`RSS rose ${rssRise.toFixed(1)} MiB over the second half`);
     if (fdRise > 8) failures.push(`descriptors rose ${fdRise} over the second half`);
-    const rate = (xs) => (xs[xs.length - 1].dbMiB - xs[0].dbMiB) / (xs[xs.length - 1].min - xs[0].min);
-    if (rate(half) > 1.5 * rate(first) + 0.05) failures.push(`database grows faster in the second half (${rate(half).toFixed(2)} vs ${rate(first).toFixed(2)} MiB/min)`);
+    if (o.historyS) {
+      const third = samples.filter((s) => s.min >= (samples[samples.length - 1].min * 2) / 3);
+      const limit = Math.max(third[0].dbMiB * 1.1, third[0].dbMiB + 1);
+      const top = Math.max(...third.map((s) => s.dbMiB));
+      if (top > limit) failures.push(`database not bounded by the retention: ${third[0].dbMiB.toFixed(1)} -> ${top.toFixed(1)} MiB over the last third`);
+    } else {
+      const rate = (xs) => (xs[xs.length - 1].dbMiB - xs[0].dbMiB) / (xs[xs.length - 1].min - xs[0].min);
+      if (rate(half) > 1.5 * rate(first) + 0.05) failures.push(`database grows faster in the second half (${rate(half).toFixed(2)} vs ${rate(first).toFixed(2)} MiB/min)`);
+    }
   } else {
     failures.push("too few samples for a verdict");
   }
   const last = samples[samples.length - 1];
-  const summary = { ...counts, minutes: o.minutes, speed: o.speed, samples: samples.length, last, failures };
+  const summary = { ...counts, minutes: o.minutes, speed: o.speed, historyS: o.historyS ?? null, samples: samples.length, last, failures };
   console.log(JSON.stringify(summary));
   await server.close();
   if (!o.keep && !failures.length) fs.rmSync(tmp, { recursive: true, force: true });
