@@ -63,6 +63,7 @@ struct Candidate {
   Eigen::Vector2d pixel;
   Eigen::Vector3d bearing;     // unit, world frame
   Eigen::Matrix3d covariance;  // of the bearing, world frame
+  double half_size_rad = 0.0;  // half the larger side of its box as an angle (0: no box)
 };
 
 struct Hypothesis {
@@ -110,6 +111,14 @@ struct Localizer::Impl {
         cand.pixel = px;
         cand.bearing = pose.rotation * *b;
         cand.covariance = pose.rotation * *cov * pose.rotation.transpose();
+        if (c < input.rows.size() && k < static_cast<int>(input.rows[c].size()) &&
+            input.rows[c][k].HasBox()) {
+          const double half = 0.5 * std::max(input.rows[c][k].w, input.rows[c][k].h);
+          const auto edge = camera.CamFromImg(px + Eigen::Vector2d(half, 0.0));
+          if (edge)
+            cand.half_size_rad =
+                std::acos(std::clamp(edge->normalized().dot(b->normalized()), -1.0, 1.0));
+        }
         by_camera[c].push_back(static_cast<int>(candidates.size()));
         candidates.push_back(cand);
       }
@@ -251,11 +260,12 @@ struct Localizer::Impl {
   }
 
   // Merged blobs: where the bearings of two predictions from camera c are
-  // within merged_blob_radius_rad, the candidate nearest to one of them is
-  // used by no point (marked used, and no longer its nearest) unless the
-  // other has a candidate of its own there: one blob for both UAVs, its
-  // centre between them (and often outside the gate of one). The miss-rate
-  // evidence still counts it as a detection (detected).
+  // within merged_blob_radius_rad plus the half size of the candidate
+  // nearest to one of them (a blob as large as the pair covers both), that
+  // candidate is used by no point (marked used, and no longer its nearest)
+  // unless the other has a candidate of its own there: one blob for both
+  // UAVs, its centre between them (and often outside the gate of one). The
+  // miss-rate evidence still counts it as a detection (detected).
   std::vector<std::vector<int>> detected;
   void LeaveOutMergedBlobs() {
     detected = nearest;
@@ -271,7 +281,8 @@ struct Localizer::Impl {
         for (std::size_t q = 0; q < n; ++q) {
           if (q == p || (detected[q][c] >= 0 && detected[q][c] != k)) continue;
           const Eigen::Vector3d b = (*predictions)[q].position_in_world - center;
-          if (std::atan2(a.cross(b).norm(), a.dot(b)) > radius) continue;
+          if (std::atan2(a.cross(b).norm(), a.dot(b)) > radius + candidates[k].half_size_rad)
+            continue;
           used[k] = 1;
           nearest[p][c] = -1;
           if (detected[q][c] == k) nearest[q][c] = -1;

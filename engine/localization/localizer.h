@@ -107,7 +107,9 @@ struct LocalizerOptions {
   // centre between them; it is left out of every point (the other cameras
   // locate each UAV) and stays an unused candidate. 0 disables. 40 mrad:
   // about 13 px of a 1024 px 170-degree fisheye, two small UAVs' blobs and
-  // the detector's merge gap (docs/localization.md, "Merged blobs").
+  // the detector's merge gap (docs/localization.md, "Merged blobs"). The
+  // angle is widened by the candidate's half size when it has a box (a blob
+  // as large as the pair covers both).
   double merged_blob_radius_rad = 0.04;
 
   void Check() const;  // throws std::invalid_argument naming the field

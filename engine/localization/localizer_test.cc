@@ -184,26 +184,38 @@ TEST(Localizer, FalseTargetChecksRejectPointsOutsideTheAirspace) {
       EXPECT_TRUE(views.insert({v.camera_index, v.candidate_index}).second);
 }
 
-// Two tracked UAVs 0.5 m apart at 35 m (about 14 mrad from every camera):
-// camera 0 sees them as one blob whose centre is a quarter of the way from
-// the first to the second, cameras 1 and 2 see both. Returns the points.
+// Two tracked UAVs `separation_m` apart at 35 m (0.5 m: about 14 mrad from
+// every camera): camera 0 sees them as one blob whose centre is `fraction`
+// of the way from the first to the second (with a box of `box_px` when
+// positive), cameras 1 and 2 see both. Returns the points.
 std::vector<LocalizedPoint> LocalizeMergedPair(const LocalizerOptions& options,
-                                               std::vector<Eigen::Vector3d>* uavs) {
+                                               std::vector<Eigen::Vector3d>* uavs,
+                                               double separation_m = 0.5, double fraction = 0.25,
+                                               double box_px = 0.0) {
   SyntheticRigOptions ro;
   ro.num_cameras = 3;
   const Rig rig = MakeFisheyeRig(ro, 3);
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const RigCamera& cam : rig.cameras) centre += cam.world_from_cam->translation / 3.0;
-  *uavs = {centre + Eigen::Vector3d(-0.25, 0.0, 35.0), centre + Eigen::Vector3d(0.25, 0.0, 35.0)};
+  *uavs = {centre + Eigen::Vector3d(-0.5 * separation_m, 0.0, 35.0),
+           centre + Eigen::Vector3d(0.5 * separation_m, 0.0, 35.0)};
   FrameCandidates frame;
   frame.pixels.resize(3);
+  frame.rows.resize(3);
   for (int c = 0; c < 3; ++c) {
     const RigCamera& cam = rig.cameras[c];
     const Rigid3d cam_from_world = cam.world_from_cam->Inverse();
     std::vector<Eigen::Vector2d> px;
     for (const Eigen::Vector3d& x : *uavs) px.push_back(*cam.camera.ImgFromCam(cam_from_world * x));
     if (c == 0) {
-      frame.pixels[c] = {px[0] + 0.25 * (px[1] - px[0])};
+      frame.pixels[c] = {px[0] + fraction * (px[1] - px[0])};
+      if (box_px > 0) {
+        Observation2d row;
+        row.x = frame.pixels[c][0].x();
+        row.y = frame.pixels[c][0].y();
+        row.w = row.h = box_px;
+        frame.rows[c] = {row};
+      }
     } else {
       frame.pixels[c] = px;
     }
@@ -246,6 +258,29 @@ TEST(Localizer, AMergedBlobOfTwoPredictedUavsIsLeftOutOfTheirPoints) {
   EXPECT_TRUE(blob_used);
   EXPECT_GT(worst, 0.05);  // measured 0.136 m
   std::printf("merged blob in a point: %.3f m off its UAV\n", worst);
+}
+
+// The first merged frame of a near-collision (docs/tracking.md, seed 1 of
+// the family): the UAVs 1.8 m apart (about 50 mrad, beyond the 40 mrad merge
+// radius), camera 0's blob of both 0.15 of the way from the first, its box
+// 20 px (the pair; a UAV alone is 4-10 px). The blob's half size widens the
+// radius: it is in no point. Without a box it is taken as the first UAV's
+// view and draws that point towards the other.
+TEST(Localizer, ABlobAsLargeAsThePairIsLeftOutBeyondTheMergeRadius) {
+  std::vector<Eigen::Vector3d> uavs;
+  const auto points = LocalizeMergedPair(LocalizerOptions{}, &uavs, 1.8, 0.15, 20.0);
+  ASSERT_EQ(points.size(), 2u);
+  for (const LocalizedPoint& p : points) {
+    for (const auto& v : p.views) EXPECT_NE(v.camera_index, 0);
+    double nearest = 1e9;
+    for (const Eigen::Vector3d& x : uavs)
+      nearest = std::min(nearest, (p.position_in_world - x).norm());
+    EXPECT_LT(nearest, 0.02);
+  }
+  bool blob_used = false;
+  for (const LocalizedPoint& p : LocalizeMergedPair(LocalizerOptions{}, &uavs, 1.8, 0.15, 0.0))
+    for (const auto& v : p.views) blob_used = blob_used || v.camera_index == 0;
+  EXPECT_TRUE(blob_used);
 }
 
 TEST(Localizer, OptionsAndInputsAreChecked) {

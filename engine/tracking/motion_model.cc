@@ -148,4 +148,21 @@ KinematicState UpdateState(const KinematicState& predicted, const BearingInnovat
   return KalmanUpdate<2>(predicted, PHt, innovation.S_inv, innovation.residual);
 }
 
+void UpdateGroup(const KinematicState& group, const BearingInnovation& innovation,
+                 std::vector<KinematicState*> states) {
+  const Eigen::Matrix<double, 9, 2> PHt = group.P.leftCols<3>() * innovation.H.transpose();
+  const Eigen::Matrix<double, 9, 2> K = PHt * innovation.S_inv;
+  const Eigen::Matrix2d R =
+      innovation.S - innovation.H * group.P.topLeftCorner<3, 3>() * innovation.H.transpose();
+  Eigen::Matrix<double, 2, 9> H = Eigen::Matrix<double, 2, 9>::Zero();
+  H.leftCols<3>() = innovation.H;
+  const StateCovariance A = StateCovariance::Identity() - K * H;
+  const StateVector dx = K * innovation.residual;
+  for (KinematicState* s : states) {
+    s->x += dx;
+    s->P = A * s->P * A.transpose() + K * R * K.transpose();
+    s->P = 0.5 * (s->P + s->P.transpose()).eval();
+  }
+}
+
 }  // namespace skywatch

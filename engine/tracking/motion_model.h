@@ -5,6 +5,7 @@
 // acceleration block stays exactly zero (no variance, no coupling), so one
 // code path serves both models.
 #include <Eigen/Core>
+#include <vector>
 
 namespace skywatch {
 
@@ -87,5 +88,16 @@ BearingInnovation ComputeBearingInnovation(const KinematicState& predicted,
 // Extended Kalman update with a bearing (`innovation` from
 // ComputeBearingInnovation on `predicted`).
 KinematicState UpdateState(const KinematicState& predicted, const BearingInnovation& innovation);
+
+// A group of states moved as one by a bearing of their common centre
+// (near-collisions, docs/tracking.md): `innovation` from
+// ComputeBearingInnovation on `group` (their mean state and covariance).
+// Each state gets the group's gain K = P_g H^T S^-1 and so the same
+// correction K r, and its covariance the Joseph form of that gain, (I - K
+// H) P (I - K H)^T + K R K^T with R = S - H P_g H^T: positive
+// semi-definite for any state, and their differences (the group's relative
+// positions and velocities) unchanged.
+void UpdateGroup(const KinematicState& group, const BearingInnovation& innovation,
+                 std::vector<KinematicState*> states);
 
 }  // namespace skywatch

@@ -139,7 +139,8 @@ struct TrackerOptions {
   // has no candidate of its own in this camera (missed, or merged into this
   // very blob) is predicted within this angle of the candidate: the centre
   // of a blob of two UAVs lies anywhere between them (the detector merges
-  // regions a few pixels apart; 40 mrad = 14 px at 360 px/rad).
+  // regions a few pixels apart; 40 mrad = 14 px at 360 px/rad), widened by
+  // the candidate's half size (BearingObservation::half_size_rad).
   double bearing_merge_radius_rad = 0.04;
   // Merged blobs shared (docs/tracking.md "Near-collisions: merged blobs
   // shared"): confirmed tracks predicted within bearing_merge_radius_rad of
@@ -147,11 +148,11 @@ struct TrackerOptions {
   // there, and exactly one unused candidate there whose blob covers every
   // one of their predicted bearings (its half size plus each one's gate
   // radius; a candidate without a box counts as a point) are two UAVs seen
-  // as one blob. Each track without a point takes that bearing shifted by
-  // its own predicted offset from the group's mean bearing, with the
-  // group's spread added to its covariance: the blob moves the group, not
-  // the tracks apart, so identities go on by their own motion. false: such
-  // tracks coast (as before).
+  // as one blob. The tracks without a point are updated as one by that
+  // bearing (the bearing of their mean state, the group's spread added to
+  // its covariance; one gain and one correction for all, UpdateGroup): the
+  // blob moves the group, not the tracks apart, so identities go on by
+  // their own motion. false: such tracks coast (as before).
   bool share_merged_blobs = true;
 
   // Initial velocity sigma per axis = factor * class max speed.
@@ -426,9 +427,11 @@ class Tracker {
   // Merged blobs shared by the tracks whose UAVs one candidate holds
   // (share_merged_blobs), after ApplyBearings.
   void ShareMergedBlobs(const std::vector<BearingObservation>& bearings, const CameraBearings& cb);
-  // One track's update with its shifted bearing; false if out of its gate.
-  bool ApplySharedBearing(int index, const BearingObservation& blob, const Eigen::Vector3d& offset,
-                          const Eigen::Matrix3d& spread);
+  // The update of the group's tracks without a point (`takers`, indices
+  // into tracks_) by the blob, as one (UpdateGroup); `centre`: the group's
+  // mean predicted bearing. False if none took it.
+  bool ApplySharedBearing(const std::vector<int>& takers, const BearingObservation& blob,
+                          const Eigen::Vector3d& centre, const Eigen::Matrix3d& spread);
   // Records that the tracks of `group` (indices into tracks_) are merged.
   void MarkMerged(const std::vector<int>& group);
 

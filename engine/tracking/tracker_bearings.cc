@@ -195,18 +195,20 @@ void Tracker::ApplyBearings(const std::vector<BearingObservation>& bearings,
   const Eigen::MatrixXd& cost = cb.cost;
   const AssignmentResult result = SolveAssignment(cost);
   // Another track without a candidate of its own here, predicted within
-  // bearing_merge_radius_rad of `direction`: its UAV may be in that blob.
-  auto near_unseen_track = [&](int row, const Eigen::Vector3d& direction) {
+  // bearing_merge_radius_rad plus the blob's half size of its bearing: its
+  // UAV may be in that blob.
+  auto near_unseen_track = [&](int row, const BearingObservation& blob) {
+    const double radius = options_.bearing_merge_radius_rad + blob.half_size_rad;
     for (int n = 0; n < num_nodes; ++n) {
       if (n == row || cb.radius[n] <= 0.0 || (n < rows && result.row_to_col[n] >= 0)) continue;
-      if ((cb.predicted[n] - direction).norm() < options_.bearing_merge_radius_rad) return true;
+      if ((cb.predicted[n] - blob.direction).norm() < radius) return true;
     }
     return false;
   };
   for (int r = 0; r < rows; ++r) {
     const int c = result.row_to_col[r];
     if (c < 0) continue;
-    if (near_unseen_track(r, bearings[cb.cols[c]].direction)) {
+    if (near_unseen_track(r, bearings[cb.cols[c]])) {
       ++stats_.bearing_ambiguous;
       continue;
     }
@@ -287,52 +289,72 @@ void Tracker::ShareMergedBlobs(const std::vector<BearingObservation>& bearings,
     for (int n : group)
       spread += (cb.predicted[n] - centre) * (cb.predicted[n] - centre).transpose();
     spread /= static_cast<double>(group.size());
-    bool shared = false;
+    std::vector<int> takers;
     for (int n : group)
-      if (n < cb.rows && ApplySharedBearing(cb.nodes[n], b, cb.predicted[n] - centre, spread))
-        shared = true;
-    if (!shared) continue;
+      if (n < cb.rows) takers.push_back(cb.nodes[n]);
+    if (!ApplySharedBearing(takers, b, centre, spread)) continue;
     std::vector<int> members;
     for (int n : group) members.push_back(cb.nodes[n]);
     MarkMerged(members);
   }
 }
 
-bool Tracker::ApplySharedBearing(int index, const BearingObservation& blob,
-                                 const Eigen::Vector3d& offset, const Eigen::Matrix3d& spread) {
-  Track& t = tracks_[index];
+bool Tracker::ApplySharedBearing(const std::vector<int>& takers, const BearingObservation& blob,
+                                 const Eigen::Vector3d& centre, const Eigen::Matrix3d& spread) {
   const double floor_var = options_.min_bearing_sigma_rad * options_.min_bearing_sigma_rad;
-  const Eigen::Vector3d d = t.current.x.head<3>() - blob.origin;
+  const double max_along2 =
+      options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m;
+  // The tracks whose range is still known, and their mean state.
+  std::vector<int> members;
+  KinematicState group;
+  group.x.setZero();
+  group.P.setZero();
+  for (int i : takers) {
+    const KinematicState& s = tracks_[i].current;
+    const Eigen::Vector3d ray = (s.x.head<3>() - blob.origin).normalized();
+    if (ray.dot(s.P.topLeftCorner<3, 3>() * ray) > max_along2) {
+      ++stats_.bearing_range_refusals;
+      continue;
+    }
+    members.push_back(i);
+    group.x += s.x;
+    group.P += s.P;
+  }
+  if (members.empty()) return false;
+  group.x /= static_cast<double>(members.size());
+  group.P /= static_cast<double>(members.size());
+  const Eigen::Vector3d d = group.x.head<3>() - blob.origin;
   const double range = d.norm();
   const Eigen::Vector3d ray = d / range;
-  const Eigen::Matrix3d P = t.current.P.topLeftCorner<3, 3>();
-  // Only once the track's own prediction is no better than the blob: while
+  const Eigen::Matrix3d P = group.P.topLeftCorner<3, 3>();
+  // Only once the group's own prediction is no better than the blob: while
   // its cross-ray variance is below the group's spread, a blob whose centre
   // is a contrast-weighted mean would pull the group more than it informs
   // it (a crossing's short merge is coasted, as before).
   if ((P.trace() - ray.dot(P * ray)) / (range * range) < spread.trace()) return false;
-  if (ray.dot(P * ray) >
-      options_.bearing_max_along_ray_sigma_m * options_.bearing_max_along_ray_sigma_m) {
-    ++stats_.bearing_range_refusals;
-    return false;
-  }
-  // The blob as this track's bearing: shifted by its predicted offset from
-  // the group's mean bearing, so every track of the group gets the same
-  // innovation (the group moves, their relative motion is their own).
+  // The blob as the bearing of these tracks' mean: shifted by its predicted
+  // offset from the whole group's mean bearing. One gain for all of them
+  // (UpdateGroup): the group moves, their relative positions and
+  // velocities stay what their own filters predict.
   const BearingInnovation in =
-      ComputeBearingInnovation(t.current, blob.origin, (blob.direction + offset).normalized(),
+      ComputeBearingInnovation(group, blob.origin, (blob.direction + ray - centre).normalized(),
                                blob.covariance + spread + floor_var * Eigen::Matrix3d::Identity());
   if (!in.valid || in.mahalanobis2 > options_.bearing_gate_chi2) return false;
-  t.bearing_ray = ray;
-  t.current = UpdateState(t.current, in);
-  HoldSpeedLimit(&t);
-  t.posterior = t.current;
-  t.update_time = time_;
-  t.support_time = time_;
-  t.bearing_update = true;
-  t.bearing_views.push_back({blob.camera, blob.candidate});
-  ++stats_.bearing_updates;
-  ++stats_.merged_bearing_updates;
+  std::vector<KinematicState*> states;
+  for (int i : members) states.push_back(&tracks_[i].current);
+  UpdateGroup(group, in, states);
+  for (int i : members) {
+    Track& t = tracks_[i];
+    t.bearing_ray = (t.current.x.head<3>() - blob.origin).normalized();
+    HoldSpeedLimit(&t);
+    t.posterior = t.current;
+    t.update_time = time_;
+    t.support_time = time_;
+    t.bearing_update = true;
+    t.bearing_views.push_back({blob.camera, blob.candidate});
+    ++stats_.bearing_updates;
+    ++stats_.merged_bearing_updates;
+  }
   return true;
 }
 
