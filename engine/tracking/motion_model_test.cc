@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <random>
 
 namespace skywatch {
@@ -107,6 +109,58 @@ TEST(MotionModel, FilterConvergesOnNoisyStraightFlight) {
   }
   EXPECT_LT((s.Velocity() - v).norm(), 0.6);
   EXPECT_LT(std::sqrt(sum_sq_filtered / count), 0.5 * std::sqrt(sum_sq_raw / count));
+}
+
+// A near-collision's shared blob (docs/tracking.md "Near-collisions: merged
+// blobs shared"): two tracks 1 m apart at 35 m, one just updated by a point
+// (0.05 m sigma), the other coasting (0.5 m), one bearing of their centre
+// 0.3 m off (0.35 m sigma). UpdateGroup moves both by the same correction (their relative
+// position and velocity unchanged) and keeps their covariances positive
+// definite; each track's own update (UpdateState with its own
+// gain) moves the coasting one over 10 times more and changes the pair.
+TEST(MotionModel, GroupUpdateMovesTheGroupNotItsMembersApart) {
+  KinematicState a = InitialState(MotionModel::kConstantVelocity, Eigen::Vector3d(-0.5, 0, 35),
+                                  Eigen::Matrix3d::Identity() * 0.05 * 0.05, 0.2, 0.0);
+  KinematicState b = InitialState(MotionModel::kConstantVelocity, Eigen::Vector3d(0.5, 0, 35),
+                                  Eigen::Matrix3d::Identity() * 0.5 * 0.5, 1.0, 0.0);
+  a.x.segment<3>(3) = Eigen::Vector3d(8, 0, 0);
+  b.x.segment<3>(3) = Eigen::Vector3d(8, 0.8, 0);
+  KinematicState group;
+  group.x = 0.5 * (a.x + b.x);
+  group.P = 0.5 * (a.P + b.P);
+  const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d blob = (group.Position() + Eigen::Vector3d(0.3, 0, 0)).normalized();
+  const Eigen::Matrix3d noise = Eigen::Matrix3d::Identity() * 1e-4;  // 0.35 m at 35 m
+  const BearingInnovation in = ComputeBearingInnovation(group, origin, blob, noise);
+  ASSERT_TRUE(in.valid);
+  KinematicState ga = a, gb = b;
+  UpdateGroup(group, in, {&ga, &gb});
+  EXPECT_TRUE((gb.x - ga.x).isApprox(b.x - a.x, 1e-9));
+  EXPECT_GT((ga.Position() - a.Position()).x(), 0.1);  // the group moved towards the blob
+  for (const KinematicState* s : {&ga, &gb}) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(
+        s->P.topLeftCorner<6, 6>());
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+  }
+  const auto position_var = [](const KinematicState& s) { return s.PositionCovariance().trace(); };
+  // The coasting one is better known; the other carries the common
+  // correction's noise (K R K^T, measured 0.0075 -> 0.067 m^2): it moved
+  // with the group.
+  EXPECT_LT(position_var(gb), position_var(b));
+  EXPECT_GT(position_var(ga), position_var(a));
+  EXPECT_LT(position_var(ga), position_var(gb));
+  // Each with its own gain (the blob shifted by each one's offset from the
+  // centre, as before): the pair's relative position changes.
+  const Eigen::Vector3d centre = group.Position().normalized();
+  auto own = [&](const KinematicState& s) {
+    const Eigen::Vector3d shifted = (blob + s.Position().normalized() - centre).normalized();
+    return UpdateState(s, ComputeBearingInnovation(s, origin, shifted, noise));
+  };
+  const KinematicState oa = own(a), ob = own(b);
+  const double moved_a = (oa.Position() - a.Position()).norm();
+  const double moved_b = (ob.Position() - b.Position()).norm();
+  EXPECT_GT(moved_b, 10 * moved_a);
+  EXPECT_GT(((ob.Position() - oa.Position()) - (b.Position() - a.Position())).norm(), 0.1);
 }
 
 }  // namespace
