@@ -3,14 +3,14 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc videoio imgcodecs video
 find_package(OpenCV 4.6 QUIET OPTIONAL_COMPONENTS bgsegm)
 
 skywatch_library(detection
-  SOURCES vibe.cc regions.cc temporal_filter.cc detector.cc video_detection.cc
+  SOURCES vibe.cc vibe_rows.cc regions.cc temporal_filter.cc detector.cc video_detection.cc
   DEPS skywatch::camera skywatch::core opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
 
 # The ViBe inner loops are written for the auto-vectoriser; GCC's -O2 uses
 # the "very cheap" cost model that leaves them scalar, so this file gets -O3
 # (portable: no -march, the baseline SSE2 of x86-64 or NEON of aarch64).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(vibe.cc regions.cc PROPERTIES COMPILE_OPTIONS "-O3")
+  set_source_files_properties(vibe.cc vibe_rows.cc regions.cc PROPERTIES COMPILE_OPTIONS "-O3")
 endif()
 
 skywatch_test(detection_test

@@ -89,9 +89,12 @@ void BM_DetectorStart(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectorStart)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
+// range(0) = 1: the per-pixel adaptive radius.
 void BM_VibeModel(benchmark::State& state) {
   const auto& frames = Frames();
-  Vibe vibe;
+  VibeOptions options;
+  options.adaptive_radius = state.range(0) != 0;
+  Vibe vibe(options);
   vibe.Initialize(frames[0]);
   std::size_t i = 1;
   for (auto _ : state) {
@@ -100,7 +103,7 @@ void BM_VibeModel(benchmark::State& state) {
   }
   SetCounters(state);
 }
-BENCHMARK(BM_VibeModel)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_VibeModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void RunSubtractor(benchmark::State& state, cv::Ptr<cv::BackgroundSubtractor> subtractor) {
   const auto& frames = Frames();

@@ -9,36 +9,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/detection/vibe_rows.h"
+
 namespace skywatch {
 namespace {
 
+using vibe_rows::ClearColumns;
+using vibe_rows::kChunk;
+using vibe_rows::SortColumns;
+using vibe_rows::SortingNetwork;
+
 void Require(bool ok, const char* field, const std::string& what) {
   if (!ok) throw std::invalid_argument(std::string("VibeOptions.") + field + ": " + what);
-}
-
-void ClearColumns(std::uint8_t* row, int begin, int end) {
-  if (begin < end) std::fill(row + begin, row + end, std::uint8_t{0});
-}
-
-// Batcher's odd-even merge sort for the next power of two >= n, without the
-// comparators that touch an index >= n (those pad with +infinity: no-ops).
-std::vector<std::pair<std::uint8_t, std::uint8_t>> SortingNetwork(int n) {
-  int p2 = 1;
-  while (p2 < n) p2 *= 2;
-  std::vector<std::pair<std::uint8_t, std::uint8_t>> out;
-  for (int p = 1; p < p2; p *= 2) {
-    for (int k = p; k >= 1; k /= 2) {
-      for (int j = k % p; j + k < p2; j += 2 * k) {
-        for (int i = 0; i < std::min(k, p2 - j - k); ++i) {
-          const int a = i + j, b = i + j + k;
-          if (a / (2 * p) == b / (2 * p) && b < n) {
-            out.emplace_back(static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(b));
-          }
-        }
-      }
-    }
-  }
-  return out;
 }
 
 // From sorted samples: the width of the shortest window of h of them (for
@@ -127,144 +109,6 @@ void PickNeighbours(const std::uint8_t* const rows[3], const std::int8_t* __rest
   }
 }
 
-// Runtime dispatch (GCC's function multi-versioning, an ifunc resolved at
-// load time): the byte loops below get an AVX2 and an AVX-512BW clone on
-// x86-64 besides the baseline SSE2 one, chosen by the CPU the program runs
-// on; the results are the same bytes (integer arithmetic only).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define SKYWATCH_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#else
-#define SKYWATCH_SIMD_CLONES
-#endif
-
-// Columns a chunk of the segmentation: one AVX-512 vector, two AVX2 ones.
-constexpr int kChunk = 64;
-
-struct SegmentRowArgs {
-  int n, channels, min_matches, w, stride;  // stride: a multiple of kChunk >= w
-  std::uint8_t* count;                      // stride bytes of scratch
-  std::uint16_t* dist;                      // stride of scratch (colour)
-  std::uint16_t* chunks;                    // stride / kChunk of scratch
-};
-
-// One row of the segmentation: N passes of byte arithmetic over the chunks
-// of kChunk columns still undecided. After each plane from the #min-th on, a
-// chunk whose pixels all have #min matches is dropped (typical of sky after
-// two or three planes), so a row crossed by a drone only keeps working on
-// the chunks around it. `f` are the row's channels and `samples` its model
-// block (plane k, channel c at (k * channels + c) * stride), both padded to
-// stride columns; the padding counts as matched from the start. Writes the
-// row's mask (clearing what the previous frame wrote in `previous`), adds
-// its foreground pixels to *count_out and returns their exact span.
-SKYWATCH_SIMD_CLONES
-RowSpan SegmentRow(const SegmentRowArgs& a, const std::uint8_t* const f[3],
-                   const std::uint8_t* __restrict samples, const std::uint8_t* __restrict radius,
-                   RowSpan previous, std::uint8_t* __restrict out, long* count_out) {
-  const int n = a.n, w = a.w, stride = a.stride, min_matches_i = a.min_matches;
-  const std::uint8_t min_matches = static_cast<std::uint8_t>(min_matches_i);
-  std::uint8_t* __restrict count = a.count;
-  std::uint16_t* __restrict chunks = a.chunks;
-  std::fill(count, count + w, std::uint8_t{0});
-  std::fill(count + w, count + stride, min_matches);
-  int active = stride / kChunk;
-  for (int i = 0; i < active; ++i) chunks[i] = static_cast<std::uint16_t>(i);
-  for (int k = 0; k < n && active > 0; ++k) {
-    if (a.channels == 1) {
-      const std::uint8_t* __restrict s = samples + static_cast<std::size_t>(k) * stride;
-      const std::uint8_t* __restrict fr = f[0];
-      for (int i = 0; i < active; ++i) {
-        const int x0 = chunks[i] * kChunk;
-        for (int x = x0; x < x0 + kChunk; ++x) {
-          const std::uint8_t d =
-              static_cast<std::uint8_t>(std::max(fr[x], s[x]) - std::min(fr[x], s[x]));
-          count[x] = static_cast<std::uint8_t>(count[x] + (d <= radius[x] ? 1 : 0));
-        }
-      }
-    } else {
-      std::uint16_t* __restrict dist = a.dist;
-      const std::uint8_t* __restrict s0 = samples + static_cast<std::size_t>(3 * k) * stride;
-      const std::uint8_t* __restrict s1 = s0 + stride;
-      const std::uint8_t* __restrict s2 = s1 + stride;
-      const std::uint8_t* __restrict f0 = f[0];
-      const std::uint8_t* __restrict f1 = f[1];
-      const std::uint8_t* __restrict f2 = f[2];
-      for (int i = 0; i < active; ++i) {
-        const int x0 = chunks[i] * kChunk;
-        for (int x = x0; x < x0 + kChunk; ++x) {
-          dist[x] = static_cast<std::uint16_t>(std::max(f0[x], s0[x]) - std::min(f0[x], s0[x]) +
-                                               std::max(f1[x], s1[x]) - std::min(f1[x], s1[x]) +
-                                               std::max(f2[x], s2[x]) - std::min(f2[x], s2[x]));
-        }
-        for (int x = x0; x < x0 + kChunk; ++x) {
-          const std::uint16_t radius3 = static_cast<std::uint16_t>(3 * radius[x]);
-          count[x] = static_cast<std::uint8_t>(count[x] + (dist[x] <= radius3 ? 1 : 0));
-        }
-      }
-    }
-    if (k + 1 >= min_matches_i) {
-      int kept = 0;
-      for (int i = 0; i < active; ++i) {
-        const int x0 = chunks[i] * kChunk;
-        std::uint8_t lowest = 255;
-        for (int x = x0; x < x0 + kChunk; ++x) lowest = std::min(lowest, count[x]);
-        if (lowest < min_matches) chunks[kept++] = chunks[i];
-      }
-      active = kept;
-    }
-  }
-  // Foreground only in the chunks still undecided (in increasing order).
-  ClearColumns(out, previous.begin, previous.end);
-  int lo = w, hi = 0, fg = 0;
-  for (int i = 0; i < active; ++i) {
-    const int x0 = chunks[i] * kChunk, x1 = std::min(x0 + kChunk, w);
-    int chunk_fg = 0;
-    for (int x = x0; x < x1; ++x) {
-      const std::uint8_t v = count[x] < min_matches ? 255 : 0;
-      out[x] = v;
-      chunk_fg += v & 1;
-    }
-    if (chunk_fg == 0) continue;
-    fg += chunk_fg;
-    int first = x0, last = x1 - 1;
-    while (count[first] >= min_matches) ++first;
-    while (count[last] >= min_matches) --last;
-    lo = std::min(lo, first);
-    hi = last + 1;
-  }
-  *count_out += fg;
-  return fg > 0 ? RowSpan{lo, hi} : RowSpan{};
-}
-
-// Sorts the columns of rows[0 .. n) (n rows of w bytes) by the comparators
-// of `network`.
-SKYWATCH_SIMD_CLONES
-void SortColumns(std::uint8_t* rows, int w,
-                 const std::vector<std::pair<std::uint8_t, std::uint8_t>>& network) {
-  for (const auto& [ia, ib] : network) {
-    std::uint8_t* __restrict a = rows + ia * w;
-    std::uint8_t* __restrict b = rows + ib * w;
-    for (int x = 0; x < w; ++x) {
-      const std::uint8_t u = std::min(a[x], b[x]), v = std::max(a[x], b[x]);
-      a[x] = u;
-      b[x] = v;
-    }
-  }
-}
-
-// From n rows of w column-sorted bytes: shorth[x] = the width of the
-// shortest window of h sorted values of column x.
-SKYWATCH_SIMD_CLONES
-void ColumnShorth(const std::uint8_t* rows, int w, int n, int h, std::uint8_t* __restrict shorth) {
-  std::fill(shorth, shorth + w, std::uint8_t{255});
-  for (int i = 0; i + h - 1 < n; ++i) {
-    const std::uint8_t* __restrict first = rows + i * w;
-    const std::uint8_t* __restrict last = rows + (i + h - 1) * w;
-    for (int x = 0; x < w; ++x) {
-      shorth[x] = std::min(shorth[x], static_cast<std::uint8_t>(last[x] - first[x]));
-    }
-  }
-}
-
 }  // namespace
 
 void VibeOptions::Check() const {
@@ -311,6 +155,22 @@ Vibe::Vibe(VibeOptions options) : options_(options) {
     }
     width_per_sigma_ = static_cast<float>(total / kDraws);
   }
+  {
+    // One channel: R as a function of the shorth byte s, with the operations
+    // of RadiusFromSigma(NoiseSigma) (sigma = 0 + s / width, over 1 channel):
+    // a monotone step function, kept as its steps.
+    auto radius_of = [&](int s) {
+      const float sigma = (0.0f + static_cast<float>(s) / width_per_sigma_) / 1.0f;
+      return RadiusFromSigma(sigma);
+    };
+    radius_base_ = static_cast<std::uint8_t>(radius_of(0));
+    for (int s = 1; s < 256; ++s) {
+      const int step = radius_of(s) - radius_of(s - 1);
+      if (step == 0) continue;
+      radius_thresholds_.push_back(static_cast<std::uint8_t>(s));
+      radius_increments_.push_back(static_cast<std::uint8_t>(step));
+    }
+  }
   std::mt19937 rng(options_.seed);
   const int phi = options_.subsampling;
   std::uniform_int_distribution<int> jump(1, std::max(1, 2 * phi - 1));
@@ -350,7 +210,7 @@ void Vibe::Initialize(const cv::Mat& frame) {
   row_chunks_.assign(stride_ / kChunk, 0);
   row_frame_.assign(static_cast<std::size_t>(stride_) * channels_, 0);
   row_sigma_.assign(width_, 0);
-  row_shorth_.assign(width_, 0);
+  row_shorth_.assign(stride_, 0);
   sort_rows_.assign(static_cast<std::size_t>(width_) * options_.num_samples, 0);
   foreground_ = cv::Mat::zeros(height_, width_, CV_8UC1);
   spans_.assign(height_, RowSpan{});
@@ -551,17 +411,37 @@ void Vibe::RefreshRadius(int y0, int y1) {
   const float hi = static_cast<float>(options_.radius);
   float* __restrict total = row_sigma_.data();
   std::uint8_t* __restrict shorth = row_shorth_.data();
+#ifdef SKYWATCH_REGISTER_KERNELS
+  const bool in_registers = n == vibe_rows::kRegisterN && h == vibe_rows::kRegisterWindow;
+#else
+  const bool in_registers = false;
+#endif
   for (int y = y0; y < y1; ++y) {
-    std::fill(total, total + w, 0.0f);
+    std::uint8_t* __restrict r = radius_.data() + static_cast<std::size_t>(y) * stride_;
+    if (channels_ > 1) std::fill(total, total + w, 0.0f);
     for (int c = 0; c < channels_; ++c) {
-      for (int s = 0; s < n; ++s) {
-        std::copy(SampleRow(y, s, c), SampleRow(y, s, c) + w, sort_rows_.data() + s * w);
+      if (in_registers) {
+#ifdef SKYWATCH_REGISTER_KERNELS
+        vibe_rows::RegisterShorth(SampleRow(y, 0, c), static_cast<std::size_t>(channels_) * stride_,
+                                  stride_, shorth);
+#endif
+      } else {
+        for (int s = 0; s < n; ++s) {
+          std::copy(SampleRow(y, s, c), SampleRow(y, s, c) + w, sort_rows_.data() + s * w);
+        }
+        SortColumns(sort_rows_.data(), w, network_);
+        vibe_rows::ColumnShorth(sort_rows_.data(), w, n, h, shorth);
       }
-      SortColumns(sort_rows_.data(), w, network_);
-      ColumnShorth(sort_rows_.data(), w, n, h, shorth);
+      if (channels_ == 1) break;
       for (int x = 0; x < w; ++x) total[x] += static_cast<float>(shorth[x]) / width_per_sigma_;
     }
-    std::uint8_t* __restrict r = radius_.data() + static_cast<std::size_t>(y) * stride_;
+    if (channels_ == 1) {
+      // The table radius_steps_ holds RadiusFromSigma(shorth / width_per_sigma_).
+      vibe_rows::RadiusFromShorth(shorth, w, radius_base_, radius_thresholds_.data(),
+                                  radius_increments_.data(),
+                                  static_cast<int>(radius_thresholds_.size()), r);
+      continue;
+    }
     for (int x = 0; x < w; ++x) {
       // The operations of RadiusFromSigma(NoiseSigma(x, y)), in its order.
       r[x] = static_cast<std::uint8_t>(std::clamp(std::ceil(k * (total[x] / channels)), lo, hi));
@@ -594,6 +474,14 @@ float Vibe::BackgroundMedian(int x, int y, int c) const {
 void Vibe::BackgroundMedians(int y, int x0, int x1, int c, float* out) const {
   const int n = options_.num_samples, used = x1 - x0;
   if (used <= 0) return;
+#ifdef SKYWATCH_REGISTER_KERNELS
+  if (n == vibe_rows::kRegisterN) {
+    vibe_rows::RegisterMedians(SampleRow(y, 0, c) + x0,
+                               static_cast<std::size_t>(channels_) * stride_, used, stride_ - x0,
+                               out);
+    return;
+  }
+#endif
   // Whole vectors (the columns past x1 are sorted too, and ignored).
   const int w = (used + kChunk - 1) / kChunk * kChunk;
   const int copied = std::min(w, stride_ - x0);
@@ -672,7 +560,7 @@ void Vibe::Apply(const cv::Mat& frame) {
 
 void Vibe::SegmentRow(const cv::Mat& frame, int y) {
   const int w = width_;
-  const SegmentRowArgs args{
+  const vibe_rows::SegmentRowArgs args{
       options_.num_samples, channels_,        options_.min_matches, w, stride_,
       row_count_.data(),    row_dist_.data(), row_chunks_.data()};
   const std::uint8_t* f[3] = {};
@@ -687,9 +575,18 @@ void Vibe::SegmentRow(const cv::Mat& frame, int y) {
       f[c] = padded;
     }
   }
-  spans_[y] = skywatch::SegmentRow(args, f, SampleRow(y, 0, 0),
-                                   radius_.data() + static_cast<std::size_t>(y) * stride_,
-                                   spans_[y], foreground_.ptr<std::uint8_t>(y), &foreground_count_);
+#ifdef SKYWATCH_REGISTER_KERNELS
+  if (channels_ == 1) {
+    spans_[y] = vibe_rows::SegmentMonoRow(
+        options_.num_samples, options_.min_matches, w, stride_, f[0], SampleRow(y, 0, 0),
+        radius_.data() + static_cast<std::size_t>(y) * stride_, spans_[y],
+        foreground_.ptr<std::uint8_t>(y), &foreground_count_);
+    return;
+  }
+#endif
+  spans_[y] = vibe_rows::SegmentRow(
+      args, f, SampleRow(y, 0, 0), radius_.data() + static_cast<std::size_t>(y) * stride_,
+      spans_[y], foreground_.ptr<std::uint8_t>(y), &foreground_count_);
 }
 
 void Vibe::UpdateRow(const cv::Mat& frame, int y) {

@@ -189,6 +189,10 @@ class Vibe {
   std::vector<float> row_sigma_;
   std::vector<std::uint8_t> row_shorth_, sort_rows_;
   std::vector<std::pair<std::uint8_t, std::uint8_t>> network_;
+  // One channel: R as a step function of the shorth byte (base, then +inc
+  // from each threshold on), RadiusFromSigma(shorth / width_per_sigma_).
+  std::uint8_t radius_base_ = 0;
+  std::vector<std::uint8_t> radius_thresholds_, radius_increments_;
   int window_ = 10;                         // samples in the shortest window
   float width_per_sigma_ = 1;               // its expected width for unit Gaussian noise
   int refresh_row_ = 0;                     // next row of the radius refresh

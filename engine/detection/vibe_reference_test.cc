@@ -285,6 +285,12 @@ void Compare(const Case& c) {
         for (int x = 0; x < c.w; ++x) {
           ASSERT_EQ(medians[x], vibe.BackgroundMedian(x, y, ch)) << x << "," << y;
         }
+        // A region's columns (the detector's use): any start, up to the end.
+        const int x0 = (y * 37 + i) % c.w;
+        vibe.BackgroundMedians(y, x0, c.w, ch, medians.data());
+        for (int x = x0; x < c.w; ++x) {
+          ASSERT_EQ(medians[x - x0], vibe.BackgroundMedian(x, y, ch)) << x << "," << y;
+        }
       }
       for (int x = 0; x < c.w; ++x) ASSERT_EQ(vibe.Radius(x, y), ref.Radius(x, y)) << x << "," << y;
     }
