@@ -537,24 +537,29 @@ void Vibe::Apply(const cv::Mat& frame) {
   }
   foreground_count_ = 0;
   if (channels_ == 3) cv::split(frame, split_);
+  // This frame's rows of the radius refresh, [begin, end).
+  const int rows = (height_ + options_.radius_refresh_frames - 1) / options_.radius_refresh_frames;
+  const int begin = refresh_row_, end = std::min(height_, refresh_row_ + rows);
   if (boot_frames_left_ > 0) {
     // The bootstrap corrects the whole mask before any update.
     for (int y = 0; y < height_; ++y) SegmentRow(frame, y);
     ApplyBootstrap(frame);
     for (int y = 0; y < height_; ++y) UpdateRow(frame, y);
+    RefreshRadius(begin, end);
   } else {
     // Row y - 1's updates write rows y - 2 .. y, all classified already: the
     // same result as classifying the whole frame first, while row y's model
-    // is still in the cache.
+    // is still in the cache. Row y - 2 is then final for this frame: its
+    // refresh reads the sample lines the segmentation and the updates just
+    // brought into the cache (the same radii as refreshing after the frame).
     for (int y = 0; y < height_; ++y) {
       SegmentRow(frame, y);
       if (y > 0) UpdateRow(frame, y - 1);
+      if (y - 2 >= begin && y - 2 < end) RefreshRadius(y - 2, y - 1);
     }
     UpdateRow(frame, height_ - 1);
+    RefreshRadius(std::max(begin, height_ - 2), end);
   }
-  const int rows = (height_ + options_.radius_refresh_frames - 1) / options_.radius_refresh_frames;
-  const int end = std::min(height_, refresh_row_ + rows);
-  RefreshRadius(refresh_row_, end);
   refresh_row_ = end < height_ ? end : 0;
 }
 
