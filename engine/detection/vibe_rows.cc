@@ -56,6 +56,15 @@ namespace {
 typedef std::uint8_t Bytes64 __attribute__((vector_size(kChunk)));
 typedef std::uint64_t Words8 __attribute__((vector_size(kChunk)));
 
+// The lanes of a Words8 permuted by a compile-time index list: GCC's
+// __builtin_shuffle and Clang's __builtin_shufflevector (Clang has no
+// __builtin_shuffle; the clang tree builds these kernels too).
+#if defined(__clang__)
+#define SKYWATCH_PERMUTE_WORDS8(w, ...) __builtin_shufflevector(w, w, __VA_ARGS__)
+#else
+#define SKYWATCH_PERMUTE_WORDS8(w, ...) __builtin_shuffle(w, Words8{__VA_ARGS__})
+#endif
+
 // (Vector values are passed by reference: by value they would change the
 // ABI between the clones.)
 [[gnu::always_inline]] inline void Broadcast(std::uint8_t v, Bytes64& out) {
@@ -65,9 +74,9 @@ typedef std::uint64_t Words8 __attribute__((vector_size(kChunk)));
 // Every byte of v >= the byte of need: the lanes below, OR-folded in halves.
 [[gnu::always_inline]] inline bool AllAtLeast(const Bytes64& v, const Bytes64& need) {
   Words8 below = reinterpret_cast<Words8>(v < need);
-  below |= __builtin_shuffle(below, Words8{4, 5, 6, 7, 0, 1, 2, 3});
-  below |= __builtin_shuffle(below, Words8{2, 3, 0, 1, 6, 7, 4, 5});
-  below |= __builtin_shuffle(below, Words8{1, 0, 3, 2, 5, 4, 7, 6});
+  below |= SKYWATCH_PERMUTE_WORDS8(below, 4, 5, 6, 7, 0, 1, 2, 3);
+  below |= SKYWATCH_PERMUTE_WORDS8(below, 2, 3, 0, 1, 6, 7, 4, 5);
+  below |= SKYWATCH_PERMUTE_WORDS8(below, 1, 0, 3, 2, 5, 4, 7, 6);
   return below[0] == 0;
 }
 
