@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "server/app/config_limits.h"
+
 namespace skywatch::server {
 namespace {
 
@@ -25,7 +27,6 @@ std::string Seconds(double s) {
 
 constexpr std::int64_t kMiB = std::int64_t{1} << 20;
 constexpr std::int64_t kMaxBytes = std::int64_t{1} << 50;  // a petabyte: any disk
-constexpr double kDay = 24 * 3600.0;
 
 void ParseRing(io::StrictObject& evidence, evidence::FrameRingOptions& ring) {
   if (!evidence.Has("ring")) return;
@@ -40,7 +41,7 @@ void ParseRing(io::StrictObject& evidence, evidence::FrameRingOptions& ring) {
 void ParseRetention(io::StrictObject& evidence, db::MediaRetentionPolicy& policy) {
   if (!evidence.Has("retention")) return;
   io::StrictObject o = evidence.Object("retention");
-  policy.max_age_s = o.Number("max_age_s", policy.max_age_s, 60, 10 * 366 * kDay);
+  policy.max_age_s = o.Number("max_age_s", policy.max_age_s, 60, kConfigTenYears_s);
   policy.max_bytes = Bytes(o, "max_bytes", policy.max_bytes, 0, kMaxBytes);
   policy.min_free_bytes = Bytes(o, "min_free_bytes", policy.min_free_bytes, 0, kMaxBytes);
   o.Done();
@@ -49,7 +50,7 @@ void ParseRetention(io::StrictObject& evidence, db::MediaRetentionPolicy& policy
 void ParseIncidents(io::StrictObject& evidence, db::IncidentGrouping& g) {
   if (!evidence.Has("incidents")) return;
   io::StrictObject o = evidence.Object("incidents");
-  g.gap_s = o.Number("gap_s", g.gap_s, 0, kDay);
+  g.gap_s = o.Number("gap_s", g.gap_s, 0, kConfigDay_s);
   g.join_window_s = o.Number("join_window_s", g.join_window_s, 0, 3600);
   g.join_radius_m = o.Number("join_radius_m", g.join_radius_m, 0, 100000);
   o.Done();
@@ -85,7 +86,7 @@ EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool demo) {
            "pre_s + post_s (" + Seconds(r.pre_s + r.post_s) + ") must fit in ring.seconds (" +
                Seconds(r.ring.seconds) + ")");
   }
-  r.cooldown_s = o.Number("cooldown_s", r.cooldown_s, 0, kDay);
+  r.cooldown_s = o.Number("cooldown_s", r.cooldown_s, 0, kConfigDay_s);
   r.clip_max_side = o.Int("clip_max_side", r.clip_max_side, 16, 8192);
   r.jpeg_quality = o.Int("jpeg_quality", r.jpeg_quality, 1, 100);
   ParseRetention(o, s.retention);

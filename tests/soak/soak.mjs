@@ -70,6 +70,9 @@ function dbBytes(db) {
 
 async function main() {
   const o = parseArgs(process.argv.slice(2));
+  if (o.historyS && o.historyS >= o.minutes * 60 * o.speed) {
+    throw new Error("--history-s must be shorter than the run's demo time");
+  }
   const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-soak-"));
   const args = ["--demo-speed", String(o.speed)];
   if (o.historyS) {
@@ -79,7 +82,6 @@ async function main() {
     };
     fs.writeFileSync(path.join(tmp, "site.json"), JSON.stringify(site));
     args.push("--config", path.join(tmp, "site.json"));
-    if (o.historyS >= o.minutes * 60 * o.speed) throw new Error("--history-s must be shorter than the run's demo time");
   }
   // No console files; a starved machine may take long to start the demo.
   const server = await startSkywatch(o.skywatch, null, tmp, args, { listenTimeoutS: 120 });
