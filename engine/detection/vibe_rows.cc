@@ -41,8 +41,12 @@ std::vector<std::pair<std::uint8_t, std::uint8_t>> SortingNetwork(int n) {
 // Runtime dispatch (GCC's function multi-versioning, an ifunc resolved at
 // load time): the byte loops below get an AVX2 and an AVX-512BW clone on
 // x86-64 besides the baseline SSE2 one, chosen by the CPU the program runs
-// on; the results are the same bytes (integer arithmetic only).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+// on; the results are the same bytes (integer arithmetic only). Not in
+// GCC's sanitizer builds: they instrument the ifunc resolver, which runs while
+// the dynamic loader relocates, before the sanitizer's runtime is up, and the
+// TSan test executables crashed at load.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(__SANITIZE_THREAD__) && !defined(__SANITIZE_ADDRESS__)
 #define SKYWATCH_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define SKYWATCH_SIMD_CLONES
