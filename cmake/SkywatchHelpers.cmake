@@ -32,6 +32,13 @@ endif()
 if(SKYWATCH_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Asio's handler invocation is bracketed by std::atomic_thread_fence,
+    # which TSan does not model; GCC 12 warns (-Wtsan) at every use. The
+    # code stays as it ships (no BOOST_ASIO_DISABLE_FENCED_BLOCK): TSan sees
+    # the scheduler's mutexes, which order the handlers.
+    list(APPEND SKYWATCH_WARNINGS -Wno-tsan)
+  endif()
 endif()
 
 # Debug sections compressed (zlib) in every object and executable: the trees
@@ -47,6 +54,16 @@ if(SKYWATCH_COMPRESS_DEBUG)
     add_compile_options(-gz)
     add_link_options(-gz)
   endif()
+endif()
+
+# Line tables only (-g1: file, line and function of every instruction, no
+# variables or types): enough for the sanitizers' and a crash's stack traces,
+# and ~25-30 % less compile time than -g on this code (docs/reliability.md
+# "Disk" and "Sanitizers"). The README's test command builds its trees so;
+# a developer's tree keeps full debug information for gdb.
+option(SKYWATCH_LINE_TABLES_ONLY "Debug information as line tables only (-g1)" OFF)
+if(SKYWATCH_LINE_TABLES_ONLY)
+  add_compile_options(-g1)
 endif()
 
 set(SKYWATCH_SOURCE_ROOT ${CMAKE_SOURCE_DIR})
@@ -80,6 +97,10 @@ function(skywatch_test NAME)
   target_compile_options(${NAME} PRIVATE ${SKYWATCH_WARNINGS})
   target_include_directories(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT})
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  if(SKYWATCH_TSAN)
+    target_sources(${NAME} PRIVATE ${SKYWATCH_SOURCE_ROOT}/tests/testing/tsan_opencv_one_thread.cc)
+    target_link_libraries(${NAME} PRIVATE opencv_core)
+  endif()
   skywatch_test_paths(${NAME})
   include(GoogleTest)
   # PROPERTIES: extra CTest properties of every discovered test (e.g.

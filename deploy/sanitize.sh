@@ -6,8 +6,8 @@
 #                             (build/fuzz, deploy/clang-tree.sh). CI runs it
 #                             (deploy/test.sh).
 #   deploy/sanitize.sh tsan   ThreadSanitizer (GCC, its own tree build/tsan):
-#                             the pipeline, event bus, hub, store and server
-#                             tests. Not in CI (its cost: docs/reliability.md).
+#                             the capture, pipeline, event bus, hub, store and
+#                             server tests. CI runs it (deploy/test.sh).
 # Each builds only the test executables it runs and runs their tests with
 # ctest, selected by label (every test is labelled with its executable's
 # name, cmake/SkywatchHelpers.cmake) minus the tests named in EXCLUDE below.
@@ -48,11 +48,20 @@ if [ "$KIND" = asan ]; then
 else
   BUILD_DIR=$(realpath -m "${SANITIZE_BUILD_DIR:-build/tsan}")
   TESTS="capture_test pipeline_test surveillance_pipeline_test db_test server_test"
-  EXCLUDE=""
+  # Tests that cannot run under TSan (5-15x slower), each with its reason:
+  # the first two time real streams (Aravis's fake camera at its own rate
+  # against a camera opened 300 ms later: the id offset it checks needs the
+  # first camera to have streamed 4 frames by then; 35 sets from a 40-tick
+  # clock within 5 s); the third runs the demo site against the wall clock
+  # (as under ASan). None of them gave a TSan report.
+  EXCLUDE="^(AravisSource\.FrameIdSetsAlignCamerasThatStartedLater|PipelineFaults\.CameraThatNeverOpensDoesNotStallTheOthers|Incidents\.DemoAlertGivesSnapshotAndClipPerCameraThatSawTheTrack)\$"
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SUPP/tsan.supp"
+  # -O1 (TSan's documented level; a quarter less compile time than -O2),
+  # line tables only: the race reports' stacks need no more.
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYWATCH_TSAN=ON \
-      -DSKYWATCH_WERROR=ON -DSKYWATCH_BUILD_BENCHMARKS=OFF >/dev/null
+      -DSKYWATCH_WERROR=ON -DSKYWATCH_BUILD_BENCHMARKS=OFF -DSKYWATCH_LINE_TABLES_ONLY=ON \
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DNDEBUG" >/dev/null
   fi
 fi
 start=$SECONDS

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/capture/aravis_settings.h"
+#include "engine/core/thread_sanitizer.h"
 
 namespace skywatch {
 namespace {
@@ -219,14 +220,19 @@ GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
     } else {
       cv::Mat view(h, w, layout.cv_type, const_cast<void*>(data));
       Frame frame;
-      if (layout.bayer_code >= 0) {
-        cv::cvtColor(view, frame.image, layout.bayer_code);
-      } else if (layout.rgb) {
-        cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
-      } else if (options_.to_8bit && layout.significant_bits > 8) {
-        view.convertTo(frame.image, CV_8U, 1.0 / (1 << (layout.significant_bits - 8)));
-      } else {
-        frame.image = view.clone();  // the buffer goes back to the stream
+      {
+        // The pixels came from Aravis's stream thread through GAsyncQueue, a
+        // hand-off TSan cannot see (engine/core/thread_sanitizer.h).
+        const TsanIgnoredAccesses handed_over;
+        if (layout.bayer_code >= 0) {
+          cv::cvtColor(view, frame.image, layout.bayer_code);
+        } else if (layout.rgb) {
+          cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
+        } else if (options_.to_8bit && layout.significant_bits > 8) {
+          view.convertTo(frame.image, CV_8U, 1.0 / (1 << (layout.significant_bits - 8)));
+        } else {
+          frame.image = view.clone();  // the buffer goes back to the stream
+        }
       }
       frame.frame_id = static_cast<std::int64_t>(arv_buffer_get_frame_id(buffer));
       frame.time =
