@@ -20,6 +20,13 @@ struct LocalizedPoint {
   Eigen::Vector3d position_in_world = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // m^2, world frame
   double reproj_rms_px = 0.0;
+  // How likely a chance coincidence of free candidates is in this point's
+  // cameras, relative to the localiser's configured false_candidate_rate f0:
+  // min(1, f_a f_b / f0^2), f_a >= f_b the two highest online false-candidate
+  // rates among its views (the factor the negative-evidence test scales its
+  // threshold by; docs/localization.md). 1 when not estimated. The tracker
+  // scales its false-point probability by it (docs/tracking.md).
+  double clutter_scale = 1.0;
   std::vector<ViewRef> views;  // size() = number of views
   int NumViews() const { return static_cast<int>(views.size()); }
 };

@@ -448,11 +448,25 @@ struct Localizer::Impl {
         likelihood *= self.miss_rate_.MissProbability(static_cast<int>(c));
     }
     const double prior_odds = h.predicted ? o.track_prior_odds : 1.0;
-    const double f0 = o.false_candidate_rate;
-    const double clutter =
-        std::min(1.0, false_candidates[candidates[h.members[0]].camera] *
-                          false_candidates[candidates[h.members[1]].camera] / (f0 * f0));
-    return prior_odds * likelihood >= o.min_two_view_miss_likelihood * clutter;
+    return prior_odds * likelihood >= o.min_two_view_miss_likelihood * ClutterScale(h);
+  }
+
+  // A chance coincidence needs a free candidate in two cameras: the two
+  // highest false-candidate rates among the members, relative to the
+  // configured rate, bounded by 1 (LocalizedPoint::clutter_scale).
+  double ClutterScale(const Hypothesis& h) const {
+    double first = 0.0, second = 0.0;
+    for (int id : h.members) {
+      const double f = false_candidates[candidates[id].camera];
+      if (f > first) {
+        second = first;
+        first = f;
+      } else if (f > second) {
+        second = f;
+      }
+    }
+    const double f0 = self.options_.false_candidate_rate;
+    return std::min(1.0, first * second / (f0 * f0));
   }
 
   // Two-view hypotheses seeded by predictions, lowest chi2 first, on free
@@ -590,6 +604,7 @@ std::vector<LocalizedPoint> Localizer::Localize(
     p.position_in_world = h.point.position_in_world;
     p.covariance = h.point.covariance;
     p.reproj_rms_px = h.point.reproj_rms_px;
+    p.clutter_scale = impl.ClutterScale(h);
     for (int id : h.members)
       p.views.push_back({impl.candidates[id].camera, impl.candidates[id].index});
     points.push_back(std::move(p));

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -281,6 +282,57 @@ TEST(Localizer, ABlobAsLargeAsThePairIsLeftOutBeyondTheMergeRadius) {
   for (const LocalizedPoint& p : LocalizeMergedPair(LocalizerOptions{}, &uavs, 1.8, 0.15, 0.0))
     for (const auto& v : p.views) blob_used = blob_used || v.camera_index == 0;
   EXPECT_TRUE(blob_used);
+}
+
+// Each point carries min(1, f_a f_b / f0^2) of the two highest online
+// false-candidate rates among its cameras (the negative-evidence test's
+// factor), which the tracker scales its false-point probability by: 1 at
+// start-up and in clutter, below 1 in a clean scene.
+TEST(Localizer, PointsCarryTheClutterScaleOfTheirCameras) {
+  SyntheticRigOptions rig_options;
+  rig_options.num_cameras = 3;
+  const Rig rig = MakeFisheyeRig(rig_options, 31);
+  auto run = [&](int clutter, bool estimate, double* last_mean) {
+    SyntheticSceneOptions scene;
+    scene.min_targets = 2;
+    scene.max_targets = 4;
+    scene.clutter_per_camera = clutter;
+    scene.bird = false;
+    LocalizerOptions options;
+    options.estimate_false_candidate_rate = estimate;
+    const Localizer localizer(rig, options);
+    std::mt19937_64 rng(5);
+    double sum = 0.0;
+    int n = 0;
+    for (int f = 0; f < 80; ++f) {
+      const std::vector<double> rates = localizer.FalseCandidateRates();
+      const auto points = localizer.Localize(MakeFrame(rig, scene, &rng).candidates);
+      for (const LocalizedPoint& p : points) {
+        std::vector<double> r;
+        for (const auto& v : p.views) r.push_back(rates[v.camera_index]);
+        std::sort(r.rbegin(), r.rend());
+        const double f0 = options.false_candidate_rate;
+        EXPECT_NEAR(p.clutter_scale, std::min(1.0, r[0] * r[1] / (f0 * f0)), 1e-12);
+        if (f == 0) {
+          EXPECT_EQ(p.clutter_scale, 1.0);  // the prior: as without the estimate
+        }
+        if (f >= 60) {
+          sum += p.clutter_scale;
+          ++n;
+        }
+      }
+    }
+    ASSERT_GT(n, 20);
+    *last_mean = sum / n;
+  };
+  double clean = 0, cluttered = 0, fixed = 0;
+  run(0, true, &clean);
+  run(2, true, &cluttered);
+  run(0, false, &fixed);
+  std::printf("mean clutter_scale: clean %.4f, 2 clutter a camera %.4f\n", clean, cluttered);
+  EXPECT_LT(clean, 0.3);
+  EXPECT_EQ(cluttered, 1.0);
+  EXPECT_EQ(fixed, 1.0);
 }
 
 TEST(Localizer, OptionsAndInputsAreChecked) {

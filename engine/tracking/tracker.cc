@@ -162,7 +162,7 @@ bool Tracker::UpdateWithPoint(Track* track, const LocalizedPoint& point, const E
   Track& t = *track;
   const auto& z = point.position_in_world;
   const Innovation in = ComputeInnovation(t.current, z, R);
-  if (!ambiguous_hit) t.score += HitScore(in, point.NumViews());
+  if (!ambiguous_hit) t.score += HitScore(in, point);
   if (t.status != TrackStatus::kTentative &&
       NsToSeconds(time_ - t.point_time) > options_.report_coast_s) {
     t.before_reacquisition = t.posterior;

@@ -79,6 +79,13 @@ struct TrackerOptions {
   // a three-view one 4.
   double false_point_probability = 0.02;
   double false_point_view_factor = 2e-5;
+  // The false-point probability of a point is scaled by the localiser's
+  // measure of the clutter in its cameras, LocalizedPoint::clutter_scale
+  // (min(1, f_a f_b / f0^2) from the online false-candidate rates; 1 before
+  // any frame set and for points not from a Localizer), floored at
+  // min_clutter_scale: a clean scene confirms a two-view track in fewer
+  // points, a cluttered one as before (docs/tracking.md). 1 disables it.
+  double min_clutter_scale = 0.01;
   double confirm_score = 40.0;
   double delete_score = -6.0;
   int confirm_hits = 8;
@@ -451,7 +458,7 @@ class Tracker {
   // are not candidates.)
   bool ContinueCoastingTrack(const Track& tentative, const std::vector<char>& dropped);
   // Score increment of a point with `views` views and this innovation.
-  double HitScore(const Innovation& innovation, int views) const;
+  double HitScore(const Innovation& innovation, const LocalizedPoint& point) const;
   // -ln(false_point_view_factor) per view beyond two: what the extra views
   // of a point say against a false point (part of HitScore, and the score
   // a new track starts with).

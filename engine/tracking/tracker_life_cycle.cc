@@ -2,6 +2,7 @@
 // likelihood ratio), static ghosts, confirmation or hand-over to the coasting
 // track it continues, deletion (docs/tracking.md, "Life cycle").
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <bitset>
 #include <cmath>
 #include <cstdint>
@@ -25,10 +26,13 @@ double Tracker::ExtraViewScore(int views) const {
   return -std::max(0, views - 2) * std::log(options_.false_point_view_factor);
 }
 
-double Tracker::HitScore(const Innovation& in, int views) const {
-  // ln [P_D N(nu; 0, S) V_gate / p_false(views)], V_gate = 4/3 pi gate^1.5
-  // sqrt(det S): det S cancels.
-  const double log_false = std::log(options_.false_point_probability) - ExtraViewScore(views);
+double Tracker::HitScore(const Innovation& in, const LocalizedPoint& point) const {
+  // ln [P_D N(nu; 0, S) V_gate / p_false(point)], V_gate = 4/3 pi gate^1.5
+  // sqrt(det S): det S cancels. p_false: false_point_probability scaled by
+  // the clutter in the point's cameras and by its views beyond two.
+  const double clutter = std::clamp(point.clutter_scale, options_.min_clutter_scale, 1.0);
+  const double log_false =
+      std::log(options_.false_point_probability * clutter) - ExtraViewScore(point.NumViews());
   const double log_gate_volume = std::log(4.0 / 3.0 * M_PI) + 1.5 * std::log(options_.gate_chi2);
   return std::log(options_.detection_probability) - 1.5 * std::log(2.0 * M_PI) + log_gate_volume -
          0.5 * in.mahalanobis2 - log_false;

@@ -69,7 +69,8 @@ void TrackerOptions::Check() const {
                      {"min_point_sigma_m", min_point_sigma_m, Range::kNonNegative},
                      {"detection_probability", detection_probability, Range::kProbability},
                      {"false_point_probability", false_point_probability, Range::kProbability},
-                     {"false_point_view_factor", false_point_view_factor, Range::kUnitInterval}});
+                     {"false_point_view_factor", false_point_view_factor, Range::kUnitInterval},
+                     {"min_clutter_scale", min_clutter_scale, Range::kUnitInterval}});
   Require(std::isfinite(confirm_score) && std::isfinite(delete_score) && delete_score < 0 &&
               confirm_score > 0,
           p + "confirm_score must be > 0 and delete_score < 0");

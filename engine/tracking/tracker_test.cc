@@ -108,11 +108,15 @@ LocalizedPoint PointWithViews(const Eigen::Vector3d& p, int views, double sigma 
 
 // Frame (0-based) at which a 10 m/s target seen in every frame with points
 // of `views` views is first reported; -1 if not within `frames` frames.
-int FirstReportedFrame(int views, int frames, TrackerOptions o = {}) {
+// `clutter_scale`: the localiser's clutter factor carried by every point.
+int FirstReportedFrame(int views, int frames, TrackerOptions o = {}, double clutter_scale = 1.0) {
   Tracker tracker(o);
   const Eigen::Vector3d v(10.0, 0.0, 0.0);
-  for (int f = 0; f < frames; ++f)
-    if (!tracker.Update(f, FrameTime(f), {PointWithViews(v * (f / kFps), views)}).empty()) return f;
+  for (int f = 0; f < frames; ++f) {
+    LocalizedPoint p = PointWithViews(v * (f / kFps), views);
+    p.clutter_scale = clutter_scale;
+    if (!tracker.Update(f, FrameTime(f), {p}).empty()) return f;
+  }
   return -1;
 }
 
@@ -133,6 +137,37 @@ TEST(Tracker, ScoreConfirmsThreeViewTargetsInFourFramesTwoViewOnesInEightOrMore)
   m.confirm_window = 5;
   EXPECT_EQ(FirstReportedFrame(2, 30, m), 3);
   EXPECT_EQ(FirstReportedFrame(3, 30, m), 3);
+}
+
+TEST(Tracker, TwoViewPointsFromACleanSceneConfirmSoonerDownToTheFloor) {
+  // The false-point probability is scaled by the point's clutter_scale (the
+  // localiser's false-candidate rates), floored at min_clutter_scale.
+  const int as_before = FirstReportedFrame(2, 30);
+  EXPECT_EQ(FirstReportedFrame(2, 30, {}, 1.0), as_before);
+  EXPECT_EQ(FirstReportedFrame(2, 30, {}, 7.0), as_before);  // above 1: held to 1
+  const int clean = FirstReportedFrame(2, 30, {}, 1e-4);     // below the 0.01 floor
+  EXPECT_EQ(FirstReportedFrame(2, 30, {}, TrackerOptions().min_clutter_scale), clean);
+  // Each hit gains -ln 0.01 = 4.6 over ~5 (noise-free, d^2 = 0): 5 points, not 8.
+  EXPECT_LE(clean, as_before - 3);
+  EXPECT_GE(clean, 3);
+  TrackerOptions off;
+  off.min_clutter_scale = 1.0;
+  EXPECT_EQ(FirstReportedFrame(2, 30, off, 1e-4), as_before);
+  // Still no confirmation of a two-view target seen for 3 frames (a bird's
+  // glimpse) even in the cleanest scene.
+  EXPECT_EQ(FirstReportedFrame(2, 3, {}, 1e-4), -1);
+  // The exact score of a hit: ln(1 / scale) above the unscaled one.
+  auto score_after = [](double scale) {
+    Tracker tracker;
+    for (int f = 0; f < 2; ++f) {
+      LocalizedPoint p = PointWithViews(Eigen::Vector3d(10.0 * f / kFps, 0, 30), 2);
+      p.clutter_scale = scale;
+      tracker.Update(f, FrameTime(f), {p});
+    }
+    return tracker.AllTracks().at(0).score;
+  };
+  EXPECT_NEAR(score_after(0.1) - score_after(1.0), std::log(10.0), 1e-9);
+  EXPECT_NEAR(score_after(1e-6) - score_after(1.0), std::log(100.0), 1e-9);
 }
 
 TEST(Tracker, FirstPointScoresItsViewsBeyondTwo) {
