@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -148,6 +149,7 @@ TEST(Tracker, TwoViewPointsFromACleanSceneConfirmSoonerDownToTheFloor) {
   const int clean = FirstReportedFrame(2, 30, {}, 1e-4);     // below the 0.01 floor
   EXPECT_EQ(FirstReportedFrame(2, 30, {}, TrackerOptions().min_clutter_scale), clean);
   // Each hit gains -ln 0.01 = 4.6 over ~5 (noise-free, d^2 = 0): 5 points, not 8.
+  std::printf("two-view first report: frame %d, clean scene frame %d\n", as_before, clean);
   EXPECT_LE(clean, as_before - 3);
   EXPECT_GE(clean, 3);
   TrackerOptions off;
