@@ -39,7 +39,10 @@ class TsanIgnoredAccesses {
     AnnotateIgnoreReadsEnd(__FILE__, __LINE__);
   }
 #else
-  TsanIgnoredAccesses() = default;
+  // User-provided, so that a scope holding only this is not an unused
+  // variable to the compiler.
+  TsanIgnoredAccesses() {}   // NOLINT(modernize-use-equals-default)
+  ~TsanIgnoredAccesses() {}  // NOLINT(modernize-use-equals-default)
 #endif
   TsanIgnoredAccesses(const TsanIgnoredAccesses&) = delete;
   TsanIgnoredAccesses& operator=(const TsanIgnoredAccesses&) = delete;
