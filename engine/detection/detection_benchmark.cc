@@ -1,6 +1,8 @@
 // The detection stage against OpenCV's background subtractors, side by side
 // in one run, one thread (cv::setNumThreads(1)), 1024x1024 mono frames
-// rendered by the simulator (engine/sim, preset "swarm").
+// rendered by the simulator (engine/sim, preset "swarm"); BM_Detector and
+// BM_VibeModel also at 2448x2048 (a 5 MP GigE sensor, as `skywatch bench
+// --size 2448x2048` renders it).
 //
 //   detection_benchmark [--benchmark_filter=...]
 //
@@ -17,6 +19,7 @@
 #include <random>
 #include <vector>
 
+#include "engine/camera/rig.h"
 #include "engine/detection/detector.h"
 #include "engine/detection/vibe.h"
 #include "engine/sim/presets.h"
@@ -29,25 +32,46 @@
 namespace skywatch {
 namespace {
 
-constexpr int kSize = 1024;
 constexpr int kFrames = 48;
+constexpr int kLargeFrames = 16;
 
 // Camera 1 of the simulator's "swarm" preset (1024x1024 mono fisheye, five
-// UAVs, sensor noise), rendered once.
-const std::vector<cv::Mat>& Frames() {
-  static const std::vector<cv::Mat> frames = [] {
-    sim::Simulator simulator(sim::PresetScenario("swarm"), 1);
-    std::vector<cv::Mat> out, images;
-    for (int i = 0; i < kFrames; ++i) {
-      simulator.Render(&images);
-      cv::Mat grey = images.at(0);
-      if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
-      CV_Assert(grey.cols == kSize && grey.rows == kSize && grey.type() == CV_8UC1);
-      out.push_back(grey.clone());
+// UAVs, sensor noise), rendered once; large = 1: the same camera as a
+// 2448x2048 sensor (focal lengths and cy scaled with the height, cx with the
+// width, as `skywatch bench --size` does), kLargeFrames frames.
+std::vector<cv::Mat> Render(bool large) {
+  sim::Scenario scenario = sim::PresetScenario("swarm");
+  const int width = large ? 2448 : 1024, height = large ? 2048 : 1024;
+  if (large) {
+    for (RigCamera& cam : scenario.rig.cameras) {
+      const Camera& c = cam.camera;
+      const double sx = static_cast<double>(width) / c.width();
+      const double sy = static_cast<double>(height) / c.height();
+      std::vector<double> params = c.params();
+      params[0] *= sy;  // fx
+      params[1] *= sy;  // fy
+      params[2] *= sx;  // cx
+      params[3] *= sy;  // cy
+      cam.camera = Camera(c.model(), width, height, params, c.fov_deg());
     }
-    return out;
-  }();
-  return frames;
+  }
+  sim::Simulator simulator(scenario, 1);
+  std::vector<cv::Mat> out, images;
+  for (int i = 0; i < (large ? kLargeFrames : kFrames); ++i) {
+    simulator.Render(&images);
+    cv::Mat grey = images.at(0);
+    if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+    CV_Assert(grey.cols == width && grey.rows == height && grey.type() == CV_8UC1);
+    out.push_back(grey.clone());
+  }
+  return out;
+}
+
+const std::vector<cv::Mat>& Frames(bool large = false) {
+  static const std::vector<cv::Mat> frames = Render(false);
+  if (!large) return frames;
+  static const std::vector<cv::Mat> large_frames = Render(true);
+  return large_frames;
 }
 
 void SetCounters(benchmark::State& state) {
@@ -55,9 +79,10 @@ void SetCounters(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// range(0) = 1: the per-pixel adaptive radius (VibeOptions::adaptive_radius).
+// range(0) = 1: the per-pixel adaptive radius (VibeOptions::adaptive_radius);
+// range(1) = 1: 2448x2048 frames.
 void BM_Detector(benchmark::State& state) {
-  const auto& frames = Frames();
+  const auto& frames = Frames(state.range(1) != 0);
   DetectorOptions options;
   options.vibe.adaptive_radius = state.range(0) != 0;
   Detector detector(options);
@@ -71,8 +96,18 @@ void BM_Detector(benchmark::State& state) {
   benchmark::DoNotOptimize(candidates);
   SetCounters(state);
   state.counters["cand/frame"] = static_cast<double>(candidates) / state.iterations();
+  // Re-initialisations (global change, too many components) a frame: each
+  // costs a model initialisation, so a rate above 0 is not the steady state.
+  state.counters["reinit/frame"] =
+      static_cast<double>(detector.stats().reinitializations) / state.iterations();
 }
-BENCHMARK(BM_Detector)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_Detector)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 
 // The first frame of a camera: a new Detector's Process (the background
 // model's initialisation, its start-up bootstrap and the temporal filter's
@@ -89,9 +124,9 @@ void BM_DetectorStart(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectorStart)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-// range(0) = 1: the per-pixel adaptive radius.
+// range(0) = 1: the per-pixel adaptive radius; range(1) = 1: 2448x2048.
 void BM_VibeModel(benchmark::State& state) {
-  const auto& frames = Frames();
+  const auto& frames = Frames(state.range(1) != 0);
   VibeOptions options;
   options.adaptive_radius = state.range(0) != 0;
   Vibe vibe(options);
@@ -103,7 +138,13 @@ void BM_VibeModel(benchmark::State& state) {
   }
   SetCounters(state);
 }
-BENCHMARK(BM_VibeModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_VibeModel)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
 
 void RunSubtractor(benchmark::State& state, cv::Ptr<cv::BackgroundSubtractor> subtractor) {
   const auto& frames = Frames();
