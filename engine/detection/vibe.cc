@@ -568,6 +568,16 @@ void Vibe::SegmentRow(const cv::Mat& frame, int y) {
   const vibe_rows::SegmentRowArgs args{
       options_.num_samples, channels_,        options_.min_matches, w, stride_,
       row_count_.data(),    row_dist_.data(), row_chunks_.data()};
+#ifdef SKYWATCH_REGISTER_KERNELS
+  if (channels_ == 1) {
+    // The kernel reads the frame's own row (w pixels): no padded copy.
+    spans_[y] = vibe_rows::SegmentMonoRow(
+        options_.num_samples, options_.min_matches, w, stride_, frame.ptr<std::uint8_t>(y),
+        SampleRow(y, 0, 0), radius_.data() + static_cast<std::size_t>(y) * stride_, spans_[y],
+        foreground_.ptr<std::uint8_t>(y), &foreground_count_);
+    return;
+  }
+#endif
   const std::uint8_t* f[3] = {};
   for (int c = 0; c < channels_; ++c) {
     const std::uint8_t* src =
@@ -580,15 +590,6 @@ void Vibe::SegmentRow(const cv::Mat& frame, int y) {
       f[c] = padded;
     }
   }
-#ifdef SKYWATCH_REGISTER_KERNELS
-  if (channels_ == 1) {
-    spans_[y] = vibe_rows::SegmentMonoRow(
-        options_.num_samples, options_.min_matches, w, stride_, f[0], SampleRow(y, 0, 0),
-        radius_.data() + static_cast<std::size_t>(y) * stride_, spans_[y],
-        foreground_.ptr<std::uint8_t>(y), &foreground_count_);
-    return;
-  }
-#endif
   spans_[y] = vibe_rows::SegmentRow(
       args, f, SampleRow(y, 0, 0), radius_.data() + static_cast<std::size_t>(y) * stride_,
       spans_[y], foreground_.ptr<std::uint8_t>(y), &foreground_count_);

@@ -139,15 +139,22 @@ RowSpan SegmentMonoRow(int n, int min_matches, int w, int stride, const std::uin
   int lo = w, hi = 0;
   long fg = 0;
   for (int x0 = 0; x0 < stride; x0 += kChunk) {
+    const int used = std::min(kChunk, w - x0);
     Bytes64 pixel, r;
-    std::memcpy(&pixel, f + x0, kChunk);
+    if (used == kChunk) {
+      std::memcpy(&pixel, f + x0, kChunk);
+    } else {
+      // The last, partial chunk: f holds w pixels only (no padded copy of
+      // the row); the padding lanes are matched from the start below.
+      pixel = lane - lane;
+      std::memcpy(&pixel, f + x0, static_cast<std::size_t>(used));
+    }
     std::memcpy(&r, radius + x0, kChunk);
     // |pixel - sample| <= r <=> low <= sample <= high (clamped to [0, 255])
     // <=> (sample - low) mod 256 <= high - low: one compare a plane.
     const Bytes64 low = pixel > r ? pixel - r : pixel - pixel;
     const Bytes64 high = (pixel ^ 255) > r ? pixel + r : (pixel | 255);
     const Bytes64 span = high - low;
-    const int used = std::min(kChunk, w - x0);
     // The padding counts as matched from the start.
     Bytes64 used_lanes;
     Broadcast(static_cast<std::uint8_t>(used), used_lanes);

@@ -69,8 +69,9 @@ void RadiusFromShorth(const std::uint8_t* __restrict shorth, int w, std::uint8_t
 
 #ifdef SKYWATCH_REGISTER_KERNELS
 // SegmentRow for one channel, a chunk at a time in registers (the same
-// mask, count and span); `f`, `samples` (plane k at k * stride) and
-// `radius` padded to stride columns.
+// mask, count and span); `f` holds the row's w pixels (nothing is read past
+// them), `samples` (plane k at k * stride) and `radius` are padded to stride
+// columns.
 RowSpan SegmentMonoRow(int n, int min_matches, int w, int stride, const std::uint8_t* __restrict f,
                        const std::uint8_t* __restrict samples,
                        const std::uint8_t* __restrict radius, RowSpan previous,
