@@ -7,6 +7,11 @@
 #include <random>
 #include <stdexcept>
 
+#ifdef __linux__
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 namespace skywatch {
 namespace {
 
@@ -310,6 +315,42 @@ TEST(Vibe, RejectsAFrameOfAnotherSize) {
   EXPECT_THROW(vibe.Apply(cv::Mat(10, 11, CV_8UC1, cv::Scalar(0)), &fg), std::invalid_argument);
   EXPECT_THROW(vibe.Initialize(cv::Mat()), std::invalid_argument);
 }
+
+#ifdef __linux__
+// The segmentation reads a frame's own rows, w pixels each: a frame whose
+// last byte is the last byte before an inaccessible page is classified like
+// its copy (a read past the row would fault). 100 columns: a partial chunk.
+TEST(Vibe, ReadsNoPixelPastTheFramesRows) {
+  std::mt19937 rng(11);
+  const int w = 100, h = 8;
+  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  void* region =
+      mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(region, MAP_FAILED);
+  auto* bytes = static_cast<std::uint8_t*>(region);
+  ASSERT_EQ(mprotect(bytes + page, page, PROT_NONE), 0);
+  for (const bool adaptive : {false, true}) {
+    VibeOptions options;
+    options.adaptive_radius = adaptive;
+    Vibe guarded(options), plain(options);
+    const cv::Mat first = Background(w, h, rng, 2.0);
+    guarded.Initialize(first);
+    plain.Initialize(first);
+    for (int i = 0; i < 12; ++i) {
+      cv::Mat frame = Background(w, h, rng, 2.0);
+      cv::rectangle(frame, cv::Rect((7 * i) % (w - 6), 2, 6, 4), cv::Scalar(250), cv::FILLED);
+      cv::Mat at_guard(h, w, CV_8UC1, bytes + page - static_cast<std::size_t>(w) * h);
+      frame.copyTo(at_guard);
+      guarded.Apply(at_guard);
+      plain.Apply(frame);
+      EXPECT_EQ(cv::norm(guarded.foreground(), plain.foreground(), cv::NORM_INF), 0.0);
+      EXPECT_EQ(guarded.foreground_count(), plain.foreground_count());
+    }
+    EXPECT_GT(plain.foreground_count(), 0);
+  }
+  munmap(region, 2 * page);
+}
+#endif
 
 }  // namespace
 }  // namespace skywatch
