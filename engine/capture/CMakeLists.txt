@@ -9,7 +9,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 skywatch_library(capture
-  SOURCES frame_source.cc file_sources.cc aravis_source.cc aravis_settings.cc trigger_clock.cc
+  SOURCES frame_source.cc file_sources.cc aravis_source.cc aravis_buffer_lender.cc aravis_settings.cc
+          trigger_clock.cc
   DEPS skywatch::core opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs
        Threads::Threads PkgConfig::ARAVIS)
 

@@ -10,6 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/capture/aravis_buffer_lender.h"
 #include "engine/capture/aravis_settings.h"
 #include "engine/core/thread_sanitizer.h"
 
@@ -61,6 +62,9 @@ void AravisOptions::Check() const {
 struct AravisSource::Impl {
   ArvCamera* camera = nullptr;
   ArvStream* stream = nullptr;
+  // Lends the stream's buffers to frames; frames lent keep the stream alive
+  // after Release() until they are released.
+  std::unique_ptr<aravis::BufferLender> lender;
   int width = 0, height = 0;
   ArvPixelFormat pixel_format = 0;
   aravis::PixelLayout layout;
@@ -74,6 +78,7 @@ struct AravisSource::Impl {
       arv_camera_stop_acquisition(camera, &error);
       if (error != nullptr) g_error_free(error);
     }
+    lender.reset();
     if (stream != nullptr) {
       arv_stream_set_emit_signals(stream, FALSE);
       g_object_unref(stream);
@@ -173,6 +178,12 @@ void AravisSource::Open() {
     for (int i = 0; i < options_.buffer_count; ++i) {
       arv_stream_push_buffer(impl_->stream, arv_buffer_new(payload, nullptr));
     }
+    // Half the pool stays with the camera: a pipeline holding frames never
+    // starves the stream.
+    if (options_.lend_buffers) {
+      impl_->lender =
+          std::make_unique<aravis::BufferLender>(impl_->stream, options_.buffer_count / 2);
+    }
     arv_camera_set_acquisition_mode(cam, ARV_ACQUISITION_MODE_CONTINUOUS, &error);
     ThrowIf(error, Describe() + ": acquisition mode");
     arv_camera_start_acquisition(cam, &error);
@@ -220,7 +231,18 @@ GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
     } else {
       cv::Mat view(h, w, layout.cv_type, const_cast<void*>(data));
       Frame frame;
-      {
+      frame.frame_id = static_cast<std::int64_t>(arv_buffer_get_frame_id(buffer));
+      frame.time =
+          static_cast<TimeNs>(options_.host_timestamps ? arv_buffer_get_system_timestamp(buffer)
+                                                       : arv_buffer_get_timestamp(buffer));
+      const bool as_is = layout.bayer_code < 0 && !layout.rgb &&
+                         !(options_.to_8bit && layout.significant_bits > 8);
+      if (as_is && impl_->lender != nullptr) {
+        frame.image = impl_->lender->Lend(buffer, const_cast<void*>(data), h, w, layout.cv_type,
+                                          view.step[0]);
+        if (!frame.image.empty()) buffer = nullptr;  // the frame owns it now
+      }
+      if (frame.image.empty()) {
         // The pixels came from Aravis's stream thread through GAsyncQueue, a
         // hand-off TSan cannot see (engine/core/thread_sanitizer.h).
         const TsanIgnoredAccesses handed_over;
@@ -228,22 +250,23 @@ GrabResult AravisSource::Grab(std::chrono::milliseconds timeout) {
           cv::cvtColor(view, frame.image, layout.bayer_code);
         } else if (layout.rgb) {
           cv::cvtColor(view, frame.image, cv::COLOR_RGB2BGR);
-        } else if (options_.to_8bit && layout.significant_bits > 8) {
+        } else if (!as_is) {
           view.convertTo(frame.image, CV_8U, 1.0 / (1 << (layout.significant_bits - 8)));
         } else {
           frame.image = view.clone();  // the buffer goes back to the stream
         }
       }
-      frame.frame_id = static_cast<std::int64_t>(arv_buffer_get_frame_id(buffer));
-      frame.time =
-          static_cast<TimeNs>(options_.host_timestamps ? arv_buffer_get_system_timestamp(buffer)
-                                                       : arv_buffer_get_timestamp(buffer));
       CountFrame();
       result = GrabResult::Of(std::move(frame));
     }
   }
-  arv_stream_push_buffer(stream, buffer);
+  if (buffer != nullptr) arv_stream_push_buffer(stream, buffer);
   return result;
+}
+
+int AravisSource::lent_buffers() const {
+  std::lock_guard<std::mutex> lock(impl_->control_mutex);
+  return impl_->lender != nullptr ? impl_->lender->loans() : 0;
 }
 
 void AravisSource::Close() {

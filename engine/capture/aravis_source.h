@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/capture/frame_source.h"
+#include "engine/core/thread_sanitizer.h"
 
 namespace skywatch {
 
@@ -50,6 +51,12 @@ struct AravisOptions {
   std::string hardware_trigger_source = "Line1";
   std::optional<std::string> trigger_activation;  // kHardware: RisingEdge, FallingEdge, ...
   int buffer_count = 8;
+  // Frames with no copy (Mono8, Mono10-16 as 16 bit): the frame's pixels are
+  // the Aravis buffer's, which goes back to the camera's stream when the
+  // last cv::Mat sharing them is released; at most buffer_count / 2 are out
+  // at once, later frames are copies (docs/pipeline.md "Sources"). Off in
+  // ThreadSanitizer builds, which cannot see Aravis's buffer hand-off.
+  bool lend_buffers = !kThreadSanitizerBuild;
   int gv_packet_size = 0;  // 0 = Aravis's automatic negotiation
   bool host_timestamps = false;
   std::string name;  // Describe(); default "aravis:<device>"
@@ -114,6 +121,9 @@ class AravisSource : public FrameSource {
   int height() const;
   // What the camera accepted at the last Open() (thread-safe).
   AravisApplied applied() const;
+  // Buffers of the open stream lent to frames and not yet returned
+  // (lend_buffers; thread-safe).
+  int lent_buffers() const;
 
  private:
   struct Impl;

@@ -5,6 +5,7 @@
 #include <arv.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -65,6 +66,71 @@ TEST(AravisSource, FakeCameraDeliversConfiguredFramesWithIdsAndTimes) {
   EXPECT_EQ(h.frames, 10);
   EXPECT_EQ(h.errors, 0);
   EXPECT_FALSE(h.open);
+}
+
+// Mono8 frames are the stream's buffers themselves (no copy), each back with
+// the stream once the last Mat sharing it is released; at most half the pool
+// is lent, later frames are copies, and nothing a frame holds is refilled by
+// the camera while it is held.
+TEST(AravisSource, FramesLendTheBuffersAndGiveThemBackWhenReleased) {
+  if (kThreadSanitizerBuild) GTEST_SKIP() << "TSan build: frames are copies (lend_buffers off)";
+  AravisOptions o = FakeAravisOptions();
+  ASSERT_TRUE(o.lend_buffers);
+  o.buffer_count = 8;
+  AravisSource source(o);
+  source.Open();
+  std::vector<Frame> frames = GrabFrames(source, 3);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(source.lent_buffers(), 3);
+  const cv::Mat shared = frames[0].image;  // a second Mat on the first buffer
+  const std::int64_t shared_id = frames[0].frame_id;
+  frames.clear();
+  EXPECT_EQ(source.lent_buffers(), 1);
+  EXPECT_EQ(shared.at<std::uint8_t>(5, 9), Ramp(9, 5, shared_id, 1.0));
+
+  // 12 frames held at 100 Hz: 4 lent (half of 8), 8 copies, none lost; each
+  // still shows its own id's pixels after the camera filled the later ones.
+  frames = GrabFrames(source, 12);
+  ASSERT_EQ(frames.size(), 12u);
+  EXPECT_EQ(source.lent_buffers(), 4);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Frame& f = frames[i];
+    for (const cv::Point p : {cv::Point(0, 0), cv::Point(321, 17), cv::Point(639, 479)}) {
+      EXPECT_EQ(f.image.at<std::uint8_t>(p), Ramp(p.x, p.y, f.frame_id, 1.0)) << i;
+    }
+    if (i > 0) {
+      EXPECT_EQ(f.frame_id, frames[i - 1].frame_id + 1) << i;
+    }
+  }
+  frames.clear();
+  EXPECT_EQ(source.lent_buffers(), 1);  // `shared` still holds one
+  std::vector<Frame> more = GrabFrames(source, 6);
+  EXPECT_EQ(more.size(), 6u);  // the returned buffers stream again
+  more.clear();
+  source.Close();
+  EXPECT_EQ(source.lent_buffers(), 0);  // closed: no stream, no count
+}
+
+// A lent frame outlives its source: the stream (and through it the device)
+// stays alive until the frame is released; its pixels stay its own.
+TEST(AravisSource, ALentFrameOutlivesItsSource) {
+  if (kThreadSanitizerBuild) GTEST_SKIP() << "TSan build: frames are copies (lend_buffers off)";
+  Frame kept;
+  {
+    AravisSource source(FakeAravisOptions());
+    source.Open();
+    std::vector<Frame> frames = GrabFrames(source, 2);
+    ASSERT_EQ(frames.size(), 2u);
+    ASSERT_EQ(source.lent_buffers(), 2);
+    kept = frames[1];
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the fake keeps its rate
+  EXPECT_EQ(kept.image.at<std::uint8_t>(479, 639), Ramp(639, 479, kept.frame_id, 1.0));
+  EXPECT_EQ(kept.image.at<std::uint8_t>(0, 100), Ramp(100, 0, kept.frame_id, 1.0));
+  kept.image.release();  // the buffer goes back to the closed stream, which is finalised
+  AravisSource again(FakeAravisOptions());
+  again.Open();
+  EXPECT_EQ(GrabFrames(again, 2).size(), 2u);
 }
 
 TEST(AravisSource, GainOptionReachesTheCamera) {

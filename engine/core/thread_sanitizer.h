@@ -27,6 +27,12 @@ extern "C" void AnnotateIgnoreWritesEnd(const char* file, int line);
 
 namespace skywatch {
 
+#ifdef SKYWATCH_TSAN
+inline constexpr bool kThreadSanitizerBuild = true;
+#else
+inline constexpr bool kThreadSanitizerBuild = false;
+#endif
+
 class TsanIgnoredAccesses {
  public:
 #ifdef SKYWATCH_TSAN
