@@ -12,10 +12,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "engine/core/clock.h"
 #include "engine/core/error.h"
@@ -40,7 +46,52 @@ struct BenchOptions {
   std::uint64_t seed = 1;
   // --modality values over the rig's (the simulator's: mono-visible).
   std::vector<std::string> modalities;
+  // CPU priority of every bench thread (nice 0..19): below a live `serve`
+  // on the same machine, which then keeps its rates (issue 24).
+  int nice = 10;
 };
+
+// Lowers the calling thread's CPU priority to `nice` before the bench makes
+// any thread: on Linux the nice value is a thread's and new threads inherit
+// it (setpriority(2), "BUGS"), so every worker, capture and OpenCV/TBB
+// thread runs at it. Never raises it: a bench started at a lower priority
+// keeps that. Returns the nice value the bench runs at.
+int LowerPriority(int nice) {
+  errno = 0;
+  const int current = getpriority(PRIO_PROCESS, 0);
+  if (errno == 0 && current >= nice) return current;
+  if (setpriority(PRIO_PROCESS, 0, nice) != 0)
+    throw InputError("--nice " + std::to_string(nice) + ": cannot set the priority");
+  return nice;
+}
+
+// The lowest and highest nice value among this process's threads now
+// (/proc/self/task/*/stat, field 19) and how many there are: what a run's
+// threads actually had.
+struct NiceRange {
+  int lo = 40, hi = -40, threads = 0;
+};
+
+NiceRange ThreadNiceRange() {
+  NiceRange r;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::ifstream in(task.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t close = text.rfind(')');  // the name may hold spaces
+    if (close == std::string::npos) continue;
+    std::istringstream fields(text.substr(close + 2));
+    std::string field;
+    for (int i = 3; i <= 19 && fields >> field; ++i) {
+      if (i == 19) {
+        r.lo = std::min(r.lo, std::stoi(field));
+        r.hi = std::max(r.hi, std::stoi(field));
+        ++r.threads;
+      }
+    }
+  }
+  return r;
+}
 
 // The swarm preset with `cameras` cameras (the preset's four, repeated 40 m
 // further east for more) of width x height pixels (focal lengths scaled with
@@ -155,9 +206,11 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
   const double rss_before = ResidentBytes();
   double rss_max = rss_before;
   std::int64_t sets = 0;
+  NiceRange nice;  // of every thread, while the first set is delivered
   SurveillancePipeline pipeline(rig, frames.Sources(o.frames, realtime ? o.rate_hz : 0), options,
                                 [&](SurveillanceResult& r) {
                                   tracks += static_cast<std::int64_t>(r.update.tracks.size());
+                                  if (sets == 0) nice = ThreadNiceRange();
                                   if (sets++ % 8 == 0) rss_max = std::max(rss_max, ResidentBytes());
                                 });
   const TimeNs t0 = SteadyNowNs();
@@ -173,6 +226,7 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
   out["cpu_s"] = cpu_s;
   out["cpu_ms_per_set"] = 1e3 * cpu_s / std::max<std::int64_t>(1, pipeline.Stats().frame_sets);
   if (realtime) out["rate_hz"] = o.rate_hz;
+  out["threads"] = {{"count", nice.threads}, {"nice_min", nice.lo}, {"nice_max", nice.hi}};
   rss_max = std::max(rss_max, ResidentBytes());
   const double mb = 1.0 / (1024.0 * 1024.0);
   out["memory"] = {{"resident_before_mb", rss_before * mb},
@@ -189,6 +243,8 @@ int RunBench(BenchOptions o) {
   if (o.frames < 1) throw InputError("--frames: must be >= 1");
   if (o.rendered < 1) throw InputError("--rendered: must be >= 1");
   if (!(o.rate_hz >= 0)) throw InputError("--rate: must be >= 0");
+  if (o.nice < 0 || o.nice > 19) throw InputError("--nice: must be 0..19");
+  o.nice = LowerPriority(o.nice);
   const sim::Scenario scenario = BenchScenario(o);
   std::set<std::string> ids;
   for (const RigCamera& camera : scenario.rig.cameras) ids.insert(camera.id);
@@ -227,6 +283,7 @@ int RunBench(BenchOptions o) {
   }
   getloadavg(load, 3);
   result["load_average_after"] = {load[0], load[1], load[2]};
+  result["nice"] = o.nice;
   const double mb = 1.0 / (1024.0 * 1024.0);
   // The rendered input (replayed by the sources) is the bench's, not a
   // camera's: a real camera's frames are its driver's buffers.
@@ -264,6 +321,10 @@ void AddBenchCommand(CLI::App& app, Action* run) {
                   "Frame sets rendered ahead of time (replayed back and forth)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
+  cmd->add_option("--nice", o->nice,
+                  "CPU priority of the bench's threads, 0..19 (below a live serve on the "
+                  "same machine; 0 to measure with the machine to itself)")
+      ->capture_default_str();
   cmd->add_option("--modality", o->modalities,
                   "MODALITY or ID=MODALITY over the rig's (the simulator's grey renders: "
                   "mono-visible, the adaptive radius); e.g. thermal for the fixed radius "

@@ -3,7 +3,10 @@
 // docs/pipeline.md).
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -91,12 +94,41 @@ TEST(BenchCli, ModalityOptionOverridesTheRigs) {
       << bad.err;
 }
 
+// Every bench thread runs at the requested nice value (default 10), read
+// back from /proc for all its threads while each run delivers its first set.
+TEST(BenchCli, ThreadsRunAtTheRequestedPriority) {
+  for (auto [args, nice] :
+       std::vector<std::pair<std::vector<std::string>, int>>{{{}, 10}, {{"--nice", "17"}, 17}}) {
+    std::vector<std::string> command = {"bench", "--cameras",  "2", "--size", "128", "--frames",
+                                        "6",     "--rendered", "2", "--rate", "50"};
+    command.insert(command.end(), args.begin(), args.end());
+    const auto r = testing::RunSkywatch(command);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    // The bench never raises its priority: a test run niced higher keeps it.
+    errno = 0;
+    const int own = getpriority(PRIO_PROCESS, 0);
+    ASSERT_EQ(errno, 0);
+    nice = std::max(nice, own);
+    EXPECT_EQ(j["nice"], nice);
+    for (const char* run : {"throughput", "realtime"}) {
+      const auto& t = j[run]["threads"];
+      // main and the pipeline's threads (3-4 offline, ~11 live here)
+      EXPECT_GE(t["count"].get<int>(), 3) << run;
+      EXPECT_EQ(t["nice_min"], nice) << run;
+      EXPECT_EQ(t["nice_max"], nice) << run;
+    }
+  }
+}
+
 TEST(BenchCli, BadValuesExitTwo) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"bench", "--cameras", "0"},
                                                                 {"bench", "--size", "8"},
                                                                 {"bench", "--frames", "0"},
                                                                 {"bench", "--size", "640x"},
-                                                                {"bench", "--size", "64x64x2"}}) {
+                                                                {"bench", "--size", "64x64x2"},
+                                                                {"bench", "--nice", "20"},
+                                                                {"bench", "--nice", "-1"}}) {
     const auto r = testing::RunSkywatch(args);
     EXPECT_EQ(r.exit_code, 2) << args[1];
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
