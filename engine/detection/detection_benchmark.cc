@@ -79,8 +79,14 @@ void SetCounters(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// range(0) = 1: the per-pixel adaptive radius (VibeOptions::adaptive_radius);
-// range(1) = 1: 2448x2048 frames.
+// The detector and model cases: range(0) = 1 the per-pixel adaptive radius
+// (VibeOptions::adaptive_radius), range(1) = 1 2448x2048 frames (else
+// 1024x1024).
+void FixedAndAdaptiveAtBothSizes(benchmark::internal::Benchmark* b) {
+  b->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1});
+  b->Unit(benchmark::kMillisecond)->MinTime(1.0);
+}
+
 void BM_Detector(benchmark::State& state) {
   const auto& frames = Frames(state.range(1) != 0);
   DetectorOptions options;
@@ -101,13 +107,7 @@ void BM_Detector(benchmark::State& state) {
   state.counters["reinit/frame"] =
       static_cast<double>(detector.stats().reinitializations) / state.iterations();
 }
-BENCHMARK(BM_Detector)
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(1.0);
+BENCHMARK(BM_Detector)->Apply(FixedAndAdaptiveAtBothSizes);
 
 // The first frame of a camera: a new Detector's Process (the background
 // model's initialisation, its start-up bootstrap and the temporal filter's
@@ -138,13 +138,7 @@ void BM_VibeModel(benchmark::State& state) {
   }
   SetCounters(state);
 }
-BENCHMARK(BM_VibeModel)
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(1.0);
+BENCHMARK(BM_VibeModel)->Apply(FixedAndAdaptiveAtBothSizes);
 
 void RunSubtractor(benchmark::State& state, cv::Ptr<cv::BackgroundSubtractor> subtractor) {
   const auto& frames = Frames();
