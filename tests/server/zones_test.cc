@@ -259,6 +259,10 @@ TEST(Zones, EditsReachTheRulesAndTheStream) {
   TestServer& s = *a.s;
   HttpClient client(s.port());
   WsClient ws(s.port(), "/api/v1/stream", s.viewer);
+  // Go on once the hub has joined this client (the snapshot's health): a
+  // zone stored while it joins is only in its snapshot, never a "zones"
+  // message (this failed once under ASan at -j2).
+  ASSERT_TRUE(ws.ReadType("health", std::chrono::seconds(3)));
   PublishCrossing(s.bus, 0, 50);  // inside from frame 40, but no zone yet
   s.store->Flush();
   ASSERT_TRUE(WaitFor([&] { return s.server->metrics().track_updates == 50; }));
