@@ -16,12 +16,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
-#include <utility>
 
 #include "engine/core/clock.h"
 #include "engine/core/error.h"
@@ -65,9 +62,9 @@ int LowerPriority(int nice) {
   return nice;
 }
 
-// The lowest and highest nice value among this process's threads now
-// (/proc/self/task/*/stat, field 19) and how many there are: what a run's
-// threads actually had.
+// The lowest and highest nice value among this process's threads now (each
+// thread id in /proc/self/task, its nice from getpriority: a thread's own
+// on Linux) and how many there are: what a run's threads actually had.
 struct NiceRange {
   int lo = 40, hi = -40, threads = 0;
 };
@@ -76,19 +73,13 @@ NiceRange ThreadNiceRange() {
   NiceRange r;
   std::error_code ec;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
-    std::ifstream in(task.path() / "stat");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::size_t close = text.rfind(')');  // the name may hold spaces
-    if (close == std::string::npos) continue;
-    std::istringstream fields(text.substr(close + 2));
-    std::string field;
-    for (int i = 3; i <= 19 && fields >> field; ++i) {
-      if (i == 19) {
-        r.lo = std::min(r.lo, std::stoi(field));
-        r.hi = std::max(r.hi, std::stoi(field));
-        ++r.threads;
-      }
-    }
+    errno = 0;
+    const int nice =
+        getpriority(PRIO_PROCESS, static_cast<id_t>(std::stoul(task.path().filename())));
+    if (errno != 0) continue;  // the thread ended meanwhile
+    r.lo = std::min(r.lo, nice);
+    r.hi = std::max(r.hi, nice);
+    ++r.threads;
   }
   return r;
 }
