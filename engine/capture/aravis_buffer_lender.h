@@ -35,7 +35,6 @@ class BufferLender {
   cv::Mat Lend(ArvBuffer* buffer, void* data, int rows, int cols, int type, std::size_t step);
   // Buffers lent and not yet returned (thread-safe).
   int loans() const;
-  int max_loans() const { return max_loans_; }
 
  private:
   std::shared_ptr<LenderShared> shared_;
