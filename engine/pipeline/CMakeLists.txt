@@ -24,5 +24,5 @@ skywatch_library(surveillance
   DEPS skywatch::pipeline skywatch::detection skywatch::classification skywatch::localization
        skywatch::tracking skywatch::sim skywatch::events)
 skywatch_test(surveillance_pipeline_test
-  SOURCES surveillance_pipeline_test.cc camera_detect_stage_test.cc
+  SOURCES surveillance_pipeline_test.cc camera_detect_stage_test.cc simulated_cameras_test.cc
   DEPS skywatch::surveillance)

@@ -8,6 +8,9 @@ namespace skywatch {
 namespace {
 
 constexpr std::int64_t kForgetAfterFrames = 64;
+// Rendered sets (a few MB each) go sooner: a camera more than a second behind
+// gets its newest frame again (the trigger's catch-up is at most 1 s).
+constexpr std::int64_t kForgetRenderedAfterFrames = 16;
 
 TimeNs FrameTime(std::int64_t k, double frame_rate) {
   return SecondsToNs(static_cast<double>(k) / frame_rate);
@@ -80,8 +83,26 @@ std::vector<std::unique_ptr<FrameSource>> RenderedCameras::Sources(std::int64_t 
   return sources;
 }
 
+namespace {
+
+// The index of the scenario's UAV `id`.
+std::size_t UavIndex(const sim::Scenario& scenario, const std::string& id, const char* who) {
+  for (std::size_t i = 0; i < scenario.uavs.size(); ++i)
+    if (scenario.uavs[i].id == id) return i;
+  throw std::invalid_argument(std::string(who) + ": the scenario has no UAV " + id);
+}
+
+sim::Simulator::PositionAt InSeconds(PositionAt position) {
+  return [position = std::move(position)](double t) { return position(SecondsToNs(t)); };
+}
+
+}  // namespace
+
 SimulatedObservations::SimulatedObservations(sim::Scenario scenario, std::uint64_t seed)
-    : scenario_(std::move(scenario)), simulator_(scenario_, seed), rng_(seed, 7) {}
+    : scenario_(std::move(scenario)),
+      simulator_(scenario_, seed),
+      rng_(seed, 7),
+      sets_(static_cast<int>(scenario_.rig.cameras.size()), kForgetAfterFrames) {}
 
 std::vector<std::unique_ptr<FrameSource>> SimulatedObservations::Sources(double rate_hz,
                                                                          std::int64_t frames) {
@@ -104,29 +125,16 @@ DetectorFactory SimulatedObservations::Detectors() {
 
 void SimulatedObservations::SetExternalUav(const std::string& id, PositionAt position) {
   std::lock_guard<std::mutex> lock(mutex_);
-  for (std::size_t i = 0; i < scenario_.uavs.size(); ++i) {
-    if (scenario_.uavs[i].id != id) continue;
-    external_uav_ = static_cast<int>(i);
-    external_position_ = std::move(position);
-    return;
-  }
-  throw std::invalid_argument("SimulatedObservations: the scenario has no UAV " + id);
+  simulator_.SetExternalUav(UavIndex(scenario_, id, "SimulatedObservations"),
+                            InSeconds(std::move(position)));
 }
 
 std::vector<Candidate> SimulatedObservations::Take(std::int64_t k, int camera) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const int num_cameras = static_cast<int>(scenario_.rig.cameras.size());
+  const std::size_t num_cameras = scenario_.rig.cameras.size();
   while (simulator_.next_frame() <= k) {
-    sim::FrameTruth truth = simulator_.Skip();
-    if (external_position_) {
-      sim::ObjectTruth& uav = truth.uavs[external_uav_];
-      uav.state.position = external_position_(SecondsToNs(truth.t));
-      for (int c = 0; c < num_cameras; ++c)
-        uav.cameras[c] = sim::ProjectToCamera(scenario_.rig.cameras[c], uav.state.position);
-    }
-    Pending& p = pending_[truth.frame];
-    p.cameras.assign(num_cameras, {});
-    p.remaining = num_cameras;
+    const sim::FrameTruth truth = simulator_.Skip();
+    std::vector<std::vector<Candidate>> cameras(num_cameras);
     for (const Observation2d& o : sim::ObservationsForFrame(scenario_, truth, &rng_)) {
       const int c = scenario_.rig.IndexOf(o.camera);
       if (c < 0) continue;
@@ -136,15 +144,58 @@ std::vector<Candidate> SimulatedObservations::Take(std::int64_t k, int camera) {
       cand.w = o.HasBox() ? o.w : 0;
       cand.h = o.HasBox() ? o.h : 0;
       cand.score = std::isfinite(o.score) ? o.score : 0;
-      p.cameras[c].push_back(cand);
+      cameras[static_cast<std::size_t>(c)].push_back(cand);
     }
+    sets_.Add(truth.frame, std::move(cameras));
   }
-  pending_.erase(pending_.begin(), pending_.lower_bound(k - kForgetAfterFrames));
-  const auto it = pending_.find(k);
-  if (it == pending_.end()) return {};
-  std::vector<Candidate> out = std::move(it->second.cameras[camera]);
-  if (--it->second.remaining == 0) pending_.erase(it);
-  return out;
+  return sets_.Take(k, camera).value_or(std::vector<Candidate>{});
+}
+
+SimulatedVideo::SimulatedVideo(sim::Scenario scenario, std::uint64_t seed)
+    : scenario_(std::move(scenario)),
+      simulator_(scenario_, seed),
+      sets_(static_cast<int>(scenario_.rig.cameras.size()), kForgetRenderedAfterFrames),
+      last_(scenario_.rig.cameras.size()) {}
+
+std::vector<std::unique_ptr<FrameSource>> SimulatedVideo::Sources(double rate_hz,
+                                                                  std::int64_t frames) {
+  const auto trigger = TriggerFor(rate_hz);
+  std::vector<std::unique_ptr<FrameSource>> sources;
+  for (std::size_t c = 0; c < scenario_.rig.cameras.size(); ++c) {
+    sources.push_back(SimulatedSource(
+        "rendered " + scenario_.rig.cameras[c].id, trigger, frames, scenario_.frame_rate,
+        [this, c](std::int64_t k) { return Take(k, static_cast<int>(c)); }));
+  }
+  return sources;
+}
+
+void SimulatedVideo::SetExternalUav(const std::string& id, PositionAt position) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  simulator_.SetExternalUav(UavIndex(scenario_, id, "SimulatedVideo"),
+                            InSeconds(std::move(position)));
+}
+
+std::int64_t SimulatedVideo::rendered() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return simulator_.next_frame();
+}
+
+cv::Mat SimulatedVideo::Take(std::int64_t k, int camera) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  while (simulator_.next_frame() <= k) {
+    std::vector<cv::Mat> images;
+    const sim::FrameTruth truth = simulator_.Render(&images);
+    sets_.Add(truth.frame, std::move(images));
+  }
+  cv::Mat& last = last_[static_cast<std::size_t>(camera)];
+  if (std::optional<cv::Mat> image = sets_.Take(k, camera)) {
+    last = *image;  // shared with the frame handed out, which nobody writes
+    return *image;
+  }
+  // Set k is gone (this camera fell behind): its newest frame again, or at
+  // the start the newest set's.
+  if (last.empty()) last = sets_.Take(simulator_.next_frame() - 1, camera).value_or(cv::Mat());
+  return last.clone();
 }
 
 }  // namespace skywatch

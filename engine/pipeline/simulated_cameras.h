@@ -1,5 +1,5 @@
 #pragma once
-// The simulator as the pipeline's cameras (engine/sim), two ways:
+// The simulator as the pipeline's cameras (engine/sim), three ways:
 //
 // * RenderedCameras: frame sets rendered ahead of time and replayed forwards
 //   and backwards (0, 1, ..., n-1, n-2, ..., 1, 0, 1, ...), so a long run
@@ -10,6 +10,9 @@
 //   simulator's candidates for that frame (observation mode: pixel noise,
 //   misses, clutter, birds). The demo site of `skywatch serve` runs on it at
 //   a few percent of a core; everything after detection is the real code.
+// * SimulatedVideo: each frame set rendered when the array's trigger reaches
+//   it (a live, endless scenario), for the real detectors: the demo site's
+//   default cameras.
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "engine/capture/frame_source.h"
+#include "engine/pipeline/frame_set_cache.h"
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/rng.h"
 #include "engine/sim/scenario.h"
@@ -54,6 +58,12 @@ class RenderedCameras {
   double frame_rate_ = 0;
 };
 
+// The scenario's UAV `id` flies under outside control (e.g. the demo's
+// cooperative drone, flown by a vehicle simulator in a closed loop): every
+// frame not yet simulated takes its position from `position(frame time)`
+// (sim::Simulator::SetExternalUav).
+using PositionAt = std::function<Eigen::Vector3d(TimeNs)>;
+
 class SimulatedObservations {
  public:
   SimulatedObservations(sim::Scenario scenario, std::uint64_t seed);
@@ -63,11 +73,7 @@ class SimulatedObservations {
   std::vector<std::unique_ptr<FrameSource>> Sources(double rate_hz, std::int64_t frames = -1);
   // For SurveillanceOptions::detectors.
   DetectorFactory Detectors();
-  // The scenario's UAV `id` flies under outside control (e.g. the demo's
-  // cooperative drone, flown by a vehicle simulator in a closed loop): the
-  // truth of every frame not yet simulated takes its position from
-  // `position(frame time)`, before the candidates are drawn as for any UAV.
-  using PositionAt = std::function<Eigen::Vector3d(TimeNs)>;
+  // The candidates are drawn from the flown position as for any UAV.
   void SetExternalUav(const std::string& id, PositionAt position);
   const Rig& rig() const { return scenario_.rig; }
 
@@ -80,13 +86,31 @@ class SimulatedObservations {
   std::mutex mutex_;
   sim::Simulator simulator_;
   sim::Rng rng_;
-  struct Pending {
-    std::vector<std::vector<Candidate>> cameras;
-    int remaining = 0;
-  };
-  std::map<std::int64_t, Pending> pending_;
-  int external_uav_ = -1;
-  PositionAt external_position_;
+  FrameSetCache<std::vector<Candidate>> sets_;
+};
+
+class SimulatedVideo {
+ public:
+  SimulatedVideo(sim::Scenario scenario, std::uint64_t seed);
+  // One source per rig camera on one SharedTrigger at rate_hz (0 = as fast
+  // as asked), `frames` frames (< 0: endless). Frame k of every camera is
+  // the simulator's frame k, rendered (every set in order) by the first
+  // camera that asks for it; every frame is the camera's own buffer.
+  std::vector<std::unique_ptr<FrameSource>> Sources(double rate_hz, std::int64_t frames = -1);
+  // The flown UAV is rendered where it flies.
+  void SetExternalUav(const std::string& id, PositionAt position);
+  const Rig& rig() const { return scenario_.rig; }
+  // Frame sets rendered so far.
+  std::int64_t rendered() const;
+
+ private:
+  cv::Mat Take(std::int64_t k, int camera);
+
+  sim::Scenario scenario_;
+  mutable std::mutex mutex_;
+  sim::Simulator simulator_;
+  FrameSetCache<cv::Mat> sets_;
+  std::vector<cv::Mat> last_;  // per camera: handed out again for a set already gone
 };
 
 }  // namespace skywatch

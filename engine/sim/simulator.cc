@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "engine/sim/renderer.h"
 
@@ -16,10 +18,29 @@ Simulator::~Simulator() = default;
 Simulator::Simulator(Simulator&&) noexcept = default;
 Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 
+void Simulator::SetExternalUav(std::size_t index, PositionAt position) {
+  if (index >= scenario_->uavs.size())
+    throw std::invalid_argument("Simulator: no UAV " + std::to_string(index));
+  external_ = External{index, std::move(position)};
+}
+
 FrameTruth Simulator::Advance() {
   const double t = FrameTime(frame_);
   world_->AdvanceTo(t);
-  return world_->Truth(frame_++, t);
+  FrameTruth truth = world_->Truth(frame_++, t);
+  if (!external_.position) return truth;
+  ObjectTruth& uav = truth.uavs[external_.index];
+  uav.state.position = external_.position(t);
+  uav.state.velocity =
+      external_.moved && t > external_.last_t
+          ? Eigen::Vector3d((uav.state.position - external_.last_position) / (t - external_.last_t))
+          : Eigen::Vector3d::Zero();
+  external_.moved = true;
+  external_.last_t = t;
+  external_.last_position = uav.state.position;
+  for (std::size_t c = 0; c < rig().cameras.size(); ++c)
+    uav.cameras[c] = ProjectToCamera(rig().cameras[c], uav.state.position);
+  return truth;
 }
 
 FrameTruth Simulator::Skip() { return Advance(); }
@@ -31,7 +52,12 @@ FrameTruth Simulator::Render(std::vector<cv::Mat>* images) {
           std::make_unique<CameraRenderer>(*scenario_, static_cast<int>(i), seed_));
   }
   FrameTruth truth = Advance();
-  const AirspaceState objects = world_->State();
+  AirspaceState objects = world_->State();
+  if (external_.position) {
+    const ObjectState& flown = truth.uavs[external_.index].state;
+    objects.uavs[external_.index].position = flown.position;
+    objects.uavs[external_.index].velocity = flown.velocity;
+  }
   images->resize(renderers_.size());
   for (std::size_t i = 0; i < renderers_.size(); ++i)
     renderers_[i]->Render(truth.t, objects, &(*images)[i]);

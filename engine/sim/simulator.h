@@ -11,6 +11,8 @@
 //
 //   std::vector<FrameTruth> truth;
 //   auto rows = GenerateObservations(scenario, seed, &truth);
+#include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -45,6 +47,14 @@ class Simulator {
   // Advances one frame without rendering; returns its ground truth.
   FrameTruth Skip();
 
+  // UAV `index` (scenario order) flies under outside control (the demo's
+  // cooperative drone, flown by a vehicle simulator in a closed loop): every
+  // frame advanced from now on takes its position from `position(frame
+  // time, s)`, in the truth, its projections and the rendered images; its
+  // velocity (motion blur) is the difference of the last two positions.
+  using PositionAt = std::function<Eigen::Vector3d(double t)>;
+  void SetExternalUav(std::size_t index, PositionAt position);
+
  private:
   FrameTruth Advance();
 
@@ -53,6 +63,14 @@ class Simulator {
   std::unique_ptr<World> world_;
   std::vector<std::unique_ptr<CameraRenderer>> renderers_;  // built on first Render
   FrameIndex frame_ = 0;
+  struct External {
+    std::size_t index = 0;
+    PositionAt position;
+    bool moved = false;  // last_* hold a previous frame's
+    double last_t = 0;
+    Eigen::Vector3d last_position = Eigen::Vector3d::Zero();
+  };
+  External external_;
 };
 
 // The 2D candidates a detector would report for one frame (truth from the

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "engine/sim/presets.h"
 #include "engine/sim/renderer.h"
@@ -213,6 +215,47 @@ TEST(Simulator, SameSeedSameImagesDifferentSeedDifferentNoise) {
       ASSERT_EQ(ia[k].type(), CV_8UC3);
       EXPECT_EQ(cv::norm(ia[k], ib[k], cv::NORM_INF), 0);
       EXPECT_GT(cv::norm(ia[k], ic[k], cv::NORM_L1), 0);
+    }
+  }
+}
+
+// A UAV flown from outside (the demo's cooperative drone): its truth, its
+// projections and its image follow the given positions, and nothing else in
+// the frame changes.
+TEST(Simulator, AnExternallyFlownUavIsWhereItIsFlownInTruthAndImage) {
+  const Scenario s = Parse(TestScenario());
+  Simulator own(s, 3), flown(s, 3);
+  const auto position = [](double t) { return Eigen::Vector3d(-6 + 2 * t, -5, 25); };
+  flown.SetExternalUav(0, position);
+  EXPECT_THROW(flown.SetExternalUav(1, position), std::invalid_argument);
+  std::vector<cv::Mat> own_images, flown_images;
+  for (int f = 0; f < 3; ++f) {
+    const FrameTruth a = own.Render(&own_images);
+    const FrameTruth b = flown.Render(&flown_images);
+    ASSERT_EQ(b.uavs.size(), 1u);
+    EXPECT_LT((b.uavs[0].state.position - position(b.t)).norm(), 1e-12);
+    // The velocity is the difference of the flown positions (none at first).
+    const Eigen::Vector3d v = f == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(2, 0, 0);
+    EXPECT_LT((b.uavs[0].state.velocity - v).norm(), 1e-9) << "frame " << f;
+    for (int c = 0; c < 2; ++c) {
+      const CameraTruth& where = b.uavs[0].cameras[c];
+      const CameraTruth expected = ProjectToCamera(s.rig.cameras[c], position(b.t));
+      ASSERT_TRUE(where.visible && expected.visible);
+      EXPECT_LT((where.pixel - expected.pixel).norm(), 1e-9);
+      // The images differ where the drone is and where it would have been,
+      // nowhere else (same seed: same sky and noise).
+      cv::Mat diff;
+      cv::absdiff(own_images[c], flown_images[c], diff);
+      const Blob drone = Measure(flown_images[c], own_images[c], where.pixel, 12);
+      EXPECT_LT((drone.centroid - where.pixel).norm(), 1.0) << "camera " << c;
+      cv::Mat far(diff.size(), CV_8UC1, cv::Scalar(255));
+      for (const Eigen::Vector2d& p : {where.pixel, a.uavs[0].cameras[c].pixel})
+        cv::circle(far, cv::Point(cvRound(p.x()), cvRound(p.y())), 20, cv::Scalar(0), -1);
+      double peak_far = 0, peak = 0;
+      cv::minMaxLoc(diff, nullptr, &peak_far, nullptr, nullptr, far);
+      cv::minMaxLoc(diff, nullptr, &peak);
+      EXPECT_EQ(peak_far, 0) << "camera " << c;
+      EXPECT_GT(peak, 50) << "camera " << c;
     }
   }
 }

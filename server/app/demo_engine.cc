@@ -1,13 +1,24 @@
-// The built-in demo site of `skywatch serve` (no --config): the simulator's
-// `demo` preset as the cameras of the real surveillance pipeline
-// (engine/pipeline/surveillance_pipeline.h), live policies, paced at the
-// preset's frame rate. By default the cameras and detectors are simulated
-// in observation mode (the simulator's 2D candidates: the drones with pixel
-// noise and misses, clutter, a bird), which keeps the demo at a few percent
-// of a core; synchronisation, association, localisation, tracking and the
-// statistics are the production code. TrackUpdate is published every frame
-// set (sink thread), HealthUpdate at once and then every second from the
-// pipeline's stats (server/app/health_publisher.h).
+// The built-in demo site of `skywatch serve`: the simulator's `demo` preset
+// (four fisheye cameras, three drones, a bird, clouds) plus the recovery
+// demo's cooperative drone (server/app/demo_recovery.h) as the cameras of
+// the real surveillance pipeline (engine/pipeline/surveillance_pipeline.h),
+// live policies, paced at the preset's frame rate. Two kinds of cameras
+// (DemoCameras):
+//
+// * kRendered (serve --demo-cameras rendered): each frame set is rendered when the array's
+//   trigger reaches it (SimulatedVideo) and the site runs as one with
+//   cameras does (server/app/frame_engine.h): the production detector and
+//   classifier per camera, the console's images and the evidence rings from
+//   the frames. Only the sky is simulated.
+// * kSimulated (the default): observation mode. The simulator's 2D candidates (the drones
+//   with pixel noise and misses, clutter, the bird) stand for the cameras
+//   and detectors, which keeps the demo at a few percent of a core (tests);
+//   the console's images are the same scenario rendered again small
+//   (engine/display/simulated_images.h). Synchronisation, association,
+//   localisation, tracking and the statistics are the production code.
+//
+// TrackUpdate is published every frame set (sink thread), HealthUpdate at
+// once and then every second from the pipeline's stats.
 #include "server/app/demo_engine.h"
 
 #include "engine/display/simulated_images.h"
@@ -17,48 +28,83 @@
 #include "engine/pipeline/surveillance_pipeline.h"
 #include "engine/sim/presets.h"
 #include "server/app/demo_recovery.h"
+#include "server/app/frame_engine.h"
 #include "server/app/health_publisher.h"
 #include "server/app/result_publisher.h"
 
 namespace skywatch::server {
 namespace {
 
-class DemoEngine : public RunningEngine {
+constexpr std::uint64_t kSeed = 1;
+
+sim::Scenario DemoScenario() { return WithRecoveryDrone(sim::PresetScenario("demo")); }
+
+evidence::EvidenceOptions EvidenceOf(const DemoEngineOptions& o) {
+  return o.evidence ? *o.evidence
+                    : DefaultEvidenceSettings(o.cameras == DemoCameras::kSimulated).recorder;
+}
+
+std::vector<CameraId> CameraIds(const Rig& rig) {
+  std::vector<CameraId> ids;
+  for (const RigCamera& cam : rig.cameras) ids.push_back(cam.id);
+  return ids;
+}
+
+class RenderedDemo : public RunningEngine {
  public:
-  DemoEngine(events::EventBus& bus, double speed, const evidence::EvidenceOptions& evidence_options)
+  RenderedDemo(events::EventBus& bus, const DemoEngineOptions& o)
+      : video_(DemoScenario(), kSeed), recovery_(bus, video_.rig()) {
+    video_.SetExternalUav(kRecoveryDroneId, recovery_.Flight());
+    FrameEngineSettings settings;
+    settings.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
+    settings.detector = o.detector;
+    settings.images_rate_hz = o.images_rate_hz;
+    settings.evidence = EvidenceOf(o);
+    frames_ = std::make_unique<FrameEngine>(
+        bus, std::make_shared<const Rig>(video_.rig()),
+        video_.Sources(sim::PresetScenario("demo").frame_rate * o.speed), settings);
+  }
+  guidance::RecoveryController* recovery() override { return &recovery_.controller(); }
+
+ private:
+  SimulatedVideo video_;
+  DemoRecovery recovery_;  // the cooperative drone, rendered where it flies
+  std::unique_ptr<FrameEngine> frames_;
+};
+
+class SimulatedDemo : public RunningEngine {
+ public:
+  SimulatedDemo(events::EventBus& bus, const DemoEngineOptions& o)
       : bus_(bus),
-        simulated_(WithRecoveryDrone(sim::PresetScenario("demo")), 1),
-        candidates_(bus, simulated_.rig()) {
+        simulated_(DemoScenario(), kSeed),
+        recovery_(bus, simulated_.rig()),
+        publisher_(bus, simulated_.rig()) {
+    simulated_.SetExternalUav(kRecoveryDroneId, recovery_.Flight());
     const sim::Scenario scenario = sim::PresetScenario("demo");
     SurveillanceOptions options;
     options.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
     options.detectors = simulated_.Detectors();
-    recovery_ = std::make_unique<DemoRecovery>(bus_, simulated_);
     pipeline_ = std::make_unique<SurveillancePipeline>(
-        simulated_.rig(), simulated_.Sources(scenario.frame_rate * speed), options,
-        [this](SurveillanceResult& r) {
-          candidates_.PublishCandidates(r);
-          last_t_ = r.update.t;
-          bus_.Publish(std::move(r.update));
-        });
+        simulated_.rig(), simulated_.Sources(scenario.frame_rate * o.speed), options,
+        [this](SurveillanceResult& r) { publisher_(r); });
     pipeline_->Start();
-    // The evidence of alerts (engine/evidence): the demo has no full-size
-    // frames, so its ring buffers keep the console's renders (by default
-    // every one: DefaultEvidenceSettings).
-    std::vector<CameraId> ids;
-    for (const RigCamera& cam : simulated_.rig().cameras) ids.push_back(cam.id);
-    evidence_ = std::make_unique<evidence::EvidenceRecorder>(bus_, ids, evidence_options);
-    // The console's camera images: the scenario rendered small, 2 Hz.
+    // The evidence of alerts (engine/evidence): no full-size frames, so the
+    // ring buffers keep the console's renders (by default every one:
+    // DefaultEvidenceSettings).
+    evidence_ = std::make_unique<evidence::EvidenceRecorder>(bus_, CameraIds(simulated_.rig()),
+                                                             EvidenceOf(o));
+    // The console's camera images: the scenario rendered small.
     display::CameraImageOptions image_options;
+    image_options.rate_hz = o.images_rate_hz;
     images_ = std::make_unique<display::SimulatedImageFeed>(
-        bus_, scenario, 1, [this] { return last_t_.load(); }, image_options,
+        bus_, scenario, kSeed, [this] { return publisher_.last_t(); }, image_options,
         [this](int c, double t, FrameIndex k, const cv::Mat& image, int w, int h) {
           evidence_->AddFrame(c, t, k, image, w, h);
         });
     health_ = std::make_unique<HealthPublisher>(
-        bus_, [this] { return pipeline_->Health(last_t_.load()); }, "demo engine health");
+        bus_, [this] { return pipeline_->Health(publisher_.last_t()); }, "demo engine health");
   }
-  ~DemoEngine() override {
+  ~SimulatedDemo() override {
     health_.reset();
     images_.reset();
     // The pipeline's sink publishes to the bus the recorder listens on: it
@@ -67,25 +113,36 @@ class DemoEngine : public RunningEngine {
     pipeline_->Stop();
     evidence_.reset();
   }
-  guidance::RecoveryController* recovery() override { return &recovery_->controller(); }
+  guidance::RecoveryController* recovery() override { return &recovery_.controller(); }
 
  private:
   events::EventBus& bus_;
   SimulatedObservations simulated_;
-  std::unique_ptr<DemoRecovery> recovery_;  // the cooperative drone, seen by simulated_
-  ResultPublisher candidates_;
+  DemoRecovery recovery_;  // the cooperative drone, seen by simulated_
+  ResultPublisher publisher_;
   std::unique_ptr<SurveillancePipeline> pipeline_;
   std::unique_ptr<evidence::EvidenceRecorder> evidence_;
   std::unique_ptr<display::SimulatedImageFeed> images_;
-  std::atomic<double> last_t_{0};
   std::unique_ptr<HealthPublisher> health_;
 };
 
 }  // namespace
 
-std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus, double speed,
-                                               const evidence::EvidenceOptions& evidence) {
-  return std::make_unique<DemoEngine>(bus, speed, evidence);
+DemoEngineOptions DemoOptions(const SiteConfig& site, double speed) {
+  DemoEngineOptions o;
+  o.cameras = site.demo_cameras;
+  o.speed = speed;
+  o.evidence = site.evidence.recorder;
+  o.detector = site.detector;
+  o.images_rate_hz = site.images_rate_hz;
+  return o;
+}
+
+std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus,
+                                               const DemoEngineOptions& options) {
+  if (options.cameras == DemoCameras::kRendered)
+    return std::make_unique<RenderedDemo>(bus, options);
+  return std::make_unique<SimulatedDemo>(bus, options);
 }
 
 std::string DemoRigJson() { return RigToJson(sim::PresetScenario("demo").rig); }

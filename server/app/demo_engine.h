@@ -1,12 +1,15 @@
 #pragma once
-// The built-in demo site of `skywatch serve` (no --config): the simulator's
-// `demo` preset drives the real localisation and tracking stages, which
-// publish to the EventBus (see demo_engine.cc for what is simulated).
+// The built-in demo site of `skywatch serve` (no --config, or a config whose
+// source is "demo"): the simulator's `demo` preset as the site's cameras,
+// the whole surveillance pipeline on them, publishing to the EventBus (see
+// demo_engine.cc for what is simulated in each DemoCameras mode).
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "engine/events/events.h"
 #include "server/app/evidence_config.h"
+#include "server/app/site_config.h"
 
 namespace skywatch::guidance {
 class RecoveryController;
@@ -22,12 +25,25 @@ class RunningEngine {
   virtual guidance::RecoveryController* recovery() { return nullptr; }
 };
 
-// Starts the demo engine on its own thread (real time, the preset's rate;
-// `speed` > 1 runs the simulated site that much faster, for tests), its
-// alerts' recorder with `evidence` (a site config's "evidence" section).
-std::unique_ptr<RunningEngine> StartDemoEngine(
-    events::EventBus& bus, double speed = 1.0,
-    const evidence::EvidenceOptions& evidence = DefaultEvidenceSettings(true).recorder);
+struct DemoEngineOptions {
+  DemoCameras cameras = DemoCameras::kSimulated;
+  // > 1 runs the simulated site that much faster (tests).
+  double speed = 1.0;
+  // The alerts' recorder (a site config's "evidence" section); none:
+  // DefaultEvidenceSettings for the cameras.
+  std::optional<evidence::EvidenceOptions> evidence;
+  // kRendered: every camera's detector (a site config's "detector" section).
+  SiteDetectorSettings detector;
+  double images_rate_hz = 2;  // console images per camera and second
+};
+// The demo engine's options from the site config (source "demo").
+DemoEngineOptions DemoOptions(const SiteConfig& site, double speed);
+
+// Starts the demo engine: its pipeline on threads of its own in real time at
+// the preset's rate (x speed), its alerts' recorder, the console's images
+// and the cooperative drone of the recovery demo.
+std::unique_ptr<RunningEngine> StartDemoEngine(events::EventBus& bus,
+                                               const DemoEngineOptions& options = {});
 // The demo site's rig (rig.json text), stored as the active layout when the
 // store has none.
 std::string DemoRigJson();

@@ -5,7 +5,6 @@
 namespace skywatch::server {
 namespace {
 
-constexpr const char* kDroneId = "recovery1";
 constexpr double kWorldYHeadingRad = 0.2;  // the demo site's north (any)
 
 guidance::SimulatedVehicleOptions DemoVehicle() {
@@ -27,7 +26,7 @@ Eigen::Vector3d DemoPad() { return Eigen::Vector3d(8.5, 8.0, 0.0); }
 
 sim::Scenario WithRecoveryDrone(sim::Scenario scenario) {
   sim::UavSpec drone;
-  drone.id = kDroneId;
+  drone.id = kRecoveryDroneId;
   drone.wheelbase_m = 0.45;
   drone.path.type = sim::PathType::kHover;  // for the rendered images; the truth is the vehicle's
   drone.path.position = DemoVehicle().loiter_centre;
@@ -35,16 +34,18 @@ sim::Scenario WithRecoveryDrone(sim::Scenario scenario) {
   return scenario;
 }
 
-DemoRecovery::DemoRecovery(events::EventBus& bus, SimulatedObservations& cameras)
-    : vehicle_(DemoVehicle()) {
+DemoRecovery::DemoRecovery(events::EventBus& bus, const Rig& rig) : vehicle_(DemoVehicle()) {
   guidance::RecoveryControllerOptions o;
   o.pad = DemoPad();
   o.world_y_heading_rad = kWorldYHeadingRad;
   o.guidance.descent_speed_mps = 0.4;  // the seed's 0.1 would make a slow demo
-  o.guidance.land_height_m = guidance::BlindZoneHeight(cameras.rig(), o.pad) + 0.1;
+  o.guidance.land_height_m = guidance::BlindZoneHeight(rig, o.pad) + 0.1;
   o.guidance.blind_descent_speed_mps = DemoVehicle().vehicle.land_speed_mps;
   controller_ = std::make_unique<guidance::RecoveryController>(bus, vehicle_, o);
-  cameras.SetExternalUav(kDroneId, [this](TimeNs t) { return vehicle_.Advance(t); });
+}
+
+PositionAt DemoRecovery::Flight() {
+  return [this](TimeNs t) { return vehicle_.Advance(t); };
 }
 
 }  // namespace skywatch::server

@@ -15,16 +15,22 @@
 
 namespace skywatch::server {
 
+// The cooperative drone's id in the demo scenario.
+inline constexpr const char* kRecoveryDroneId = "recovery1";
 // The demo scenario's landing pad (world, metres): amid the four cameras.
 Eigen::Vector3d DemoPad();
-// `scenario` with the cooperative drone added (id "recovery1"; its truth is
-// then supplied by DemoRecovery).
+// `scenario` with the cooperative drone added (kRecoveryDroneId; its truth
+// is then supplied by DemoRecovery::Flight).
 sim::Scenario WithRecoveryDrone(sim::Scenario scenario);
 
 class DemoRecovery {
  public:
-  // `cameras` runs a scenario WithRecoveryDrone.
-  DemoRecovery(events::EventBus& bus, SimulatedObservations& cameras);
+  // `rig`: the demo's (the guidance lands in its blind zone).
+  DemoRecovery(events::EventBus& bus, const Rig& rig);
+  // Where the vehicle is at each frame time: the cameras' external UAV
+  // kRecoveryDroneId (SimulatedVideo / SimulatedObservations::SetExternalUav),
+  // which advances the vehicle's simulation.
+  PositionAt Flight();
   guidance::RecoveryController& controller() { return *controller_; }
   guidance::SimulatedVehicle& vehicle() { return vehicle_; }
 

@@ -58,9 +58,9 @@ void ParseIncidents(io::StrictObject& evidence, db::IncidentGrouping& g) {
 
 }  // namespace
 
-EvidenceSettings DefaultEvidenceSettings(bool demo) {
+EvidenceSettings DefaultEvidenceSettings(bool simulated_frames) {
   EvidenceSettings s;
-  if (demo) {
+  if (simulated_frames) {
     // The demo has no full-size frames: its rings keep the console's renders
     // (320 px, 2 Hz), every one.
     s.recorder.ring.fps = 0;
@@ -71,8 +71,8 @@ EvidenceSettings DefaultEvidenceSettings(bool demo) {
   return s;
 }
 
-EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool demo) {
-  EvidenceSettings s = DefaultEvidenceSettings(demo);
+EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool simulated_frames) {
+  EvidenceSettings s = DefaultEvidenceSettings(simulated_frames);
   if (!site.Has("evidence")) return s;
   io::StrictObject o = site.Object("evidence");
   evidence::EvidenceOptions& r = s.recorder;

@@ -24,11 +24,12 @@ struct EvidenceSettings {
 };
 
 // What serve runs with when the config says nothing: the engine's recorder
-// defaults (the demo's: every render kept, 32 px boxes) and a 512 MiB
-// free-space floor for the media.
-EvidenceSettings DefaultEvidenceSettings(bool demo);
+// defaults (with `simulated_frames`, the demo's simulated cameras, which
+// have no full-size frames: every console render kept, 32 px boxes) and a
+// 512 MiB free-space floor for the media.
+EvidenceSettings DefaultEvidenceSettings(bool simulated_frames);
 
 // `site` is the config's top level.
-EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool demo);
+EvidenceSettings ParseEvidenceSettings(io::StrictObject& site, bool simulated_frames);
 
 }  // namespace skywatch::server

@@ -7,6 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/pipeline/surveillance_pipeline.h"
+#include "server/app/frame_engine.h"
 #include "server/app/health_publisher.h"
 #include "server/app/result_publisher.h"
 #include "server/scaleout/candidate_inbox.h"
@@ -42,13 +43,7 @@ class MqttSiteEngine : public RunningEngine {
     std::vector<std::unique_ptr<FrameSource>> sources;
     for (int c = 0; c < static_cast<int>(rig_->cameras.size()); ++c)
       sources.push_back(inbox_->Source(c));
-    try {
-      pipeline_ = std::make_unique<SurveillancePipeline>(
-          rig_, std::move(sources), options, [this](SurveillanceResult& r) { publisher_(r); });
-    } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("serve: ") + e.what());
-    }
-    pipeline_->Start();
+    pipeline_ = StartSitePipeline(rig_, std::move(sources), options, publisher_);
 
     if (!m.replay.empty()) {
       replay_ = std::make_unique<scaleout::CandidateReplay>(

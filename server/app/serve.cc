@@ -79,10 +79,13 @@ void AnnounceEngine(const std::string& name, const SiteConfig& site, const SiteL
             zone_count, " zones watched");
   } else {
     LogLine("skywatch serve: ", name, " running (",
-            demo ? std::string("demo source: simulated cameras and detections, real "
-                               "association, localisation and tracking")
-                 : std::string(SiteSourceName(site.source)) +
-                       " source: detection, association, localisation and tracking",
+            !demo ? std::string(SiteSourceName(site.source)) +
+                        " source: detection, association, localisation and tracking"
+            : site.demo_cameras == DemoCameras::kRendered
+                ? std::string("demo source: rendered cameras, real detection, classification, "
+                              "association, localisation and tracking")
+                : std::string("demo source: simulated cameras and detections, real "
+                              "association, localisation and tracking"),
             "), ", zone_count, " zones watched");
   }
 }
@@ -138,8 +141,14 @@ class RetentionLoop {
 }  // namespace
 
 int RunServe(const ServeOptions& options) {
+  if (options.demo_cameras && !options.config.empty())
+    throw InputError(
+        "--demo-cameras: only for the built-in demo (no --config); a config's demo source says "
+        "it in source.cameras");
   const SiteConfig site =
-      options.config.empty() ? DemoSiteConfig() : ReadSiteConfig(options.config);
+      options.config.empty()
+          ? DemoSiteConfig(options.demo_cameras.value_or(DemoCameras::kSimulated))
+          : ReadSiteConfig(options.config);
   CheckSiteInputs(site, options.config);  // bad videos exit 2 before the database opens
   ServerOptions server_options;
   ParseListenAddress(options.listen, "--listen", &server_options);
@@ -212,7 +221,7 @@ int RunServe(const ServeOptions& options) {
   const std::string unposed = demo ? "" : CameraWithoutPose(running.rig);
   std::unique_ptr<RunningEngine> engine;
   if (demo) {
-    engine = StartDemoEngine(bus, options.demo_speed, site.evidence.recorder);
+    engine = StartDemoEngine(bus, DemoOptions(site, options.demo_speed));
   } else if (unposed.empty()) {
     engine = StartSiteEngine(bus, running);
   }

@@ -49,6 +49,15 @@ Rig SiteRig(io::StrictObject& site, const std::string& source, const std::string
   return ParseRig(DumpJson(rig), source + ": " + path);  // throws InputError naming the problem
 }
 
+DemoCameras DemoCamerasAt(io::StrictObject& o) {
+  const std::string text = o.String("cameras", "simulated");
+  try {
+    return ParseDemoCameras(text);
+  } catch (const std::invalid_argument& e) {
+    o.Fail("cameras", e.what());
+  }
+}
+
 SiteSource ParseSourceType(io::StrictObject& o) {
   const std::string type = o.String("type");
   if (type == "demo") return SiteSource::kDemo;
@@ -340,11 +349,13 @@ SiteDetectorSettings ParseDetector(io::StrictObject& site, const SiteConfig& con
   SiteDetectorSettings d;
   if (!site.Has("detector")) return d;
   io::StrictObject o = site.Object("detector");
-  if (config.source == SiteSource::kDemo)
-    site.Fail("detector", "the demo source simulates its detections: give none");
+  if (config.source == SiteSource::kDemo && config.demo_cameras == DemoCameras::kSimulated)
+    site.Fail("detector", "the demo's simulated cameras simulate their detections: give none");
   if (config.source == SiteSource::kMqtt)
     site.Fail("detector", "the edge nodes detect: give it in their configs");
   d.options = ParseDetectorOptions(o);
+  if (o.Has("modality") && config.source == SiteSource::kDemo)
+    o.Fail("modality", "the demo's rendered cameras are mono visible-light cameras: give none");
   if (o.Has("modality")) {
     const json& m = o.Get("modality");
     const std::string path = o.ChildPath("modality");
@@ -395,6 +406,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
     if (site.Has("rig")) {
       site.Fail("rig", "the demo source simulates its own cameras: give no rig");
     }
+    config.demo_cameras = DemoCamerasAt(src);
   } else {
     config.rig = SiteRig(site, source, base_dir);
   }
@@ -428,7 +440,7 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
   config.calibration = ParseCalibration(site, config, source, base_dir);
   config.detector = ParseDetector(site, config, source);
   config.c2 = ParseC2Settings(site, config.rig.site, config.source == SiteSource::kDemo);
-  config.evidence = ParseEvidenceSettings(site, config.source == SiteSource::kDemo);
+  config.evidence = ParseEvidenceSettings(site, SimulatedFrames(config));
   config.history = ParseHistorySettings(site);
   site.Done();
   return config;
@@ -439,11 +451,26 @@ SiteConfig ReadSiteConfig(const std::string& path) {
   return ParseSiteConfig(text, path, fs::path(path).parent_path().string());
 }
 
-SiteConfig DemoSiteConfig() {
+const char* DemoCamerasName(DemoCameras cameras) {
+  return cameras == DemoCameras::kRendered ? "rendered" : "simulated";
+}
+
+DemoCameras ParseDemoCameras(const std::string& text) {
+  if (text == "rendered") return DemoCameras::kRendered;
+  if (text == "simulated") return DemoCameras::kSimulated;
+  throw std::invalid_argument("expected \"rendered\" or \"simulated\", found \"" + text + "\"");
+}
+
+bool SimulatedFrames(const SiteConfig& config) {
+  return config.source == SiteSource::kDemo && config.demo_cameras == DemoCameras::kSimulated;
+}
+
+SiteConfig DemoSiteConfig(DemoCameras cameras) {
   SiteConfig config;
   config.name = "demo";
   config.source = SiteSource::kDemo;
-  config.evidence = DefaultEvidenceSettings(true);
+  config.demo_cameras = cameras;
+  config.evidence = DefaultEvidenceSettings(SimulatedFrames(config));
   // On the demo preset's paths (`skywatch simulate --print-preset demo`):
   // uav1's first leg, (-30,-20,40) -> (40,-15,45) at 8 m/s, crosses "tower"
   // about 3 s after the start; uav2 wanders around (8, 8, 30) +- 35 m, mostly

@@ -26,12 +26,27 @@
 namespace skywatch::server {
 
 enum class SiteSource {
-  kDemo,    // the built-in demo site: simulated cameras and detections
+  kDemo,    // the built-in demo site: the simulator's demo preset (DemoCameras)
   kVideo,   // recorded videos, one per camera
   kAravis,  // GigE Vision / USB3 Vision cameras through Aravis
   kMqtt,    // edge nodes' candidates over an MQTT broker (docs/scale-out.md)
 };
 const char* SiteSourceName(SiteSource source);
+
+// The demo site's cameras (the demo source's "cameras", serve --demo-cameras):
+enum class DemoCameras {
+  // observation mode: the simulator's candidates stand for the cameras and
+  // detectors (a few percent of a core; the default: docs/architecture.md
+  // "The demo site" says what keeps kRendered from being it)
+  kSimulated,
+  // frames rendered live and the production detector and classifier on
+  // them: the whole pipeline, as a site with cameras runs it (about a core)
+  kRendered,
+};
+// "rendered" / "simulated"; ParseDemoCameras throws std::invalid_argument
+// for any other text.
+const char* DemoCamerasName(DemoCameras cameras);
+DemoCameras ParseDemoCameras(const std::string& text);
 
 // One Aravis camera's image settings: the source's, or the camera's own
 // where its entry is an object (docs/server.md "Aravis camera settings").
@@ -100,6 +115,7 @@ struct MqttSiteSettings {
 struct SiteConfig {
   std::string name = "demo";
   SiteSource source = SiteSource::kDemo;
+  DemoCameras demo_cameras = DemoCameras::kSimulated;  // kDemo
   // The camera layout, parsed once when the config is read (the engine's rig
   // parser); no cameras for the demo (the simulator has its own rig).
   Rig rig;
@@ -138,8 +154,11 @@ SiteConfig ParseSiteConfig(const std::string& text, const std::string& source,
                            const std::string& base_dir);
 SiteConfig ReadSiteConfig(const std::string& path);
 
-// What `serve` runs without --config: the demo source, two zones on the
-// demo drones' paths, default rules.
-SiteConfig DemoSiteConfig();
+// What `serve` runs without --config: the demo source with `cameras`, two
+// zones on the demo drones' paths, default rules.
+SiteConfig DemoSiteConfig(DemoCameras cameras = DemoCameras::kSimulated);
+// The demo's simulated cameras: no full-size frames (the evidence rings then
+// keep the console's renders, DefaultEvidenceSettings).
+bool SimulatedFrames(const SiteConfig& config);
 
 }  // namespace skywatch::server

@@ -14,12 +14,8 @@
 #include "engine/capture/trigger_clock.h"
 #include "engine/core/error.h"
 #include "engine/core/log_line.h"
-#include "engine/display/camera_images.h"
-#include "engine/evidence/evidence_recorder.h"
-#include "engine/pipeline/surveillance_pipeline.h"
-#include "server/app/health_publisher.h"
+#include "server/app/frame_engine.h"
 #include "server/app/mqtt_site_engine.h"
-#include "server/app/result_publisher.h"
 #include "server/scaleout/candidate_recording.h"
 
 namespace skywatch::server {
@@ -145,7 +141,11 @@ PipelineOptions SitePipelineOptions(const SiteConfig& site) {
 }
 
 void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
-  if (site.source == SiteSource::kDemo) return;
+  if (site.source == SiteSource::kDemo) {
+    // The rendered demo's cameras run the committed classifier.
+    if (site.demo_cameras == DemoCameras::kRendered) LoadClassifierModel();
+    return;
+  }
   if (site.source == SiteSource::kMqtt) {
     // The edge nodes detect and classify; a replay's recording must read.
     if (!site.mqtt.replay.empty()) (void)scaleout::ReadCandidateRecording(site.mqtt.replay);
@@ -168,82 +168,31 @@ void CheckSiteInputs(const SiteConfig& site, const std::string& config) {
 
 namespace {
 
+// A configured site's cameras or recordings in a FrameEngine, and for
+// software-triggered Aravis cameras the clock that fires them.
 class SiteEngine : public RunningEngine {
  public:
-  SiteEngine(events::EventBus& bus, const SiteConfig& site)
-      : bus_(bus),
-        rig_(std::make_shared<const Rig>(site.rig)),
-        images_(static_cast<int>(rig_->cameras.size()), site.images_rate_hz),
-        publisher_(bus, *rig_),
-        evidence_(bus, CameraIds(*rig_), site.evidence.recorder),
-        detector_options_(site.detector.options) {
-    image_options_.rate_hz = site.images_rate_hz;
-    SurveillanceOptions options;
-    options.pipeline = SitePipelineOptions(site);
+  SiteEngine(events::EventBus& bus, const SiteConfig& site) {
+    FrameEngineSettings settings;
+    settings.pipeline = SitePipelineOptions(site);
     // Live cameras (and real-time video): the first frame's model
     // initialisation runs beside the set stream (issue 24).
-    options.background_start = site.source != SiteSource::kVideo || site.realtime;
-    // The per-camera detect stage (detector + classifier, the same as
-    // `skywatch detect` and `track --video`); a missing or corrupt model is
-    // an InputError naming it, before any camera starts.
-    options.detector = detector_options_;
-    options.classifier = LoadClassifierModel();
-    options.modalities = site.detector.modalities;
-    options.before_detect = [this](int c, const Frame& f) { BeforeDetect(c, f); };
+    settings.background_start = site.source != SiteSource::kVideo || site.realtime;
+    settings.detector = site.detector;
+    settings.images_rate_hz = site.images_rate_hz;
+    settings.evidence = site.evidence.recorder;
     std::vector<AravisSource*> cameras;
-    try {
-      pipeline_ =
-          std::make_unique<SurveillancePipeline>(rig_, Sources(site, *rig_, &cameras), options,
-                                                 [this](SurveillanceResult& r) { publisher_(r); });
-    } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("serve: ") + e.what());
-    }
-    pipeline_->Start();
+    auto rig = std::make_shared<const Rig>(site.rig);
+    frames_ = std::make_unique<FrameEngine>(bus, rig, Sources(site, *rig, &cameras), settings);
     // One trigger epoch for the whole array (the pipeline owns the cameras
     // and outlives the clock).
     if (site.source == SiteSource::kAravis && site.aravis.trigger == TriggerMode::kSoftware)
       trigger_ = std::make_unique<SoftwareTriggerClock>(cameras, site.fps);
-    health_ = std::make_unique<HealthPublisher>(
-        bus_, [this] { return pipeline_->Health(publisher_.last_t()); }, "site engine health");
-  }
-  ~SiteEngine() override {
-    health_.reset();
-    trigger_.reset();
-    pipeline_->Stop();
   }
 
  private:
-  // Before camera c's detect stage (on this camera's own thread): the frame
-  // size check, and a display image now and then.
-  void BeforeDetect(int c, const Frame& f) {
-    const RigCamera& cam = rig_->cameras[static_cast<std::size_t>(c)];
-    if (f.image.cols != cam.camera.width() || f.image.rows != cam.camera.height())
-      throw InputError("camera '" + cam.id + "': frames are " + std::to_string(f.image.cols) + "x" +
-                       std::to_string(f.image.rows) + ", the rig says " +
-                       std::to_string(cam.camera.width()) + "x" +
-                       std::to_string(cam.camera.height()));
-    if (images_.Due(c))
-      bus_.Publish(display::EncodeCameraImage(cam.id, f.image, NsToSeconds(f.time), f.frame_id,
-                                              image_options_));
-    evidence_.AddFrame(c, NsToSeconds(f.time), f.frame_id, f.image);  // one copy when kept
-  }
-
-  static std::vector<CameraId> CameraIds(const Rig& rig) {
-    std::vector<CameraId> ids;
-    for (const RigCamera& cam : rig.cameras) ids.push_back(cam.id);
-    return ids;
-  }
-
-  events::EventBus& bus_;
-  std::shared_ptr<const Rig> rig_;  // the pipeline's too: one immutable copy
-  display::CameraImageOptions image_options_;
-  display::RateLimiter images_;
-  ResultPublisher publisher_;
-  evidence::EvidenceRecorder evidence_;  // alerts' snapshots and clips (engine/evidence)
-  DetectorOptions detector_options_;     // every camera's (before pipeline_: its stages use it)
-  std::unique_ptr<SurveillancePipeline> pipeline_;
-  std::unique_ptr<SoftwareTriggerClock> trigger_;
-  std::unique_ptr<HealthPublisher> health_;
+  std::unique_ptr<FrameEngine> frames_;
+  std::unique_ptr<SoftwareTriggerClock> trigger_;  // last: stops first
 };
 
 }  // namespace

@@ -19,7 +19,16 @@ void AddServeCommand(CLI::App& app, Action* run) {
                   "The demo site's simulated time per real second (tests: > 1)")
       ->check(CLI::Range(0.1, 20.0))
       ->capture_default_str();
-  cmd->callback([run, options] { *run = [options] { return server::RunServe(*options); }; });
+  auto demo_cameras = std::make_shared<std::string>();
+  cmd->add_option("--demo-cameras", *demo_cameras,
+                  "The built-in demo's cameras: simulated (the default: the simulator's "
+                  "candidates, a few percent of a core) or rendered (frames rendered live, the "
+                  "real detector and classifier, about a core)")
+      ->check(CLI::IsMember({"rendered", "simulated"}));
+  cmd->callback([run, options, demo_cameras] {
+    if (!demo_cameras->empty()) options->demo_cameras = server::ParseDemoCameras(*demo_cameras);
+    *run = [options] { return server::RunServe(*options); };
+  });
 }
 
 }  // namespace skywatch::cli

@@ -186,7 +186,7 @@ TEST(SapientLive, DemoRegistersReportsAnswersTasksAndSurvivesAPeerRestart) {
   const std::string node_id = "3f2c6a1e-8b7d-4c2a-9e10-5b6f7a8c9d01";
   const std::string config = dir + "/site.json";
   // A zone over the whole demo field: every track enters it (an Alert).
-  std::ofstream(config) << R"({"source": {"type": "demo"},
+  std::ofstream(config) << R"({"source": {"type": "demo", "cameras": "simulated"},
     "zones": [{"id": "field", "type": "cylinder", "center": [0, 0], "radius": 200,
                "z_min": 0, "z_max": 200}],
     "c2": {"site": {"lat_deg": 51.1789, "lon_deg": -1.8262, "alt_m": 100},

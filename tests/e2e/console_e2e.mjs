@@ -60,7 +60,7 @@ async function main() {
       { id: "tower", type: "cylinder", center: [5, -17.5], radius: 8, z_min: 0, z_max: 80 },
       { id: "inner-field", type: "prism", polygon: [[-15, -5], [30, -5], [30, 30], [-15, 30]], z_min: 0, z_max: 60 },
     ];
-    fs.writeFileSync(config, JSON.stringify({ source: { type: "demo" }, zones, c2: { site: DEMO_ORIGIN, outputs: [] } }));
+    fs.writeFileSync(config, JSON.stringify({ source: { type: "demo", cameras: "simulated" }, zones, c2: { site: DEMO_ORIGIN, outputs: [] } }));
     server = await startSkywatch(o.skywatch, o.web, tmp, ["--config", config]);
     console.log(`server: ${o.skywatch} serve on ${server.url} (db and log in ${tmp})`);
   }

@@ -57,7 +57,7 @@ function watchSightings(server) {
 async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
   const tmp = prepareRun(o, "incidents");
-  const server = await startSkywatch(o.skywatch, o.web, tmp);
+  const server = await startSkywatch(o.skywatch, o.web, tmp, ["--demo-cameras", "simulated"]);
   console.log(`server: ${o.skywatch} serve on ${server.url}`);
   const watch = watchSightings(server);
   const { context, page, errors } = await openBrowser(tmp, { args: ["--autoplay-policy=no-user-gesture-required"], acceptDownloads: true });

@@ -28,7 +28,7 @@ const { check, run } = makeChecks();
 async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
   const tmp = prepareRun(o, "planner");
-  const server = await startSkywatch(o.skywatch, o.web, tmp);
+  const server = await startSkywatch(o.skywatch, o.web, tmp, ["--demo-cameras", "simulated"]);
   console.log(`server: ${o.skywatch} serve on ${server.url}`);
   const auth = { headers: { Authorization: `Bearer ${server.token}` } };
   const getRig = async () => (await fetch(server.url + "/api/v1/rig", auth)).text();

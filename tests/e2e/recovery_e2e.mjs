@@ -58,7 +58,7 @@ const kv = (page, key) => page.textContent(`#recovery-body .kv[data-key="${key}"
 async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
   const tmp = prepareRun(o, "recovery");
-  const server = await startSkywatch(o.skywatch, o.web, tmp);
+  const server = await startSkywatch(o.skywatch, o.web, tmp, ["--demo-cameras", "simulated"]);
   console.log(`server: ${o.skywatch} serve on ${server.url}`);
   const { context, page, errors } = await openBrowser(tmp);
   try {

@@ -59,7 +59,7 @@ async function main() {
   const o = parseE2eArgs(process.argv.slice(2), import.meta.url);
   const tmp = prepareRun(o, "wizard");
   const truth = truthRig(o.skywatch, tmp);
-  const server = await startSkywatch(o.skywatch, o.web, tmp);
+  const server = await startSkywatch(o.skywatch, o.web, tmp, ["--demo-cameras", "simulated"]);
   console.log(`server: ${o.skywatch} serve on ${server.url} (db and log in ${tmp})`);
   // The 4xx answers the test provokes are logged by Chromium as failed loads.
   const { context, page, errors } = await openBrowser(tmp, {

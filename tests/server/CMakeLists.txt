@@ -28,6 +28,13 @@ skywatch_test(recovery_api_test
   SOURCES recovery_api_test.cc
   DEPS skywatch_server_testing skywatch::app)
 
+# The demo site as serve ships it: rendered cameras, the real detector and
+# classifier (server/app/demo_engine.h); about a core against the wall clock,
+# so not in the sanitizer trees.
+skywatch_test(demo_engine_test
+  SOURCES demo_engine_test.cc
+  DEPS skywatch::app)
+
 # The browser calibration wizard's routes (server/wizard/calibration_api.h) on the
 # simulated calibration flight.
 skywatch_test(calibration_api_test

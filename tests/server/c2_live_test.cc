@@ -105,7 +105,7 @@ TEST(C2Live, DemoFeedsCotUdpAsterixUdpAndATcpReceiverThatRestarts) {
   const int tak_port = PortOf(tak);
   const auto addr = [](int port) { return "\"127.0.0.1:" + std::to_string(port) + "\""; };
   const std::string config = dir + "/site.json";
-  std::ofstream(config) << R"({"source": {"type": "demo"},
+  std::ofstream(config) << R"({"source": {"type": "demo", "cameras": "simulated"},
     "c2": {"site": {"lat_deg": 51.1789, "lon_deg": -1.8262, "alt_m": 100},
            "outputs": [{"kind": "cot", "transport": "udp", "address": )"
                         << addr(PortOf(cot_udp)) << R"(, "affiliation": "h"},

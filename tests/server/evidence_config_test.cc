@@ -21,10 +21,12 @@ TEST(EvidenceConfig, DefaultsAreTheEnginesAndTheStores) {
   const db::MediaRetentionPolicy store;
   const db::IncidentGrouping grouping;
   for (const SiteConfig& site :
-       {ParseSiteConfig(R"({"source": {"type": "demo"}, "evidence": {}})", "s.json", ""),
-        DemoSiteConfig()}) {
+       {ParseSiteConfig(R"({"source": {"type": "demo", "cameras": "simulated"}, "evidence": {}})",
+                        "s.json", ""),
+        Demo(""), DemoSiteConfig()}) {
     const EvidenceSettings& e = site.evidence;
-    // The demo's rings keep every render (no full-size frames to thin).
+    // The simulated cameras' rings keep every render (no full-size frames
+    // to thin).
     EXPECT_EQ(e.recorder.ring.fps, 0);
     EXPECT_EQ(e.recorder.min_box_px, 32);
     EXPECT_EQ(e.recorder.ring.seconds, engine.ring.seconds);
@@ -39,9 +41,14 @@ TEST(EvidenceConfig, DefaultsAreTheEnginesAndTheStores) {
     EXPECT_EQ(e.incidents.join_window_s, grouping.join_window_s);
     EXPECT_EQ(e.incidents.join_radius_m, grouping.join_radius_m);
   }
-  // A configured site's ring is the engine's default (10 fps).
-  EXPECT_EQ(SiteConfig().evidence.recorder.ring.fps, engine.ring.fps);
-  EXPECT_EQ(SiteConfig().evidence.recorder.min_box_px, engine.min_box_px);
+  // A configured site's ring is the engine's default (10 fps), and so is the
+  // demo's with its rendered cameras: full-size frames.
+  for (const SiteConfig& site :
+       {SiteConfig(), DemoSiteConfig(DemoCameras::kRendered),
+        ParseSiteConfig(R"({"source": {"type": "demo", "cameras": "rendered"}})", "s.json", "")}) {
+    EXPECT_EQ(site.evidence.recorder.ring.fps, engine.ring.fps);
+    EXPECT_EQ(site.evidence.recorder.min_box_px, engine.min_box_px);
+  }
 }
 
 TEST(EvidenceConfig, EveryKeyReachesItsOption) {

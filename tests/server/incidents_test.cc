@@ -44,7 +44,10 @@ TEST(Incidents, DemoAlertGivesSnapshotAndClipPerCameraThatSawTheTrack) {
   alerts::Zone everywhere{"site", alerts::CylinderShape{{0, 0}, 5000}, -1000, 5000};
   everywhere.class_rule.unknown_min_score = 0;
   alerts::AlertMonitor monitor(s.bus, {}, {everywhere});
-  auto engine = StartDemoEngine(s.bus, 2.0);
+  DemoEngineOptions demo;
+  demo.cameras = DemoCameras::kSimulated;  // its console renders are the evidence
+  demo.speed = 2.0;
+  auto engine = StartDemoEngine(s.bus, demo);
   HttpClient client(s.port());
   json incident;
   ASSERT_TRUE(WaitFor(

@@ -22,10 +22,18 @@ using nlohmann::json;
 
 constexpr double kSpeed = 4.0;  // the demo site runs 4x real time
 
+// The demo site's simulated cameras (observation mode), kSpeed x real time.
+DemoEngineOptions Options() {
+  DemoEngineOptions o;
+  o.cameras = DemoCameras::kSimulated;
+  o.speed = kSpeed;
+  return o;
+}
+
 // A TestServer with the demo engine on its bus and its controller handed to
 // the API, as `skywatch serve` wires them.
 struct DemoSite {
-  DemoSite() : engine(StartDemoEngine(s.bus, kSpeed)) {
+  DemoSite() : engine(StartDemoEngine(s.bus, Options())) {
     s.server->api().recovery().SetController(engine->recovery());
   }
   ~DemoSite() {

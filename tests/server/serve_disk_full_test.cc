@@ -52,7 +52,8 @@ TEST(ServeFaults, FullDiskKeepsTheEngineRunningWarnsAndRecoversWhenFreed) {
     GTEST_SKIP() << "cannot mount a tmpfs here (needs root): disk-full test skipped";
   const std::string db = (mount_point / "sky.db").string();
   const std::string token_file = (dir / "admin-token").string();  // not on the small disk
-  ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0", "--token-file", token_file});
+  ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0", "--token-file", token_file,
+                      "--demo-cameras", "simulated"});
   const auto listening = serve.WaitFor(std::regex("listening on http://127\\.0\\.0\\.1:(\\d+)"));
   ASSERT_FALSE(listening.empty()) << serve.err;
   ASSERT_FALSE(serve.WaitFor(std::regex("admin token, written to")).empty()) << serve.err;

@@ -61,10 +61,13 @@ json WaitForAlert(HttpClient& client, const std::string& token, const std::strin
   return nullptr;
 }
 
+// The demo with its rendered cameras (the real detector and classifier): the
+// default rules alert on the drone the classifier calls a drone.
 TEST(ServeSite, TheDemoSiteHasZonesThatRaiseAlerts) {
   const auto dir = FreshDir("serve_demo_zones");
   const std::string db = (dir / "sky.db").string();
-  ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+  ServeProcess serve(
+      {"serve", "--db", db, "--listen", "127.0.0.1:0", "--demo-cameras", "rendered"});
   const Started s = WaitUntilServing(serve, db);
   HttpClient client(s.port);
   const auto zones = client.Get("/api/v1/zones", s.token).Json();
@@ -84,7 +87,7 @@ TEST(ServeSite, ConfigZonesAndRulesDriveTheAlerts) {
   const std::string config = Write(dir / "site.json", R"({
     "version": 1,
     "name": "test field",
-    "source": {"type": "demo"},
+    "source": {"type": "demo", "cameras": "simulated"},
     "zones": [{"id": "gate", "type": "prism",
                "polygon": [[-15, -30], [5, -30], [5, 0], [-15, 0]], "z_min": 0, "z_max": 100}],
     "alerts": {"predict_horizon_s": 0, "loiter_s": 0}
@@ -161,8 +164,17 @@ TEST(ServeSite, BadConfigsExit2WithOneLineNamingTheProblem) {
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}, "fps": -1},
            "rig": "rig.json"})",
        "source.fps"},
-      {R"({"source": {"type": "demo"}, "detector": {"adaptive_radius": true}})",
-       "detector: the demo source simulates its detections"},
+      {R"({"source": {"type": "demo", "cameras": "simulated"},
+           "detector": {"adaptive_radius": true}})",
+       "detector: the demo's simulated cameras simulate their detections"},
+      {R"({"source": {"type": "demo", "cameras": "drawn"}})",
+       "source.cameras: expected \"rendered\" or \"simulated\", found \"drawn\""},
+      {R"({"source": {"type": "demo", "cameras": "rendered"},
+           "detector": {"vibe": {"radius": 300}}})",
+       "detector.vibe.radius: must be in [1, 255]"},
+      {R"({"source": {"type": "demo", "cameras": "rendered"},
+           "detector": {"modality": "thermal"}})",
+       "detector.modality: the demo's rendered cameras are mono visible-light cameras"},
       {R"({"source": {"type": "video", "videos": {"cam1": "cam1.mp4"}},
            "detector": {"adaptive_radius": "yes"}, "rig": "rig.json"})",
        "detector.adaptive_radius"},
@@ -332,6 +344,36 @@ TEST(ServeSite, DetectorSectionSetsEveryCamerasDetector) {
             (std::vector<C>{C::kAuto, C::kAuto}));
 }
 
+// The demo source's cameras: simulated unless the config says "rendered";
+// the rendered demo runs the real detector, so it takes a detector section.
+TEST(ServeSite, DemoCamerasAreSimulatedByDefaultRenderedTakeADetector) {
+  const SiteConfig plain = ParseSiteConfig(R"({"source": {"type": "demo"}})", "site.json", "");
+  EXPECT_EQ(plain.demo_cameras, DemoCameras::kSimulated);
+  EXPECT_EQ(DemoSiteConfig().demo_cameras, DemoCameras::kSimulated);
+  const SiteConfig rendered =
+      ParseSiteConfig(R"({"source": {"type": "demo", "cameras": "rendered"}})", "site.json", "");
+  EXPECT_EQ(rendered.demo_cameras, DemoCameras::kRendered);
+  const SiteConfig tuned = ParseSiteConfig(
+      R"({"source": {"type": "demo", "cameras": "rendered"},
+          "detector": {"adaptive_radius": true, "min_contrast": 5}})",
+      "site.json", "");
+  EXPECT_TRUE(tuned.detector.options.vibe.adaptive_radius);
+  EXPECT_EQ(tuned.detector.options.min_contrast, 5);
+}
+
+// --demo-cameras is the built-in demo's (no --config): with a config it is
+// refused, exit 2, before the database is opened.
+TEST(ServeSite, DemoCamerasFlagIsRefusedWithAConfig) {
+  const auto dir = FreshDir("serve_site_demo_cameras_flag");
+  const std::string db = (dir / "sky.db").string();
+  const std::string config = Write(dir / "site.json", R"({"source": {"type": "demo"}})");
+  const auto [status, err] =
+      RunToExit({"serve", "--config", config, "--db", db, "--demo-cameras", "simulated"});
+  EXPECT_EQ(status, 2) << err;
+  EXPECT_NE(err.find("--demo-cameras: only for the built-in demo"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(db));
+}
+
 // Every DetectorOptions field is one key of the "detector" section, under its
 // own name and nested as the struct is; none given: the struct's defaults.
 TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
@@ -442,7 +484,8 @@ TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
   std::int64_t stored_before = 0;
   std::int64_t alerts_before = 0;
   {
-    ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+    ServeProcess serve(
+        {"serve", "--db", db, "--listen", "127.0.0.1:0", "--demo-cameras", "simulated"});
     const Started s = WaitUntilServing(serve, db);
     HttpClient client(s.port);
     // Let it store a few seconds of tracks, then kill it mid-stream.
@@ -474,7 +517,8 @@ TEST(ServeSite, Kill9DuringWritesKeepsTheHistoryAndTheDatabase) {
             << " s, newest live t " << live_t << " s\n";
 
   // The restarted server opens the file, keeps the token, serves the history.
-  ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+  ServeProcess serve(
+      {"serve", "--db", db, "--listen", "127.0.0.1:0", "--demo-cameras", "simulated"});
   const Started s = WaitUntilServing(serve, db);
   HttpClient client(s.port);
   const auto history = client.Get("/api/v1/tracks/history?from=0&to=1e9", s.token);
@@ -494,7 +538,7 @@ TEST(ServeSite, HistorySectionBoundsTheStoredTrackHistory) {
   const auto dir = FreshDir("serve_site_history");
   const std::string db = (dir / "sky.db").string();
   const std::string config = Write(dir / "site.json", R"({
-    "source": {"type": "demo"},
+    "source": {"type": "demo", "cameras": "simulated"},
     "history": {"thin_after_s": 4, "thin_interval_s": 1, "delete_after_s": 8, "every_s": 1}
   })");
   ServeProcess serve(

@@ -24,7 +24,8 @@ TEST(Serve, FirstStartTokenAuthAndCleanStop) {
   const std::string db = (dir / "sky.db").string();
   std::string token;
   {
-    ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+    ServeProcess serve(
+        {"serve", "--db", db, "--listen", "127.0.0.1:0", "--demo-cameras", "simulated"});
     const auto listening = serve.WaitFor(std::regex("listening on http://127\\.0\\.0\\.1:(\\d+)"));
     ASSERT_FALSE(listening.empty()) << serve.err;
     const auto port = static_cast<unsigned short>(std::stoi(listening[1]));
@@ -39,7 +40,7 @@ TEST(Serve, FirstStartTokenAuthAndCleanStop) {
     const auto health = client.Get("/api/v1/health");
     ASSERT_EQ(health.status, 200);
     EXPECT_EQ(client.Get("/api/v1/tracks").status, 401);
-    // The demo site: simulated cameras, real association/localisation/tracking.
+    // The demo site (simulated cameras: real association, localisation, tracking).
     // Its three UAVs become confirmed tracks within seconds.
     std::size_t confirmed = 0;
     for (int i = 0; i < 150 && confirmed < 2; ++i) {
@@ -64,7 +65,8 @@ TEST(Serve, FirstStartTokenAuthAndCleanStop) {
   }
   {
     // Restart on the same database: no new token, the stored one still works.
-    ServeProcess serve({"serve", "--db", db, "--listen", "127.0.0.1:0"});
+    ServeProcess serve(
+        {"serve", "--db", db, "--listen", "127.0.0.1:0", "--demo-cameras", "simulated"});
     const auto listening = serve.WaitFor(std::regex("listening on http://127\\.0\\.0\\.1:(\\d+)"));
     ASSERT_FALSE(listening.empty()) << serve.err;
     EXPECT_EQ(serve.err.find("created an admin token"), std::string::npos) << serve.err;

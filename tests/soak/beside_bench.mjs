@@ -9,7 +9,9 @@
 // quiet machine.
 //   node tests/soak/beside_bench.mjs [--skywatch PATH] [--alone-s 20]
 //        [--bench "--cameras 8 --size 2448x2048 --frames 60 --rendered 4 --rate 0"]
-//        [--nice 0,10]
+//        [--nice 0,10] [--demo-cameras rendered|simulated]
+// --demo-cameras: serve's (rendered, its default: the real detector on the
+// demo's rendered frames, about a core; simulated: observation mode).
 import { spawn } from "node:child_process";
 import fs from "node:fs";
 import { createRequire } from "node:module";
@@ -21,8 +23,14 @@ const require = createRequire(new URL("../../web/package.json", import.meta.url)
 const WebSocket = require("ws");
 
 const o = parseE2eArgs(process.argv.slice(2), import.meta.url, {
-  defaults: { aloneS: 20, bench: "--cameras 8 --size 2448x2048 --frames 60 --rendered 4 --rate 0", nice: "0,10" },
+  defaults: {
+    aloneS: 20,
+    bench: "--cameras 8 --size 2448x2048 --frames 60 --rendered 4 --rate 0",
+    nice: "0,10",
+    demoCameras: "rendered",
+  },
   flags: {
+    "--demo-cameras": (x, next) => { x.demoCameras = next(); },
     "--alone-s": (x, next) => { x.aloneS = Number(next()); },
     "--bench": (x, next) => { x.bench = next(); },
     "--nice": (x, next) => { x.nice = next(); },
@@ -31,7 +39,7 @@ const o = parseE2eArgs(process.argv.slice(2), import.meta.url, {
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length ? s[Math.floor(s.length / 2)] : NaN; };
 
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), "skywatch-beside-"));
-const server = await startSkywatch(o.skywatch, null, tmp, [], { listenTimeoutS: 120 });
+const server = await startSkywatch(o.skywatch, null, tmp, ["--demo-cameras", o.demoCameras], { listenTimeoutS: 120 });
 const api = `${server.url}/api/v1`;
 const counts = {};
 const ws = new WebSocket(`${server.url.replace("http", "ws")}/api/v1/stream?access_token=${server.token}`);

@@ -3,7 +3,14 @@
 // and leaving, sampling the server's memory, file descriptors and database.
 //
 //   node tests/soak/soak.mjs --skywatch build/dev/server/skywatch [--minutes 15] [--speed 4]
-//        [--sample-s 10] [--history-s S] [--keep]   (the e2e tests' options: tests/e2e/e2e_common.mjs)
+//        [--sample-s 10] [--history-s S] [--cameras simulated|rendered] [--keep]
+//        (the e2e tests' options: tests/e2e/e2e_common.mjs)
+//
+// --cameras: the demo's cameras (serve --demo-cameras; the site config's
+// source.cameras with --history-s). simulated (the default here, and of the
+// runs in docs/reliability.md "Soak"): observation mode, so the clock can
+// run --speed times faster; rendered: the shipped default, whose real
+// detector needs about a core at --speed 1.
 //
 // --history-s S: the demo site from a site config with a history retention
 // of S seconds (thinned after S/2, deleted after S, a pass every 10 s;
@@ -38,8 +45,12 @@ function parseArgs(argv) {
     if (!(o[key] > 0)) throw new Error(`${key} must be a positive number`);
   };
   return parseE2eArgs(argv, import.meta.url, {
-    defaults: { minutes: 15, speed: 4, sampleS: 10 },
+    defaults: { minutes: 15, speed: 4, sampleS: 10, cameras: "simulated" },
     flags: {
+      "--cameras": (o, next) => {
+        o.cameras = next();
+        if (!["simulated", "rendered"].includes(o.cameras)) throw new Error("--cameras must be simulated or rendered");
+      },
       "--minutes": number("minutes"),
       "--speed": number("speed"),
       "--sample-s": number("sampleS"),
@@ -77,11 +88,13 @@ async function main() {
   const args = ["--demo-speed", String(o.speed)];
   if (o.historyS) {
     const site = {
-      source: { type: "demo" },
+      source: { type: "demo", cameras: o.cameras },
       history: { thin_after_s: o.historyS / 2, thin_interval_s: 1, delete_after_s: o.historyS, every_s: 10 },
     };
     fs.writeFileSync(path.join(tmp, "site.json"), JSON.stringify(site));
     args.push("--config", path.join(tmp, "site.json"));
+  } else {
+    args.push("--demo-cameras", o.cameras);
   }
   // No console files; a starved machine may take long to start the demo.
   const server = await startSkywatch(o.skywatch, null, tmp, args, { listenTimeoutS: 120 });
