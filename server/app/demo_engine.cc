@@ -44,12 +44,6 @@ evidence::EvidenceOptions EvidenceOf(const DemoEngineOptions& o) {
                     : DefaultEvidenceSettings(o.cameras == DemoCameras::kSimulated).recorder;
 }
 
-std::vector<CameraId> CameraIds(const Rig& rig) {
-  std::vector<CameraId> ids;
-  for (const RigCamera& cam : rig.cameras) ids.push_back(cam.id);
-  return ids;
-}
-
 class RenderedDemo : public RunningEngine {
  public:
   RenderedDemo(events::EventBus& bus, const DemoEngineOptions& o)
@@ -91,7 +85,7 @@ class SimulatedDemo : public RunningEngine {
     // The evidence of alerts (engine/evidence): no full-size frames, so the
     // ring buffers keep the console's renders (by default every one:
     // DefaultEvidenceSettings).
-    evidence_ = std::make_unique<evidence::EvidenceRecorder>(bus_, CameraIds(simulated_.rig()),
+    evidence_ = std::make_unique<evidence::EvidenceRecorder>(bus_, RigCameraIds(simulated_.rig()),
                                                              EvidenceOf(o));
     // The console's camera images: the scenario rendered small.
     display::CameraImageOptions image_options;

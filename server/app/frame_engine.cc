@@ -6,16 +6,6 @@
 #include "engine/core/error.h"
 
 namespace skywatch::server {
-namespace {
-
-std::vector<CameraId> CameraIds(const Rig& rig) {
-  std::vector<CameraId> ids;
-  for (const RigCamera& cam : rig.cameras) ids.push_back(cam.id);
-  return ids;
-}
-
-}  // namespace
-
 std::unique_ptr<SurveillancePipeline> StartSitePipeline(
     std::shared_ptr<const Rig> rig, std::vector<std::unique_ptr<FrameSource>> sources,
     const SurveillanceOptions& options, ResultPublisher& publisher) {
@@ -38,7 +28,7 @@ FrameEngine::FrameEngine(events::EventBus& bus, std::shared_ptr<const Rig> rig,
       rig_(std::move(rig)),
       images_(static_cast<int>(rig_->cameras.size()), settings.images_rate_hz),
       publisher_(bus, *rig_),
-      evidence_(bus, CameraIds(*rig_), settings.evidence),
+      evidence_(bus, RigCameraIds(*rig_), settings.evidence),
       detector_options_(settings.detector.options) {
   image_options_.rate_hz = settings.images_rate_hz;
   SurveillanceOptions options;

@@ -11,6 +11,10 @@
 
 namespace skywatch::server {
 
+// The rig's camera ids, in rig order (what the engines' publishers and
+// evidence recorders are keyed by).
+std::vector<CameraId> RigCameraIds(const Rig& rig);
+
 // The surveillance pipeline's sink side shared by serve's engines: publishes
 // a CandidateUpdate at most rate_hz (the console needs no more; 0 = never)
 // and the TrackUpdate of every set, and remembers the newest set's time.
