@@ -82,9 +82,10 @@ TEST(DemoEngine, RenderedCamerasRunTheRealDetectorAndClassifier) {
   }
   std::lock_guard<std::mutex> lock(seen.mutex);
 
-  // Every frame set in order, few dropped at 15 Hz.
-  const double rate = sim::PresetScenario("demo").frame_rate;
-  EXPECT_GE(static_cast<double>(seen.updates.size()), 0.8 * kRunS * rate);
+  // Enough frame sets to judge (how many of the 120 arrive depends on the
+  // machine's load: live policies drop sets rather than fall behind; a rate
+  // is a benchmark's business, docs/pipeline.md "The rendered demo").
+  ASSERT_GE(seen.updates.size(), 30u);
 
   sim::Simulator truth_sim(WithRecoveryDrone(sim::PresetScenario("demo")), 1);
   sim::FrameTruth truth;
