@@ -65,7 +65,15 @@ class TcpClientLink : public C2Link {
   bool Open() override { return fd_ >= 0 || Connect(); }
 
   bool Send(const std::string& m) override {
-    if (!Open()) return false;
+    // Never connects: only Open() does, so the caller learns of a new
+    // connection (and says what opens a session, e.g. SAPIENT's
+    // registration) before any other message goes on it. Sending on a
+    // reconnect made here put a detection report first on the new
+    // connection (SapientLive.DemoRegisters... failed once so).
+    if (fd_ < 0) {
+      error_ = error_.empty() ? "not connected" : error_;
+      return false;
+    }
     std::size_t done = 0;
     const auto end = Clock::now() + options_.send_timeout;
     while (done < m.size()) {

@@ -36,7 +36,8 @@ class C2Link {
   // Connects when not connected (a TCP client: at most once a
   // retry_interval); true when connected.
   virtual bool Open() = 0;
-  // False when the message could not be sent (it is lost; the caller counts).
+  // False when the message could not be sent (it is lost; the caller
+  // counts). Never connects: a closed link stays closed until Open().
   virtual bool Send(const std::string& message) = 0;
   // What the peer has sent since the last call, without waiting ("" for
   // UDP); a peer that closed the connection closes it here too.
