@@ -451,10 +451,6 @@ SiteConfig ReadSiteConfig(const std::string& path) {
   return ParseSiteConfig(text, path, fs::path(path).parent_path().string());
 }
 
-const char* DemoCamerasName(DemoCameras cameras) {
-  return cameras == DemoCameras::kRendered ? "rendered" : "simulated";
-}
-
 DemoCameras ParseDemoCameras(const std::string& text) {
   if (text == "rendered") return DemoCameras::kRendered;
   if (text == "simulated") return DemoCameras::kSimulated;

@@ -43,9 +43,7 @@ enum class DemoCameras {
   // them: the whole pipeline, as a site with cameras runs it (about a core)
   kRendered,
 };
-// "rendered" / "simulated"; ParseDemoCameras throws std::invalid_argument
-// for any other text.
-const char* DemoCamerasName(DemoCameras cameras);
+// "rendered" / "simulated"; std::invalid_argument for any other text.
 DemoCameras ParseDemoCameras(const std::string& text);
 
 // One Aravis camera's image settings: the source's, or the camera's own
