@@ -182,6 +182,7 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
     confirmed = temporal_.Update(points);
     const std::vector<int>& ids = temporal_.ids();
     for (std::size_t i = 0; i < measured.size(); ++i) measured[i].tracklet = ids[i];
+    HoldStoppedMovers();
   }
   std::vector<Candidate> out;
   if (frames_since_init_ <= options_.warmup_frames) return out;
@@ -223,6 +224,19 @@ void Detector::Initialize(const cv::Mat& image) {
                       static_cast<double>(std::max(r.width(), r.height()))});
   }
   temporal_.Update(points);
+}
+
+void Detector::HoldStoppedMovers() {
+  if (options_.vibe.absorb_after_frames <= 0) return;
+  std::vector<cv::Rect> boxes;
+  for (const TrackedPoint& p : temporal_.Held()) {
+    // The blob and a margin: its outline wobbles by a pixel or two as it
+    // hovers, and only pixels foreground for absorb_after_frames are affected.
+    const int half = static_cast<int>(std::ceil(p.size)) + 2;
+    boxes.emplace_back(static_cast<int>(std::lround(p.x)) - half,
+                       static_cast<int>(std::lround(p.y)) - half, 2 * half + 1, 2 * half + 1);
+  }
+  vibe_.HoldFromAbsorption(std::move(boxes));
 }
 
 void Detector::AbsorbRegion(const cv::Mat& labels_mat, const Region& r, const Member& member,

@@ -121,6 +121,9 @@ class Detector {
                      const cv::Mat& image, Measurement* out) const;
   void AbsorbRegion(const cv::Mat& labels, const Region& box, const Member& member,
                     const cv::Mat& image);
+  // Keeps the temporal filter's stopped movers (a hovering drone) out of the
+  // model's absorption (TemporalOptions::hold_frames).
+  void HoldStoppedMovers();
   bool IsGhost(const Measurement& m) const {
     return m.frame_step < options_.ghost_ratio * m.model_step;
   }

@@ -214,6 +214,43 @@ TEST(Detector, FirstFrameObjectsThatStayAreNeverReportedOnlyTheOneThatMoves) {
   EXPECT_LE(elsewhere, 1);  // a chance alignment of a speckle at most
 }
 
+TEST(Detector, ADroneThatFliesInAndHoversStaysFoundAnObjectThatAppearsStillMelts) {
+  // A drone flies in and hovers for 250 frames (a recovery's end of approach):
+  // with the hold it is found throughout; with the model's absorption alone
+  // (hold_frames = 0) it melts into the background after about
+  // absorb_after_frames. A blob that appears and never moves (a light
+  // switched on) melts either way.
+  for (const int hold_frames : {900, 0}) {
+    std::mt19937 rng(13);
+    DetectorOptions o;
+    o.temporal.hold_frames = hold_frames;
+    Detector detector(o);
+    detector.Process(Sky(200, 160, rng));
+    int hovering = 0, lamp = 0, lamp_late = 0;
+    for (int i = 1; i < 300; ++i) {
+      cv::Mat frame = Sky(200, 160, rng);
+      const double cx = 30 + 2.0 * std::min(i, 50), cy = 50;
+      DrawDrone(&frame, cx, cy);
+      if (i >= 20) cv::circle(frame, cv::Point(150, 130), 2, cv::Scalar(60), cv::FILLED);
+      for (const auto& c : detector.Process(frame)) {
+        if (i >= 50 && std::hypot(c.x - cx, c.y - cy) < 3.0) ++hovering;
+        if (std::hypot(c.x - 150, c.y - 130) < 3.0) {
+          ++lamp;
+          if (i >= 200) ++lamp_late;
+        }
+      }
+    }
+    SCOPED_TRACE("hold_frames " + std::to_string(hold_frames));
+    if (hold_frames > 0) {
+      EXPECT_GE(hovering, 248);
+    } else {
+      EXPECT_LE(hovering, 160);
+    }
+    EXPECT_GT(lamp, 20);  // found while it is new
+    EXPECT_EQ(lamp_late, 0);
+  }
+}
+
 TEST(Detector, RandomNoiseBlobsAreRejected) {
   // Single-frame speckles at random places (sensor flicker, leaves): no
   // temporal persistence, nothing reported.

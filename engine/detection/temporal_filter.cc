@@ -25,6 +25,8 @@ void TemporalOptions::Check() const {
   Require(gate_px > 0, "gate_px", "must be > 0");
   Require(gate_rel >= 0, "gate_rel", "must be >= 0");
   Require(max_incoherence > 0, "max_incoherence", "must be > 0");
+  Require(hold_frames >= 0, "hold_frames", "must be >= 0");
+  Require(hold_travel_rel >= 0, "hold_travel_rel", "must be >= 0");
 }
 
 TemporalFilter::TemporalFilter(TemporalOptions options) : options_(options) { options_.Check(); }
@@ -37,6 +39,7 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     t.x += t.vx;
     t.y += t.vy;
     t.hit_bits = (t.hit_bits << 1) & window_mask;
+    if (t.still_frames < options_.hold_frames + 1) ++t.still_frames;
   }
   // Greedy association, closest pairs first.
   std::vector<std::tuple<double, int, int>> pairs;
@@ -88,6 +91,13 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
       t.vy += kBeta * ry;
     }
     t.size = 0.7 * t.size + 0.3 * points[i].size;
+    if (std::hypot(t.x - t.anchor_x, t.y - t.anchor_y) >
+        options_.hold_travel_rel * t.size + options_.gate_px) {
+      t.anchor_x = t.x;
+      t.anchor_y = t.y;
+      t.still_frames = 0;
+      t.mover = true;
+    }
     t.hit_bits |= 1u;
     t.misses = 0;
     ++t.hits;
@@ -113,6 +123,8 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
     t.x = points[i].x;
     t.y = points[i].y;
     t.size = points[i].size;
+    t.anchor_x = t.x;
+    t.anchor_y = t.y;
     t.id = next_id_++;
     ids_[i] = t.id;
     kept.push_back(t);
@@ -120,6 +132,18 @@ std::vector<bool> TemporalFilter::Update(const std::vector<TrackedPoint>& points
   }
   tracklets_ = std::move(kept);
   return confirmed;
+}
+
+std::vector<TrackedPoint> TemporalFilter::Held() const {
+  std::vector<TrackedPoint> held;
+  if (options_.hold_frames == 0) return held;
+  for (const Tracklet& t : tracklets_) {
+    if (t.mover && t.misses == 0 && t.hits > options_.confirm_hits &&
+        t.still_frames <= options_.hold_frames) {
+      held.push_back({t.x, t.y, t.size});
+    }
+  }
+  return held;
 }
 
 }  // namespace skywatch

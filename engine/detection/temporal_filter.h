@@ -23,6 +23,14 @@ struct TemporalOptions {
   // Coherence: running RMS of (measured - predicted) position, divided by
   // (size + gate_px), must stay below this to report.
   double max_incoherence = 0.4;
+  // Movers that stop (a drone hovering, docs/detection.md "Hovering"): a
+  // confirmed tracklet that has travelled more than hold_travel_rel * size +
+  // gate_px from where it started is a mover; while it is seen and has not
+  // moved that far again for at most hold_frames frames it is held(), and
+  // the detector keeps its pixels out of the background model's absorption
+  // (VibeOptions::absorb_after_frames). 0 = never held.
+  int hold_frames = 900;
+  double hold_travel_rel = 2.0;
   void Check() const;
 };
 
@@ -46,6 +54,9 @@ class TemporalFilter {
     frames_seen_ = 0;
   }
   int num_tracklets() const { return static_cast<int>(tracklets_.size()); }
+  // The movers seen this Update that stopped at most hold_frames ago or are
+  // still moving (see TemporalOptions::hold_frames): where they are now.
+  std::vector<TrackedPoint> Held() const;
 
  private:
   struct Tracklet {
@@ -55,6 +66,11 @@ class TemporalFilter {
     int hits = 1;
     double residual2 = 0;  // running mean of squared normalised residuals
     int id = 0;
+    // Where it was when it last travelled hold_travel_rel * size + gate_px,
+    // the frames since, and whether it ever did (a mover).
+    double anchor_x = 0, anchor_y = 0;
+    int still_frames = 0;
+    bool mover = false;
   };
   TemporalOptions options_;
   std::vector<Tracklet> tracklets_;

@@ -95,6 +95,51 @@ TEST(TemporalFilter, ShortGapsAreBridged) {
   EXPECT_GE(confirmed, 12);  // all but the first two hits
 }
 
+TEST(TemporalFilter, AMoverThatStopsIsHeldForHoldFramesAStillBlobNever) {
+  TemporalOptions o;
+  o.hold_frames = 50;
+  TemporalFilter f(o);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> jitter(0, 0.5);
+  // Two 4 px blobs: one flies 60 px and hovers, the other never moves.
+  auto frame = [&](double mover_x) {
+    f.Update({{mover_x + jitter(rng), 80 + jitter(rng), 4}, {300 + jitter(rng), 50, 4}});
+    return f.Held();
+  };
+  for (int i = 0; i < 30; ++i) {
+    const auto held = frame(100 + 2.0 * i);
+    // Held from its first travel of 2 x 4 + 6 px on, the still blob never.
+    if (i < 7 || i > 9) {
+      ASSERT_EQ(held.size(), i > 9 ? 1u : 0u) << "flying, frame " << i;
+    }
+    if (!held.empty()) {
+      EXPECT_NEAR(held[0].x, 100 + 2.0 * i, 2) << i;
+    }
+  }
+  int held_hovering = 0, first_unheld = -1;
+  for (int i = 0; i < 80; ++i) {
+    const auto held = frame(158);
+    held_hovering += static_cast<int>(held.size());
+    if (held.empty() && first_unheld < 0) first_unheld = i;
+  }
+  // Its last travel was at most 8 px before the stop: held through about
+  // hold_frames of hovering, then let go.
+  EXPECT_GE(held_hovering, 42);
+  EXPECT_LE(held_hovering, 51);
+  EXPECT_EQ(first_unheld, held_hovering);
+  // Missed this frame: not held (its pixels are not foreground anyway).
+  TemporalFilter g(o);
+  for (int i = 0; i < 20; ++i) g.Update({{10.0 + 3 * i, 10.0, 4}});
+  EXPECT_EQ(g.Held().size(), 1u);
+  g.Update({});
+  EXPECT_TRUE(g.Held().empty());
+  // hold_frames = 0: never held.
+  o.hold_frames = 0;
+  TemporalFilter h(o);
+  for (int i = 0; i < 20; ++i) h.Update({{10.0 + 3 * i, 10.0, 4}});
+  EXPECT_TRUE(h.Held().empty());
+}
+
 TEST(TemporalOptions, CheckNamesTheField) {
   TemporalOptions o;
   o.confirm_hits = 9;

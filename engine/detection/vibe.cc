@@ -171,6 +171,8 @@ Vibe::Vibe(VibeOptions options) : options_(options) {
       radius_increments_.push_back(static_cast<std::uint8_t>(step));
     }
   }
+  row_draw_ = options_.seed ^ 0x9e3779b9u;
+  if (row_draw_ == 0) row_draw_ = 1;
   std::mt19937 rng(options_.seed);
   const int phi = options_.subsampling;
   std::uniform_int_distribution<int> jump(1, std::max(1, 2 * phi - 1));
@@ -205,6 +207,7 @@ void Vibe::Initialize(const cv::Mat& frame) {
   samples_.resize(static_cast<std::size_t>(stride_) * height_ * options_.num_samples * channels_);
   fg_run_.assign(plane_size_, 0);
   run_rows_.assign(height_, 0);
+  held_.clear();
   row_count_.assign(stride_, 0);
   row_dist_.assign(stride_, 0);
   row_chunks_.assign(stride_ / kChunk, 0);
@@ -525,6 +528,8 @@ void Vibe::Absorb(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat& whic
   }
 }
 
+void Vibe::HoldFromAbsorption(std::vector<cv::Rect> boxes) { held_ = std::move(boxes); }
+
 void Vibe::Apply(const cv::Mat& frame, cv::Mat* foreground) {
   Apply(frame);
   foreground_.copyTo(*foreground);
@@ -609,11 +614,20 @@ void Vibe::UpdateRow(const cv::Mat& frame, int y) {
     }
     run_rows_[y] = !spans_[y].empty();
   }
-  auto updatable = [&](int x) { return fg_row[x] == 0 || (absorb > 0 && run[x] >= absorb); };
+  // A held pixel (HoldFromAbsorption) is not absorbed: the held boxes are
+  // few and only looked at for the rare pixels due for absorption.
+  auto held = [&](int x) {
+    const cv::Point p(x, y);
+    return std::any_of(held_.begin(), held_.end(),
+                       [&](const cv::Rect& r) { return r.contains(p); });
+  };
+  auto updatable = [&](int x) {
+    return fg_row[x] == 0 || (absorb > 0 && run[x] >= absorb && !held(x));
+  };
   const int c_count = channels_;
   const std::uint8_t* f = frame.ptr<std::uint8_t>(y);
   // Self update: positions along the row drawn with mean gap phi.
-  int t = table_pos_;
+  int t = NextRowStart();
   for (int x = jump_[t] - 1; x < w; x += jump_[t]) {
     t = (t + 1) % kTableSize;
     if (!updatable(x)) continue;
@@ -629,7 +643,19 @@ void Vibe::UpdateRow(const cv::Mat& frame, int y) {
       for (int c = 0; c < c_count; ++c) SampleRow(ny, sample_idx_[t], c)[nx] = f[x * c_count + c];
     }
   }
-  table_pos_ = (t + 17) % kTableSize;
+}
+
+int Vibe::NextRowStart() {
+  // xorshift32. Carrying on from where the last row's draws ended instead
+  // (as until 2026-12-25) is a deterministic walk over the table that falls
+  // into a short cycle (57 frames at 1024x1024, 5 at 200x160): 2.5 % (73 %)
+  // of the pixels were never updated, so a target that stopped was never
+  // absorbed there and a slow change of the sky never learned
+  // (docs/detection.md "Update draws").
+  row_draw_ ^= row_draw_ << 13;
+  row_draw_ ^= row_draw_ >> 17;
+  row_draw_ ^= row_draw_ << 5;
+  return static_cast<int>(row_draw_ % kTableSize);
 }
 
 }  // namespace skywatch

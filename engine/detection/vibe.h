@@ -77,6 +77,8 @@ struct VibeOptions {
   // from the frame's own pixels everywhere.
   int bootstrap_window_px = 15;
   int bootstrap_frames = 8;
+  // The random tables (std::mt19937(seed)) and where each row's draws start
+  // in them (xorshift32 from seed ^ 0x9e3779b9, one step a row).
   std::uint32_t seed = 1;
   void Check() const;  // throws std::invalid_argument naming the bad field
 };
@@ -108,6 +110,11 @@ class Vibe {
   // Replaces every sample of the pixels of `roi` where `which` is non-zero
   // (CV_8UC1, roi-sized) by the current value: used to absorb a ghost at once.
   void Absorb(const cv::Mat& frame, const cv::Rect& roi, const cv::Mat& which);
+  // Pixels inside these boxes are not absorbed by absorb_after_frames (they
+  // still update the model when they are background) from the next Apply on,
+  // until the next call or Initialize: the detector holds the targets that
+  // stopped (TemporalFilter::Held, docs/detection.md "Hovering").
+  void HoldFromAbsorption(std::vector<cv::Rect> boxes);
 
   // Mean of the samples of pixel (x, y) in channel c: the background estimate.
   float BackgroundMean(int x, int y, int c = 0) const;
@@ -175,6 +182,7 @@ class Vibe {
   std::vector<std::uint8_t> samples_;   // [y][k][c][stride_]
   std::vector<std::uint8_t> fg_run_;    // consecutive foreground frames, saturating
   std::vector<std::uint8_t> run_rows_;  // per row: some fg_run_ value is non-zero
+  std::vector<cv::Rect> held_;          // HoldFromAbsorption's boxes
   cv::Mat foreground_;
   std::vector<RowSpan> spans_;  // of foreground_ (empty vector: not yet written)
   long foreground_count_ = 0;
@@ -208,7 +216,10 @@ class Vibe {
   std::vector<std::uint16_t> jump_;        // 1 .. 2*phi-1, mean phi
   std::vector<std::uint8_t> sample_idx_;   // 0 .. N-1
   std::vector<std::int8_t> neighbour_dx_, neighbour_dy_;
-  int table_pos_ = 0;
+  // Where a row's draws start in the tables: a fresh draw per row
+  // (NextRowStart), as the authors' code draws a random shift per row.
+  std::uint32_t row_draw_ = 0;
+  int NextRowStart();
 };
 
 }  // namespace skywatch

@@ -29,6 +29,8 @@ class ReferenceVibe {
   explicit ReferenceVibe(const VibeOptions& o) : o_(o) {
     constexpr int kDx[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
     constexpr int kDy[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+    row_draw_ = o.seed ^ 0x9e3779b9u;
+    if (row_draw_ == 0) row_draw_ = 1;
     std::mt19937 rng(o.seed);
     std::uniform_int_distribution<int> jump(1, std::max(1, 2 * o.subsampling - 1));
     std::uniform_int_distribution<int> sample(0, o.num_samples - 1);
@@ -182,7 +184,10 @@ class ReferenceVibe {
   // The draws of row y: to(x, sample row, sample column, k).
   template <typename To>
   void Draw(int y, To&& to) {
-    int t = pos_;
+    row_draw_ ^= row_draw_ << 13;
+    row_draw_ ^= row_draw_ >> 17;
+    row_draw_ ^= row_draw_ << 5;
+    int t = static_cast<int>(row_draw_ % kTable);
     for (int x = jump_[t] - 1; x < w_; x += jump_[t]) {
       t = (t + 1) % kTable;
       to(x, y, x, sample_[t]);
@@ -193,11 +198,11 @@ class ReferenceVibe {
         to(x, std::clamp(y + dy_[t], 0, h_ - 1), std::clamp(x + dx_[t], 0, w_ - 1), sample_[t]);
       }
     }
-    pos_ = (t + 17) % kTable;
   }
 
   VibeOptions o_;
-  int w_ = 0, h_ = 0, ch_ = 0, refresh_row_ = 0, pos_ = 0, boot_frames_left_ = 0;
+  int w_ = 0, h_ = 0, ch_ = 0, refresh_row_ = 0, boot_frames_left_ = 0;
+  std::uint32_t row_draw_ = 0;  // each row's start in the tables (VibeOptions::seed)
   std::vector<BootPixel> boot_;
   std::vector<int> jump_, sample_, dx_, dy_;
   std::vector<std::vector<std::uint8_t>> samples_;  // [pixel * channels + c][k]

@@ -50,6 +50,8 @@ void ReadTemporal(io::StrictObject o, TemporalOptions& t) {
   Read(o, "gate_px", t.gate_px);
   Read(o, "gate_rel", t.gate_rel);
   Read(o, "max_incoherence", t.max_incoherence);
+  Read(o, "hold_frames", t.hold_frames);
+  Read(o, "hold_travel_rel", t.hold_travel_rel);
   o.Done();
 }
 

@@ -409,7 +409,8 @@ TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
       "regions": {"merge_gap_px": 2.5, "merge_gap_rel": 0.25, "min_area_px": 3,
                   "max_size_fraction": 0.1, "max_elongation": 6, "max_components": 2000},
       "temporal": {"window": 7, "confirm_hits": 4, "max_misses": 2, "gate_px": 5,
-                   "gate_rel": 0.5, "max_incoherence": 0.3},
+                   "gate_rel": 0.5, "max_incoherence": 0.3, "hold_frames": 300,
+                   "hold_travel_rel": 1.5},
       "colour": "mono", "median_size": 5, "reinit_foreground_fraction": 0.4,
       "warmup_frames": 2, "min_contrast": 3.5, "ring_px": 5, "ring_rel": 0.75,
       "noise_floor": 1.5, "ghost_ratio": 0.8, "use_temporal_filter": false})");
@@ -439,6 +440,8 @@ TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
   EXPECT_EQ(d.temporal.gate_px, 5);
   EXPECT_EQ(d.temporal.gate_rel, 0.5);
   EXPECT_EQ(d.temporal.max_incoherence, 0.3);
+  EXPECT_EQ(d.temporal.hold_frames, 300);
+  EXPECT_EQ(d.temporal.hold_travel_rel, 1.5);
   EXPECT_EQ(d.colour, ColourMode::kMono);
   EXPECT_EQ(d.median_size, 5);
   EXPECT_EQ(d.reinit_foreground_fraction, 0.4);
