@@ -19,11 +19,15 @@ struct PendingFrame {
   FrameCandidates candidates;
 };
 
-int CamerasSeeing(const Rig& rig, const Eigen::Vector3d& p) {
+// Cameras that see p at least edge_margin_rad inside their field of view.
+int CamerasSeeing(const Rig& rig, const Eigen::Vector3d& p, double edge_margin_rad = 0.0) {
   int n = 0;
   for (const auto& rc : rig.cameras) {
     const Eigen::Vector3d in_cam = rc.world_from_cam->Inverse() * p;
-    n += rc.camera.Sees(in_cam) ? 1 : 0;
+    n += rc.camera.Sees(in_cam) &&
+                 Camera::FieldAngle(in_cam) <= rc.camera.MaxFieldAngle() - edge_margin_rad
+             ? 1
+             : 0;
   }
   return n;
 }
@@ -47,9 +51,9 @@ Rig DefaultRecoveryRig() {
   return rig;
 }
 
-double BlindZoneHeight(const Rig& rig, const Eigen::Vector3d& pad) {
+double BlindZoneHeight(const Rig& rig, const Eigen::Vector3d& pad, double edge_margin_rad) {
   for (double h = 0.0; h < 50.0; h += 0.01) {
-    if (CamerasSeeing(rig, pad + Eigen::Vector3d(0, 0, h)) >= 2) return h;
+    if (CamerasSeeing(rig, pad + Eigen::Vector3d(0, 0, h), edge_margin_rad) >= 2) return h;
   }
   return 50.0;
 }

@@ -56,8 +56,10 @@ using CommandSink = std::function<void(TimeNs now, const GuidanceCommand&)>;
 // origin (world z up).
 Rig DefaultRecoveryRig();
 // Lowest height above `pad` at which at least two cameras still see it, the
-// start of the blind zone.
-double BlindZoneHeight(const Rig& rig, const Eigen::Vector3d& pad);
+// start of the blind zone; with edge_margin_rad, at least that far inside
+// their field of view (a detector needs the target and the ring around it
+// inside the image circle, docs/recovery.md "Land trigger").
+double BlindZoneHeight(const Rig& rig, const Eigen::Vector3d& pad, double edge_margin_rad = 0.0);
 
 RecoveryTrialResult RunRecoveryTrial(const Rig& rig, const RecoveryTrialOptions& options,
                                      std::uint64_t seed, const CommandSink& sink = nullptr);

@@ -13,6 +13,9 @@ TEST(RecoverySim, BlindZoneOfTheDefaultRig) {
   const double h = BlindZoneHeight(rig, Eigen::Vector3d::Zero());
   // Cameras 5.66 m from the pad with a 160-degree field: tan(10 deg) * 5.66.
   EXPECT_NEAR(h, 5.657 * std::tan(10.0 * M_PI / 180), 0.02);
+  // Seen 3 degrees inside the field of view: 13 degrees above the horizon.
+  EXPECT_NEAR(BlindZoneHeight(rig, Eigen::Vector3d::Zero(), 3.0 * M_PI / 180),
+              5.657 * std::tan(13.0 * M_PI / 180), 0.02);
 }
 
 TEST(RecoverySim, LandsOnThePad) {
