@@ -152,10 +152,12 @@ TEST(DemoEngine, RenderedCamerasRunTheRealDetectorAndClassifier) {
 // Disabled: it fails today, and is what keeps the rendered cameras from
 // being the demo's default (docs/architecture.md "The demo site"). Measured
 // (2026-12-25): aligned and approached, then lost 4.1 m above the pad ("track
-// stale": the drone slows to a hover at the end of the approach and ViBe
-// absorbs it after absorb_after_frames = 90); with absorption off it gets to
-// 2.8 m, holding ("track too uncertain") all the way, then is lost. Run by
-// hand: demo_engine_test --gtest_also_run_disabled_tests.
+// stale": the drone slowed to a hover at the end of the approach and ViBe
+// absorbed it after absorb_after_frames = 90). Since the detector holds its
+// stopped movers and the land height keeps 3 degrees inside the fields of
+// view, it gets to 3.1 m, holding on "track too uncertain" (largest sigma >
+// 0.25 m), then is lost. Run by hand: demo_engine_test
+// --gtest_also_run_disabled_tests.
 TEST(DemoEngine, DISABLED_TheCooperativeDroneLandsOnThePadFromTheRenderedCameras) {
   events::EventBus bus;
   std::mutex mutex;
