@@ -47,7 +47,7 @@ evidence::EvidenceOptions EvidenceOf(const DemoEngineOptions& o) {
 class RenderedDemo : public RunningEngine {
  public:
   RenderedDemo(events::EventBus& bus, const DemoEngineOptions& o)
-      : video_(DemoScenario(), kSeed), recovery_(bus, video_.rig()) {
+      : video_(DemoScenario(), kSeed), recovery_(bus, video_.rig(), kRenderedEdgeMarginRad) {
     video_.SetExternalUav(kRecoveryDroneId, recovery_.Flight());
     FrameEngineSettings settings;
     settings.pipeline = PipelineOptions::Live(SyncMode::kFrameId);
@@ -71,7 +71,7 @@ class SimulatedDemo : public RunningEngine {
   SimulatedDemo(events::EventBus& bus, const DemoEngineOptions& o)
       : bus_(bus),
         simulated_(DemoScenario(), kSeed),
-        recovery_(bus, simulated_.rig()),
+        recovery_(bus, simulated_.rig(), 0.0),
         publisher_(bus, simulated_.rig()) {
     simulated_.SetExternalUav(kRecoveryDroneId, recovery_.Flight());
     const sim::Scenario scenario = sim::PresetScenario("demo");

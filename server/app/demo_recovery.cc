@@ -1,7 +1,5 @@
 #include "server/app/demo_recovery.h"
 
-#include <cmath>
-
 #include "engine/guidance/recovery_sim.h"
 
 namespace skywatch::server {
@@ -36,16 +34,13 @@ sim::Scenario WithRecoveryDrone(sim::Scenario scenario) {
   return scenario;
 }
 
-DemoRecovery::DemoRecovery(events::EventBus& bus, const Rig& rig) : vehicle_(DemoVehicle()) {
+DemoRecovery::DemoRecovery(events::EventBus& bus, const Rig& rig, double edge_margin_rad)
+    : vehicle_(DemoVehicle()) {
   guidance::RecoveryControllerOptions o;
   o.pad = DemoPad();
   o.world_y_heading_rad = kWorldYHeadingRad;
   o.guidance.descent_speed_mps = 0.4;  // the seed's 0.1 would make a slow demo
-  // The land trigger where two cameras still see the drone a little inside
-  // their image circle: a detector on the frames loses it at the very edge
-  // (the rendered demo held on "track stale" at the edge's 2.83 m).
-  constexpr double kEdgeMarginRad = 3.0 * M_PI / 180.0;
-  o.guidance.land_height_m = guidance::BlindZoneHeight(rig, o.pad, kEdgeMarginRad) + 0.1;
+  o.guidance.land_height_m = guidance::BlindZoneHeight(rig, o.pad, edge_margin_rad) + 0.1;
   o.guidance.blind_descent_speed_mps = DemoVehicle().vehicle.land_speed_mps;
   controller_ = std::make_unique<guidance::RecoveryController>(bus, vehicle_, o);
 }

@@ -23,10 +23,18 @@ Eigen::Vector3d DemoPad();
 // is then supplied by DemoRecovery::Flight).
 sim::Scenario WithRecoveryDrone(sim::Scenario scenario);
 
+// A detector on rendered frames loses a target whose blob and contrast ring
+// reach the image circle's edge: the rendered demo's drone went stale at the
+// edge's land height (docs/recovery.md "Land trigger").
+inline constexpr double kRenderedEdgeMarginRad = 3.0 * 3.14159265358979323846 / 180.0;
+
 class DemoRecovery {
  public:
-  // `rig`: the demo's (the guidance lands in its blind zone).
-  DemoRecovery(events::EventBus& bus, const Rig& rig);
+  // `rig`: the demo's (the guidance lands in its blind zone, where fewer than
+  // two cameras see the drone at least `edge_margin_rad` inside their field
+  // of view: 0 for simulated observations, which reach the very edge;
+  // kRenderedEdgeMarginRad for a detector on frames).
+  DemoRecovery(events::EventBus& bus, const Rig& rig, double edge_margin_rad);
   // Where the vehicle is at each frame time: the cameras' external UAV
   // kRecoveryDroneId (SimulatedVideo / SimulatedObservations::SetExternalUav),
   // which advances the vehicle's simulation.

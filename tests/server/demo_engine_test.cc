@@ -153,11 +153,15 @@ TEST(DemoEngine, RenderedCamerasRunTheRealDetectorAndClassifier) {
 // being the demo's default (docs/architecture.md "The demo site"). Measured
 // (2026-12-25): aligned and approached, then lost 4.1 m above the pad ("track
 // stale": the drone slowed to a hover at the end of the approach and ViBe
-// absorbed it after absorb_after_frames = 90). Since the detector holds its
-// stopped movers and the land height keeps 3 degrees inside the fields of
-// view, it gets to 3.1 m, holding on "track too uncertain" (largest sigma >
-// 0.25 m), then is lost. Run by hand: demo_engine_test
-// --gtest_also_run_disabled_tests.
+// absorbed it after absorb_after_frames = 90); at the land height of the
+// simulated demo (2.83 m, the very edge of the second camera's field of
+// view) it went stale. Since the detector holds its stopped movers and the
+// rendered demo's land height keeps 3 degrees inside the fields of view
+// (3.38 m), it lands in 4 of 4 runs, 0.20, 0.24, 0.50 and 0.56 m from the
+// pad centre: the track is within 1-3 cm of the vehicle at the land command,
+// so the blind descent from 3.38 m in the demo's 1.44 m/s wind is what
+// misses (the simulated demo lands 0.25-0.52 m off from that height, 0.17 m
+// from 2.83 m). Run by hand: demo_engine_test --gtest_also_run_disabled_tests.
 TEST(DemoEngine, DISABLED_TheCooperativeDroneLandsOnThePadFromTheRenderedCameras) {
   events::EventBus bus;
   std::mutex mutex;
