@@ -432,8 +432,11 @@ class Tracker {
   void ApplyBearings(const std::vector<BearingObservation>& bearings,
                      const std::vector<int>& eligible, const CameraBearings& cb);
   // Merged blobs shared by the tracks whose UAVs one candidate holds
-  // (share_merged_blobs), after ApplyBearings.
-  void ShareMergedBlobs(const std::vector<BearingObservation>& bearings, const CameraBearings& cb);
+  // (share_merged_blobs), after every camera's ApplyBearings; own_bearing:
+  // the tracks that took a bearing of their own in some camera this frame
+  // (their group takes no blob).
+  void ShareMergedBlobs(const std::vector<BearingObservation>& bearings, const CameraBearings& cb,
+                        const std::vector<char>& own_bearing);
   // The update of the group's tracks without a point (`takers`, indices
   // into tracks_) by the blob, as one (UpdateGroup); `centre`: the group's
   // mean predicted bearing. False if none took it.

@@ -47,6 +47,7 @@ void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings
   cameras.erase(std::unique(cameras.begin(), cameras.end()), cameras.end());
   // One camera after the other: a second camera's bearing is gated against
   // the state the first one updated (sequential EKF).
+  std::vector<CameraBearings> seen;
   for (int camera : cameras) {
     CameraBearings cb;
     if (!CollectCameraBearings(camera, bearings, &cb)) continue;
@@ -55,8 +56,17 @@ void Tracker::UpdateWithBearings(const std::vector<BearingObservation>& bearings
       RefuseBearingsOfMergedClusters(&cb);
       ApplyBearings(bearings, eligible, cb);
     }
-    if (options_.share_merged_blobs) ShareMergedBlobs(bearings, cb);
+    seen.push_back(std::move(cb));
   }
+  // The merged blobs once every camera's own bearings are in: a group that
+  // some camera sees apart takes no blob (ShareMergedBlobs). Each camera's
+  // groups and gates are those of its pass above; the shared update itself
+  // starts from the tracks' current states.
+  if (!options_.share_merged_blobs) return;
+  std::vector<char> own_bearing(tracks_.size(), 0);
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    own_bearing[i] = !tracks_[i].bearing_views.empty();
+  for (const CameraBearings& cb : seen) ShareMergedBlobs(bearings, cb, own_bearing);
 }
 
 std::vector<int> Tracker::BearingEligibleTracks() const {
@@ -235,14 +245,10 @@ void Tracker::ApplyBearings(const std::vector<BearingObservation>& bearings,
 }
 
 void Tracker::ShareMergedBlobs(const std::vector<BearingObservation>& bearings,
-                               const CameraBearings& cb) {
+                               const CameraBearings& cb, const std::vector<char>& own_bearing) {
   const int camera = cb.camera;
   const int num_nodes = static_cast<int>(cb.nodes.size());
   const int num_cols = static_cast<int>(cb.cols.size());
-  auto bearing_here = [camera](const Track& t) {
-    return std::any_of(t.bearing_views.begin(), t.bearing_views.end(),
-                       [camera](const ViewRef& v) { return v.camera_index == camera; });
-  };
   // This camera's candidates that a bearing update took.
   std::vector<char> taken(num_cols, 0);
   for (const Track& t : tracks_)
@@ -262,9 +268,13 @@ void Tracker::ShareMergedBlobs(const std::vector<BearingObservation>& bearings,
     if (cb.radius[n] > 0.0) groups[sets.Find(n)].push_back(n);
   for (const std::vector<int>& group : groups) {
     if (group.size() < 2) continue;
-    // A track with a candidate of its own here: the camera sees them apart.
+    // A track with a candidate of its own in any camera this frame: a camera
+    // sees them apart. The blob's centre is a contrast-weighted mean of the
+    // UAVs in it, so beside another camera's own bearing it would
+    // triangulate each track at a wrong range (near-collision seed 24 moved
+    // uav2's track 1.4 m along the rays so, docs/tracking.md).
     if (std::any_of(group.begin(), group.end(),
-                    [&](int n) { return n < cb.rows && bearing_here(tracks_[cb.nodes[n]]); }))
+                    [&](int n) { return n < cb.rows && own_bearing[cb.nodes[n]]; }))
       continue;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int n : group) centre += cb.predicted[n];

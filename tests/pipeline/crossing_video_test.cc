@@ -106,16 +106,14 @@ TEST(CrossingVideo, FiveUavsInTurnAt36Degrees) { ExpectCrossing("crossing_5x36_s
 // 8 of 200 (start-up); main's tracker (46ab8a5) on the same det.csv: MOTA
 // 0.69, IDF1 0.418, 2 IDSW, FN 60 (docs/tracking.md "From rendered video:
 // near-collisions").
-// Disabled on 2026-12-25: its outcome is the background model's random
-// draws, not the tracker's. With the ViBe update draws of before (a walk
-// that cycled, docs/detection.md "Update draws") it passed for ViBe seeds 1,
-// 2, 3 and 5 of 1-7 (FP 1 for 4, 6 and 7); with the fixed draws for seeds
-// 3, 5, 6 and 7, and the default seed 1 gives MOTA 0.525, 1 IDSW, FP 55: after
-// the merge both tracks are moved 0.4-1.4 m along the rays at frame 59 by
-// bearing updates and a second track starts on uav2. Issue 21's
-// near-collision acceptance is not met (the family: docs/tracking.md); run
-// it by hand with --gtest_also_run_disabled_tests.
-TEST(CrossingVideo, DISABLED_TwoUavsPassingDecimetresApartKeepTheirIds) {
+// On 2026-12-25 the ViBe update-draw fix (docs/detection.md "Update draws")
+// made it fail (MOTA 0.525, 1 IDSW, FP 55): after the merge, cam1's merged
+// blob and cam3's own bearings moved uav2's track 1.4 m along the rays. Its
+// outcome then turned on the model's random draws (ViBe seeds 1-7: 4 passed
+// with the old draws, 4 with the new). Since a group that any camera sees
+// apart takes no blob, it passes for all seven seeds with the new draws
+// (MOTA 0.96, 0 FP) and five of seven with the old (FP 1 for 4 and 6).
+TEST(CrossingVideo, TwoUavsPassingDecimetresApartKeepTheirIds) {
   const std::string name = "near_collision_3cams";
   const testing::TrackVideoScore s = testing::ScoreTrackVideo(name, true);
   EXPECT_EQ(s.mot.num_truth, 200);
