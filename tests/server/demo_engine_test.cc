@@ -70,22 +70,25 @@ TEST(DemoEngine, RenderedCamerasRunTheRealDetectorAndClassifier) {
       seen.image_source_size[i->camera] = {i->source_width, i->source_height};
     seen.changed.notify_all();
   });
+  // At least 8 demo seconds and 90 frame sets: on a loaded machine the live
+  // policies drop sets (a run under a parallel build and ctest saw 36
+  // track-frames in 8 s, and one drone track), so the run lasts until enough
+  // have arrived.
   constexpr double kRunS = 8;  // demo seconds
+  constexpr std::size_t kSets = 90;
   {
     auto engine = StartDemoEngine(bus, Rendered());  // real time
     ASSERT_NE(engine->recovery(), nullptr);
     std::unique_lock<std::mutex> lock(seen.mutex);
     ASSERT_TRUE(seen.changed.wait_for(
         lock, std::chrono::seconds(60),
-        [&] { return !seen.updates.empty() && seen.updates.back().t >= kRunS; }))
-        << "the demo did not reach " << kRunS << " s within 60 s";
+        [&] { return seen.updates.size() >= kSets && seen.updates.back().t >= kRunS; }))
+        << "the demo did not reach " << kRunS << " s and " << kSets << " frame sets within 60 s";
   }
   std::lock_guard<std::mutex> lock(seen.mutex);
 
-  // Enough frame sets to judge (how many of the 120 arrive depends on the
-  // machine's load: live policies drop sets rather than fall behind; a rate
-  // is a benchmark's business, docs/pipeline.md "The rendered demo").
-  ASSERT_GE(seen.updates.size(), 30u);
+  // (How many sets arrive a second depends on the machine's load: a rate is
+  // a benchmark's business, docs/pipeline.md "The rendered demo".)
 
   sim::Simulator truth_sim(WithRecoveryDrone(sim::PresetScenario("demo")), 1);
   sim::FrameTruth truth;
