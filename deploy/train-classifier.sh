@@ -37,6 +37,11 @@ read -r -a sim <<<"${SKYWATCH_CLASSIFIER_SIM-$default_sim}"
 read -r -a adaptive <<<"${SKYWATCH_CLASSIFIER_ADAPTIVE-visible,mono-visible}"
 args=(--data "$data" --out "$model" --report "$report" "${sim[@]}")
 if [[ ${#adaptive[@]} -gt 0 ]]; then args+=(--adaptive-radius "${adaptive[@]}"); fi
+# The point targets (docs/detection.md "Point targets") per modality, recorded
+# in the model like the adaptive radius: SKYWATCH_CLASSIFIER_POINT_TARGETS
+# (default none).
+read -r -a points <<<"${SKYWATCH_CLASSIFIER_POINT_TARGETS-}"
+if [[ ${#points[@]} -gt 0 ]]; then args+=(--point-targets "${points[@]}"); fi
 if [[ -f "$dev/V_DRONE_106.mp4" ]]; then args+=(--dev "$dev"); fi
 "$build/engine/classification/skywatch_train_classifier" "${args[@]}"
 echo "model: $model"

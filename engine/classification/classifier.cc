@@ -87,7 +87,9 @@ Modality ResolveModality(ClassifierOptions::ModalityChoice choice, const cv::Mat
 
 DetectorOptions ModelDetectorOptions(const ClassifierModel& model, Modality modality,
                                      DetectorOptions base) {
-  if (model.detector[static_cast<int>(modality)].adaptive_radius) base.vibe.adaptive_radius = true;
+  const ModalityDetector& d = model.detector[static_cast<int>(modality)];
+  if (d.adaptive_radius) base.vibe.adaptive_radius = true;
+  if (d.point_targets) base.point_targets.enabled = true;
   return base;
 }
 
@@ -339,6 +341,8 @@ void SaveClassifier(const ClassifierModel& model, const std::string& path) {
       out << "   trained: " << (m.trained ? 1 : 0) << "\n";
       out << "   detector_adaptive_radius: " << (model.detector[mi].adaptive_radius ? 1 : 0)
           << "\n";
+      // Written only when on: the models of before read the same.
+      if (model.detector[mi].point_targets) out << "   detector_point_targets: 1\n";
       out << "   temperature: " << Number(m.temperature) << "\n";
       WriteSeq(out, "mean", m.mean.data(), kNumFeatures, "   ");
       WriteSeq(out, "scale", m.scale.data(), kNumFeatures, "   ");
@@ -408,6 +412,12 @@ ClassifierModel LoadClassifier(const std::string& path) {
         if (adaptive != 0 && adaptive != 1)
           throw InputError(where + ": detector_adaptive_radius must be 0 or 1");
         model.detector[mi].adaptive_radius = adaptive != 0;
+        if (!n["detector_point_targets"].empty()) {
+          const double points = ReadReal(n, "detector_point_targets", where);
+          if (points != 0 && points != 1)
+            throw InputError(where + ": detector_point_targets must be 0 or 1");
+          model.detector[mi].point_targets = points != 0;
+        }
       }
       m.temperature = ReadReal(n, "temperature", where);
       if (!(m.temperature > 0)) throw InputError(where + ": temperature must be > 0");

@@ -57,6 +57,7 @@ struct LogisticModel {
 // so the model sees the candidates it was trained on.
 struct ModalityDetector {
   bool adaptive_radius = false;  // VibeOptions::adaptive_radius
+  bool point_targets = false;    // DetectorOptions::point_targets.enabled (optional in the file)
 };
 
 struct ClassifierModel {
@@ -67,7 +68,8 @@ struct ClassifierModel {
 };
 
 // `base` with the model's detector settings for `modality` (the adaptive
-// radius on where the model was trained with it; `base`'s own on stays on).
+// radius and the point targets on where the model was trained with them;
+// `base`'s own on stays on).
 DetectorOptions ModelDetectorOptions(const ClassifierModel& model, Modality modality,
                                      DetectorOptions base);
 

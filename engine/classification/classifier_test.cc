@@ -226,6 +226,42 @@ TEST(ModelFile, FirstFormatLoadsWithoutAMonoVisibleGroup) {
   }
 }
 
+// The point targets (docs/detection.md "Point targets") are a detector
+// setting a model may carry per modality: written only when on (a model
+// without them is the same file as before), read back, and handed to the
+// run time's detector by ModelDetectorOptions; a bad value names the key.
+TEST(ModelFile, PointTargetsAreAnOptionalDetectorSetting) {
+  ClassifierModel m = SmallModel();
+  const std::string without = TempPath("model_no_points.yml");
+  SaveClassifier(m, without);
+  EXPECT_EQ(ReadWholeFile(without).find("detector_point_targets"), std::string::npos);
+  for (const ModalityDetector& d : LoadClassifier(without).detector) EXPECT_FALSE(d.point_targets);
+
+  const int mono = static_cast<int>(Modality::kMonoVisible);
+  m.detector[mono].point_targets = true;
+  const std::string with = TempPath("model_points.yml"), again = TempPath("model_points_2.yml");
+  SaveClassifier(m, with);
+  const ClassifierModel loaded = LoadClassifier(with);
+  for (int mi = 0; mi < kNumModalities; ++mi)
+    EXPECT_EQ(loaded.detector[mi].point_targets, mi == mono);
+  SaveClassifier(loaded, again);
+  EXPECT_EQ(ReadWholeFile(with), ReadWholeFile(again));
+  EXPECT_TRUE(ModelDetectorOptions(loaded, Modality::kMonoVisible, {}).point_targets.enabled);
+  EXPECT_FALSE(ModelDetectorOptions(loaded, Modality::kVisible, {}).point_targets.enabled);
+
+  std::string text = ReadWholeFile(with);
+  const std::string key = "detector_point_targets: 1";
+  text.replace(text.find(key), key.size(), "detector_point_targets: 2");
+  const std::string bad = TempPath("model_points_bad.yml");
+  WriteFileAtomically(bad, [&](std::ostream& out) { out << text; });
+  try {
+    LoadClassifier(bad);
+    FAIL() << "no error for detector_point_targets: 2";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("detector_point_targets"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Modality, NamesParseStrictly) {
   for (int m = 0; m < kNumModalities; ++m) {
     Modality back;

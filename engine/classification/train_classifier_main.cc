@@ -66,6 +66,7 @@ struct Args {
   // Per modality: the detector's sensitive mode for that modality's clips
   // (recorded in the model, ModelDetectorOptions).
   std::array<bool, kNumModalities> adaptive_radius{};
+  std::array<bool, kNumModalities> point_targets{};
   // Experiment (cross-validation only): a random forest of this many trees
   // (OpenCV ml RTrees) instead of the logistic regression; 0 = off.
   int forest_trees = 0;
@@ -160,6 +161,8 @@ Args Parse(int argc, char** argv) {
         throw InputError("--render-only-weight: in (0, 1]");
     } else if (k == "--adaptive-radius") {
       a.adaptive_radius = ParseModalityList(k, value());
+    } else if (k == "--point-targets") {
+      a.point_targets = ParseModalityList(k, value());
     } else if (k == "--augment-scale") {
       std::stringstream ss(value());
       std::string v;
@@ -184,6 +187,7 @@ Args Parse(int argc, char** argv) {
       std::cout << "skywatch_train_classifier --data DIR [--out model.yml] [--report report.md]"
                    " [--dev DIR] [--first-frame 30] [--sim PRESET:SEEDS]... [--sim-test"
                    " PRESET:SEEDS]... [--sim-weight 0.5] [--adaptive-radius MODALITY,...|all]"
+                   " [--point-targets MODALITY,...|all]"
                    " [--augment-scale S,...] [--forest TREES [--forest-depth 8]"
                    " [--forest-min-samples 20]] [--boost ROUNDS [--boost-depth 1]]\n";
       std::exit(0);
@@ -608,8 +612,10 @@ int Run(const Args& args) {
   // adaptive radius where --adaptive-radius names the modality. The model
   // records it (ModelDetectorOptions: the run time's detector for it).
   DetectorsByModality detectors;
-  for (int mi = 0; mi < kNumModalities; ++mi)
+  for (int mi = 0; mi < kNumModalities; ++mi) {
     detectors[mi].vibe.adaptive_radius = args.adaptive_radius[mi];
+    detectors[mi].point_targets.enabled = args.point_targets[mi];
+  }
   FeatureOptions features;
   features.window_frames = args.window;
   ClassifierOptions options;
@@ -767,7 +773,8 @@ int Run(const Args& args) {
   std::string detector_text;
   for (int mi = 0; mi < kNumModalities; ++mi) {
     detector_text += std::string(mi ? ", " : "") + ModalityName(static_cast<Modality>(mi)) +
-                     (args.adaptive_radius[mi] ? " adaptive radius" : " defaults");
+                     (args.adaptive_radius[mi] ? " adaptive radius" : " defaults") +
+                     (args.point_targets[mi] ? " + point targets" : "");
   }
   report << "# Classifier training report\n\nData: " << index.size()
          << " clips; detector DetectorOptions{} per modality (" << detector_text
@@ -866,6 +873,7 @@ int Run(const Args& args) {
     model.modality[mi] = final_models[mi];
     model.modality[mi].temperature = temperature[mi];
     model.detector[mi].adaptive_radius = args.adaptive_radius[mi];
+    model.detector[mi].point_targets = args.point_targets[mi];
   }
   if (!args.out.empty()) SaveClassifier(model, args.out);
   if (!sim_test.empty()) {

@@ -3,7 +3,8 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc videoio imgcodecs video
 find_package(OpenCV 4.6 QUIET OPTIONAL_COMPONENTS bgsegm)
 
 skywatch_library(detection
-  SOURCES vibe.cc vibe_rows.cc regions.cc temporal_filter.cc detector.cc video_detection.cc
+  SOURCES vibe.cc vibe_rows.cc regions.cc point_targets.cc temporal_filter.cc detector.cc
+          video_detection.cc
   DEPS skywatch::camera skywatch::core opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
 
 # The ViBe inner loops are written for the auto-vectoriser; GCC's -O2 uses

@@ -50,6 +50,7 @@ long Detector::MaskedCount(const cv::Mat& raw, const std::vector<RowSpan>& spans
 void DetectorOptions::Check() const {
   vibe.Check();
   regions.Check();
+  point_targets.Check();
   temporal.Check();
   Require(median_size == 1 || median_size == 3 || median_size == 5, "median_size",
           "must be 1 (off), 3 or 5");
@@ -137,6 +138,11 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
     }
     filtered_spans_.clear();
   }
+  if (options_.point_targets.enabled && !global_change) {
+    stats_.point_targets += RestorePointTargets(
+        vibe_, image, previous_, mask_, options_.point_targets, &filtered_, &filtered_spans_);
+  }
+  if (options_.point_targets.enabled) image.copyTo(previous_);
   Regions regions;
   if (!global_change) {
     if (labels_.size() != filtered_.size()) labels_.create(filtered_.size(), CV_32SC1);
@@ -199,6 +205,7 @@ std::vector<Candidate> Detector::Process(const cv::Mat& frame) {
 
 void Detector::Initialize(const cv::Mat& image) {
   vibe_.Initialize(image);
+  if (options_.point_targets.enabled) image.copyTo(previous_);
   temporal_.Reset();
   frames_since_init_ = 0;
   // The frame's small objects (pixels unlike their neighbourhood median, as

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/core/observation.h"
+#include "engine/detection/point_targets.h"
 #include "engine/detection/regions.h"
 #include "engine/detection/temporal_filter.h"
 #include "engine/detection/vibe.h"
@@ -56,6 +57,9 @@ struct DetectorOptions {
   TemporalOptions temporal;
   ColourMode colour = ColourMode::kAuto;
   int median_size = 3;  // median filter of the foreground mask; 1 = off
+  // Unresolved targets the median removes (one or two pixels), put back when
+  // they stand out from their noise (point_targets.h; off by default).
+  PointTargetOptions point_targets;
   // More foreground than this fraction of the unmasked image is a global
   // change (cloud shadow, auto exposure, camera knock): the model is
   // re-initialised from the current frame and the frame yields nothing.
@@ -86,11 +90,12 @@ struct DetectorOptions {
 struct DetectorStats {
   long frames = 0;
   long reinitializations = 0;
-  long raw_regions = 0;   // after merging and size/shape limits
-  long low_contrast = 0;  // rejected by the contrast test
-  long ghosts = 0;        // rejected (and absorbed) by the ghost test
-  long unconfirmed = 0;   // rejected by the temporal filter
-  long candidates = 0;    // reported
+  long point_targets = 0;  // isolated pixels put back after the median
+  long raw_regions = 0;    // after merging and size/shape limits
+  long low_contrast = 0;   // rejected by the contrast test
+  long ghosts = 0;         // rejected (and absorbed) by the ghost test
+  long unconfirmed = 0;    // rejected by the temporal filter
+  long candidates = 0;     // reported
 };
 
 class Detector {
@@ -140,6 +145,7 @@ class Detector {
   int mask_area_ = 0;
   cv::Mat foreground_;  // masked model foreground (only for median_size != 3)
   cv::Mat filtered_, labels_;
+  cv::Mat previous_;                     // the last frame (only with point_targets)
   std::vector<RowSpan> filtered_spans_;  // of filtered_ (empty: unknown)
   bool use_colour_ = false;
   int frames_since_init_ = 0;

@@ -271,6 +271,59 @@ TEST(Detector, RandomNoiseBlobsAreRejected) {
   EXPECT_GT(detector.stats().unconfirmed, 100);
 }
 
+// A target of 1.2 x 1.2 px (a far drone; docs/detection.md "Point targets")
+// drawn with its area's share of `darkness` on each pixel it covers.
+void DrawPoint(cv::Mat* img, double cx, double cy, double darkness) {
+  constexpr double kHalf = 0.6;
+  for (int y = static_cast<int>(cy) - 2; y <= static_cast<int>(cy) + 2; ++y) {
+    for (int x = static_cast<int>(cx) - 2; x <= static_cast<int>(cx) + 2; ++x) {
+      const double ox =
+          std::max(0.0, std::min(x + 0.5, cx + kHalf) - std::max(x - 0.5, cx - kHalf));
+      const double oy =
+          std::max(0.0, std::min(y + 0.5, cy + kHalf) - std::max(y - 0.5, cy - kHalf));
+      auto& p = img->at<std::uint8_t>(y, x);
+      p = cv::saturate_cast<std::uint8_t>(p - darkness * ox * oy);
+    }
+  }
+}
+
+TEST(Detector, PointTargetsFindAOneOrTwoPixelMoverTheMedianRemovesNotAStillSpeck) {
+  // A far drone of 1-2 px, 35 grey levels dark, flying 3 px a frame across
+  // a sky with noise 2, and a speck as dark that appears at frame 20 and
+  // stays (a dead pixel, dust): the 3x3 median removes both; the point path
+  // finds the drone and keeps the speck out, which is foreground until
+  // the model absorbs it but did not change from frame to frame.
+  auto run = [](bool points, int* found, int* on_speck, long* restored) {
+    std::mt19937 rng(5);
+    DetectorOptions o;
+    o.vibe.adaptive_radius = true;
+    o.point_targets.enabled = points;
+    Detector detector(o);
+    *found = *on_speck = 0;
+    for (int i = 0; i < 200; ++i) {
+      cv::Mat frame = Sky(200, 160, rng);
+      if (i >= 20) DrawPoint(&frame, 150.3, 120.4, 35);
+      const double x = 20.0 + 2.9 * (i % 55), y = 40.0 + 0.37 * (i % 55);
+      DrawPoint(&frame, x, y, 35);
+      for (const Candidate& c : detector.Process(frame)) {
+        if (std::hypot(c.x - x, c.y - y) < 2.0) ++*found;
+        if (std::hypot(c.x - 150.3, c.y - 120.4) < 3.0) ++*on_speck;
+      }
+    }
+    *restored = detector.stats().point_targets;
+  };
+  int found = 0, on_speck = 0;
+  long restored = 0;
+  run(false, &found, &on_speck, &restored);
+  EXPECT_LE(found, 20);
+  EXPECT_EQ(on_speck, 0);
+  EXPECT_EQ(restored, 0);
+  run(true, &found, &on_speck, &restored);
+  EXPECT_GE(found, 180);  // of 200 frames: all but each pass's first few
+  EXPECT_EQ(on_speck, 0);
+  EXPECT_GT(restored, 180);
+}
+
 TEST(Detector, ColourFrames) {
   // A drone that differs only in hue from the sky is found in colour mode.
   cv::Mat sky(120, 160, CV_8UC3, cv::Scalar(220, 160, 120));  // BGR sky blue

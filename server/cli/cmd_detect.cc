@@ -30,6 +30,10 @@ void AddDetectCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--adaptive-radius", o->detector.vibe.adaptive_radius,
                 "Per-pixel background radius, for small faint targets on a calm sky (more false "
                 "candidates on cluttered skies; docs/detection.md)");
+  cmd->add_flag(
+      "--point-targets", o->detector.point_targets.enabled,
+      "Put back one- and two-pixel targets the median filter removes when they "
+      "stand out from their noise (far small drones; docs/detection.md \"Point targets\")");
   cmd->add_option("--classifier-model", o->classifier_model,
                   "Per-camera classifier model (default: the committed model, "
                   "docs/classification.md)");

@@ -196,6 +196,10 @@ void AddTrackCommand(CLI::App& app, Action* run) {
   cmd->add_flag("--adaptive-radius", o->detector.vibe.adaptive_radius,
                 "Video mode: per-pixel background radius, for small faint targets on a calm sky "
                 "(more false candidates on cluttered skies; docs/detection.md)");
+  cmd->add_flag(
+      "--point-targets", o->detector.point_targets.enabled,
+      "Video mode: Put back one- and two-pixel targets the median filter removes when they "
+      "stand out from their noise (far small drones; docs/detection.md \"Point targets\")");
   cmd->add_option("--classifier-model", o->classifier_model,
                   "Video mode: per-camera classifier model (default: the committed model; "
                   "docs/classification.md)");
