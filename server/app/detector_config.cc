@@ -55,6 +55,15 @@ void ReadTemporal(io::StrictObject o, TemporalOptions& t) {
   o.Done();
 }
 
+void ReadPointTargets(io::StrictObject o, PointTargetOptions& p) {
+  Read(o, "enabled", p.enabled);
+  Read(o, "min_sigma", p.min_sigma);
+  Read(o, "min_step", p.min_step);
+  Read(o, "isolation_px", p.isolation_px);
+  Read(o, "novelty", p.novelty);
+  o.Done();
+}
+
 ColourMode ReadColour(io::StrictObject& o, ColourMode fallback) {
   if (!o.Has("colour")) return fallback;
   const std::string c = o.String("colour");
@@ -66,10 +75,12 @@ ColourMode ReadColour(io::StrictObject& o, ColourMode fallback) {
 
 // Check()'s "<Struct>.<field>: <why>" as the field's path in the section.
 [[noreturn]] void FailCheck(const io::StrictObject& o, const std::string& message) {
-  static const std::pair<const char*, const char*> kSections[] = {{"VibeOptions.", "vibe."},
-                                                                  {"RegionOptions.", "regions."},
-                                                                  {"TemporalOptions.", "temporal."},
-                                                                  {"DetectorOptions.", ""}};
+  static const std::pair<const char*, const char*> kSections[] = {
+      {"VibeOptions.", "vibe."},
+      {"RegionOptions.", "regions."},
+      {"TemporalOptions.", "temporal."},
+      {"PointTargetOptions.", "point_targets."},
+      {"DetectorOptions.", ""}};
   const auto colon = message.find(": ");
   for (const auto& [type, section] : kSections) {
     if (colon != std::string::npos && message.rfind(type, 0) == 0) {
@@ -93,6 +104,7 @@ DetectorOptions ParseDetectorOptions(io::StrictObject& o) {
   }
   if (o.Has("regions")) ReadRegions(o.Object("regions"), d.regions);
   if (o.Has("temporal")) ReadTemporal(o.Object("temporal"), d.temporal);
+  if (o.Has("point_targets")) ReadPointTargets(o.Object("point_targets"), d.point_targets);
   d.colour = ReadColour(o, d.colour);
   Read(o, "median_size", d.median_size);
   Read(o, "reinit_foreground_fraction", d.reinit_foreground_fraction);

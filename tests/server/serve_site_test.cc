@@ -398,6 +398,7 @@ TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
   EXPECT_EQ(none.regions.min_area_px, defaults.regions.min_area_px);
   EXPECT_EQ(none.min_contrast, defaults.min_contrast);
   EXPECT_EQ(none.use_temporal_filter, defaults.use_temporal_filter);
+  EXPECT_FALSE(none.point_targets.enabled);
 
   // Every field set to a value other than its default.
   const DetectorOptions d = parse(R"({
@@ -411,6 +412,8 @@ TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
       "temporal": {"window": 7, "confirm_hits": 4, "max_misses": 2, "gate_px": 5,
                    "gate_rel": 0.5, "max_incoherence": 0.3, "hold_frames": 300,
                    "hold_travel_rel": 1.5},
+      "point_targets": {"enabled": true, "min_sigma": 5, "min_step": 6, "isolation_px": 3,
+                        "novelty": 0.25},
       "colour": "mono", "median_size": 5, "reinit_foreground_fraction": 0.4,
       "warmup_frames": 2, "min_contrast": 3.5, "ring_px": 5, "ring_rel": 0.75,
       "noise_floor": 1.5, "ghost_ratio": 0.8, "use_temporal_filter": false})");
@@ -442,6 +445,11 @@ TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
   EXPECT_EQ(d.temporal.max_incoherence, 0.3);
   EXPECT_EQ(d.temporal.hold_frames, 300);
   EXPECT_EQ(d.temporal.hold_travel_rel, 1.5);
+  EXPECT_TRUE(d.point_targets.enabled);
+  EXPECT_EQ(d.point_targets.min_sigma, 5);
+  EXPECT_EQ(d.point_targets.min_step, 6);
+  EXPECT_EQ(d.point_targets.isolation_px, 3);
+  EXPECT_EQ(d.point_targets.novelty, 0.25);
   EXPECT_EQ(d.colour, ColourMode::kMono);
   EXPECT_EQ(d.median_size, 5);
   EXPECT_EQ(d.reinit_foreground_fraction, 0.4);
@@ -463,6 +471,8 @@ TEST(ServeSite, DetectorSectionMapsOneToOneOntoDetectorOptions) {
       {R"({"temporal": {"confirm_hits": 9}})",
        "site.json: detector.temporal.confirm_hits: must be in [1, window]"},
       {R"({"temporal": []})", "site.json: detector.temporal: expected an object, found array"},
+      {R"({"point_targets": {"novelty": 2}})",
+       "site.json: detector.point_targets.novelty: must be in [0, 1]"},
       {R"({"median_size": 4})", "site.json: detector.median_size: must be 1 (off), 3 or 5"},
       {R"({"use_temporal_filter": 1})",
        "site.json: detector.use_temporal_filter: expected true or false, found number"},
