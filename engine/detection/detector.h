@@ -90,7 +90,7 @@ struct DetectorOptions {
 struct DetectorStats {
   long frames = 0;
   long reinitializations = 0;
-  long point_targets = 0;  // isolated pixels put back after the median
+  long point_targets = 0;  // points put back after the median (two pixels each)
   long raw_regions = 0;    // after merging and size/shape limits
   long low_contrast = 0;   // rejected by the contrast test
   long ghosts = 0;         // rejected (and absorbed) by the ghost test
