@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/background_segm.hpp>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -123,6 +124,30 @@ void BM_DetectorStart(benchmark::State& state) {
   SetCounters(state);
 }
 BENCHMARK(BM_DetectorStart)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// Frame k (range(0)) of a new camera at 2448x2048 (range(1) = 1: adaptive
+// radius): frames 0..k-1 untimed, then frame k timed. Where the start-up's
+// cost lies after the model's initialisation (the bootstrap's frames).
+void BM_DetectorFrameAfterStart(benchmark::State& state) {
+  const auto& frames = Frames(true);
+  const auto k = static_cast<std::size_t>(state.range(0));
+  DetectorOptions options;
+  options.vibe.adaptive_radius = state.range(1) != 0;
+  std::optional<Detector> detector;
+  for (auto _ : state) {
+    state.PauseTiming();
+    detector.emplace(options);  // the last one's release (~100 MB) untimed too
+    for (std::size_t i = 0; i < k; ++i) detector->Process(frames[i % frames.size()]);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(detector->Process(frames[k % frames.size()]));
+  }
+}
+// Frames 1 and 4 (bootstrap), 8 (its last: re-initialises the bootstrapped
+// pixels, VibeOptions::bootstrap_frames), 9 and 15 (after it).
+BENCHMARK(BM_DetectorFrameAfterStart)
+    ->ArgsProduct({{1, 4, 8, 9, 15}, {1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 // range(0) = 1: the per-pixel adaptive radius; range(1) = 1: 2448x2048.
 void BM_VibeModel(benchmark::State& state) {

@@ -353,16 +353,16 @@ cv::Mat Vibe::Bootstrap(const cv::Mat& frame) {
   return source;
 }
 
-void Vibe::ApplyBootstrap(const cv::Mat& frame) {
-  if (boot_frames_left_ == 0) return;
-  const bool last = --boot_frames_left_ == 0;
+void Vibe::ApplyBootstrapRow(const cv::Mat& frame, int y, BootstrapPass* pass) {
   std::uint8_t* fg = foreground_.ptr<std::uint8_t>(0);
   const int w = width_, h = height_;
-  int t = 0;
-  for (std::size_t i = 0; i < boot_pixels_.size(); ++i) {
+  const std::uint32_t row_end = static_cast<std::uint32_t>(y + 1) * static_cast<std::uint32_t>(w);
+  const std::uint8_t* frame_row = frame.ptr<std::uint8_t>(y);
+  std::size_t i = pass->next;
+  for (; i < boot_pixels_.size() && boot_pixels_[i] < row_end; ++i) {
     const std::uint32_t p = boot_pixels_[i];
-    const int x = static_cast<int>(p % w), y = static_cast<int>(p / w);
-    const std::uint8_t* f = frame.ptr<std::uint8_t>(y) + x * channels_;
+    const int x = static_cast<int>(p - row_end + static_cast<std::uint32_t>(w));
+    const std::uint8_t* f = frame_row + x * channels_;
     int d = 0;
     for (int c = 0; c < channels_; ++c) {
       d += std::abs(static_cast<int>(f[c]) - boot_values_[i * channels_ + c]);
@@ -377,19 +377,16 @@ void Vibe::ApplyBootstrap(const cv::Mat& frame) {
     // from this frame like any pixel at Initialize: its median samples would
     // otherwise keep it foreground for good (partly updated, it can match two
     // samples now and lose them to noise later).
-    if (!last || !(unchanged || fg[p])) continue;
+    if (!pass->last || !(unchanged || fg[p])) continue;
     for (int k = 0; k < options_.num_samples; ++k) {
-      const int sx = k == 0 ? x : std::clamp(x + neighbour_dx_[t], 0, w - 1);
-      const int sy = k == 0 ? y : std::clamp(y + neighbour_dy_[t], 0, h - 1);
-      t = (t + 1) % kTableSize;
+      const int sx = k == 0 ? x : std::clamp(x + neighbour_dx_[pass->t], 0, w - 1);
+      const int sy = k == 0 ? y : std::clamp(y + neighbour_dy_[pass->t], 0, h - 1);
+      pass->t = (pass->t + 1) % kTableSize;
       const std::uint8_t* src = frame.ptr<std::uint8_t>(sy) + sx * channels_;
       for (int c = 0; c < channels_; ++c) SampleRow(y, k, c)[x] = src[c];
     }
   }
-  if (last) {
-    boot_pixels_.clear();
-    boot_values_.clear();
-  }
+  pass->next = i;
 }
 
 int Vibe::RadiusFromSigma(float sigma) const {
@@ -545,25 +542,28 @@ void Vibe::Apply(const cv::Mat& frame) {
   // This frame's rows of the radius refresh, [begin, end).
   const int rows = (height_ + options_.radius_refresh_frames - 1) / options_.radius_refresh_frames;
   const int begin = refresh_row_, end = std::min(height_, refresh_row_ + rows);
+  BootstrapPass boot;
   if (boot_frames_left_ > 0) {
-    // The bootstrap corrects the whole mask before any update.
-    for (int y = 0; y < height_; ++y) SegmentRow(frame, y);
-    ApplyBootstrap(frame);
-    for (int y = 0; y < height_; ++y) UpdateRow(frame, y);
-    RefreshRadius(begin, end);
-  } else {
-    // Row y - 1's updates write rows y - 2 .. y, all classified already: the
-    // same result as classifying the whole frame first, while row y's model
-    // is still in the cache. Row y - 2 is then final for this frame: its
-    // refresh reads the sample lines the segmentation and the updates just
-    // brought into the cache (the same radii as refreshing after the frame).
-    for (int y = 0; y < height_; ++y) {
-      SegmentRow(frame, y);
-      if (y > 0) UpdateRow(frame, y - 1);
-      if (y - 2 >= begin && y - 2 < end) RefreshRadius(y - 2, y - 1);
-    }
-    UpdateRow(frame, height_ - 1);
-    RefreshRadius(std::max(begin, height_ - 2), end);
+    boot.active = true;
+    boot.last = --boot_frames_left_ == 0;
+  }
+  // Row y - 1's updates write rows y - 2 .. y, all classified (and, in a
+  // bootstrap frame, corrected) already: the same result as classifying the
+  // whole frame first, while row y's model is still in the cache. Row y - 2
+  // is then final for this frame: its refresh reads the sample lines the
+  // segmentation and the updates just brought into the cache (the same radii
+  // as refreshing after the frame).
+  for (int y = 0; y < height_; ++y) {
+    SegmentRow(frame, y);
+    if (boot.active) ApplyBootstrapRow(frame, y, &boot);
+    if (y > 0) UpdateRow(frame, y - 1);
+    if (y - 2 >= begin && y - 2 < end) RefreshRadius(y - 2, y - 1);
+  }
+  UpdateRow(frame, height_ - 1);
+  RefreshRadius(std::max(begin, height_ - 2), end);
+  if (boot.last) {
+    boot_pixels_.clear();
+    boot_values_.clear();
   }
   refresh_row_ = end < height_ ? end : 0;
 }

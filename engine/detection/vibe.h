@@ -162,9 +162,20 @@ class Vibe {
   // the small-object pixels and returns the frame with them replaced by the
   // neighbourhood median (the frame itself when the bootstrap is off).
   cv::Mat Bootstrap(const cv::Mat& frame);
-  // Clears the foreground of bootstrapped pixels that match their first-frame
-  // value; absorbs those at the end of the bootstrap.
-  void ApplyBootstrap(const cv::Mat& frame);
+  // One frame's pass over the bootstrapped pixels, row by row in the order of
+  // boot_pixels_ (ascending): `next` is the first pixel not yet visited, `t`
+  // the neighbour table's position of the last frame's re-initialisation.
+  struct BootstrapPass {
+    bool active = false;  // a bootstrap frame
+    bool last = false;    // its last: pixels are re-initialised, then dropped
+    std::size_t next = 0;
+    int t = 0;
+  };
+  // Row y of the pass, right after SegmentRow(y) and before any update that
+  // writes row y (row y - 1's): clears the foreground of bootstrapped pixels
+  // that match their first-frame value; at the last frame re-initialises
+  // them. The same as correcting the whole mask before any update.
+  void ApplyBootstrapRow(const cv::Mat& frame, int y, BootstrapPass* pass);
   // Sample k, channel c of the pixels of row y (stride_ bytes, width_ used).
   std::uint8_t* SampleRow(int y, int k, int c) {
     return samples_.data() +

@@ -45,6 +45,18 @@ TimingSummary TimingRecorder::Summary() const {
     last_end = ends_[newest];
     window.reserve(filled_);
     for (int i = 0; i < filled_; ++i) window.push_back(durations_[(oldest + i) % size]);
+    // The window's slowest samples; ties keep the earlier one first.
+    std::vector<int> order(static_cast<size_t>(filled_));
+    for (int i = 0; i < filled_; ++i) order[static_cast<size_t>(i)] = i;
+    const auto slowest = order.begin() + std::min(filled_, TimingSummary::kSlowest);
+    std::partial_sort(order.begin(), slowest, order.end(), [&window](int a, int b) {
+      return window[static_cast<size_t>(a)] > window[static_cast<size_t>(b)] ||
+             (window[static_cast<size_t>(a)] == window[static_cast<size_t>(b)] && a < b);
+    });
+    for (auto it = order.begin(); it != slowest; ++it)
+      summary.slowest.push_back({count_ - filled_ + *it,
+                                 ends_[static_cast<size_t>((oldest + *it) % size)],
+                                 static_cast<double>(window[static_cast<size_t>(*it)]) * 1e-6});
   }
   // pXX: the smallest sample with at least XX% of the window at or below it.
   const auto percentile = [&window](double p) {

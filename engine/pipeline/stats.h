@@ -12,6 +12,14 @@
 
 namespace skywatch {
 
+// One recorded sample: its number since the start (0-based), when it ended
+// (steady clock) and how long it took.
+struct TimedSample {
+  std::int64_t index = 0;
+  TimeNs end = 0;
+  double ms = 0;
+};
+
 struct TimingSummary {
   std::int64_t count = 0;  // samples since the start
   double mean_ms = 0;      // over all samples
@@ -20,6 +28,10 @@ struct TimingSummary {
   double max_ms = 0;       // over the last `window` samples
   double rate_hz = 0;      // samples per second over the last `window` samples
   double cpu_mean_ms = 0;  // thread CPU time per sample, over the samples that carry one
+  // The kSlowest slowest samples of the window, slowest first: where a p99
+  // comes from (the start or the steady state).
+  static constexpr int kSlowest = 5;
+  std::vector<TimedSample> slowest;
 };
 
 // Durations of one stage (or latencies): running mean over everything, p50, p99

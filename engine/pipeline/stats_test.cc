@@ -32,6 +32,27 @@ TEST(TimingRecorder, WindowKeepsTheRecentSamplesOnly) {
   EXPECT_NEAR(s.rate_hz, 1000.0, 1e-6);
 }
 
+TEST(TimingRecorder, SlowestSamplesOfTheWindowWithTheirNumberAndEnd) {
+  TimingRecorder r(8);
+  // 20 samples of 1 ms, but sample 3 (outside the final window), 13 and 17
+  // are slow; the window holds samples 12..19.
+  for (int i = 0; i < 20; ++i) {
+    const double ms = i == 3 ? 90 : i == 13 ? 40 : i == 17 ? 60 : 1;
+    r.Record(static_cast<TimeNs>(ms * 1e6), TimeNs{100 + i});
+  }
+  const TimingSummary s = r.Summary();
+  ASSERT_EQ(s.slowest.size(), static_cast<size_t>(TimingSummary::kSlowest));
+  EXPECT_EQ(s.slowest[0].index, 17);
+  EXPECT_EQ(s.slowest[0].end, 117);
+  EXPECT_DOUBLE_EQ(s.slowest[0].ms, 60.0);
+  EXPECT_EQ(s.slowest[1].index, 13);
+  EXPECT_DOUBLE_EQ(s.slowest[1].ms, 40.0);
+  // Then the 1 ms ones, earliest first.
+  EXPECT_EQ(s.slowest[2].index, 12);
+  EXPECT_EQ(s.slowest[3].index, 14);
+  EXPECT_EQ(TimingRecorder().Summary().slowest.size(), 0u);
+}
+
 TEST(TimingRecorder, CpuMeanIsOverTheSamplesThatCarryOne) {
   TimingRecorder r;
   r.Record(10'000'000, 1);  // wall only

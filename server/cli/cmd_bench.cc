@@ -151,11 +151,19 @@ void ParseSize(BenchOptions* o) {
     throw InputError("--size: expected N or WxH, got '" + s + "'");
 }
 
-json Ms(const TimingSummary& t) {
-  return {{"mean_ms", t.mean_ms}, {"p99_ms", t.p99_ms}, {"max_ms", t.max_ms}};
+// Mean, p99, max and the slowest samples (each: the set's number in the
+// run, 0-based, and when it ended, seconds after `t0`): whether the tail is
+// the start or the steady state.
+json Ms(const TimingSummary& t, TimeNs t0) {
+  json slowest = json::array();
+  for (const TimedSample& sample : t.slowest)
+    slowest.push_back({{"set", sample.index},
+                       {"at_s", static_cast<double>(sample.end - t0) * 1e-9},
+                       {"ms", sample.ms}});
+  return {{"mean_ms", t.mean_ms}, {"p99_ms", t.p99_ms}, {"max_ms", t.max_ms}, {"slowest", slowest}};
 }
 
-json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
+json RunJson(const PipelineStats& s, double wall_s, TimeNs t0, std::int64_t tracks) {
   json stages = json::array();
   for (const StageStats& st : s.stages) {
     json row = {{"stage", st.name},
@@ -174,7 +182,7 @@ json RunJson(const PipelineStats& s, double wall_s, std::int64_t tracks) {
           {"partial_sets", s.partial_sets},
           {"dropped_sets", s.dropped_sets},
           {"dropped_frames", frame_drops},
-          {"latency_ms", Ms(s.latency)},
+          {"latency_ms", Ms(s.latency, t0)},
           {"track_rows", tracks},
           {"stages", stages}};
 }
@@ -212,7 +220,7 @@ json Run(const Rig& rig, const RenderedCameras& frames, const BenchOptions& o, b
   const double cpu_s = ProcessCpuSeconds() - cpu0;
   if (const std::string error = pipeline.FirstStageError(); !error.empty())
     throw std::runtime_error("bench: " + error);
-  json out = RunJson(pipeline.Stats(), wall_s, tracks);
+  json out = RunJson(pipeline.Stats(), wall_s, t0, tracks);
   out["wall_s"] = wall_s;
   out["cpu_s"] = cpu_s;
   out["cpu_ms_per_set"] = 1e3 * cpu_s / std::max<std::int64_t>(1, pipeline.Stats().frame_sets);
