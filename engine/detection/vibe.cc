@@ -212,6 +212,7 @@ void Vibe::Initialize(const cv::Mat& frame) {
   row_dist_.assign(stride_, 0);
   row_chunks_.assign(stride_ / kChunk, 0);
   row_frame_.assign(static_cast<std::size_t>(stride_) * channels_, 0);
+  boot_row_.assign(static_cast<std::size_t>(width_), 0);
   row_sigma_.assign(width_, 0);
   row_shorth_.assign(stride_, 0);
   sort_rows_.assign(static_cast<std::size_t>(width_) * options_.num_samples, 0);
@@ -353,6 +354,32 @@ cv::Mat Vibe::Bootstrap(const cv::Mat& frame) {
   return source;
 }
 
+bool Vibe::BootstrappedUnchanged(const std::uint8_t* frame_row, std::size_t i, int x, int y) const {
+  const std::uint8_t* f = frame_row + x * channels_;
+  int d = 0;
+  for (int c = 0; c < channels_; ++c) {
+    d += std::abs(static_cast<int>(f[c]) - boot_values_[i * channels_ + c]);
+  }
+  return d <= channels_ * Radius(x, y);
+}
+
+const std::uint8_t* Vibe::BootstrapSegmentationRow(const cv::Mat& frame, int y,
+                                                   const BootstrapPass& pass) {
+  const int w = width_;
+  const std::uint32_t row_end = static_cast<std::uint32_t>(y + 1) * static_cast<std::uint32_t>(w);
+  const std::uint8_t* frame_row = frame.ptr<std::uint8_t>(y);
+  std::size_t i = pass.next;
+  if (i == boot_pixels_.size() || boot_pixels_[i] >= row_end) return frame_row;  // none here
+  std::uint8_t* row = boot_row_.data();
+  std::copy(frame_row, frame_row + w, row);
+  const std::uint8_t* sample0 = SampleRow(y, 0, 0);
+  for (; i < boot_pixels_.size() && boot_pixels_[i] < row_end; ++i) {
+    const int x = static_cast<int>(boot_pixels_[i] - row_end + static_cast<std::uint32_t>(w));
+    if (BootstrappedUnchanged(frame_row, i, x, y)) row[x] = sample0[x];
+  }
+  return row;
+}
+
 void Vibe::ApplyBootstrapRow(const cv::Mat& frame, int y, BootstrapPass* pass) {
   std::uint8_t* fg = foreground_.ptr<std::uint8_t>(0);
   const int w = width_, h = height_;
@@ -362,12 +389,7 @@ void Vibe::ApplyBootstrapRow(const cv::Mat& frame, int y, BootstrapPass* pass) {
   for (; i < boot_pixels_.size() && boot_pixels_[i] < row_end; ++i) {
     const std::uint32_t p = boot_pixels_[i];
     const int x = static_cast<int>(p - row_end + static_cast<std::uint32_t>(w));
-    const std::uint8_t* f = frame_row + x * channels_;
-    int d = 0;
-    for (int c = 0; c < channels_; ++c) {
-      d += std::abs(static_cast<int>(f[c]) - boot_values_[i * channels_ + c]);
-    }
-    const bool unchanged = d <= channels_ * Radius(x, y);  // since the first frame
+    const bool unchanged = BootstrappedUnchanged(frame_row, i, x, y);  // since the first frame
     if (fg[p] && unchanged) {
       fg[p] = 0;
       --foreground_count_;
@@ -554,7 +576,7 @@ void Vibe::Apply(const cv::Mat& frame) {
   // segmentation and the updates just brought into the cache (the same radii
   // as refreshing after the frame).
   for (int y = 0; y < height_; ++y) {
-    SegmentRow(frame, y);
+    SegmentRow(frame, y, boot.active ? &boot : nullptr);
     if (boot.active) ApplyBootstrapRow(frame, y, &boot);
     if (y > 0) UpdateRow(frame, y - 1);
     if (y - 2 >= begin && y - 2 < end) RefreshRadius(y - 2, y - 1);
@@ -568,8 +590,12 @@ void Vibe::Apply(const cv::Mat& frame) {
   refresh_row_ = end < height_ ? end : 0;
 }
 
-void Vibe::SegmentRow(const cv::Mat& frame, int y) {
+void Vibe::SegmentRow(const cv::Mat& frame, int y, const BootstrapPass* boot) {
   const int w = width_;
+  // One channel: the frame's row, or in a bootstrap frame its stand-in.
+  const std::uint8_t* mono = channels_ != 1    ? nullptr
+                             : boot != nullptr ? BootstrapSegmentationRow(frame, y, *boot)
+                                               : frame.ptr<std::uint8_t>(y);
   const vibe_rows::SegmentRowArgs args{
       options_.num_samples, channels_,        options_.min_matches, w, stride_,
       row_count_.data(),    row_dist_.data(), row_chunks_.data()};
@@ -577,16 +603,15 @@ void Vibe::SegmentRow(const cv::Mat& frame, int y) {
   if (channels_ == 1) {
     // The kernel reads the frame's own row (w pixels): no padded copy.
     spans_[y] = vibe_rows::SegmentMonoRow(
-        options_.num_samples, options_.min_matches, w, stride_, frame.ptr<std::uint8_t>(y),
-        SampleRow(y, 0, 0), radius_.data() + static_cast<std::size_t>(y) * stride_, spans_[y],
+        options_.num_samples, options_.min_matches, w, stride_, mono, SampleRow(y, 0, 0),
+        radius_.data() + static_cast<std::size_t>(y) * stride_, spans_[y],
         foreground_.ptr<std::uint8_t>(y), &foreground_count_);
     return;
   }
 #endif
   const std::uint8_t* f[3] = {};
   for (int c = 0; c < channels_; ++c) {
-    const std::uint8_t* src =
-        channels_ == 1 ? frame.ptr<std::uint8_t>(y) : split_[c].ptr<std::uint8_t>(y);
+    const std::uint8_t* src = channels_ == 1 ? mono : split_[c].ptr<std::uint8_t>(y);
     if (w == stride_) {
       f[c] = src;  // no padding to add
     } else {

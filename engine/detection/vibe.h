@@ -151,17 +151,6 @@ class Vibe {
   const cv::Mat& initial_objects() const { return initial_objects_; }
 
  private:
-  // Classifies row y (SegmentRow) into foreground_ and spans_[y].
-  void SegmentRow(const cv::Mat& frame, int y);
-  // The consecutive-foreground counters and the conservative updates
-  // (self and propagation) of row y; propagation writes rows y-1 .. y+1.
-  void UpdateRow(const cv::Mat& frame, int y);
-  // Recomputes the radius of rows [y0, y1) from their samples.
-  void RefreshRadius(int y0, int y1);
-  // Initialize's bootstrap (see VibeOptions::bootstrap_window_px): records
-  // the small-object pixels and returns the frame with them replaced by the
-  // neighbourhood median (the frame itself when the bootstrap is off).
-  cv::Mat Bootstrap(const cv::Mat& frame);
   // One frame's pass over the bootstrapped pixels, row by row in the order of
   // boot_pixels_ (ascending): `next` is the first pixel not yet visited, `t`
   // the neighbour table's position of the last frame's re-initialisation.
@@ -171,11 +160,35 @@ class Vibe {
     std::size_t next = 0;
     int t = 0;
   };
+  // Classifies row y (SegmentRow) into foreground_ and spans_[y]; in a
+  // bootstrap frame (`boot`) from BootstrapSegmentationRow.
+  void SegmentRow(const cv::Mat& frame, int y, const BootstrapPass* boot = nullptr);
+  // The consecutive-foreground counters and the conservative updates
+  // (self and propagation) of row y; propagation writes rows y-1 .. y+1.
+  void UpdateRow(const cv::Mat& frame, int y);
+  // Recomputes the radius of rows [y0, y1) from their samples.
+  void RefreshRadius(int y0, int y1);
+  // Initialize's bootstrap (see VibeOptions::bootstrap_window_px): records
+  // the small-object pixels and returns the frame with them replaced by the
+  // neighbourhood median (the frame itself when the bootstrap is off).
+  cv::Mat Bootstrap(const cv::Mat& frame);
   // Row y of the pass, right after SegmentRow(y) and before any update that
   // writes row y (row y - 1's): clears the foreground of bootstrapped pixels
   // that match their first-frame value; at the last frame re-initialises
   // them. The same as correcting the whole mask before any update.
   void ApplyBootstrapRow(const cv::Mat& frame, int y, BootstrapPass* pass);
+  // Bootstrapped pixel i, at (x, y): within its radius of its first-frame
+  // value (`frame_row` is row y).
+  bool BootstrappedUnchanged(const std::uint8_t* frame_row, std::size_t i, int x, int y) const;
+  // What row y's segmentation reads in a bootstrap frame (one channel): the
+  // frame's row with each bootstrapped pixel that is unchanged replaced by
+  // its sample 0, which it matches at once, so the chunk's early exit is not
+  // lost to it (a bootstrapped pixel is foreground against its
+  // median-replaced samples); the frame's own row when the row has none.
+  // Only those pixels' mask can differ, and ApplyBootstrapRow clears it:
+  // the same mask after the correction.
+  const std::uint8_t* BootstrapSegmentationRow(const cv::Mat& frame, int y,
+                                               const BootstrapPass& pass);
   // Sample k, channel c of the pixels of row y (stride_ bytes, width_ used).
   std::uint8_t* SampleRow(int y, int k, int c) {
     return samples_.data() +
@@ -201,6 +214,7 @@ class Vibe {
   std::vector<std::uint8_t> row_count_;       // per-row match counters (stride_)
   std::vector<std::int8_t> row_dx_, row_dy_;  // Initialize: a row's neighbour offsets
   std::vector<std::uint8_t> row_frame_;       // Segment: a frame row per channel, padded
+  std::vector<std::uint8_t> boot_row_;        // BootstrapSegmentationRow's row
   std::vector<std::uint16_t> row_dist_;       // per-row colour distance (stride_)
   std::vector<std::uint16_t> row_chunks_;     // Segment: a row's undecided chunks
   std::vector<std::uint8_t> radius_;          // per-pixel matching radius, [y][stride_]

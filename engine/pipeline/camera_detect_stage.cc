@@ -1,9 +1,28 @@
 #include "engine/pipeline/camera_detect_stage.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <utility>
 
 namespace skywatch {
+namespace {
+
+// Lowers the calling thread's CPU priority by `increment` nice steps (on
+// Linux the nice value is a thread's own, setpriority(2)). Best effort: on
+// failure the thread keeps its priority.
+void LowerThisThreadPriority(int increment) {
+  const auto tid = static_cast<id_t>(gettid());
+  errno = 0;
+  const int current = getpriority(PRIO_PROCESS, tid);
+  if (errno != 0) return;
+  setpriority(PRIO_PROCESS, tid, std::min(19, current + increment));
+}
+
+}  // namespace
 
 std::shared_ptr<const ClassifierModel> LoadClassifierModel(const std::string& path) {
   return std::make_shared<const ClassifierModel>(
@@ -69,8 +88,13 @@ std::vector<Observation2d> CameraDetectStage::Process(const cv::Mat& frame, Fram
     started_ = true;
     // The frame's pixels are shared, not copied; the first frame yields no
     // rows (Detector::Process initialises the model on it).
-    starting_ =
-        std::async(std::launch::async, [this, frame, index, t] { ProcessNow(frame, index, t); });
+    starting_ = std::async(std::launch::async, [this, frame, index, t] {
+      // Below the stream's threads: with many cameras starting at once their
+      // initialisations would otherwise hold the cores while the first sets
+      // (empty, but still to be synchronised, fused and sunk) wait.
+      LowerThisThreadPriority(kBackgroundStartNiceIncrement);
+      ProcessNow(frame, index, t);
+    });
     return {};
   }
   started_ = true;

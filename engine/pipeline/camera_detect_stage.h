@@ -34,10 +34,15 @@ struct CameraDetectStageOptions {
   // some 10x a frame's detection) is processed on a thread of its own, and
   // the frames that come meanwhile yield no rows and do not reach the model
   // (counted in frames_skipped_at_start), so the set stream keeps its rate
-  // at start-up (issue 24). Off (recorded footage): every frame is processed
-  // in order, the rows are the same whatever the machine's speed.
+  // at start-up (issue 24). That thread runs kBackgroundStartNiceIncrement
+  // nice steps below the caller, so the set stream keeps the cores it needs.
+  // Off (recorded footage): every frame is processed in order, the rows are
+  // the same whatever the machine's speed.
   bool background_start = false;
 };
+
+// How much lower a background start's thread runs (nice steps).
+inline constexpr int kBackgroundStartNiceIncrement = 10;
 
 // LoadClassifier(path), "" = DefaultClassifierModelPath(). InputError naming
 // the file when it is missing, unreadable, corrupt or incomplete.

@@ -1,12 +1,16 @@
 // CameraDetectStage::background_start (issue 24): the first frame's model
-// initialisation runs beside the stream, frames offered meanwhile are
-// refused (no rows); afterwards the stage gives exactly the rows of a
-// synchronous stage.
+// initialisation runs beside the stream, below its priority; frames offered
+// meanwhile are refused (no rows); afterwards the stage gives exactly the
+// rows of a synchronous stage.
 #include "engine/pipeline/camera_detect_stage.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <cerrno>
 #include <chrono>
+#include <filesystem>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -24,6 +28,39 @@ std::vector<cv::Mat> SwarmFrames(int n) {
     out.push_back(images.at(0).clone());
   }
   return out;
+}
+
+// The highest nice value among this process's threads now.
+int HighestThreadNice() {
+  int highest = -21;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    errno = 0;
+    const int nice =
+        getpriority(PRIO_PROCESS, static_cast<id_t>(std::stoul(task.path().filename())));
+    if (errno == 0) highest = std::max(highest, nice);
+  }
+  return highest;
+}
+
+TEST(CameraDetectStage, BackgroundStartRunsBelowTheStreamsPriority) {
+  const std::vector<cv::Mat> frames = SwarmFrames(2);
+  errno = 0;
+  const int base = getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  if (base > 19 - kBackgroundStartNiceIncrement) GTEST_SKIP() << "already at nice " << base;
+  CameraDetectStageOptions options;
+  options.background_start = true;
+  CameraDetectStage live("cam1", options);
+  ASSERT_TRUE(live.Process(frames[0], 0, 0.0).empty());  // starts the model
+  // The start's thread lowers its priority first thing and then works for
+  // tens of milliseconds (longer at the lower priority on a busy machine).
+  bool seen = false;
+  for (int i = 0; i < 20000 && !seen; ++i) {
+    seen = HighestThreadNice() == base + kBackgroundStartNiceIncrement;
+    if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  EXPECT_TRUE(seen) << "no thread at nice " << base + kBackgroundStartNiceIncrement;
 }
 
 TEST(CameraDetectStage, BackgroundStartSkipsOnlyTheFramesOfTheStart) {
