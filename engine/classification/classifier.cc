@@ -75,6 +75,16 @@ double ReadReal(const cv::FileNode& node, const char* key, const std::string& wh
   return x;
 }
 
+// A 0/1 setting `key` of `node`: `absent` when the key is not there and
+// absent >= 0, else InputError (missing, or neither 0 nor 1).
+bool ReadFlag(const cv::FileNode& node, const char* key, const std::string& where,
+              int absent = -1) {
+  if (absent >= 0 && node[key].empty()) return absent != 0;
+  const double x = ReadReal(node, key, where);
+  if (x != 0 && x != 1) throw InputError(where + ": " + key + " must be 0 or 1");
+  return x != 0;
+}
+
 }  // namespace
 
 const char* DefaultClassifierModelPath() { return SKYWATCH_DEFAULT_CLASSIFIER_MODEL; }
@@ -408,16 +418,9 @@ ClassifierModel LoadClassifier(const std::string& path) {
       LogisticModel& m = model.modality[mi];
       m.trained = ReadReal(n, "trained", where) != 0;
       if (format == kFormat) {
-        const double adaptive = ReadReal(n, "detector_adaptive_radius", where);
-        if (adaptive != 0 && adaptive != 1)
-          throw InputError(where + ": detector_adaptive_radius must be 0 or 1");
-        model.detector[mi].adaptive_radius = adaptive != 0;
-        if (!n["detector_point_targets"].empty()) {
-          const double points = ReadReal(n, "detector_point_targets", where);
-          if (points != 0 && points != 1)
-            throw InputError(where + ": detector_point_targets must be 0 or 1");
-          model.detector[mi].point_targets = points != 0;
-        }
+        model.detector[mi].adaptive_radius = ReadFlag(n, "detector_adaptive_radius", where);
+        // Written only when on (models before it have none).
+        model.detector[mi].point_targets = ReadFlag(n, "detector_point_targets", where, 0);
       }
       m.temperature = ReadReal(n, "temperature", where);
       if (!(m.temperature > 0)) throw InputError(where + ": temperature must be > 0");
