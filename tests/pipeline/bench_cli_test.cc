@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string>
 
 #include "tests/testing/run_command.h"
 
@@ -95,7 +96,9 @@ TEST(BenchCli, ModalityOptionOverridesTheRigs) {
 }
 
 // Every bench thread runs at the requested nice value (default 10), read
-// back from /proc for all its threads while each run delivers its first set.
+// back from /proc for all its threads while each run delivers its first set;
+// in the realtime run the cameras' background starts, when still running,
+// 10 steps below it (kBackgroundStartNiceIncrement, camera_detect_stage.h).
 TEST(BenchCli, ThreadsRunAtTheRequestedPriority) {
   for (auto [args, nice] :
        std::vector<std::pair<std::vector<std::string>, int>>{{{}, 10}, {{"--nice", "17"}, 17}}) {
@@ -116,7 +119,11 @@ TEST(BenchCli, ThreadsRunAtTheRequestedPriority) {
       // main and the pipeline's threads (3-4 offline, ~11 live here)
       EXPECT_GE(t["count"].get<int>(), 3) << run;
       EXPECT_EQ(t["nice_min"], nice) << run;
-      EXPECT_EQ(t["nice_max"], nice) << run;
+      if (std::string(run) == "realtime" && t["nice_max"] != nice) {
+        EXPECT_EQ(t["nice_max"], std::min(19, nice + 10)) << run;
+      } else {
+        EXPECT_EQ(t["nice_max"], nice) << run;
+      }
     }
   }
 }
